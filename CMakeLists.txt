@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(cinetrack VERSION 0.1.0 DESCRIPTION "Motion-predictive cinematic camera tracking"
+        LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(CinetrackOptions)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(sdk)
+if(CINETRACK_WITH_EMBREE)
+  add_subdirectory(backends/embree_cpu)
+endif()
+add_subdirectory(capi)
+if(CINETRACK_BUILD_SAMPLES)
+  add_subdirectory(samples)
+endif()
+if(CINETRACK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,8 @@
+# The core. Every subsystem folder's sources join one static library; its headers are
+# included by path from the project root ("sdk/scene/Scene.h").
+file(GLOB_RECURSE cinetrack_sdk_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(cinetrack_sdk STATIC ${cinetrack_sdk_sources})
+target_include_directories(cinetrack_sdk PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cinetrack_sdk PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb
+                                            Threads::Threads)
+cinetrack_target_defaults(cinetrack_sdk)

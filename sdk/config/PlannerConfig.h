@@ -1,0 +1,87 @@
+#pragma once
+// Every tunable of the planner (SPEC section 4), with its default. The JSON keys are the
+// snake_case forms of these names; parsePlannerConfig validates them.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sdk/core/Status.h"
+#include "sdk/math/Types.h"
+
+namespace cinetrack {
+
+struct Viewpoint {
+  double distance = 4.0;      // metres from the target sphere's centre
+  double elevationDeg = 20;   // above the target's horizontal plane
+  double azimuthDeg = 30;     // about world up; 0 = straight behind, positive = its right
+};
+
+struct CostWeights {
+  double occlusion = 0.4;
+  double collision = 0.2;
+  double distanceRange = 0.12;
+  double viewAngle = 0.04;
+  double distanceChange = 0.04;
+  double transition = 0.2;
+};
+
+struct AdaptiveScaleConfig {
+  bool enabled = true;
+  int resolution = 8;
+  double min = 0.1;
+  double max = 1.0;
+  double inflation = 1.1;
+};
+
+enum class Continuity { Penalty, C1 };
+enum class PredictorKind { Bullet, Host, ConstantVelocity };
+
+struct PlannerConfig {
+  double horizonS = 5.0;
+  int steps = 100;
+  int tracks = 2400;
+  double tangentRadius = 5.0;
+  uint64_t seed = 1;
+  double targetRadius = 0.4;
+  Vec3 targetOffset{0.0, 1.2, 0.0};
+  int targetSamples = 20;
+  double rayEpsilon = 1e-4;
+  double replanIntervalS = 0.25;
+  double replanProgress = 0.1;
+  double replanDeviationM = 0.5;
+  double replanMinIntervalS = 0.1;
+  CostWeights weights;
+  double distanceChangeLambda = 4e-3;
+  double decaySigmaRatio = 0.25;
+  double decayFloor = 0.25;
+  double distanceMin = 2.0;
+  double distanceMax = 8.0;
+  double minExtentM = 1.0;
+  double goalMaxOccluded = 0.1;
+  std::vector<Viewpoint> viewpoints = defaultViewpoints();
+  AdaptiveScaleConfig adaptiveScale;
+  Continuity continuity = Continuity::Penalty;
+  PredictorKind predictor = PredictorKind::Bullet;
+  double lookDampingS = 0.0;
+  bool async = true;
+
+  double dt() const { return horizonS / steps; }
+  double decaySigma() const { return decaySigmaRatio * horizonS; }
+
+  static std::vector<Viewpoint> defaultViewpoints() {
+    return {{4, 20, 30}, {4, 20, -30}, {4, 15, 0},    {4, 10, 90},
+            {4, 10, -90}, {4, 15, 150}, {4, 15, -150}, {6, 60, 0}};
+  }
+};
+
+// Parses a JSON object of overrides onto the defaults. Unknown keys, wrong types and
+// out-of-range values are errors whose message names the key (e.g. "weights.occlusion").
+// An empty string or nullptr means all defaults.
+Result<PlannerConfig> parsePlannerConfig(const char* json);
+
+// The configuration as JSON, every key present (for stats dumps and round trips).
+std::string plannerConfigToJson(const PlannerConfig& config);
+
+}  // namespace cinetrack

@@ -1,0 +1,32 @@
+#pragma once
+// Numeric conventions of the core: right-handed, +Y up, metres and seconds; positions and
+// times in double (worlds can be large), 4x4 column-major transforms (Eigen's default).
+// Ray batches handed to backends are float, as the acceleration structures are.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace cinetrack {
+
+using Vec3 = Eigen::Vector3d;
+using Vec3f = Eigen::Vector3f;
+using Mat3 = Eigen::Matrix3d;
+using Mat4 = Eigen::Matrix4d;
+using Quat = Eigen::Quaterniond;
+
+inline const Vec3 kWorldUp{0.0, 1.0, 0.0};
+
+// Builds a column-major 4x4 matrix from 16 numbers in column-major order, the layout of
+// the C ABI and of OpenGL.
+inline Mat4 mat4FromColumnMajor(const double* m16) {
+  Mat4 m;
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) m(r, c) = m16[c * 4 + r];
+  return m;
+}
+
+inline Vec3 transformPoint(const Mat4& m, const Vec3& p) {
+  return m.topLeftCorner<3, 3>() * p + m.topRightCorner<3, 1>();
+}
+
+}  // namespace cinetrack

@@ -1,0 +1,55 @@
+#pragma once
+// The interface every ray backend implements (Embree on the CPU, Vulkan ray tracing on
+// the GPU, the brute-force reference in the tests). The core never knows which one runs.
+//
+// A backend mirrors the scene. Edits arrive already validated by Scene (ids exist,
+// numbers are finite, indices in range), so a backend checks only what it alone can
+// know, such as running out of device memory. Nothing an edit does is visible to rays
+// until commit(), which returns an immutable snapshot: plans in flight keep tracing the
+// snapshot they started with while the host edits and commits again.
+
+#include <memory>
+
+#include "sdk/core/Status.h"
+#include "sdk/math/Types.h"
+#include "sdk/ray/RayTypes.h"
+
+namespace cinetrack {
+
+class RaySnapshot {
+ public:
+  virtual ~RaySnapshot() = default;
+
+  // Classifies count rays. Each ray is traced from origin towards target with
+  // tfar = |target - origin| - epsilon, culling off; the first hit decides: none is
+  // Visible, a front face (the ray runs against the face's outward normal) is Occluded,
+  // a back face is Collided. Facing is physical: a mirrored instance of a closed mesh
+  // still has its outside outside.
+  //
+  // Thread-safe: any number of threads may classify on one snapshot at once. A backend
+  // may parallelise one call internally.
+  virtual void classify(const RayQuery* rays, size_t count, float epsilon,
+                        RayClass* classes) const = 0;
+};
+using RaySnapshotPtr = std::shared_ptr<const RaySnapshot>;
+
+class RayBackend {
+ public:
+  virtual ~RayBackend() = default;
+
+  virtual const char* name() const = 0;
+
+  virtual Status addMesh(MeshId id, MeshDataPtr mesh) = 0;
+  // Only called for meshes that no instance uses any more.
+  virtual void removeMesh(MeshId id) = 0;
+  virtual Status addInstance(InstanceId id, MeshId mesh, const Mat4& transform,
+                             uint32_t flags) = 0;
+  virtual void setTransform(InstanceId id, const Mat4& transform) = 0;
+  virtual void removeInstance(InstanceId id) = 0;
+
+  // Makes every edit since the last commit visible in a new snapshot. The previous
+  // snapshots stay valid for as long as someone holds them.
+  virtual Result<RaySnapshotPtr> commit() = 0;
+};
+
+}  // namespace cinetrack

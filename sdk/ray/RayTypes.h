@@ -1,0 +1,48 @@
+#pragma once
+// The vocabulary shared by every ray backend: a ray runs from a camera point to a point
+// on the target, and its class says what stood in between (SPEC decision 3).
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace cinetrack {
+
+enum class RayClass : uint8_t {
+  Visible = 0,   // nothing hit before target - epsilon
+  Occluded = 1,  // first hit is a front face: something stands between camera and target
+  Collided = 2,  // first hit is a back face: the camera is inside a closed mesh
+};
+
+// World-space ray from origin to target, in float as the acceleration structures are.
+// Plain layout (24 bytes) so batches can be handed to any backend or across the C ABI.
+struct RayQuery {
+  float origin[3];
+  float target[3];
+};
+static_assert(sizeof(RayQuery) == 24, "RayQuery must stay a packed array of six floats");
+
+using MeshId = uint32_t;
+using InstanceId = uint32_t;
+constexpr uint32_t kInvalidId = 0;
+
+// Instance flags, the same bit values as the C ABI's CT_INSTANCE_*.
+enum InstanceFlag : uint32_t {
+  kInstanceDynamic = 1u << 0,      // moves often: kept out of the static structure
+  kInstanceNotOccluder = 1u << 1,  // mirrored but never hit by any ray (e.g. the target)
+};
+constexpr uint32_t kKnownInstanceFlags = kInstanceDynamic | kInstanceNotOccluder;
+
+// Triangle soup of one mesh: xyz per vertex, three indices per triangle, counter-
+// clockwise seen from outside. Shared, immutable once added.
+struct MeshData {
+  std::vector<float> positions;
+  std::vector<uint32_t> indices;
+
+  size_t vertexCount() const { return positions.size() / 3; }
+  size_t triangleCount() const { return indices.size() / 3; }
+};
+using MeshDataPtr = std::shared_ptr<const MeshData>;
+
+}  // namespace cinetrack

@@ -1,0 +1,148 @@
+#include "sdk/scene/Scene.h"
+
+#include <cmath>
+#include <new>
+#include <string>
+
+namespace cinetrack {
+namespace {
+
+bool allFinite(const float* v, uint64_t n) {
+  for (uint64_t i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+
+}  // namespace
+
+Scene::Scene(std::unique_ptr<RayBackend> backend) : backend_(std::move(backend)) {
+  auto empty = std::make_shared<SceneSnapshot>();
+  auto rays = backend_->commit();
+  if (rays) empty->rays = rays.value();
+  snapshot_ = std::move(empty);
+}
+
+Status Scene::checkTransform(const Mat4& t) const {
+  for (int i = 0; i < 16; ++i)
+    if (!std::isfinite(t.data()[i]))
+      return invalidArgument("transform: element " + std::to_string(i) + " is not finite");
+  if (t(3, 0) != 0.0 || t(3, 1) != 0.0 || t(3, 2) != 0.0 || t(3, 3) != 1.0)
+    return invalidArgument("transform: last row must be (0, 0, 0, 1) (affine, column-major)");
+  const double det = t.topLeftCorner<3, 3>().determinant();
+  const double scale = t.topLeftCorner<3, 3>().cwiseAbs().maxCoeff();
+  if (!(std::abs(det) > 1e-12 * scale * scale * scale) || scale == 0.0)
+    return invalidArgument("transform: the 3x3 part is singular");
+  return Status::ok();
+}
+
+Result<MeshId> Scene::addMesh(const float* positions, uint64_t vertexCount,
+                              const uint32_t* indices, uint64_t triangleCount) {
+  if (!positions) return invalidArgument("positions: NULL");
+  if (!indices) return invalidArgument("indices: NULL");
+  if (vertexCount == 0) return invalidArgument("vertex_count: 0 (a mesh needs vertices)");
+  if (triangleCount == 0) return invalidArgument("triangle_count: 0 (a mesh needs triangles)");
+  if (vertexCount > kMaxMeshVertices)
+    return invalidArgument("vertex_count: " + std::to_string(vertexCount) + " is above the maximum " +
+                           std::to_string(kMaxMeshVertices));
+  if (triangleCount > kMaxMeshTriangles)
+    return invalidArgument("triangle_count: " + std::to_string(triangleCount) +
+                           " is above the maximum " + std::to_string(kMaxMeshTriangles));
+  if (!allFinite(positions, vertexCount * 3))
+    return invalidArgument("positions: a coordinate is NaN or infinite");
+  for (uint64_t i = 0; i < triangleCount * 3; ++i)
+    if (indices[i] >= vertexCount)
+      return invalidArgument("indices: index " + std::to_string(i) + " is " +
+                             std::to_string(indices[i]) + ", past the vertex count " +
+                             std::to_string(vertexCount));
+
+  auto mesh = std::make_shared<MeshData>();
+  mesh->positions.assign(positions, positions + vertexCount * 3);
+  mesh->indices.assign(indices, indices + triangleCount * 3);
+
+  const MeshId id = nextMeshId_;
+  if (Status s = backend_->addMesh(id, mesh); !s) return s;
+  ++nextMeshId_;
+  meshes_.emplace(id, std::move(mesh));
+  meshUseCount_[id] = 0;
+  dirty_ = true;
+  return id;
+}
+
+Status Scene::removeMesh(MeshId mesh) {
+  auto it = meshes_.find(mesh);
+  if (it == meshes_.end()) return notFound("mesh_id: " + std::to_string(mesh) + " is not a mesh of this scene");
+  if (meshUseCount_[mesh] != 0)
+    return {StatusCode::InvalidState, "mesh_id: " + std::to_string(mesh) + " still has " +
+                                          std::to_string(meshUseCount_[mesh]) +
+                                          " instance(s); remove them first"};
+  backend_->removeMesh(mesh);
+  meshes_.erase(it);
+  meshUseCount_.erase(mesh);
+  dirty_ = true;
+  return Status::ok();
+}
+
+Result<InstanceId> Scene::addInstance(MeshId mesh, const Mat4& transform, uint32_t flags) {
+  if (meshes_.find(mesh) == meshes_.end())
+    return notFound("mesh_id: " + std::to_string(mesh) + " is not a mesh of this scene");
+  if (flags & ~kKnownInstanceFlags)
+    return invalidArgument("flags: unknown bits 0x" + [&] {
+      char buf[16];
+      std::snprintf(buf, sizeof buf, "%x", flags & ~kKnownInstanceFlags);
+      return std::string(buf);
+    }());
+  if (Status s = checkTransform(transform); !s) return s;
+
+  const InstanceId id = nextInstanceId_;
+  if (Status s = backend_->addInstance(id, mesh, transform, flags); !s) return s;
+  ++nextInstanceId_;
+  instances_.emplace(id, InstanceRecord{mesh, transform, flags});
+  ++meshUseCount_[mesh];
+  dirty_ = true;
+  return id;
+}
+
+Status Scene::setTransform(InstanceId instance, const Mat4& transform) {
+  auto it = instances_.find(instance);
+  if (it == instances_.end())
+    return notFound("instance_id: " + std::to_string(instance) + " is not an instance of this scene");
+  if (Status s = checkTransform(transform); !s) return s;
+  backend_->setTransform(instance, transform);
+  it->second.transform = transform;
+  dirty_ = true;
+  return Status::ok();
+}
+
+Status Scene::removeInstance(InstanceId instance) {
+  auto it = instances_.find(instance);
+  if (it == instances_.end())
+    return notFound("instance_id: " + std::to_string(instance) + " is not an instance of this scene");
+  backend_->removeInstance(instance);
+  --meshUseCount_[it->second.mesh];
+  instances_.erase(it);
+  dirty_ = true;
+  return Status::ok();
+}
+
+Status Scene::commit() {
+  auto rays = backend_->commit();
+  if (!rays) return rays.status();
+  auto snap = std::make_shared<SceneSnapshot>();
+  snap->version = ++version_;
+  snap->rays = std::move(rays).value();
+  snap->meshes = meshes_;
+  snap->instances = instances_;
+  {
+    std::lock_guard<std::mutex> lock(snapshotMutex_);
+    snapshot_ = std::move(snap);
+  }
+  dirty_ = false;
+  return Status::ok();
+}
+
+SceneSnapshotPtr Scene::snapshot() const {
+  std::lock_guard<std::mutex> lock(snapshotMutex_);
+  return snapshot_;
+}
+
+}  // namespace cinetrack

@@ -1,0 +1,35 @@
+# Test groups: each folder is one ctest label (unit, parity, client, scene, fuzz, soak)
+# so `ctest -L <label>` runs a group alone. Every .cpp in a group folder (recursively)
+# joins that group's GoogleTest executable; every TEST becomes one ctest test.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB_RECURSE cinetrack_test_support_sources CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(cinetrack_test_support STATIC ${cinetrack_test_support_sources})
+target_link_libraries(cinetrack_test_support PUBLIC cinetrack_sdk GTest::gtest)
+if(CINETRACK_WITH_EMBREE)
+  target_link_libraries(cinetrack_test_support PUBLIC cinetrack_embree)
+  target_compile_definitions(cinetrack_test_support PUBLIC CINETRACK_HAS_EMBREE=1)
+endif()
+cinetrack_target_defaults(cinetrack_test_support)
+
+function(cinetrack_test_group label)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target cinetrack_${label}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE cinetrack_test_support GTest::gtest_main ${ARGN})
+  cinetrack_target_defaults(${target})
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${label})
+endfunction()
+
+cinetrack_test_group(unit)
+cinetrack_test_group(parity)
+
+if(CINETRACK_BUILD_BENCHMARKS)
+  add_subdirectory(benchmark)
+endif()
