@@ -1,0 +1,192 @@
+/*
+ * cinetrack: motion-predictive cinematic camera tracking. The whole C ABI.
+ *
+ * Conventions (see docs/API.md for the long form):
+ *   - Right-handed, +Y up, metres, seconds. 4x4 matrices are column-major, 16 doubles.
+ *   - Every function returns a ct_status: CT_OK (0) or a negative error. After an error,
+ *     ct_last_error_message() gives a human-readable reason naming the argument, kept
+ *     per thread. A call that fails leaves its handle exactly as it was.
+ *   - Every struct passed in begins with uint32_t struct_size, set to sizeof(the struct)
+ *     as the caller's header knows it; fields are only ever appended, and a zeroed field
+ *     means the default.
+ *   - Handles are opaque. ct_*_destroy(NULL) is a no-op.
+ *   - Threads: one handle is used by one thread at a time; different handles may be used
+ *     concurrently. A scene shared by several trackers is edited and committed only from
+ *     the thread that updates them. The library's own worker threads are internal.
+ *   - Memory passed in is copied before the call returns unless stated otherwise; the
+ *     caller keeps ownership of every buffer it passes.
+ */
+#ifndef CINETRACK_CINETRACK_H
+#define CINETRACK_CINETRACK_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(_WIN32)
+#  if defined(CINETRACK_BUILDING_LIBRARY)
+#    define CT_API __declspec(dllexport)
+#  else
+#    define CT_API __declspec(dllimport)
+#  endif
+#else
+#  define CT_API __attribute__((visibility("default")))
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Compile-time version of this header; ct_version() gives the library's. */
+#define CT_VERSION_MAJOR 0
+#define CT_VERSION_MINOR 1
+#define CT_VERSION_PATCH 0
+#define CT_MAKE_VERSION(major, minor, patch) (((major) << 22) | ((minor) << 12) | (patch))
+#define CT_VERSION CT_MAKE_VERSION(CT_VERSION_MAJOR, CT_VERSION_MINOR, CT_VERSION_PATCH)
+
+typedef enum ct_status {
+  CT_OK = 0,
+  CT_ERROR_INVALID_ARGUMENT = -1,    /* NULL, NaN/inf, bad count, wrong struct_size, ... */
+  CT_ERROR_NOT_FOUND = -2,           /* an id that names nothing in this scene */
+  CT_ERROR_OUT_OF_MEMORY = -3,
+  CT_ERROR_BACKEND_UNAVAILABLE = -4, /* the backend asked for cannot run here */
+  CT_ERROR_DEVICE_LOST = -5,         /* the GPU was lost; destroy and recreate */
+  CT_ERROR_INVALID_STATE = -6,       /* the call is not allowed in the handle's state */
+  CT_ERROR_INTERNAL = -7,            /* a bug in cinetrack: please report the message */
+  CT_STATUS_FORCE_32BIT = 0x7FFFFFFF
+} ct_status;
+
+typedef enum ct_backend_kind {
+  CT_BACKEND_AUTO = 0,      /* a hardware GPU with ray tracing if present, else Embree */
+  CT_BACKEND_EMBREE = 1,    /* CPU, the reference */
+  CT_BACKEND_VULKAN_RT = 2, /* Vulkan ray-tracing pipelines (also a CPU Vulkan if asked) */
+  CT_BACKEND_FORCE_32BIT = 0x7FFFFFFF
+} ct_backend_kind;
+
+typedef enum ct_log_level {
+  CT_LOG_DEBUG = 0,
+  CT_LOG_INFO = 1,
+  CT_LOG_WARNING = 2,
+  CT_LOG_ERROR = 3,
+  CT_LOG_FORCE_32BIT = 0x7FFFFFFF
+} ct_log_level;
+
+typedef enum ct_ray_class {
+  CT_RAY_VISIBLE = 0,  /* nothing between camera and target */
+  CT_RAY_OCCLUDED = 1, /* a front face stands between them */
+  CT_RAY_COLLIDED = 2, /* the first face hit is a back face: the camera is inside a mesh */
+  CT_RAY_CLASS_FORCE_32BIT = 0x7FFFFFFF
+} ct_ray_class;
+
+/* Instance flags for ct_scene_add_instance. */
+#define CT_INSTANCE_DYNAMIC 0x1u      /* moves often: kept out of the static structure */
+#define CT_INSTANCE_NOT_OCCLUDER 0x2u /* never hit by any ray (flag the target's own mesh) */
+
+/* Documented maxima: larger counts are rejected as mistakes. */
+#define CT_MAX_MESH_VERTICES (1u << 26)
+#define CT_MAX_MESH_TRIANGLES (1u << 26)
+#define CT_MAX_RAYS_PER_CALL (1u << 26)
+
+typedef struct ct_context_t* ct_context;
+typedef struct ct_scene_t* ct_scene;
+
+/* Called for library messages (backend choice, fallbacks, warnings), always on the thread
+ * that made the call that produced the message, before that call returns. message is
+ * valid only during the callback. */
+typedef void (*ct_log_callback)(void* user_data, ct_log_level level, const char* message);
+
+typedef struct ct_context_desc {
+  uint32_t struct_size;        /* sizeof(ct_context_desc) */
+  int32_t backend;             /* a ct_backend_kind; 0 = AUTO */
+  uint32_t worker_threads;     /* threads for ray casting and plans; 0 = all cores */
+  ct_log_callback log_callback; /* may be NULL */
+  void* log_user_data;         /* passed back to log_callback; may be NULL */
+} ct_context_desc;
+
+/* ---- Library ---------------------------------------------------------------------- */
+
+/* The library's version as CT_MAKE_VERSION(major, minor, patch). Compare with CT_VERSION
+ * to detect a header/library mismatch. Thread-safe. */
+CT_API uint32_t ct_version(void);
+
+/* The reason for the last error returned on the calling thread; "" if none yet. The
+ * string stays valid until the next cinetrack call on this thread. Never NULL. */
+CT_API const char* ct_last_error_message(void);
+
+/* A static English name for a status ("CT_ERROR_NOT_FOUND"); never NULL. */
+CT_API const char* ct_status_name(ct_status status);
+
+/* ---- Context ---------------------------------------------------------------------- */
+
+/* Creates a context: the backend and worker threads shared by its scenes and trackers.
+ *   desc        may be NULL for all defaults (AUTO, all cores, no log).
+ *   out_context receives the handle; must not be NULL. Unchanged on error.
+ * Errors: INVALID_ARGUMENT (NULL out_context, struct_size too small, unknown backend),
+ *         BACKEND_UNAVAILABLE (the backend asked for is not built in or cannot run here).
+ * AUTO picks Vulkan only for a hardware GPU with ray-tracing pipelines, never a CPU
+ * implementation of Vulkan, else Embree, and logs which it chose at CT_LOG_INFO. */
+CT_API ct_status ct_context_create(const ct_context_desc* desc, ct_context* out_context);
+
+/* The backend the context runs on (never AUTO). */
+CT_API ct_status ct_context_backend(ct_context context, ct_backend_kind* out_kind);
+
+/* Destroys the context. Scenes still alive are reported through the log callback and
+ * keep working until they are destroyed themselves. NULL is a no-op. */
+CT_API void ct_context_destroy(ct_context context);
+
+/* ---- Scene ------------------------------------------------------------------------ */
+
+/* Creates an empty scene on the context's backend. out_scene must not be NULL. */
+CT_API ct_status ct_scene_create(ct_context context, ct_scene* out_scene);
+
+/* Adds a mesh: geometry only, in the world once instanced.
+ *   xyz            vertex_count * 3 floats (metres), copied. Must be finite.
+ *   indices        triangle_count * 3 vertex indices, each < vertex_count, copied.
+ *                  Triangles are counter-clockwise seen from outside; meshes should be
+ *                  closed so that a camera inside one reads as a collision.
+ *   out_mesh_id    receives the new id (never 0).
+ * Errors: INVALID_ARGUMENT for NULL pointers, zero or over-maximum counts, non-finite
+ * coordinates or an index at or past vertex_count. */
+CT_API ct_status ct_scene_add_mesh(ct_scene scene, const float* xyz, uint32_t vertex_count,
+                                   const uint32_t* indices, uint32_t triangle_count,
+                                   uint32_t* out_mesh_id);
+
+/* Removes a mesh that no instance uses. Errors: NOT_FOUND, INVALID_STATE (instances left). */
+CT_API ct_status ct_scene_remove_mesh(ct_scene scene, uint32_t mesh_id);
+
+/* Places a mesh in the world.
+ *   transform16   column-major 4x4, affine (last row 0 0 0 1), invertible, finite. Mirroring
+ *                 is allowed: facing stays physical.
+ *   flags         CT_INSTANCE_* bits.
+ * Static instances (no DYNAMIC flag) go into a structure rebuilt only when a static
+ * instance changes; flag anything that moves as DYNAMIC. */
+CT_API ct_status ct_scene_add_instance(ct_scene scene, uint32_t mesh_id, const double* transform16,
+                                       uint32_t flags, uint32_t* out_instance_id);
+
+/* Moves an instance. Visible to rays after the next ct_scene_commit. */
+CT_API ct_status ct_scene_set_transform(ct_scene scene, uint32_t instance_id,
+                                        const double* transform16);
+
+/* Removes an instance. */
+CT_API ct_status ct_scene_remove_instance(ct_scene scene, uint32_t instance_id);
+
+/* Publishes every edit since the last commit to rays and plans. Plans already in flight
+ * keep tracing the scene as it was when they started. Cost: rebuilds the structure of
+ * dynamic instances; static geometry only when a static instance changed. */
+CT_API ct_status ct_scene_commit(ct_scene scene);
+
+/* Classifies rays against the last committed scene: each ray runs from origins[i] to
+ * targets[i] (xyz floats, world), stopping 1e-4 m short of the target.
+ *   classes_out   count bytes, each a ct_ray_class. Caller-owned.
+ * count must be 1..CT_MAX_RAYS_PER_CALL. Thread-safe against other classify calls on the
+ * same scene, not against edits of it. */
+CT_API ct_status ct_scene_classify_rays(ct_scene scene, const float* origins, const float* targets,
+                                        uint32_t count, uint8_t* classes_out);
+
+/* Destroys the scene. NULL is a no-op. */
+CT_API void ct_scene_destroy(ct_scene scene);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* CINETRACK_CINETRACK_H */

@@ -1,0 +1,23 @@
+#pragma once
+// The one place that knows which ray backends were built in and picks among them.
+
+#include <memory>
+#include <string>
+
+#include "cinetrack/cinetrack.h"
+#include "sdk/core/Status.h"
+#include "sdk/ray/RayBackend.h"
+
+namespace cinetrack::capi {
+
+struct BackendChoice {
+  ct_backend_kind kind = CT_BACKEND_EMBREE;
+  std::string reason;  // why this one, for the log
+};
+
+// Resolves AUTO and checks that an explicit choice can run here.
+Result<BackendChoice> chooseBackend(ct_backend_kind requested);
+
+Result<std::unique_ptr<RayBackend>> createRayBackend(ct_backend_kind kind, uint32_t workerThreads);
+
+}  // namespace cinetrack::capi

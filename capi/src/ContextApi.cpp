@@ -1,0 +1,75 @@
+// ct_version, ct_status_name and the ct_context_* entry points.
+#include <cstring>
+
+#include "capi/src/ApiBoundary.h"
+#include "capi/src/BackendFactory.h"
+#include "capi/src/Handles.h"
+
+using namespace cinetrack::capi;
+
+extern "C" {
+
+uint32_t ct_version(void) { return CT_VERSION; }
+
+const char* ct_status_name(ct_status status) {
+  switch (status) {
+    case CT_OK: return "CT_OK";
+    case CT_ERROR_INVALID_ARGUMENT: return "CT_ERROR_INVALID_ARGUMENT";
+    case CT_ERROR_NOT_FOUND: return "CT_ERROR_NOT_FOUND";
+    case CT_ERROR_OUT_OF_MEMORY: return "CT_ERROR_OUT_OF_MEMORY";
+    case CT_ERROR_BACKEND_UNAVAILABLE: return "CT_ERROR_BACKEND_UNAVAILABLE";
+    case CT_ERROR_DEVICE_LOST: return "CT_ERROR_DEVICE_LOST";
+    case CT_ERROR_INVALID_STATE: return "CT_ERROR_INVALID_STATE";
+    case CT_ERROR_INTERNAL: return "CT_ERROR_INTERNAL";
+    default: return "CT_UNKNOWN_STATUS";
+  }
+}
+
+ct_status ct_context_create(const ct_context_desc* desc, ct_context* out_context) {
+  return guarded("ct_context_create", [&]() -> ct_status {
+    if (ct_status s = requireNotNull(out_context, "out_context"); s != CT_OK) return s;
+    ct_context_desc d{};
+    d.struct_size = sizeof d;
+    if (desc) {
+      // The first field every version has is struct_size; older callers pass a smaller
+      // struct, whose missing tail keeps the defaults.
+      const size_t minimum = offsetof(ct_context_desc, log_user_data) + sizeof(void*);
+      if (ct_status s = requireStructSize(desc->struct_size, minimum, "desc"); s != CT_OK) return s;
+      std::memcpy(&d, desc, sizeof d);
+    }
+    if (d.worker_threads > 1024)
+      return fail(CT_ERROR_INVALID_ARGUMENT,
+                  "desc.worker_threads: " + std::to_string(d.worker_threads) + " is above the maximum 1024");
+    auto choice = chooseBackend(static_cast<ct_backend_kind>(d.backend));
+    if (!choice) return fromStatus(choice.status());
+
+    auto context = std::make_unique<ct_context_t>();
+    context->backend = choice.value().kind;
+    context->workerThreads = d.worker_threads;
+    context->logCallback = d.log_callback;
+    context->logUserData = d.log_user_data;
+    context->log(CT_LOG_INFO, "cinetrack: " + choice.value().reason);
+    *out_context = context.release();
+    return CT_OK;
+  });
+}
+
+ct_status ct_context_backend(ct_context context, ct_backend_kind* out_kind) {
+  return guarded("ct_context_backend", [&]() -> ct_status {
+    if (ct_status s = requireNotNull(context, "context"); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(out_kind, "out_kind"); s != CT_OK) return s;
+    *out_kind = context->backend;
+    return CT_OK;
+  });
+}
+
+void ct_context_destroy(ct_context context) {
+  if (!context) return;
+  const int scenes = context->liveScenes.load();
+  if (scenes > 0)
+    context->log(CT_LOG_WARNING, "ct_context_destroy: the context still owns " + std::to_string(scenes) +
+                                     " scene(s); destroy them first");
+  context->release();
+}
+
+}  // extern "C"

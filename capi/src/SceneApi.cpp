@@ -1,0 +1,135 @@
+// The ct_scene_* entry points: validation lives in cinetrack::Scene, shared by every
+// backend; here only what the C types add (NULL pointers, handle checks).
+#include <vector>
+
+#include "capi/src/ApiBoundary.h"
+#include "capi/src/BackendFactory.h"
+#include "capi/src/Handles.h"
+#include "sdk/math/Types.h"
+
+using namespace cinetrack;
+using namespace cinetrack::capi;
+
+namespace {
+
+ct_status readTransform(const double* transform16, Mat4& out) {
+  if (ct_status s = requireNotNull(transform16, "transform16"); s != CT_OK) return s;
+  out = mat4FromColumnMajor(transform16);
+  return CT_OK;
+}
+
+}  // namespace
+
+extern "C" {
+
+ct_status ct_scene_create(ct_context context, ct_scene* out_scene) {
+  return guarded("ct_scene_create", [&]() -> ct_status {
+    if (ct_status s = requireNotNull(context, "context"); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(out_scene, "out_scene"); s != CT_OK) return s;
+    auto backend = createRayBackend(context->backend, context->workerThreads);
+    if (!backend) return fromStatus(backend.status());
+    auto handle = std::make_unique<ct_scene_t>();
+    handle->scene = std::make_unique<Scene>(std::move(backend).value());
+    handle->context = context;
+    context->retain();
+    context->liveScenes.fetch_add(1);
+    *out_scene = handle.release();
+    return CT_OK;
+  });
+}
+
+ct_status ct_scene_add_mesh(ct_scene scene, const float* xyz, uint32_t vertex_count,
+                            const uint32_t* indices, uint32_t triangle_count, uint32_t* out_mesh_id) {
+  return guarded("ct_scene_add_mesh", [&]() -> ct_status {
+    if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(out_mesh_id, "out_mesh_id"); s != CT_OK) return s;
+    auto id = scene->scene->addMesh(xyz, vertex_count, indices, triangle_count);
+    if (!id) return fromStatus(id.status());
+    *out_mesh_id = id.value();
+    return CT_OK;
+  });
+}
+
+ct_status ct_scene_remove_mesh(ct_scene scene, uint32_t mesh_id) {
+  return guarded("ct_scene_remove_mesh", [&]() -> ct_status {
+    if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;
+    return fromStatus(scene->scene->removeMesh(mesh_id));
+  });
+}
+
+ct_status ct_scene_add_instance(ct_scene scene, uint32_t mesh_id, const double* transform16,
+                                uint32_t flags, uint32_t* out_instance_id) {
+  return guarded("ct_scene_add_instance", [&]() -> ct_status {
+    if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(out_instance_id, "out_instance_id"); s != CT_OK) return s;
+    Mat4 transform;
+    if (ct_status s = readTransform(transform16, transform); s != CT_OK) return s;
+    auto id = scene->scene->addInstance(mesh_id, transform, flags);
+    if (!id) return fromStatus(id.status());
+    *out_instance_id = id.value();
+    return CT_OK;
+  });
+}
+
+ct_status ct_scene_set_transform(ct_scene scene, uint32_t instance_id, const double* transform16) {
+  return guarded("ct_scene_set_transform", [&]() -> ct_status {
+    if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;
+    Mat4 transform;
+    if (ct_status s = readTransform(transform16, transform); s != CT_OK) return s;
+    return fromStatus(scene->scene->setTransform(instance_id, transform));
+  });
+}
+
+ct_status ct_scene_remove_instance(ct_scene scene, uint32_t instance_id) {
+  return guarded("ct_scene_remove_instance", [&]() -> ct_status {
+    if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;
+    return fromStatus(scene->scene->removeInstance(instance_id));
+  });
+}
+
+ct_status ct_scene_commit(ct_scene scene) {
+  return guarded("ct_scene_commit", [&]() -> ct_status {
+    if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;
+    return fromStatus(scene->scene->commit());
+  });
+}
+
+ct_status ct_scene_classify_rays(ct_scene scene, const float* origins, const float* targets,
+                                 uint32_t count, uint8_t* classes_out) {
+  return guarded("ct_scene_classify_rays", [&]() -> ct_status {
+    if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(origins, "origins"); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(targets, "targets"); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(classes_out, "classes_out"); s != CT_OK) return s;
+    if (count == 0) return fail(CT_ERROR_INVALID_ARGUMENT, "count: 0 (at least one ray)");
+    if (count > CT_MAX_RAYS_PER_CALL)
+      return fail(CT_ERROR_INVALID_ARGUMENT, "count: " + std::to_string(count) +
+                                                 " is above the maximum " + std::to_string(CT_MAX_RAYS_PER_CALL));
+    std::vector<RayQuery> rays(count);
+    for (uint32_t i = 0; i < count; ++i) {
+      for (int a = 0; a < 3; ++a) {
+        const float o = origins[3 * i + a];
+        const float t = targets[3 * i + a];
+        if (!std::isfinite(o) || !std::isfinite(t))
+          return fail(CT_ERROR_INVALID_ARGUMENT, std::string(std::isfinite(o) ? "targets" : "origins") +
+                                                     ": ray " + std::to_string(i) + " has a NaN or infinite coordinate");
+        rays[i].origin[a] = o;
+        rays[i].target[a] = t;
+      }
+    }
+    const SceneSnapshotPtr snapshot = scene->scene->snapshot();
+    static_assert(sizeof(RayClass) == sizeof(uint8_t), "classes are written as bytes");
+    snapshot->rays->classify(rays.data(), rays.size(), 1e-4f, reinterpret_cast<RayClass*>(classes_out));
+    return CT_OK;
+  });
+}
+
+void ct_scene_destroy(ct_scene scene) {
+  if (!scene) return;
+  ct_context_t* context = scene->context;
+  delete scene;
+  context->liveScenes.fetch_sub(1);
+  context->release();
+}
+
+}  // extern "C"
