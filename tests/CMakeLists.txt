@@ -29,6 +29,10 @@ endfunction()
 
 cinetrack_test_group(unit)
 cinetrack_test_group(parity)
+cinetrack_test_group(scene)
+if(CINETRACK_WITH_EMBREE)
+  add_subdirectory(client)
+endif()
 
 if(CINETRACK_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)

@@ -37,7 +37,7 @@ Status Scene::checkTransform(const Mat4& t) const {
 
 Result<MeshId> Scene::addMesh(const float* positions, uint64_t vertexCount,
                               const uint32_t* indices, uint64_t triangleCount) {
-  if (!positions) return invalidArgument("positions: NULL");
+  if (!positions) return invalidArgument("xyz: NULL");
   if (!indices) return invalidArgument("indices: NULL");
   if (vertexCount == 0) return invalidArgument("vertex_count: 0 (a mesh needs vertices)");
   if (triangleCount == 0) return invalidArgument("triangle_count: 0 (a mesh needs triangles)");
@@ -48,7 +48,7 @@ Result<MeshId> Scene::addMesh(const float* positions, uint64_t vertexCount,
     return invalidArgument("triangle_count: " + std::to_string(triangleCount) +
                            " is above the maximum " + std::to_string(kMaxMeshTriangles));
   if (!allFinite(positions, vertexCount * 3))
-    return invalidArgument("positions: a coordinate is NaN or infinite");
+    return invalidArgument("xyz: a coordinate is NaN or infinite");
   for (uint64_t i = 0; i < triangleCount * 3; ++i)
     if (indices[i] >= vertexCount)
       return invalidArgument("indices: index " + std::to_string(i) + " is " +

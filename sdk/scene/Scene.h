@@ -42,7 +42,7 @@ class Scene {
 
   const char* backendName() const { return backend_->name(); }
 
-  // positions: xyz per vertex; indices: three per triangle, counter-clockwise seen from
+  // xyz: three floats per vertex; indices: three per triangle, counter-clockwise seen from
   // outside. Both are copied.
   Result<MeshId> addMesh(const float* positions, uint64_t vertexCount, const uint32_t* indices,
                          uint64_t triangleCount);

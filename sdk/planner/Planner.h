@@ -1,0 +1,86 @@
+#pragma once
+// One plan, start to finish (paper sections 4 and 5): from the predicted target path and
+// the camera's start, pick the goal viewpoint, place the animation space between the
+// two, evaluate every track and keep the cheapest. The planner holds no state between
+// plans apart from the sampled track set and scratch buffers; the scheduling, the
+// adaptive scales and the played track belong to the Tracker.
+
+#include <memory>
+#include <vector>
+
+#include "sdk/config/PlannerConfig.h"
+#include "sdk/core/Status.h"
+#include "sdk/evaluator/EvaluationRequest.h"
+#include "sdk/evaluator/EvaluationResult.h"
+#include "sdk/evaluator/TrackEvaluator.h"
+#include "sdk/evaluator/WorldTrack.h"
+#include "sdk/scene/Scene.h"
+#include "sdk/tracks/TrackSet.h"
+#include "sdk/viewpoints/GoalSelector.h"
+
+namespace cinetrack {
+
+struct PlanRequest {
+  SceneSnapshotPtr scene;        // traced for the whole plan, whatever the host does meanwhile
+  double startTime = 0;          // t_i: the plan's track starts here
+  Vec3 startPosition = Vec3::Zero();  // q_start: where the camera will be at t_i
+  bool firstPlan = true;         // no played track to continue from
+  Vec3 playedVelocity = Vec3::Zero();  // the played track's velocity at t_i
+  // B(t_i + k dt) for k = 0..steps: the target's predicted base position.
+  std::vector<Vec3> predictedPath;
+  Vec3 fallbackHeading{0, 0, -1};  // the last known heading of the target
+  HalfAxisScales scales;           // current adaptive scales
+  std::vector<Viewpoint> viewpoints;
+  bool wantVisibilityTexture = false;
+};
+
+struct PlanResult {
+  double startTime = 0;
+  double horizon = 0;
+  size_t trackIndex = 0;
+  AnimationTransform transform;
+  // The chosen curve in the world, as the camera plays it.
+  WorldTrack track{CanonicalTrack{Vec3::Zero(), Vec3::Zero()}, AnimationTransform{}, 1.0};
+  GoalSelection goal;
+  std::vector<Vec3> predictedPath;  // as requested, for deviation checks and debug drawing
+  EvaluationResult evaluation;      // every track's costs, histograms, optional texture
+  // Occluded + collided rays of the chosen track per step k = 1..steps, out of N: the
+  // planner's own expectation of what the camera will see.
+  std::vector<uint8_t> chosenTrackBlocked;
+  int targetSamples = 0;
+  double meanCostOfFiveBest = 0;    // paper figure 8c
+  double elapsedMs = 0;             // the whole plan, prediction included when the tracker ran it
+  bool predictorFallback = false;   // the predictor answered with constant velocity
+
+  // Fraction of the target's samples the planner expects to see at time t.
+  double expectedVisibility(double t) const;
+};
+
+class Planner {
+ public:
+  static Result<std::unique_ptr<Planner>> create(const PlannerConfig& config,
+                                                 std::shared_ptr<TrackEvaluator> evaluator);
+
+  // One plan. The request's path must hold steps + 1 points. Safe to run on a worker
+  // thread; one plan at a time per planner.
+  Result<PlanResult> plan(const PlanRequest& request);
+
+  const PlannerConfig& config() const { return config_; }
+  const TrackSet& tracks() const { return tracks_; }
+  const TrackEvaluator& evaluator() const { return *evaluator_; }
+
+ private:
+  Planner(const PlannerConfig& config, std::shared_ptr<TrackEvaluator> evaluator,
+          GoalSelector goalSelector);
+
+  PlannerConfig config_;
+  TrackSet tracks_;
+  TrackSet::HalfAxisExtents extents_;
+  std::shared_ptr<TrackEvaluator> evaluator_;
+  GoalSelector goalSelector_;
+  EvaluationRequest requestTemplate_;
+  std::vector<RayQuery> chosenRays_;
+  std::vector<RayClass> chosenClasses_;
+};
+
+}  // namespace cinetrack

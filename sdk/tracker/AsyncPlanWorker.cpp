@@ -1,0 +1,70 @@
+#include "sdk/tracker/AsyncPlanWorker.h"
+
+#include <exception>
+#include <new>
+
+namespace cinetrack {
+
+AsyncPlanWorker::AsyncPlanWorker() : thread_([this] { run(); }) {}
+
+AsyncPlanWorker::~AsyncPlanWorker() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+bool AsyncPlanWorker::submit(uint64_t tag, Job job) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (running_ || pending_ || finished_) return false;
+    pending_ = std::move(job);
+    pendingTag_ = tag;
+  }
+  wake_.notify_one();
+  return true;
+}
+
+std::optional<AsyncPlanWorker::Finished> AsyncPlanWorker::poll() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::optional<Finished> out = std::move(finished_);
+  finished_.reset();
+  return out;
+}
+
+bool AsyncPlanWorker::busy() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return running_ || pending_.has_value() || finished_.has_value();
+}
+
+void AsyncPlanWorker::run() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    wake_.wait(lock, [this] { return stopping_ || pending_.has_value(); });
+    if (stopping_) return;
+    Job job = std::move(*pending_);
+    pending_.reset();
+    const uint64_t tag = pendingTag_;
+    running_ = true;
+    lock.unlock();
+
+    // The job's own errors come back as a Status; anything thrown is a bug or memory
+    // exhaustion, and must not end the thread (or the host process).
+    std::optional<Result<PlanResult>> result;
+    try {
+      result.emplace(job());
+    } catch (const std::bad_alloc&) {
+      result.emplace(Status{StatusCode::OutOfMemory, "plan: out of memory"});
+    } catch (const std::exception& e) {
+      result.emplace(Status{StatusCode::Internal, std::string("plan: ") + e.what()});
+    }
+
+    lock.lock();
+    running_ = false;
+    finished_ = Finished{tag, std::move(*result)};
+  }
+}
+
+}  // namespace cinetrack

@@ -1,0 +1,361 @@
+#include "sdk/tracker/Tracker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "sdk/prediction/PathHeading.h"
+#include "sdk/tracker/CameraOrientation.h"
+#include "sdk/viewpoints/TargetFrame.h"
+
+namespace cinetrack {
+
+struct Tracker::PlanJob {
+  SceneSnapshotPtr scene;
+  std::shared_ptr<Predictor> predictor;
+  PredictionInput prediction;  // the target as it is now (t0 = now)
+  PlanRequest plan;            // everything but the predicted path
+};
+
+namespace {
+
+Status checkTarget(const TargetState& t) {
+  if (!t.position.allFinite()) return invalidArgument("target_state.position: NaN or infinite");
+  if (!t.velocity.allFinite()) return invalidArgument("target_state.velocity: NaN or infinite");
+  if (!t.desiredVelocity.allFinite())
+    return invalidArgument("target_state.desired_velocity: NaN or infinite");
+  if (!std::isfinite(t.yawRate)) return invalidArgument("target_state.yaw_rate: NaN or infinite");
+  return Status::ok();
+}
+
+// The heading a target shows now: where it moves, else where the player pushes it.
+Vec3 currentHeading(const TargetState& t, const Vec3& previous) {
+  if (auto d = horizontalDirection(t.velocity, 1e-3)) return *d;
+  if (auto d = horizontalDirection(t.desiredVelocity, 1e-3)) return *d;
+  return previous;
+}
+
+// How fast the latency estimate follows: up at once, down slowly, so that a plan is
+// rarely launched too late to be used.
+double nextLatencyEstimate(double estimate, double measured) {
+  return std::max(measured, 0.8 * estimate + 0.2 * measured);
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Tracker>> Tracker::create(const Scene& scene, const PlannerConfig& config,
+                                                  std::shared_ptr<TrackEvaluator> evaluator) {
+  auto planner = Planner::create(config, std::move(evaluator));
+  if (!planner) return planner.status();
+  auto selector = GoalSelector::fromConfig(config);
+  if (!selector) return selector.status();
+  return std::unique_ptr<Tracker>(
+      new Tracker(scene, config, std::move(planner).value(), std::move(selector).value()));
+}
+
+Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_ptr<Planner> planner,
+                 GoalSelector resetGoalSelector)
+    : scene_(scene),
+      config_(config),
+      planner_(std::move(planner)),
+      resetGoalSelector_(std::move(resetGoalSelector)),
+      adaptive_(config.adaptiveScale),
+      viewpoints_(config.viewpoints),
+      constantVelocity_(std::make_shared<ConstantVelocityPredictor>()),
+      hostPath_(std::make_shared<HostPathPredictor>()),
+      predictorKind_(config.predictor) {
+  if (config_.async) worker_ = std::make_unique<AsyncPlanWorker>();
+  // A first guess of the plan latency, replaced by the measured one after the first plan.
+  expectedLatencyS_ = 0.05;
+  stats_.scales = adaptive_.scales();
+}
+
+Tracker::~Tracker() { worker_.reset(); }
+
+void Tracker::installPredictor(PredictorKind kind, std::shared_ptr<Predictor> predictor) {
+  switch (kind) {
+    case PredictorKind::Bullet: bullet_ = std::move(predictor); break;
+    case PredictorKind::ConstantVelocity:
+    case PredictorKind::Host: break;  // built in
+  }
+}
+
+std::shared_ptr<Predictor> Tracker::predictorFor(PredictorKind kind) const {
+  switch (kind) {
+    case PredictorKind::Bullet: return bullet_ ? bullet_ : std::shared_ptr<Predictor>(constantVelocity_);
+    case PredictorKind::Host: return hostPath_;
+    case PredictorKind::ConstantVelocity: return constantVelocity_;
+  }
+  return constantVelocity_;
+}
+
+Status Tracker::setPredictor(PredictorKind kind) {
+  if (kind == PredictorKind::Bullet && !bullet_)
+    return {StatusCode::BackendUnavailable, "predictor: the Bullet predictor is not available"};
+  predictorKind_ = kind;
+  return Status::ok();
+}
+
+Status Tracker::setHostPrediction(const Vec3* positions, size_t count, double stepS) {
+  return hostPath_->setPath(positions, count, stepS, time_);
+}
+
+Status Tracker::setViewpoints(std::vector<Viewpoint> viewpoints) {
+  if (viewpoints.empty()) return invalidArgument("viewpoints: count is 0");
+  if (viewpoints.size() > 64) return invalidArgument("viewpoints: count is above the maximum 64");
+  for (size_t i = 0; i < viewpoints.size(); ++i) {
+    const Viewpoint& v = viewpoints[i];
+    const std::string name = "viewpoints[" + std::to_string(i) + "]";
+    if (!std::isfinite(v.distance) || v.distance <= 0)
+      return invalidArgument(name + ".distance: must be finite and > 0");
+    if (!std::isfinite(v.elevationDeg) || v.elevationDeg <= -90 || v.elevationDeg >= 90)
+      return invalidArgument(name + ".elevation_deg: must be in (-90, 90)");
+    if (!std::isfinite(v.azimuthDeg)) return invalidArgument(name + ".azimuth_deg: NaN or infinite");
+  }
+  viewpoints_ = std::move(viewpoints);
+  return Status::ok();
+}
+
+Status Tracker::reset(const TargetState& target, const Vec3* cameraPosition) {
+  if (Status s = checkTarget(target); !s) return s;
+  if (cameraPosition && !cameraPosition->allFinite())
+    return invalidArgument("camera_position: NaN or infinite");
+
+  const Vec3 heading = currentHeading(target, lastHeading_);
+  Vec3 camera;
+  if (cameraPosition) {
+    camera = *cameraPosition;
+  } else {
+    // The best viewpoint around the target as it stands, so the camera does not start
+    // inside a wall.
+    const SceneSnapshotPtr snapshot = scene_.snapshot();
+    GoalSelection goal;
+    const TargetFrame frame(target.position + config_.targetOffset, heading);
+    if (Status s = resetGoalSelector_.select(viewpoints_, *snapshot->rays, frame, goal); !s) return s;
+    camera = goal.position;
+  }
+
+  ++generation_;
+  current_.reset();
+  next_.reset();
+  time_ = 0;
+  target_ = target;
+  haveTarget_ = true;
+  initialCamera_ = camera;
+  adaptive_.reset();
+  needsPlan_ = true;
+  replanRequested_ = false;
+  behaviorAtLastLaunch_ = target.behavior;
+  lastLaunchStart_ = -1e300;
+  havePose_ = false;
+  lastHeading_ = heading;
+  const double latency = expectedLatencyS_;
+  stats_ = TrackerStats{};
+  stats_.scales = adaptive_.scales();
+  expectedLatencyS_ = latency;  // the machine did not get faster
+  return Status::ok();
+}
+
+Vec3 Tracker::cameraPositionAt(double t) const {
+  const PlanResult* plan = current_.get();
+  if (next_ && t >= next_->startTime) plan = next_.get();
+  if (!plan) return initialCamera_;
+  return plan->track.position((t - plan->startTime) / plan->horizon);
+}
+
+bool Tracker::replanDue(double startTime) const {
+  if (needsPlan_) return true;
+  if (startTime - lastLaunchStart_ < config_.replanMinIntervalS) return false;
+  if (replanRequested_ || (!current_ && !next_)) return true;
+  if (startTime - lastLaunchStart_ >= config_.replanIntervalS) return true;
+  const PlanResult& latest = next_ ? *next_ : *current_;
+  if ((startTime - latest.startTime) / latest.horizon >= config_.replanProgress) return true;
+  if (target_.behavior != behaviorAtLastLaunch_) return true;
+  if (current_) {
+    // Where the played plan expected the target to be now.
+    const std::vector<Vec3>& path = current_->predictedPath;
+    const double dt = current_->horizon / (path.size() - 1);
+    const double x = std::clamp((time_ - current_->startTime) / dt, 0.0, double(path.size() - 1));
+    const size_t i = std::min(static_cast<size_t>(x), path.size() - 2);
+    const Vec3 expected = path[i] + (x - i) * (path[i + 1] - path[i]);
+    if ((target_.position - expected).norm() > config_.replanDeviationM) return true;
+  }
+  return false;
+}
+
+Result<PlanResult> Tracker::runJob(const PlanJob& job) {
+  const auto started = std::chrono::steady_clock::now();
+  const double dt = config_.dt();
+  const int steps = config_.steps;
+  // Predict from now to the end of the plan's horizon, then read B at the plan's steps.
+  PredictionInput input = job.prediction;
+  const int lead = static_cast<int>(std::ceil((job.plan.startTime - input.t0) / dt - 1e-9));
+  input.steps = steps + std::max(lead, 0);
+  Prediction prediction;
+  if (Status s = job.predictor->predictInto(input, job.scene.get(), prediction); !s) return s;
+
+  PlanRequest request = job.plan;
+  request.scene = job.scene;
+  request.predictedPath.resize(steps + 1);
+  for (int k = 0; k <= steps; ++k) request.predictedPath[k] = prediction.at(request.startTime + k * dt);
+
+  auto result = planner_->plan(request);
+  if (!result) return result;
+  result.value().predictorFallback = prediction.usedFallback;
+  result.value().elapsedMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+void Tracker::launchPlan(double startTime) {
+  PlanJob job;
+  job.scene = scene_.snapshot();
+  job.predictor = predictorFor(predictorKind_);
+  job.prediction.t0 = time_;
+  job.prediction.position = target_.position;
+  job.prediction.velocity = target_.velocity;
+  job.prediction.desiredVelocity = target_.desiredVelocity;
+  job.prediction.yawRate = target_.yawRate;
+  job.prediction.behavior = target_.behavior;
+  job.prediction.dt = config_.dt();
+  job.prediction.steps = config_.steps;
+
+  PlanRequest& plan = job.plan;
+  plan.startTime = startTime;
+  plan.startPosition = cameraPositionAt(startTime);
+  const PlanResult* played = current_.get();
+  if (next_ && startTime >= next_->startTime) played = next_.get();
+  plan.firstPlan = played == nullptr;
+  if (played) plan.playedVelocity = played->track.velocity((startTime - played->startTime) / played->horizon);
+  plan.fallbackHeading = lastHeading_;
+  plan.scales = adaptive_.scales();
+  plan.viewpoints = viewpoints_;
+
+  lastLaunchStart_ = startTime;
+  behaviorAtLastLaunch_ = target_.behavior;
+  needsPlan_ = false;
+  replanRequested_ = false;
+
+  if (worker_) {
+    auto shared = std::make_shared<PlanJob>(std::move(job));
+    worker_->submit(generation_, [this, shared] { return runJob(*shared); });
+    return;
+  }
+  auto result = runJob(job);
+  if (!result) {
+    ++stats_.failedPlans;
+    replanRequested_ = true;
+    lastError_ = result.status();
+    return;
+  }
+  acceptPlan(std::move(result).value());
+}
+
+void Tracker::acceptPlan(PlanResult&& plan) {
+  adaptive_.update(plan.evaluation.histograms);
+  ++stats_.plans;
+  stats_.lastPlanMs = plan.elapsedMs;
+  stats_.bestCost = plan.evaluation.costs[plan.trackIndex];
+  stats_.meanCostOfFiveBest = plan.meanCostOfFiveBest;
+  stats_.scales = adaptive_.scales();
+  stats_.lastPlanRays = plan.evaluation.rayCount;
+  stats_.predictorFallback = plan.predictorFallback;
+  stats_.goalViewpoint = plan.goal.index;
+  const HalfAxisHistograms& h = plan.evaluation.histograms;
+  for (int a = 0; a < 4; ++a) {
+    double fails = 0, total = 0;
+    for (int b = 0; b < h.resolution; ++b) {
+      fails += h.fail[a * h.resolution + b];
+      total += h.fail[a * h.resolution + b] + h.success[a * h.resolution + b];
+    }
+    stats_.failRatio[a] = total > 0 ? fails / total : 0.0;
+  }
+  auto shared = std::make_shared<const PlanResult>(std::move(plan));
+  if (shared->startTime <= time_) {
+    current_ = std::move(shared);
+    next_.reset();
+  } else {
+    next_ = std::move(shared);
+  }
+}
+
+void Tracker::collectAsyncResult() {
+  auto finished = worker_->poll();
+  if (!finished) return;
+  if (finished->tag != generation_) {
+    ++stats_.droppedPlans;  // made before a reset
+    return;
+  }
+  if (!finished->result) {
+    ++stats_.failedPlans;
+    replanRequested_ = true;
+    lastError_ = finished->result.status();
+    return;
+  }
+  PlanResult plan = std::move(finished->result).value();
+  expectedLatencyS_ = nextLatencyEstimate(expectedLatencyS_, plan.elapsedMs / 1000.0);
+  if (plan.startTime < time_) {
+    if (current_ || next_) {
+      // Too late to start where it was meant to: playing it now would jump.
+      ++stats_.droppedPlans;
+      replanRequested_ = true;
+      return;
+    }
+    // Nothing plays yet and the camera has waited at q_start: the first plan may start
+    // late without a jump; only its timing against the prediction shifts by the delay.
+    plan.startTime = time_;
+  }
+  acceptPlan(std::move(plan));
+}
+
+Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
+  if (!std::isfinite(dt) || dt < 0 || dt > 60)
+    return invalidArgument("dt: must be finite and in [0, 60] seconds");
+  if (Status s = checkTarget(target); !s) return s;
+  if (!haveTarget_)
+    if (Status s = reset(target, nullptr); !s) return s;
+
+  time_ += dt;
+  if (dt > 0) lastDt_ = dt;
+  target_ = target;
+  lastHeading_ = currentHeading(target, lastHeading_);
+
+  if (worker_) collectAsyncResult();
+  if (next_ && time_ >= next_->startTime) {
+    current_ = std::move(next_);
+    next_.reset();
+  }
+
+  if (!worker_ || !worker_->busy()) {
+    // Async plans start ahead by the expected latency, so they are ready when due.
+    const double lead =
+        worker_ ? std::clamp(1.5 * expectedLatencyS_ + 1.5 * lastDt_, lastDt_, 0.5 * config_.horizonS)
+                : 0.0;
+    const double start = time_ + lead;
+    if (replanDue(start)) launchPlan(start);
+  }
+
+  pose.position = cameraPositionAt(time_);
+  const Vec3 centre = target.position + config_.targetOffset;
+  if (config_.lookDampingS > 0 && havePose_) {
+    const double alpha = 1.0 - std::exp(-dt / config_.lookDampingS);
+    lookAt_ += alpha * (centre - lookAt_);
+  } else {
+    lookAt_ = centre;
+  }
+  orientation_ = lookAtOrientation(pose.position, lookAt_, orientation_);
+  havePose_ = true;
+  pose.orientation = orientation_;
+  pose.lookAt = lookAt_;
+  pose.visibility = current_ ? current_->expectedVisibility(time_) : 1.0;
+
+  stats_.time = time_;
+  stats_.planInFlight = worker_ && worker_->busy();
+  stats_.expectedLatencyMs = expectedLatencyS_ * 1000.0;
+  return Status::ok();
+}
+
+TrackerStats Tracker::stats() const { return stats_; }
+
+}  // namespace cinetrack

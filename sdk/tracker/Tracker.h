@@ -1,0 +1,137 @@
+#pragma once
+// The camera tracker: what a host calls every frame. It plays the chosen track, decides
+// when to re-plan (SPEC decision 8), runs the plans inline or on a worker thread, keeps
+// the adaptive scales between plans and turns the played position into a look-at pose.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "sdk/adaptive/AdaptiveScale.h"
+#include "sdk/config/PlannerConfig.h"
+#include "sdk/core/Status.h"
+#include "sdk/planner/Planner.h"
+#include "sdk/prediction/ConstantVelocityPredictor.h"
+#include "sdk/prediction/HostPathPredictor.h"
+#include "sdk/prediction/Predictor.h"
+#include "sdk/scene/Scene.h"
+#include "sdk/tracker/AsyncPlanWorker.h"
+#include "sdk/viewpoints/GoalSelector.h"
+
+namespace cinetrack {
+
+struct TargetState {
+  Vec3 position = Vec3::Zero();         // the target's base (feet), metres
+  Vec3 velocity = Vec3::Zero();         // m/s
+  Vec3 desiredVelocity = Vec3::Zero();  // the player's input, m/s
+  double yawRate = 0;                   // rad/s about +Y, positive turns left
+  int32_t behavior = 0;                 // host-defined; a change triggers a plan
+};
+
+struct CameraPose {
+  Vec3 position = Vec3::Zero();
+  Quat orientation = Quat::Identity();  // looks along local -Z, +Y up, zero roll
+  Vec3 lookAt = Vec3::Zero();           // the point looked at (smoothed sphere centre)
+  double visibility = 1.0;              // the planner's expectation, 0..1
+};
+
+struct TrackerStats {
+  uint64_t plans = 0;          // plans that were played
+  uint64_t droppedPlans = 0;   // finished after their start time, or outdated by a reset
+  uint64_t failedPlans = 0;
+  double lastPlanMs = 0;
+  double expectedLatencyMs = 0;
+  CostBreakdown bestCost;      // of the played track
+  double meanCostOfFiveBest = 0;
+  HalfAxisScales scales;       // the scales the next plan will use
+  std::array<double, 4> failRatio{0, 0, 0, 0};  // of the last plan, per half-axis
+  uint64_t lastPlanRays = 0;
+  double time = 0;             // the tracker's clock, seconds since reset
+  bool predictorFallback = false;  // the last plan's predictor fell back to constant velocity
+  bool planInFlight = false;
+  int goalViewpoint = -1;
+};
+
+class Tracker {
+ public:
+  // scene must outlive the tracker (the C ABI guarantees it by reference counting).
+  static Result<std::unique_ptr<Tracker>> create(const Scene& scene, const PlannerConfig& config,
+                                                 std::shared_ptr<TrackEvaluator> evaluator);
+  ~Tracker();
+
+  // Starts over at the target's state: clock 0, no track, adaptive scales back to their
+  // start. cameraPosition may be null: the camera then starts at the best of the
+  // viewpoints around the target now. The next update plans at once.
+  Status reset(const TargetState& target, const Vec3* cameraPosition);
+
+  // Advances the clock by dt (seconds, >= 0) and returns the camera pose for the new
+  // time. With async on this never waits for a plan.
+  Status update(double dt, const TargetState& target, CameraPose& pose);
+
+  Status setViewpoints(std::vector<Viewpoint> viewpoints);
+  // The host's prediction B(t): positions at step_s, starting now.
+  Status setHostPrediction(const Vec3* positions, size_t count, double stepS);
+  Status setPredictor(PredictorKind kind);
+  // Installs a predictor for a kind (the Bullet one lives outside the tracker's own).
+  void installPredictor(PredictorKind kind, std::shared_ptr<Predictor> predictor);
+
+  TrackerStats stats() const;
+  // Why the last plan failed (Ok when none did).
+  const Status& lastPlanError() const { return lastError_; }
+  // The played plan, or null before the first. Shared: stays valid while held.
+  std::shared_ptr<const PlanResult> currentPlan() const { return current_; }
+  const PlannerConfig& config() const { return config_; }
+  const std::vector<Viewpoint>& viewpoints() const { return viewpoints_; }
+
+ private:
+  Tracker(const Scene& scene, const PlannerConfig& config, std::unique_ptr<Planner> planner,
+          GoalSelector resetGoalSelector);
+
+  struct PlanJob;
+  Result<PlanResult> runJob(const PlanJob& job);
+  void launchPlan(double startTime);
+  void acceptPlan(PlanResult&& plan);
+  void collectAsyncResult();
+  bool replanDue(double startTime) const;
+  Vec3 cameraPositionAt(double t) const;
+  std::shared_ptr<Predictor> predictorFor(PredictorKind kind) const;
+
+  const Scene& scene_;
+  PlannerConfig config_;
+  std::unique_ptr<Planner> planner_;
+  GoalSelector resetGoalSelector_;
+  AdaptiveScale adaptive_;
+  std::vector<Viewpoint> viewpoints_;
+
+  std::shared_ptr<ConstantVelocityPredictor> constantVelocity_;
+  std::shared_ptr<HostPathPredictor> hostPath_;
+  std::shared_ptr<Predictor> bullet_;
+  PredictorKind predictorKind_;
+
+  double time_ = 0;
+  TargetState target_;
+  bool haveTarget_ = false;
+  Vec3 initialCamera_ = Vec3::Zero();
+  bool needsPlan_ = true;       // after reset: plan at once, no rate limit
+  bool replanRequested_ = false;  // a dropped or failed plan asks for another
+  int32_t behaviorAtLastLaunch_ = 0;
+  double lastLaunchStart_ = -1e300;
+
+  std::shared_ptr<const PlanResult> current_;
+  std::shared_ptr<const PlanResult> next_;  // accepted, starts later (async)
+  Vec3 lookAt_ = Vec3::Zero();
+  Quat orientation_ = Quat::Identity();
+  bool havePose_ = false;
+  Vec3 lastHeading_{0, 0, -1};
+  Status lastError_;  // of the last failed plan, for stats and logs
+
+  uint64_t generation_ = 0;  // bumped by reset: results of older plans are dropped
+  double expectedLatencyS_ = 0.0;
+  double lastDt_ = 1.0 / 60.0;
+  TrackerStats stats_;
+  std::unique_ptr<AsyncPlanWorker> worker_;
+};
+
+}  // namespace cinetrack

@@ -1,0 +1,166 @@
+// Whole tracker runs through small scenes built in the test: visibility kept behind a
+// wall, the adaptive scale in a corridor, continuity across re-plans, determinism.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "tests/support/TrackerHarness.h"
+
+namespace cinetrack::test {
+namespace {
+
+double meanVisibilityFrom(const std::vector<FrameRecord>& frames, double fromTime) {
+  double sum = 0;
+  int n = 0;
+  for (const FrameRecord& f : frames)
+    if (f.time >= fromTime) {
+      sum += f.visibility;
+      ++n;
+    }
+  return n ? sum / n : 0.0;
+}
+
+// The target walks along -Z past a long wall on its right. The first viewpoint (30
+// degrees to the right, behind) lies beyond the wall, so the camera must take another.
+TEST(TrackerRuns, WallBlockingTheFirstViewpointKeepsTheTargetInView) {
+  BoxWorld world;
+  world.addBox(Vec3(1.5, 0, -30), Vec3(1.7, 3, 6));
+  world.addBox(Vec3(-40, -1, -40), Vec3(40, 0, 40));  // floor
+  world.commit();
+  const ScriptedTarget target({Vec3(0, 0, 0), Vec3(0, 0, -15)}, 1.5);
+  const auto frames = runTracker(world, fastTestConfig(), target);
+  ASSERT_FALSE(frames.empty());
+  const double visibility = meanVisibilityFrom(frames, 2.0);
+  RecordProperty("mean_visibility", std::to_string(visibility));
+  std::printf("mean visibility from 2 s on: %.3f, plans: %llu, last goal viewpoint: %d\n", visibility,
+              static_cast<unsigned long long>(frames.back().stats.plans), frames.back().stats.goalViewpoint);
+  EXPECT_GE(visibility, 0.9);
+  for (const FrameRecord& f : frames) EXPECT_LT(f.pose.position.x(), 1.5) << "t = " << f.time;
+}
+
+// A straight corridor 3 m wide: the side scales shrink; out in the open they grow back.
+TEST(TrackerRuns, AdaptiveScaleShrinksInACorridorAndRecoversInTheOpen) {
+  BoxWorld world;
+  world.addBox(Vec3(1.5, 0, -14), Vec3(2.0, 4, 4));
+  world.addBox(Vec3(-2.0, 0, -14), Vec3(-1.5, 4, 4));
+  world.addBox(Vec3(-60, -1, -80), Vec3(60, 0, 10));
+  world.commit();
+  const ScriptedTarget target({Vec3(0, 0, 0), Vec3(0, 0, -50)}, 2.0);
+  const auto frames = runTracker(world, fastTestConfig(), target);
+
+  // Within the first 10 plans, both side scales fall below 0.5.
+  bool shrunk = false;
+  double smallestPlusX = 1, smallestMinusX = 1;
+  for (const FrameRecord& f : frames) {
+    if (f.stats.plans > 10) break;
+    smallestPlusX = std::min(smallestPlusX, f.stats.scales.value[kPlusX]);
+    smallestMinusX = std::min(smallestMinusX, f.stats.scales.value[kMinusX]);
+    if (f.stats.scales.value[kPlusX] < 0.5 && f.stats.scales.value[kMinusX] < 0.5) shrunk = true;
+  }
+  std::printf("smallest side scales in the first 10 plans: +x %.3f, -x %.3f; at the end: +x %.3f, -x %.3f\n",
+              smallestPlusX, smallestMinusX, frames.back().stats.scales.value[kPlusX],
+              frames.back().stats.scales.value[kMinusX]);
+  EXPECT_TRUE(shrunk);
+  // At the end, far from the corridor, they are back above 0.9.
+  const TrackerStats& last = frames.back().stats;
+  EXPECT_GT(last.scales.value[kPlusX], 0.9);
+  EXPECT_GT(last.scales.value[kMinusX], 0.9);
+}
+
+// The scene shared by the continuity and determinism runs: a few pillars on a floor.
+void buildPillars(BoxWorld& world) {
+  world.addBox(Vec3(-40, -1, -40), Vec3(40, 0, 40));
+  for (int i = 0; i < 6; ++i) {
+    const double z = -3.0 - 4.0 * i;
+    const double x = (i % 2 ? 2.5 : -2.5);
+    world.addBox(Vec3(x - 0.5, 0, z - 0.5), Vec3(x + 0.5, 3, z + 0.5));
+  }
+  world.commit();
+}
+
+const ScriptedTarget kZigZag({Vec3(0, 0, 0), Vec3(0, 0, -8), Vec3(4, 0, -14), Vec3(-2, 0, -24)}, 1.8);
+
+void expectContinuousAcrossReplans(const std::vector<FrameRecord>& frames, double velocityTolerance) {
+  int switches = 0;
+  for (size_t i = 1; i < frames.size(); ++i) {
+    const auto& previous = frames[i - 1].plan;
+    const auto& now = frames[i].plan;
+    if (!previous || now == previous) continue;
+    ++switches;
+    const double t0 = now->startTime;
+    const double uOld = (t0 - previous->startTime) / previous->horizon;
+    const Vec3 oldPosition = previous->track.position(uOld);
+    const Vec3 newPosition = now->track.position(0.0);
+    EXPECT_LT((newPosition - oldPosition).norm(), 1e-6 * (1.0 + oldPosition.norm())) << "t0 = " << t0;
+    if (velocityTolerance > 0) {
+      const Vec3 oldVelocity = previous->track.velocity(uOld);
+      const Vec3 newVelocity = now->track.velocity(0.0);
+      EXPECT_LT((newVelocity - oldVelocity).norm(), velocityTolerance) << "t0 = " << t0;
+    }
+  }
+  EXPECT_GT(switches, 20);
+}
+
+TEST(TrackerRuns, PlaybackIsContinuousAcrossReplans) {
+  BoxWorld world;
+  buildPillars(world);
+  const auto frames = runTracker(world, fastTestConfig(), kZigZag);
+  expectContinuousAcrossReplans(frames, 0.0);
+  // The pose itself never jumps: per frame it moves no further than the track's speed
+  // allows.
+  for (size_t i = 1; i < frames.size(); ++i)
+    EXPECT_LT((frames[i].pose.position - frames[i - 1].pose.position).norm(), 1.0) << frames[i].time;
+}
+
+TEST(TrackerRuns, C1ContinuityKeepsTheVelocityAcrossReplans) {
+  BoxWorld world;
+  buildPillars(world);
+  PlannerConfig config = fastTestConfig();
+  config.continuity = Continuity::C1;
+  const auto frames = runTracker(world, config, kZigZag);
+  expectContinuousAcrossReplans(frames, 1e-6);
+}
+
+TEST(TrackerRuns, SyncModeIsBitIdenticalAcrossRuns) {
+  BoxWorld first;
+  buildPillars(first);
+  BoxWorld second;
+  buildPillars(second);
+  const auto a = runTracker(first, fastTestConfig(), kZigZag);
+  const auto b = runTracker(second, fastTestConfig(), kZigZag);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(0, std::memcmp(a[i].pose.position.data(), b[i].pose.position.data(), 3 * sizeof(double)))
+        << "frame " << i;
+    ASSERT_EQ(0, std::memcmp(a[i].pose.orientation.coeffs().data(), b[i].pose.orientation.coeffs().data(),
+                             4 * sizeof(double)))
+        << "frame " << i;
+  }
+}
+
+// Async: plans run on the worker while frames go on in real time; they are played, and
+// switching to them stays continuous (a plan too late to start is dropped, not played).
+TEST(TrackerRuns, AsyncPlansArePlayedWithoutBlockingTheFrames) {
+  BoxWorld world;
+  buildPillars(world);
+  PlannerConfig config = fastTestConfig();
+  config.async = true;
+  const ScriptedTarget shortWalk({Vec3(0, 0, 0), Vec3(0, 0, -6)}, 1.8);
+  const auto frames = runTracker(world, config, shortWalk, 1.0 / 60.0, /*realTime=*/true);
+  const TrackerStats& last = frames.back().stats;
+  EXPECT_GE(last.plans, 4u);
+  for (const FrameRecord& f : frames) ASSERT_TRUE(f.pose.position.allFinite());
+  for (size_t i = 1; i < frames.size(); ++i) {
+    const auto& previous = frames[i - 1].plan;
+    const auto& now = frames[i].plan;
+    if (!previous || now == previous) continue;
+    const Vec3 oldPosition = previous->track.position((now->startTime - previous->startTime) / previous->horizon);
+    EXPECT_LT((now->track.position(0.0) - oldPosition).norm(), 1e-6 * (1.0 + oldPosition.norm()));
+  }
+}
+
+}  // namespace
+}  // namespace cinetrack::test
