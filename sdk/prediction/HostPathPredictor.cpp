@@ -52,8 +52,7 @@ bool HostPathPredictor::hasPath() const {
   return !path_.empty();
 }
 
-Status HostPathPredictor::run(const PredictionInput& input, const SceneSnapshot*,
-                              Prediction& out) {
+Status HostPathPredictor::run(const PredictionInput& input, const SceneSnapshot*, Prediction& out) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (path_.empty()) {
     ConstantVelocityPredictor::extrapolate(input, out);

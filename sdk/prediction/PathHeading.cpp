@@ -18,9 +18,11 @@ Vec3 horizontalHeading(const Vec3& heading) {
 }
 
 Vec3 pathEndHeading(const std::vector<Vec3>& path, const Vec3& fallback, double minMotion) {
-  for (size_t k = path.size(); k >= 2; --k)
-    if (auto direction = horizontalDirection(path[k - 1] - path[k - 2], minMotion))
-      return *direction;
+  if (path.size() >= 2) {
+    const Vec3& end = path.back();
+    for (size_t k = path.size() - 1; k-- > 0;)
+      if (auto direction = horizontalDirection(end - path[k], minMotion)) return *direction;
+  }
   return horizontalHeading(fallback);
 }
 

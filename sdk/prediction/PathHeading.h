@@ -27,10 +27,11 @@ Vec3 horizontalHeading(const Vec3& heading);
 
 // The heading at the end of path: the direction of its last step,
 // path[n-1] - path[n-2]. When the path ends at rest (a host path that finished, a body
-// stopped by a wall), the last step that moved by at least minMotion horizontally gives
-// the direction the target arrived in, which is still the best guess of where it faces.
-// Only when no step moves is the caller's fallback (its last known heading) used,
-// flattened by horizontalHeading.
+// stopped by a wall), it is the direction from the latest earlier point at least
+// minMotion away (horizontally) to the end point: the way the target arrived, still the
+// best guess of where it faces, and measured against the end point so that jitter of a
+// body at rest does not turn it around. Only when no point is that far from the end is
+// the caller's fallback (its last known heading) used, flattened by horizontalHeading.
 Vec3 pathEndHeading(const std::vector<Vec3>& path, const Vec3& fallback,
                     double minMotion = kMinHeadingMotion);
 

@@ -4,11 +4,6 @@
 #include <string>
 
 namespace cinetrack {
-namespace {
-
-bool isFinite(const Vec3& v) { return v.allFinite(); }
-
-}  // namespace
 
 Vec3 Prediction::at(double t) const {
   if (positions.empty()) return Vec3::Zero();
@@ -23,9 +18,11 @@ Vec3 Prediction::at(double t) const {
 
 Status validatePredictionInput(const PredictionInput& input) {
   if (!std::isfinite(input.t0)) return invalidArgument("t0: not finite");
-  if (!isFinite(input.position)) return invalidArgument("position: a coordinate is NaN or infinite");
-  if (!isFinite(input.velocity)) return invalidArgument("velocity: a coordinate is NaN or infinite");
-  if (!isFinite(input.desiredVelocity))
+  if (!input.position.allFinite())
+    return invalidArgument("position: a coordinate is NaN or infinite");
+  if (!input.velocity.allFinite())
+    return invalidArgument("velocity: a coordinate is NaN or infinite");
+  if (!input.desiredVelocity.allFinite())
     return invalidArgument("desired_velocity: a coordinate is NaN or infinite");
   if (!std::isfinite(input.yawRate)) return invalidArgument("yaw_rate: not finite");
   if (!(input.dt > 0.0) || !std::isfinite(input.dt))

@@ -18,14 +18,14 @@ namespace cinetrack {
 constexpr int kMaxPredictionSteps = 1 << 20;
 
 struct PredictionInput {
-  double t0 = 0.0;                       // the plan's start time t_i, seconds
-  Vec3 position = Vec3::Zero();          // the target at t0, metres
-  Vec3 velocity = Vec3::Zero();          // its current velocity, m/s
-  Vec3 desiredVelocity = Vec3::Zero();   // the player's input, m/s
-  double yawRate = 0.0;                  // rad/s about world up, right-handed (+ turns left)
-  int behavior = 0;                      // host-defined behaviour id (walk, run, ...)
-  double dt = 0.05;                      // the plan's time step
-  int steps = 100;                       // samples after t0; B has steps + 1 of them
+  double t0 = 0.0;                      // the plan's start time t_i, seconds
+  Vec3 position = Vec3::Zero();         // the target at t0, metres
+  Vec3 velocity = Vec3::Zero();         // its current velocity, m/s
+  Vec3 desiredVelocity = Vec3::Zero();  // the player's input, m/s
+  double yawRate = 0.0;                 // rad/s about world up, right-handed (+ turns left)
+  int behavior = 0;                     // host-defined behaviour id (walk, run, ...)
+  double dt = 0.05;                     // the plan's time step
+  int steps = 100;                      // samples after t0; B has steps + 1 of them
 };
 
 struct Prediction {
@@ -69,8 +69,7 @@ class Predictor {
  protected:
   // Called with validated input and out.positions already sized steps + 1, out.t0,
   // out.dt set and out.usedFallback false.
-  virtual Status run(const PredictionInput& input, const SceneSnapshot* scene,
-                     Prediction& out) = 0;
+  virtual Status run(const PredictionInput& input, const SceneSnapshot* scene, Prediction& out) = 0;
 };
 
 }  // namespace cinetrack

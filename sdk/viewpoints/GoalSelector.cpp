@@ -1,0 +1,102 @@
+#include "sdk/viewpoints/GoalSelector.h"
+
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "sdk/math/FibonacciSphere.h"
+
+namespace cinetrack {
+namespace {
+
+void setPoint(float* out, const Vec3& p) {
+  out[0] = static_cast<float>(p.x());
+  out[1] = static_cast<float>(p.y());
+  out[2] = static_cast<float>(p.z());
+}
+
+}  // namespace
+
+GoalSelector::GoalSelector(std::vector<Vec3> sampleOffsets, float rayEpsilon,
+                           double maxOccludedFraction)
+    : sampleOffsets_(std::move(sampleOffsets)),
+      rayEpsilon_(rayEpsilon),
+      maxOccludedFraction_(maxOccludedFraction) {}
+
+Result<GoalSelector> GoalSelector::create(std::vector<Vec3> sampleOffsets, float rayEpsilon,
+                                          double maxOccludedFraction) {
+  if (sampleOffsets.empty()) return invalidArgument("sample_offsets: empty (N must be at least 1)");
+  for (size_t i = 0; i < sampleOffsets.size(); ++i)
+    if (!sampleOffsets[i].allFinite())
+      return invalidArgument("sample_offsets: point " + std::to_string(i) + " is NaN or infinite");
+  if (!(rayEpsilon >= 0.0f) || !std::isfinite(rayEpsilon))
+    return invalidArgument("ray_epsilon: must be non-negative and finite");
+  if (!(maxOccludedFraction >= 0.0 && maxOccludedFraction <= 1.0))
+    return invalidArgument("goal_max_occluded: must be in [0, 1], got " +
+                           std::to_string(maxOccludedFraction));
+  return GoalSelector(std::move(sampleOffsets), rayEpsilon, maxOccludedFraction);
+}
+
+Result<GoalSelector> GoalSelector::fromConfig(const PlannerConfig& config) {
+  if (config.targetSamples < 1)
+    return invalidArgument("target_samples: must be at least 1, got " +
+                           std::to_string(config.targetSamples));
+  std::vector<Vec3> offsets = fibonacciSphere(config.targetSamples);
+  for (Vec3& offset : offsets) offset *= config.targetRadius;
+  return create(std::move(offsets), static_cast<float>(config.rayEpsilon), config.goalMaxOccluded);
+}
+
+Status GoalSelector::select(const std::vector<Viewpoint>& viewpoints, const RaySnapshot& rays,
+                            const TargetFrame& frame, GoalSelection& out) {
+  if (viewpoints.empty()) return invalidArgument("viewpoints: empty (at least one is needed)");
+  const size_t samples = sampleOffsets_.size();
+  const size_t rayCount = viewpoints.size() * samples;
+  rayScratch_.resize(rayCount);
+  classScratch_.resize(rayCount);
+
+  // The targets are the same for every viewpoint; only the origins change.
+  for (size_t v = 0; v < viewpoints.size(); ++v) {
+    const Vec3 camera = frame.cameraPosition(viewpoints[v]);
+    for (size_t s = 0; s < samples; ++s) {
+      RayQuery& ray = rayScratch_[v * samples + s];
+      setPoint(ray.origin, camera);
+      setPoint(ray.target, frame.centre() + sampleOffsets_[s]);
+    }
+  }
+  rays.classify(rayScratch_.data(), rayCount, rayEpsilon_, classScratch_.data());
+
+  // Counts rather than fractions decide, so that 2 of 20 against a limit of 0.1 is not
+  // at the mercy of rounding.
+  const double maxOccludedCount = maxOccludedFraction_ * static_cast<double>(samples) + 1e-9;
+  out.viewpoints.resize(viewpoints.size());
+  out.index = -1;
+  out.qualified = false;
+  size_t leastBlocked = 0;
+  size_t leastBlockedCount = samples + 1;
+  for (size_t v = 0; v < viewpoints.size(); ++v) {
+    size_t occluded = 0;
+    size_t collided = 0;
+    for (size_t s = 0; s < samples; ++s) {
+      const RayClass c = classScratch_[v * samples + s];
+      occluded += c == RayClass::Occluded;
+      collided += c == RayClass::Collided;
+    }
+    ViewpointVisibility& visibility = out.viewpoints[v];
+    visibility.occludedFraction = static_cast<double>(occluded) / static_cast<double>(samples);
+    visibility.collidedFraction = static_cast<double>(collided) / static_cast<double>(samples);
+    visibility.qualifies = collided == 0 && static_cast<double>(occluded) <= maxOccludedCount;
+    if (visibility.qualifies && !out.qualified) {
+      out.qualified = true;
+      out.index = static_cast<int>(v);
+    }
+    if (occluded + collided < leastBlockedCount) {  // strict: ties stay with the earlier one
+      leastBlockedCount = occluded + collided;
+      leastBlocked = v;
+    }
+  }
+  if (!out.qualified) out.index = static_cast<int>(leastBlocked);
+  out.position = frame.cameraPosition(viewpoints[static_cast<size_t>(out.index)]);
+  return Status::ok();
+}
+
+}  // namespace cinetrack
