@@ -3,7 +3,8 @@ add_library(cinetrack SHARED
   src/ApiBoundary.cpp
   src/BackendFactory.cpp
   src/ContextApi.cpp
-  src/SceneApi.cpp)
+  src/SceneApi.cpp
+  src/TrackerApi.cpp)
 add_library(cinetrack::cinetrack ALIAS cinetrack)
 target_include_directories(cinetrack
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
@@ -21,3 +22,4 @@ target_link_options(cinetrack PRIVATE
   -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cinetrack.map -Wl,--no-undefined)
 set_property(TARGET cinetrack APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cinetrack.map)
 cinetrack_target_defaults(cinetrack)
+include(${PROJECT_SOURCE_DIR}/cmake/CinetrackInstall.cmake)

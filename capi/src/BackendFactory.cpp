@@ -1,5 +1,7 @@
 #include "capi/src/BackendFactory.h"
 
+#include "sdk/evaluator/CpuTrackEvaluator.h"
+
 #if CINETRACK_HAS_EMBREE
 #include "backends/embree_cpu/EmbreeRayBackend.h"
 #endif
@@ -34,11 +36,21 @@ Result<BackendChoice> chooseBackend(ct_backend_kind requested) {
 
 Result<std::unique_ptr<RayBackend>> createRayBackend(ct_backend_kind kind, uint32_t workerThreads) {
 #if CINETRACK_HAS_EMBREE
-  if (kind == CT_BACKEND_EMBREE) return createEmbreeRayBackend(static_cast<int>(workerThreads));
+  if (kind == CT_BACKEND_EMBREE) {
+    auto backend = EmbreeRayBackend::create(static_cast<int>(workerThreads));
+    if (!backend) return backend.status();
+    return std::unique_ptr<RayBackend>(std::move(backend).value());
+  }
 #endif
   (void)workerThreads;
   return Status{StatusCode::BackendUnavailable,
                 "backend " + std::to_string(static_cast<int>(kind)) + " is not built in"};
+}
+
+Result<std::shared_ptr<TrackEvaluator>> createTrackEvaluator(ct_backend_kind kind) {
+  if (kind == CT_BACKEND_EMBREE) return std::shared_ptr<TrackEvaluator>(std::make_shared<CpuTrackEvaluator>());
+  return Status{StatusCode::BackendUnavailable,
+                "backend " + std::to_string(static_cast<int>(kind)) + " has no track evaluator in this build"};
 }
 
 }  // namespace cinetrack::capi

@@ -6,6 +6,7 @@
 
 #include "cinetrack/cinetrack.h"
 #include "sdk/core/Status.h"
+#include "sdk/evaluator/TrackEvaluator.h"
 #include "sdk/ray/RayBackend.h"
 
 namespace cinetrack::capi {
@@ -19,5 +20,9 @@ struct BackendChoice {
 Result<BackendChoice> chooseBackend(ct_backend_kind requested);
 
 Result<std::unique_ptr<RayBackend>> createRayBackend(ct_backend_kind kind, uint32_t workerThreads);
+
+// The evaluator that plans on this backend: the CPU evaluator over the backend's rays for
+// Embree; the GPU evaluator for Vulkan.
+Result<std::shared_ptr<TrackEvaluator>> createTrackEvaluator(ct_backend_kind kind);
 
 }  // namespace cinetrack::capi

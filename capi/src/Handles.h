@@ -7,6 +7,7 @@
 
 #include "cinetrack/cinetrack.h"
 #include "sdk/scene/Scene.h"
+#include "sdk/tracker/Tracker.h"
 
 struct ct_context_t {
   ct_backend_kind backend = CT_BACKEND_EMBREE;
@@ -31,4 +32,20 @@ struct ct_context_t {
 struct ct_scene_t {
   ct_context_t* context = nullptr;
   std::unique_ptr<cinetrack::Scene> scene;
+  // One reference for the handle and one per tracker planning through it.
+  std::atomic<int> references{1};
+
+  void retain() { references.fetch_add(1); }
+  void release() {
+    if (references.fetch_sub(1) != 1) return;
+    ct_context_t* owner = context;
+    delete this;
+    owner->liveScenes.fetch_sub(1);
+    owner->release();
+  }
+};
+
+struct ct_tracker_t {
+  ct_scene_t* scene = nullptr;
+  std::unique_ptr<cinetrack::Tracker> tracker;
 };

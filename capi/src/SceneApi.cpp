@@ -125,11 +125,7 @@ ct_status ct_scene_classify_rays(ct_scene scene, const float* origins, const flo
 }
 
 void ct_scene_destroy(ct_scene scene) {
-  if (!scene) return;
-  ct_context_t* context = scene->context;
-  delete scene;
-  context->liveScenes.fetch_sub(1);
-  context->release();
+  if (scene) scene->release();
 }
 
 }  // extern "C"

@@ -45,17 +45,18 @@ double nextLatencyEstimate(double estimate, double measured) {
 }  // namespace
 
 Result<std::unique_ptr<Tracker>> Tracker::create(const Scene& scene, const PlannerConfig& config,
-                                                  std::shared_ptr<TrackEvaluator> evaluator) {
+                                                  std::shared_ptr<TrackEvaluator> evaluator,
+                                                  uint32_t workerThreads) {
   auto planner = Planner::create(config, std::move(evaluator));
   if (!planner) return planner.status();
   auto selector = GoalSelector::fromConfig(config);
   if (!selector) return selector.status();
   return std::unique_ptr<Tracker>(
-      new Tracker(scene, config, std::move(planner).value(), std::move(selector).value()));
+      new Tracker(scene, config, std::move(planner).value(), std::move(selector).value(), workerThreads));
 }
 
 Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_ptr<Planner> planner,
-                 GoalSelector resetGoalSelector)
+                 GoalSelector resetGoalSelector, uint32_t workerThreads)
     : scene_(scene),
       config_(config),
       planner_(std::move(planner)),
@@ -65,6 +66,7 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
       constantVelocity_(std::make_shared<ConstantVelocityPredictor>()),
       hostPath_(std::make_shared<HostPathPredictor>()),
       predictorKind_(config.predictor) {
+  if (workerThreads > 0) arena_ = std::make_unique<tbb::task_arena>(static_cast<int>(workerThreads));
   if (config_.async) worker_ = std::make_unique<AsyncPlanWorker>();
   // A first guess of the plan latency, replaced by the measured one after the first plan.
   expectedLatencyS_ = 0.05;
@@ -200,7 +202,7 @@ Result<PlanResult> Tracker::runJob(const PlanJob& job) {
   request.predictedPath.resize(steps + 1);
   for (int k = 0; k <= steps; ++k) request.predictedPath[k] = prediction.at(request.startTime + k * dt);
 
-  auto result = planner_->plan(request);
+  auto result = arena_ ? arena_->execute([&] { return planner_->plan(request); }) : planner_->plan(request);
   if (!result) return result;
   result.value().predictorFallback = prediction.usedFallback;
   result.value().elapsedMs =

@@ -9,6 +9,8 @@
 #include <optional>
 #include <vector>
 
+#include <tbb/task_arena.h>
+
 #include "sdk/adaptive/AdaptiveScale.h"
 #include "sdk/config/PlannerConfig.h"
 #include "sdk/core/Status.h"
@@ -57,8 +59,10 @@ struct TrackerStats {
 class Tracker {
  public:
   // scene must outlive the tracker (the C ABI guarantees it by reference counting).
+  // workerThreads: threads a plan may use (0 = every core).
   static Result<std::unique_ptr<Tracker>> create(const Scene& scene, const PlannerConfig& config,
-                                                 std::shared_ptr<TrackEvaluator> evaluator);
+                                                 std::shared_ptr<TrackEvaluator> evaluator,
+                                                 uint32_t workerThreads = 0);
   ~Tracker();
 
   // Starts over at the target's state: clock 0, no track, adaptive scales back to their
@@ -74,6 +78,7 @@ class Tracker {
   // The host's prediction B(t): positions at step_s, starting now.
   Status setHostPrediction(const Vec3* positions, size_t count, double stepS);
   Status setPredictor(PredictorKind kind);
+  PredictorKind predictorKind() const { return predictorKind_; }
   // Installs a predictor for a kind (the Bullet one lives outside the tracker's own).
   void installPredictor(PredictorKind kind, std::shared_ptr<Predictor> predictor);
 
@@ -87,7 +92,7 @@ class Tracker {
 
  private:
   Tracker(const Scene& scene, const PlannerConfig& config, std::unique_ptr<Planner> planner,
-          GoalSelector resetGoalSelector);
+          GoalSelector resetGoalSelector, uint32_t workerThreads);
 
   struct PlanJob;
   Result<PlanResult> runJob(const PlanJob& job);
@@ -131,6 +136,7 @@ class Tracker {
   double expectedLatencyS_ = 0.0;
   double lastDt_ = 1.0 / 60.0;
   TrackerStats stats_;
+  std::unique_ptr<tbb::task_arena> arena_;  // plans run inside it when threads are limited
   std::unique_ptr<AsyncPlanWorker> worker_;
 };
 

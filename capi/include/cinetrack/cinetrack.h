@@ -86,8 +86,82 @@ typedef enum ct_ray_class {
 #define CT_MAX_MESH_TRIANGLES (1u << 26)
 #define CT_MAX_RAYS_PER_CALL (1u << 26)
 
+typedef enum ct_predictor_kind {
+  CT_PREDICTOR_BULLET = 0,            /* a capsule simulated in a physics mirror of the scene */
+  CT_PREDICTOR_HOST = 1,              /* the path given by ct_tracker_set_prediction */
+  CT_PREDICTOR_CONSTANT_VELOCITY = 2, /* the fallback: straight on at the current velocity */
+  CT_PREDICTOR_FORCE_32BIT = 0x7FFFFFFF
+} ct_predictor_kind;
+
+/* Documented maxima of the tracker calls. */
+#define CT_MAX_VIEWPOINTS 64u
+#define CT_MAX_PREDICTION_POINTS (1u << 20)
+
 typedef struct ct_context_t* ct_context;
 typedef struct ct_scene_t* ct_scene;
+typedef struct ct_tracker_t* ct_tracker;
+
+/* The tracked target, as the host's gameplay knows it this frame. */
+typedef struct ct_target_state {
+  uint32_t struct_size;         /* sizeof(ct_target_state) */
+  int32_t behavior;             /* host-defined behaviour id (walk, run, ...); a change re-plans */
+  double position[3];           /* the target's base (feet), metres */
+  double velocity[3];           /* m/s */
+  double desired_velocity[3];   /* the player's input, m/s */
+  double yaw_rate;              /* rad/s about +Y, positive turns left (counter-clockwise from above) */
+} ct_target_state;
+
+/* The camera this frame. struct_size is set by the caller (output structs carry it too, so
+ * older callers with a shorter struct get only the fields they know). */
+typedef struct ct_camera_pose {
+  uint32_t struct_size;         /* sizeof(ct_camera_pose) */
+  uint32_t reserved;            /* 0 */
+  double position[3];           /* metres */
+  double orientation[4];        /* unit quaternion x, y, z, w; looks along local -Z, +Y up, no roll */
+  double look_at[3];            /* the point looked at */
+  double visibility;            /* the planner's expected visible fraction of the target, 0..1 */
+} ct_camera_pose;
+
+/* Counters and the last plan's figures, for overlays and tuning. */
+typedef struct ct_tracker_stats {
+  uint32_t struct_size;         /* sizeof(ct_tracker_stats) */
+  int32_t backend;              /* ct_backend_kind the plans run on */
+  uint64_t plans;               /* plans played since the last reset */
+  uint64_t dropped_plans;       /* finished too late to start where they were meant to */
+  uint64_t failed_plans;
+  uint64_t last_plan_rays;
+  double last_plan_ms;          /* the last played plan, prediction included */
+  double expected_latency_ms;   /* how far ahead async plans are launched */
+  double time;                  /* the tracker's clock, seconds since reset */
+  double best_cost;             /* the played track's total cost and its parts, weights applied */
+  double cost_occlusion;
+  double cost_collision;
+  double cost_distance_range;
+  double cost_view_angle;
+  double cost_distance_change;
+  double cost_transition;
+  double mean_cost_of_five_best;
+  double scales[4];             /* adaptive half-axis scales +x, -x, +y, -y */
+  double fail_ratio[4];         /* the last plan's share of failed rays per half-axis */
+  int32_t goal_viewpoint;       /* index of the last plan's goal viewpoint, -1 before any */
+  int32_t predictor;            /* ct_predictor_kind in use */
+  uint32_t plan_in_flight;      /* 1 while an async plan runs */
+  uint32_t predictor_fallback;  /* 1 when the last plan's predictor fell back to constant velocity */
+} ct_tracker_stats;
+
+/* The played plan, for debug drawing. */
+typedef struct ct_plan_info {
+  uint32_t struct_size;         /* sizeof(ct_plan_info) */
+  uint32_t has_plan;            /* 0 before the first plan: nothing else is filled */
+  double start_time;            /* seconds on the tracker's clock */
+  double horizon;               /* seconds */
+  double goal[3];               /* q_goal, metres */
+  uint32_t track_index;         /* which sampled track won */
+  int32_t goal_viewpoint;
+  uint32_t point_count;         /* points of the polyline (steps + 1), whatever the capacity */
+  uint32_t reserved;
+  double cost;                  /* total; the parts are in ct_tracker_stats */
+} ct_plan_info;
 
 /* Called for library messages (backend choice, fallbacks, warnings), always on the thread
  * that made the call that produced the message, before that call returns. message is
@@ -182,8 +256,66 @@ CT_API ct_status ct_scene_commit(ct_scene scene);
 CT_API ct_status ct_scene_classify_rays(ct_scene scene, const float* origins, const float* targets,
                                         uint32_t count, uint8_t* classes_out);
 
-/* Destroys the scene. NULL is a no-op. */
+/* Destroys the scene handle. Trackers made on it keep it alive until they are destroyed.
+ * NULL is a no-op. */
 CT_API void ct_scene_destroy(ct_scene scene);
+
+/* ---- Tracker ---------------------------------------------------------------------- */
+
+/* Creates a tracker that plans camera tracks through scene.
+ *   config_json   a JSON object overriding defaults (see docs/CONFIG.md), or NULL for all
+ *                 defaults. Unknown keys, wrong types and out-of-range values are errors
+ *                 whose message names the key.
+ * The tracker holds a reference to the scene; several trackers may share one scene.
+ * Samples the track set (a few ms for the default 2400 tracks) and, with "async" on,
+ * starts one worker thread for its plans. */
+CT_API ct_status ct_tracker_create(ct_scene scene, const char* config_json, ct_tracker* out_tracker);
+
+/* Replaces the goal viewpoints, in priority order.
+ *   viewpoints    count * 3 doubles: distance (m, > 0), elevation (degrees in (-90, 90)
+ *                 above the target's horizontal plane), azimuth (degrees about +Y, 0 =
+ *                 straight behind the target, positive = to its right). Copied.
+ *   count         1..CT_MAX_VIEWPOINTS.
+ * Takes effect at the next plan. */
+CT_API ct_status ct_tracker_set_viewpoints(ct_tracker tracker, const double* viewpoints, uint32_t count);
+
+/* Starts over: clock at 0, no track, adaptive scales back to their start; the next update
+ * plans at once.
+ *   camera_position   3 doubles, or NULL to start at the best viewpoint around the target. */
+CT_API ct_status ct_tracker_reset(ct_tracker tracker, const ct_target_state* target,
+                                  const double* camera_position);
+
+/* Advances the tracker's clock by dt seconds (0..60) and writes the camera pose for the new
+ * time into out_pose (whose struct_size the caller sets). With "async" on, plans run on
+ * the tracker's worker and this call never waits for one; with it off, a plan that falls
+ * due runs inside this call (deterministic: same inputs, same poses). The first update
+ * after creation resets at the given target state. */
+CT_API ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_target_state* target,
+                                   ct_camera_pose* out_pose);
+
+/* Gives the host's own prediction B(t) of the target (used with CT_PREDICTOR_HOST):
+ *   positions   count * 3 doubles, the target's base at now + i * step_s. Copied.
+ *   count       1..CT_MAX_PREDICTION_POINTS; step_s > 0.
+ * Beyond its end the path holds its last point. */
+CT_API ct_status ct_tracker_set_prediction(ct_tracker tracker, const double* positions, uint32_t count,
+                                           double step_s);
+
+/* Switches the predictor for the following plans. BACKEND_UNAVAILABLE when the Bullet
+ * predictor was not built in. */
+CT_API ct_status ct_tracker_set_predictor(ct_tracker tracker, ct_predictor_kind predictor);
+
+/* Fills out_stats (struct_size set by the caller). */
+CT_API ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats);
+
+/* Describes the played plan and writes its track as a polyline of point_count positions
+ * sampled at the plan's steps.
+ *   positions_out   capacity * 3 doubles, caller-owned; may be NULL when capacity is 0
+ *                   (ask for point_count first). At most capacity points are written. */
+CT_API ct_status ct_tracker_get_plan(ct_tracker tracker, ct_plan_info* out_plan, double* positions_out,
+                                     uint32_t capacity);
+
+/* Destroys the tracker, waiting for its plan in flight if any. NULL is a no-op. */
+CT_API void ct_tracker_destroy(ct_tracker tracker);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -1,0 +1,225 @@
+// The ct_tracker_* entry points: C structs in, cinetrack::Tracker calls, C structs out.
+#include <cstring>
+#include <vector>
+
+#include "capi/src/ApiBoundary.h"
+#include "capi/src/BackendFactory.h"
+#include "capi/src/Handles.h"
+#include "sdk/config/PlannerConfig.h"
+
+using namespace cinetrack;
+using namespace cinetrack::capi;
+
+namespace {
+
+Vec3 vec3(const double v[3]) { return {v[0], v[1], v[2]}; }
+void store(const Vec3& v, double out[3]) {
+  out[0] = v.x();
+  out[1] = v.y();
+  out[2] = v.z();
+}
+
+// Reads a ct_target_state of any size from struct_size's first version on.
+ct_status readTarget(const ct_target_state* in, TargetState& out) {
+  if (ct_status s = requireNotNull(in, "target"); s != CT_OK) return s;
+  if (ct_status s = requireStructSize(in->struct_size, sizeof(ct_target_state), "target"); s != CT_OK) return s;
+  out.position = vec3(in->position);
+  out.velocity = vec3(in->velocity);
+  out.desiredVelocity = vec3(in->desired_velocity);
+  out.yawRate = in->yaw_rate;
+  out.behavior = in->behavior;
+  return CT_OK;
+}
+
+ct_status requireTracker(ct_tracker tracker) { return requireNotNull(tracker, "tracker"); }
+
+ct_predictor_kind toC(PredictorKind k) {
+  switch (k) {
+    case PredictorKind::Bullet: return CT_PREDICTOR_BULLET;
+    case PredictorKind::Host: return CT_PREDICTOR_HOST;
+    case PredictorKind::ConstantVelocity: return CT_PREDICTOR_CONSTANT_VELOCITY;
+  }
+  return CT_PREDICTOR_CONSTANT_VELOCITY;
+}
+
+}  // namespace
+
+extern "C" {
+
+ct_status ct_tracker_create(ct_scene scene, const char* config_json, ct_tracker* out_tracker) {
+  return guarded("ct_tracker_create", [&]() -> ct_status {
+    if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(out_tracker, "out_tracker"); s != CT_OK) return s;
+    auto config = parsePlannerConfig(config_json);
+    if (!config) return fromStatus(config.status());
+    auto evaluator = createTrackEvaluator(scene->context->backend);
+    if (!evaluator) return fromStatus(evaluator.status());
+    auto tracker = Tracker::create(*scene->scene, config.value(), std::move(evaluator).value(),
+                                   scene->context->workerThreads);
+    if (!tracker) return fromStatus(tracker.status());
+    auto handle = std::make_unique<ct_tracker_t>();
+    handle->scene = scene;
+    handle->tracker = std::move(tracker).value();
+    if (handle->tracker->stats().predictorFallback)
+      scene->context->log(CT_LOG_WARNING, "ct_tracker_create: the Bullet predictor is not built in; "
+                                          "constant velocity stands in");
+    scene->retain();
+    *out_tracker = handle.release();
+    return CT_OK;
+  });
+}
+
+ct_status ct_tracker_set_viewpoints(ct_tracker tracker, const double* viewpoints, uint32_t count) {
+  return guarded("ct_tracker_set_viewpoints", [&]() -> ct_status {
+    if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(viewpoints, "viewpoints"); s != CT_OK) return s;
+    if (count == 0 || count > CT_MAX_VIEWPOINTS)
+      return fail(CT_ERROR_INVALID_ARGUMENT, "count: " + std::to_string(count) + " is not in 1.." +
+                                                 std::to_string(CT_MAX_VIEWPOINTS));
+    std::vector<Viewpoint> list(count);
+    for (uint32_t i = 0; i < count; ++i)
+      list[i] = Viewpoint{viewpoints[3 * i], viewpoints[3 * i + 1], viewpoints[3 * i + 2]};
+    return fromStatus(tracker->tracker->setViewpoints(std::move(list)));
+  });
+}
+
+ct_status ct_tracker_reset(ct_tracker tracker, const ct_target_state* target, const double* camera_position) {
+  return guarded("ct_tracker_reset", [&]() -> ct_status {
+    if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
+    TargetState state;
+    if (ct_status s = readTarget(target, state); s != CT_OK) return s;
+    Vec3 camera;
+    if (camera_position) camera = vec3(camera_position);
+    return fromStatus(tracker->tracker->reset(state, camera_position ? &camera : nullptr));
+  });
+}
+
+ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_target_state* target,
+                            ct_camera_pose* out_pose) {
+  return guarded("ct_tracker_update", [&]() -> ct_status {
+    if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(out_pose, "out_pose"); s != CT_OK) return s;
+    if (ct_status s = requireStructSize(out_pose->struct_size, sizeof(ct_camera_pose), "out_pose"); s != CT_OK)
+      return s;
+    TargetState state;
+    if (ct_status s = readTarget(target, state); s != CT_OK) return s;
+    CameraPose pose;
+    if (ct_status s = fromStatus(tracker->tracker->update(dt, state, pose)); s != CT_OK) return s;
+    store(pose.position, out_pose->position);
+    out_pose->orientation[0] = pose.orientation.x();
+    out_pose->orientation[1] = pose.orientation.y();
+    out_pose->orientation[2] = pose.orientation.z();
+    out_pose->orientation[3] = pose.orientation.w();
+    store(pose.lookAt, out_pose->look_at);
+    out_pose->visibility = pose.visibility;
+    return CT_OK;
+  });
+}
+
+ct_status ct_tracker_set_prediction(ct_tracker tracker, const double* positions, uint32_t count, double step_s) {
+  return guarded("ct_tracker_set_prediction", [&]() -> ct_status {
+    if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(positions, "positions"); s != CT_OK) return s;
+    if (count == 0 || count > CT_MAX_PREDICTION_POINTS)
+      return fail(CT_ERROR_INVALID_ARGUMENT, "count: " + std::to_string(count) + " is not in 1.." +
+                                                 std::to_string(CT_MAX_PREDICTION_POINTS));
+    std::vector<Vec3> path(count);
+    for (uint32_t i = 0; i < count; ++i) path[i] = vec3(positions + 3 * i);
+    return fromStatus(tracker->tracker->setHostPrediction(path.data(), path.size(), step_s));
+  });
+}
+
+ct_status ct_tracker_set_predictor(ct_tracker tracker, ct_predictor_kind predictor) {
+  return guarded("ct_tracker_set_predictor", [&]() -> ct_status {
+    if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
+    switch (predictor) {
+      case CT_PREDICTOR_BULLET: return fromStatus(tracker->tracker->setPredictor(PredictorKind::Bullet));
+      case CT_PREDICTOR_HOST: return fromStatus(tracker->tracker->setPredictor(PredictorKind::Host));
+      case CT_PREDICTOR_CONSTANT_VELOCITY:
+        return fromStatus(tracker->tracker->setPredictor(PredictorKind::ConstantVelocity));
+      default: break;
+    }
+    return fail(CT_ERROR_INVALID_ARGUMENT,
+                "predictor: " + std::to_string(static_cast<int>(predictor)) + " is not a ct_predictor_kind");
+  });
+}
+
+ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats) {
+  return guarded("ct_tracker_get_stats", [&]() -> ct_status {
+    if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(out_stats, "out_stats"); s != CT_OK) return s;
+    if (ct_status s = requireStructSize(out_stats->struct_size, sizeof(ct_tracker_stats), "out_stats"); s != CT_OK)
+      return s;
+    const TrackerStats st = tracker->tracker->stats();
+    ct_tracker_stats o;
+    std::memset(&o, 0, sizeof o);
+    o.struct_size = out_stats->struct_size;
+    o.backend = tracker->scene->context->backend;
+    o.plans = st.plans;
+    o.dropped_plans = st.droppedPlans;
+    o.failed_plans = st.failedPlans;
+    o.last_plan_rays = st.lastPlanRays;
+    o.last_plan_ms = st.lastPlanMs;
+    o.expected_latency_ms = st.expectedLatencyMs;
+    o.time = st.time;
+    o.best_cost = st.bestCost.total;
+    o.cost_occlusion = st.bestCost.occlusion;
+    o.cost_collision = st.bestCost.collision;
+    o.cost_distance_range = st.bestCost.distanceRange;
+    o.cost_view_angle = st.bestCost.viewAngle;
+    o.cost_distance_change = st.bestCost.distanceChange;
+    o.cost_transition = st.bestCost.transition;
+    o.mean_cost_of_five_best = st.meanCostOfFiveBest;
+    for (int a = 0; a < 4; ++a) {
+      o.scales[a] = st.scales.value[a];
+      o.fail_ratio[a] = st.failRatio[a];
+    }
+    o.goal_viewpoint = st.goalViewpoint;
+    o.predictor = toC(tracker->tracker->predictorKind());
+    o.plan_in_flight = st.planInFlight ? 1u : 0u;
+    o.predictor_fallback = st.predictorFallback ? 1u : 0u;
+    *out_stats = o;
+    return CT_OK;
+  });
+}
+
+ct_status ct_tracker_get_plan(ct_tracker tracker, ct_plan_info* out_plan, double* positions_out,
+                              uint32_t capacity) {
+  return guarded("ct_tracker_get_plan", [&]() -> ct_status {
+    if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(out_plan, "out_plan"); s != CT_OK) return s;
+    if (ct_status s = requireStructSize(out_plan->struct_size, sizeof(ct_plan_info), "out_plan"); s != CT_OK)
+      return s;
+    if (capacity > 0 && !positions_out) return fail(CT_ERROR_INVALID_ARGUMENT, "positions_out: NULL with capacity > 0");
+    ct_plan_info o;
+    std::memset(&o, 0, sizeof o);
+    o.struct_size = out_plan->struct_size;
+    o.goal_viewpoint = -1;
+    const auto plan = tracker->tracker->currentPlan();
+    if (plan) {
+      const int steps = tracker->tracker->config().steps;
+      o.has_plan = 1;
+      o.start_time = plan->startTime;
+      o.horizon = plan->horizon;
+      store(plan->goal.position, o.goal);
+      o.track_index = static_cast<uint32_t>(plan->trackIndex);
+      o.goal_viewpoint = plan->goal.index;
+      o.point_count = static_cast<uint32_t>(steps + 1);
+      o.cost = plan->evaluation.costs[plan->trackIndex].total;
+      const uint32_t n = std::min<uint32_t>(capacity, o.point_count);
+      for (uint32_t k = 0; k < n; ++k)
+        store(plan->track.position(static_cast<double>(k) / steps), positions_out + 3 * k);
+    }
+    *out_plan = o;
+    return CT_OK;
+  });
+}
+
+void ct_tracker_destroy(ct_tracker tracker) {
+  if (!tracker) return;
+  ct_scene_t* scene = tracker->scene;
+  delete tracker;
+  scene->release();
+}
+
+}  // extern "C"

@@ -1,0 +1,135 @@
+/* A C99 host that tracks a target through a small scene exactly as an engine would:
+ * builds the scene through the ABI, feeds the target every frame at 60 Hz, and checks
+ * with its own probe rays that the camera keeps the target in view. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cinetrack/cinetrack.h"
+
+#define CHECK(call)                                                                           \
+  do {                                                                                        \
+    ct_status s_ = (call);                                                                    \
+    if (s_ != CT_OK) {                                                                        \
+      fprintf(stderr, "%s:%d: %s failed: %s (%s)\n", __FILE__, __LINE__, #call, ct_status_name(s_), \
+              ct_last_error_message());                                                       \
+      return 1;                                                                               \
+    }                                                                                         \
+  } while (0)
+
+static const float kBox[8 * 3] = {-0.5f, -0.5f, -0.5f, 0.5f, -0.5f, -0.5f, 0.5f, 0.5f, -0.5f,
+                                  -0.5f, 0.5f,  -0.5f, -0.5f, -0.5f, 0.5f, 0.5f, -0.5f, 0.5f,
+                                  0.5f,  0.5f,  0.5f,  -0.5f, 0.5f,  0.5f};
+static const uint32_t kBoxTriangles[12 * 3] = {0, 3, 2, 0, 2, 1, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                                               3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5};
+
+static ct_status addBox(ct_scene scene, uint32_t mesh, double x0, double y0, double z0, double x1,
+                        double y1, double z1) {
+  double t[16] = {0};
+  uint32_t id;
+  t[0] = x1 - x0;
+  t[5] = y1 - y0;
+  t[10] = z1 - z0;
+  t[12] = 0.5 * (x0 + x1);
+  t[13] = 0.5 * (y0 + y1);
+  t[14] = 0.5 * (z0 + z1);
+  t[15] = 1;
+  return ct_scene_add_instance(scene, mesh, t, 0, &id);
+}
+
+/* Fraction of 64 rays from the camera that reach the target sphere (radius 0.4 m). */
+static double probe(ct_scene scene, const double camera[3], const double centre[3]) {
+  float origins[64 * 3], targets[64 * 3];
+  uint8_t classes[64];
+  int i, visible = 0;
+  const double dx = camera[0] - centre[0], dy = camera[1] - centre[1], dz = camera[2] - centre[2];
+  if (sqrt(dx * dx + dy * dy + dz * dz) < 0.7) return 0.0;
+  for (i = 0; i < 64; ++i) {
+    const double y = 1.0 - (2.0 * i + 1.0) / 64.0;
+    const double r = sqrt(1.0 - y * y);
+    const double phi = 2.399963229728653 * i;
+    origins[3 * i + 0] = (float)camera[0];
+    origins[3 * i + 1] = (float)camera[1];
+    origins[3 * i + 2] = (float)camera[2];
+    targets[3 * i + 0] = (float)(centre[0] + 0.4 * r * cos(phi));
+    targets[3 * i + 1] = (float)(centre[1] + 0.4 * y);
+    targets[3 * i + 2] = (float)(centre[2] + 0.4 * r * sin(phi));
+  }
+  if (ct_scene_classify_rays(scene, origins, targets, 64, classes) != CT_OK) return -1.0;
+  for (i = 0; i < 64; ++i) visible += classes[i] == CT_RAY_VISIBLE;
+  return visible / 64.0;
+}
+
+int main(void) {
+  ct_context_desc desc;
+  ct_context context;
+  ct_scene scene;
+  ct_tracker tracker;
+  uint32_t box;
+  ct_target_state target;
+  ct_camera_pose pose;
+  ct_tracker_stats stats;
+  ct_plan_info plan;
+  double polyline[3 * 200];
+  double visibilitySum = 0;
+  int frames = 0, frame;
+  const double dt = 1.0 / 60.0, speed = 1.5;
+
+  memset(&desc, 0, sizeof desc);
+  desc.struct_size = sizeof desc;
+  desc.backend = CT_BACKEND_EMBREE;
+  CHECK(ct_context_create(&desc, &context));
+  CHECK(ct_scene_create(context, &scene));
+  CHECK(ct_scene_add_mesh(scene, kBox, 8, kBoxTriangles, 12, &box));
+  CHECK(addBox(scene, box, -40, -1, -40, 40, 0, 40));    /* floor */
+  CHECK(addBox(scene, box, 1.5, 0, -30, 1.7, 3, 6));     /* a wall on the target's right */
+  CHECK(addBox(scene, box, -3.5, 0, -9, -2.5, 3, -8));   /* a pillar on its left */
+  CHECK(ct_scene_commit(scene));
+
+  CHECK(ct_tracker_create(scene, "{\"async\": false, \"tracks\": 800, \"predictor\": \"constant_velocity\"}",
+                          &tracker));
+
+  memset(&target, 0, sizeof target);
+  target.struct_size = sizeof target;
+  memset(&pose, 0, sizeof pose);
+  pose.struct_size = sizeof pose;
+  for (frame = 1; frame <= 600; ++frame) {
+    const double t = frame * dt;
+    double centre[3];
+    double visibility;
+    target.position[2] = -speed * t;
+    target.velocity[2] = -speed;
+    target.desired_velocity[2] = -speed;
+    CHECK(ct_tracker_update(tracker, dt, &target, &pose));
+    if (!(isfinite(pose.position[0]) && isfinite(pose.position[1]) && isfinite(pose.position[2]))) {
+      fprintf(stderr, "frame %d: camera position is not finite\n", frame);
+      return 1;
+    }
+    centre[0] = target.position[0];
+    centre[1] = target.position[1] + 1.2;
+    centre[2] = target.position[2];
+    visibility = probe(scene, pose.position, centre);
+    if (t >= 2.0) {
+      visibilitySum += visibility;
+      ++frames;
+    }
+  }
+
+  memset(&stats, 0, sizeof stats);
+  stats.struct_size = sizeof stats;
+  CHECK(ct_tracker_get_stats(tracker, &stats));
+  memset(&plan, 0, sizeof plan);
+  plan.struct_size = sizeof plan;
+  CHECK(ct_tracker_get_plan(tracker, &plan, polyline, 200));
+  printf("plans %llu, last plan %.1f ms, mean visibility from 2 s on %.3f, plan polyline %u points\n",
+         (unsigned long long)stats.plans, stats.last_plan_ms, visibilitySum / frames, plan.point_count);
+
+  ct_tracker_destroy(tracker);
+  ct_scene_destroy(scene);
+  ct_context_destroy(context);
+  if (stats.plans < 30 || !plan.has_plan || visibilitySum / frames < 0.9) {
+    fprintf(stderr, "the camera did not keep the target in view\n");
+    return 1;
+  }
+  return 0;
+}
