@@ -19,7 +19,10 @@ set_target_properties(cinetrack PROPERTIES
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_link_options(cinetrack PRIVATE
-  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cinetrack.map -Wl,--no-undefined)
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cinetrack.map -Wl,--no-undefined
+  # Hosts such as Mono and Unity unload native plugins at shutdown while TBB worker
+  # threads started by the library may still run; staying loaded keeps their code mapped.
+  -Wl,-z,nodelete)
 set_property(TARGET cinetrack APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cinetrack.map)
 cinetrack_target_defaults(cinetrack)
 include(${PROJECT_SOURCE_DIR}/cmake/CinetrackInstall.cmake)

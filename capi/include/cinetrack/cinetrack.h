@@ -168,6 +168,10 @@ typedef struct ct_plan_info {
  * valid only during the callback. */
 typedef void (*ct_log_callback)(void* user_data, ct_log_level level, const char* message);
 
+/* log_callback and log_user_data must stay valid until the context and every scene and
+ * tracker made from it are destroyed: those objects log through their context. On 64-bit
+ * platforms the compiler puts 4 bytes of padding after worker_threads; bindings that
+ * mirror the struct must reproduce it. */
 typedef struct ct_context_desc {
   uint32_t struct_size;        /* sizeof(ct_context_desc) */
   int32_t backend;             /* a ct_backend_kind; 0 = AUTO */

@@ -1,0 +1,220 @@
+// A Unity example: a camera that cinetrack flies around a character. Put it on the Camera,
+// drag the character's Transform into Target, list the level's MeshFilters (or let it
+// collect every static one), and press Play.
+//
+// Needs Cinetrack.cs and CinetrackUnity.cs in the project and the native plugin in
+// Assets/Plugins/x86_64/ (see ../README.md). Meshes fed to cinetrack must be readable
+// (Read/Write enabled in the import settings) in a player build.
+//
+// This file needs UnityEngine; it is not compiled by the repository's tests. Everything it
+// does with numbers goes through UnityConversion, which the tests do check.
+#if UNITY_5_3_OR_NEWER
+using System;
+using System.Collections.Generic;
+using UnityEngine;
+
+namespace Cinetrack
+{
+    [RequireComponent(typeof(Camera))]
+    [DisallowMultipleComponent]
+    public sealed class CinetrackCamera : MonoBehaviour
+    {
+        [Tooltip("The tracked character's root (its feet).")]
+        public Transform target;
+
+        [Tooltip("Optional: the character's CharacterController, the best source of its velocity.")]
+        public CharacterController targetController;
+
+        [Tooltip("Level geometry that never moves. Leave empty to collect every MeshFilter marked static.")]
+        public MeshFilter[] staticGeometry = new MeshFilter[0];
+
+        [Tooltip("Geometry that moves (doors, platforms): its transform is sent every frame.")]
+        public MeshFilter[] dynamicGeometry = new MeshFilter[0];
+
+        [Tooltip("Backend: Auto uses a ray-tracing GPU if there is one, else Embree on the CPU.")]
+        public BackendKind backend = BackendKind.Auto;
+
+        [Tooltip("JSON overriding the tracker's defaults (docs/CONFIG.md); empty for all defaults.")]
+        [TextArea(2, 6)]
+        public string configJson = "";
+
+        [Tooltip("The character's walking speed, m/s, to turn the player's input into desired_velocity.")]
+        public float walkSpeed = 1.5f;
+
+        [Tooltip("Draw the played plan's track in the Scene view.")]
+        public bool drawPlan = true;
+
+        /// <summary>The player's movement input (x right, y forward) in [-1, 1]. Set it from the
+        /// new Input System; with the legacy Input Manager it is read from Horizontal/Vertical.</summary>
+        [NonSerialized] public Vector2 moveInput;
+
+        Context context;
+        Scene scene;
+        Tracker tracker;
+        readonly Dictionary<Mesh, uint> meshIds = new Dictionary<Mesh, uint>();
+        readonly List<KeyValuePair<MeshFilter, uint>> dynamicInstances = new List<KeyValuePair<MeshFilter, uint>>();
+        Vector3 lastTargetPosition;
+        float lastTargetYaw;
+        bool hasLast;
+        Double3[] plan = new Double3[0];
+
+        void OnEnable()
+        {
+            if (target == null)
+            {
+                Debug.LogError("CinetrackCamera: no target", this);
+                enabled = false;
+                return;
+            }
+            try
+            {
+                context = new Context(backend, 0, (level, message) => {
+                    if (level >= LogLevel.Warning) Debug.LogWarning(message, this); else Debug.Log(message, this);
+                });
+                scene = context.CreateScene();
+                foreach (MeshFilter filter in StaticFilters())
+                {
+                    uint mesh = MeshId(filter.sharedMesh);
+                    if (mesh != 0) scene.AddInstance(mesh, UnityConversion.ToCinetrack(filter.transform.localToWorldMatrix));
+                }
+                foreach (MeshFilter filter in dynamicGeometry)
+                {
+                    if (filter == null || IsPartOfTarget(filter)) continue;
+                    uint mesh = MeshId(filter.sharedMesh);
+                    if (mesh == 0) continue;
+                    uint instance = scene.AddInstance(mesh, UnityConversion.ToCinetrack(filter.transform.localToWorldMatrix),
+                                                      InstanceFlags.Dynamic);
+                    dynamicInstances.Add(new KeyValuePair<MeshFilter, uint>(filter, instance));
+                }
+                scene.Commit();
+                tracker = scene.CreateTracker(string.IsNullOrEmpty(configJson) ? null : configJson);
+                hasLast = false;
+            }
+            catch (Exception e)
+            {
+                Debug.LogException(e, this);
+                Release();
+                enabled = false;
+            }
+        }
+
+        void OnDisable() { Release(); }
+
+        void Release()
+        {
+            // Any order is safe (each handle keeps its parent alive); this one is the natural one.
+            if (tracker != null) tracker.Dispose();
+            if (scene != null) scene.Dispose();
+            if (context != null) context.Dispose();
+            tracker = null;
+            scene = null;
+            context = null;
+            meshIds.Clear();
+            dynamicInstances.Clear();
+        }
+
+        IEnumerable<MeshFilter> StaticFilters()
+        {
+            if (staticGeometry != null && staticGeometry.Length > 0)
+            {
+                foreach (MeshFilter filter in staticGeometry)
+                    if (filter != null && !IsPartOfTarget(filter)) yield return filter;
+                yield break;
+            }
+            foreach (MeshFilter filter in FindObjectsOfType<MeshFilter>())
+                if (filter.gameObject.isStatic && !IsPartOfTarget(filter)) yield return filter;
+        }
+
+        // The target's own geometry must not occlude the target (SPEC: do not feed it, or flag
+        // it NOT_OCCLUDER): everything under the target's Transform is left out.
+        bool IsPartOfTarget(MeshFilter filter) { return filter.transform.IsChildOf(target); }
+
+        uint MeshId(Mesh mesh)
+        {
+            if (mesh == null) return 0;
+            uint id;
+            if (meshIds.TryGetValue(mesh, out id)) return id;
+            if (!mesh.isReadable)
+            {
+                Debug.LogWarning("CinetrackCamera: mesh " + mesh.name + " is not readable (enable Read/Write); skipped", this);
+                return 0;
+            }
+            float[] xyz;
+            uint[] indices;
+            UnityConversion.MeshToCinetrack(mesh, out xyz, out indices); // mirrors z, reverses triangles
+            if (indices.Length == 0) return 0;
+            id = scene.AddMesh(xyz, indices);
+            meshIds.Add(mesh, id);
+            return id;
+        }
+
+        void LateUpdate()
+        {
+            if (tracker == null) return;
+            float dt = Time.deltaTime;
+            try
+            {
+                // Moving geometry first, so this frame's plans see it.
+                if (dynamicInstances.Count > 0)
+                {
+                    foreach (var pair in dynamicInstances)
+                        if (pair.Key != null && pair.Key.transform.hasChanged)
+                        {
+                            scene.SetTransform(pair.Value, UnityConversion.ToCinetrack(pair.Key.transform.localToWorldMatrix));
+                            pair.Key.transform.hasChanged = false;
+                        }
+                    scene.Commit();
+                }
+
+                CameraPose pose = tracker.Update(dt, CurrentTarget(dt));
+                UnityConversion.ApplyPose(pose, transform);
+                if (drawPlan)
+                {
+                    PlanInfo info;
+                    plan = tracker.GetPlanPolyline(out info);
+                }
+            }
+            catch (CinetrackException e)
+            {
+                // e.NativeMessage names the argument that was refused.
+                Debug.LogException(e, this);
+                enabled = false;
+            }
+        }
+
+        TargetState CurrentTarget(float dt)
+        {
+            Vector3 position = target.position;
+            float yaw = target.eulerAngles.y;
+            Vector3 velocity = Vector3.zero;
+            float yawRate = 0; // Unity radians per second, positive turning right
+            if (targetController != null)
+                velocity = targetController.velocity;
+            else if (hasLast && dt > 0)
+                velocity = (position - lastTargetPosition) / dt;
+            if (hasLast && dt > 0) yawRate = Mathf.DeltaAngle(lastTargetYaw, yaw) * Mathf.Deg2Rad / dt;
+            lastTargetPosition = position;
+            lastTargetYaw = yaw;
+            hasLast = true;
+
+#if ENABLE_LEGACY_INPUT_MANAGER
+            moveInput = new Vector2(Input.GetAxis("Horizontal"), Input.GetAxis("Vertical"));
+#endif
+            // The player's input, relative to where the camera looks, flattened to the ground.
+            Vector3 forward = Vector3.ProjectOnPlane(transform.forward, Vector3.up).normalized;
+            Vector3 right = Vector3.Cross(Vector3.up, forward);
+            Vector3 desired = Vector3.ClampMagnitude(forward * moveInput.y + right * moveInput.x, 1f) * walkSpeed;
+
+            return UnityConversion.TargetToCinetrack(position, velocity, desired, yawRate);
+        }
+
+        void OnDrawGizmos()
+        {
+            if (!drawPlan || plan == null || plan.Length < 2) return;
+            Gizmos.color = Color.cyan;
+            for (int i = 1; i < plan.Length; ++i)
+                Gizmos.DrawLine(UnityConversion.ToUnityVector(plan[i - 1]), UnityConversion.ToUnityVector(plan[i]));
+        }
+    }
+}
+#endif

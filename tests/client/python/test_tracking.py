@@ -1,0 +1,164 @@
+"""The scenario of tests/client/c_tracker_host.c through the Python binding, plus bad input."""
+import math
+import unittest
+
+import cinetrack
+from cinetrack import CinetrackError, Status
+import scenario
+
+
+def walking_target(t):
+    return cinetrack.TargetState(position=(0.0, 0.0, -scenario.SPEED * t),
+                                 velocity=(0.0, 0.0, -scenario.SPEED),
+                                 desired_velocity=(0.0, 0.0, -scenario.SPEED))
+
+
+class TrackingTest(unittest.TestCase):
+    def setUp(self):
+        self.context = cinetrack.Context(cinetrack.BackendKind.EMBREE)
+        self.scene = self.context.create_scene()
+        scenario.build_scene(self.scene)
+        self.tracker = cinetrack.Tracker(self.scene, scenario.CONFIG)
+
+    def tearDown(self):
+        self.tracker.close()
+        self.scene.close()
+        self.context.close()
+
+    def test_keeps_the_walking_target_in_view(self):
+        visibility_sum, frames = 0.0, 0
+        pose = cinetrack.CameraPose()
+        for frame in range(1, scenario.FRAMES + 1):
+            t = frame * scenario.DT
+            target = walking_target(t)
+            self.tracker.update(scenario.DT, target, out=pose)
+            self.assertTrue(all(math.isfinite(v) for v in pose.position), "frame %d: %r" % (frame, pose))
+            norm = math.sqrt(sum(q * q for q in pose.orientation))
+            self.assertAlmostEqual(norm, 1.0, places=6)
+            centre = (target.position[0], target.position[1] + 1.2, target.position[2])
+            visibility = scenario.probe(self.scene, pose.position, centre)
+            self.assertGreaterEqual(visibility, 0.0)
+            if t >= 2.0:
+                visibility_sum += visibility
+                frames += 1
+        stats = self.tracker.stats()
+        info, polyline = self.tracker.plan()
+        mean = visibility_sum / frames
+        print("\nplans %d, last plan %.1f ms, mean visibility from 2 s on %.3f, plan polyline %d points"
+              % (stats.plans, stats.last_plan_ms, mean, info.point_count))
+        self.assertGreaterEqual(stats.plans, 30)
+        self.assertEqual(stats.backend, cinetrack.BackendKind.EMBREE)
+        self.assertEqual(stats.predictor, cinetrack.PredictorKind.CONSTANT_VELOCITY)
+        self.assertAlmostEqual(stats.time, scenario.FRAMES * scenario.DT, places=6)
+        self.assertTrue(info.has_plan)
+        self.assertEqual(len(polyline), info.point_count)
+        self.assertTrue(all(len(p) == 3 and all(math.isfinite(c) for c in p) for p in polyline))
+        self.assertGreaterEqual(mean, 0.9, "the camera did not keep the target in view")
+
+    def test_same_inputs_same_poses(self):
+        # async off: deterministic. A second tracker on the same scene replays the same poses.
+        with cinetrack.Tracker(self.scene, scenario.CONFIG) as other:
+            for frame in range(1, 121):
+                target = walking_target(frame * scenario.DT)
+                a = self.tracker.update(scenario.DT, target)
+                b = other.update(scenario.DT, target)
+                self.assertEqual(tuple(a.position), tuple(b.position))
+                self.assertEqual(tuple(a.orientation), tuple(b.orientation))
+
+    def test_nan_position_raises_naming_the_argument(self):
+        self.tracker.update(scenario.DT, walking_target(scenario.DT))
+        bad = walking_target(2 * scenario.DT)
+        bad.position = (0.0, float("nan"), 0.0)
+        with self.assertRaises(CinetrackError) as caught:
+            self.tracker.update(scenario.DT, bad)
+        error = caught.exception
+        self.assertEqual(error.status, Status.ERROR_INVALID_ARGUMENT)
+        self.assertEqual(error.status_name, "CT_ERROR_INVALID_ARGUMENT")
+        self.assertEqual(error.function, "ct_tracker_update")
+        self.assertIn("position", error.message)
+        self.assertIn("position", str(error))
+        # The failed call left the tracker as it was: it goes on tracking.
+        before = self.tracker.stats().time
+        pose = self.tracker.update(scenario.DT, walking_target(2 * scenario.DT))
+        self.assertTrue(all(math.isfinite(v) for v in pose.position))
+        self.assertAlmostEqual(self.tracker.stats().time, before + scenario.DT, places=9)
+
+    def test_other_bad_target_fields(self):
+        for field, value in (("velocity", (float("inf"), 0, 0)), ("desired_velocity", (0, float("nan"), 0)),
+                             ("yaw_rate", float("nan"))):
+            bad = walking_target(0.0)
+            setattr(bad, field, value)
+            with self.assertRaises(CinetrackError) as caught:
+                self.tracker.update(scenario.DT, bad)
+            self.assertIn(field, caught.exception.message)
+        for dt in (-1.0, float("nan"), 61.0):
+            with self.assertRaises(CinetrackError) as caught:
+                self.tracker.update(dt, walking_target(0.0))
+            self.assertIn("dt", caught.exception.message)
+        small = walking_target(0.0)
+        small.struct_size = 4
+        with self.assertRaises(CinetrackError) as caught:
+            self.tracker.update(scenario.DT, small)
+        self.assertIn("struct_size", caught.exception.message)
+        self.tracker.update(scenario.DT, walking_target(scenario.DT))
+
+    def test_unknown_config_key_raises_naming_the_key(self):
+        with self.assertRaises(CinetrackError) as caught:
+            cinetrack.Tracker(self.scene, {"async": False, "trakcs": 800})
+        self.assertEqual(caught.exception.status, Status.ERROR_INVALID_ARGUMENT)
+        self.assertIn("trakcs", caught.exception.message)
+        with self.assertRaises(CinetrackError) as caught:
+            cinetrack.Tracker(self.scene, '{"async": false, "tracks": ')
+        self.assertEqual(caught.exception.status, Status.ERROR_INVALID_ARGUMENT)
+        with self.assertRaises(CinetrackError) as caught:
+            cinetrack.Tracker(self.scene, {"predictor": "psychic"})
+        self.assertIn("predictor", caught.exception.message)
+        # The scene and the existing tracker are untouched.
+        pose = self.tracker.update(scenario.DT, walking_target(scenario.DT))
+        self.assertTrue(all(math.isfinite(v) for v in pose.position))
+
+    def test_viewpoints_prediction_predictor_reset(self):
+        self.tracker.set_viewpoints([(4.0, 15.0, 0.0), (5.0, 20.0, 45.0)])
+        with self.assertRaises(CinetrackError) as caught:
+            self.tracker.set_viewpoints([(-1.0, 15.0, 0.0)])
+        self.assertIn("distance", caught.exception.message)
+        with self.assertRaises(CinetrackError) as caught:
+            self.tracker.set_viewpoints([(4.0, 15.0, 0.0)] * (cinetrack.MAX_VIEWPOINTS + 1))
+        self.assertIn("count", caught.exception.message)
+        self.tracker.set_predictor("host")
+        self.tracker.set_prediction([(0.0, 0.0, -scenario.SPEED * 0.1 * i) for i in range(40)], 0.1)
+        with self.assertRaises(CinetrackError):
+            self.tracker.set_prediction([(0.0, 0.0, 0.0)], 0.0)
+        with self.assertRaises(ValueError):
+            self.tracker.set_predictor("psychic")
+        for frame in range(1, 31):
+            self.tracker.update(scenario.DT, walking_target(frame * scenario.DT))
+        self.assertEqual(self.tracker.stats().predictor, cinetrack.PredictorKind.HOST)
+        self.tracker.set_predictor(cinetrack.PredictorKind.CONSTANT_VELOCITY)
+        self.tracker.reset(walking_target(0.0), camera_position=(0.0, 2.0, 5.0))
+        self.assertEqual(self.tracker.stats().time, 0.0)
+        with self.assertRaises(CinetrackError) as caught:
+            self.tracker.reset(walking_target(0.0), camera_position=(0.0, float("nan"), 5.0))
+        self.assertIn("camera_position", caught.exception.message)
+        self.tracker.reset(walking_target(0.0))
+        pose = self.tracker.update(scenario.DT, walking_target(scenario.DT))
+        self.assertTrue(all(math.isfinite(v) for v in pose.position))
+        info, _ = self.tracker.plan()
+        self.assertTrue(info.has_plan)
+
+    def test_plan_before_any_update(self):
+        info, points = self.tracker.plan()
+        self.assertFalse(info.has_plan)
+        self.assertEqual(points, [])
+
+    def test_target_from_dict_and_bad_type(self):
+        pose = self.tracker.update(scenario.DT, {"position": (0, 0, 0), "velocity": (0, 0, -1.5)})
+        self.assertTrue(all(math.isfinite(v) for v in pose.position))
+        with self.assertRaises(TypeError):
+            self.tracker.update(scenario.DT, (0, 0, 0))
+        with self.assertRaises(TypeError):
+            cinetrack.TargetState(positon=(0, 0, 0))
+
+
+if __name__ == "__main__":
+    unittest.main()
