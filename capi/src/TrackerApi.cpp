@@ -60,9 +60,6 @@ ct_status ct_tracker_create(ct_scene scene, const char* config_json, ct_tracker*
     auto handle = std::make_unique<ct_tracker_t>();
     handle->scene = scene;
     handle->tracker = std::move(tracker).value();
-    if (handle->tracker->stats().predictorFallback)
-      scene->context->log(CT_LOG_WARNING, "ct_tracker_create: the Bullet predictor is not built in; "
-                                          "constant velocity stands in");
     scene->retain();
     *out_tracker = handle.release();
     return CT_OK;

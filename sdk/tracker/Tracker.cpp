@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "sdk/prediction/BulletPredictor.h"
 #include "sdk/prediction/PathHeading.h"
 #include "sdk/tracker/CameraOrientation.h"
 #include "sdk/viewpoints/TargetFrame.h"
@@ -65,6 +66,7 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
       viewpoints_(config.viewpoints),
       constantVelocity_(std::make_shared<ConstantVelocityPredictor>()),
       hostPath_(std::make_shared<HostPathPredictor>()),
+      bullet_(std::make_shared<BulletPredictor>()),
       predictorKind_(config.predictor) {
   if (workerThreads > 0) arena_ = std::make_unique<tbb::task_arena>(static_cast<int>(workerThreads));
   if (config_.async) worker_ = std::make_unique<AsyncPlanWorker>();
@@ -75,17 +77,9 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
 
 Tracker::~Tracker() { worker_.reset(); }
 
-void Tracker::installPredictor(PredictorKind kind, std::shared_ptr<Predictor> predictor) {
-  switch (kind) {
-    case PredictorKind::Bullet: bullet_ = std::move(predictor); break;
-    case PredictorKind::ConstantVelocity:
-    case PredictorKind::Host: break;  // built in
-  }
-}
-
 std::shared_ptr<Predictor> Tracker::predictorFor(PredictorKind kind) const {
   switch (kind) {
-    case PredictorKind::Bullet: return bullet_ ? bullet_ : std::shared_ptr<Predictor>(constantVelocity_);
+    case PredictorKind::Bullet: return bullet_;
     case PredictorKind::Host: return hostPath_;
     case PredictorKind::ConstantVelocity: return constantVelocity_;
   }
@@ -93,8 +87,6 @@ std::shared_ptr<Predictor> Tracker::predictorFor(PredictorKind kind) const {
 }
 
 Status Tracker::setPredictor(PredictorKind kind) {
-  if (kind == PredictorKind::Bullet && !bullet_)
-    return {StatusCode::BackendUnavailable, "predictor: the Bullet predictor is not available"};
   predictorKind_ = kind;
   return Status::ok();
 }

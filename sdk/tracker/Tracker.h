@@ -79,8 +79,6 @@ class Tracker {
   Status setHostPrediction(const Vec3* positions, size_t count, double stepS);
   Status setPredictor(PredictorKind kind);
   PredictorKind predictorKind() const { return predictorKind_; }
-  // Installs a predictor for a kind (the Bullet one lives outside the tracker's own).
-  void installPredictor(PredictorKind kind, std::shared_ptr<Predictor> predictor);
 
   TrackerStats stats() const;
   // Why the last plan failed (Ok when none did).

@@ -31,7 +31,9 @@ TEST(TrackerRuns, WallBlockingTheFirstViewpointKeepsTheTargetInView) {
   world.addBox(Vec3(-40, -1, -40), Vec3(40, 0, 40));  // floor
   world.commit();
   const ScriptedTarget target({Vec3(0, 0, 0), Vec3(0, 0, -15)}, 1.5);
-  const auto frames = runTracker(world, fastTestConfig(), target);
+  PlannerConfig config = fastTestConfig();
+  config.predictor = PredictorKind::Bullet;  // the product's default, on a real floor
+  const auto frames = runTracker(world, config, target);
   ASSERT_FALSE(frames.empty());
   const double visibility = meanVisibilityFrom(frames, 2.0);
   RecordProperty("mean_visibility", std::to_string(visibility));

@@ -304,8 +304,8 @@ CT_API ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_targe
 CT_API ct_status ct_tracker_set_prediction(ct_tracker tracker, const double* positions, uint32_t count,
                                            double step_s);
 
-/* Switches the predictor for the following plans. BACKEND_UNAVAILABLE when the Bullet
- * predictor was not built in. */
+/* Switches the predictor for the following plans. With CT_PREDICTOR_HOST and no path given
+ * yet, plans fall back to constant velocity (ct_tracker_stats.predictor_fallback says so). */
 CT_API ct_status ct_tracker_set_predictor(ct_tracker tracker, ct_predictor_kind predictor);
 
 /* Fills out_stats (struct_size set by the caller). */
