@@ -1,0 +1,49 @@
+#pragma once
+// The single-criterion costs of SPEC decision 5, each in [0, 1], as plain functions so
+// that the CPU evaluator, the tests and any reference scorer share one definition.
+
+#include <cmath>
+
+#include "sdk/math/Types.h"
+
+namespace cinetrack {
+
+// Below this speed (m/s) a velocity has no meaningful direction: the transition cost is
+// then 0 rather than an angle decided by noise.
+constexpr double kTransitionMinSpeed = 0.05;
+
+// The unsigned angle between two vectors in [0, pi]. atan2 of the cross and dot products
+// stays accurate for nearly parallel vectors, where acos of a normalised dot product
+// loses half its digits, and needs no normalisation (zero vectors give 0, not NaN).
+inline double angleBetween(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+// Paper equation 4: how far the view direction turns between two time steps.
+inline double viewAngleCost(const Vec3& viewBefore, const Vec3& viewAfter) {
+  return angleBetween(viewBefore, viewAfter) / M_PI;
+}
+
+// Paper equation 5 with the decay E(x, lambda) = exp(-x / lambda) of the squared change
+// of distance to the target between two time steps.
+inline double distanceChangeCost(double distanceBefore, double distanceAfter, double lambda) {
+  const double change = distanceBefore - distanceAfter;
+  return 1.0 - std::exp(-(change * change) / lambda);
+}
+
+// Paper equation 6: 1 outside the preferred distance range, 0 inside (bounds included).
+inline double distanceRangeCost(double distance, double distanceMin, double distanceMax) {
+  return (distance < distanceMin || distance > distanceMax) ? 1.0 : 0.0;
+}
+
+// Paper equation 9 times its weight: the turn between the velocity the camera is playing
+// and a candidate's start velocity. Added once per track, not time-weighted.
+inline double transitionCost(const Vec3& playedVelocity, const Vec3& candidateVelocity,
+                             double weight) {
+  if (playedVelocity.norm() < kTransitionMinSpeed ||
+      candidateVelocity.norm() < kTransitionMinSpeed)
+    return 0.0;
+  return weight * angleBetween(playedVelocity, candidateVelocity) / M_PI;
+}
+
+}  // namespace cinetrack

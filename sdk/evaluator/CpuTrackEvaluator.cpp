@@ -1,0 +1,339 @@
+#include "sdk/evaluator/CpuTrackEvaluator.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cstring>
+#include <exception>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "sdk/costs/CostTerms.h"
+#include "sdk/costs/TimeWeight.h"
+#include "sdk/costs/TrackCostAccumulator.h"
+#include "sdk/evaluator/WorldTrack.h"
+
+namespace cinetrack {
+namespace detail {
+
+// Where one step's rays are counted in the histograms: flat index (halfAxis * R + bin)
+// on an x and on a y half-axis, -1 for a point on that axis.
+struct StepBins {
+  int16_t x;
+  int16_t y;
+};
+
+// What depends only on the track set, the step count and the histogram binning:
+// canonical coordinates do not move with the transform, so neither do their bins.
+struct CpuPreparedTracks {
+  std::vector<CanonicalTrack> tracks;  // the content the preparation is valid for
+  int steps = 0;
+  int resolution = 0;
+  TrackSet::HalfAxisExtents extents;
+
+  std::vector<Vec3> canonicalPositions;     // track-major, k = 0..steps
+  std::vector<StepBins> bins;               // track-major, k = 1..steps
+  std::vector<double> startTangentWeights;  // h10(u_k), k = 0..steps
+
+  bool matches(const EvaluationRequest& r) const {
+    const TrackSet::HalfAxisExtents& e = r.halfAxisExtents;
+    return steps == r.steps && resolution == r.histogramResolution &&
+           extents.plusX == e.plusX && extents.minusX == e.minusX && extents.plusY == e.plusY &&
+           extents.minusY == e.minusY && tracks.size() == r.tracks->size() &&
+           std::equal(tracks.begin(), tracks.end(), r.tracks->tracks().begin(),
+                      [](const CanonicalTrack& a, const CanonicalTrack& b) {
+                        return a.startTangent == b.startTangent && a.endTangent == b.endTangent;
+                      });
+  }
+};
+
+// One worker's buffers for one track, grown to the largest plan seen and then reused:
+// the hot loop allocates nothing. Every track of a plan casts to the same targets, so
+// they are written into the ray buffer once per plan and each track only rewrites the
+// origins.
+struct CpuScratch {
+  std::vector<Vec3> positions;  // k = 0..steps
+  std::vector<RayQuery> rays;   // steps * N
+  std::vector<RayClass> classes;
+  uint64_t targetsOfPlan = 0;   // the plan whose targets `rays` holds, 0 = none
+
+  void prepareFor(uint64_t plan, const std::vector<float>& targets, int steps, int samples) {
+    const size_t rayCount = static_cast<size_t>(steps) * samples;
+    if (positions.size() < static_cast<size_t>(steps) + 1) positions.resize(steps + 1);
+    if (rays.size() < rayCount) rays.resize(rayCount);
+    if (classes.size() < rayCount) classes.resize(rayCount);
+    if (targetsOfPlan == plan) return;
+    for (size_t i = 0; i < rayCount; ++i) {
+      rays[i].target[0] = targets[3 * i];
+      rays[i].target[1] = targets[3 * i + 1];
+      rays[i].target[2] = targets[3 * i + 2];
+    }
+    targetsOfPlan = plan;
+  }
+};
+
+struct CpuWorkspace {
+  tbb::enumerable_thread_specific<CpuScratch> scratch;
+};
+
+}  // namespace detail
+
+namespace {
+
+using detail::CpuPreparedTracks;
+using detail::CpuScratch;
+using detail::StepBins;
+
+// One worker's share of the plan-wide integer sums.
+struct Tally {
+  std::vector<uint64_t> fail;
+  std::vector<uint64_t> success;
+  uint64_t occluded = 0;
+  uint64_t collided = 0;
+};
+
+// What every track's scoring reads, shared by all workers, and where it writes.
+struct PlanContext {
+  uint64_t serial;  // unique per evaluate() call
+  const EvaluationRequest& request;
+  const CpuPreparedTracks& prepared;
+  const RaySnapshot& scene;
+  int steps = 0;
+  int samples = 0;
+  double horizon = 0;
+  bool replaceStartVelocity = false;
+  bool scoreTransition = false;
+  std::vector<float> targets;    // steps * N * xyz, k = 1..steps, world
+  std::vector<double> weightDt;  // weight(t_k) * dt, k = 0..steps (0 unused)
+  EvaluationResult& result;
+};
+
+// Occluded and collided among n classes. The classes are the bytes 0, 1, 2, so bit 0
+// marks occluded and bit 1 collided; eight at a time, a multiply adds up the eight
+// masked bytes (each 0 or 1) into the top byte.
+void countClasses(const RayClass* classes, int n, int& occluded, int& collided) {
+  static_assert(sizeof(RayClass) == 1 && static_cast<int>(RayClass::Occluded) == 1 &&
+                    static_cast<int>(RayClass::Collided) == 2,
+                "countClasses reads classes as the bytes 0, 1, 2");
+  constexpr uint64_t kLowBits = 0x0101010101010101ull;
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    uint64_t bytes = 0;
+    std::memcpy(&bytes, classes + i, 8);
+    occluded += static_cast<int>(((bytes & kLowBits) * kLowBits) >> 56);
+    collided += static_cast<int>((((bytes >> 1) & kLowBits) * kLowBits) >> 56);
+  }
+  for (; i < n; ++i) {
+    occluded += classes[i] == RayClass::Occluded;
+    collided += classes[i] == RayClass::Collided;
+  }
+}
+
+void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tally& tally) {
+  const EvaluationRequest& r = plan.request;
+  const CpuPreparedTracks& prepared = plan.prepared;
+  const int steps = plan.steps;
+  const int samples = plan.samples;
+  const Vec3* canonical = &prepared.canonicalPositions[track * (steps + 1)];
+  const StepBins* bins = &prepared.bins[track * steps];
+  Vec3* positions = scratch.positions.data();
+
+  // Camera points: M(p(u_k)) plus, with C1, the swap of start tangent (see WorldTrack).
+  const Vec3 sampledTangent = WorldTrack::sampledStartTangent(prepared.tracks[track], r.transform);
+  const Vec3 correction = plan.replaceStartVelocity
+                              ? Vec3(plan.horizon * r.playedVelocity - sampledTangent)
+                              : Vec3::Zero();
+  for (int k = 0; k <= steps; ++k)
+    positions[k] =
+        r.transform.toWorld(canonical[k]) + prepared.startTangentWeights[k] * correction;
+
+  RayQuery* ray = scratch.rays.data();  // targets already in place (prepareFor)
+  for (int k = 1; k <= steps; ++k) {
+    const float ox = static_cast<float>(positions[k].x());
+    const float oy = static_cast<float>(positions[k].y());
+    const float oz = static_cast<float>(positions[k].z());
+    for (int s = 0; s < samples; ++s, ++ray) {
+      ray->origin[0] = ox;
+      ray->origin[1] = oy;
+      ray->origin[2] = oz;
+    }
+  }
+  plan.scene.classify(scratch.rays.data(), static_cast<size_t>(steps) * samples, r.rayEpsilon,
+                      scratch.classes.data());
+  const RayClass* classes = scratch.classes.data();
+
+  VisibilityTexture& texture = plan.result.visibilityTexture;
+  const bool writeTexture = r.wantVisibilityTexture;
+  TrackCostAccumulator costs(r.costs, samples);
+  costs.start(r.sphereCentres[0] - positions[0]);
+  uint64_t trackOccluded = 0, trackCollided = 0;
+  for (int k = 1; k <= steps; ++k, classes += samples) {
+    int occluded = 0, collided = 0;
+    countClasses(classes, samples, occluded, collided);
+    if (writeTexture) {
+      const size_t texel = texture.index(track, k);
+      texture.occluded[texel] = static_cast<uint8_t>(occluded);
+      texture.collided[texel] = static_cast<uint8_t>(collided);
+    }
+    const auto fails = static_cast<uint64_t>(occluded + collided);
+    const uint64_t successes = static_cast<uint64_t>(samples) - fails;
+    const StepBins b = bins[k - 1];
+    if (b.x >= 0) {
+      tally.fail[b.x] += fails;
+      tally.success[b.x] += successes;
+    }
+    if (b.y >= 0) {
+      tally.fail[b.y] += fails;
+      tally.success[b.y] += successes;
+    }
+    trackOccluded += occluded;
+    trackCollided += collided;
+    costs.addStep(r.sphereCentres[k] - positions[k], occluded, collided, plan.weightDt[k]);
+  }
+  tally.occluded += trackOccluded;
+  tally.collided += trackCollided;
+
+  const double transition =
+      plan.scoreTransition ? transitionCost(r.playedVelocity, sampledTangent / plan.horizon,
+                                            r.costs.weights.transition)
+                           : 0.0;
+  plan.result.costs[track] = costs.finish(transition);
+}
+
+}  // namespace
+
+CpuTrackEvaluator::CpuTrackEvaluator() : workspace_(std::make_unique<detail::CpuWorkspace>()) {}
+CpuTrackEvaluator::~CpuTrackEvaluator() = default;
+
+uint64_t CpuTrackEvaluator::preparationCount() const {
+  std::lock_guard<std::mutex> lock(prepareMutex_);
+  return preparationCount_;
+}
+
+std::shared_ptr<const CpuPreparedTracks> CpuTrackEvaluator::prepare(
+    const EvaluationRequest& request) {
+  std::lock_guard<std::mutex> lock(prepareMutex_);
+  if (prepared_ && prepared_->matches(request)) return prepared_;
+
+  auto p = std::make_shared<CpuPreparedTracks>();
+  const int steps = request.steps;
+  const size_t trackCount = request.tracks->size();
+  p->tracks = request.tracks->tracks();
+  p->steps = steps;
+  p->resolution = request.histogramResolution;
+  p->extents = request.halfAxisExtents;
+  p->canonicalPositions.resize(trackCount * (steps + 1));
+  p->bins.resize(trackCount * steps);
+  p->startTangentWeights.resize(steps + 1);
+  for (int k = 0; k <= steps; ++k)
+    p->startTangentWeights[k] = HermiteBasis::at(static_cast<double>(k) / steps).h10;
+
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, trackCount),
+                    [&](const tbb::blocked_range<size_t>& range) {
+    for (size_t j = range.begin(); j != range.end(); ++j) {
+      Vec3* positions = &p->canonicalPositions[j * (steps + 1)];
+      for (int k = 0; k <= steps; ++k) {
+        // The same expression as WorldTrack::position(k / steps), bit for bit.
+        positions[k] = p->tracks[j].position(static_cast<double>(k) / steps);
+        if (k == 0) continue;
+        StepBins& b = p->bins[j * steps + (k - 1)];
+        b.x = static_cast<int16_t>(
+            HalfAxisHistograms::xBinIndex(positions[k], p->extents, p->resolution));
+        b.y = static_cast<int16_t>(
+            HalfAxisHistograms::yBinIndex(positions[k], p->extents, p->resolution));
+      }
+    }
+  });
+  prepared_ = std::move(p);
+  ++preparationCount_;
+  return prepared_;
+}
+
+Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
+                                                     const EvaluationRequest& request) {
+  if (Status s = request.validate(); !s) return s;
+  try {
+    const std::shared_ptr<const CpuPreparedTracks> prepared = prepare(request);
+    const int steps = request.steps;
+    const int samples = request.targetSamples();
+    const int resolution = request.histogramResolution;
+    const size_t trackCount = request.tracks->size();
+
+    EvaluationResult result;
+    result.costs.resize(trackCount);
+    if (request.wantVisibilityTexture) {
+      result.visibilityTexture.tracks = static_cast<int>(trackCount);
+      result.visibilityTexture.steps = steps;
+      result.visibilityTexture.occluded.assign(trackCount * steps, 0);
+      result.visibilityTexture.collided.assign(trackCount * steps, 0);
+    }
+
+    PlanContext plan{nextPlanSerial_.fetch_add(1) + 1, request, *prepared, scene, steps, samples, request.horizon(),
+                     request.replacesStartVelocity(),
+                     !request.firstPlan && request.continuity == Continuity::Penalty,
+                     {}, {}, result};
+    // The target samples are the same for every track: converted to float once.
+    plan.targets.resize(static_cast<size_t>(steps) * samples * 3);
+    float* out = plan.targets.data();
+    for (int k = 1; k <= steps; ++k)
+      for (int s = 0; s < samples; ++s, out += 3) {
+        const Vec3 p = request.sphereCentres[k] + request.sampleOffsets[s];
+        out[0] = static_cast<float>(p.x());
+        out[1] = static_cast<float>(p.y());
+        out[2] = static_cast<float>(p.z());
+      }
+    const TimeWeight weight(request.startTime, request.costs.decaySigma, request.costs.decayFloor);
+    plan.weightDt.assign(steps + 1, 0.0);
+    for (int k = 1; k <= steps; ++k)
+      plan.weightDt[k] = weight(request.startTime + k * request.dt) * request.dt;
+
+    const size_t binCount = 4 * static_cast<size_t>(resolution);
+    tbb::enumerable_thread_specific<Tally> tallies([binCount] {
+      Tally t;
+      t.fail.assign(binCount, 0);
+      t.success.assign(binCount, 0);
+      return t;
+    });
+
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, trackCount),
+                      [&](const tbb::blocked_range<size_t>& range) {
+      // Isolated so that a backend that parallelises classify() internally cannot have
+      // this thread pick up another chunk of tracks mid-track and reuse its scratch.
+      tbb::this_task_arena::isolate([&] {
+        CpuScratch& scratch = workspace_->scratch.local();
+        scratch.prepareFor(plan.serial, plan.targets, steps, samples);
+        Tally& tally = tallies.local();
+        for (size_t j = range.begin(); j != range.end(); ++j) scoreTrack(plan, j, scratch, tally);
+      });
+    });
+
+    result.histograms = HalfAxisHistograms::zeros(resolution);
+    std::vector<uint64_t> fail(binCount, 0), success(binCount, 0);
+    for (const Tally& t : tallies) {
+      for (size_t i = 0; i < binCount; ++i) {
+        fail[i] += t.fail[i];
+        success[i] += t.success[i];
+      }
+      result.occludedRays += t.occluded;
+      result.collidedRays += t.collided;
+    }
+    // validate() bounds the total ray count by 2^32 - 1, so every bin fits.
+    for (size_t i = 0; i < binCount; ++i) {
+      result.histograms.fail[i] = static_cast<uint32_t>(fail[i]);
+      result.histograms.success[i] = static_cast<uint32_t>(success[i]);
+    }
+    result.rayCount = static_cast<uint64_t>(trackCount) * steps * samples;
+    result.bestTrack = lowestCostTrack(result.costs);
+    return result;
+  } catch (const std::bad_alloc&) {
+    return Status(StatusCode::OutOfMemory, "cpu track evaluator: out of memory");
+  } catch (const std::exception& e) {
+    return Status(StatusCode::Internal, std::string("cpu track evaluator: ") + e.what());
+  }
+}
+
+}  // namespace cinetrack

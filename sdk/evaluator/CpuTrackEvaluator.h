@@ -1,0 +1,52 @@
+#pragma once
+// The track evaluator on the CPU, over any ray backend: the reference that a GPU
+// evaluator is checked against, and the fallback when there is none.
+//
+// Work is split by track across TBB workers; each track's steps * N rays go to the
+// snapshot in one classify call, so a packet backend can fill whole packets from
+// several camera points. What depends only on the track set (canonical positions at
+// every step and their histogram bins) is prepared once per set and reused while the
+// set's content, steps, resolution and extents stay the same. Results do not depend on
+// thread scheduling: every track is scored alone in a fixed order of operations, and the
+// histograms and ray counts are integer sums.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+
+#include "sdk/evaluator/TrackEvaluator.h"
+
+namespace cinetrack {
+
+namespace detail {
+struct CpuPreparedTracks;  // defined and used only by CpuTrackEvaluator.cpp
+struct CpuWorkspace;
+}  // namespace detail
+
+class CpuTrackEvaluator final : public TrackEvaluator {
+ public:
+  CpuTrackEvaluator();
+  ~CpuTrackEvaluator() override;
+  CpuTrackEvaluator(const CpuTrackEvaluator&) = delete;
+  CpuTrackEvaluator& operator=(const CpuTrackEvaluator&) = delete;
+
+  const char* name() const override { return "cpu"; }
+
+  Result<EvaluationResult> evaluate(const RaySnapshot& scene,
+                                    const EvaluationRequest& request) override;
+
+  // How many times the per-set preparation ran (tests check that it is reused).
+  uint64_t preparationCount() const;
+
+ private:
+  std::shared_ptr<const detail::CpuPreparedTracks> prepare(const EvaluationRequest& request);
+
+  mutable std::mutex prepareMutex_;
+  std::shared_ptr<const detail::CpuPreparedTracks> prepared_;
+  uint64_t preparationCount_ = 0;
+  std::atomic<uint64_t> nextPlanSerial_{0};  // tells scratch buffers whose targets they hold
+  std::unique_ptr<detail::CpuWorkspace> workspace_;  // per-thread scratch, reused across plans
+};
+
+}  // namespace cinetrack

@@ -1,0 +1,100 @@
+#include "sdk/evaluator/EvaluationRequest.h"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "sdk/adaptive/HalfAxisHistograms.h"
+#include "sdk/math/FibonacciSphere.h"
+#include "sdk/scene/Scene.h"
+
+namespace cinetrack {
+
+EvaluationRequest EvaluationRequest::fromConfig(const PlannerConfig& config) {
+  EvaluationRequest r;
+  r.dt = config.dt();
+  r.steps = config.steps;
+  r.sampleOffsets = fibonacciSphere(config.targetSamples);
+  for (Vec3& offset : r.sampleOffsets) offset *= config.targetRadius;
+  r.costs = CostParameters::fromConfig(config);
+  r.rayEpsilon = static_cast<float>(config.rayEpsilon);
+  r.continuity = config.continuity;
+  r.histogramResolution = config.adaptiveScale.resolution;
+  return r;
+}
+
+namespace {
+
+bool finite(double v) { return std::isfinite(v); }
+bool finite(const Vec3& v) { return v.allFinite(); }
+
+Status fieldError(const std::string& field, const std::string& problem) {
+  return invalidArgument("evaluation request: " + field + " " + problem);
+}
+
+Status validateTransform(const AnimationTransform& m) {
+  if (!finite(m.origin()) || !finite(m.axisZ()) || !finite(m.unitX()) || !finite(m.unitY()) ||
+      !finite(m.baseLength()))
+    return fieldError("transform", "has non-finite numbers");
+  for (double s : m.scales().value)
+    if (!finite(s) || s < 0) return fieldError("transform", "has a half-axis scale that is not finite and >= 0");
+  return Status::ok();
+}
+
+Status validateCosts(const CostParameters& c) {
+  const CostWeights& w = c.weights;
+  for (double weight : {w.occlusion, w.collision, w.distanceRange, w.viewAngle,
+                        w.distanceChange, w.transition})
+    if (!finite(weight) || weight < 0) return fieldError("costs.weights", "must be finite and >= 0");
+  if (!finite(c.distanceChangeLambda) || c.distanceChangeLambda <= 0)
+    return fieldError("costs.distanceChangeLambda", "must be finite and > 0");
+  if (!finite(c.decaySigma) || c.decaySigma <= 0)
+    return fieldError("costs.decaySigma", "must be finite and > 0");
+  if (!finite(c.decayFloor) || c.decayFloor < 0 || c.decayFloor > 1)
+    return fieldError("costs.decayFloor", "must be in [0, 1]");
+  if (!finite(c.distanceMin) || !finite(c.distanceMax) || c.distanceMin > c.distanceMax)
+    return fieldError("costs.distanceMin/distanceMax", "must be finite with min <= max");
+  return Status::ok();
+}
+
+}  // namespace
+
+Status EvaluationRequest::validate() const {
+  if (tracks == nullptr || tracks->size() == 0) return fieldError("tracks", "is missing or empty");
+  if (steps < 1) return fieldError("steps", "must be >= 1");
+  if (!finite(startTime)) return fieldError("startTime", "is not finite");
+  if (!finite(dt) || dt <= 0) return fieldError("dt", "must be finite and > 0");
+  if (sphereCentres.size() != static_cast<size_t>(steps) + 1)
+    return fieldError("sphereCentres", "must hold steps + 1 = " + std::to_string(steps + 1) +
+                                           " centres, has " + std::to_string(sphereCentres.size()));
+  for (const Vec3& c : sphereCentres)
+    if (!finite(c)) return fieldError("sphereCentres", "has non-finite numbers");
+  if (sampleOffsets.empty() || sampleOffsets.size() > static_cast<size_t>(kMaxTargetSamples))
+    return fieldError("sampleOffsets", "must hold 1.." + std::to_string(kMaxTargetSamples) +
+                                           " samples, has " + std::to_string(sampleOffsets.size()));
+  for (const Vec3& s : sampleOffsets)
+    if (!finite(s)) return fieldError("sampleOffsets", "has non-finite numbers");
+
+  const uint64_t raysPerTrack = static_cast<uint64_t>(steps) * sampleOffsets.size();
+  if (raysPerTrack > kMaxRaysPerCall)
+    return fieldError("steps * samples", "exceeds the rays one classify call may take");
+  if (raysPerTrack * tracks->size() > std::numeric_limits<uint32_t>::max())
+    return fieldError("tracks * steps * samples", "exceeds 2^32 - 1 rays");
+
+  if (Status s = validateTransform(transform); !s) return s;
+  if (Status s = validateCosts(costs); !s) return s;
+  if (!std::isfinite(rayEpsilon) || rayEpsilon < 0)
+    return fieldError("rayEpsilon", "must be finite and >= 0");
+  if (!firstPlan && !finite(playedVelocity))
+    return fieldError("playedVelocity", "is not finite");
+  if (histogramResolution < 1 || histogramResolution > kMaxHistogramResolution)
+    return fieldError("histogramResolution",
+                      "must be in [1, " + std::to_string(kMaxHistogramResolution) + "]");
+  const TrackSet::HalfAxisExtents& e = halfAxisExtents;
+  for (double extent : {e.plusX, e.minusX, e.plusY, e.minusY})
+    if (!finite(extent) || extent < 0) return fieldError("halfAxisExtents", "must be finite and >= 0");
+  return Status::ok();
+}
+
+}  // namespace cinetrack

@@ -1,0 +1,79 @@
+#pragma once
+// Everything one plan's evaluation needs, in plain data, the same for every evaluator
+// backend (CPU here, Vulkan on the GPU): the canonical tracks, where the plan places
+// them, where the target sphere is at each time step, and how to score.
+//
+// Time steps: t_k = startTime + k * dt, k = 0..steps, track parameter u_k = k / steps,
+// horizon h = steps * dt. Step 0 is the plan's start (the camera at q_start); rays and
+// per-step costs are taken at k = 1..steps only.
+
+#include <vector>
+
+#include "sdk/config/PlannerConfig.h"
+#include "sdk/core/Status.h"
+#include "sdk/costs/CostParameters.h"
+#include "sdk/math/Types.h"
+#include "sdk/tracks/AnimationTransform.h"
+#include "sdk/tracks/TrackSet.h"
+
+namespace cinetrack {
+
+// Upper bounds a backend may size fixed arrays by. Visibility counts are 8-bit.
+constexpr int kMaxTargetSamples = 255;
+
+struct EvaluationRequest {
+  // Not owned; must outlive the call. A backend may keep a prepared copy of the set
+  // (e.g. uploaded to the GPU) and reuse it while the set's content is unchanged.
+  const TrackSet* tracks = nullptr;
+  AnimationTransform transform;  // M of this plan, half-axis scales included
+
+  double startTime = 0;  // t_i, seconds
+  double dt = 0.05;      // seconds
+  int steps = 100;
+
+  // World-space centre of the target sphere (B(t_k) + target_offset) for k = 0..steps:
+  // steps + 1 entries.
+  std::vector<Vec3> sphereCentres;
+  // The target samples relative to the centre: the unit Fibonacci points times the
+  // target radius (SPEC decision 4); N = size(), 1..kMaxTargetSamples.
+  std::vector<Vec3> sampleOffsets;
+
+  CostParameters costs;
+  float rayEpsilon = 1e-4f;  // tfar = distance - rayEpsilon
+
+  // The velocity (m/s, world) the camera plays at startTime, for the transition cost and
+  // for C1 continuity. Ignored on the first plan, when there is no played track.
+  bool firstPlan = true;
+  Vec3 playedVelocity = Vec3::Zero();
+  // Penalty: the transition cost of paper equation 10. C1 (not on the first plan):
+  // every candidate starts with playedVelocity instead of its own start tangent, see
+  // WorldTrack; the transition cost is then 0.
+  Continuity continuity = Continuity::Penalty;
+
+  // Adaptive-scale histograms: R bins per half-axis over these extents, normally
+  // tracks->halfAxisExtents(steps), computed once per track set by the caller.
+  int histogramResolution = 8;
+  TrackSet::HalfAxisExtents halfAxisExtents;
+
+  // Whether to return the per-(track, step) occluded/collided counts (debug views,
+  // parity tests); the plan itself needs only costs and histograms.
+  bool wantVisibilityTexture = false;
+
+  double horizon() const { return steps * dt; }
+  int targetSamples() const { return static_cast<int>(sampleOffsets.size()); }
+  // Whether candidates start with playedVelocity (C1 continuity in force).
+  bool replacesStartVelocity() const { return continuity == Continuity::C1 && !firstPlan; }
+
+  // The fields that come straight from the config: steps, dt, sample offsets, cost
+  // parameters, ray epsilon, continuity, histogram resolution. The caller adds the
+  // tracks, transform, start time, sphere centres, played velocity and extents.
+  static EvaluationRequest fromConfig(const PlannerConfig& config);
+
+  // InvalidArgument naming the first field that no backend can evaluate: missing or
+  // empty tracks, sizes that do not match steps, non-finite numbers, counts over the
+  // documented maxima (including more than 2^32 - 1 rays in total, the histograms'
+  // and ray counters' range).
+  Status validate() const;
+};
+
+}  // namespace cinetrack

@@ -1,0 +1,47 @@
+#pragma once
+// What one plan's evaluation returns, the same for every backend.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "sdk/adaptive/HalfAxisHistograms.h"
+#include "sdk/costs/CostBreakdown.h"
+
+namespace cinetrack {
+
+// The paper's figure 5: per track and step, how many of the N rays were occluded and
+// how many collided. Track-major: index = track * steps + (k - 1), k = 1..steps.
+struct VisibilityTexture {
+  int tracks = 0;
+  int steps = 0;
+  std::vector<uint8_t> occluded;
+  std::vector<uint8_t> collided;
+
+  size_t index(size_t track, int k) const { return track * steps + static_cast<size_t>(k - 1); }
+};
+
+struct EvaluationResult {
+  // Per track, transition included in total.
+  std::vector<CostBreakdown> costs;
+  // argmin of costs[j].total; ties go to the lowest index.
+  size_t bestTrack = 0;
+  // Empty (tracks = steps = 0) unless the request asked for it.
+  VisibilityTexture visibilityTexture;
+  HalfAxisHistograms histograms;
+  uint64_t rayCount = 0;
+  uint64_t occludedRays = 0;
+  uint64_t collidedRays = 0;
+
+  double bestCost() const { return costs.empty() ? 0.0 : costs[bestTrack].total; }
+};
+
+// The argmin rule every backend shares: the lowest index among equal minima.
+inline size_t lowestCostTrack(const std::vector<CostBreakdown>& costs) {
+  size_t best = 0;
+  for (size_t j = 1; j < costs.size(); ++j)
+    if (costs[j].total < costs[best].total) best = j;
+  return best;
+}
+
+}  // namespace cinetrack

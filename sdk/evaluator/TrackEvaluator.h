@@ -1,0 +1,28 @@
+#pragma once
+// The backend contract for one plan's evaluation (SPEC section 6): trace every candidate
+// track's rays against a scene snapshot and return every track's cost, the argmin, the
+// adaptive-scale histograms and, on request, the visibility texture. The CPU evaluator
+// works over any RaySnapshot; a GPU evaluator does it all on the device. Both must
+// agree within SPEC section 6's parity bounds on the same request.
+
+#include "sdk/core/Status.h"
+#include "sdk/evaluator/EvaluationRequest.h"
+#include "sdk/evaluator/EvaluationResult.h"
+#include "sdk/ray/RayBackend.h"
+
+namespace cinetrack {
+
+class TrackEvaluator {
+ public:
+  virtual ~TrackEvaluator() = default;
+
+  virtual const char* name() const = 0;
+
+  // Errors: InvalidArgument for a request that fails EvaluationRequest::validate(), or
+  // the backend's own failure (e.g. device lost). Thread-safe: concurrent calls on one
+  // evaluator are allowed (the tracker runs at most one plan at a time per tracker).
+  virtual Result<EvaluationResult> evaluate(const RaySnapshot& scene,
+                                            const EvaluationRequest& request) = 0;
+};
+
+}  // namespace cinetrack

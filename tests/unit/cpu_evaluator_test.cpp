@@ -1,0 +1,673 @@
+// The CPU track evaluator against fake ray snapshots defined here: an analytic infinite
+// wall (rays crossing it from its front side are occluded, from its back side collided),
+// a recorder of every ray cast, and a scripted snapshot whose class is a hash of the ray.
+// Expected texture, histogram and cost values follow from the geometry by hand.
+
+#include <gtest/gtest.h>
+
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "sdk/costs/TimeWeight.h"
+#include "sdk/costs/TrackCostAccumulator.h"
+#include "sdk/evaluator/CpuTrackEvaluator.h"
+#include "sdk/evaluator/WorldTrack.h"
+
+namespace cinetrack {
+namespace {
+
+Vec3 toVec3(const float* p) { return Vec3(p[0], p[1], p[2]); }
+
+// The plane normal . x = offset, normal pointing to its front side. A ray whose traced
+// segment (tfar = length - epsilon) crosses it strictly hits it: from the front side a
+// front face (Occluded), from behind a back face (Collided).
+class WallSnapshot final : public RaySnapshot {
+ public:
+  WallSnapshot(const Vec3& normal, double offset) : normal_(normal), offset_(offset) {}
+
+  void classify(const RayQuery* rays, size_t count, float epsilon,
+                RayClass* classes) const override {
+    for (size_t i = 0; i < count; ++i) {
+      const Vec3 o = toVec3(rays[i].origin), t = toVec3(rays[i].target);
+      const double length = (t - o).norm();
+      const Vec3 end = o + (t - o) * ((length - epsilon) / length);
+      const double a = normal_.dot(o) - offset_, b = normal_.dot(end) - offset_;
+      classes[i] = (a > 0 && b < 0)   ? RayClass::Occluded
+                   : (a < 0 && b > 0) ? RayClass::Collided
+                                      : RayClass::Visible;
+    }
+  }
+
+ private:
+  Vec3 normal_;
+  double offset_;
+};
+
+class EmptySnapshot final : public RaySnapshot {
+ public:
+  void classify(const RayQuery*, size_t count, float, RayClass* classes) const override {
+    std::fill(classes, classes + count, RayClass::Visible);
+  }
+};
+
+// A class for every ray that depends only on its bits: the same on every run and
+// thread, and all three classes well mixed.
+RayClass hashedClass(const RayQuery& ray) {
+  uint64_t h = 1469598103934665603ull;
+  unsigned char bytes[sizeof(RayQuery)];
+  std::memcpy(bytes, &ray, sizeof ray);
+  for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
+  const uint64_t r = (h >> 29) % 10;
+  return r < 5 ? RayClass::Visible : r < 8 ? RayClass::Occluded : RayClass::Collided;
+}
+
+class HashSnapshot final : public RaySnapshot {
+ public:
+  void classify(const RayQuery* rays, size_t count, float, RayClass* classes) const override {
+    for (size_t i = 0; i < count; ++i) classes[i] = hashedClass(rays[i]);
+  }
+};
+
+// Keeps every batch (one per classify call) for inspection; everything is visible.
+class RecordingSnapshot final : public RaySnapshot {
+ public:
+  void classify(const RayQuery* rays, size_t count, float epsilon,
+                RayClass* classes) const override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    batches.emplace_back(rays, rays + count);
+    epsilons.push_back(epsilon);
+    std::fill(classes, classes + count, RayClass::Visible);
+  }
+  mutable std::vector<std::vector<RayQuery>> batches;
+  mutable std::vector<float> epsilons;
+
+ private:
+  mutable std::mutex mutex_;
+};
+
+HalfAxisScales scales(double plusX, double minusX, double plusY, double minusY) {
+  HalfAxisScales s;
+  s.value = {plusX, minusX, plusY, minusY};
+  return s;
+}
+
+// A request over `set` with the config's defaults but `steps` steps, M from q_start to
+// q_goal, and the sphere centre at each step given by `centre(k)`.
+EvaluationRequest makeRequest(const TrackSet& set, int steps, const Vec3& qStart,
+                              const Vec3& qGoal, const HalfAxisScales& s,
+                              const std::function<Vec3(int)>& centre) {
+  PlannerConfig config;
+  config.steps = steps;
+  EvaluationRequest r = EvaluationRequest::fromConfig(config);
+  r.tracks = &set;
+  r.transform = AnimationTransform::build(qStart, qGoal, Vec3(0, 0, -1), 1.0, s);
+  r.startTime = 2.0;
+  for (int k = 0; k <= steps; ++k) r.sphereCentres.push_back(centre(k));
+  r.halfAxisExtents = set.halfAxisExtents(steps);
+  return r;
+}
+
+EvaluationResult evaluateOk(TrackEvaluator& evaluator, const RaySnapshot& scene,
+                            const EvaluationRequest& request) {
+  Result<EvaluationResult> r = evaluator.evaluate(scene, request);
+  EXPECT_TRUE(r.isOk()) << r.status().message();
+  return r.isOk() ? std::move(r).value() : EvaluationResult{};
+}
+
+double weightDt(const EvaluationRequest& r, int k) {
+  const TimeWeight w(r.startTime, r.costs.decaySigma, r.costs.decayFloor);
+  return w(r.startTime + k * r.dt) * r.dt;
+}
+
+TEST(CpuTrackEvaluator, WallInFrontOccludesExactlyTheCameraPointsOnItsFarSide) {
+  // M is the identity (q_start = 0, q_goal = (0,0,1), scales 1): world = canonical.
+  // Wall x = 0 facing +x; the target sits at x = -10. A camera point with x > 0 looks
+  // through the wall's front: all N rays occluded. With x < 0 nothing is in the way.
+  const int steps = 10;
+  const TrackSet set = TrackSet::sample(40, 5.0, 1);
+  EvaluationRequest request = makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 1),
+                                          scales(1, 1, 1, 1),
+                                          [](int) { return Vec3(-10, 0, 0.5); });
+  request.wantVisibilityTexture = true;
+  const int n = request.targetSamples();
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult result = evaluateOk(evaluator, WallSnapshot(Vec3(1, 0, 0), 0.0), request);
+
+  ASSERT_EQ(result.visibilityTexture.tracks, 40);
+  ASSERT_EQ(result.visibilityTexture.steps, steps);
+  uint64_t occludedPoints = 0, plusXPoints = 0, minusXPoints = 0, failOnY = 0, successOnY = 0;
+  for (size_t j = 0; j < set.size(); ++j) {
+    double occlusionIntegral = 0;
+    for (int k = 1; k <= steps; ++k) {
+      const Vec3 p = set[j].position(static_cast<double>(k) / steps);
+      const bool behindWall = p.x() > 0;
+      const size_t texel = result.visibilityTexture.index(j, k);
+      EXPECT_EQ(result.visibilityTexture.occluded[texel], behindWall ? n : 0) << j << " " << k;
+      EXPECT_EQ(result.visibilityTexture.collided[texel], 0);
+      occludedPoints += behindWall;
+      plusXPoints += p.x() >= 1e-6;
+      minusXPoints += p.x() <= -1e-6;
+      if (std::abs(p.y()) >= 1e-6) (behindWall ? failOnY : successOnY) += n;
+      if (behindWall) occlusionIntegral += weightDt(request, k);
+    }
+    EXPECT_NEAR(result.costs[j].occlusion, 0.4 * occlusionIntegral, 1e-12) << j;
+    EXPECT_EQ(result.costs[j].collision, 0.0);
+  }
+  ASSERT_GT(occludedPoints, 50u);
+  ASSERT_LT(occludedPoints, 350u);
+  EXPECT_EQ(result.rayCount, 40u * steps * n);
+  EXPECT_EQ(result.occludedRays, occludedPoints * n);
+  EXPECT_EQ(result.collidedRays, 0u);
+
+  // Histograms: every +x point fails all N rays, every -x point succeeds with all N.
+  const HalfAxisHistograms& h = result.histograms;
+  ASSERT_EQ(h.resolution, 8);
+  auto sum = [&](const std::vector<uint32_t>& v, HalfAxis axis) {
+    uint64_t s = 0;
+    for (int b = 0; b < h.resolution; ++b) s += v[axis * h.resolution + b];
+    return s;
+  };
+  EXPECT_EQ(sum(h.fail, kPlusX), plusXPoints * n);
+  EXPECT_EQ(sum(h.success, kPlusX), 0u);
+  EXPECT_EQ(sum(h.fail, kMinusX), 0u);
+  EXPECT_EQ(sum(h.success, kMinusX), minusXPoints * n);
+  EXPECT_EQ(sum(h.fail, kPlusY) + sum(h.fail, kMinusY), failOnY);
+  EXPECT_EQ(sum(h.success, kPlusY) + sum(h.success, kMinusY), successOnY);
+  // Bin by bin, with the shared binning rule.
+  std::vector<uint32_t> fail(4 * 8, 0), success(4 * 8, 0);
+  for (size_t j = 0; j < set.size(); ++j)
+    for (int k = 1; k <= steps; ++k) {
+      const Vec3 p = set[j].position(static_cast<double>(k) / steps);
+      std::vector<uint32_t>& target = p.x() > 0 ? fail : success;
+      const int x = HalfAxisHistograms::xBinIndex(p, request.halfAxisExtents, 8);
+      const int y = HalfAxisHistograms::yBinIndex(p, request.halfAxisExtents, 8);
+      if (x >= 0) target[x] += n;
+      if (y >= 0) target[y] += n;
+    }
+  EXPECT_EQ(h.fail, fail);
+  EXPECT_EQ(h.success, success);
+}
+
+TEST(CpuTrackEvaluator, CameraInsideTheWallSideCollides) {
+  // The same wall, target at x = +10: camera points at x < 0 are behind the wall's
+  // face and their rays leave through its back: collided.
+  const int steps = 10;
+  const TrackSet set = TrackSet::sample(30, 5.0, 2);
+  EvaluationRequest request = makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 1),
+                                          scales(1, 1, 1, 1),
+                                          [](int) { return Vec3(10, 0, 0.5); });
+  request.wantVisibilityTexture = true;
+  const int n = request.targetSamples();
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult result = evaluateOk(evaluator, WallSnapshot(Vec3(1, 0, 0), 0.0), request);
+  uint64_t inside = 0;
+  for (size_t j = 0; j < set.size(); ++j) {
+    double collisionIntegral = 0;
+    for (int k = 1; k <= steps; ++k) {
+      const bool isInside = set[j].position(static_cast<double>(k) / steps).x() < 0;
+      const size_t texel = result.visibilityTexture.index(j, k);
+      EXPECT_EQ(result.visibilityTexture.collided[texel], isInside ? n : 0);
+      EXPECT_EQ(result.visibilityTexture.occluded[texel], 0);
+      inside += isInside;
+      if (isInside) collisionIntegral += weightDt(request, k);
+    }
+    EXPECT_NEAR(result.costs[j].collision, 0.2 * collisionIntegral, 1e-12);
+    EXPECT_EQ(result.costs[j].occlusion, 0.0);
+  }
+  EXPECT_EQ(result.collidedRays, inside * n);
+  EXPECT_EQ(result.occludedRays, 0u);
+}
+
+TEST(CpuTrackEvaluator, CameraPointsUseTheHalfAxisScales) {
+  // q_start = (5, 1, 2), q_goal = (5, 1, -2): z runs along world -z (length 4), x =
+  // up x z = (-1, 0, 0). With +x scaled by 0.5 a camera point's world x is
+  // 5 - 4 * 0.5 * p.x for p.x > 0 and 5 - 4 * 2 * p.x for p.x < 0 (-x scaled by 2).
+  // A wall at world x = 4.8 facing -x, the target at world x = 20: occluded exactly when
+  // 5 - 2 p.x < 4.8, i.e. p.x > 0.1; negative p.x moves the camera away from the wall.
+  const int steps = 12;
+  const TrackSet set = TrackSet::sample(60, 5.0, 4);
+  EvaluationRequest request = makeRequest(set, steps, Vec3(5, 1, 2), Vec3(5, 1, -2),
+                                          scales(0.5, 2.0, 1, 1),
+                                          [](int) { return Vec3(20, 1, 0); });
+  request.wantVisibilityTexture = true;
+  const int n = request.targetSamples();
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult result =
+      evaluateOk(evaluator, WallSnapshot(Vec3(-1, 0, 0), -4.8), request);
+  uint64_t occluded = 0;
+  for (size_t j = 0; j < set.size(); ++j)
+    for (int k = 1; k <= steps; ++k) {
+      const double x = set[j].position(static_cast<double>(k) / steps).x();
+      const bool expected = x > 0.1;
+      EXPECT_EQ(result.visibilityTexture.occluded[result.visibilityTexture.index(j, k)],
+                expected ? n : 0)
+          << "track " << j << " step " << k << " canonical x " << x;
+      occluded += expected;
+    }
+  EXPECT_GT(occluded, 20u);
+  EXPECT_EQ(result.occludedRays, occluded * n);
+}
+
+TEST(CpuTrackEvaluator, CastsOneBatchPerTrackFromTheWorldTrackToTheSphereSamples) {
+  const int steps = 7;
+  const TrackSet set = TrackSet::sample(25, 5.0, 1);
+  for (Continuity continuity : {Continuity::Penalty, Continuity::C1}) {
+    EvaluationRequest request = makeRequest(
+        set, steps, Vec3(1, 0, 1), Vec3(4, 1, -2), scales(0.7, 0.4, 1.3, 0.9),
+        [](int k) { return Vec3(3 + 0.1 * k, 1.2, -1 - 0.2 * k); });
+    request.continuity = continuity;
+    request.firstPlan = false;
+    request.playedVelocity = Vec3(0.5, 0.1, -1.5);
+    request.rayEpsilon = 2.5e-4f;
+    const int n = request.targetSamples();
+
+    RecordingSnapshot recorder;
+    CpuTrackEvaluator evaluator;
+    evaluateOk(evaluator, recorder, request);
+    ASSERT_EQ(recorder.batches.size(), set.size());
+    for (float e : recorder.epsilons) EXPECT_EQ(e, 2.5e-4f);
+
+    // The rays each track must cast, in order: step-major, then sample.
+    std::map<std::vector<char>, size_t> trackOfFirstOrigin;
+    std::vector<std::vector<RayQuery>> expected(set.size());
+    for (size_t j = 0; j < set.size(); ++j) {
+      const WorldTrack track = WorldTrack::fromRequest(request, j);
+      for (int k = 1; k <= steps; ++k) {
+        const Vec3 origin = track.position(static_cast<double>(k) / steps);
+        for (int s = 0; s < n; ++s) {
+          const Vec3 target = request.sphereCentres[k] + request.sampleOffsets[s];
+          RayQuery ray{};
+          for (int c = 0; c < 3; ++c) {
+            ray.origin[c] = static_cast<float>(origin[c]);
+            ray.target[c] = static_cast<float>(target[c]);
+          }
+          expected[j].push_back(ray);
+        }
+      }
+      const char* first = reinterpret_cast<const char*>(expected[j][0].origin);
+      trackOfFirstOrigin[std::vector<char>(first, first + 12)] = j;
+    }
+    ASSERT_EQ(trackOfFirstOrigin.size(), set.size());
+    std::vector<int> seen(set.size(), 0);
+    for (const std::vector<RayQuery>& batch : recorder.batches) {
+      ASSERT_EQ(batch.size(), static_cast<size_t>(steps) * n);
+      const char* first = reinterpret_cast<const char*>(batch[0].origin);
+      const auto it = trackOfFirstOrigin.find(std::vector<char>(first, first + 12));
+      ASSERT_NE(it, trackOfFirstOrigin.end());
+      const size_t j = it->second;
+      ++seen[j];
+      EXPECT_EQ(std::memcmp(batch.data(), expected[j].data(), batch.size() * sizeof(RayQuery)), 0)
+          << "track " << j;
+    }
+    for (int count : seen) EXPECT_EQ(count, 1);
+  }
+}
+
+TEST(CpuTrackEvaluator, C1StartsEveryCandidateWithThePlayedVelocity) {
+  const int steps = 20;
+  const TrackSet set = TrackSet::sample(50, 5.0, 1);
+  EvaluationRequest request = makeRequest(set, steps, Vec3(0, 2, 0), Vec3(3, 2, -3),
+                                          scales(0.6, 1.0, 0.8, 0.3),
+                                          [](int k) { return Vec3(1, 1.2, -0.1 * k); });
+  request.firstPlan = false;
+  request.playedVelocity = Vec3(1.0, 0.2, -0.5);
+  request.continuity = Continuity::C1;
+  const double h = request.horizon();
+  for (size_t j = 0; j < set.size(); ++j) {
+    const WorldTrack c1 = WorldTrack::fromRequest(request, j);
+    const WorldTrack sampled(set[j], request.transform, h);
+    EXPECT_LT((c1.velocity(0.0) - request.playedVelocity).norm(), 1e-12) << j;
+    const double du = 1e-7;
+    const Vec3 numeric = (c1.position(du) - c1.position(0.0)) / (du * h);
+    EXPECT_LT((numeric - request.playedVelocity).norm(), 1e-5) << j;
+    // End points and the end tangent are the sampled track's.
+    EXPECT_LT((c1.position(0.0) - Vec3(0, 2, 0)).norm(), 1e-12);
+    EXPECT_LT((c1.position(1.0) - Vec3(3, 2, -3)).norm(), 1e-12);
+    EXPECT_LT((c1.velocity(1.0) - sampled.velocity(1.0)).norm(), 1e-12);
+  }
+
+  // The transition cost is then 0 for every track, while the penalty mode charges it.
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult c1 = evaluateOk(evaluator, EmptySnapshot(), request);
+  request.continuity = Continuity::Penalty;
+  const EvaluationResult penalty = evaluateOk(evaluator, EmptySnapshot(), request);
+  double penaltyTransitions = 0;
+  for (size_t j = 0; j < set.size(); ++j) {
+    EXPECT_EQ(c1.costs[j].transition, 0.0);
+    penaltyTransitions += penalty.costs[j].transition;
+    const Vec3 start = WorldTrack(set[j], request.transform, h).velocity(0.0);
+    EXPECT_NEAR(penalty.costs[j].transition, transitionCost(request.playedVelocity, start, 0.2),
+                1e-15);
+  }
+  EXPECT_GT(penaltyTransitions, 1.0);
+
+  // On the first plan there is nothing to continue: tracks keep their own tangents.
+  request.continuity = Continuity::C1;
+  request.firstPlan = true;
+  const WorldTrack first = WorldTrack::fromRequest(request, 0);
+  EXPECT_LT((first.velocity(0.0) - WorldTrack(set[0], request.transform, h).velocity(0.0)).norm(),
+            1e-15);
+}
+
+TEST(CpuTrackEvaluator, StraightTrackPastAFixedTargetCostsItsGeometry) {
+  // Tangent radius 1e-9: every track is the straight segment from (0,0,0) to (0,0,1),
+  // z = h01(u). The target sphere's centre stays at (3, 0, 0): D_k = (3, 0, -z_k),
+  // so |D_k| = sqrt(9 + z_k^2) and the view turns by atan(z_k / 3) - atan(z_{k-1} / 3).
+  const int steps = 25;
+  const TrackSet set = TrackSet::sample(3, 1e-9, 1);
+  EvaluationRequest request = makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 1),
+                                          scales(1, 1, 1, 1),
+                                          [](int) { return Vec3(3, 0, 0); });
+  request.costs.weights = {1, 1, 1, 1, 1, 1};
+  request.costs.distanceMin = 3.05;  // steps with z_k < sqrt(3.05^2 - 9) = 0.5500 are out
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult result = evaluateOk(evaluator, EmptySnapshot(), request);
+  double viewAngle = 0, distanceChange = 0, distanceRange = 0;
+  for (int k = 1; k <= steps; ++k) {
+    const double z0 = HermiteBasis::at(static_cast<double>(k - 1) / steps).h01;
+    const double z1 = HermiteBasis::at(static_cast<double>(k) / steps).h01;
+    const double w = weightDt(request, k);
+    viewAngle += (std::atan(z1 / 3) - std::atan(z0 / 3)) / M_PI * w;
+    const double change = std::sqrt(9 + z1 * z1) - std::sqrt(9 + z0 * z0);
+    distanceChange += (1 - std::exp(-change * change / 4e-3)) * w;
+    distanceRange += (std::sqrt(9 + z1 * z1) < 3.05 ? 1.0 : 0.0) * w;
+  }
+  for (const CostBreakdown& c : result.costs) {
+    EXPECT_NEAR(c.viewAngle, viewAngle, 1e-8);
+    EXPECT_NEAR(c.distanceChange, distanceChange, 1e-8);
+    EXPECT_NEAR(c.distanceRange, distanceRange, 1e-12);
+    EXPECT_EQ(c.occlusion, 0.0);
+    EXPECT_EQ(c.transition, 0.0);  // first plan
+    EXPECT_NEAR(c.total, viewAngle + distanceChange + distanceRange, 1e-8);
+  }
+  EXPECT_GT(distanceRange, 0.1);
+  EXPECT_GT(viewAngle, 0.005);  // atan(1/3)/pi = 0.102 of turn, at weight * dt <= 0.05
+}
+
+TEST(CpuTrackEvaluator, TransitionCostCanChangeTheChoice) {
+  const int steps = 10;
+  const TrackSet set = TrackSet::sample(60, 5.0, 1);
+  EvaluationRequest request = makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 4),
+                                          scales(1, 1, 1, 1),
+                                          [](int k) { return Vec3(3, 1.2, 0.4 * k); });
+  request.costs.weights = {0, 0, 0, 0.04, 0, 1.0};
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult first = evaluateOk(evaluator, EmptySnapshot(), request);
+  const size_t best = first.bestTrack;
+  // The runner-up by the other costs.
+  size_t second = best == 0 ? 1 : 0;
+  for (size_t j = 0; j < set.size(); ++j)
+    if (j != best && first.costs[j].total < first.costs[second].total) second = j;
+  ASSERT_GT(first.costs[second].total, first.costs[best].total);
+
+  // Play the runner-up's start velocity: it pays no transition, the winner pays for
+  // the turn between the two, which outweighs their difference.
+  request.firstPlan = false;
+  request.playedVelocity = WorldTrack(set[second], request.transform, request.horizon()).velocity(0.0);
+  const EvaluationResult next = evaluateOk(evaluator, EmptySnapshot(), request);
+  EXPECT_EQ(next.costs[second].transition, 0.0);
+  ASSERT_GT(next.costs[best].transition, first.costs[second].total - first.costs[best].total);
+  EXPECT_NE(next.bestTrack, best);
+  EXPECT_EQ(next.bestTrack, second);
+  EXPECT_DOUBLE_EQ(next.bestCost(), next.costs[second].total);
+
+  // A played speed under 0.05 m/s has no direction: back to the first choice.
+  request.playedVelocity = request.playedVelocity.normalized() * 0.049;
+  EXPECT_EQ(evaluateOk(evaluator, EmptySnapshot(), request).bestTrack, best);
+}
+
+TEST(CpuTrackEvaluator, TiesGoToTheLowestIndex) {
+  std::vector<CostBreakdown> costs(4);
+  costs[0].total = 3;
+  costs[1].total = 1;
+  costs[2].total = 2;
+  costs[3].total = 1;
+  EXPECT_EQ(lowestCostTrack(costs), 1u);
+  costs[0].total = 1;
+  EXPECT_EQ(lowestCostTrack(costs), 0u);
+
+  // Every weight 0: every track costs 0, the first one wins.
+  const TrackSet set = TrackSet::sample(30, 5.0, 1);
+  EvaluationRequest request = makeRequest(set, 5, Vec3::Zero(), Vec3(0, 0, 2),
+                                          scales(1, 1, 1, 1),
+                                          [](int) { return Vec3(3, 0, 0); });
+  request.costs.weights = {0, 0, 0, 0, 0, 0};
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult result = evaluateOk(evaluator, HashSnapshot(), request);
+  for (const CostBreakdown& c : result.costs) EXPECT_EQ(c.total, 0.0);
+  EXPECT_EQ(result.bestTrack, 0u);
+}
+
+TEST(CpuTrackEvaluator, MatchesAStraightforwardReferenceAndIsDeterministic) {
+  const int steps = 30;
+  const TrackSet set = TrackSet::sample(200, 5.0, 9);
+  EvaluationRequest request = makeRequest(set, steps, Vec3(2, 1, 0), Vec3(-1, 1.5, 4),
+                                          scales(0.8, 0.5, 1.0, 0.25),
+                                          [](int k) { return Vec3(-2 + 0.05 * k, 1.2, 3); });
+  request.firstPlan = false;
+  request.playedVelocity = Vec3(-0.3, 0, 0.9);
+  request.wantVisibilityTexture = true;
+  const int n = request.targetSamples();
+  const HashSnapshot scene;
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult a = evaluateOk(evaluator, scene, request);
+
+  // The same plan scored track by track, the simple way.
+  HalfAxisHistograms histograms = HalfAxisHistograms::zeros(request.histogramResolution);
+  for (size_t j = 0; j < set.size(); ++j) {
+    const WorldTrack track = WorldTrack::fromRequest(request, j);
+    TrackCostAccumulator acc(request.costs, n);
+    acc.start(request.sphereCentres[0] - track.position(0.0));
+    for (int k = 1; k <= steps; ++k) {
+      const Vec3 camera = track.position(static_cast<double>(k) / steps);
+      int occluded = 0, collided = 0;
+      for (int s = 0; s < n; ++s) {
+        RayQuery ray{};
+        const Vec3 target = request.sphereCentres[k] + request.sampleOffsets[s];
+        for (int c = 0; c < 3; ++c) {
+          ray.origin[c] = static_cast<float>(camera[c]);
+          ray.target[c] = static_cast<float>(target[c]);
+        }
+        const RayClass cls = hashedClass(ray);
+        occluded += cls == RayClass::Occluded;
+        collided += cls == RayClass::Collided;
+      }
+      ASSERT_EQ(a.visibilityTexture.occluded[a.visibilityTexture.index(j, k)], occluded);
+      ASSERT_EQ(a.visibilityTexture.collided[a.visibilityTexture.index(j, k)], collided);
+      const Vec3 canonical = set[j].position(static_cast<double>(k) / steps);
+      for (int bin : {HalfAxisHistograms::xBinIndex(canonical, request.halfAxisExtents, 8),
+                      HalfAxisHistograms::yBinIndex(canonical, request.halfAxisExtents, 8)})
+        if (bin >= 0) {
+          histograms.fail[bin] += occluded + collided;
+          histograms.success[bin] += n - occluded - collided;
+        }
+      acc.addStep(request.sphereCentres[k] - camera, occluded, collided, weightDt(request, k));
+    }
+    const double transition = transitionCost(
+        request.playedVelocity, WorldTrack(set[j], request.transform, request.horizon()).velocity(0.0),
+        request.costs.weights.transition);
+    const CostBreakdown expected = acc.finish(transition);
+    EXPECT_NEAR(a.costs[j].total, expected.total, 1e-12) << j;
+    EXPECT_NEAR(a.costs[j].occlusion, expected.occlusion, 1e-12);
+    EXPECT_NEAR(a.costs[j].collision, expected.collision, 1e-12);
+    EXPECT_NEAR(a.costs[j].viewAngle, expected.viewAngle, 1e-12);
+    EXPECT_NEAR(a.costs[j].distanceChange, expected.distanceChange, 1e-12);
+    EXPECT_NEAR(a.costs[j].distanceRange, expected.distanceRange, 1e-12);
+    EXPECT_NEAR(a.costs[j].transition, expected.transition, 1e-15);
+  }
+  EXPECT_EQ(a.histograms.fail, histograms.fail);
+  EXPECT_EQ(a.histograms.success, histograms.success);
+  EXPECT_GT(a.occludedRays, a.rayCount / 5);
+  EXPECT_GT(a.collidedRays, a.rayCount / 10);
+
+  // Bit-identical again, and on one thread.
+  auto expectIdentical = [&](const EvaluationResult& b) {
+    ASSERT_EQ(b.costs.size(), a.costs.size());
+    EXPECT_EQ(std::memcmp(b.costs.data(), a.costs.data(), a.costs.size() * sizeof(CostBreakdown)), 0);
+    EXPECT_EQ(b.bestTrack, a.bestTrack);
+    EXPECT_EQ(b.histograms.fail, a.histograms.fail);
+    EXPECT_EQ(b.histograms.success, a.histograms.success);
+    EXPECT_EQ(b.visibilityTexture.occluded, a.visibilityTexture.occluded);
+    EXPECT_EQ(b.visibilityTexture.collided, a.visibilityTexture.collided);
+    EXPECT_EQ(b.occludedRays, a.occludedRays);
+    EXPECT_EQ(b.collidedRays, a.collidedRays);
+  };
+  expectIdentical(evaluateOk(evaluator, scene, request));
+  tbb::task_arena single(1);
+  single.execute([&] {
+    CpuTrackEvaluator fresh;
+    expectIdentical(evaluateOk(fresh, scene, request));
+  });
+  // The texture is optional; nothing else changes without it.
+  request.wantVisibilityTexture = false;
+  const EvaluationResult plain = evaluateOk(evaluator, scene, request);
+  EXPECT_TRUE(plain.visibilityTexture.occluded.empty());
+  EXPECT_EQ(plain.visibilityTexture.tracks, 0);
+  EXPECT_EQ(std::memcmp(plain.costs.data(), a.costs.data(), a.costs.size() * sizeof(CostBreakdown)), 0);
+}
+
+TEST(CpuTrackEvaluator, ConcurrentPlansOnOneEvaluatorKeepTheirOwnRays) {
+  // Two host threads plan at once with different targets: each worker's ray buffer must
+  // hold the targets of the plan it is scoring, never the other's.
+  const int steps = 20;
+  const TrackSet set = TrackSet::sample(120, 5.0, 1);
+  const EvaluationRequest a = makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 3),
+                                          scales(1, 1, 1, 1), [](int k) { return Vec3(2, 1, 0.1 * k); });
+  const EvaluationRequest b = makeRequest(set, steps, Vec3(1, 0, 0), Vec3(-2, 1, 2),
+                                          scales(0.5, 1, 1, 0.5), [](int k) { return Vec3(-1, 2, -0.1 * k); });
+  const HashSnapshot scene;
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult expectedA = evaluateOk(evaluator, scene, a);
+  const EvaluationResult expectedB = evaluateOk(evaluator, scene, b);
+  std::atomic<int> mismatches{0};
+  auto run = [&](const EvaluationRequest& request, const EvaluationResult& expected) {
+    for (int i = 0; i < 8; ++i) {
+      Result<EvaluationResult> r = evaluator.evaluate(scene, request);
+      if (!r.isOk() || std::memcmp(r.value().costs.data(), expected.costs.data(),
+                                   expected.costs.size() * sizeof(CostBreakdown)) != 0 ||
+          r.value().histograms.fail != expected.histograms.fail)
+        ++mismatches;
+    }
+  };
+  std::thread first(run, std::cref(a), std::cref(expectedA));
+  std::thread second(run, std::cref(b), std::cref(expectedB));
+  first.join();
+  second.join();
+  EXPECT_EQ(mismatches.load(), 0);
+  EXPECT_EQ(evaluator.preparationCount(), 1u);
+}
+
+TEST(CpuTrackEvaluator, PreparesEachTrackSetOnce) {
+  const TrackSet set = TrackSet::sample(20, 5.0, 1);
+  auto request = [](const TrackSet& s, int steps) {
+    return makeRequest(s, steps, Vec3::Zero(), Vec3(0, 0, 3), scales(1, 1, 1, 1),
+                       [](int) { return Vec3(2, 1, 1); });
+  };
+  CpuTrackEvaluator evaluator;
+  const EmptySnapshot scene;
+  evaluateOk(evaluator, scene, request(set, 10));
+  EvaluationRequest moved = request(set, 10);
+  moved.transform = AnimationTransform::build(Vec3(1, 1, 1), Vec3(4, 0, 2), Vec3(1, 0, 0), 1.0,
+                                              scales(0.5, 0.5, 0.5, 0.5));
+  evaluateOk(evaluator, scene, moved);  // a new transform reuses the preparation
+  const TrackSet copy = set;             // the same content is the same set
+  evaluateOk(evaluator, scene, request(copy, 10));
+  EXPECT_EQ(evaluator.preparationCount(), 1u);
+  evaluateOk(evaluator, scene, request(set, 12));
+  EXPECT_EQ(evaluator.preparationCount(), 2u);
+  const TrackSet other = TrackSet::sample(20, 5.0, 2);
+  evaluateOk(evaluator, scene, request(other, 12));
+  EXPECT_EQ(evaluator.preparationCount(), 3u);
+}
+
+TEST(CpuTrackEvaluator, RefusesRequestsNoBackendCanEvaluate) {
+  const TrackSet set = TrackSet::sample(5, 5.0, 1);
+  const EvaluationRequest good = makeRequest(set, 4, Vec3::Zero(), Vec3(0, 0, 1),
+                                             scales(1, 1, 1, 1), [](int) { return Vec3(3, 0, 0); });
+  CpuTrackEvaluator evaluator;
+  const EmptySnapshot scene;
+  ASSERT_TRUE(evaluator.evaluate(scene, good).isOk());
+  auto expectRefused = [&](const EvaluationRequest& r, const char* field) {
+    const Result<EvaluationResult> result = evaluator.evaluate(scene, r);
+    ASSERT_FALSE(result.isOk()) << field;
+    EXPECT_EQ(result.status().code(), StatusCode::InvalidArgument);
+    EXPECT_NE(result.status().message().find(field), std::string::npos)
+        << result.status().message();
+  };
+  EvaluationRequest r = good;
+  r.tracks = nullptr;
+  expectRefused(r, "tracks");
+  const TrackSet empty;
+  r = good;
+  r.tracks = &empty;
+  expectRefused(r, "tracks");
+  r = good;
+  r.sphereCentres.pop_back();
+  expectRefused(r, "sphereCentres");
+  r = good;
+  r.sphereCentres[2].x() = std::nan("");
+  expectRefused(r, "sphereCentres");
+  r = good;
+  r.sampleOffsets.assign(256, Vec3(0, 0.4, 0));
+  expectRefused(r, "sampleOffsets");
+  r = good;
+  r.sampleOffsets.clear();
+  expectRefused(r, "sampleOffsets");
+  r = good;
+  r.histogramResolution = 0;
+  expectRefused(r, "histogramResolution");
+  r = good;
+  r.histogramResolution = 65;
+  expectRefused(r, "histogramResolution");
+  r = good;
+  r.dt = 0;
+  expectRefused(r, "dt");
+  r = good;
+  r.firstPlan = false;
+  r.playedVelocity = Vec3(INFINITY, 0, 0);
+  expectRefused(r, "playedVelocity");
+  r = good;
+  r.costs.decaySigma = 0;
+  expectRefused(r, "decaySigma");
+  r = good;
+  r.costs.weights.occlusion = -1;
+  expectRefused(r, "weights");
+  r = good;
+  r.halfAxisExtents.minusY = -1;
+  expectRefused(r, "halfAxisExtents");
+}
+
+TEST(EvaluationRequest, FromConfigTakesEveryScoringSetting) {
+  PlannerConfig config;
+  config.steps = 40;
+  config.horizonS = 4.0;
+  config.targetSamples = 12;
+  config.targetRadius = 0.5;
+  config.rayEpsilon = 3e-4;
+  config.continuity = Continuity::C1;
+  config.adaptiveScale.resolution = 16;
+  config.weights.collision = 0.7;
+  const EvaluationRequest r = EvaluationRequest::fromConfig(config);
+  EXPECT_EQ(r.steps, 40);
+  EXPECT_DOUBLE_EQ(r.dt, 0.1);
+  EXPECT_DOUBLE_EQ(r.horizon(), 4.0);
+  ASSERT_EQ(r.targetSamples(), 12);
+  for (const Vec3& s : r.sampleOffsets) EXPECT_NEAR(s.norm(), 0.5, 1e-12);
+  EXPECT_EQ(r.rayEpsilon, 3e-4f);
+  EXPECT_EQ(r.continuity, Continuity::C1);
+  EXPECT_EQ(r.histogramResolution, 16);
+  EXPECT_DOUBLE_EQ(r.costs.weights.collision, 0.7);
+  EXPECT_DOUBLE_EQ(r.costs.decaySigma, 1.0);
+  EXPECT_TRUE(r.firstPlan);
+}
+
+}  // namespace
+}  // namespace cinetrack
