@@ -18,3 +18,5 @@ add_test(NAME client.exported_symbols
 
 set_tests_properties(client.c_scene_host client.c_tracker_host client.exported_symbols PROPERTIES LABELS client)
 include(${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/bindings.cmake)
