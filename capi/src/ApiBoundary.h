@@ -2,7 +2,9 @@
 // What every ct_* function does at the border: keep the thread's last error, turn a core
 // Status into a ct_status, and make sure no exception ever reaches the host.
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <exception>
 #include <new>
@@ -44,5 +46,49 @@ inline ct_status requireStructSize(uint32_t given, size_t minimum, const char* n
   return fail(CT_ERROR_INVALID_ARGUMENT, std::string(name) + ".struct_size: " + std::to_string(given) +
                                              " is smaller than the minimum " + std::to_string(minimum));
 }
+
+// Structs of the ABI grow by appending fields. A caller built against an older header
+// passes a smaller struct_size: read what it has (the rest keeps the zero defaults), write
+// back only what it has room for. firstVersionSize is the struct's size in 0.1.0, the
+// smallest any caller can pass.
+template <typename T>
+ct_status readVersioned(const T* in, size_t firstVersionSize, const char* name, T& out) {
+  if (ct_status s = requireNotNull(in, name); s != CT_OK) return s;
+  if (ct_status s = requireStructSize(in->struct_size, firstVersionSize, name); s != CT_OK) return s;
+  std::memset(&out, 0, sizeof out);
+  std::memcpy(&out, in, std::min<size_t>(in->struct_size, sizeof(T)));
+  out.struct_size = sizeof(T);
+  return CT_OK;
+}
+
+template <typename T>
+ct_status checkOutput(const T* out, size_t firstVersionSize, const char* name) {
+  if (ct_status s = requireNotNull(out, name); s != CT_OK) return s;
+  return requireStructSize(out->struct_size, firstVersionSize, name);
+}
+
+template <typename T>
+void writeVersioned(const T& value, T* out) {
+  const uint32_t callerSize = out->struct_size;
+  std::memcpy(out, &value, std::min<size_t>(callerSize, sizeof(T)));
+  out->struct_size = callerSize;
+}
+
+// Enum arguments arrive from C as any 32-bit value; reading one outside the enum's
+// values through the enum type is undefined in C++, so they are inspected as integers.
+template <typename Enum>
+int32_t enumValue(Enum value) {
+  static_assert(sizeof(Enum) == sizeof(int32_t), "ABI enums are 32-bit");
+  int32_t raw;
+  std::memcpy(&raw, &value, sizeof raw);
+  return raw;
+}
+
+// Sizes of the structs in the first version of the ABI (0.1.0).
+constexpr size_t kContextDescSizeV0_1 = 32;
+constexpr size_t kTargetStateSizeV0_1 = 88;
+constexpr size_t kCameraPoseSizeV0_1 = 96;
+constexpr size_t kTrackerStatsSizeV0_1 = 208;
+constexpr size_t kPlanInfoSizeV0_1 = 72;
 
 }  // namespace cinetrack::capi

@@ -8,7 +8,7 @@
 
 namespace cinetrack::capi {
 
-Result<BackendChoice> chooseBackend(ct_backend_kind requested) {
+Result<BackendChoice> chooseBackend(int32_t requested) {
   switch (requested) {
     case CT_BACKEND_AUTO:
 #if CINETRACK_HAS_EMBREE
@@ -30,7 +30,7 @@ Result<BackendChoice> chooseBackend(ct_backend_kind requested) {
     default:
       break;
   }
-  return invalidArgument("backend: " + std::to_string(static_cast<int>(requested)) +
+  return invalidArgument("backend: " + std::to_string(requested) +
                          " is not a ct_backend_kind");
 }
 

@@ -17,7 +17,7 @@ struct BackendChoice {
 };
 
 // Resolves AUTO and checks that an explicit choice can run here.
-Result<BackendChoice> chooseBackend(ct_backend_kind requested);
+Result<BackendChoice> chooseBackend(int32_t requested);
 
 Result<std::unique_ptr<RayBackend>> createRayBackend(ct_backend_kind kind, uint32_t workerThreads);
 

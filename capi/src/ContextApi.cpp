@@ -7,6 +7,9 @@
 
 using namespace cinetrack::capi;
 
+static_assert(sizeof(ct_context_desc) == kContextDescSizeV0_1 || sizeof(void*) != 8,
+              "ct_context_desc changed size: update the first-version sizes only when appending");
+
 extern "C" {
 
 uint32_t ct_version(void) { return CT_VERSION; }
@@ -30,17 +33,12 @@ ct_status ct_context_create(const ct_context_desc* desc, ct_context* out_context
     if (ct_status s = requireNotNull(out_context, "out_context"); s != CT_OK) return s;
     ct_context_desc d{};
     d.struct_size = sizeof d;
-    if (desc) {
-      // The first field every version has is struct_size; older callers pass a smaller
-      // struct, whose missing tail keeps the defaults.
-      const size_t minimum = offsetof(ct_context_desc, log_user_data) + sizeof(void*);
-      if (ct_status s = requireStructSize(desc->struct_size, minimum, "desc"); s != CT_OK) return s;
-      std::memcpy(&d, desc, sizeof d);
-    }
-    if (d.worker_threads > 1024)
-      return fail(CT_ERROR_INVALID_ARGUMENT,
-                  "desc.worker_threads: " + std::to_string(d.worker_threads) + " is above the maximum 1024");
-    auto choice = chooseBackend(static_cast<ct_backend_kind>(d.backend));
+    if (desc)
+      if (ct_status s = readVersioned(desc, kContextDescSizeV0_1, "desc", d); s != CT_OK) return s;
+    if (d.worker_threads > CT_MAX_WORKER_THREADS)
+      return fail(CT_ERROR_INVALID_ARGUMENT, "desc.worker_threads: " + std::to_string(d.worker_threads) +
+                                                 " is above the maximum " + std::to_string(CT_MAX_WORKER_THREADS));
+    auto choice = chooseBackend(d.backend);
     if (!choice) return fromStatus(choice.status());
 
     auto context = std::make_unique<ct_context_t>();

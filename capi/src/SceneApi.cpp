@@ -110,9 +110,10 @@ ct_status ct_scene_classify_rays(ct_scene scene, const float* origins, const flo
       for (int a = 0; a < 3; ++a) {
         const float o = origins[3 * i + a];
         const float t = targets[3 * i + a];
-        if (!std::isfinite(o) || !std::isfinite(t))
-          return fail(CT_ERROR_INVALID_ARGUMENT, std::string(std::isfinite(o) ? "targets" : "origins") +
-                                                     ": ray " + std::to_string(i) + " has a NaN or infinite coordinate");
+        if (!std::isfinite(o) || !std::isfinite(t) || !withinWorldBounds(o) || !withinWorldBounds(t))
+          return fail(CT_ERROR_INVALID_ARGUMENT,
+                      std::string(std::isfinite(o) && withinWorldBounds(o) ? "targets" : "origins") + ": ray " +
+                          std::to_string(i) + " has a NaN, infinite or out-of-bound (1e7 m) coordinate");
         rays[i].origin[a] = o;
         rays[i].target[a] = t;
       }

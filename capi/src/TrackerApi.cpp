@@ -10,6 +10,10 @@
 using namespace cinetrack;
 using namespace cinetrack::capi;
 
+static_assert(sizeof(ct_target_state) == kTargetStateSizeV0_1 && sizeof(ct_camera_pose) == kCameraPoseSizeV0_1 &&
+                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 && sizeof(ct_plan_info) == kPlanInfoSizeV0_1,
+              "an ABI struct changed size: append fields and keep the first-version sizes");
+
 namespace {
 
 Vec3 vec3(const double v[3]) { return {v[0], v[1], v[2]}; }
@@ -20,14 +24,14 @@ void store(const Vec3& v, double out[3]) {
 }
 
 // Reads a ct_target_state of any size from struct_size's first version on.
-ct_status readTarget(const ct_target_state* in, TargetState& out) {
-  if (ct_status s = requireNotNull(in, "target"); s != CT_OK) return s;
-  if (ct_status s = requireStructSize(in->struct_size, sizeof(ct_target_state), "target"); s != CT_OK) return s;
-  out.position = vec3(in->position);
-  out.velocity = vec3(in->velocity);
-  out.desiredVelocity = vec3(in->desired_velocity);
-  out.yawRate = in->yaw_rate;
-  out.behavior = in->behavior;
+ct_status readTarget(const ct_target_state* given, TargetState& out) {
+  ct_target_state in;
+  if (ct_status s = readVersioned(given, kTargetStateSizeV0_1, "target", in); s != CT_OK) return s;
+  out.position = vec3(in.position);
+  out.velocity = vec3(in.velocity);
+  out.desiredVelocity = vec3(in.desired_velocity);
+  out.yawRate = in.yaw_rate;
+  out.behavior = in.behavior;
   return CT_OK;
 }
 
@@ -95,20 +99,21 @@ ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_target_state
                             ct_camera_pose* out_pose) {
   return guarded("ct_tracker_update", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
-    if (ct_status s = requireNotNull(out_pose, "out_pose"); s != CT_OK) return s;
-    if (ct_status s = requireStructSize(out_pose->struct_size, sizeof(ct_camera_pose), "out_pose"); s != CT_OK)
-      return s;
+    if (ct_status s = checkOutput(out_pose, kCameraPoseSizeV0_1, "out_pose"); s != CT_OK) return s;
     TargetState state;
     if (ct_status s = readTarget(target, state); s != CT_OK) return s;
     CameraPose pose;
     if (ct_status s = fromStatus(tracker->tracker->update(dt, state, pose)); s != CT_OK) return s;
-    store(pose.position, out_pose->position);
-    out_pose->orientation[0] = pose.orientation.x();
-    out_pose->orientation[1] = pose.orientation.y();
-    out_pose->orientation[2] = pose.orientation.z();
-    out_pose->orientation[3] = pose.orientation.w();
-    store(pose.lookAt, out_pose->look_at);
-    out_pose->visibility = pose.visibility;
+    ct_camera_pose o;
+    std::memset(&o, 0, sizeof o);
+    store(pose.position, o.position);
+    o.orientation[0] = pose.orientation.x();
+    o.orientation[1] = pose.orientation.y();
+    o.orientation[2] = pose.orientation.z();
+    o.orientation[3] = pose.orientation.w();
+    store(pose.lookAt, o.look_at);
+    o.visibility = pose.visibility;
+    writeVersioned(o, out_pose);
     return CT_OK;
   });
 }
@@ -121,7 +126,12 @@ ct_status ct_tracker_set_prediction(ct_tracker tracker, const double* positions,
       return fail(CT_ERROR_INVALID_ARGUMENT, "count: " + std::to_string(count) + " is not in 1.." +
                                                  std::to_string(CT_MAX_PREDICTION_POINTS));
     std::vector<Vec3> path(count);
-    for (uint32_t i = 0; i < count; ++i) path[i] = vec3(positions + 3 * i);
+    for (uint32_t i = 0; i < count; ++i) {
+      path[i] = vec3(positions + 3 * i);
+      if (path[i].allFinite() && !withinWorldBounds(path[i]))
+        return fail(CT_ERROR_INVALID_ARGUMENT,
+                    "positions: point " + std::to_string(i) + " is beyond the bound of 1e7 m");
+    }
     return fromStatus(tracker->tracker->setHostPrediction(path.data(), path.size(), step_s));
   });
 }
@@ -129,7 +139,7 @@ ct_status ct_tracker_set_prediction(ct_tracker tracker, const double* positions,
 ct_status ct_tracker_set_predictor(ct_tracker tracker, ct_predictor_kind predictor) {
   return guarded("ct_tracker_set_predictor", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
-    switch (predictor) {
+    switch (enumValue(predictor)) {
       case CT_PREDICTOR_BULLET: return fromStatus(tracker->tracker->setPredictor(PredictorKind::Bullet));
       case CT_PREDICTOR_HOST: return fromStatus(tracker->tracker->setPredictor(PredictorKind::Host));
       case CT_PREDICTOR_CONSTANT_VELOCITY:
@@ -137,20 +147,17 @@ ct_status ct_tracker_set_predictor(ct_tracker tracker, ct_predictor_kind predict
       default: break;
     }
     return fail(CT_ERROR_INVALID_ARGUMENT,
-                "predictor: " + std::to_string(static_cast<int>(predictor)) + " is not a ct_predictor_kind");
+                "predictor: " + std::to_string(enumValue(predictor)) + " is not a ct_predictor_kind");
   });
 }
 
 ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats) {
   return guarded("ct_tracker_get_stats", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
-    if (ct_status s = requireNotNull(out_stats, "out_stats"); s != CT_OK) return s;
-    if (ct_status s = requireStructSize(out_stats->struct_size, sizeof(ct_tracker_stats), "out_stats"); s != CT_OK)
-      return s;
+    if (ct_status s = checkOutput(out_stats, kTrackerStatsSizeV0_1, "out_stats"); s != CT_OK) return s;
     const TrackerStats st = tracker->tracker->stats();
     ct_tracker_stats o;
     std::memset(&o, 0, sizeof o);
-    o.struct_size = out_stats->struct_size;
     o.backend = tracker->scene->context->backend;
     o.plans = st.plans;
     o.dropped_plans = st.droppedPlans;
@@ -175,7 +182,7 @@ ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats) 
     o.predictor = toC(tracker->tracker->predictorKind());
     o.plan_in_flight = st.planInFlight ? 1u : 0u;
     o.predictor_fallback = st.predictorFallback ? 1u : 0u;
-    *out_stats = o;
+    writeVersioned(o, out_stats);
     return CT_OK;
   });
 }
@@ -184,13 +191,10 @@ ct_status ct_tracker_get_plan(ct_tracker tracker, ct_plan_info* out_plan, double
                               uint32_t capacity) {
   return guarded("ct_tracker_get_plan", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
-    if (ct_status s = requireNotNull(out_plan, "out_plan"); s != CT_OK) return s;
-    if (ct_status s = requireStructSize(out_plan->struct_size, sizeof(ct_plan_info), "out_plan"); s != CT_OK)
-      return s;
+    if (ct_status s = checkOutput(out_plan, kPlanInfoSizeV0_1, "out_plan"); s != CT_OK) return s;
     if (capacity > 0 && !positions_out) return fail(CT_ERROR_INVALID_ARGUMENT, "positions_out: NULL with capacity > 0");
     ct_plan_info o;
     std::memset(&o, 0, sizeof o);
-    o.struct_size = out_plan->struct_size;
     o.goal_viewpoint = -1;
     const auto plan = tracker->tracker->currentPlan();
     if (plan) {
@@ -207,7 +211,7 @@ ct_status ct_tracker_get_plan(ct_tracker tracker, ct_plan_info* out_plan, double
       for (uint32_t k = 0; k < n; ++k)
         store(plan->track.position(static_cast<double>(k) / steps), positions_out + 3 * k);
     }
-    *out_plan = o;
+    writeVersioned(o, out_plan);
     return CT_OK;
   });
 }

@@ -3,6 +3,8 @@
 // times in double (worlds can be large), 4x4 column-major transforms (Eigen's default).
 // Ray batches handed to backends are float, as the acceleration structures are.
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -15,6 +17,14 @@ using Mat4 = Eigen::Matrix4d;
 using Quat = Eigen::Quaterniond;
 
 inline const Vec3 kWorldUp{0.0, 1.0, 0.0};
+
+// The largest coordinate (and transform element) accepted anywhere, in metres: rays and
+// acceleration structures are float, whose step at 1e7 is already a metre, and values
+// beyond float's range would turn into infinities.
+constexpr double kMaxCoordinateMagnitude = 1e7;
+
+inline bool withinWorldBounds(double v) { return std::abs(v) <= kMaxCoordinateMagnitude; }
+inline bool withinWorldBounds(const Eigen::Vector3d& v) { return v.cwiseAbs().maxCoeff() <= kMaxCoordinateMagnitude; }
 
 // Builds a column-major 4x4 matrix from 16 numbers in column-major order, the layout of
 // the C ABI and of OpenGL.

@@ -13,6 +13,12 @@ bool allFinite(const float* v, uint64_t n) {
   return true;
 }
 
+bool allWithinBounds(const float* v, uint64_t n) {
+  for (uint64_t i = 0; i < n; ++i)
+    if (!withinWorldBounds(v[i])) return false;
+  return true;
+}
+
 }  // namespace
 
 Scene::Scene(std::unique_ptr<RayBackend> backend) : backend_(std::move(backend)) {
@@ -23,15 +29,23 @@ Scene::Scene(std::unique_ptr<RayBackend> backend) : backend_(std::move(backend))
 }
 
 Status Scene::checkTransform(const Mat4& t) const {
-  for (int i = 0; i < 16; ++i)
+  for (int i = 0; i < 16; ++i) {
     if (!std::isfinite(t.data()[i]))
-      return invalidArgument("transform: element " + std::to_string(i) + " is not finite");
+      return invalidArgument("transform16: element " + std::to_string(i) + " is not finite");
+    if (!withinWorldBounds(t.data()[i]))
+      return invalidArgument("transform16: element " + std::to_string(i) + " is beyond the bound of 1e7");
+  }
   if (t(3, 0) != 0.0 || t(3, 1) != 0.0 || t(3, 2) != 0.0 || t(3, 3) != 1.0)
-    return invalidArgument("transform: last row must be (0, 0, 0, 1) (affine, column-major)");
-  const double det = t.topLeftCorner<3, 3>().determinant();
-  const double scale = t.topLeftCorner<3, 3>().cwiseAbs().maxCoeff();
-  if (!(std::abs(det) > 1e-12 * scale * scale * scale) || scale == 0.0)
-    return invalidArgument("transform: the 3x3 part is singular");
+    return invalidArgument("transform16: last row must be (0, 0, 0, 1) (affine, column-major)");
+  // Singular means the columns (nearly) span less than a volume; measured on unit
+  // columns so that a large but invertible scale such as diag(1e6, 1, 1) is accepted.
+  Mat3 unit = t.topLeftCorner<3, 3>();
+  for (int c = 0; c < 3; ++c) {
+    const double n = unit.col(c).norm();
+    if (!(n > 0)) return invalidArgument("transform16: the 3x3 part is singular (a zero column)");
+    unit.col(c) /= n;
+  }
+  if (!(std::abs(unit.determinant()) > 1e-9)) return invalidArgument("transform16: the 3x3 part is singular");
   return Status::ok();
 }
 
@@ -49,6 +63,8 @@ Result<MeshId> Scene::addMesh(const float* positions, uint64_t vertexCount,
                            " is above the maximum " + std::to_string(kMaxMeshTriangles));
   if (!allFinite(positions, vertexCount * 3))
     return invalidArgument("xyz: a coordinate is NaN or infinite");
+  if (!allWithinBounds(positions, vertexCount * 3))
+    return invalidArgument("xyz: a coordinate is beyond the bound of 1e7 m");
   for (uint64_t i = 0; i < triangleCount * 3; ++i)
     if (indices[i] >= vertexCount)
       return invalidArgument("indices: index " + std::to_string(i) + " is " +

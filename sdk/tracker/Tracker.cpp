@@ -21,11 +21,17 @@ struct Tracker::PlanJob {
 
 namespace {
 
+Status checkVector(const Vec3& v, const char* name, const char* unit) {
+  if (!v.allFinite()) return invalidArgument(std::string(name) + ": NaN or infinite");
+  if (!withinWorldBounds(v))
+    return invalidArgument(std::string(name) + ": beyond the bound of 1e7 " + unit);
+  return Status::ok();
+}
+
 Status checkTarget(const TargetState& t) {
-  if (!t.position.allFinite()) return invalidArgument("target_state.position: NaN or infinite");
-  if (!t.velocity.allFinite()) return invalidArgument("target_state.velocity: NaN or infinite");
-  if (!t.desiredVelocity.allFinite())
-    return invalidArgument("target_state.desired_velocity: NaN or infinite");
+  if (Status s = checkVector(t.position, "target_state.position", "m"); !s) return s;
+  if (Status s = checkVector(t.velocity, "target_state.velocity", "m/s"); !s) return s;
+  if (Status s = checkVector(t.desiredVelocity, "target_state.desired_velocity", "m/s"); !s) return s;
   if (!std::isfinite(t.yawRate)) return invalidArgument("target_state.yaw_rate: NaN or infinite");
   return Status::ok();
 }
@@ -113,8 +119,8 @@ Status Tracker::setViewpoints(std::vector<Viewpoint> viewpoints) {
 
 Status Tracker::reset(const TargetState& target, const Vec3* cameraPosition) {
   if (Status s = checkTarget(target); !s) return s;
-  if (cameraPosition && !cameraPosition->allFinite())
-    return invalidArgument("camera_position: NaN or infinite");
+  if (cameraPosition && (!cameraPosition->allFinite() || !withinWorldBounds(*cameraPosition)))
+    return invalidArgument("camera_position: NaN, infinite or beyond the bound of 1e7 m");
 
   const Vec3 heading = currentHeading(target, lastHeading_);
   Vec3 camera;

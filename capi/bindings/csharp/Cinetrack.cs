@@ -82,6 +82,8 @@ namespace Cinetrack
         public const uint MaxMeshVertices = 1u << 26;
         public const uint MaxMeshTriangles = 1u << 26;
         public const uint MaxRaysPerCall = 1u << 26;
+        public const double MaxCoordinate = 1e7;
+        public const uint MaxWorkerThreads = 1024;
         public const uint MaxViewpoints = 64;
         public const uint MaxPredictionPoints = 1u << 20;
 

@@ -3,6 +3,8 @@
  *
  * Conventions (see docs/API.md for the long form):
  *   - Right-handed, +Y up, metres, seconds. 4x4 matrices are column-major, 16 doubles.
+ *   - Coordinates, transform elements and velocities are bounded by CT_MAX_COORDINATE
+ *     (1e7): rays are traced in float, whose step there is already a metre.
  *   - Every function returns a ct_status: CT_OK (0) or a negative error. After an error,
  *     ct_last_error_message() gives a human-readable reason naming the argument, kept
  *     per thread. A call that fails leaves its handle exactly as it was.
@@ -85,6 +87,8 @@ typedef enum ct_ray_class {
 #define CT_MAX_MESH_VERTICES (1u << 26)
 #define CT_MAX_MESH_TRIANGLES (1u << 26)
 #define CT_MAX_RAYS_PER_CALL (1u << 26)
+#define CT_MAX_COORDINATE 1e7
+#define CT_MAX_WORKER_THREADS 1024u
 
 typedef enum ct_predictor_kind {
   CT_PREDICTOR_BULLET = 0,            /* a capsule simulated in a physics mirror of the scene */
@@ -198,7 +202,8 @@ CT_API const char* ct_status_name(ct_status status);
 /* Creates a context: the backend and worker threads shared by its scenes and trackers.
  *   desc        may be NULL for all defaults (AUTO, all cores, no log).
  *   out_context receives the handle; must not be NULL. Unchanged on error.
- * Errors: INVALID_ARGUMENT (NULL out_context, struct_size too small, unknown backend),
+ * Errors: INVALID_ARGUMENT (NULL out_context, struct_size too small, unknown backend,
+ *         worker_threads above CT_MAX_WORKER_THREADS),
  *         BACKEND_UNAVAILABLE (the backend asked for is not built in or cannot run here).
  * AUTO picks Vulkan only for a hardware GPU with ray-tracing pipelines, never a CPU
  * implementation of Vulkan, else Embree, and logs which it chose at CT_LOG_INFO. */
@@ -207,8 +212,9 @@ CT_API ct_status ct_context_create(const ct_context_desc* desc, ct_context* out_
 /* The backend the context runs on (never AUTO). */
 CT_API ct_status ct_context_backend(ct_context context, ct_backend_kind* out_kind);
 
-/* Destroys the context. Scenes still alive are reported through the log callback and
- * keep working until they are destroyed themselves. NULL is a no-op. */
+/* Destroys the context. Scenes still alive (and so the trackers that hold them) are
+ * reported through the log callback and keep working until they are destroyed
+ * themselves. NULL is a no-op. */
 CT_API void ct_context_destroy(ct_context context);
 
 /* ---- Scene ------------------------------------------------------------------------ */
