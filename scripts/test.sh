@@ -45,7 +45,8 @@ if [ $sanitizers = 1 ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   export LSAN_OPTIONS=suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0
-  # Client hosts (Python, C#) load the library into runtimes that do not mix with ASan;
-  # they run against the release build only.
-  ctest --test-dir build/asan "${ctest_args[@]}" -LE client
+  # Every C and C++ test runs here, the C hosts of the ABI included. The Python and C#
+  # hosts load the library into runtimes that do not mix with ASan, and the install test
+  # builds an uninstrumented host against it: those run against the release build only.
+  ctest --test-dir build/asan "${ctest_args[@]}" -E '^client\.(python|csharp|install)'
 fi

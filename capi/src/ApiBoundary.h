@@ -76,8 +76,9 @@ void writeVersioned(const T& value, T* out) {
 
 // Enum arguments arrive from C as any 32-bit value; reading one outside the enum's
 // values through the enum type is undefined in C++, so they are inspected as integers.
+// Taken by reference: copying the argument would already be such a read.
 template <typename Enum>
-int32_t enumValue(Enum value) {
+int32_t enumValue(const Enum& value) {
   static_assert(sizeof(Enum) == sizeof(int32_t), "ABI enums are 32-bit");
   int32_t raw;
   std::memcpy(&raw, &value, sizeof raw);
