@@ -3,3 +3,29 @@ add_executable(cinetrack_ray_demo demo/ray_demo.c)
 target_link_libraries(cinetrack_ray_demo PRIVATE cinetrack m)
 target_compile_options(cinetrack_ray_demo PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(cinetrack_ray_demo PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+
+# What the sample programs and the evaluation share: the scene loader, primitive meshes,
+# the target driver, the dynamic-scene simulation and an independent point-in-mesh test.
+# Like every sample it reaches the product through the C ABI only (the cinetrack shared
+# library, never cinetrack_sdk); Bullet here is the sample's own, for the dynamic scene.
+find_package(Bullet REQUIRED)
+add_library(cinetrack_samples_common STATIC
+  common/DynamicSimulation.cpp
+  common/FallingBoxSpawner.cpp
+  common/MeshData.cpp
+  common/ObjMesh.cpp
+  common/PointInMesh.cpp
+  common/PrimitiveMeshes.cpp
+  common/SceneGeometry.cpp
+  common/SceneLoader.cpp
+  common/TargetDriver.cpp)
+target_include_directories(cinetrack_samples_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cinetrack_samples_common SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+target_link_libraries(cinetrack_samples_common
+  PUBLIC cinetrack Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json ${BULLET_DYNAMICS_LIBRARY} ${BULLET_COLLISION_LIBRARY}
+          ${BULLET_MATH_LIBRARY})
+# The scene files, for programs and tests that want the shipped ones.
+target_compile_definitions(cinetrack_samples_common PUBLIC
+  CINETRACK_SAMPLE_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+cinetrack_target_defaults(cinetrack_samples_common)

@@ -1,0 +1,359 @@
+#include "samples/common/DynamicSimulation.h"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <new>
+#include <string>
+
+#include "samples/common/FallingBoxSpawner.h"
+#include "samples/common/SampleRandom.h"
+
+namespace ctsamples {
+namespace {
+
+constexpr uint64_t kSlideTag = 0x736C696465ull;  // "slide": the streams of sliding objects
+
+btVector3 toBullet(const Vec3& v) {
+  return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()),
+                   static_cast<btScalar>(v.z()));
+}
+Vec3 fromBullet(const btVector3& v) {
+  return Vec3(v.x(), v.y(), v.z());
+}
+
+btTransform toBullet(const Vec3& position, const Eigen::Matrix3d& rotation) {
+  btMatrix3x3 basis;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) basis[r][c] = static_cast<btScalar>(rotation(r, c));
+  return btTransform(basis, toBullet(position));
+}
+
+}  // namespace
+
+struct DynamicSimulation::World {
+  struct FallingBox {
+    size_t instance;
+    int group;
+    int index;
+    Vec3 size;
+    btRigidBody* body;
+    uint64_t throws;
+    double thrownAt;
+    double lifetime;
+  };
+  struct Slider {
+    size_t instance;
+    const SceneObject* object;
+    Eigen::Matrix3d rotation;
+    btRigidBody* body;
+    btDefaultMotionState* motion;
+    SampleRandom random;
+    double offset;
+    double goal;
+    double speed;
+    double pauseLeft;
+  };
+
+  // Declared in the order Bullet needs them built; ~World takes the bodies out first.
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  std::vector<std::unique_ptr<btTriangleMesh>> triangleMeshes;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btDefaultMotionState>> motionStates;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+
+  DynamicSection dynamic;  // a copy: the simulation outlives no one, but owns its inputs
+  std::vector<SceneObject> objects;
+  std::vector<FallingBox> boxes;
+  std::vector<Slider> sliders;
+  double stepSeconds = 1.0 / 120.0;
+  uint64_t steps = 0;
+  uint64_t throwCount = 0;
+
+  ~World() {
+    for (const auto& body : bodies) world.removeRigidBody(body.get());
+  }
+
+  double time() const { return static_cast<double>(steps) * stepSeconds; }
+
+  btRigidBody* addBody(btCollisionShape* shape, const btTransform& transform, double mass,
+                       bool kinematic, btDefaultMotionState** motionOut = nullptr) {
+    btVector3 inertia(0, 0, 0);
+    if (mass > 0) shape->calculateLocalInertia(static_cast<btScalar>(mass), inertia);
+    btDefaultMotionState* motion = nullptr;
+    if (kinematic) {
+      motionStates.push_back(std::make_unique<btDefaultMotionState>(transform));
+      motion = motionStates.back().get();
+      if (motionOut) *motionOut = motion;
+    }
+    btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(mass), motion, shape,
+                                                  inertia);
+    info.m_startWorldTransform = transform;
+    bodies.push_back(std::make_unique<btRigidBody>(info));
+    btRigidBody* body = bodies.back().get();
+    if (kinematic)
+      body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    // Bullet multiplies the two bodies' friction and restitution; the scenery passes the
+    // boxes' own values through unchanged.
+    if (mass <= 0) {
+      body->setFriction(1);
+      body->setRestitution(1);
+    }
+    // Sleeping boxes woken by a kinematic wall are a classic source of surprises; the
+    // scenes are small enough to keep everything awake.
+    body->setActivationState(DISABLE_DEACTIVATION);
+    world.addRigidBody(body);
+    return body;
+  }
+
+  void addStatic(const SceneGeometry& geometry, size_t i) {
+    const GeometryInstance& instance = geometry.instances[i];
+    const SceneObject& object = objects[static_cast<size_t>(instance.object)];
+    if (object.shape == ShapeKind::Box) {
+      shapes.push_back(std::make_unique<btBoxShape>(toBullet(object.size * 0.5)));
+      addBody(shapes.back().get(),
+              toBullet(object.position, rotationFromDegrees(object.rotationDeg)), 0, false);
+      return;
+    }
+    // Anything else exactly as its triangles, already in world coordinates.
+    triangleMeshes.push_back(std::make_unique<btTriangleMesh>());
+    for (const auto& t : geometry.worldTriangles(i))
+      triangleMeshes.back()->addTriangle(toBullet(t[0]), toBullet(t[1]), toBullet(t[2]));
+    shapes.push_back(std::make_unique<btBvhTriangleMeshShape>(triangleMeshes.back().get(), true));
+    addBody(shapes.back().get(), btTransform::getIdentity(), 0, false);
+  }
+
+  void addSlider(const SceneGeometry& geometry, size_t i) {
+    const GeometryInstance& instance = geometry.instances[i];
+    const SceneObject& object = objects[static_cast<size_t>(instance.object)];
+    if (object.shape == ShapeKind::Box) {
+      shapes.push_back(std::make_unique<btBoxShape>(toBullet(object.size * 0.5)));
+    } else {
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const Vec3& v : geometry.meshes[instance.mesh].data.vertices)
+        hull->addPoint(toBullet(v.cwiseProduct(object.size)), false);
+      hull->recalcLocalAabb();
+      shapes.push_back(std::move(hull));
+    }
+    const Eigen::Matrix3d rotation = rotationFromDegrees(object.rotationDeg);
+    btDefaultMotionState* motion = nullptr;
+    btRigidBody* body =
+        addBody(shapes.back().get(), toBullet(object.position, rotation), 0, true, &motion);
+    // Each sliding object draws from its own stream: adding one changes no other's motion.
+    const SampleRandom random(dynamic.seed,
+                              mixBits(kSlideTag ^ static_cast<uint64_t>(instance.object)));
+    Slider slider{i, &object, rotation, body, motion, random, 0.0, 0.0, 0.0, 0.0};
+    pickNextLeg(slider);
+    sliders.push_back(slider);
+  }
+
+  static void pickNextLeg(Slider& slider) {
+    const SlideMotion& motion = *slider.object->slide;
+    slider.goal = slider.random.uniform(motion.rangeMin, motion.rangeMax);
+    slider.speed = slider.random.uniform(motion.speedMin, motion.speedMax);
+  }
+
+  // Moves the slider's offset on by dt along its random legs and rests.
+  static void advanceSlider(Slider& slider, double dt) {
+    const SlideMotion& motion = *slider.object->slide;
+    double remaining = dt;
+    // Each pass ends a leg or a rest, or uses all the time left; a bound guards against a
+    // degenerate range handing out zero-length legs forever.
+    for (int pass = 0; pass < 64 && remaining > 0; ++pass) {
+      if (slider.pauseLeft > 0) {
+        const double used = std::min(slider.pauseLeft, remaining);
+        slider.pauseLeft -= used;
+        remaining -= used;
+        if (slider.pauseLeft <= 0) pickNextLeg(slider);
+        continue;
+      }
+      const double distance = slider.goal - slider.offset;
+      const double travel = slider.speed * remaining;
+      if (std::abs(distance) <= travel) {
+        slider.offset = slider.goal;
+        remaining -= std::abs(distance) / slider.speed;
+        slider.pauseLeft = slider.random.uniform(0, motion.pauseMaxS);
+        if (slider.pauseLeft <= 0) pickNextLeg(slider);
+      } else {
+        slider.offset += distance > 0 ? travel : -travel;
+        remaining = 0;
+      }
+    }
+  }
+
+  Vec3 sliderPosition(const Slider& slider) const {
+    return slider.object->position + slider.object->slide->axis * slider.offset;
+  }
+
+  void throwBox(FallingBox& box) {
+    const BoxThrow t = fallingBoxThrow(dynamic, box.group, box.index, box.throws);
+    const btTransform transform = toBullet(t.position, t.orientation.toRotationMatrix());
+    box.body->setWorldTransform(transform);
+    box.body->setInterpolationWorldTransform(transform);
+    box.body->setLinearVelocity(toBullet(t.velocity));
+    box.body->setAngularVelocity(toBullet(t.angularVelocity));
+    box.body->setInterpolationLinearVelocity(toBullet(t.velocity));
+    box.body->setInterpolationAngularVelocity(toBullet(t.angularVelocity));
+    box.body->clearForces();
+    // A teleport: contacts from where it was are meaningless.
+    if (box.body->getBroadphaseHandle())
+      world.getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(
+          box.body->getBroadphaseHandle(), &dispatcher);
+    box.thrownAt = time();
+    box.lifetime = t.lifetimeS;
+    ++box.throws;
+    ++throwCount;
+  }
+
+  void addBox(size_t instance, int group, int index) {
+    const FallingBoxes& spec = dynamic.boxes[static_cast<size_t>(group)];
+    const Vec3 size = fallingBoxSize(dynamic, group, index);
+    shapes.push_back(std::make_unique<btBoxShape>(toBullet(size * 0.5)));
+    const double mass = spec.density * size.prod();
+    btRigidBody* body = addBody(shapes.back().get(), btTransform::getIdentity(), mass, false);
+    body->setFriction(static_cast<btScalar>(spec.friction));
+    body->setRestitution(static_cast<btScalar>(spec.restitution));
+    // Fast small boxes must not tunnel through a wall between two steps.
+    body->setCcdMotionThreshold(static_cast<btScalar>(0.5 * size.minCoeff()));
+    body->setCcdSweptSphereRadius(static_cast<btScalar>(0.4 * size.minCoeff()));
+    boxes.push_back(FallingBox{instance, group, index, size, body, 0, 0, 0});
+    throwBox(boxes.back());
+  }
+
+  void step() {
+    for (Slider& slider : sliders) {
+      advanceSlider(slider, stepSeconds);
+      slider.motion->setWorldTransform(toBullet(sliderPosition(slider), slider.rotation));
+    }
+    // maxSubSteps 0: exactly one step of stepSeconds, no interpolation or accumulator.
+    world.stepSimulation(static_cast<btScalar>(stepSeconds), 0);
+    ++steps;
+    for (FallingBox& box : boxes) {
+      const bool expired = time() >= box.thrownAt + box.lifetime;
+      const bool fell = box.body->getWorldTransform().getOrigin().y() < dynamic.killHeight;
+      if (expired || fell) throwBox(box);
+    }
+  }
+
+  Eigen::Matrix4d transformOf(const FallingBox& box) const {
+    const btTransform& t = box.body->getWorldTransform();
+    Eigen::Matrix3d rotation;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) rotation(r, c) = t.getBasis()[r][c];
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.topLeftCorner<3, 3>() = rotation * box.size.asDiagonal();
+    m.topRightCorner<3, 1>() = fromBullet(t.getOrigin());
+    return m;
+  }
+
+  Eigen::Matrix4d transformOf(const Slider& slider) const {
+    return objectTransform(sliderPosition(slider), slider.object->rotationDeg, slider.object->size);
+  }
+};
+
+DynamicSimulation::DynamicSimulation(std::unique_ptr<World> world) : world_(std::move(world)) {}
+DynamicSimulation::~DynamicSimulation() = default;
+
+Result<std::unique_ptr<DynamicSimulation>> DynamicSimulation::create(const LoadedScene& scene) {
+  using Out = Result<std::unique_ptr<DynamicSimulation>>;
+  try {
+    auto world = std::make_unique<World>();
+    world->objects = scene.description.objects;
+    if (scene.description.dynamic) world->dynamic = *scene.description.dynamic;
+    world->stepSeconds = 1.0 / world->dynamic.stepHz;
+    world->world.setGravity(btVector3(0, static_cast<btScalar>(-world->dynamic.gravity), 0));
+    const SceneGeometry& geometry = scene.geometry;
+    // Built in the geometry's order, so the same scene always makes the same world.
+    for (size_t i = 0; i < geometry.instances.size(); ++i) {
+      const GeometryInstance& instance = geometry.instances[i];
+      switch (instance.role) {
+        case InstanceRole::Static:
+          world->addStatic(geometry, i);
+          break;
+        case InstanceRole::Sliding:
+          world->addSlider(geometry, i);
+          break;
+        case InstanceRole::FallingBox:
+          if (!scene.description.dynamic || instance.boxGroup < 0 ||
+              static_cast<size_t>(instance.boxGroup) >= world->dynamic.boxes.size())
+            return Out::failure(scene.description.source + ": falling box '" + instance.name +
+                                "' has no group in the dynamic section");
+          world->addBox(i, instance.boxGroup, instance.boxIndex);
+          break;
+      }
+    }
+    return std::unique_ptr<DynamicSimulation>(new DynamicSimulation(std::move(world)));
+  } catch (const std::bad_alloc&) {
+    return Out::failure(scene.description.source +
+                        ": out of memory building the dynamic simulation");
+  } catch (const std::exception& e) {
+    return Out::failure(scene.description.source + ": " + e.what());
+  }
+}
+
+Status DynamicSimulation::advance(double frameSeconds) {
+  const double stepsExact = frameSeconds / world_->stepSeconds;
+  const double steps = std::round(stepsExact);
+  if (!std::isfinite(stepsExact) || steps < 1 || std::abs(stepsExact - steps) > 1e-6)
+    return Status::failure("DynamicSimulation::advance: " + std::to_string(frameSeconds) +
+                           " s is not a whole number of physics steps of " +
+                           std::to_string(world_->stepSeconds) + " s");
+  if (!hasMotion()) {
+    world_->steps += static_cast<uint64_t>(steps);
+    return Status();
+  }
+  for (uint64_t k = 0; k < static_cast<uint64_t>(steps); ++k) world_->step();
+  return Status();
+}
+
+Status DynamicSimulation::publish(SceneGeometry& geometry, ct_scene ctScene) const {
+  if (!hasMotion()) return Status();
+  for (const Pose& pose : poses()) {
+    geometry.setTransform(pose.instance, pose.transform);
+    const uint32_t id = geometry.instances[pose.instance].ctInstanceId;
+    if (const ct_status s = ct_scene_set_transform(ctScene, id, pose.transform.data()); s != CT_OK)
+      return Status::failure(
+          "ct_scene_set_transform for '" + geometry.instances[pose.instance].name +
+          "' failed: " + ct_status_name(s) + " (" + ct_last_error_message() + ")");
+  }
+  if (const ct_status s = ct_scene_commit(ctScene); s != CT_OK)
+    return Status::failure(std::string("ct_scene_commit failed: ") + ct_status_name(s) + " (" +
+                           ct_last_error_message() + ")");
+  return Status();
+}
+
+double DynamicSimulation::time() const {
+  return world_->time();
+}
+uint64_t DynamicSimulation::physicsSteps() const {
+  return world_->steps;
+}
+double DynamicSimulation::physicsStepSeconds() const {
+  return world_->stepSeconds;
+}
+bool DynamicSimulation::hasMotion() const {
+  return !world_->boxes.empty() || !world_->sliders.empty();
+}
+uint64_t DynamicSimulation::throwCount() const {
+  return world_->throwCount;
+}
+
+std::vector<DynamicSimulation::Pose> DynamicSimulation::poses() const {
+  std::vector<Pose> out;
+  out.reserve(world_->sliders.size() + world_->boxes.size());
+  for (const World::Slider& slider : world_->sliders)
+    out.push_back({slider.instance, world_->transformOf(slider)});
+  for (const World::FallingBox& box : world_->boxes)
+    out.push_back({box.instance, world_->transformOf(box)});
+  std::sort(out.begin(), out.end(),
+            [](const Pose& a, const Pose& b) { return a.instance < b.instance; });
+  return out;
+}
+
+}  // namespace ctsamples
