@@ -1,0 +1,69 @@
+#pragma once
+// The Embree 3 CPU ray backend: the reference the GPU backend is checked against and the
+// fallback where no GPU exists. Design notes live in backends/embree_cpu/README.md.
+//
+// Embree headers stay inside the .cpp (pimpl), so code that includes this header needs
+// only the core.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+#include "sdk/core/Status.h"
+#include "sdk/ray/RayBackend.h"
+
+namespace cinetrack {
+
+// Which Embree query a snapshot's classify() issues. Production always uses Packets16;
+// the others exist so the benchmark can compare against them on the same scene.
+enum class EmbreeTraceMode : uint8_t {
+  Packets16,               // rtcIntersect16, COHERENT, consecutive rays packed into full packets
+  SingleRays,              // rtcIntersect1 per ray
+  OcclusionOnlyPackets16,  // rtcOccluded16: a speed floor only, it reads every hit as Occluded
+};
+
+class EmbreeRayBackend final : public RayBackend {
+ public:
+  // threads: worker count for tracing and BVH builds, 0 = every core. Fails with
+  // BackendUnavailable when Embree cannot create a device (e.g. an unsupported CPU).
+  static Result<std::unique_ptr<EmbreeRayBackend>> create(int threads);
+  ~EmbreeRayBackend() override;
+
+  EmbreeRayBackend(const EmbreeRayBackend&) = delete;
+  EmbreeRayBackend& operator=(const EmbreeRayBackend&) = delete;
+
+  const char* name() const override { return "embree_cpu"; }
+
+  Status addMesh(MeshId id, MeshDataPtr mesh) override;
+  void removeMesh(MeshId id) override;
+  Status addInstance(InstanceId id, MeshId mesh, const Mat4& transform, uint32_t flags) override;
+  void setTransform(InstanceId id, const Mat4& transform) override;
+  void removeInstance(InstanceId id) override;
+  Result<RaySnapshotPtr> commit() override;
+
+  // Applies to snapshots committed from now on; older ones keep their mode.
+  void setTraceMode(EmbreeTraceMode mode);
+  EmbreeTraceMode traceMode() const;
+
+  // The worker count actually used (threads, or the core count for 0).
+  int threadCount() const;
+
+  // How often the baked static scene has been built: moving dynamic instances must not
+  // change it. For tests and benchmarks.
+  uint64_t staticSceneBuildCount() const;
+
+  // Makes Embree allocations fail with RTC_ERROR_OUT_OF_MEMORY once the device holds more
+  // than limitBytes (0 = no limit), so tests can exercise the out-of-memory path.
+  void setMemoryLimitForTesting(size_t limitBytes);
+
+ private:
+  struct Impl;
+  explicit EmbreeRayBackend(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// The factory capi/ uses. threads: 0 = every core. Returns null when Embree cannot create
+// a device; EmbreeRayBackend::create says why.
+std::unique_ptr<RayBackend> createEmbreeRayBackend(int threads);
+
+}  // namespace cinetrack

@@ -1,0 +1,345 @@
+// Scene validates every edit once, for every backend: each bad input is refused with the
+// right StatusCode and a message naming the argument, and leaves the scene exactly as it
+// was (same counts, same pending-edit state, and the next commit traces the same).
+
+#include "sdk/scene/Scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "backends/embree_cpu/EmbreeRayBackend.h"
+#include "tests/support/BruteForceRayBackend.h"
+#include "tests/support/Shapes.h"
+
+namespace cinetrack::test {
+namespace {
+
+constexpr float kEpsilon = 1e-4f;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct BackendKind {
+  std::string name;
+  std::function<std::unique_ptr<RayBackend>()> make;
+};
+// Test names and failure messages show the backend, not the parameter's bytes.
+void PrintTo(const BackendKind& kind, std::ostream* os) {
+  *os << kind.name;
+}
+
+Mat4 translation(const Vec3& t) {
+  Mat4 m = Mat4::Identity();
+  m.topRightCorner<3, 1>() = t;
+  return m;
+}
+
+// Probe rays through and inside both instances of the fixture, and past them.
+std::vector<RayQuery> probeRays() {
+  std::vector<RayQuery> rays;
+  for (double x : {0.3, 4.3, 8.3})
+    for (double z : {-5.0, 0.1})
+      rays.push_back({{float(x), 0.2f, float(z)}, {float(x), 0.2f, 5.0f}});
+  return rays;
+}
+
+struct SceneState {
+  size_t meshes;
+  size_t instances;
+  bool uncommitted;
+  bool operator==(const SceneState& o) const {
+    return meshes == o.meshes && instances == o.instances && uncommitted == o.uncommitted;
+  }
+};
+
+class SceneValidation : public ::testing::TestWithParam<BackendKind> {
+ protected:
+  void SetUp() override {
+    auto backend = GetParam().make();
+    ASSERT_NE(backend, nullptr);
+    scene_ = std::make_unique<Scene>(std::move(backend));
+    box_ = makeBox(Vec3(1, 1, 1));
+    auto mesh = scene_->addMesh(box_.positions.data(), box_.vertexCount(), box_.indices.data(),
+                                box_.triangleCount());
+    ASSERT_TRUE(mesh.isOk()) << mesh.status().message();
+    mesh_ = mesh.value();
+    auto fixed = scene_->addInstance(mesh_, Mat4::Identity(), 0);
+    auto moving = scene_->addInstance(mesh_, translation(Vec3(4, 0, 0)), kInstanceDynamic);
+    ASSERT_TRUE(fixed.isOk() && moving.isOk());
+    fixed_ = fixed.value();
+    moving_ = moving.value();
+    ASSERT_TRUE(scene_->commit().isOk());
+    baseline_ = trace();
+    before_ = state();
+  }
+
+  SceneState state() const {
+    return {scene_->meshCount(), scene_->instanceCount(), scene_->hasUncommittedEdits()};
+  }
+  std::vector<RayClass> trace() const {
+    const auto rays = probeRays();
+    std::vector<RayClass> classes(rays.size());
+    scene_->snapshot()->rays->classify(rays.data(), rays.size(), kEpsilon, classes.data());
+    return classes;
+  }
+
+  // The refused edit changed nothing: counts and pending state as before, and a commit
+  // now publishes a scene that traces exactly like the one before it.
+  void expectUnchanged() {
+    EXPECT_TRUE(state() == before_) << "counts or pending-edit state changed";
+    const uint64_t version = scene_->snapshot()->version;
+    ASSERT_TRUE(scene_->commit().isOk());
+    EXPECT_EQ(scene_->snapshot()->version, version + 1);
+    EXPECT_EQ(trace(), baseline_);
+    const auto& instances = scene_->snapshot()->instances;
+    ASSERT_EQ(instances.size(), 2u);
+    EXPECT_TRUE(instances.at(fixed_).transform == Mat4::Identity());
+    EXPECT_TRUE(instances.at(moving_).transform == translation(Vec3(4, 0, 0)));
+  }
+
+  static void expectRefused(const Status& s, StatusCode code, const std::string& argument) {
+    EXPECT_EQ(s.code(), code) << s.message();
+    // The C ABI names the vertex array xyz, the C++ signature positions: either will do.
+    const bool named = s.message().find(argument) != std::string::npos ||
+                       (argument == "positions" && s.message().find("xyz") != std::string::npos);
+    EXPECT_TRUE(named) << "message \"" << s.message() << "\" does not name " << argument;
+  }
+  template <typename T>
+  static void expectRefused(const Result<T>& r, StatusCode code, const std::string& argument) {
+    ASSERT_FALSE(r.isOk());
+    expectRefused(r.status(), code, argument);
+  }
+
+  Result<MeshId> addBoxWith(const float* positions, uint64_t vertexCount, const uint32_t* indices,
+                            uint64_t triangleCount) {
+    return scene_->addMesh(positions, vertexCount, indices, triangleCount);
+  }
+
+  std::unique_ptr<Scene> scene_;
+  MeshData box_;
+  MeshId mesh_ = kInvalidId;
+  InstanceId fixed_ = kInvalidId, moving_ = kInvalidId;
+  std::vector<RayClass> baseline_;
+  SceneState before_{};
+};
+
+TEST_P(SceneValidation, FixtureTracesAsExpected) {
+  // Through the box, inside it, and past everything, for both instances.
+  const std::vector<RayClass> expected{RayClass::Occluded, RayClass::Collided, RayClass::Occluded,
+                                       RayClass::Collided, RayClass::Visible,  RayClass::Visible};
+  EXPECT_EQ(baseline_, expected);
+}
+
+TEST_P(SceneValidation, AddMeshRefusesNullPointers) {
+  expectRefused(addBoxWith(nullptr, box_.vertexCount(), box_.indices.data(), box_.triangleCount()),
+                StatusCode::InvalidArgument, "positions");
+  expectRefused(
+      addBoxWith(box_.positions.data(), box_.vertexCount(), nullptr, box_.triangleCount()),
+      StatusCode::InvalidArgument, "indices");
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, AddMeshRefusesEmptyMeshes) {
+  expectRefused(addBoxWith(box_.positions.data(), 0, box_.indices.data(), box_.triangleCount()),
+                StatusCode::InvalidArgument, "vertex_count");
+  expectRefused(addBoxWith(box_.positions.data(), box_.vertexCount(), box_.indices.data(), 0),
+                StatusCode::InvalidArgument, "triangle_count");
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, AddMeshRefusesCountsAboveTheMaximum) {
+  // Refused before the (too short) arrays are read.
+  expectRefused(addBoxWith(box_.positions.data(), kMaxMeshVertices + 1, box_.indices.data(),
+                           box_.triangleCount()),
+                StatusCode::InvalidArgument, "vertex_count");
+  expectRefused(addBoxWith(box_.positions.data(), box_.vertexCount(), box_.indices.data(),
+                           kMaxMeshTriangles + 1),
+                StatusCode::InvalidArgument, "triangle_count");
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, AddMeshRefusesNonFinitePositions) {
+  for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                    -std::numeric_limits<float>::infinity()}) {
+    MeshData broken = box_;
+    broken.positions[7] = bad;
+    expectRefused(addBoxWith(broken.positions.data(), broken.vertexCount(), broken.indices.data(),
+                             broken.triangleCount()),
+                  StatusCode::InvalidArgument, "positions");
+  }
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, AddMeshRefusesIndicesPastTheVertexCount) {
+  MeshData broken = box_;
+  broken.indices[13] = static_cast<uint32_t>(broken.vertexCount());
+  const auto refused = addBoxWith(broken.positions.data(), broken.vertexCount(),
+                                  broken.indices.data(), broken.triangleCount());
+  expectRefused(refused, StatusCode::InvalidArgument, "indices");
+  EXPECT_NE(refused.status().message().find("13"), std::string::npos)
+      << "names the offending index";
+  broken.indices[13] = std::numeric_limits<uint32_t>::max();
+  expectRefused(addBoxWith(broken.positions.data(), broken.vertexCount(), broken.indices.data(),
+                           broken.triangleCount()),
+                StatusCode::InvalidArgument, "indices");
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, RefusedAddsConsumeNoIds) {
+  expectRefused(addBoxWith(nullptr, 8, box_.indices.data(), 12), StatusCode::InvalidArgument,
+                "positions");
+  auto mesh = addBoxWith(box_.positions.data(), box_.vertexCount(), box_.indices.data(),
+                         box_.triangleCount());
+  ASSERT_TRUE(mesh.isOk());
+  EXPECT_EQ(mesh.value(), mesh_ + 1);
+  expectRefused(scene_->addInstance(mesh.value(), Mat4::Zero(), 0), StatusCode::InvalidArgument,
+                "transform");
+  auto instance = scene_->addInstance(mesh.value(), translation(Vec3(20, 0, 0)), 0);
+  ASSERT_TRUE(instance.isOk());
+  EXPECT_EQ(instance.value(), moving_ + 1);
+}
+
+TEST_P(SceneValidation, RemoveMeshRefusesUnknownIds) {
+  expectRefused(scene_->removeMesh(mesh_ + 100), StatusCode::NotFound, "mesh_id");
+  expectRefused(scene_->removeMesh(kInvalidId), StatusCode::NotFound, "mesh_id");
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, RemoveMeshRefusesMeshesStillInstanced) {
+  const Status s = scene_->removeMesh(mesh_);
+  expectRefused(s, StatusCode::InvalidState, "mesh_id");
+  EXPECT_NE(s.message().find("2 instance"), std::string::npos) << s.message();
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, AddInstanceRefusesUnknownMeshes) {
+  expectRefused(scene_->addInstance(mesh_ + 100, Mat4::Identity(), 0), StatusCode::NotFound,
+                "mesh_id");
+  expectRefused(scene_->addInstance(kInvalidId, Mat4::Identity(), 0), StatusCode::NotFound,
+                "mesh_id");
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, AddInstanceRefusesUnknownFlags) {
+  expectRefused(scene_->addInstance(mesh_, Mat4::Identity(), 1u << 7), StatusCode::InvalidArgument,
+                "flags");
+  expectRefused(scene_->addInstance(mesh_, Mat4::Identity(), kInstanceDynamic | (1u << 31)),
+                StatusCode::InvalidArgument, "flags");
+  expectUnchanged();
+}
+
+std::vector<Mat4> badTransforms() {
+  std::vector<Mat4> bad;
+  for (double value : {kNaN, kInf, -kInf}) {
+    Mat4 m = Mat4::Identity();
+    m(1, 2) = value;  // in the linear part
+    bad.push_back(m);
+    m = Mat4::Identity();
+    m(2, 3) = value;  // in the translation
+    bad.push_back(m);
+  }
+  bad.push_back(Mat4::Zero());
+  Mat4 flat = Mat4::Identity();  // rank 2: squashes everything into a plane
+  flat(1, 1) = 0.0;
+  bad.push_back(flat);
+  Mat4 dependent = Mat4::Identity();  // two equal columns
+  dependent.col(1) = dependent.col(0);
+  bad.push_back(dependent);
+  Mat4 projective = Mat4::Identity();
+  projective(3, 2) = 0.5;
+  bad.push_back(projective);
+  Mat4 scaledW = Mat4::Identity();
+  scaledW(3, 3) = 2.0;
+  bad.push_back(scaledW);
+  return bad;
+}
+
+TEST_P(SceneValidation, AddInstanceRefusesBadTransforms) {
+  for (const Mat4& m : badTransforms())
+    expectRefused(scene_->addInstance(mesh_, m, 0), StatusCode::InvalidArgument, "transform");
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, SetTransformRefusesUnknownInstances) {
+  expectRefused(scene_->setTransform(moving_ + 100, Mat4::Identity()), StatusCode::NotFound,
+                "instance_id");
+  expectRefused(scene_->setTransform(kInvalidId, Mat4::Identity()), StatusCode::NotFound,
+                "instance_id");
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, SetTransformRefusesBadTransformsAndKeepsThePose) {
+  for (const Mat4& m : badTransforms()) {
+    expectRefused(scene_->setTransform(moving_, m), StatusCode::InvalidArgument, "transform");
+    expectRefused(scene_->setTransform(fixed_, m), StatusCode::InvalidArgument, "transform");
+  }
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, RemoveInstanceRefusesUnknownIds) {
+  expectRefused(scene_->removeInstance(moving_ + 100), StatusCode::NotFound, "instance_id");
+  expectRefused(scene_->removeInstance(kInvalidId), StatusCode::NotFound, "instance_id");
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, RemovingTwiceRefusesTheSecondTime) {
+  auto extra = scene_->addInstance(mesh_, translation(Vec3(30, 0, 0)), kInstanceDynamic);
+  ASSERT_TRUE(extra.isOk());
+  ASSERT_TRUE(scene_->removeInstance(extra.value()).isOk());
+  ASSERT_TRUE(scene_->commit().isOk());
+  before_ = state();
+  expectRefused(scene_->removeInstance(extra.value()), StatusCode::NotFound, "instance_id");
+  expectUnchanged();
+}
+
+TEST_P(SceneValidation, EditsAreInvisibleUntilCommit) {
+  ASSERT_TRUE(scene_->setTransform(moving_, translation(Vec3(8, 0, 0))).isOk());
+  EXPECT_TRUE(scene_->hasUncommittedEdits());
+  EXPECT_EQ(trace(), baseline_);
+  ASSERT_TRUE(scene_->commit().isOk());
+  EXPECT_FALSE(scene_->hasUncommittedEdits());
+  const std::vector<RayClass> moved = trace();
+  EXPECT_EQ(moved[2], RayClass::Visible);
+  EXPECT_EQ(moved[4], RayClass::Occluded);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Backends, SceneValidation,
+    ::testing::Values(BackendKind{"BruteForce",
+                                  [] {
+                                    return std::unique_ptr<RayBackend>(new BruteForceRayBackend);
+                                  }},
+                      BackendKind{"Embree", [] { return createEmbreeRayBackend(1); }}),
+    [](const auto& info) { return info.param.name; });
+
+// A refusal that only the backend can know of (Embree running out of memory) leaves the
+// scene unchanged too.
+TEST(SceneBackendFailure, OutOfMemoryInTheBackendLeavesTheSceneUnchanged) {
+  auto created = EmbreeRayBackend::create(1);
+  ASSERT_TRUE(created.isOk());
+  EmbreeRayBackend* embree = created.value().get();
+  Scene scene(std::move(created).value());
+  const MeshData box = makeBox(Vec3(1, 1, 1));
+  auto first = scene.addMesh(box.positions.data(), box.vertexCount(), box.indices.data(),
+                             box.triangleCount());
+  ASSERT_TRUE(first.isOk());
+  embree->setMemoryLimitForTesting(1);
+  auto refused = scene.addMesh(box.positions.data(), box.vertexCount(), box.indices.data(),
+                               box.triangleCount());
+  ASSERT_FALSE(refused.isOk());
+  EXPECT_EQ(refused.status().code(), StatusCode::OutOfMemory);
+  EXPECT_EQ(scene.meshCount(), 1u);
+  embree->setMemoryLimitForTesting(0);
+  auto second = scene.addMesh(box.positions.data(), box.vertexCount(), box.indices.data(),
+                              box.triangleCount());
+  ASSERT_TRUE(second.isOk());
+  EXPECT_EQ(second.value(), first.value() + 1);
+}
+
+}  // namespace
+}  // namespace cinetrack::test
