@@ -1,5 +1,6 @@
 # Build options. A backend is on by default when its dependency is found; asking for it
 # explicitly (ON) when the dependency is missing is an error rather than a silent skip.
+# (The Vulkan ray-tracing backend joins here with its own option when it lands.)
 
 find_package(embree 3.13 QUIET)
 set(_embree_default OFF)
@@ -10,14 +11,6 @@ option(CINETRACK_WITH_EMBREE "Build the Embree CPU ray backend" ${_embree_defaul
 if(CINETRACK_WITH_EMBREE AND NOT embree_FOUND)
   find_package(embree 3.13 REQUIRED)
 endif()
-
-find_package(Vulkan QUIET)
-find_program(CINETRACK_GLSLC glslc)
-set(_vulkan_default OFF)
-if(Vulkan_FOUND AND CINETRACK_GLSLC)
-  set(_vulkan_default ON)
-endif()
-option(CINETRACK_WITH_VULKAN "Build the Vulkan ray-tracing backend" ${_vulkan_default})
 
 option(CINETRACK_BUILD_TESTS "Build the tests" ON)
 option(CINETRACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
