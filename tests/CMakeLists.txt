@@ -1,6 +1,12 @@
 # Test groups: each folder is one ctest label (unit, parity, client, scene, fuzz, soak)
 # so `ctest -L <label>` runs a group alone. Every .cpp in a group folder (recursively)
 # joins that group's GoogleTest executable; every TEST becomes one ctest test.
+if(NOT CINETRACK_WITH_EMBREE)
+  # Embree is the reference every test checks against or runs on.
+  message(WARNING "cinetrack: the tests need the Embree backend (CINETRACK_WITH_EMBREE=ON); not building them")
+  return()
+endif()
+
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
