@@ -159,7 +159,6 @@ Status Tracker::reset(const TargetState& target, const Vec3* cameraPosition) {
 
 Vec3 Tracker::cameraPositionAt(double t) const {
   const PlanResult* plan = current_.get();
-  if (next_ && t >= next_->startTime) plan = next_.get();
   if (!plan) return initialCamera_;
   return plan->track.position((t - plan->startTime) / plan->horizon);
 }
@@ -167,10 +166,9 @@ Vec3 Tracker::cameraPositionAt(double t) const {
 bool Tracker::replanDue(double startTime) const {
   if (needsPlan_) return true;
   if (startTime - lastLaunchStart_ < config_.replanMinIntervalS) return false;
-  if (replanRequested_ || (!current_ && !next_)) return true;
+  if (replanRequested_ || !current_) return true;
   if (startTime - lastLaunchStart_ >= config_.replanIntervalS) return true;
-  const PlanResult& latest = next_ ? *next_ : *current_;
-  if ((startTime - latest.startTime) / latest.horizon >= config_.replanProgress) return true;
+  if ((startTime - current_->startTime) / current_->horizon >= config_.replanProgress) return true;
   if (target_.behavior != behaviorAtLastLaunch_) return true;
   if (current_) {
     // Where the played plan expected the target to be now.
@@ -225,7 +223,6 @@ void Tracker::launchPlan(double startTime) {
   plan.startTime = startTime;
   plan.startPosition = cameraPositionAt(startTime);
   const PlanResult* played = current_.get();
-  if (next_ && startTime >= next_->startTime) played = next_.get();
   plan.firstPlan = played == nullptr;
   if (played) plan.playedVelocity = played->track.velocity((startTime - played->startTime) / played->horizon);
   plan.fallbackHeading = lastHeading_;
@@ -327,7 +324,10 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
     next_.reset();
   }
 
-  if (!worker_ || !worker_->busy()) {
+  // A plan launched while an accepted one waits for its start would continue from the
+  // waiting plan's track; the waiting plan must be played first, so the next launch waits
+  // until it has started.
+  if ((!worker_ || !worker_->busy()) && !next_) {
     // Async plans start ahead by the expected latency, so they are ready when due.
     const double lead =
         worker_ ? std::clamp(1.5 * expectedLatencyS_ + 1.5 * lastDt_, lastDt_, 0.5 * config_.horizonS)
