@@ -29,8 +29,9 @@ double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-std::unique_ptr<Scene> makeMazeScene() {
-  auto backend = EmbreeRayBackend::create(0);
+// threads: the backend's own worker count (0 = every core); Embree traces inside it.
+std::unique_ptr<Scene> makeMazeScene(int threads = 0) {
+  auto backend = EmbreeRayBackend::create(threads);
   auto scene = std::make_unique<Scene>(std::move(backend).value());
   test::addBoxMaze(*scene, 12, 4.0, 7);
   (void)scene->commit();
@@ -83,7 +84,7 @@ std::vector<RayQuery> planRays(const Planner& planner, const PlanResult& plan) {
 
 void FullPlanVsFloor(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
-  auto scene = makeMazeScene();
+  auto scene = makeMazeScene(threads);
   PlannerConfig config;  // the defaults: 2400 tracks x 100 steps x 20 samples
   auto planner = Planner::create(config, std::make_shared<CpuTrackEvaluator>()).value();
   const PlanRequest request = mazeRequest(*scene, config);
