@@ -221,10 +221,6 @@ class EmbreeRaySnapshot final : public RaySnapshot {
         case EmbreeTraceMode::SingleRays:
           for (size_t i = first; i < last; ++i) traceSingle(rays[i], epsilon, classes[i], context);
           break;
-        case EmbreeTraceMode::OcclusionOnlyPackets16:
-          for (size_t p = first; p < last; ++p)
-            occludePacket(rays, count, p * kPacketWidth, epsilon, classes, context);
-          break;
       }
     };
     if (units <= unitsPerTask || device_->threadCount() == 1) {
@@ -289,19 +285,6 @@ class EmbreeRaySnapshot final : public RaySnapshot {
       out = classOfHit(objectFromWorldOfHit(packet.hit.instID[0][lane]), packet.hit.Ng_x[lane],
                        packet.hit.Ng_y[lane], packet.hit.Ng_z[lane], packet.ray.dir_x[lane],
                        packet.ray.dir_y[lane], packet.ray.dir_z[lane]);
-    }
-  }
-
-  void occludePacket(const RayQuery* rays, size_t count, size_t first, float epsilon,
-                     RayClass* classes, RTCIntersectContext& context) const {
-    alignas(64) int valid[kPacketWidth];
-    RTCRay16 packet;
-    loadPacket(rays, count, first, epsilon, classes, packet, valid);
-    for (const SharedScene& scene : passes_) rtcOccluded16(valid, scene.get(), &context, &packet);
-    for (size_t lane = 0; lane < kPacketWidth; ++lane) {
-      if (!valid[lane]) continue;
-      // Embree marks an occluded ray by setting its tfar to -inf.
-      classes[first + lane] = packet.tfar[lane] < 0.0f ? RayClass::Occluded : RayClass::Visible;
     }
   }
 

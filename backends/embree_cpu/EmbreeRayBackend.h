@@ -15,11 +15,10 @@
 namespace cinetrack {
 
 // Which Embree query a snapshot's classify() issues. Production always uses Packets16;
-// the others exist so the benchmark can compare against them on the same scene.
+// SingleRays exists so the benchmark and the parity test can compare on the same scene.
 enum class EmbreeTraceMode : uint8_t {
-  Packets16,               // rtcIntersect16, COHERENT, consecutive rays packed into full packets
-  SingleRays,              // rtcIntersect1 per ray
-  OcclusionOnlyPackets16,  // rtcOccluded16: a speed floor only, it reads every hit as Occluded
+  Packets16,   // rtcIntersect16, COHERENT, consecutive rays packed into full packets
+  SingleRays,  // rtcIntersect1 per ray
 };
 
 class EmbreeRayBackend final : public RayBackend {

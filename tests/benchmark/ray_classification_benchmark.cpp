@@ -140,8 +140,6 @@ const char* modeName(EmbreeTraceMode mode) {
       return "packets16";
     case EmbreeTraceMode::SingleRays:
       return "single";
-    case EmbreeTraceMode::OcclusionOnlyPackets16:
-      return "occlusion_only_floor";
   }
   return "?";
 }
@@ -214,10 +212,6 @@ void registerAll() {
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     }
-  benchmark::RegisterBenchmark("Plan4.8M/maze/occlusion_only_floor/threads:2", classifyPlan,
-                               EmbreeTraceMode::OcclusionOnlyPackets16, 2, size_t(0))
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
   for (size_t detail : {size_t(100000), size_t(1000000)}) {
     const std::string name =
         "Plan4.8M/maze+" + std::to_string(detail / 1000) + "k/packets16/threads:2";

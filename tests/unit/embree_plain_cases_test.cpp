@@ -376,6 +376,55 @@ TEST(EmbreeBackend, RebuildsStaticSceneOnlyForStaticEdits) {
   EXPECT_EQ(embree->staticSceneBuildCount(), 2u);
 }
 
+// Several devices in one process, traced inline (1 thread) and in parallel (2 threads),
+// with static and dynamic instances. The order (packets on one device, then parallel
+// packets on another) is the one that made Embree 3.13.5's AVX-512 coherent occlusion
+// queries spin (see README.md); the intersect path used here must not.
+TEST(EmbreeBackend, PacketsAgreeAcrossDevicesAndThreadCounts) {
+  Pcg32 rng(5);
+  const Shape box = Shape::box(Vec3(1, 1, 1));
+  std::vector<PlacedShape> placed;
+  for (int i = 0; i < 10; ++i)
+    placed.push_back(
+        {&box, randomAffine(rng, uniformInBox(rng, Vec3::Constant(-5), Vec3::Constant(5)), 0.5, 1.5,
+                            0.3)});
+  struct World {
+    EmbreeRayBackend* backend = nullptr;
+    std::unique_ptr<Scene> scene;
+  };
+  auto build = [&](int threads, EmbreeTraceMode mode) {
+    World world;
+    auto created = EmbreeRayBackend::create(threads);
+    EXPECT_TRUE(created.isOk());
+    world.backend = created.value().get();
+    world.backend->setTraceMode(mode);
+    world.scene = std::make_unique<Scene>(std::move(created).value());
+    const MeshId mesh = addMesh(*world.scene, *box.mesh);
+    for (size_t i = 0; i < placed.size(); ++i)
+      addInstance(*world.scene, mesh, placed[i].transform, i % 2 ? uint32_t(kInstanceDynamic) : 0u);
+    EXPECT_TRUE(world.scene->commit().isOk());
+    return world;
+  };
+  const auto queries = randomRays(rng, 20000, Vec3::Constant(-6), Vec3::Constant(6), placed, 0.2);
+  auto classifyAll = [&](const World& world) {
+    std::vector<RayClass> classes(queries.size());
+    world.scene->snapshot()->rays->classify(queries.data(), queries.size(), kEpsilon,
+                                            classes.data());
+    return classes;
+  };
+  const World inline1 = build(1, EmbreeTraceMode::Packets16);
+  const auto reference = classifyAll(inline1);
+  const World parallel2 = build(2, EmbreeTraceMode::Packets16);
+  EXPECT_EQ(classifyAll(parallel2), reference);
+  const World single2 = build(2, EmbreeTraceMode::SingleRays);
+  const auto single = classifyAll(single2);
+  size_t differ = 0;
+  for (size_t i = 0; i < queries.size(); ++i) differ += single[i] != reference[i];
+  EXPECT_LE(differ, 2u) << "packets and single rays differ on " << differ << " of "
+                        << queries.size() << " rays";
+  EXPECT_EQ(classifyAll(inline1), reference);
+}
+
 TEST(EmbreeBackend, OutOfMemoryBecomesStatusAndLeavesSceneUsable) {
   auto created = EmbreeRayBackend::create(1);
   ASSERT_TRUE(created.isOk());
