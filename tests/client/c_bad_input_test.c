@@ -28,7 +28,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "cinetrack/cinetrack.h"
+#include "c_test_support.h"
 
 /* ---- Checking ----------------------------------------------------------------------- */
 
@@ -126,29 +126,9 @@ static void expect_error(ct_status got, ct_status want, const char* word1, const
 
 /* ---- Geometry ----------------------------------------------------------------------- */
 
-/* A unit cube centred on the origin, counter-clockwise seen from outside. */
-static const float kBox[8 * 3] = {-0.5f, -0.5f, -0.5f, 0.5f, -0.5f, -0.5f, 0.5f, 0.5f, -0.5f,
-                                  -0.5f, 0.5f,  -0.5f, -0.5f, -0.5f, 0.5f, 0.5f, -0.5f, 0.5f,
-                                  0.5f,  0.5f,  0.5f,  -0.5f, 0.5f,  0.5f};
-static const uint32_t kBoxTriangles[12 * 3] = {0, 3, 2, 0, 2, 1, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
-                                               3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5};
-
-/* Column-major scale-then-translate: the unit cube stretched over [x0,x1]x[y0,y1]x[z0,z1]. */
-static void box_transform(double t[16], double x0, double y0, double z0, double x1, double y1,
-                          double z1) {
-  memset(t, 0, 16 * sizeof(double));
-  t[0] = x1 - x0;
-  t[5] = y1 - y0;
-  t[10] = z1 - z0;
-  t[12] = 0.5 * (x0 + x1);
-  t[13] = 0.5 * (y0 + y1);
-  t[14] = 0.5 * (z0 + z1);
-  t[15] = 1;
-}
-
 /* The probe box position: where every bad add_instance / set_transform below would put
  * geometry if it were (partly) applied, right across probe ray 6. */
-static void probe_box_transform(double t[16]) { box_transform(t, 9.5, 0.5, 11.5, 10.5, 1.5, 12.5); }
+static void probe_box_transform(double t[16]) { ct_test_box_transform(t, 9.5, 0.5, 11.5, 10.5, 1.5, 12.5); }
 
 /* ---- The shared scene and its probe rays -------------------------------------------- */
 
@@ -388,14 +368,14 @@ static void build_scene(void) {
   uint8_t classes[PROBE_RAYS];
   int i;
   REQUIRE_OK(ct_scene_create(g_context, &g_scene));
-  REQUIRE_OK(ct_scene_add_mesh(g_scene, kBox, 8, kBoxTriangles, 12, &g_box));
-  box_transform(t, -40, -1, -40, 40, 0, 40);
+  REQUIRE_OK(ct_scene_add_mesh(g_scene, kUnitCube, 8, kUnitCubeTriangles, 12, &g_box));
+  ct_test_box_transform(t, -40, -1, -40, 40, 0, 40);
   REQUIRE_OK(ct_scene_add_instance(g_scene, g_box, t, 0, &g_floor));
-  box_transform(t, 1.5, 0, -30, 1.7, 3, 6);
+  ct_test_box_transform(t, 1.5, 0, -30, 1.7, 3, 6);
   REQUIRE_OK(ct_scene_add_instance(g_scene, g_box, t, 0, &g_wall));
-  box_transform(t, -3.5, 0, -9, -2.5, 3, -8);
+  ct_test_box_transform(t, -3.5, 0, -9, -2.5, 3, -8);
   REQUIRE_OK(ct_scene_add_instance(g_scene, g_box, t, 0, &g_pillar));
-  box_transform(g_dynamic_transform, 4.5, 0.5, 4.5, 5.5, 1.5, 5.5);
+  ct_test_box_transform(g_dynamic_transform, 4.5, 0.5, 4.5, 5.5, 1.5, 5.5);
   REQUIRE_OK(ct_scene_add_instance(g_scene, g_box, g_dynamic_transform, CT_INSTANCE_DYNAMIC, &g_dynamic));
   REQUIRE_OK(ct_scene_commit(g_scene));
   REQUIRE_OK(ct_scene_classify_rays(g_scene, kProbeOrigins, kProbeTargets, PROBE_RAYS, classes));
@@ -440,27 +420,27 @@ static void test_scene_add_mesh(void) {
   int i, j;
 
   section("ct_scene_add_mesh");
-  EXPECT_ERROR(ct_scene_add_mesh(NULL, kBox, 8, kBoxTriangles, 12, &id), CT_ERROR_INVALID_ARGUMENT, "scene");
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, NULL, 8, kBoxTriangles, 12, &id), CT_ERROR_INVALID_ARGUMENT, "xyz");
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kBox, 8, NULL, 12, &id), CT_ERROR_INVALID_ARGUMENT, "indices");
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kBox, 8, kBoxTriangles, 12, NULL), CT_ERROR_INVALID_ARGUMENT,
+  EXPECT_ERROR(ct_scene_add_mesh(NULL, kUnitCube, 8, kUnitCubeTriangles, 12, &id), CT_ERROR_INVALID_ARGUMENT, "scene");
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, NULL, 8, kUnitCubeTriangles, 12, &id), CT_ERROR_INVALID_ARGUMENT, "xyz");
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kUnitCube, 8, NULL, 12, &id), CT_ERROR_INVALID_ARGUMENT, "indices");
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kUnitCube, 8, kUnitCubeTriangles, 12, NULL), CT_ERROR_INVALID_ARGUMENT,
                "out_mesh_id");
   EXPECT(id == sentinel);
   SCENE_UNCHANGED();
 
   /* Counts: 0 and above the maxima (the buffers are small: the count must be refused
    * before anything is read). */
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kBox, 0, kBoxTriangles, 12, &id), CT_ERROR_INVALID_ARGUMENT,
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kUnitCube, 0, kUnitCubeTriangles, 12, &id), CT_ERROR_INVALID_ARGUMENT,
                "vertex_count");
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kBox, 8, kBoxTriangles, 0, &id), CT_ERROR_INVALID_ARGUMENT,
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kUnitCube, 8, kUnitCubeTriangles, 0, &id), CT_ERROR_INVALID_ARGUMENT,
                "triangle_count");
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kBox, CT_MAX_MESH_VERTICES + 1, kBoxTriangles, 12, &id),
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kUnitCube, CT_MAX_MESH_VERTICES + 1, kUnitCubeTriangles, 12, &id),
                CT_ERROR_INVALID_ARGUMENT, "vertex_count");
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kBox, 0xFFFFFFFFu, kBoxTriangles, 12, &id), CT_ERROR_INVALID_ARGUMENT,
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kUnitCube, 0xFFFFFFFFu, kUnitCubeTriangles, 12, &id), CT_ERROR_INVALID_ARGUMENT,
                "vertex_count");
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kBox, 8, kBoxTriangles, CT_MAX_MESH_TRIANGLES + 1, &id),
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kUnitCube, 8, kUnitCubeTriangles, CT_MAX_MESH_TRIANGLES + 1, &id),
                CT_ERROR_INVALID_ARGUMENT, "triangle_count");
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kBox, 8, kBoxTriangles, 0xFFFFFFFFu, &id), CT_ERROR_INVALID_ARGUMENT,
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kUnitCube, 8, kUnitCubeTriangles, 0xFFFFFFFFu, &id), CT_ERROR_INVALID_ARGUMENT,
                "triangle_count");
   EXPECT(id == sentinel);
   SCENE_UNCHANGED();
@@ -468,30 +448,30 @@ static void test_scene_add_mesh(void) {
   /* NaN and infinite coordinates, first, middle and last. */
   for (i = 0; i < 3; ++i)
     for (j = 0; j < 3; ++j) {
-      memcpy(xyz, kBox, sizeof xyz);
+      memcpy(xyz, kUnitCube, sizeof xyz);
       xyz[bad_slots[j]] = bad_numbers[i];
-      EXPECT_ERROR(ct_scene_add_mesh(g_scene, xyz, 8, kBoxTriangles, 12, &id), CT_ERROR_INVALID_ARGUMENT, "xyz");
+      EXPECT_ERROR(ct_scene_add_mesh(g_scene, xyz, 8, kUnitCubeTriangles, 12, &id), CT_ERROR_INVALID_ARGUMENT, "xyz");
       EXPECT(id == sentinel);
     }
   SCENE_UNCHANGED();
 
   /* Indices at and past the vertex count, first and last. */
-  memcpy(indices, kBoxTriangles, sizeof indices);
+  memcpy(indices, kUnitCubeTriangles, sizeof indices);
   indices[0] = 8;
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kBox, 8, indices, 12, &id), CT_ERROR_INVALID_ARGUMENT, "indices");
-  memcpy(indices, kBoxTriangles, sizeof indices);
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kUnitCube, 8, indices, 12, &id), CT_ERROR_INVALID_ARGUMENT, "indices");
+  memcpy(indices, kUnitCubeTriangles, sizeof indices);
   indices[35] = 8;
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kBox, 8, indices, 12, &id), CT_ERROR_INVALID_ARGUMENT, "indices");
-  memcpy(indices, kBoxTriangles, sizeof indices);
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kUnitCube, 8, indices, 12, &id), CT_ERROR_INVALID_ARGUMENT, "indices");
+  memcpy(indices, kUnitCubeTriangles, sizeof indices);
   indices[17] = 0xFFFFFFFFu;
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kBox, 8, indices, 12, &id), CT_ERROR_INVALID_ARGUMENT, "indices");
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kUnitCube, 8, indices, 12, &id), CT_ERROR_INVALID_ARGUMENT, "indices");
   /* The same indices with fewer vertices declared: index 7 is past a count of 7. */
-  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kBox, 7, kBoxTriangles, 12, &id), CT_ERROR_INVALID_ARGUMENT, "indices");
+  EXPECT_ERROR(ct_scene_add_mesh(g_scene, kUnitCube, 7, kUnitCubeTriangles, 12, &id), CT_ERROR_INVALID_ARGUMENT, "indices");
   EXPECT(id == sentinel);
   SCENE_UNCHANGED();
 
   /* The scene still takes meshes. */
-  EXPECT_OK(ct_scene_add_mesh(g_scene, kBox, 8, kBoxTriangles, 12, &fresh));
+  EXPECT_OK(ct_scene_add_mesh(g_scene, kUnitCube, 8, kUnitCubeTriangles, 12, &fresh));
   EXPECT(fresh != 0 && fresh != g_box);
   EXPECT_OK(ct_scene_remove_mesh(g_scene, fresh));
   SCENE_UNCHANGED();
@@ -508,7 +488,7 @@ static void test_scene_remove_mesh(void) {
   EXPECT_ERROR(ct_scene_remove_mesh(g_scene, g_box), CT_ERROR_INVALID_STATE, "mesh_id");
   SCENE_UNCHANGED();
   /* Removed once: the id names nothing any more. */
-  EXPECT_OK(ct_scene_add_mesh(g_scene, kBox, 8, kBoxTriangles, 12, &spare));
+  EXPECT_OK(ct_scene_add_mesh(g_scene, kUnitCube, 8, kUnitCubeTriangles, 12, &spare));
   EXPECT_OK(ct_scene_remove_mesh(g_scene, spare));
   EXPECT_ERROR(ct_scene_remove_mesh(g_scene, spare), CT_ERROR_NOT_FOUND, "mesh_id");
   SCENE_UNCHANGED();
@@ -526,7 +506,7 @@ static void test_scene_add_instance(void) {
 
   section("ct_scene_add_instance");
   probe_box_transform(probe);
-  EXPECT_OK(ct_scene_add_mesh(g_scene, kBox, 8, kBoxTriangles, 12, &removed_mesh));
+  EXPECT_OK(ct_scene_add_mesh(g_scene, kUnitCube, 8, kUnitCubeTriangles, 12, &removed_mesh));
   EXPECT_OK(ct_scene_remove_mesh(g_scene, removed_mesh));
 
   EXPECT_ERROR(ct_scene_add_instance(NULL, g_box, probe, 0, &id), CT_ERROR_INVALID_ARGUMENT, "scene");
@@ -1318,8 +1298,8 @@ static void test_lifetimes(void) {
   ct_context_destroy(context);
   EXPECT(log.destroy_reports == 1);
   /* The scene keeps working until it is destroyed itself. */
-  EXPECT_OK(ct_scene_add_mesh(scene, kBox, 8, kBoxTriangles, 12, &mesh));
-  box_transform(t, -40, -1, -40, 40, 0, 40);
+  EXPECT_OK(ct_scene_add_mesh(scene, kUnitCube, 8, kUnitCubeTriangles, 12, &mesh));
+  ct_test_box_transform(t, -40, -1, -40, 40, 0, 40);
   EXPECT_OK(ct_scene_add_instance(scene, mesh, t, 0, &instance));
   EXPECT_OK(ct_scene_commit(scene));
   EXPECT_OK(ct_scene_classify_rays(scene, kProbeOrigins, kProbeTargets, PROBE_RAYS, classes));

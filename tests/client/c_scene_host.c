@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cinetrack/cinetrack.h"
+#include "c_test_support.h"
 
 static int failures = 0;
 
@@ -27,11 +27,8 @@ static int failures = 0;
       fprintf(stderr, "  got %s: '%s'\n", ct_status_name(s_), ct_last_error_message()); \
   } while (0)
 
-static const float kBox[8 * 3] = {-1, -1, -1, 1, -1, -1, 1, 1, -1, -1, 1, -1,
-                                  -1, -1, 1,  1, -1, 1,  1, 1, 1,  -1, 1, 1};
-static const uint32_t kBoxTriangles[12 * 3] = {0, 3, 2, 0, 2, 1, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
-                                               3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5};
-static const double kIdentity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+/* The unit cube doubled: a box over [-1, 1] in every axis, filled in by main(). */
+static float kBox[8 * 3];
 
 /* Three rays towards the origin region: from outside through the box, from inside the
  * box, and one that stops before reaching it. */
@@ -42,6 +39,7 @@ static void classifyThree(ct_scene scene, uint8_t classes[3]) {
 }
 
 int main(void) {
+  for (int i = 0; i < 8 * 3; ++i) kBox[i] = 2.0f * kUnitCube[i];
   EXPECT(ct_version() == CT_VERSION);
   EXPECT(strcmp(ct_status_name(CT_ERROR_NOT_FOUND), "CT_ERROR_NOT_FOUND") == 0);
 
@@ -62,28 +60,28 @@ int main(void) {
   ct_scene scene = NULL;
   EXPECT(ct_scene_create(context, &scene) == CT_OK);
   uint32_t mesh = 0, instance = 0;
-  EXPECT_ERROR(ct_scene_add_mesh(NULL, kBox, 8, kBoxTriangles, 12, &mesh), CT_ERROR_INVALID_ARGUMENT, "scene");
-  EXPECT_ERROR(ct_scene_add_mesh(scene, NULL, 8, kBoxTriangles, 12, &mesh), CT_ERROR_INVALID_ARGUMENT, "xyz");
-  EXPECT_ERROR(ct_scene_add_mesh(scene, kBox, 0, kBoxTriangles, 12, &mesh), CT_ERROR_INVALID_ARGUMENT, "vertex_count");
-  EXPECT_ERROR(ct_scene_add_mesh(scene, kBox, 7, kBoxTriangles, 12, &mesh), CT_ERROR_INVALID_ARGUMENT, "indices");
-  EXPECT_ERROR(ct_scene_add_mesh(scene, kBox, 8, kBoxTriangles, CT_MAX_MESH_TRIANGLES + 1u, &mesh),
+  EXPECT_ERROR(ct_scene_add_mesh(NULL, kBox, 8, kUnitCubeTriangles, 12, &mesh), CT_ERROR_INVALID_ARGUMENT, "scene");
+  EXPECT_ERROR(ct_scene_add_mesh(scene, NULL, 8, kUnitCubeTriangles, 12, &mesh), CT_ERROR_INVALID_ARGUMENT, "xyz");
+  EXPECT_ERROR(ct_scene_add_mesh(scene, kBox, 0, kUnitCubeTriangles, 12, &mesh), CT_ERROR_INVALID_ARGUMENT, "vertex_count");
+  EXPECT_ERROR(ct_scene_add_mesh(scene, kBox, 7, kUnitCubeTriangles, 12, &mesh), CT_ERROR_INVALID_ARGUMENT, "indices");
+  EXPECT_ERROR(ct_scene_add_mesh(scene, kBox, 8, kUnitCubeTriangles, CT_MAX_MESH_TRIANGLES + 1u, &mesh),
                CT_ERROR_INVALID_ARGUMENT, "triangle_count");
   float bad[8 * 3];
   memcpy(bad, kBox, sizeof bad);
   bad[4] = (float)NAN;
-  EXPECT_ERROR(ct_scene_add_mesh(scene, bad, 8, kBoxTriangles, 12, &mesh), CT_ERROR_INVALID_ARGUMENT, "xyz");
+  EXPECT_ERROR(ct_scene_add_mesh(scene, bad, 8, kUnitCubeTriangles, 12, &mesh), CT_ERROR_INVALID_ARGUMENT, "xyz");
   EXPECT(mesh == 0);
-  EXPECT(ct_scene_add_mesh(scene, kBox, 8, kBoxTriangles, 12, &mesh) == CT_OK && mesh != 0);
+  EXPECT(ct_scene_add_mesh(scene, kBox, 8, kUnitCubeTriangles, 12, &mesh) == CT_OK && mesh != 0);
 
-  EXPECT_ERROR(ct_scene_add_instance(scene, mesh + 100, kIdentity, 0, &instance), CT_ERROR_NOT_FOUND, "mesh_id");
+  EXPECT_ERROR(ct_scene_add_instance(scene, mesh + 100, kIdentityTransform, 0, &instance), CT_ERROR_NOT_FOUND, "mesh_id");
   EXPECT_ERROR(ct_scene_add_instance(scene, mesh, NULL, 0, &instance), CT_ERROR_INVALID_ARGUMENT, "transform16");
-  EXPECT_ERROR(ct_scene_add_instance(scene, mesh, kIdentity, 0x80, &instance), CT_ERROR_INVALID_ARGUMENT, "flags");
+  EXPECT_ERROR(ct_scene_add_instance(scene, mesh, kIdentityTransform, 0x80, &instance), CT_ERROR_INVALID_ARGUMENT, "flags");
   double singular[16];
-  memcpy(singular, kIdentity, sizeof singular);
+  memcpy(singular, kIdentityTransform, sizeof singular);
   singular[0] = 0;
   EXPECT_ERROR(ct_scene_add_instance(scene, mesh, singular, 0, &instance), CT_ERROR_INVALID_ARGUMENT, "transform");
   EXPECT(instance == 0);
-  EXPECT(ct_scene_add_instance(scene, mesh, kIdentity, CT_INSTANCE_DYNAMIC, &instance) == CT_OK);
+  EXPECT(ct_scene_add_instance(scene, mesh, kIdentityTransform, CT_INSTANCE_DYNAMIC, &instance) == CT_OK);
   EXPECT(ct_scene_commit(scene) == CT_OK);
 
   uint8_t classes[3] = {9, 9, 9};
@@ -94,10 +92,10 @@ int main(void) {
 
   /* Refused edits leave the scene as it was. */
   double nanTransform[16];
-  memcpy(nanTransform, kIdentity, sizeof nanTransform);
+  memcpy(nanTransform, kIdentityTransform, sizeof nanTransform);
   nanTransform[13] = (double)INFINITY;
   EXPECT_ERROR(ct_scene_set_transform(scene, instance, nanTransform), CT_ERROR_INVALID_ARGUMENT, "transform");
-  EXPECT_ERROR(ct_scene_set_transform(scene, instance + 5, kIdentity), CT_ERROR_NOT_FOUND, "instance_id");
+  EXPECT_ERROR(ct_scene_set_transform(scene, instance + 5, kIdentityTransform), CT_ERROR_NOT_FOUND, "instance_id");
   EXPECT_ERROR(ct_scene_remove_mesh(scene, mesh), CT_ERROR_INVALID_STATE, "mesh_id");
   EXPECT(ct_scene_commit(scene) == CT_OK);
   classifyThree(scene, classes);
@@ -109,7 +107,7 @@ int main(void) {
 
   /* Moving the box away makes every ray visible after the commit, not before. */
   double moved[16];
-  memcpy(moved, kIdentity, sizeof moved);
+  memcpy(moved, kIdentityTransform, sizeof moved);
   moved[13] = 50.0;
   EXPECT(ct_scene_set_transform(scene, instance, moved) == CT_OK);
   classifyThree(scene, classes);

@@ -5,35 +5,13 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cinetrack/cinetrack.h"
-
-#define CHECK(call)                                                                           \
-  do {                                                                                        \
-    ct_status s_ = (call);                                                                    \
-    if (s_ != CT_OK) {                                                                        \
-      fprintf(stderr, "%s:%d: %s failed: %s (%s)\n", __FILE__, __LINE__, #call, ct_status_name(s_), \
-              ct_last_error_message());                                                       \
-      return 1;                                                                               \
-    }                                                                                         \
-  } while (0)
-
-static const float kBox[8 * 3] = {-0.5f, -0.5f, -0.5f, 0.5f, -0.5f, -0.5f, 0.5f, 0.5f, -0.5f,
-                                  -0.5f, 0.5f,  -0.5f, -0.5f, -0.5f, 0.5f, 0.5f, -0.5f, 0.5f,
-                                  0.5f,  0.5f,  0.5f,  -0.5f, 0.5f,  0.5f};
-static const uint32_t kBoxTriangles[12 * 3] = {0, 3, 2, 0, 2, 1, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
-                                               3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5};
+#include "c_test_support.h"
 
 static ct_status addBox(ct_scene scene, uint32_t mesh, double x0, double y0, double z0, double x1,
                         double y1, double z1) {
-  double t[16] = {0};
+  double t[16];
   uint32_t id;
-  t[0] = x1 - x0;
-  t[5] = y1 - y0;
-  t[10] = z1 - z0;
-  t[12] = 0.5 * (x0 + x1);
-  t[13] = 0.5 * (y0 + y1);
-  t[14] = 0.5 * (z0 + z1);
-  t[15] = 1;
+  ct_test_box_transform(t, x0, y0, z0, x1, y1, z1);
   return ct_scene_add_instance(scene, mesh, t, 0, &id);
 }
 
@@ -80,7 +58,7 @@ int main(void) {
   desc.backend = CT_BACKEND_EMBREE;
   CHECK(ct_context_create(&desc, &context));
   CHECK(ct_scene_create(context, &scene));
-  CHECK(ct_scene_add_mesh(scene, kBox, 8, kBoxTriangles, 12, &box));
+  CHECK(ct_scene_add_mesh(scene, kUnitCube, 8, kUnitCubeTriangles, 12, &box));
   CHECK(addBox(scene, box, -40, -1, -40, 40, 0, 40));    /* floor */
   CHECK(addBox(scene, box, 1.5, 0, -30, 1.7, 3, 6));     /* a wall on the target's right */
   CHECK(addBox(scene, box, -3.5, 0, -9, -2.5, 3, -8));   /* a pillar on its left */

@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cinetrack/cinetrack.h"
+#include "c_test_support.h"
 #include "cinetrack/cinetrack_unreal.h"
 
 static int failures = 0;
@@ -17,16 +17,6 @@ static int failures = 0;
       fprintf(stderr, "%s:%d: expected %s\n", __FILE__, __LINE__, #cond);   \
       ++failures;                                                           \
     }                                                                       \
-  } while (0)
-
-#define CHECK(call)                                                                              \
-  do {                                                                                           \
-    ct_status s_ = (call);                                                                       \
-    if (s_ != CT_OK) {                                                                           \
-      fprintf(stderr, "%s:%d: %s failed: %s (%s)\n", __FILE__, __LINE__, #call, ct_status_name(s_), \
-              ct_last_error_message());                                                          \
-      return 1;                                                                                  \
-    }                                                                                            \
   } while (0)
 
 static int near3(const double a[3], const double b[3], double tol) {
@@ -264,15 +254,10 @@ static void checkCamera(void) {
   EXPECT(near3(fu, want, 1e-12));
 }
 
-/* The box of c_tracker_host.c: 8 corners of a unit cube, triangles whose normal by the
- * usual cross product (b - a) x (c - a) points outward. Unreal's own meshes are front-faced
+/* kUnitCube of c_test_support.h: triangles whose normal by the usual cross product
+ * (b - a) x (c - a) points outward. Unreal's own meshes are front-faced
  * clockwise in its left-handed frame, which is this same outward-by-formula order in
  * Unreal coordinates; a mirror turns that inward, hence the reversal. */
-static const float kBox[8 * 3] = {-0.5f, -0.5f, -0.5f, 0.5f, -0.5f, -0.5f, 0.5f, 0.5f, -0.5f,
-                                  -0.5f, 0.5f,  -0.5f, -0.5f, -0.5f, 0.5f, 0.5f, -0.5f, 0.5f,
-                                  0.5f,  0.5f,  0.5f,  -0.5f, 0.5f,  0.5f};
-static const uint32_t kBoxTriangles[12 * 3] = {0, 3, 2, 0, 2, 1, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
-                                               3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5};
 
 /* Six times the signed volume: > 0 when every normal by formula points outward. */
 static double signedVolume(const float* v, const uint32_t* t, int triangles) {
@@ -315,14 +300,14 @@ static int checkBoxThroughLibrary(void) {
 
   /* A 200 cm cube whose centre stands at 500 cm forward, 100 cm up, in Unreal coordinates. */
   for (i = 0; i < 8; ++i) {
-    ueVertices[3 * i + 0] = 500.0f + 200.0f * kBox[3 * i + 0];
-    ueVertices[3 * i + 1] = 0.0f + 200.0f * kBox[3 * i + 1];
-    ueVertices[3 * i + 2] = 100.0f + 200.0f * kBox[3 * i + 2];
+    ueVertices[3 * i + 0] = 500.0f + 200.0f * kUnitCube[3 * i + 0];
+    ueVertices[3 * i + 1] = 0.0f + 200.0f * kUnitCube[3 * i + 1];
+    ueVertices[3 * i + 2] = 100.0f + 200.0f * kUnitCube[3 * i + 2];
   }
-  EXPECT(signedVolume(ueVertices, kBoxTriangles, 12) > 0);
+  EXPECT(signedVolume(ueVertices, kUnitCubeTriangles, 12) > 0);
   ct_unreal_points_to_cinetrack_f(ueVertices, 8, ctVertices);
-  EXPECT(signedVolume(ctVertices, kBoxTriangles, 12) < 0); /* the mirror turned it inside out */
-  ct_unreal_copy_triangles_reversed(kBoxTriangles, 12, indices);
+  EXPECT(signedVolume(ctVertices, kUnitCubeTriangles, 12) < 0); /* the mirror turned it inside out */
+  ct_unreal_copy_triangles_reversed(kUnitCubeTriangles, 12, indices);
   EXPECT(signedVolume(ctVertices, indices, 12) > 0); /* and the reversal turned it back */
 
   memset(&desc, 0, sizeof desc);
@@ -344,9 +329,9 @@ static int checkBoxThroughLibrary(void) {
 
   /* The same cube as an Unreal unit mesh (100 cm) placed by an Unreal transform: scale 2,
    * yaw 30 degrees, at (500, 0, 100) cm. */
-  for (i = 0; i < 8 * 3; ++i) ueVertices[i] = 100.0f * kBox[i];
+  for (i = 0; i < 8 * 3; ++i) ueVertices[i] = 100.0f * kUnitCube[i];
   ct_unreal_points_to_cinetrack_f(ueVertices, 8, ctVertices);
-  ct_unreal_copy_triangles_reversed(kBoxTriangles, 12, indices);
+  ct_unreal_copy_triangles_reversed(kUnitCubeTriangles, 12, indices);
   CHECK(ct_scene_add_mesh(scene, ctVertices, 8, indices, 12, &unitMesh));
   {
     const double scale[3] = {2, 2, 2}, t[3] = {500, 0, 100};
@@ -367,12 +352,12 @@ static int checkBoxThroughLibrary(void) {
 
   /* Negative control: the converted mesh without the reversal reads inside out. */
   for (i = 0; i < 8; ++i) {
-    ueVertices[3 * i + 0] = 500.0f + 200.0f * kBox[3 * i + 0];
-    ueVertices[3 * i + 1] = 200.0f * kBox[3 * i + 1];
-    ueVertices[3 * i + 2] = 100.0f + 200.0f * kBox[3 * i + 2];
+    ueVertices[3 * i + 0] = 500.0f + 200.0f * kUnitCube[3 * i + 0];
+    ueVertices[3 * i + 1] = 200.0f * kUnitCube[3 * i + 1];
+    ueVertices[3 * i + 2] = 100.0f + 200.0f * kUnitCube[3 * i + 2];
   }
   ct_unreal_points_to_cinetrack_f(ueVertices, 8, ctVertices);
-  CHECK(ct_scene_add_mesh(scene, ctVertices, 8, kBoxTriangles, 12, &wrongMesh));
+  CHECK(ct_scene_add_mesh(scene, ctVertices, 8, kUnitCubeTriangles, 12, &wrongMesh));
   CHECK(ct_scene_add_instance(scene, wrongMesh, identity, 0, &instance));
   CHECK(ct_scene_commit(scene));
   {

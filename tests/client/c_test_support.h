@@ -1,0 +1,46 @@
+/* What the C hosts of the ABI share: a status check that ends the host, and the unit cube
+ * every one of them builds its scene from. Plain C99, header only: each host is one
+ * translation unit. */
+#ifndef CINETRACK_TESTS_C_TEST_SUPPORT_H
+#define CINETRACK_TESTS_C_TEST_SUPPORT_H
+
+#include <stdio.h>
+#include <string.h>
+
+#include "cinetrack/cinetrack.h"
+
+/* For calls without which the host cannot go on: prints the status and the library's
+ * message, then returns 1 from the calling function. */
+#define CHECK(call)                                                             \
+  do {                                                                          \
+    ct_status s_ = (call);                                                      \
+    if (s_ != CT_OK) {                                                          \
+      fprintf(stderr, "%s:%d: %s failed: %s (%s)\n", __FILE__, __LINE__, #call, \
+              ct_status_name(s_), ct_last_error_message());                     \
+      return 1;                                                                 \
+    }                                                                           \
+  } while (0)
+
+/* A unit cube centred on the origin, counter-clockwise seen from outside. */
+static const float kUnitCube[8 * 3] = {-0.5f, -0.5f, -0.5f, 0.5f,  -0.5f, -0.5f, 0.5f, 0.5f,
+                                       -0.5f, -0.5f, 0.5f,  -0.5f, -0.5f, -0.5f, 0.5f, 0.5f,
+                                       -0.5f, 0.5f,  0.5f,  0.5f,  0.5f,  -0.5f, 0.5f, 0.5f};
+static const uint32_t kUnitCubeTriangles[12 * 3] = {0, 3, 2, 0, 2, 1, 4, 5, 6, 4, 6, 7,
+                                                    0, 1, 5, 0, 5, 4, 3, 7, 6, 3, 6, 2,
+                                                    0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5};
+static const double kIdentityTransform[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+
+/* Column-major scale-then-translate: the unit cube stretched over [x0,x1]x[y0,y1]x[z0,z1]. */
+static inline void ct_test_box_transform(double t[16], double x0, double y0, double z0, double x1,
+                                         double y1, double z1) {
+  memset(t, 0, 16 * sizeof(double));
+  t[0] = x1 - x0;
+  t[5] = y1 - y0;
+  t[10] = z1 - z0;
+  t[12] = 0.5 * (x0 + x1);
+  t[13] = 0.5 * (y0 + y1);
+  t[14] = 0.5 * (z0 + z1);
+  t[15] = 1;
+}
+
+#endif
