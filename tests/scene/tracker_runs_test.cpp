@@ -85,7 +85,9 @@ void buildPillars(BoxWorld& world) {
 
 const ScriptedTarget kZigZag({Vec3(0, 0, 0), Vec3(0, 0, -8), Vec3(4, 0, -14), Vec3(-2, 0, -24)}, 1.8);
 
-void expectContinuousAcrossReplans(const std::vector<FrameRecord>& frames, double velocityTolerance) {
+// minSwitches: how many re-plans the run must have played for the check to mean something.
+void expectContinuousAcrossReplans(const std::vector<FrameRecord>& frames, double velocityTolerance,
+                                   int minSwitches = 21) {
   int switches = 0;
   for (size_t i = 1; i < frames.size(); ++i) {
     const auto& previous = frames[i - 1].plan;
@@ -103,7 +105,7 @@ void expectContinuousAcrossReplans(const std::vector<FrameRecord>& frames, doubl
       EXPECT_LT((newVelocity - oldVelocity).norm(), velocityTolerance) << "t0 = " << t0;
     }
   }
-  EXPECT_GT(switches, 20);
+  EXPECT_GE(switches, minSwitches);
 }
 
 TEST(TrackerRuns, PlaybackIsContinuousAcrossReplans) {
@@ -155,13 +157,8 @@ TEST(TrackerRuns, AsyncPlansArePlayedWithoutBlockingTheFrames) {
   const TrackerStats& last = frames.back().stats;
   EXPECT_GE(last.plans, 4u);
   for (const FrameRecord& f : frames) ASSERT_TRUE(f.pose.position.allFinite());
-  for (size_t i = 1; i < frames.size(); ++i) {
-    const auto& previous = frames[i - 1].plan;
-    const auto& now = frames[i].plan;
-    if (!previous || now == previous) continue;
-    const Vec3 oldPosition = previous->track.position((now->startTime - previous->startTime) / previous->horizon);
-    EXPECT_LT((now->track.position(0.0) - oldPosition).norm(), 1e-6 * (1.0 + oldPosition.norm()));
-  }
+  // Dropped plans are never played, so fewer switches than plans are expected.
+  expectContinuousAcrossReplans(frames, 0.0, /*minSwitches=*/3);
 }
 
 }  // namespace
