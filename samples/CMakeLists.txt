@@ -29,3 +29,25 @@ target_link_libraries(cinetrack_samples_common
 target_compile_definitions(cinetrack_samples_common PUBLIC
   CINETRACK_SAMPLE_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
 cinetrack_target_defaults(cinetrack_samples_common)
+
+# A CPU renderer of what the camera sees, for the evaluation's frames and the demo. It has
+# its own Embree scene (the sample's view of the world, not the product's ray backend) and
+# writes PNGs through libpng.
+find_package(embree 3.13 QUIET)
+find_package(PNG QUIET)
+if(TARGET embree AND PNG_FOUND)
+  add_library(cinetrack_samples_render STATIC render/SceneRenderer.cpp)
+  target_link_libraries(cinetrack_samples_render
+    PUBLIC cinetrack_samples_common
+    PRIVATE embree PNG::PNG TBB::tbb)
+  cinetrack_target_defaults(cinetrack_samples_render)
+  # One still of a scene file from a given camera.
+  add_executable(cinetrack_render_scene render/render_scene.cpp)
+  target_link_libraries(cinetrack_render_scene PRIVATE cinetrack_samples_render)
+  cinetrack_target_defaults(cinetrack_render_scene)
+else()
+  message(WARNING "cinetrack: samples/render needs Embree 3.13 and libpng; not building it")
+endif()
+
+# The evaluation runner cinetrack_evaluate and the camera systems it compares.
+add_subdirectory(evaluation)

@@ -9,3 +9,33 @@ target_link_libraries(cinetrack_samples_tests PRIVATE cinetrack_samples_common c
 cinetrack_target_defaults(cinetrack_samples_tests)
 gtest_discover_tests(cinetrack_samples_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS scene TIMEOUT 300)
+
+# The samples' renderer (samples/render), label `scene` too.
+if(TARGET cinetrack_samples_render)
+  find_package(PNG REQUIRED)
+  add_executable(cinetrack_render_tests render_test.cpp)
+  target_link_libraries(cinetrack_render_tests PRIVATE cinetrack_samples_render PNG::PNG GTest::gtest_main)
+  cinetrack_target_defaults(cinetrack_render_tests)
+  gtest_discover_tests(cinetrack_render_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS scene)
+endif()
+
+# The evaluation runner (samples/evaluation): its queries, probe, metrics, camera systems,
+# a few seconds of a scene with each, and the command line. Label `scene`.
+if(TARGET cinetrack_evaluation)
+  add_executable(cinetrack_evaluation_tests evaluation_test.cpp)
+  target_link_libraries(cinetrack_evaluation_tests PRIVATE cinetrack_evaluation GTest::gtest_main)
+  target_compile_definitions(cinetrack_evaluation_tests PRIVATE
+    CINETRACK_EVALUATE_PATH="$<TARGET_FILE:cinetrack_evaluate>")
+  add_dependencies(cinetrack_evaluation_tests cinetrack_evaluate)
+  cinetrack_target_defaults(cinetrack_evaluation_tests)
+  gtest_discover_tests(cinetrack_evaluation_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS scene TIMEOUT 120)
+endif()
+
+# The evaluation's plots and docs/RESULTS.md generator (samples/evaluation/plots) on a
+# small synthetic results tree; Debian's interpreter, which has numpy and matplotlib.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME scene.plots_smoke COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/plots_smoke_test.py)
+  set_tests_properties(scene.plots_smoke PROPERTIES LABELS scene SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

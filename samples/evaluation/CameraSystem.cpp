@@ -1,0 +1,47 @@
+#include "samples/evaluation/CameraSystem.h"
+
+#include "samples/evaluation/CinetrackCamera.h"
+#include "samples/evaluation/DeoccluderCamera.h"
+#include "samples/evaluation/LocalSamplerCamera.h"
+#include "samples/evaluation/SpringArmCamera.h"
+
+namespace ctsamples {
+
+Result<std::unique_ptr<CameraSystem>> makeCameraSystem(const std::string& name,
+                                                       const nlohmann::ordered_json& parameters,
+                                                       ct_scene ctScene, const Framing& framing,
+                                                       uint64_t seed) {
+  if (!parameters.is_null() && !parameters.is_object())
+    return Result<std::unique_ptr<CameraSystem>>::failure(name +
+                                                          ": parameters must be a JSON object");
+  if (name == "cinetrack") {
+    // The evaluation's runs are deterministic (plans inside the update call) and seeded by
+    // the run, unless the caller says otherwise on purpose.
+    nlohmann::ordered_json config = nlohmann::ordered_json::object();
+    config["async"] = false;
+    config["seed"] = seed;
+    if (parameters.is_object())
+      for (const auto& item : parameters.items()) config[item.key()] = item.value();
+    return CinetrackCamera::create(ctScene, config);
+  }
+  if (name == "deoccluder") {
+    Result<DeoccluderParameters> p = DeoccluderParameters::fromJson(parameters);
+    if (!p) return p.status();
+    return std::unique_ptr<CameraSystem>(new DeoccluderCamera(ctScene, framing, p.value()));
+  }
+  if (name == "spring_arm") {
+    Result<SpringArmParameters> p = SpringArmParameters::fromJson(parameters);
+    if (!p) return p.status();
+    return std::unique_ptr<CameraSystem>(new SpringArmCamera(ctScene, framing, p.value()));
+  }
+  if (name == "local_sampler") {
+    Result<LocalSamplerParameters> p = LocalSamplerParameters::fromJson(parameters);
+    if (!p) return p.status();
+    return std::unique_ptr<CameraSystem>(new LocalSamplerCamera(ctScene, framing, p.value()));
+  }
+  return Result<std::unique_ptr<CameraSystem>>::failure(
+      "unknown camera system \"" + name +
+      "\" (known: cinetrack, deoccluder, spring_arm, local_sampler)");
+}
+
+}  // namespace ctsamples

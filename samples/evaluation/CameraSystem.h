@@ -1,0 +1,73 @@
+#pragma once
+// The one interface every compared camera system implements: the runner hands it the
+// target of the new frame, it answers with where the camera is and what it looks at.
+// cinetrack and the baselines sit behind it alike, so the runner measures them all the
+// same way and none of them sees the runner's probes.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "cinetrack/cinetrack.h"
+#include "samples/common/Result.h"
+#include "samples/evaluation/Framing.h"
+
+namespace ctsamples {
+
+struct FrameInput {
+  double time = 0;  // seconds since the start of the run, after this frame's step
+  double dt = 0;    // this frame's step
+  ct_target_state target{};
+  Eigen::Vector3d targetCentre = Eigen::Vector3d::Zero();  // the target sphere's centre
+  // Horizontal unit heading: the target's velocity, else its desired velocity, else the
+  // last heading (a standing target keeps facing where it went).
+  Eigen::Vector3d heading = Eigen::Vector3d(0, 0, -1);
+};
+
+struct CameraPose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d lookAt = Eigen::Vector3d::Zero();
+};
+
+// What a planner reports about itself each frame (cinetrack's ct_tracker_stats); the
+// baselines have none.
+struct PlannerStats {
+  uint64_t plans = 0;
+  double scales[4] = {0, 0, 0, 0};     // +x, -x, +y, -y
+  double failRatio[4] = {0, 0, 0, 0};  // same order
+  double bestCost = 0;
+  double meanCostOfFiveBest = 0;
+  double lastPlanMs = 0;
+};
+
+class CameraSystem {
+ public:
+  virtual ~CameraSystem() = default;
+
+  // The system's name in the output ("cinetrack", "deoccluder", ...).
+  virtual std::string name() const = 0;
+  // Every parameter the system runs with, for summary.json.
+  virtual nlohmann::ordered_json config() const = 0;
+  // Places the camera for the run's first frame: at cameraStart when the scene gives
+  // one, else wherever the system itself would start.
+  virtual Status reset(const FrameInput& start,
+                       const std::optional<Eigen::Vector3d>& cameraStart) = 0;
+  virtual Result<CameraPose> update(const FrameInput& frame) = 0;
+  virtual std::optional<PlannerStats> plannerStats() const { return std::nullopt; }
+};
+
+// The systems the runner knows, by name, in the order the matrix runs them.
+const char* const kCameraSystemNames[] = {"cinetrack", "deoccluder", "spring_arm", "local_sampler"};
+
+// Makes a system on ctScene. parameters: cinetrack's config overrides (docs/CONFIG.md),
+// or a baseline's own parameters (unknown keys are errors); seed is cinetrack's track
+// seed unless parameters set "seed".
+Result<std::unique_ptr<CameraSystem>> makeCameraSystem(const std::string& name,
+                                                       const nlohmann::ordered_json& parameters,
+                                                       ct_scene ctScene, const Framing& framing,
+                                                       uint64_t seed);
+
+}  // namespace ctsamples

@@ -1,0 +1,47 @@
+#pragma once
+// One evaluation run: a scene played at a fixed 60 Hz in simulated time with one camera
+// system, measured every frame, written as <out>/<scene>/<system>/seed<S>/timeseries.csv
+// and summary.json (the format is in samples/evaluation/README.md).
+
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "samples/common/Result.h"
+
+namespace ctsamples {
+
+constexpr double kEvaluationFrameSeconds = 1.0 / 60.0;
+
+struct RunRequest {
+  std::string scenePath;  // a scene file
+  std::string system = "cinetrack";
+  uint64_t seed = 1;
+  std::optional<double> durationS;  // else the scene's duration_s
+  nlohmann::ordered_json parameters = nlohmann::ordered_json::object();  // the system's
+  std::string outRoot;
+  int renderEvery = 0;  // 0 = no frames
+  int renderWidth = 640;
+  int renderHeight = 360;
+  uint32_t workerThreads = 0;  // cinetrack's context; 0 = all cores
+};
+
+// A scene argument: a file path as it is, or the stem of a shipped scene.
+std::string resolveScenePath(const std::string& sceneArgument);
+// The scene's name in the output: its file's stem.
+std::string sceneNameOf(const std::string& scenePath);
+// The frames a run of this scene will play (for progress totals).
+Result<int> plannedFrames(const std::string& scenePath, std::optional<double> durationS);
+// Whether this build can write rendered frames.
+bool renderingAvailable();
+
+// Called after each frame with the frames done and the total.
+using FrameProgress = std::function<void(int done, int total)>;
+
+// Runs it, writes the files, and returns the summary (what summary.json holds).
+Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
+                                             const FrameProgress& progress = {});
+
+}  // namespace ctsamples

@@ -1,0 +1,182 @@
+#include "samples/evaluation/RunMetrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+
+namespace ctsamples {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
+// The finite values of a column.
+std::vector<double> defined(const std::vector<double>& column) {
+  std::vector<double> out;
+  for (double v : column)
+    if (std::isfinite(v)) out.push_back(v);
+  return out;
+}
+
+double maxOf(const std::vector<double>& values) {
+  return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
+}
+
+double meanOf(const std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  double sum = 0;
+  for (double v : values) sum += v;
+  return sum / static_cast<double>(values.size());
+}
+
+// A number for the CSV to 12 significant digits (an hour's time to 10 ns, a position a
+// kilometre out to a micrometre), or nothing when it is undefined.
+void putNumber(std::FILE* f, double v) {
+  if (std::isfinite(v)) std::fprintf(f, "%.12g", v);
+}
+
+}  // namespace
+
+double quantile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double position = std::clamp(p, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+  const size_t below = static_cast<size_t>(std::floor(position));
+  const size_t above = std::min(below + 1, values.size() - 1);
+  const double t = position - static_cast<double>(below);
+  return values[below] + t * (values[above] - values[below]);
+}
+
+void RunMetrics::add(const FrameRecord& record) {
+  const size_t n = records_.size();
+  records_.push_back(record);
+  Eigen::Vector3d v = Eigen::Vector3d::Constant(kNaN), a = v, j = v;
+  if (n >= 1) v = (record.camera - records_[n - 1].camera) / dt_;
+  if (n >= 2) a = (v - velocity_[n - 1]) / dt_;
+  if (n >= 3) j = (a - acceleration_[n - 1]) / dt_;
+  velocity_.push_back(v);
+  acceleration_.push_back(a);
+  jerkVector_.push_back(j);
+  speed_.push_back(n >= 1 ? v.norm() : kNaN);
+  accel_.push_back(n >= 2 ? a.norm() : kNaN);
+  jerk_.push_back(n >= 3 ? j.norm() : kNaN);
+}
+
+nlohmann::ordered_json RunMetrics::summary() const {
+  const size_t n = records_.size();
+  const double frames = n ? static_cast<double>(n) : 1.0;
+  double visibilitySum = 0;
+  size_t fullyVisible = 0, fullyOccluded = 0, inside = 0, insideStatic = 0, inRange = 0;
+  std::vector<double> episodes, updateUs, planMs;
+  size_t episodeFrames = 0;
+  uint64_t lastPlans = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const FrameRecord& r = records_[i];
+    visibilitySum += r.visibility;
+    fullyVisible += r.visibility >= 1.0;
+    fullyOccluded += r.visibility <= 0.0;
+    inside += r.insideGeometry;
+    insideStatic += r.insideStatic;
+    inRange += r.inRange;
+    updateUs.push_back(r.updateUs);
+    if (r.visibility < 1.0) {
+      ++episodeFrames;
+    } else if (episodeFrames > 0) {
+      episodes.push_back(static_cast<double>(episodeFrames) * dt_);
+      episodeFrames = 0;
+    }
+    if (r.planner) {
+      if (r.planner->plans != lastPlans) planMs.push_back(r.planner->lastPlanMs);
+      lastPlans = r.planner->plans;
+    }
+  }
+  if (episodeFrames > 0) episodes.push_back(static_cast<double>(episodeFrames) * dt_);
+
+  const std::vector<double> speeds = defined(speed_), accels = defined(accel_),
+                            jerks = defined(jerk_);
+  const bool planner = n > 0 && records_.front().planner.has_value();
+  nlohmann::ordered_json m;
+  m["visibility_mean"] = visibilitySum / frames;
+  m["fully_visible_share"] = static_cast<double>(fullyVisible) / frames;
+  m["fully_occluded_share"] = static_cast<double>(fullyOccluded) / frames;
+  m["partial_occlusion_mean_s"] = meanOf(episodes);
+  m["partial_occlusion_p95_s"] = quantile(episodes, 0.95);
+  m["partial_occlusion_max_s"] = maxOf(episodes);
+  m["inside_geometry_frames"] = inside;
+  m["in_range_share"] = static_cast<double>(inRange) / frames;
+  m["speed_median"] = quantile(speeds, 0.5);
+  m["speed_p95"] = quantile(speeds, 0.95);
+  m["speed_max"] = maxOf(speeds);
+  m["accel_median"] = quantile(accels, 0.5);
+  m["accel_p95"] = quantile(accels, 0.95);
+  m["accel_max"] = maxOf(accels);
+  m["jerk_median"] = quantile(jerks, 0.5);
+  m["jerk_p95"] = quantile(jerks, 0.95);
+  m["jerk_max"] = maxOf(jerks);
+  m["update_us_p50"] = quantile(updateUs, 0.5);
+  m["update_us_p99"] = quantile(updateUs, 0.99);
+  m["update_us_max"] = maxOf(updateUs);
+  m["plan_ms_mean"] = planner ? nlohmann::ordered_json(meanOf(planMs)) : nullptr;
+  m["plan_ms_max"] = planner ? nlohmann::ordered_json(maxOf(planMs)) : nullptr;
+  m["occlusion_episodes"] = episodes.size();
+  m["inside_static_frames"] = insideStatic;
+  m["plans"] = planner ? nlohmann::ordered_json(lastPlans) : nullptr;
+  return m;
+}
+
+const char* RunMetrics::csvHeader() {
+  return "frame,time,target_x,target_y,target_z,cam_x,cam_y,cam_z,look_x,look_y,look_z,"
+         "visibility,inside_geometry,distance,in_range,speed,accel,jerk,update_us,plan_count,"
+         "scale_px,scale_nx,scale_py,scale_ny,fail_px,fail_nx,fail_py,fail_ny,best_cost,"
+         "mean5_cost,plan_ms";
+}
+
+Status RunMetrics::writeCsv(const std::string& path) const {
+  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "w"));
+  if (!file) return Status::failure("cannot write " + path);
+  std::FILE* f = file.get();
+  std::fprintf(f, "%s\n", csvHeader());
+  for (size_t i = 0; i < records_.size(); ++i) {
+    const FrameRecord& r = records_[i];
+    std::fprintf(f, "%zu", i);
+    const double numbers[] = {
+        r.time,       r.targetCentre.x(), r.targetCentre.y(), r.targetCentre.z(),
+        r.camera.x(), r.camera.y(),       r.camera.z(),       r.lookAt.x(),
+        r.lookAt.y(), r.lookAt.z(),       r.visibility};
+    for (double v : numbers) {
+      std::fputc(',', f);
+      putNumber(f, v);
+    }
+    std::fprintf(f, ",%d", r.insideGeometry ? 1 : 0);
+    std::fputc(',', f);
+    putNumber(f, r.distance);
+    std::fprintf(f, ",%d", r.inRange ? 1 : 0);
+    for (double v : {speed_[i], accel_[i], jerk_[i], r.updateUs}) {
+      std::fputc(',', f);
+      putNumber(f, v);
+    }
+    if (r.planner) {
+      const PlannerStats& p = *r.planner;
+      std::fprintf(f, ",%llu", static_cast<unsigned long long>(p.plans));
+      const double values[] = {p.scales[0],    p.scales[1],          p.scales[2],    p.scales[3],
+                               p.failRatio[0], p.failRatio[1],       p.failRatio[2], p.failRatio[3],
+                               p.bestCost,     p.meanCostOfFiveBest, p.lastPlanMs};
+      for (double v : values) {
+        std::fputc(',', f);
+        putNumber(f, v);
+      }
+    } else {
+      std::fputs(",,,,,,,,,,,,", f);  // the 12 planner columns, empty
+    }
+    std::fputc('\n', f);
+  }
+  if (std::ferror(f)) return Status::failure("error writing " + path);
+  return {};
+}
+
+}  // namespace ctsamples

@@ -1,0 +1,63 @@
+#pragma once
+// The per-frame record of a run and the per-run metrics of SPEC section 8, computed from
+// what the runner measured itself: the visibility probe, the point-in-mesh test, the
+// camera's positions (finite differences at the fixed frame step) and wall times.
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "samples/common/Result.h"
+#include "samples/evaluation/CameraSystem.h"
+
+namespace ctsamples {
+
+struct FrameRecord {
+  double time = 0;
+  Eigen::Vector3d targetCentre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d camera = Eigen::Vector3d::Zero();
+  Eigen::Vector3d lookAt = Eigen::Vector3d::Zero();
+  double visibility = 0;
+  bool insideGeometry = false;  // any instance
+  bool insideStatic = false;    // a static instance
+  double distance = 0;
+  bool inRange = false;
+  double updateUs = 0;
+  std::optional<PlannerStats> planner;
+};
+
+class RunMetrics {
+ public:
+  explicit RunMetrics(double frameSeconds) : dt_(frameSeconds) {}
+
+  void add(const FrameRecord& record);
+  size_t frames() const { return records_.size(); }
+  const std::vector<FrameRecord>& records() const { return records_; }
+
+  // Backward finite differences of the camera position; NaN where the history is too short
+  // (speed from frame 1, acceleration from 2, jerk from 3).
+  double speed(size_t frame) const { return speed_[frame]; }
+  double accel(size_t frame) const { return accel_[frame]; }
+  double jerk(size_t frame) const { return jerk_[frame]; }
+
+  // The "metrics" object of summary.json.
+  nlohmann::ordered_json summary() const;
+  // timeseries.csv, columns as samples/evaluation/README.md lists them.
+  Status writeCsv(const std::string& path) const;
+
+  static const char* csvHeader();
+
+ private:
+  double dt_;
+  std::vector<FrameRecord> records_;
+  std::vector<Eigen::Vector3d> velocity_, acceleration_, jerkVector_;
+  std::vector<double> speed_, accel_, jerk_;
+};
+
+// The p-quantile (p in [0, 1]) of values, interpolating linearly between order statistics
+// (numpy's default); 0 for no values.
+double quantile(std::vector<double> values, double p);
+
+}  // namespace ctsamples

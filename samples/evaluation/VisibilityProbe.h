@@ -1,0 +1,34 @@
+#pragma once
+// The runner's own measure of how much of the target a camera sees (SPEC section 8),
+// independent of every planner's samples: 64 rays from the camera to a fixed Fibonacci
+// set of points on the target sphere, cast with ct_scene_classify_rays against the scene
+// as it is this frame. A camera closer than the sphere's radius plus 0.3 m to its centre
+// sees nothing by definition, so an arm collapsed onto the target scores 0, not 1.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "samples/common/Result.h"
+#include "samples/evaluation/SceneQueries.h"
+
+namespace ctsamples {
+
+class VisibilityProbe {
+ public:
+  static constexpr int kRays = 64;
+  static constexpr double kTooCloseMargin = 0.3;  // m beyond the sphere's radius
+
+  VisibilityProbe(const SceneQueries& queries, double targetRadius);
+
+  // Share of the rays that reach the sphere, in [0, 1].
+  Result<double> measure(const Eigen::Vector3d& camera, const Eigen::Vector3d& centre) const;
+
+ private:
+  const SceneQueries& queries_;
+  double radius_;
+  std::vector<Eigen::Vector3d> unitPoints_;
+  mutable std::vector<Eigen::Vector3d> origins_, targets_;
+  mutable std::vector<uint8_t> classes_;
+};
+
+}  // namespace ctsamples

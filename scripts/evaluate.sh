@@ -1,0 +1,145 @@
+#!/usr/bin/env bash
+# The whole evaluation of SPEC section 8: builds the runner, plays the comparison matrix
+# and the sweeps the paper's figures need, draws the plots, renders a few frames and writes
+# docs/RESULTS.md with its figures under docs/results/.
+#
+#   scripts/evaluate.sh                  everything (30 to 40 minutes on 2 shared cores)
+#   scripts/evaluate.sh --quick          a smoke run: 15 s per run, one seed, no sweeps
+#                                        beyond one of each (minutes; never for RESULTS.md)
+#   scripts/evaluate.sh --no-docs        leave docs/ alone; results only under --out
+#   scripts/evaluate.sh --resume         skip every step whose output is already there
+#   scripts/evaluate.sh --out DIR        results root (default results/evaluation)
+#   scripts/evaluate.sh --build-dir DIR  build tree (default build/release, as test.sh)
+#
+# What runs (cinetrack's settings from docs/CONFIG.md; every sweep is cinetrack on the toy
+# maze, the paper's scene for figures 8 to 12, at the scene's full 70 s, seeds 1,2,3
+# unless said):
+#   matrix                4 scenes x 4 systems x seeds 1,2,3, each scene's own duration
+#   sweeps/adaptive_off   adaptive_scale.enabled=false (the paper's naive scale, fig 8)
+#   sweeps/tracks<N>      tracks=100, 800, 1600 (2400, the default, is the matrix's; figs 10-12)
+#   sweeps/c1             continuity=c1 (against the default "penalty")
+#   sweeps/lambda<X>      distance_change_lambda=0.001 and 0.016 (default 0.004), seed 1 only
+#   sweeps/seeds          seeds 4..10, with the matrix's 1..3 the 10 seeds of fig 9
+#   frames                rendered runs (toy maze: cinetrack and deoccluder; dynamic:
+#                         cinetrack), every 30th frame at 640x360, and their videos
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+
+out=results/evaluation
+build=build/release
+quick=0
+docs=1
+resume=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --quick) quick=1 ;;
+    --no-docs) docs=0 ;;
+    --resume) resume=1 ;;
+    --out) out=${2:?--out needs a directory}; shift ;;
+    --build-dir) build=${2:?--build-dir needs a directory}; shift ;;
+    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+    *) echo "evaluate.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+if [ $quick = 1 ] && [ $docs = 1 ]; then
+  echo "evaluate.sh: --quick runs are too short for docs/RESULTS.md; implying --no-docs" >&2
+  docs=0
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+python=/usr/bin/python3  # Debian's, which has python3-matplotlib and python3-numpy
+plots=samples/evaluation/plots
+step() { printf '\n==> %s\n' "$*"; }
+started=$(date +%s)
+
+step "dependencies"
+bash scripts/setup-deps.sh
+
+step "build ($build)"
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCINETRACK_WERROR=ON >/dev/null
+cmake --build "$build" -j "$jobs" --target cinetrack_evaluate
+evaluate=$build/samples/evaluation/cinetrack_evaluate
+
+if [ $quick = 1 ]; then
+  seeds=1
+  duration=(--duration 15)
+  sweep_seeds=1
+  more_seeds=2
+else
+  seeds=1,2,3
+  duration=()
+  sweep_seeds=1,2,3
+  more_seeds=4,5,6,7,8,9,10
+fi
+
+# One --matrix call into $out/<name>, unless --resume finds it done.
+matrix() {
+  local name=$1; shift
+  if [ $resume = 1 ] && [ -f "$out/$name/matrix.json" ]; then
+    echo "($name: done before, kept)"
+    return
+  fi
+  step "$name"
+  rm -rf "${out:?}/$name"
+  "$evaluate" --matrix --out "$out/$name" "${duration[@]}" "$@"
+}
+sweep() {
+  local name=$1; shift
+  matrix "sweeps/$name" --scenes toy_maze --systems cinetrack "$@"
+}
+
+matrix matrix --seeds "$seeds"
+sweep adaptive_off --seeds "$sweep_seeds" --set adaptive_scale.enabled=false
+for tracks in 100 800 1600; do
+  sweep "tracks$tracks" --seeds "$sweep_seeds" --set tracks=$tracks
+done
+sweep c1 --seeds "$sweep_seeds" --set continuity=c1
+# One seed each: the lambda moves distance and jerk far more than the seeds do, and the
+# evaluation stays within about 30 minutes on 2 cores.
+for lambda in 0.001 0.016; do
+  sweep "lambda$lambda" --seeds 1 --set distance_change_lambda=$lambda
+done
+sweep seeds --seeds "$more_seeds"
+
+# Rendered runs: the same runs as the matrix's seed 1 (deterministic), with frames.
+render() {
+  local scene=$1 system=$2
+  local dir=$out/frames/$scene/$system/seed1
+  if [ $resume = 1 ] && [ -f "$dir/summary.json" ]; then
+    return
+  fi
+  step "frames: $scene, $system"
+  rm -rf "$dir"
+  "$evaluate" --scene "$scene" --system "$system" --seed 1 --out "$out/frames" "${duration[@]}" \
+    --render-every 30 --render-size 640x360
+}
+render toy_maze cinetrack
+render toy_maze deoccluder
+render dynamic cinetrack
+
+step "plots ($out/plots)"
+rm -rf "$out/plots"
+"$python" "$plots/make_plots.py" "$out" "$out/plots" --dpi 80
+for dir in "$out"/frames/*/*/seed1; do
+  [ -d "$dir/frames" ] || continue
+  system=$(basename "$(dirname "$dir")")
+  scene=$(basename "$(dirname "$(dirname "$dir")")")
+  "$python" "$plots/make_video.py" "$dir" --video "$out/video_${scene}_${system}.mp4" \
+    --strip "$out/plots/frames_${scene}_${system}.png" --strip-frames 6 --dpi 80 \
+    --title "$scene, $system, seed 1" || true
+done
+
+if [ $docs = 1 ]; then
+  step "docs/RESULTS.md and docs/results/"
+  mkdir -p docs/results
+  rm -f docs/results/*.png
+  cp "$out"/plots/*.png docs/results/
+  "$python" "$plots/make_results.py" "$out" docs/results docs/RESULTS.md
+fi
+
+step "summary"
+"$python" "$plots/print_table.py" "$out/matrix"
+printf '\nevaluate.sh: done in %d min; results under %s%s\n' $((($(date +%s) - started) / 60)) "$out" \
+  "$([ $docs = 1 ] && echo ', docs/RESULTS.md written')"

@@ -1,0 +1,529 @@
+// The evaluation runner (samples/evaluation): the ray queries the baselines are built on,
+// the independent visibility probe, the metrics, each camera system on a wall it must
+// react to, a few seconds of a real scene with every system (files, columns, numbers),
+// and the command line (--set, --matrix, errors). Everything reaches cinetrack through
+// its C ABI, as the runner does.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cinetrack/cinetrack.h"
+#include "samples/common/PrimitiveMeshes.h"
+#include "samples/common/SceneGeometry.h"
+#include "samples/common/SceneLoader.h"
+#include "samples/evaluation/CameraSystem.h"
+#include "samples/evaluation/DeoccluderCamera.h"
+#include "samples/evaluation/EvaluationRun.h"
+#include "samples/evaluation/RunMetrics.h"
+#include "samples/evaluation/SceneQueries.h"
+#include "samples/evaluation/SpringArmCamera.h"
+#include "samples/evaluation/VisibilityProbe.h"
+
+namespace ctsamples {
+namespace {
+
+using Json = nlohmann::ordered_json;
+using Eigen::Vector3d;
+
+class CtWorld {
+ public:
+  CtWorld() {
+    ct_context_desc desc;
+    std::memset(&desc, 0, sizeof desc);
+    desc.struct_size = sizeof desc;
+    desc.backend = CT_BACKEND_EMBREE;
+    if (ct_context_create(&desc, &context_) != CT_OK) {
+      desc.backend = CT_BACKEND_AUTO;
+      EXPECT_EQ(ct_context_create(&desc, &context_), CT_OK) << ct_last_error_message();
+    }
+    EXPECT_EQ(ct_scene_create(context_, &scene_), CT_OK) << ct_last_error_message();
+  }
+  ~CtWorld() {
+    ct_scene_destroy(scene_);
+    ct_context_destroy(context_);
+  }
+  CtWorld(const CtWorld&) = delete;
+  CtWorld& operator=(const CtWorld&) = delete;
+  ct_scene scene() const { return scene_; }
+
+ private:
+  ct_context context_ = nullptr;
+  ct_scene scene_ = nullptr;
+};
+
+// A wall across the z axis: x and y in [-5, 5], z in [wallZ - 0.1, wallZ + 0.1].
+void addWall(CtWorld& world, double wallZ, double halfWidth = 5.0) {
+  SceneGeometry geometry;
+  GeometryMesh mesh;
+  mesh.key = "box";
+  mesh.data = makeUnitBox();
+  mesh.localBounds = mesh.data.bounds();
+  geometry.meshes.push_back(mesh);
+  GeometryInstance wall;
+  wall.name = "wall";
+  geometry.instances.push_back(wall);
+  geometry.setTransform(0, objectTransform(Vector3d(0, 0, wallZ), Vector3d::Zero(),
+                                           Vector3d(2 * halfWidth, 10, 0.2)));
+  const Status uploaded = uploadSceneGeometry(geometry, world.scene());
+  ASSERT_TRUE(uploaded) << uploaded.message();
+}
+
+FrameInput frameAt(const Vector3d& centre, const Vector3d& heading, double time) {
+  FrameInput input;
+  std::memset(&input.target, 0, sizeof input.target);
+  input.target.struct_size = sizeof input.target;
+  const Vector3d feet = centre - Framing().targetOffset;
+  for (int k = 0; k < 3; ++k) input.target.position[k] = feet[k];
+  input.targetCentre = centre;
+  input.heading = heading;
+  input.time = time;
+  input.dt = kEvaluationFrameSeconds;
+  return input;
+}
+
+// ---- Ray queries and the probe ----------------------------------------------------------
+
+TEST(SceneQueries, ClearFractionStopsJustShortOfTheWall) {
+  CtWorld world;
+  addWall(world, -3.0);  // front face at z = -2.9
+  const SceneQueries queries(world.scene());
+  std::vector<double> fractions;
+  const Status s = queries.clearFractions({Vector3d(0, 0, 0), Vector3d(1, 1, 0)},
+                                          {Vector3d(0, 0, -10), Vector3d(1, 1, -2)}, fractions);
+  ASSERT_TRUE(s) << s.message();
+  // 2.9 m of 10 m, found within 1/4096 of the length and never past the surface.
+  EXPECT_LE(fractions[0], 0.29);
+  EXPECT_GT(fractions[0], 0.29 - 2.0 / 4096);
+  EXPECT_EQ(fractions[1], 1.0);  // ends before the wall
+}
+
+TEST(SceneQueries, SphereSweepKeepsItsRadiusFromTheWall) {
+  CtWorld world;
+  addWall(world, -3.0);
+  const SceneQueries queries(world.scene());
+  Result<double> travel = queries.sweepSphere(Vector3d(0, 0, 0), Vector3d(0, 0, -5), 0.5);
+  ASSERT_TRUE(travel) << travel.error();
+  // The centre stops 0.5 m before the face at 2.9 m.
+  EXPECT_NEAR(travel.value() * 5.0, 2.4, 0.01);
+  // Passing beside the wall's edge within the radius, only a ring ray touches it.
+  CtWorld edge;
+  addWall(edge, -3.0, 1.0);  // x in [-1, 1]
+  const SceneQueries beside(edge.scene());
+  travel = beside.sweepSphere(Vector3d(1.3, 0, 0), Vector3d(1.3, 0, -5), 0.5);
+  ASSERT_TRUE(travel);
+  EXPECT_LT(travel.value(), 1.0);
+  travel = beside.sweepSphere(Vector3d(1.6, 0, 0), Vector3d(1.6, 0, -5), 0.5);
+  ASSERT_TRUE(travel);
+  EXPECT_EQ(travel.value(), 1.0);
+}
+
+TEST(VisibilityProbe, CountsRaysThatReachTheSphere) {
+  CtWorld world;
+  addWall(world, -3.0, 1.0);  // x in [-1, 1]
+  const SceneQueries queries(world.scene());
+  const VisibilityProbe probe(queries, 0.4);
+  const Vector3d centre(0, 0, -6);
+  Result<double> v = probe.measure(Vector3d(0, 0, 0), centre);
+  ASSERT_TRUE(v) << v.error();
+  EXPECT_EQ(v.value(), 0.0);  // behind the wall
+  v = probe.measure(Vector3d(4, 0, 0), centre);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v.value(), 1.0);  // in the open beside it
+  // Looking past the wall's edge at x = 1: part of the sphere shows.
+  v = probe.measure(Vector3d(2, 0, 0), centre);
+  ASSERT_TRUE(v);
+  EXPECT_GT(v.value(), 0.0);
+  EXPECT_LT(v.value(), 1.0);
+  // Closer than radius + 0.3 m sees nothing by definition.
+  v = probe.measure(centre + Vector3d(0.69, 0, 0), centre);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v.value(), 0.0);
+}
+
+// ---- Metrics ------------------------------------------------------------------------------
+
+TEST(RunMetrics, FiniteDifferencesAtTheFrameStep) {
+  const double dt = kEvaluationFrameSeconds;
+  RunMetrics metrics(dt);
+  // x = t^3: speed 3t^2, acceleration 6t, jerk 6 (exactly, for third differences).
+  for (int f = 0; f < 10; ++f) {
+    FrameRecord r;
+    const double t = f * dt;
+    r.camera = Vector3d(t * t * t, 0, 0);
+    r.visibility = 1;
+    metrics.add(r);
+  }
+  EXPECT_TRUE(std::isnan(metrics.speed(0)));
+  EXPECT_TRUE(std::isnan(metrics.accel(1)));
+  EXPECT_TRUE(std::isnan(metrics.jerk(2)));
+  EXPECT_NEAR(metrics.jerk(3), 6.0, 1e-6);
+  EXPECT_NEAR(metrics.jerk(9), 6.0, 1e-6);
+  const double t = 9 * dt;
+  EXPECT_NEAR(metrics.speed(9), (std::pow(t, 3) - std::pow(t - dt, 3)) / dt, 1e-9);
+  const Json summary = metrics.summary();
+  EXPECT_NEAR(summary["jerk_max"].get<double>(), 6.0, 1e-6);
+  EXPECT_EQ(summary["fully_visible_share"].get<double>(), 1.0);
+  EXPECT_EQ(summary["occlusion_episodes"].get<int>(), 0);
+  EXPECT_TRUE(summary["plan_ms_mean"].is_null());
+}
+
+TEST(RunMetrics, OcclusionEpisodesAndShares) {
+  const double dt = kEvaluationFrameSeconds;
+  RunMetrics metrics(dt);
+  // Episodes: frames 1-3 (through a fully occluded frame) and frame 5; the run ends in one
+  // of 2 frames.
+  const double visibility[] = {1, 0.5, 0, 0.25, 1, 0.75, 1, 1, 0, 0};
+  for (double v : visibility) {
+    FrameRecord r;
+    r.visibility = v;
+    r.distance = 4;
+    r.inRange = v > 0.5;
+    metrics.add(r);
+  }
+  const Json m = metrics.summary();
+  EXPECT_EQ(m["occlusion_episodes"].get<int>(), 3);
+  EXPECT_NEAR(m["partial_occlusion_mean_s"].get<double>(), 2.0 * dt, 1e-12);
+  EXPECT_NEAR(m["partial_occlusion_max_s"].get<double>(), 3.0 * dt, 1e-12);
+  EXPECT_NEAR(m["partial_occlusion_p95_s"].get<double>(), quantile({3 * dt, dt, 2 * dt}, 0.95),
+              1e-12);
+  EXPECT_NEAR(m["visibility_mean"].get<double>(), 5.5 / 10, 1e-12);
+  EXPECT_NEAR(m["fully_visible_share"].get<double>(), 0.4, 1e-12);
+  EXPECT_NEAR(m["fully_occluded_share"].get<double>(), 0.3, 1e-12);
+  EXPECT_NEAR(m["in_range_share"].get<double>(), 0.5, 1e-12);
+}
+
+TEST(RunMetrics, QuantileInterpolatesLikeNumpy) {
+  EXPECT_EQ(quantile({}, 0.5), 0.0);
+  EXPECT_EQ(quantile({4, 1, 3, 2}, 0.5), 2.5);
+  EXPECT_NEAR(quantile({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 0.95), 9.55, 1e-12);
+  EXPECT_EQ(quantile({7}, 0.99), 7.0);
+}
+
+// ---- The baselines on a wall ----------------------------------------------------------
+
+// The target faces -Z at the origin's sphere centre; its preferred camera (4 m, 20 degrees
+// up, 30 degrees right of behind) is at positive z, and a wall at z = 2 stands between.
+TEST(Baselines, DeoccluderPullsTheCameraInFrontOfTheWall) {
+  CtWorld world;
+  addWall(world, 2.0);  // faces at z = 1.9 and 2.1
+  const Framing framing;
+  DeoccluderCamera camera(world.scene(), framing, DeoccluderParameters());
+  const Vector3d centre(0, 1.2, 0), heading(0, 0, -1);
+  ASSERT_TRUE(camera.reset(frameAt(centre, heading, 0), std::nullopt));
+  Result<CameraPose> pose = camera.update(frameAt(centre, heading, 1.0 / 60));
+  ASSERT_TRUE(pose) << pose.error();
+  const Vector3d preferred = framing.preferredCamera(centre, heading);
+  // On the line of sight, in front of the wall's near face by about the camera radius.
+  const Vector3d onLine = (pose->position - centre).normalized();
+  EXPECT_NEAR(onLine.dot((preferred - centre).normalized()), 1.0, 1e-6);
+  EXPECT_LT(pose->position.z(), 1.9);
+  EXPECT_GT(pose->position.z(), 1.9 - 0.25);
+  EXPECT_EQ(pose->lookAt, centre);
+  // Without the wall it stays at its preferred place.
+  CtWorld open;
+  DeoccluderCamera free(open.scene(), framing, DeoccluderParameters());
+  ASSERT_TRUE(free.reset(frameAt(centre, heading, 0), std::nullopt));
+  pose = free.update(frameAt(centre, heading, 1.0 / 60));
+  ASSERT_TRUE(pose);
+  EXPECT_LT((pose->position - preferred).norm(), 1e-9);
+}
+
+TEST(Baselines, DeoccluderWaitsForTheMinimumOcclusionTime) {
+  CtWorld world;
+  addWall(world, 2.0);
+  DeoccluderParameters parameters;
+  parameters.minimumOcclusionTimeS = 0.1;
+  DeoccluderCamera camera(world.scene(), Framing(), parameters);
+  const Vector3d centre(0, 1.2, 0), heading(0, 0, -1);
+  ASSERT_TRUE(camera.reset(frameAt(centre, heading, 0), std::nullopt));
+  int framesBehindWall = 0;
+  for (int f = 1; f <= 12; ++f) {
+    Result<CameraPose> pose = camera.update(frameAt(centre, heading, f / 60.0));
+    ASSERT_TRUE(pose);
+    framesBehindWall += pose->position.z() > 2.0;
+  }
+  EXPECT_EQ(framesBehindWall, 5);  // 0.1 s is reached on the sixth occluded frame
+}
+
+TEST(Baselines, SpringArmShortensAtOnceAndLagsItsPivot) {
+  CtWorld world;
+  addWall(world, 2.0);
+  const Framing framing;
+  SpringArmCamera arm(world.scene(), framing, SpringArmParameters());
+  const Vector3d centre(0, 1.2, 0), heading(0, 0, -1);
+  ASSERT_TRUE(arm.reset(frameAt(centre, heading, 0), std::nullopt));
+  Result<CameraPose> pose = arm.update(frameAt(centre, heading, 1.0 / 60));
+  ASSERT_TRUE(pose) << pose.error();
+  // The 0.12 m probe keeps the camera off the face (by 0.12 m along the arm, whose z share
+  // is cos 20 cos 30 = 0.81).
+  EXPECT_LT(pose->position.z(), 1.9 - 0.09);
+  EXPECT_GT(pose->position.z(), 1.9 - 0.3);
+
+  // In the open, a pivot that jumps 1 m is followed by min(1, dt * 10) = 1/6 of the gap.
+  CtWorld open;
+  SpringArmCamera free(open.scene(), framing, SpringArmParameters());
+  ASSERT_TRUE(free.reset(frameAt(centre, heading, 0), std::nullopt));
+  const Vector3d moved = centre + Vector3d(1, 0, 0);
+  pose = free.update(frameAt(moved, heading, 1.0 / 60));
+  ASSERT_TRUE(pose);
+  const Vector3d expected = framing.preferredCamera(centre + Vector3d(1.0 / 6, 0, 0), heading);
+  EXPECT_LT((pose->position - expected).norm(), 1e-9);
+}
+
+TEST(Baselines, UnknownParametersAreRefused) {
+  CtWorld world;
+  Result<std::unique_ptr<CameraSystem>> made =
+      makeCameraSystem("spring_arm", Json{{"probe_sise", 0.2}}, world.scene(), Framing(), 1);
+  ASSERT_FALSE(made);
+  EXPECT_NE(made.error().find("probe_sise: unknown parameter"), std::string::npos) << made.error();
+  made = makeCameraSystem("deoccluder", Json{{"camera_radius", -1}}, world.scene(), Framing(), 1);
+  ASSERT_FALSE(made);
+  EXPECT_NE(made.error().find("camera_radius"), std::string::npos) << made.error();
+  made = makeCameraSystem("dolly", Json::object(), world.scene(), Framing(), 1);
+  EXPECT_FALSE(made);
+}
+
+// ---- Whole runs ---------------------------------------------------------------------------
+
+std::filesystem::path freshDirectory(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) /
+      ("cinetrack_evaluation_" + name + "_" + std::to_string(static_cast<long>(::getpid())));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> splitCsvLine(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::stringstream stream(line);
+  while (std::getline(stream, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.push_back("");
+  return fields;
+}
+
+Json readJson(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return Json::parse(text.str(), nullptr, false);
+}
+
+const char* const kMetricKeys[] = {"visibility_mean",
+                                   "fully_visible_share",
+                                   "fully_occluded_share",
+                                   "partial_occlusion_mean_s",
+                                   "partial_occlusion_p95_s",
+                                   "partial_occlusion_max_s",
+                                   "inside_geometry_frames",
+                                   "in_range_share",
+                                   "speed_median",
+                                   "speed_p95",
+                                   "speed_max",
+                                   "accel_median",
+                                   "accel_p95",
+                                   "accel_max",
+                                   "jerk_median",
+                                   "jerk_p95",
+                                   "jerk_max",
+                                   "update_us_p50",
+                                   "update_us_p99",
+                                   "update_us_max",
+                                   "plan_ms_mean",
+                                   "plan_ms_max"};
+
+// The columns_gate scene for 2 s with one system: every file of the contract, every
+// number finite and in its range, and the summary agreeing with the time series.
+void checkShortRun(const std::string& system) {
+  SCOPED_TRACE(system);
+  const std::filesystem::path out = freshDirectory(system);
+  RunRequest request;
+  request.scenePath = resolveScenePath("columns_gate");
+  request.system = system;
+  request.seed = 2;
+  request.durationS = 2.0;
+  request.outRoot = out.string();
+  Result<Json> summary = runEvaluation(request);
+  ASSERT_TRUE(summary) << summary.error();
+  const std::filesystem::path runDir = out / "columns_gate" / system / "seed2";
+  ASSERT_TRUE(std::filesystem::exists(runDir / "timeseries.csv"));
+  ASSERT_TRUE(std::filesystem::exists(runDir / "summary.json"));
+
+  const Json written = readJson(runDir / "summary.json");
+  ASSERT_FALSE(written.is_discarded());
+  EXPECT_EQ(written, summary.value());
+  EXPECT_EQ(written["scene"], "columns_gate");
+  EXPECT_EQ(written["system"], system);
+  EXPECT_EQ(written["seed"], 2);
+  EXPECT_EQ(written["frames"], 120);
+  EXPECT_NEAR(written["duration_s"].get<double>(), 2.0, 1e-9);
+  EXPECT_TRUE(written["config"].is_object());
+  EXPECT_FALSE(written["config"].empty());
+  const Json& m = written["metrics"];
+  for (const char* key : kMetricKeys) EXPECT_TRUE(m.contains(key)) << key;
+  for (const char* share :
+       {"visibility_mean", "fully_visible_share", "fully_occluded_share", "in_range_share"}) {
+    EXPECT_GE(m[share].get<double>(), 0.0) << share;
+    EXPECT_LE(m[share].get<double>(), 1.0) << share;
+  }
+  const bool planner = system == "cinetrack";
+  EXPECT_EQ(m["plan_ms_mean"].is_null(), !planner);
+  if (planner) {
+    EXPECT_EQ(written["config"]["async"], false);
+    EXPECT_EQ(written["config"]["seed"], 2);
+    EXPECT_GT(m["plan_ms_max"].get<double>(), 0.0);
+  }
+
+  std::ifstream csv(runDir / "timeseries.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line, RunMetrics::csvHeader());
+  const std::vector<std::string> header = splitCsvLine(line);
+  ASSERT_EQ(header.size(), 31u);
+  int rows = 0;
+  double visibilitySum = 0;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> fields = splitCsvLine(line);
+    ASSERT_EQ(fields.size(), header.size()) << line;
+    EXPECT_EQ(std::stoi(fields[0]), rows);
+    for (size_t c = 0; c < fields.size(); ++c) {
+      const std::string& name = header[c];
+      const bool plannerColumn = c >= 19;
+      const bool historyColumn = name == "speed" || name == "accel" || name == "jerk";
+      const int needsHistory = name == "speed" ? 1 : name == "accel" ? 2 : 3;
+      if ((plannerColumn && !planner) || (historyColumn && rows < needsHistory)) {
+        EXPECT_TRUE(fields[c].empty()) << name << " at row " << rows;
+        continue;
+      }
+      ASSERT_FALSE(fields[c].empty()) << name << " at row " << rows;
+      const double value = std::stod(fields[c]);
+      EXPECT_TRUE(std::isfinite(value)) << name << " at row " << rows;
+      if (name == "visibility") {
+        EXPECT_GE(value, 0.0);
+        EXPECT_LE(value, 1.0);
+        visibilitySum += value;
+      }
+      if (name == "inside_geometry" || name == "in_range") {
+        EXPECT_TRUE(value == 0.0 || value == 1.0) << name;
+      }
+      if (historyColumn || name == "distance" || name == "update_us") {
+        EXPECT_GE(value, 0.0) << name;
+      }
+      if (name == "time") {
+        EXPECT_NEAR(value, (rows + 1) / 60.0, 1e-9);
+      }
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, 120);
+  EXPECT_NEAR(visibilitySum / rows, m["visibility_mean"].get<double>(), 1e-6);
+  std::filesystem::remove_all(out);
+}
+
+TEST(EvaluationRun, Cinetrack) {
+  checkShortRun("cinetrack");
+}
+TEST(EvaluationRun, Deoccluder) {
+  checkShortRun("deoccluder");
+}
+TEST(EvaluationRun, SpringArm) {
+  checkShortRun("spring_arm");
+}
+TEST(EvaluationRun, LocalSampler) {
+  checkShortRun("local_sampler");
+}
+
+TEST(EvaluationRun, RendersEveryNthFrame) {
+  if (!renderingAvailable()) GTEST_SKIP() << "built without samples/render (needs libpng)";
+  const std::filesystem::path out = freshDirectory("render");
+  RunRequest request;
+  request.scenePath = resolveScenePath("columns_gate");
+  request.system = "spring_arm";
+  request.durationS = 0.2;  // 12 frames
+  request.outRoot = out.string();
+  request.renderEvery = 5;
+  request.renderWidth = 64;
+  request.renderHeight = 36;
+  Result<Json> summary = runEvaluation(request);
+  ASSERT_TRUE(summary) << summary.error();
+  const std::filesystem::path frames = out / "columns_gate" / "spring_arm" / "seed1" / "frames";
+  for (const char* name : {"frame_00000.png", "frame_00005.png", "frame_00010.png"})
+    EXPECT_GT(std::filesystem::file_size(frames / name), 0u) << name;
+  EXPECT_FALSE(std::filesystem::exists(frames / "frame_00001.png"));
+  std::filesystem::remove_all(out);
+}
+
+// ---- The command line -------------------------------------------------------------------
+
+int runCli(const std::string& arguments, const std::filesystem::path& log) {
+  const std::string command = std::string("\"") + CINETRACK_EVALUATE_PATH + "\" " + arguments +
+                              " > \"" + log.string() + "\" 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(EvaluateCommand, HelpAndBadArguments) {
+  const std::filesystem::path dir = freshDirectory("cli");
+  EXPECT_EQ(runCli("--help", dir / "log"), 0);
+  EXPECT_EQ(runCli("--scene toy_maze", dir / "log"), 2);  // no --out
+  EXPECT_EQ(runCli("--scene toy_maze --out x --seed 0", dir / "log"), 2);
+  EXPECT_EQ(runCli("--frobnicate", dir / "log"), 2);
+  // An unknown cinetrack key reaches ct_tracker_create, which names it.
+  EXPECT_EQ(runCli("--scene columns_gate --duration 0.1 --out \"" + dir.string() +
+                       "\" --set tracks_count=5",
+                   dir / "log"),
+            1);
+  std::ifstream log(dir / "log");
+  std::stringstream text;
+  text << log.rdbuf();
+  EXPECT_NE(text.str().find("tracks_count"), std::string::npos) << text.str();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EvaluateCommand, SetReachesTheConfigAndMatrixWritesEveryRun) {
+  const std::filesystem::path dir = freshDirectory("matrix");
+  ASSERT_EQ(runCli("--scene columns_gate --duration 0.5 --out \"" + dir.string() +
+                       "\" --set tracks=200 --set weights.occlusion=0.5 --set continuity=c1 "
+                       "--set distance_range=[1.5,6]",
+                   dir / "log"),
+            0);
+  const Json single = readJson(dir / "columns_gate" / "cinetrack" / "seed1" / "summary.json");
+  ASSERT_FALSE(single.is_discarded());
+  EXPECT_EQ(single["config"]["tracks"], 200);
+  EXPECT_EQ(single["config"]["weights"]["occlusion"], 0.5);
+  EXPECT_EQ(single["config"]["continuity"], "c1");
+  EXPECT_EQ(single["config"]["distance_range"], Json::array({1.5, 6}));
+
+  ASSERT_EQ(runCli("--matrix --duration 0.5 --scenes columns_gate,dynamic --systems "
+                   "deoccluder,spring_arm --seeds 1,2 --out \"" +
+                       dir.string() + "\"",
+                   dir / "log"),
+            0);
+  const Json matrix = readJson(dir / "matrix.json");
+  ASSERT_FALSE(matrix.is_discarded());
+  EXPECT_TRUE(matrix["commit"].is_string());
+  EXPECT_TRUE(matrix["date"].is_string());
+  EXPECT_TRUE(matrix["machine"]["cores"].is_number());
+  ASSERT_EQ(matrix["runs"].size(), 8u);
+  for (const Json& run : matrix["runs"])
+    EXPECT_TRUE(std::filesystem::exists(
+        dir / run["scene"].get<std::string>() / run["system"].get<std::string>() /
+        ("seed" + std::to_string(run["seed"].get<int>())) / "timeseries.csv"));
+  // The dynamic scene's seed follows the run's, and is the same for every system.
+  EXPECT_EQ(matrix["runs"][4]["scene_seed"], matrix["runs"][6]["scene_seed"]);
+  EXPECT_NE(matrix["runs"][4]["scene_seed"], matrix["runs"][5]["scene_seed"]);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ctsamples

@@ -1,0 +1,158 @@
+#!/usr/bin/python3
+"""The evaluation's plots and RESULTS.md generator on a small synthetic results tree:
+every script runs, writes what it should, and make_results.py judges the evaluation's
+criteria from the numbers it is given (a case built to pass some and fail others).
+
+Exit 77 (ctest's skip) when Debian's numpy or matplotlib is missing.
+"""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+try:
+    import numpy as np
+    import matplotlib  # noqa: F401
+except ImportError as missing:
+    print("SKIP: needs python3-numpy and python3-matplotlib (%s)" % missing)
+    sys.exit(77)
+
+PLOTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "samples",
+                     "evaluation", "plots")
+COLUMNS = ("frame,time,target_x,target_y,target_z,cam_x,cam_y,cam_z,look_x,look_y,look_z,"
+           "visibility,inside_geometry,distance,in_range,speed,accel,jerk,update_us,plan_count,"
+           "scale_px,scale_nx,scale_py,scale_ny,fail_px,fail_nx,fail_py,fail_ny,best_cost,"
+           "mean5_cost,plan_ms").split(",")
+FRAMES = 180
+
+
+def write_run(root, scene, system, seed, visibility, jerk_p95, episode_s, inside=0, config=None):
+    """A run whose summary carries the given metrics and whose CSV is consistent enough to
+    plot: the target walks along -z, the camera follows 4 m behind."""
+    path = os.path.join(root, scene, system, "seed%d" % seed)
+    os.makedirs(path)
+    t = (np.arange(FRAMES) + 1) / 60.0
+    rows = []
+    for i in range(FRAMES):
+        row = {c: "" for c in COLUMNS}
+        row.update(frame=i, time=t[i], target_x=0, target_y=1.2, target_z=-1.4 * t[i], cam_x=0.5,
+                   cam_y=2.5, cam_z=4 - 1.4 * t[i], look_x=0, look_y=1.2, look_z=-1.4 * t[i],
+                   visibility=visibility if 60 <= i < 90 else 1.0, inside_geometry=0, distance=4.2,
+                   in_range=1, update_us=100)
+        if i >= 1:
+            row["speed"] = 1.4
+        if i >= 2:
+            row["accel"] = 0.1
+        if i >= 3:
+            row["jerk"] = jerk_p95 if i % 15 == 0 else 1.0
+        if system == "cinetrack":
+            row.update(plan_count=i // 15, scale_px=1, scale_nx=0.8, scale_py=1, scale_ny=0.5,
+                       fail_px=0.1, fail_nx=0.3, fail_py=0, fail_ny=0.2, best_cost=0.2,
+                       mean5_cost=0.25, plan_ms=50)
+        rows.append(",".join(str(row[c]) for c in COLUMNS))
+    with open(os.path.join(path, "timeseries.csv"), "w") as f:
+        f.write(",".join(COLUMNS) + "\n" + "\n".join(rows) + "\n")
+    metrics = {
+        "visibility_mean": 1.0 - (1.0 - visibility) * 30 / FRAMES, "fully_visible_share": 150 / FRAMES,
+        "fully_occluded_share": 0.0, "partial_occlusion_mean_s": episode_s,
+        "partial_occlusion_p95_s": episode_s, "partial_occlusion_max_s": episode_s,
+        "inside_geometry_frames": inside, "in_range_share": 1.0, "speed_median": 1.4,
+        "speed_p95": 1.4, "speed_max": 1.4, "accel_median": 0.1, "accel_p95": 0.1, "accel_max": 0.1,
+        "jerk_median": 1.0, "jerk_p95": jerk_p95, "jerk_max": jerk_p95, "update_us_p50": 100,
+        "update_us_p99": 100, "update_us_max": 100,
+        "plan_ms_mean": 50.0 if system == "cinetrack" else None,
+        "plan_ms_max": 50.0 if system == "cinetrack" else None,
+    }
+    summary = {"scene": scene, "system": system, "seed": seed, "frames": FRAMES, "duration_s": 3.0,
+               "config": config or {}, "metrics": metrics}
+    with open(os.path.join(path, "summary.json"), "w") as f:
+        json.dump(summary, f)
+    return summary
+
+
+def run(*args):
+    result = subprocess.run([sys.executable] + list(args), capture_output=True, text=True)
+    if result.returncode != 0:
+        sys.stdout.write(result.stdout + result.stderr)
+        raise SystemExit("FAIL: %s exited %d" % (" ".join(args[:1]), result.returncode))
+    return result.stdout
+
+
+def check(condition, message):
+    if not condition:
+        raise SystemExit("FAIL: " + message)
+
+
+def main():
+    work = tempfile.mkdtemp(prefix="cinetrack_plots_test_")
+    try:
+        results = os.path.join(work, "results")
+        matrix = os.path.join(results, "matrix")
+        summaries = []
+        # toy_maze: cinetrack best visibility, smoothest. columns_gate: cinetrack 0.05 below
+        # the deoccluder's visibility, jerkier than the local sampler, longer episodes and
+        # inside geometry: every one of its checks fails.
+        for seed in (1, 2):
+            summaries.append(write_run(matrix, "toy_maze", "cinetrack", seed, 0.9, 50, 0.2))
+            summaries.append(write_run(matrix, "toy_maze", "deoccluder", seed, 0.8, 80, 0.5))
+            summaries.append(write_run(matrix, "toy_maze", "local_sampler", seed, 0.7, 90, 0.5))
+            summaries.append(write_run(matrix, "columns_gate", "cinetrack", seed, 0.5, 200, 0.9, inside=3))
+            summaries.append(write_run(matrix, "columns_gate", "deoccluder", seed, 0.9, 100, 0.3))
+            summaries.append(write_run(matrix, "columns_gate", "local_sampler", seed, 0.6, 150, 0.4))
+            write_run(os.path.join(results, "sweeps", "adaptive_off"), "toy_maze", "cinetrack", seed,
+                      0.85, 60, 0.3, config={"adaptive_scale": {"enabled": False}})
+            write_run(os.path.join(results, "sweeps", "tracks100"), "toy_maze", "cinetrack", seed,
+                      0.6, 300, 0.8, config={"tracks": 100})
+        write_run(os.path.join(results, "sweeps", "seeds"), "toy_maze", "cinetrack", 3, 0.9, 50, 0.2)
+        with open(os.path.join(matrix, "matrix.json"), "w") as f:
+            json.dump({"commit": "test-commit", "date": "2000-01-01T00:00:00Z",
+                       "machine": {"cpu": "test cpu", "cores": 2}, "runs": summaries}, f)
+
+        figures = os.path.join(work, "figures")
+        written = run(os.path.join(PLOTS, "make_plots.py"), results, figures, "--dpi", "40").split()
+        for name in ("visibility_toy_maze.png", "motion_columns_gate.png", "map_toy_maze.png",
+                     "distributions.png", "adaptive_scale.png", "seeds.png", "tracks.png"):
+            check(os.path.join(figures, name) in written, "make_plots.py did not write " + name)
+            check(os.path.getsize(os.path.join(figures, name)) > 1000, name + " is empty")
+        check(not os.path.exists(os.path.join(figures, "continuity.png")),
+              "continuity.png drawn without sweeps/c1")
+
+        out = os.path.join(work, "RESULTS.md")
+        run(os.path.join(PLOTS, "make_results.py"), results, figures, out)
+        text = open(out).read()
+        check("`test-commit`" in text and "test cpu, 2 cores" in text, "header lacks commit or machine")
+        check("## Discussion" in text, "no Discussion section")
+        check("![visibility, toy_maze (fig. 13)](figures/visibility_toy_maze.png)" in text,
+              "figures are not embedded by relative path")
+        verdicts = {}
+        for line in text.splitlines():
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            if len(cells) == 4 and cells[3] in ("yes", "**no**"):
+                verdicts[(cells[0].split()[0], cells[1])] = cells[3] == "yes"
+        expected = {("mean", "toy_maze"): True, ("mean", "columns_gate"): False,
+                    ("p95", "toy_maze"): True, ("p95", "columns_gate"): False,
+                    ("no", "toy_maze"): True, ("no", "columns_gate"): False}
+        for key, verdict in expected.items():
+            check(verdicts.get(key) == verdict, "criterion %s: expected %s, got %s" % (key, verdict, verdicts.get(key)))
+        # The occlusion-duration criterion covers columns_gate, spheres and dynamic only.
+        check(verdicts.get(("mean", "columns_gate")) is False, "visibility criterion")
+        check("mean partial-occlusion duration at most every other system's | columns_gate" in text,
+              "occlusion criterion missing for columns_gate")
+        check("mean partial-occlusion duration at most every other system's | toy_maze" not in text,
+              "occlusion criterion applied to toy_maze")
+        check("Met: 3 of 7 checks." in text, "wrong count of met checks")
+        check("| sweeps/tracks100 | `tracks=100` | 1,2 |" in text, "sweep row missing")
+
+        table = run(os.path.join(PLOTS, "print_table.py"), results)
+        check("columns_gate  cinetrack" in table and "0.917" in table, "print_table.py output:\n" + table)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    print("plots smoke test: passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
