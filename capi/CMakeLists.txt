@@ -14,6 +14,9 @@ if(CINETRACK_WITH_EMBREE)
   target_link_libraries(cinetrack PRIVATE cinetrack_embree)
   target_compile_definitions(cinetrack PRIVATE CINETRACK_HAS_EMBREE=1)
 endif()
+if(CINETRACK_WITH_VULKAN)
+  target_link_libraries(cinetrack PRIVATE cinetrack_vulkan)
+endif()
 target_compile_definitions(cinetrack PRIVATE CINETRACK_BUILDING_LIBRARY=1)
 set_target_properties(cinetrack PROPERTIES
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON

@@ -1,6 +1,5 @@
 # Build options. A backend is on by default when its dependency is found; asking for it
 # explicitly (ON) when the dependency is missing is an error rather than a silent skip.
-# (The Vulkan ray-tracing backend joins here with its own option when it lands.)
 
 find_package(embree 3.13 QUIET)
 set(_embree_default OFF)
@@ -10,6 +9,19 @@ endif()
 option(CINETRACK_WITH_EMBREE "Build the Embree CPU ray backend" ${_embree_default})
 if(CINETRACK_WITH_EMBREE AND NOT embree_FOUND)
   find_package(embree 3.13 REQUIRED)
+endif()
+
+# The Vulkan ray-tracing backend needs the Vulkan headers and glslc at build time only:
+# the loader is opened at run time, so a machine without Vulkan still loads the library.
+find_package(Vulkan 1.3 QUIET COMPONENTS glslc)
+set(_vulkan_default OFF)
+if(TARGET Vulkan::Headers AND Vulkan_GLSLC_EXECUTABLE)
+  set(_vulkan_default ON)
+endif()
+option(CINETRACK_WITH_VULKAN "Build the Vulkan ray-tracing backend" ${_vulkan_default})
+if(CINETRACK_WITH_VULKAN AND NOT _vulkan_default)
+  message(FATAL_ERROR "cinetrack: CINETRACK_WITH_VULKAN=ON needs the Vulkan headers (libvulkan-dev) "
+                      "and glslc; install them or configure with CINETRACK_WITH_VULKAN=OFF")
 endif()
 
 option(CINETRACK_BUILD_TESTS "Build the tests" ON)
@@ -27,6 +39,33 @@ if(CINETRACK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Fuzzing (clang only): every target gets libFuzzer's coverage instrumentation plus ASan
+# and UBSan; only the libFuzzer programs of tests/fuzz/ are meant to be built in such a
+# configuration (scripts/test.sh --with-fuzz).
+option(CINETRACK_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(CINETRACK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "cinetrack: CINETRACK_FUZZ needs clang (configure with CXX=clang++ CC=clang)")
+  endif()
+  if(CINETRACK_SANITIZE)
+    message(FATAL_ERROR "cinetrack: CINETRACK_FUZZ already brings ASan+UBSan; leave CINETRACK_SANITIZE off")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ThreadSanitizer: a build of its own (it cannot be combined with ASan); only the
+# concurrency test and the libraries it needs are built in it (scripts/test.sh --with-tsan).
+option(CINETRACK_TSAN "Build with ThreadSanitizer" OFF)
+if(CINETRACK_TSAN)
+  if(CINETRACK_SANITIZE OR CINETRACK_FUZZ)
+    message(FATAL_ERROR "cinetrack: CINETRACK_TSAN cannot be combined with ASan (CINETRACK_SANITIZE, CINETRACK_FUZZ)")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # Warnings every target of ours compiles with; third-party code is included as SYSTEM.

@@ -16,7 +16,9 @@
 
 namespace cinetrack {
 
-class RaySnapshot {
+// Every backend creates its snapshots through shared_ptr, so a consumer handed only a
+// reference (a track evaluator, a recorder of plans) can still keep one alive.
+class RaySnapshot : public std::enable_shared_from_this<RaySnapshot> {
  public:
   virtual ~RaySnapshot() = default;
 

@@ -12,11 +12,19 @@ set_target_properties(cinetrack_c_tracker_host PROPERTIES C_STANDARD 99 C_EXTENS
 target_compile_options(cinetrack_c_tracker_host PRIVATE -Wall -Wextra -pedantic -Werror)
 add_test(NAME client.c_tracker_host COMMAND cinetrack_c_tracker_host)
 
+add_executable(cinetrack_c_vulkan_backend_host c_vulkan_backend_host.c)
+target_link_libraries(cinetrack_c_vulkan_backend_host PRIVATE cinetrack)
+set_target_properties(cinetrack_c_vulkan_backend_host PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+target_compile_options(cinetrack_c_vulkan_backend_host PRIVATE -Wall -Wextra -pedantic -Werror)
+add_test(NAME client.c_vulkan_backend_host COMMAND cinetrack_c_vulkan_backend_host)
+set_tests_properties(client.c_vulkan_backend_host PROPERTIES SKIP_RETURN_CODE 77)
+
 add_test(NAME client.exported_symbols
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:cinetrack>
                  ${PROJECT_SOURCE_DIR}/capi/include/cinetrack/cinetrack.h)
 
-set_tests_properties(client.c_scene_host client.c_tracker_host client.exported_symbols PROPERTIES LABELS client)
+set_tests_properties(client.c_scene_host client.c_tracker_host client.c_vulkan_backend_host
+                     client.exported_symbols PROPERTIES LABELS client)
 include(${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bindings.cmake)

@@ -14,10 +14,15 @@
 
 namespace cinetrack::test {
 
-BoxWorld::BoxWorld() {
-  auto backend = EmbreeRayBackend::create(0);
-  if (!backend) throw std::runtime_error(backend.status().message());
-  scene_ = std::make_unique<Scene>(std::move(backend).value());
+BoxWorld::BoxWorld() : BoxWorld(nullptr) {}
+
+BoxWorld::BoxWorld(std::unique_ptr<RayBackend> backend) {
+  if (!backend) {
+    auto embree = EmbreeRayBackend::create(0);
+    if (!embree) throw std::runtime_error(embree.status().message());
+    backend = std::move(embree).value();
+  }
+  scene_ = std::make_unique<Scene>(std::move(backend));
   const MeshData box = makeBox(Vec3(0.5, 0.5, 0.5));
   auto id = scene_->addMesh(box.positions.data(), box.vertexCount(), box.indices.data(), box.triangleCount());
   if (!id) throw std::runtime_error(id.status().message());
@@ -89,7 +94,14 @@ PlannerConfig fastTestConfig() {
 
 std::vector<FrameRecord> runTracker(BoxWorld& world, const PlannerConfig& config,
                                     const ScriptedTarget& target, double frameDt, bool realTime) {
-  auto tracker = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>());
+  return runTracker(world.scene(), config, target, frameDt, realTime, nullptr);
+}
+
+std::vector<FrameRecord> runTracker(const Scene& scene, const PlannerConfig& config,
+                                    const ScriptedTarget& target, double frameDt, bool realTime,
+                                    std::shared_ptr<TrackEvaluator> evaluator) {
+  if (!evaluator) evaluator = std::make_shared<CpuTrackEvaluator>();
+  auto tracker = Tracker::create(scene, config, std::move(evaluator));
   if (!tracker) throw std::runtime_error(tracker.status().message());
   Tracker& t = *tracker.value();
   std::vector<FrameRecord> frames;
@@ -102,7 +114,7 @@ std::vector<FrameRecord> runTracker(BoxWorld& world, const PlannerConfig& config
     r.time = time;
     r.target = target.stateAt(time);
     if (Status s = t.update(frameDt, r.target, r.pose); !s) throw std::runtime_error(s.message());
-    r.visibility = probeVisibility(*world.scene().snapshot()->rays, r.pose.position,
+    r.visibility = probeVisibility(*scene.snapshot()->rays, r.pose.position,
                                    r.target.position + config.targetOffset, config.targetRadius);
     r.plan = t.currentPlan();
     r.stats = t.stats();

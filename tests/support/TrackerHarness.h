@@ -13,10 +13,11 @@
 
 namespace cinetrack::test {
 
-// A scene on the Embree backend holding one shared unit box mesh.
+// A scene on the Embree backend (or the given one) holding one shared unit box mesh.
 class BoxWorld {
  public:
   BoxWorld();
+  explicit BoxWorld(std::unique_ptr<RayBackend> backend);
   // An axis-aligned box from min to max, static unless dynamic.
   InstanceId addBox(const Vec3& min, const Vec3& max, bool dynamic = false);
   void commit();
@@ -62,6 +63,11 @@ struct FrameRecord {
 std::vector<FrameRecord> runTracker(BoxWorld& world, const PlannerConfig& config,
                                     const ScriptedTarget& target, double frameDt = 1.0 / 60.0,
                                     bool realTime = false);
+// The same over any committed scene, with the tracker's evaluator injected (null: a
+// CpuTrackEvaluator), e.g. a RecordingTrackEvaluator.
+std::vector<FrameRecord> runTracker(const Scene& scene, const PlannerConfig& config,
+                                    const ScriptedTarget& target, double frameDt, bool realTime,
+                                    std::shared_ptr<TrackEvaluator> evaluator);
 
 // Defaults scaled down so whole runs stay quick in sanitizer builds.
 PlannerConfig fastTestConfig();

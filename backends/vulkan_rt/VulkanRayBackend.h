@@ -1,0 +1,83 @@
+#pragma once
+// The Vulkan ray-tracing ray backend: one bottom-level acceleration structure per mesh,
+// a top-level structure over the occluding instances rebuilt (or refitted, when only
+// transforms changed) on commit, and classification through a ray-tracing pipeline
+// (shaders/classify.*). Same interface and answers as EmbreeRayBackend; design notes in
+// backends/vulkan_rt/README.md.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+#include "backends/vulkan_rt/VulkanContext.h"
+#include "sdk/core/Status.h"
+#include "sdk/ray/RayBackend.h"
+
+namespace cinetrack {
+
+// An immutable committed world: its own top-level structure, instance buffer and
+// references on every bottom-level structure it instances, alive while anyone holds the
+// snapshot (the backend may be gone).
+class VulkanRaySnapshot final : public RaySnapshot {
+ public:
+  struct Impl;
+  explicit VulkanRaySnapshot(std::unique_ptr<Impl> impl);
+  ~VulkanRaySnapshot() override;
+
+  // Uploads the rays, launches the classification pipeline and reads the classes back;
+  // batches larger than one launch allows are split. Thread-safe. A failure (device
+  // lost, out of memory) cannot be returned through this interface: every class of the
+  // batch is then Occluded, the conservative answer, and the context stays lost, so the
+  // next commit reports it. classifyChecked returns the Status instead.
+  void classify(const RayQuery* rays, size_t count, float epsilon,
+                RayClass* classes) const override;
+  Status classifyChecked(const RayQuery* rays, size_t count, float epsilon,
+                         RayClass* classes) const;
+
+  // The top-level structure over every occluding instance (none is a valid, empty one).
+  VkAccelerationStructureKHR tlas() const;
+  VkDeviceAddress tlasDeviceAddress() const;
+  // Occluding instances in tlas(); kInstanceNotOccluder ones are left out.
+  uint32_t instanceCount() const;
+  std::shared_ptr<VulkanContext> context() const;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+class VulkanRayBackend final : public RayBackend {
+ public:
+  // Builds the classification pipeline on the context's device.
+  static Result<std::unique_ptr<VulkanRayBackend>> create(std::shared_ptr<VulkanContext> context);
+  ~VulkanRayBackend() override;
+
+  VulkanRayBackend(const VulkanRayBackend&) = delete;
+  VulkanRayBackend& operator=(const VulkanRayBackend&) = delete;
+
+  const char* name() const override { return "vulkan_rt"; }
+
+  Status addMesh(MeshId id, MeshDataPtr mesh) override;
+  void removeMesh(MeshId id) override;
+  Status addInstance(InstanceId id, MeshId mesh, const Mat4& transform, uint32_t flags) override;
+  void setTransform(InstanceId id, const Mat4& transform) override;
+  void removeInstance(InstanceId id) override;
+  // DeviceLost once the device is lost; OutOfMemory when the GPU is full. A failed commit
+  // leaves the previous snapshot current and the edits pending.
+  Result<RaySnapshotPtr> commit() override;
+
+  const std::shared_ptr<VulkanContext>& context() const;
+
+  // For tests and benchmarks: how many top-level builds and refits commits made.
+  uint64_t topLevelBuildCount() const;
+  uint64_t topLevelRefitCount() const;
+  // Caps the rays per launch of snapshots committed from now on (0 = the device's
+  // limits), so tests can exercise the splitting of large batches with small ones.
+  void setMaxRaysPerLaunchForTesting(size_t rays);
+
+ private:
+  struct Impl;
+  explicit VulkanRayBackend(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cinetrack

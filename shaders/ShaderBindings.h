@@ -1,0 +1,129 @@
+// Binding numbers, push-constant layouts and shared constants of every shader, included
+// by the GLSL sources (GL_GOOGLE_include_directive) and by the C++ host code, so the two
+// sides cannot drift apart. Only scalar 32-bit members in push-constant structs: their
+// layout is then the same under std430 and in C++.
+#ifndef CINETRACK_SHADER_BINDINGS_H
+#define CINETRACK_SHADER_BINDINGS_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#define CT_SHADER_UINT uint32_t
+#define CT_SHADER_FLOAT float
+namespace cinetrack::shader {
+#else
+#define CT_SHADER_UINT uint
+#define CT_SHADER_FLOAT float
+#endif
+
+// ---- Ray classification (classify.rgen / .rmiss / .rchit) ----------------------------
+
+// The values of cinetrack::RayClass (sdk/ray/RayTypes.h), one 32-bit word per ray.
+#define CT_RAY_CLASS_VISIBLE 0
+#define CT_RAY_CLASS_OCCLUDED 1
+#define CT_RAY_CLASS_COLLIDED 2
+
+// Descriptor set 0 of the classification pipeline.
+#define CT_CLASSIFY_BINDING_TLAS 0     // accelerationStructureEXT
+#define CT_CLASSIFY_BINDING_RAYS 1     // readonly float[6 * rayCount]: origin xyz, target xyz
+#define CT_CLASSIFY_BINDING_CLASSES 2  // writeonly uint[rayCount]
+
+// Floats per ray in the rays buffer: the layout of cinetrack::RayQuery. A vec4 layout
+// would not fit the 128 MiB storage-buffer limit of some drivers at useful batch sizes.
+#define CT_FLOATS_PER_RAY 6
+
+// The launch is 2D (launchWidth x height) to stay within per-dimension limits; the ray
+// of an invocation is y * launchWidth + x, and invocations past rayCount do nothing.
+struct ClassifyPushConstants {
+  CT_SHADER_UINT rayCount;
+  CT_SHADER_UINT launchWidth;
+  CT_SHADER_FLOAT epsilon;  // the ray stops this short of its target
+  CT_SHADER_UINT reserved;
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(ClassifyPushConstants) == 16, "push constants must match the GLSL layout");
+}  // namespace cinetrack::shader
+#endif
+
+// ==== Track evaluation (evaluate_tracks.rgen / .rmiss / .rchit, track_costs.comp) =======
+// Owned by backends/vulkan_rt/VulkanTrackEvaluator; appended as its own section. Both
+// pipelines share one descriptor set layout. Everything is float (no device feature
+// beyond ray tracing is needed); camera points are computed relative to the plan's
+// origin q_start, so their error is that of a few metres, not of world coordinates.
+
+#ifdef __cplusplus
+namespace cinetrack::shader {
+#endif
+
+// Uploaded once per track set.
+#define CT_EVAL_BINDING_TLAS 0       // accelerationStructureEXT
+#define CT_EVAL_BINDING_CANONICAL 1  // vec4[tracks * (steps + 1)]: canonical p(u_k), k = 0..steps
+#define CT_EVAL_BINDING_START_TANGENTS 2  // vec4[tracks]: canonical start tangent
+#define CT_EVAL_BINDING_BINS 3            // ivec2[tracks * steps]: flat x, y bin of k >= 1, or -1
+// Uploaded per plan.
+#define CT_EVAL_BINDING_STEPS 4    // TrackEvaluationStep[steps + 1]
+#define CT_EVAL_BINDING_TARGETS 5  // float[3 * steps * N]: world ray targets, k = 1..steps
+#define CT_EVAL_BINDING_PLAN 6     // TrackPlanParameters
+// Written by the shaders.
+#define CT_EVAL_BINDING_TEXTURE 7     // uint[tracks * steps]: occluded | collided << 8
+#define CT_EVAL_BINDING_COSTS 8       // float[CT_EVAL_COSTS_PER_TRACK * tracks]
+#define CT_EVAL_BINDING_HISTOGRAMS 9  // uint[CT_EVAL_HISTOGRAM_WORDS], zeroed per plan
+#define CT_EVAL_BINDING_COUNT 10
+
+// Per track in the costs buffer: the unweighted time integrals of occlusion, collision,
+// distance range, view angle and distance change, then 1 when some camera point came
+// within CT_EVAL_DISTANCE_RANGE_MARGIN of a distance-range bound (the host then
+// recomputes that track's distance-range integral in double, as the CPU does).
+#define CT_EVAL_COSTS_PER_TRACK 6
+#define CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS 5
+#define CT_EVAL_DISTANCE_RANGE_MARGIN 1e-4
+// The histogram buffer: fail[4 * R], success[4 * R] at fixed offsets for the largest R,
+// then the plan's occluded and collided ray counts.
+#define CT_EVAL_MAX_HISTOGRAM_BINS 256  // 4 half-axes * kMaxHistogramResolution
+#define CT_EVAL_HISTOGRAM_SUCCESS_OFFSET CT_EVAL_MAX_HISTOGRAM_BINS
+#define CT_EVAL_OCCLUDED_COUNT_OFFSET (2 * CT_EVAL_MAX_HISTOGRAM_BINS)
+#define CT_EVAL_COLLIDED_COUNT_OFFSET (2 * CT_EVAL_MAX_HISTOGRAM_BINS + 1)
+#define CT_EVAL_HISTOGRAM_WORDS (2 * CT_EVAL_MAX_HISTOGRAM_BINS + 2)
+
+#define CT_EVAL_FLAG_REPLACE_START_VELOCITY 1u  // C1: candidates start with the played velocity
+#define CT_EVAL_COSTS_WORKGROUP_SIZE 64
+
+// One time step k = 0..steps. Scalars only: the same layout in std430 and C++.
+struct TrackEvaluationStep {
+  CT_SHADER_FLOAT centreX, centreY, centreZ;  // sphere centre - q_start
+  CT_SHADER_FLOAT weightDt;                   // weight(t_k) * dt (0 at k = 0)
+  CT_SHADER_FLOAT startTangentWeight;         // h10(u_k), for the C1 swap
+  CT_SHADER_FLOAT reserved0, reserved1, reserved2;
+};
+
+struct TrackPlanParameters {
+  CT_SHADER_FLOAT originX, originY, originZ, rayEpsilon;  // q_start in world; tfar rule
+  CT_SHADER_FLOAT axisZX, axisZY, axisZZ, distanceMin;
+  CT_SHADER_FLOAT unitXX, unitXY, unitXZ, distanceMax;
+  CT_SHADER_FLOAT unitYX, unitYY, unitYZ, distanceChangeLambda;
+  // baseLength * scale of each half-axis: +x, -x, +y, -y.
+  CT_SHADER_FLOAT extentPlusX, extentMinusX, extentPlusY, extentMinusY;
+  // h * v_played (C1 swap), and 1 / N.
+  CT_SHADER_FLOAT playedTangentX, playedTangentY, playedTangentZ, inverseSamples;
+  CT_SHADER_UINT trackCount, steps, samples, flags;  // flags: CT_EVAL_FLAG_*
+};
+
+// One ray-generation invocation per ray, numbered track-major: ray = (track * steps +
+// k - 1) * N + sample. A launch is a 2D grid (each dimension within the device's limits)
+// over rays firstRay .. firstRay + rayCount - 1: ray = firstRay + y * launchWidth + x.
+struct TrackEvaluationPushConstants {
+  CT_SHADER_UINT firstRay;
+  CT_SHADER_UINT rayCount;
+  CT_SHADER_UINT launchWidth;
+  CT_SHADER_UINT reserved;
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(TrackEvaluationStep) == 32, "TrackEvaluationStep must match std430");
+static_assert(sizeof(TrackPlanParameters) == 28 * 4, "TrackPlanParameters must match std430");
+static_assert(sizeof(TrackEvaluationPushConstants) == 16,
+              "push constants must match the GLSL layout");
+}  // namespace cinetrack::shader
+#endif
+
+#endif  // CINETRACK_SHADER_BINDINGS_H

@@ -1,0 +1,128 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Every track's costs (SPEC decision 5) and the plan's half-axis histograms (decision 7)
+// from the visibility texture, one invocation per track: the TrackCostAccumulator of the
+// CPU evaluator step by step, in float with compensated sums (so 100 steps add no more
+// than a rounding or two). The distance-range cost is a step: a track with a camera point
+// within CT_EVAL_DISTANCE_RANGE_MARGIN of a bound is flagged, and the host recomputes
+// that one term in double. Histograms and ray counts are summed per workgroup in shared
+// memory, then added to the plan's totals with atomics.
+
+#include "ShaderBindings.h"
+#include "evaluate_tracks.glsl"
+
+layout(local_size_x = CT_EVAL_COSTS_WORKGROUP_SIZE) in;
+
+layout(std430, set = 0, binding = CT_EVAL_BINDING_BINS) readonly buffer Bins {
+  ivec2 bins[];
+};
+layout(std430, set = 0, binding = CT_EVAL_BINDING_TEXTURE) readonly buffer Texture {
+  uint texels[];
+};
+layout(std430, set = 0, binding = CT_EVAL_BINDING_COSTS) writeonly buffer Costs {
+  float costs[];
+};
+layout(std430, set = 0, binding = CT_EVAL_BINDING_HISTOGRAMS) buffer Histograms {
+  uint histogramWords[];
+};
+
+shared uint localWords[CT_EVAL_HISTOGRAM_WORDS];
+
+const float kPi = 3.14159265358979323846;
+
+// angleBetween (sdk/costs/CostTerms.h): atan2 of the cross and dot products, 0 for a
+// zero vector (where GLSL's atan(0, 0) is undefined).
+float angleBetween(vec3 a, vec3 b) {
+  const float crossNorm = length(cross(a, b));
+  const float dotProduct = dot(a, b);
+  if (crossNorm == 0.0 && dotProduct >= 0.0) return 0.0;
+  return atan(crossNorm, dotProduct);
+}
+
+// Kahan summation: sum.x the sum, sum.y the running compensation. precise keeps the
+// compiler from simplifying the compensation away.
+void addCompensated(inout vec2 sum, float value) {
+  precise float y = value - sum.y;
+  precise float t = sum.x + y;
+  precise float c = (t - sum.x) - y;
+  sum = vec2(t, c);
+}
+
+void countRays(int bin, uint fails, uint successes) {
+  if (bin < 0) return;
+  if (fails != 0u) atomicAdd(localWords[bin], fails);
+  if (successes != 0u) atomicAdd(localWords[CT_EVAL_HISTOGRAM_SUCCESS_OFFSET + bin], successes);
+}
+
+bool nearBound(float distance, float bound) {
+  return abs(distance - bound) <= CT_EVAL_DISTANCE_RANGE_MARGIN;
+}
+
+void scoreTrack(uint track) {
+  const uint steps = plan.steps;
+  const vec3 correction = startTangentCorrection(track);
+  const TrackEvaluationStep first = stepData[0];
+
+  vec3 previousView = vec3(first.centreX, first.centreY, first.centreZ) -
+                      cameraOffset(track, 0u, correction);
+  float previousDistance = length(previousView);
+  vec2 occlusion = vec2(0.0), collision = vec2(0.0), distanceRange = vec2(0.0),
+       viewAngle = vec2(0.0), distanceChange = vec2(0.0);
+  bool ambiguous = false;
+  uint trackOccluded = 0u, trackCollided = 0u;
+  for (uint k = 1u; k <= steps; ++k) {
+    const uint texelIndex = track * steps + (k - 1u);
+    const uint texel = texels[texelIndex];
+    const uint occluded = texel & 0xFFu;
+    const uint collided = (texel >> 8) & 0xFFu;
+    const TrackEvaluationStep step = stepData[k];
+    const float weightDt = step.weightDt;
+
+    const vec3 view = vec3(step.centreX, step.centreY, step.centreZ) -
+                      cameraOffset(track, k, correction);
+    const float distance = length(view);
+    addCompensated(occlusion, float(occluded) * plan.inverseSamples * weightDt);
+    addCompensated(collision, float(collided) * plan.inverseSamples * weightDt);
+    const bool outOfRange = distance < plan.distanceMin || distance > plan.distanceMax;
+    if (outOfRange) addCompensated(distanceRange, weightDt);
+    ambiguous = ambiguous || nearBound(distance, plan.distanceMin) ||
+                nearBound(distance, plan.distanceMax);
+    addCompensated(viewAngle, angleBetween(previousView, view) / kPi * weightDt);
+    const float change = previousDistance - distance;
+    addCompensated(distanceChange,
+                   (1.0 - exp(-(change * change) / plan.distanceChangeLambda)) * weightDt);
+    previousView = view;
+    previousDistance = distance;
+
+    const uint fails = occluded + collided;
+    const ivec2 bin = bins[texelIndex];
+    countRays(bin.x, fails, plan.samples - fails);
+    countRays(bin.y, fails, plan.samples - fails);
+    trackOccluded += occluded;
+    trackCollided += collided;
+  }
+
+  const uint base = track * CT_EVAL_COSTS_PER_TRACK;
+  costs[base + 0u] = occlusion.x;
+  costs[base + 1u] = collision.x;
+  costs[base + 2u] = distanceRange.x;
+  costs[base + 3u] = viewAngle.x;
+  costs[base + 4u] = distanceChange.x;
+  costs[base + CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS] = ambiguous ? 1.0 : 0.0;
+  if (trackOccluded != 0u) atomicAdd(localWords[CT_EVAL_OCCLUDED_COUNT_OFFSET], trackOccluded);
+  if (trackCollided != 0u) atomicAdd(localWords[CT_EVAL_COLLIDED_COUNT_OFFSET], trackCollided);
+}
+
+void main() {
+  for (uint i = gl_LocalInvocationIndex; i < CT_EVAL_HISTOGRAM_WORDS; i += gl_WorkGroupSize.x)
+    localWords[i] = 0u;
+  barrier();
+
+  const uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+  const uint track = group * gl_WorkGroupSize.x + gl_LocalInvocationIndex;
+  if (track < plan.trackCount) scoreTrack(track);
+  barrier();
+
+  for (uint i = gl_LocalInvocationIndex; i < CT_EVAL_HISTOGRAM_WORDS; i += gl_WorkGroupSize.x)
+    if (localWords[i] != 0u) atomicAdd(histogramWords[i], localWords[i]);
+}

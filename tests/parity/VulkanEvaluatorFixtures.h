@@ -1,0 +1,52 @@
+#pragma once
+// What the Vulkan track-evaluator parity tests share: a private Vulkan context, a shipped scene file loaded into a Scene mirrored on Embree and Vulkan,
+// and evaluation requests built the way the planner builds them.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#if CINETRACK_HAS_VULKAN && defined(CINETRACK_SAMPLE_SCENES_DIR)
+#define CINETRACK_VULKAN_PARITY_TESTS 1
+#include "backends/vulkan_rt/VulkanContext.h"
+#endif
+#include "sdk/config/PlannerConfig.h"
+#include "sdk/evaluator/EvaluationRequest.h"
+#include "sdk/scene/Scene.h"
+#include "sdk/tracks/TrackSet.h"
+#include "tests/support/BruteForceRayBackend.h"
+
+namespace cinetrack::test {
+
+#if CINETRACK_VULKAN_PARITY_TESTS
+// A context of its own, for a test that loses its device (the shared one is
+// tests/support/VulkanTestContext.h's testVulkanContext).
+Result<std::shared_ptr<VulkanContext>> newVulkanContext();
+
+// samples/scenes/<file>'s geometry (sliding and falling objects where they start) in a
+// Scene over MirroredRayBackend(Embree, Vulkan), committed; the same geometry in the
+// brute-force reference, which names degenerate rays; and the target's recorded path
+// (its waypoints' feet positions).
+//
+// Instance i is lifted by 0.5 mm * (i + 1). The scene files stand walls on the floor and
+// ceilings on walls, face on face: every ray that leaves one object where it enters the
+// other is then an exact front/back tie, which two correct backends break differently
+// (Embree and Vulkan do, for about 6 % of the rays cast from inside the floor). Lifted,
+// no two objects share a horizontal face and the parity rule judges the evaluators, not
+// the tie-breaking.
+struct MirroredScene {
+  std::unique_ptr<Scene> scene;
+  std::shared_ptr<const BruteForceRaySnapshot> reference;
+  std::vector<Vec3> waypoints;
+};
+Result<MirroredScene> loadMirroredScene(const std::string& file,
+                                        std::shared_ptr<VulkanContext> context);
+#endif
+
+// A request as Planner::plan makes one: M from qStart to qGoal, the sphere moving from
+// centre at velocity over the horizon.
+EvaluationRequest makeRequest(const PlannerConfig& config, const TrackSet& tracks,
+                              const Vec3& qStart, const Vec3& qGoal, const Vec3& centre,
+                              const Vec3& centreVelocity, const HalfAxisScales& scales = {});
+
+}  // namespace cinetrack::test

@@ -1,0 +1,441 @@
+// The GPU track evaluator against the CPU reference on the same requests over the same
+// scene (SPEC section 6): the toy maze and the dynamic scene, each in a Scene mirrored on
+// Embree and Vulkan. Per plan: the visibility texture (every differing ray degenerate,
+// at least 99.9 % of rays agreeing), the histograms and ray counts, every track's cost
+// within 1e-5 plus the weight of its differing rays, and the GPU's choice within 2e-3 of
+// the CPU's minimum by the CPU's costs. The scenes must exercise every class: at least
+// 20 % occluded and 5 % collided rays. Also: the track set is uploaded once, bad input
+// and a lost device give a Status, and the validation layer reports nothing.
+//
+// Sizes stay small (a few hundred tracks, a few steps and samples): lavapipe, the CPU
+// Vulkan driver CI runs on, traces about 1.6 M rays/s on 2 cores.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "backends/embree_cpu/EmbreeRayBackend.h"
+#include "sdk/costs/TimeWeight.h"
+#include "sdk/evaluator/CpuTrackEvaluator.h"
+#include "sdk/evaluator/WorldTrack.h"
+#include "tests/parity/VulkanEvaluatorFixtures.h"
+#include "tests/support/MirroredRayBackend.h"
+#include "tests/support/VulkanTestContext.h"
+
+#if CINETRACK_VULKAN_PARITY_TESTS
+#include "backends/vulkan_rt/VulkanRayBackend.h"
+#include "backends/vulkan_rt/VulkanTrackEvaluator.h"
+#endif
+
+namespace cinetrack::test {
+namespace {
+
+#if CINETRACK_VULKAN_PARITY_TESTS
+
+PlannerConfig paritySizeConfig() {
+  PlannerConfig config;
+  config.tracks = 320;
+  config.steps = 10;
+  config.targetSamples = 8;
+  config.evaluation = EvaluationMode::Exhaustive;
+  return config;
+}
+
+// Requests along a scene's recorded path, the way the planner places them: the camera
+// behind and above the target, the goal ahead, the sphere walking to the next waypoint.
+// Alternately a first plan, a re-plan scored with the transition penalty and a C1
+// re-plan, so every continuity rule runs.
+std::vector<EvaluationRequest> requestsAlong(const std::vector<Vec3>& waypoints,
+                                             const PlannerConfig& base, const TrackSet& tracks,
+                                             size_t count, double cameraHeight = 1.6) {
+  std::vector<EvaluationRequest> requests;
+  const Vec3 offset = base.targetOffset;
+  for (size_t i = 0; i + 1 < waypoints.size() && requests.size() < count; ++i) {
+    const Vec3 from = waypoints[i], to = waypoints[i + 1];
+    const Vec3 heading = (to - from).normalized();
+    const Vec3 velocity = 1.5 * heading;
+    const Vec3 qStart = from - 3.0 * heading + Vec3(0.4, cameraHeight, 0);
+    const Vec3 qGoal = from + velocity * base.horizonS - 3.5 * heading + Vec3(-0.5, 1.4, 0);
+    PlannerConfig config = base;
+    config.continuity = requests.size() % 3 == 2 ? Continuity::C1 : Continuity::Penalty;
+    EvaluationRequest r = makeRequest(config, tracks, qStart, qGoal, from + offset, velocity);
+    r.firstPlan = requests.size() % 3 == 0;
+    r.playedVelocity = Vec3(0.3, -0.2, 0) + 1.2 * heading;
+    requests.push_back(std::move(r));
+  }
+  return requests;
+}
+
+// The rays of one (track, step) as the CPU evaluator casts them.
+std::vector<RayQuery> raysOf(const EvaluationRequest& r, size_t track, int k) {
+  const WorldTrack world = WorldTrack::fromRequest(r, track);
+  const Vec3 camera = world.position(static_cast<double>(k) / r.steps);
+  std::vector<RayQuery> rays(r.sampleOffsets.size());
+  for (size_t s = 0; s < rays.size(); ++s) {
+    const Vec3 target = r.sphereCentres[k] + r.sampleOffsets[s];
+    for (int a = 0; a < 3; ++a) {
+      rays[s].origin[a] = static_cast<float>(camera[a]);
+      rays[s].target[a] = static_cast<float>(target[a]);
+    }
+  }
+  return rays;
+}
+
+// How many of the rays the brute-force reference calls degenerate (SPEC section 6: a hit
+// near an edge, a front/back tie, an end point near a surface).
+int degenerateRays(const BruteForceRaySnapshot& reference, const std::vector<RayQuery>& rays,
+                   float epsilon) {
+  std::vector<RayClass> classes(rays.size());
+  std::vector<uint8_t> degenerate(rays.size());
+  reference.classifyWithDegeneracy(rays.data(), rays.size(), epsilon, classes.data(),
+                                   degenerate.data());
+  return static_cast<int>(std::count(degenerate.begin(), degenerate.end(), uint8_t{1}));
+}
+
+struct ParityTally {
+  uint64_t rays = 0;
+  uint64_t occluded = 0;  // by the CPU
+  uint64_t collided = 0;
+  uint64_t differingRays = 0;  // sum over texels of |d occluded| + |d collided|
+  uint64_t unexplainedTexels = 0;
+  double worstCostExcess = -1;  // max over tracks of |d cost| - its allowance
+  double worstChoiceExcess = 0;
+  size_t plans = 0, identicalChoices = 0;
+};
+
+void compareEvaluations(const EvaluationRequest& r, const EvaluationResult& cpu,
+                        const EvaluationResult& gpu, const BruteForceRaySnapshot& reference,
+                        ParityTally& tally) {
+  const size_t tracks = r.tracks->size();
+  const int steps = r.steps;
+  const double samples = r.targetSamples();
+  ASSERT_EQ(gpu.costs.size(), tracks);
+  ASSERT_EQ(gpu.visibilityTexture.tracks, static_cast<int>(tracks));
+  ASSERT_EQ(gpu.visibilityTexture.steps, steps);
+  ASSERT_EQ(gpu.visibilityTexture.occluded.size(), cpu.visibilityTexture.occluded.size());
+  EXPECT_EQ(gpu.rayCount, cpu.rayCount);
+  EXPECT_TRUE(gpu.exactCost.empty());
+
+  const TimeWeight weight(r.startTime, r.costs.decaySigma, r.costs.decayFloor);
+  const CostWeights& w = r.costs.weights;
+  uint64_t differing = 0;
+  for (size_t j = 0; j < tracks; ++j) {
+    double allowance = 1e-5;
+    for (int k = 1; k <= steps; ++k) {
+      const size_t t = cpu.visibilityTexture.index(j, k);
+      const int dOccluded =
+          std::abs(int(gpu.visibilityTexture.occluded[t]) - int(cpu.visibilityTexture.occluded[t]));
+      const int dCollided =
+          std::abs(int(gpu.visibilityTexture.collided[t]) - int(cpu.visibilityTexture.collided[t]));
+      if (dOccluded == 0 && dCollided == 0) continue;
+      differing += dOccluded + dCollided;
+      allowance += (dOccluded * w.occlusion + dCollided * w.collision) *
+                   weight(r.startTime + k * r.dt) * r.dt / samples;
+      const int degenerate = degenerateRays(reference, raysOf(r, j, k), r.rayEpsilon);
+      if (std::max(dOccluded, dCollided) > degenerate) {
+        ++tally.unexplainedTexels;
+        ADD_FAILURE() << "track " << j << " step " << k << ": cpu "
+                      << int(cpu.visibilityTexture.occluded[t]) << "/"
+                      << int(cpu.visibilityTexture.collided[t]) << ", gpu "
+                      << int(gpu.visibilityTexture.occluded[t]) << "/"
+                      << int(gpu.visibilityTexture.collided[t]) << " occluded/collided, only "
+                      << degenerate << " degenerate rays";
+      }
+    }
+    const CostBreakdown& a = cpu.costs[j];
+    const CostBreakdown& b = gpu.costs[j];
+    tally.worstCostExcess =
+        std::max(tally.worstCostExcess, std::abs(a.total - b.total) - allowance);
+    EXPECT_LE(std::abs(a.total - b.total), allowance) << "track " << j;
+    EXPECT_NEAR(a.distanceRange, b.distanceRange, 1e-5) << "track " << j;
+    EXPECT_NEAR(a.viewAngle, b.viewAngle, 1e-5) << "track " << j;
+    EXPECT_NEAR(a.distanceChange, b.distanceChange, 1e-5) << "track " << j;
+    EXPECT_NEAR(a.transition, b.transition, 1e-6) << "track " << j;
+  }
+
+  // Each differing ray moves its counts in at most two bins of each histogram.
+  uint64_t histogramDifference = 0;
+  ASSERT_EQ(gpu.histograms.resolution, cpu.histograms.resolution);
+  for (size_t i = 0; i < cpu.histograms.fail.size(); ++i) {
+    histogramDifference +=
+        std::abs(int64_t(gpu.histograms.fail[i]) - int64_t(cpu.histograms.fail[i]));
+    histogramDifference +=
+        std::abs(int64_t(gpu.histograms.success[i]) - int64_t(cpu.histograms.success[i]));
+  }
+  EXPECT_LE(histogramDifference, 4 * differing);
+  EXPECT_LE(uint64_t(std::abs(int64_t(gpu.occludedRays) - int64_t(cpu.occludedRays))), differing);
+  EXPECT_LE(uint64_t(std::abs(int64_t(gpu.collidedRays) - int64_t(cpu.collidedRays))), differing);
+
+  const double excess = cpu.costs[gpu.bestTrack].total - cpu.costs[cpu.bestTrack].total;
+  EXPECT_LE(excess, 2e-3);
+  tally.worstChoiceExcess = std::max(tally.worstChoiceExcess, excess);
+  tally.identicalChoices += gpu.bestTrack == cpu.bestTrack;
+  ++tally.plans;
+  tally.rays += cpu.rayCount;
+  tally.occluded += cpu.occludedRays;
+  tally.collided += cpu.collidedRays;
+  tally.differingRays += differing;
+}
+
+class VulkanEvaluatorParity : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string whyNot;
+    context_ = testVulkanContext(&whyNot);
+    if (!context_) GTEST_SKIP() << "no Vulkan ray-tracing device: " << whyNot;
+  }
+
+  // CPU (on the mirror's Embree side) and GPU on requests along the scene's path.
+  void runScene(const char* file, size_t planCount, double cameraHeight) {
+    auto loaded = loadMirroredScene(file, context_);
+    ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
+    const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
+    const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+
+    const PlannerConfig config = paritySizeConfig();
+    const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+    const std::vector<EvaluationRequest> requests =
+        requestsAlong(loaded.value().waypoints, config, tracks, planCount, cameraHeight);
+    ASSERT_EQ(requests.size(), planCount);
+
+    CpuTrackEvaluator cpu;
+    VulkanTrackEvaluator gpu;
+    ParityTally tally;
+    for (const EvaluationRequest& r : requests) {
+      auto expected = cpu.evaluate(mirrored.primary(), r);
+      ASSERT_TRUE(expected.isOk()) << expected.status().message();
+      auto actual = gpu.evaluate(mirrored.secondary(), r);
+      ASSERT_TRUE(actual.isOk()) << actual.status().message();
+      compareEvaluations(r, expected.value(), actual.value(), *loaded.value().reference, tally);
+    }
+    EXPECT_EQ(gpu.preparationCount(), 1u);
+
+    const double occludedShare = double(tally.occluded) / tally.rays;
+    const double collidedShare = double(tally.collided) / tally.rays;
+    const double differingShare = double(tally.differingRays) / tally.rays;
+    std::printf(
+        "%s: %zu plans, %llu rays, %.1f %% occluded, %.1f %% collided, %.4f %% differing, "
+        "%zu identical choices, worst choice excess %.2e, worst cost excess %.2e\n",
+        file, tally.plans, static_cast<unsigned long long>(tally.rays), 100 * occludedShare,
+        100 * collidedShare, 100 * differingShare, tally.identicalChoices, tally.worstChoiceExcess,
+        tally.worstCostExcess);
+    EXPECT_GE(occludedShare, 0.20) << "the scene must exercise occlusion";
+    EXPECT_GE(collidedShare, 0.05) << "the scene must exercise collision";
+    EXPECT_LE(differingShare, 1e-3);
+    EXPECT_EQ(tally.unexplainedTexels, 0u);
+  }
+
+  std::shared_ptr<VulkanContext> context_;
+};
+
+TEST_F(VulkanEvaluatorParity, ToyMazeMatchesTheCpuEvaluator) {
+  runScene("toy_maze.json", 6, 1.6);
+}
+
+TEST_F(VulkanEvaluatorParity, DynamicSceneMatchesTheCpuEvaluator) {
+  // The camera starts low in the open: many of its candidates pass under the floor.
+  runScene("dynamic.json", 6, 0.3);
+}
+
+// The track set goes to the GPU once: a new transform or target reuses it; a different
+// set (or step count) uploads again, and the results follow the new set.
+TEST_F(VulkanEvaluatorParity, UploadsTheTrackSetOnlyWhenItChanges) {
+  auto loaded = loadMirroredScene("dynamic.json", context_);
+  ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
+  const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  PlannerConfig config = paritySizeConfig();
+  config.tracks = 64;
+  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  const TrackSet sameContent = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  const TrackSet other = TrackSet::sample(config.tracks, config.tangentRadius, config.seed + 1);
+  std::vector<EvaluationRequest> requests =
+      requestsAlong(loaded.value().waypoints, config, tracks, 3);
+
+  VulkanTrackEvaluator gpu;
+  CpuTrackEvaluator cpu;
+  auto check = [&](const EvaluationRequest& r) {
+    auto a = gpu.evaluate(mirrored.secondary(), r);
+    auto b = cpu.evaluate(mirrored.primary(), r);
+    ASSERT_TRUE(a.isOk()) << a.status().message();
+    ASSERT_TRUE(b.isOk()) << b.status().message();
+    const double excess = b.value().costs[a.value().bestTrack].total - b.value().bestCost();
+    EXPECT_LE(excess, 2e-3);
+  };
+  for (const EvaluationRequest& r : requests) check(r);
+  EXPECT_EQ(gpu.preparationCount(), 1u);
+
+  EvaluationRequest r = requests[1];
+  r.tracks = &sameContent;
+  check(r);
+  EXPECT_EQ(gpu.preparationCount(), 1u) << "the same content is not uploaded again";
+  r.tracks = &other;
+  check(r);
+  EXPECT_EQ(gpu.preparationCount(), 2u);
+  PlannerConfig moreSteps = config;
+  moreSteps.steps = 12;
+  r = requestsAlong(loaded.value().waypoints, moreSteps, other, 1).front();
+  check(r);
+  EXPECT_EQ(gpu.preparationCount(), 3u);
+}
+
+// Only a request that asks for it gets the texture; a pruned request is answered
+// exhaustively, which the contract allows, with every cost exact.
+TEST_F(VulkanEvaluatorParity, TextureOnRequestAndPrunedRequestsAnsweredExhaustively) {
+  auto loaded = loadMirroredScene("toy_maze.json", context_);
+  ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
+  const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  const PlannerConfig config = paritySizeConfig();
+  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  EvaluationRequest r = requestsAlong(loaded.value().waypoints, config, tracks, 1).front();
+
+  VulkanTrackEvaluator gpu;
+  auto withTexture = gpu.evaluate(mirrored.secondary(), r);
+  ASSERT_TRUE(withTexture.isOk()) << withTexture.status().message();
+  r.wantVisibilityTexture = false;
+  r.mode = EvaluationMode::Pruned;
+  auto without = gpu.evaluate(mirrored.secondary(), r);
+  ASSERT_TRUE(without.isOk()) << without.status().message();
+  EXPECT_EQ(without.value().visibilityTexture.tracks, 0);
+  EXPECT_TRUE(without.value().visibilityTexture.occluded.empty());
+  EXPECT_TRUE(without.value().exactCost.empty());
+  EXPECT_EQ(without.value().histogramStride, 1u);
+  EXPECT_EQ(without.value().bestTrack, withTexture.value().bestTrack);
+  EXPECT_EQ(without.value().histograms.fail, withTexture.value().histograms.fail);
+  EXPECT_EQ(without.value().rayCount, withTexture.value().rayCount);
+}
+
+TEST_F(VulkanEvaluatorParity, ALostDeviceIsAStatusNotACrash) {
+  auto own = newVulkanContext();
+  ASSERT_TRUE(own.isOk()) << own.status().message();
+  auto loaded = loadMirroredScene("dynamic.json", own.value());
+  ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
+  const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  PlannerConfig config = paritySizeConfig();
+  config.tracks = 32;
+  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  const EvaluationRequest r = requestsAlong(loaded.value().waypoints, config, tracks, 1).front();
+
+  VulkanTrackEvaluator gpu;
+  ASSERT_TRUE(gpu.evaluate(mirrored.secondary(), r).isOk());
+  own.value()->injectDeviceLossForTesting();
+  auto lost = gpu.evaluate(mirrored.secondary(), r);
+  ASSERT_FALSE(lost.isOk());
+  EXPECT_EQ(lost.status().code(), StatusCode::DeviceLost) << lost.status().message();
+  auto again = gpu.evaluate(mirrored.secondary(), r);
+  EXPECT_EQ(again.status().code(), StatusCode::DeviceLost);
+}
+
+// A whole evaluation under VK_LAYER_KHRONOS_validation: not one error.
+TEST_F(VulkanEvaluatorParity, ValidationLayerReportsNoError) {
+  const ValidatedVulkanContext validated = createValidatedVulkanContext();
+  if (!validated.context) GTEST_SKIP() << "no validated Vulkan device: " << validated.whyNot;
+  auto loaded = loadMirroredScene("toy_maze.json", validated.context);
+  ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
+  const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  PlannerConfig config = paritySizeConfig();
+  config.tracks = 96;
+  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  const std::vector<EvaluationRequest> requests =
+      requestsAlong(loaded.value().waypoints, config, tracks, 3);
+
+  VulkanTrackEvaluator gpu;
+  for (const EvaluationRequest& r : requests) {
+    auto result = gpu.evaluate(mirrored.secondary(), r);
+    ASSERT_TRUE(result.isOk()) << result.status().message();
+  }
+  for (const std::string& e : validated.log->errors()) ADD_FAILURE() << e;
+  EXPECT_EQ(validated.context->validationErrorCount(), 0u);
+  std::printf("validation: %zu errors, %zu warnings, %zu suppressed\n",
+              validated.log->errors().size(), validated.log->warnings().size(),
+              validated.log->suppressedCount());
+}
+
+// Not a test but a measurement, run on demand (no timing is asserted):
+//   cinetrack_parity_tests --gtest_also_run_disabled_tests --gtest_filter='*PlanTime*'
+// One plan on the toy maze at the CI size and at larger ones, GPU against CPU on the
+// same requests; the best of a few after a warm-up.
+TEST_F(VulkanEvaluatorParity, DISABLED_PlanTimeAgainstTheCpuEvaluator) {
+  auto loaded = loadMirroredScene("toy_maze.json", context_);
+  ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
+  const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  std::printf("device: %s\n", context_->describe().c_str());
+  struct Size {
+    int tracks, steps, samples;
+  };
+  for (const Size size : {Size{320, 10, 8}, Size{800, 50, 20}, Size{2400, 100, 20}}) {
+    PlannerConfig config = paritySizeConfig();
+    config.tracks = size.tracks;
+    config.steps = size.steps;
+    config.targetSamples = size.samples;
+    const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+    EvaluationRequest r = requestsAlong(loaded.value().waypoints, config, tracks, 2).back();
+    r.wantVisibilityTexture = false;
+    CpuTrackEvaluator cpu;
+    VulkanTrackEvaluator gpu;
+    auto bestOf = [&](TrackEvaluator& evaluator, const RaySnapshot& scene) {
+      double best = 1e300;
+      for (int i = 0; i < 4; ++i) {
+        const auto start = std::chrono::steady_clock::now();
+        auto result = evaluator.evaluate(scene, r);
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+        EXPECT_TRUE(result.isOk()) << result.status().message();
+        if (i > 0) best = std::min(best, ms);  // the first uploads the set and warms up
+      }
+      return best;
+    };
+    const double gpuMs = bestOf(gpu, mirrored.secondary());
+    const double cpuMs = bestOf(cpu, mirrored.primary());
+    // The CPU evaluator casting through the Vulkan backend's classify: the same rays on
+    // the same device, one classify call per track.
+    const double cpuOnVulkanMs = bestOf(cpu, mirrored.secondary());
+    const double rays = double(size.tracks) * size.steps * size.samples;
+    std::printf(
+        "%d x %d x %d (%.0f k rays): vulkan evaluator %.1f ms (%.2f Mrays/s), cpu "
+        "evaluator on embree %.1f ms (%.2f Mrays/s), on vulkan classify %.1f ms\n",
+        size.tracks, size.steps, size.samples, rays / 1e3, gpuMs, rays / gpuMs / 1e3, cpuMs,
+        rays / cpuMs / 1e3, cpuOnVulkanMs);
+  }
+}
+
+// Needs no device: the evaluator refuses what it cannot trace before touching one.
+TEST(VulkanTrackEvaluator, RefusesASnapshotOfAnotherBackendAndABadRequest) {
+  auto embree = EmbreeRayBackend::create(0);
+  ASSERT_TRUE(embree.isOk()) << embree.status().message();
+  auto snapshot = embree.value()->commit();
+  ASSERT_TRUE(snapshot.isOk());
+  const PlannerConfig config = paritySizeConfig();
+  const TrackSet tracks = TrackSet::sample(16, config.tangentRadius, config.seed);
+  EvaluationRequest r = requestsAlong({Vec3(0, 0, 0), Vec3(0, 0, -5)}, config, tracks, 1).front();
+
+  VulkanTrackEvaluator gpu;
+  auto refused = gpu.evaluate(*snapshot.value(), r);
+  EXPECT_EQ(refused.status().code(), StatusCode::InvalidArgument);
+  EXPECT_NE(refused.status().message().find("VulkanRaySnapshot"), std::string::npos)
+      << refused.status().message();
+  r.sphereCentres.pop_back();
+  EXPECT_EQ(gpu.evaluate(*snapshot.value(), r).status().code(), StatusCode::InvalidArgument);
+  EXPECT_EQ(gpu.preparationCount(), 0u);
+}
+
+#else
+
+TEST(VulkanTrackEvaluator, ParityTests) {
+  GTEST_SKIP() << "built without the Vulkan backend or the samples' scene loader";
+}
+
+#endif  // CINETRACK_VULKAN_PARITY_TESTS
+
+}  // namespace
+}  // namespace cinetrack::test
