@@ -2,19 +2,31 @@
 # Runs the whole test suite: installs what is missing, configures, builds and runs ctest.
 #
 #   scripts/test.sh                    release build, every test group
-#   scripts/test.sh --with-sanitizers  also an ASan+UBSan build running every C/C++ test
+#   scripts/test.sh --with-sanitizers  also the ASan+UBSan, fuzz and ThreadSanitizer tiers
+#   scripts/test.sh --with-asan        also an ASan+UBSan build running every C/C++ test
+#   scripts/test.sh --with-fuzz        also a clang build of the libFuzzer targets, each run
+#                                      CINETRACK_FUZZ_SECONDS (default 20) from its corpus
+#   scripts/test.sh --with-tsan        also a ThreadSanitizer build of the concurrency test
+#   scripts/test.sh --skip-release     leave out the release tier (run the chosen ones alone)
 #   scripts/test.sh --label unit       only one ctest label (unit, parity, client, ...)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 
 sanitizers=0
+fuzz=0
+tsan=0
+release=1
 label=
 while [ $# -gt 0 ]; do
   case "$1" in
-    --with-sanitizers) sanitizers=1 ;;
+    --with-sanitizers) sanitizers=1; fuzz=1; tsan=1 ;;
+    --with-asan) sanitizers=1 ;;
+    --with-fuzz) fuzz=1 ;;
+    --with-tsan) tsan=1 ;;
+    --skip-release) release=0 ;;
     --label) label=${2:?--label needs a value}; shift ;;
-    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
     *) echo "test.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -29,12 +41,14 @@ step() { printf '\n==> %s\n' "$*"; }
 step "dependencies"
 bash scripts/setup-deps.sh
 
-step "release build (build/release)"
-cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DCINETRACK_WERROR=ON >/dev/null
-cmake --build build/release -j "$jobs"
+if [ $release = 1 ]; then
+  step "release build (build/release)"
+  cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DCINETRACK_WERROR=ON >/dev/null
+  cmake --build build/release -j "$jobs"
 
-step "release tests"
-ctest --test-dir build/release "${ctest_args[@]}"
+  step "release tests"
+  ctest --test-dir build/release "${ctest_args[@]}"
+fi
 
 if [ $sanitizers = 1 ]; then
   step "ASan+UBSan build (build/asan)"
@@ -49,4 +63,42 @@ if [ $sanitizers = 1 ]; then
   # hosts load the library into runtimes that do not mix with ASan, and the install test
   # builds an uninstrumented host against it: those run against the release build only.
   ctest --test-dir build/asan "${ctest_args[@]}" -E '^client\.(python|csharp|install)'
+fi
+
+if [ $fuzz = 1 ]; then
+  # Only the libFuzzer programs are built: every target of this configuration carries the
+  # fuzzer's instrumentation. Inputs found are written to a scratch folder, never into
+  # the committed corpus; a crash stops the tier with the input saved under artifacts/.
+  fuzz_dir=${CINETRACK_FUZZ_BUILD_DIR:-build/fuzz}
+  fuzz_seconds=${CINETRACK_FUZZ_SECONDS:-20}
+  fuzz_targets=(config scene_loader call_sequence)
+  step "fuzz build ($fuzz_dir, clang)"
+  CC=clang CXX=clang++ cmake -S . -B "$fuzz_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCINETRACK_FUZZ=ON -DCINETRACK_WITH_VULKAN=OFF -DCINETRACK_BUILD_BENCHMARKS=OFF -DCINETRACK_WERROR=ON >/dev/null
+  cmake --build "$fuzz_dir" -j "$jobs" --target "${fuzz_targets[@]/#/cinetrack_fuzz_}"
+  step "fuzz runs (${fuzz_seconds} s per target)"
+  for t in "${fuzz_targets[@]}"; do
+    rm -rf "$fuzz_dir/fuzz-work/$t"
+    mkdir -p "$fuzz_dir/fuzz-work/$t" "$fuzz_dir/artifacts/$t"
+    echo "fuzz: $t"
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      LSAN_OPTIONS=suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0 \
+      "$fuzz_dir/tests/fuzz/cinetrack_fuzz_$t" -max_total_time="$fuzz_seconds" -timeout=30 -rss_limit_mb=4096 \
+      -print_final_stats=1 -artifact_prefix="$fuzz_dir/artifacts/$t/" \
+      "$fuzz_dir/fuzz-work/$t" "tests/fuzz/corpus/$t" "tests/fuzz/regressions/$t" 2>&1 |
+      grep -v -E '^(#[0-9]+|"|###### )' ||
+      { echo "fuzz: $t found a crash: fix it, then keep the input from $fuzz_dir/artifacts/$t/ in tests/fuzz/regressions/$t/" >&2; exit 1; }
+  done
+fi
+
+if [ $tsan = 1 ]; then
+  # Only the concurrency test and the libraries it links are built with ThreadSanitizer.
+  tsan_dir=${CINETRACK_TSAN_BUILD_DIR:-build/tsan}
+  step "ThreadSanitizer build ($tsan_dir)"
+  cmake -S . -B "$tsan_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCINETRACK_TSAN=ON \
+    -DCINETRACK_WITH_VULKAN=OFF -DCINETRACK_BUILD_BENCHMARKS=OFF -DCINETRACK_WERROR=ON >/dev/null
+  cmake --build "$tsan_dir" -j "$jobs" --target cinetrack_concurrency_tests
+  step "ThreadSanitizer tests"
+  TSAN_OPTIONS="suppressions=$root/tests/sanitizers/tsan.supp:halt_on_error=1:second_deadlock_stack=1" \
+    "$tsan_dir/tests/concurrency/cinetrack_concurrency_tests"
 fi

@@ -1,4 +1,5 @@
 // ct_version, ct_status_name and the ct_context_* entry points.
+#include <cstddef>
 #include <cstring>
 
 #include "capi/src/ApiBoundary.h"
@@ -7,7 +8,9 @@
 
 using namespace cinetrack::capi;
 
-static_assert(sizeof(ct_context_desc) == kContextDescSizeV0_1 || sizeof(void*) != 8,
+static_assert((sizeof(ct_context_desc) == 40 && offsetof(ct_context_desc, scene_memory_limit_bytes) ==
+                                                      kContextDescSizeV0_1) ||
+                  sizeof(void*) != 8,
               "ct_context_desc changed size: update the first-version sizes only when appending");
 
 extern "C" {
@@ -33,8 +36,14 @@ ct_status ct_context_create(const ct_context_desc* desc, ct_context* out_context
     if (ct_status s = requireNotNull(out_context, "out_context"); s != CT_OK) return s;
     ct_context_desc d{};
     d.struct_size = sizeof d;
-    if (desc)
+    if (desc) {
       if (ct_status s = readVersioned(desc, kContextDescSizeV0_1, "desc", d); s != CT_OK) return s;
+      // A size that ends inside a field is no version of the struct.
+      const size_t limitField = offsetof(ct_context_desc, scene_memory_limit_bytes);
+      if (desc->struct_size > limitField && desc->struct_size < limitField + sizeof d.scene_memory_limit_bytes)
+        return fail(CT_ERROR_INVALID_ARGUMENT, "desc.struct_size: " + std::to_string(desc->struct_size) +
+                                                   " ends inside scene_memory_limit_bytes");
+    }
     if (d.worker_threads > CT_MAX_WORKER_THREADS)
       return fail(CT_ERROR_INVALID_ARGUMENT, "desc.worker_threads: " + std::to_string(d.worker_threads) +
                                                  " is above the maximum " + std::to_string(CT_MAX_WORKER_THREADS));
@@ -46,6 +55,7 @@ ct_status ct_context_create(const ct_context_desc* desc, ct_context* out_context
     context->workerThreads = d.worker_threads;
     context->logCallback = d.log_callback;
     context->logUserData = d.log_user_data;
+    context->sceneMemoryLimitBytes = d.scene_memory_limit_bytes;
     context->log(CT_LOG_INFO, "cinetrack: " + choice.value().reason);
     *out_context = context.release();
     return CT_OK;
@@ -64,9 +74,16 @@ ct_status ct_context_backend(ct_context context, ct_backend_kind* out_kind) {
 void ct_context_destroy(ct_context context) {
   if (!context) return;
   const int scenes = context->liveScenes.load();
-  if (scenes > 0)
-    context->log(CT_LOG_WARNING, "ct_context_destroy: the context still owns " + std::to_string(scenes) +
-                                     " scene(s); destroy them first");
+  const int trackers = context->liveTrackers.load();
+  if (scenes > 0 || trackers > 0) {
+    // The report must never be what fails: a host's cleanup path calls this.
+    try {
+      context->log(CT_LOG_WARNING, "ct_context_destroy: the context still owns " + std::to_string(scenes) +
+                                       " scene(s) and " + std::to_string(trackers) +
+                                       " tracker(s); they keep working until destroyed");
+    } catch (...) {
+    }
+  }
   context->release();
 }
 

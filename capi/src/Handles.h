@@ -4,6 +4,7 @@
 #include <atomic>
 #include <memory>
 #include <string>
+#include <unordered_map>
 
 #include "cinetrack/cinetrack.h"
 #include "sdk/scene/Scene.h"
@@ -14,10 +15,12 @@ struct ct_context_t {
   uint32_t workerThreads = 0;
   ct_log_callback logCallback = nullptr;
   void* logUserData = nullptr;
+  uint64_t sceneMemoryLimitBytes = 0;  // 0 = none; see ct_context_desc
   // One reference for the context handle and one per scene or tracker made from it, so a
   // context destroyed before its scenes lives on until the last of them is gone.
   std::atomic<int> references{1};
   std::atomic<int> liveScenes{0};
+  std::atomic<int> liveTrackers{0};  // for the report at destroy; trackers hold their scene
 
   void retain() { references.fetch_add(1); }
   void release() {
@@ -32,6 +35,9 @@ struct ct_context_t {
 struct ct_scene_t {
   ct_context_t* context = nullptr;
   std::unique_ptr<cinetrack::Scene> scene;
+  // The geometry counted against the context's scene_memory_limit_bytes.
+  uint64_t countedBytes = 0;
+  std::unordered_map<uint32_t, uint64_t> meshBytes;  // by mesh id
   // One reference for the handle and one per tracker planning through it.
   std::atomic<int> references{1};
 
@@ -49,3 +55,10 @@ struct ct_tracker_t {
   ct_scene_t* scene = nullptr;
   std::unique_ptr<cinetrack::Tracker> tracker;
 };
+
+namespace cinetrack::capi {
+// How ct_context_desc.scene_memory_limit_bytes counts (documented in cinetrack.h).
+constexpr uint64_t kCountedBytesPerVertex = 12;
+constexpr uint64_t kCountedBytesPerTriangle = 12;
+constexpr uint64_t kCountedBytesPerInstance = 128;
+}  // namespace cinetrack::capi

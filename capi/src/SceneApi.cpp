@@ -18,6 +18,17 @@ ct_status readTransform(const double* transform16, Mat4& out) {
   return CT_OK;
 }
 
+// The context's scene_memory_limit_bytes: checked before anything is added, so a refused
+// add leaves the scene as it was.
+ct_status requireRoomFor(const ct_scene_t& scene, uint64_t bytes, const char* what) {
+  const uint64_t limit = scene.context->sceneMemoryLimitBytes;
+  if (limit == 0 || (bytes <= limit && scene.countedBytes <= limit - bytes)) return CT_OK;
+  return fail(CT_ERROR_OUT_OF_MEMORY, std::string(what) + ": " + std::to_string(bytes) +
+                                          " more bytes would take the scene's geometry from " +
+                                          std::to_string(scene.countedBytes) +
+                                          " past the context's scene_memory_limit_bytes " + std::to_string(limit));
+}
+
 }  // namespace
 
 extern "C" {
@@ -43,8 +54,16 @@ ct_status ct_scene_add_mesh(ct_scene scene, const float* xyz, uint32_t vertex_co
   return guarded("ct_scene_add_mesh", [&]() -> ct_status {
     if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;
     if (ct_status s = requireNotNull(out_mesh_id, "out_mesh_id"); s != CT_OK) return s;
+    const uint64_t bytes = kCountedBytesPerVertex * vertex_count + kCountedBytesPerTriangle * triangle_count;
+    // Counts above their maxima are refused as mistakes first (INVALID_ARGUMENT), not as
+    // a lack of memory.
+    if (vertex_count <= CT_MAX_MESH_VERTICES && triangle_count <= CT_MAX_MESH_TRIANGLES)
+      if (ct_status s = requireRoomFor(*scene, bytes, "ct_scene_add_mesh"); s != CT_OK) return s;
+    scene->meshBytes.reserve(scene->meshBytes.size() + 1);  // no rehash after the mesh is in
     auto id = scene->scene->addMesh(xyz, vertex_count, indices, triangle_count);
     if (!id) return fromStatus(id.status());
+    scene->meshBytes.emplace(id.value(), bytes);
+    scene->countedBytes += bytes;
     *out_mesh_id = id.value();
     return CT_OK;
   });
@@ -53,7 +72,12 @@ ct_status ct_scene_add_mesh(ct_scene scene, const float* xyz, uint32_t vertex_co
 ct_status ct_scene_remove_mesh(ct_scene scene, uint32_t mesh_id) {
   return guarded("ct_scene_remove_mesh", [&]() -> ct_status {
     if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;
-    return fromStatus(scene->scene->removeMesh(mesh_id));
+    if (ct_status s = fromStatus(scene->scene->removeMesh(mesh_id)); s != CT_OK) return s;
+    if (auto it = scene->meshBytes.find(mesh_id); it != scene->meshBytes.end()) {
+      scene->countedBytes -= it->second;
+      scene->meshBytes.erase(it);
+    }
+    return CT_OK;
   });
 }
 
@@ -64,8 +88,11 @@ ct_status ct_scene_add_instance(ct_scene scene, uint32_t mesh_id, const double* 
     if (ct_status s = requireNotNull(out_instance_id, "out_instance_id"); s != CT_OK) return s;
     Mat4 transform;
     if (ct_status s = readTransform(transform16, transform); s != CT_OK) return s;
+    if (ct_status s = requireRoomFor(*scene, kCountedBytesPerInstance, "ct_scene_add_instance"); s != CT_OK)
+      return s;
     auto id = scene->scene->addInstance(mesh_id, transform, flags);
     if (!id) return fromStatus(id.status());
+    scene->countedBytes += kCountedBytesPerInstance;
     *out_instance_id = id.value();
     return CT_OK;
   });
@@ -83,7 +110,9 @@ ct_status ct_scene_set_transform(ct_scene scene, uint32_t instance_id, const dou
 ct_status ct_scene_remove_instance(ct_scene scene, uint32_t instance_id) {
   return guarded("ct_scene_remove_instance", [&]() -> ct_status {
     if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;
-    return fromStatus(scene->scene->removeInstance(instance_id));
+    if (ct_status s = fromStatus(scene->scene->removeInstance(instance_id)); s != CT_OK) return s;
+    scene->countedBytes -= kCountedBytesPerInstance;
+    return CT_OK;
   });
 }
 

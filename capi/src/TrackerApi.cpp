@@ -65,6 +65,7 @@ ct_status ct_tracker_create(ct_scene scene, const char* config_json, ct_tracker*
     handle->scene = scene;
     handle->tracker = std::move(tracker).value();
     scene->retain();
+    scene->context->liveTrackers.fetch_add(1);
     *out_tracker = handle.release();
     return CT_OK;
   });
@@ -220,6 +221,7 @@ void ct_tracker_destroy(ct_tracker tracker) {
   if (!tracker) return;
   ct_scene_t* scene = tracker->scene;
   delete tracker;
+  scene->context->liveTrackers.fetch_sub(1);
   scene->release();
 }
 

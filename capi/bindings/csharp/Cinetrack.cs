@@ -238,6 +238,7 @@ namespace Cinetrack
         public uint WorkerThreads;
         public IntPtr LogCallback;
         public IntPtr LogUserData;
+        public ulong SceneMemoryLimitBytes;
 
         public static readonly uint Size = (uint)Marshal.SizeOf(typeof(ContextDesc));
         public static ContextDesc Create() { var s = new ContextDesc(); s.StructSize = Size; return s; }

@@ -266,6 +266,7 @@ class ContextDesc(_SizedStructure):
         ("worker_threads", ctypes.c_uint32),
         ("log_callback", LogCallback),
         ("log_user_data", ctypes.c_void_p),
+        ("scene_memory_limit_bytes", ctypes.c_uint64),
     ]
 
 

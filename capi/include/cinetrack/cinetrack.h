@@ -175,13 +175,20 @@ typedef void (*ct_log_callback)(void* user_data, ct_log_level level, const char*
 /* log_callback and log_user_data must stay valid until the context and every scene and
  * tracker made from it are destroyed: those objects log through their context. On 64-bit
  * platforms the compiler puts 4 bytes of padding after worker_threads; bindings that
- * mirror the struct must reproduce it. */
+ * mirror the struct must reproduce it.
+ *
+ * scene_memory_limit_bytes (appended after 0.1.0; 0 = no limit) caps the geometry each
+ * scene of the context may hold, counted as 12 bytes per vertex plus 12 per triangle of
+ * every mesh added and not removed, plus 128 bytes per instance. An add that would pass
+ * it fails with CT_ERROR_OUT_OF_MEMORY and changes nothing. The library's copies and
+ * acceleration structures take a small multiple of the counted bytes. */
 typedef struct ct_context_desc {
   uint32_t struct_size;        /* sizeof(ct_context_desc) */
   int32_t backend;             /* a ct_backend_kind; 0 = AUTO */
   uint32_t worker_threads;     /* threads for ray casting and plans; 0 = all cores */
   ct_log_callback log_callback; /* may be NULL */
   void* log_user_data;         /* passed back to log_callback; may be NULL */
+  uint64_t scene_memory_limit_bytes; /* per scene, see above (0 = no limit) */
 } ct_context_desc;
 
 /* ---- Library ---------------------------------------------------------------------- */
@@ -212,9 +219,9 @@ CT_API ct_status ct_context_create(const ct_context_desc* desc, ct_context* out_
 /* The backend the context runs on (never AUTO). */
 CT_API ct_status ct_context_backend(ct_context context, ct_backend_kind* out_kind);
 
-/* Destroys the context. Scenes still alive (and so the trackers that hold them) are
- * reported through the log callback and keep working until they are destroyed
- * themselves. NULL is a no-op. */
+/* Destroys the context. Scenes and trackers made from it that are still alive are
+ * reported through the log callback at CT_LOG_WARNING ("still owns N scene(s) and M
+ * tracker(s)") and keep working until they are destroyed themselves. NULL is a no-op. */
 CT_API void ct_context_destroy(ct_context context);
 
 /* ---- Scene ------------------------------------------------------------------------ */
@@ -229,7 +236,8 @@ CT_API ct_status ct_scene_create(ct_context context, ct_scene* out_scene);
  *                  closed so that a camera inside one reads as a collision.
  *   out_mesh_id    receives the new id (never 0).
  * Errors: INVALID_ARGUMENT for NULL pointers, zero or over-maximum counts, non-finite
- * coordinates or an index at or past vertex_count. */
+ * coordinates or an index at or past vertex_count; OUT_OF_MEMORY when the mesh would take
+ * the scene past its context's scene_memory_limit_bytes. */
 CT_API ct_status ct_scene_add_mesh(ct_scene scene, const float* xyz, uint32_t vertex_count,
                                    const uint32_t* indices, uint32_t triangle_count,
                                    uint32_t* out_mesh_id);
@@ -242,7 +250,8 @@ CT_API ct_status ct_scene_remove_mesh(ct_scene scene, uint32_t mesh_id);
  *                 is allowed: facing stays physical.
  *   flags         CT_INSTANCE_* bits.
  * Static instances (no DYNAMIC flag) go into a structure rebuilt only when a static
- * instance changes; flag anything that moves as DYNAMIC. */
+ * instance changes; flag anything that moves as DYNAMIC. OUT_OF_MEMORY when the instance
+ * would take the scene past its context's scene_memory_limit_bytes. */
 CT_API ct_status ct_scene_add_instance(ct_scene scene, uint32_t mesh_id, const double* transform16,
                                        uint32_t flags, uint32_t* out_instance_id);
 

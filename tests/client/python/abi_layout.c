@@ -71,5 +71,6 @@ int main(void) {
   FIELD(ct_context_desc, worker_threads);
   FIELD(ct_context_desc, log_callback);
   FIELD(ct_context_desc, log_user_data);
+  FIELD(ct_context_desc, scene_memory_limit_bytes);
   return 0;
 }

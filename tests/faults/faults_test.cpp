@@ -1,0 +1,252 @@
+// Faults a host can meet, through the C ABI: every one gives a documented status or log
+// message and leaves the library usable.
+//   - the scene memory limit of ct_context_desc: a mesh or a scene beyond it is
+//     CT_ERROR_OUT_OF_MEMORY, never a crash, and the refused add changes nothing;
+//   - a context destroyed while it still owns scenes and trackers reports them;
+//   - backend choice: AUTO says what it chose and why; a backend that cannot run here is
+//     CT_ERROR_BACKEND_UNAVAILABLE with a message.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "cinetrack/cinetrack.h"
+
+namespace {
+
+const float kCube[24] = {-0.5f, -0.5f, -0.5f, 0.5f,  -0.5f, -0.5f, 0.5f, 0.5f,
+                         -0.5f, -0.5f, 0.5f,  -0.5f, -0.5f, -0.5f, 0.5f, 0.5f,
+                         -0.5f, 0.5f,  0.5f,  0.5f,  0.5f,  -0.5f, 0.5f, 0.5f};
+const uint32_t kCubeTriangles[36] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                                     3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5};
+constexpr uint64_t kCubeBytes = 8 * 12 + 12 * 12;  // as the limit counts a mesh
+constexpr uint64_t kInstanceBytes = 128;
+const double kIdentity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+
+struct Log {
+  std::vector<std::pair<ct_log_level, std::string>> messages;
+  static void capture(void* self, ct_log_level level, const char* message) {
+    static_cast<Log*>(self)->messages.emplace_back(level, message);
+  }
+  bool has(ct_log_level level, const std::string& part) const {
+    for (const auto& [l, m] : messages)
+      if (l == level && m.find(part) != std::string::npos) return true;
+    return false;
+  }
+};
+
+ct_context makeContext(uint64_t limit, Log* log = nullptr,
+                       uint32_t structSize = sizeof(ct_context_desc)) {
+  ct_context_desc desc;
+  std::memset(&desc, 0, sizeof desc);
+  desc.struct_size = structSize;
+  desc.backend = CT_BACKEND_EMBREE;
+  desc.worker_threads = 1;
+  desc.scene_memory_limit_bytes = limit;
+  if (log) {
+    desc.log_callback = &Log::capture;
+    desc.log_user_data = log;
+  }
+  ct_context context = nullptr;
+  EXPECT_EQ(ct_context_create(&desc, &context), CT_OK) << ct_last_error_message();
+  return context;
+}
+
+// Whether a ray straight down through x = 0 hits anything: the scene's state as rays see it.
+uint8_t classDownAt(ct_scene scene, float x) {
+  const float origin[3] = {x, 10, 0}, target[3] = {x, -10, 0};
+  uint8_t c = 0xFF;
+  EXPECT_EQ(ct_scene_classify_rays(scene, origin, target, 1, &c), CT_OK);
+  return c;
+}
+
+TEST(SceneMemoryLimit, AMeshBeyondTheLimitIsOutOfMemoryAndChangesNothing) {
+  ct_context context = makeContext(kCubeBytes + kInstanceBytes + 100);
+  ct_scene scene = nullptr;
+  ASSERT_EQ(ct_scene_create(context, &scene), CT_OK);
+
+  // A mesh alone larger than the limit: refused before its buffers are read.
+  std::vector<float> xyz(3 * 1000, 0.0f);
+  std::vector<uint32_t> indices(3 * 1000, 0);
+  uint32_t id = 12345;
+  EXPECT_EQ(ct_scene_add_mesh(scene, xyz.data(), 1000, indices.data(), 1000, &id),
+            CT_ERROR_OUT_OF_MEMORY);
+  EXPECT_NE(std::string(ct_last_error_message()).find("scene_memory_limit_bytes"),
+            std::string::npos)
+      << ct_last_error_message();
+  EXPECT_EQ(id, 12345u) << "out_mesh_id written on error";
+
+  // What fits still goes in, and works.
+  uint32_t cube = 0, instance = 0;
+  ASSERT_EQ(ct_scene_add_mesh(scene, kCube, 8, kCubeTriangles, 12, &cube), CT_OK)
+      << ct_last_error_message();
+  ASSERT_EQ(ct_scene_add_instance(scene, cube, kIdentity, 0, &instance), CT_OK)
+      << ct_last_error_message();
+  ASSERT_EQ(ct_scene_commit(scene), CT_OK);
+  EXPECT_EQ(classDownAt(scene, 0), CT_RAY_OCCLUDED);
+
+  // The limit is now reached: a second mesh and a second instance are refused ...
+  uint32_t second = 777;
+  EXPECT_EQ(ct_scene_add_mesh(scene, kCube, 8, kCubeTriangles, 12, &second),
+            CT_ERROR_OUT_OF_MEMORY);
+  EXPECT_EQ(second, 777u);
+  EXPECT_EQ(ct_scene_add_instance(scene, cube, kIdentity, CT_INSTANCE_DYNAMIC, &second),
+            CT_ERROR_OUT_OF_MEMORY);
+  EXPECT_EQ(second, 777u);
+  // ... and have changed nothing: the scene commits and traces as before.
+  ASSERT_EQ(ct_scene_commit(scene), CT_OK);
+  EXPECT_EQ(classDownAt(scene, 0), CT_RAY_OCCLUDED);
+  EXPECT_EQ(classDownAt(scene, 3), CT_RAY_VISIBLE);
+
+  // Removing gives the room back.
+  ASSERT_EQ(ct_scene_remove_instance(scene, instance), CT_OK);
+  ASSERT_EQ(ct_scene_remove_mesh(scene, cube), CT_OK);
+  ASSERT_EQ(ct_scene_add_mesh(scene, kCube, 8, kCubeTriangles, 12, &cube), CT_OK)
+      << ct_last_error_message();
+  ASSERT_EQ(ct_scene_add_instance(scene, cube, kIdentity, 0, &instance), CT_OK)
+      << ct_last_error_message();
+
+  ct_scene_destroy(scene);
+  ct_context_destroy(context);
+}
+
+TEST(SceneMemoryLimit, ASceneGrowingPastTheLimitIsRefusedAtTheAddThatPassesIt) {
+  constexpr int kFits = 5;
+  ct_context context = makeContext(kCubeBytes + kFits * kInstanceBytes);
+  ct_scene scene = nullptr;
+  ASSERT_EQ(ct_scene_create(context, &scene), CT_OK);
+  uint32_t cube = 0, id = 0;
+  ASSERT_EQ(ct_scene_add_mesh(scene, kCube, 8, kCubeTriangles, 12, &cube), CT_OK);
+  double t[16];
+  std::memcpy(t, kIdentity, sizeof t);
+  for (int i = 0; i < kFits; ++i) {
+    t[12] = 2.0 * i;
+    ASSERT_EQ(ct_scene_add_instance(scene, cube, t, 0, &id), CT_OK)
+        << "instance " << i << ": " << ct_last_error_message();
+  }
+  t[12] = 2.0 * kFits;
+  EXPECT_EQ(ct_scene_add_instance(scene, cube, t, 0, &id), CT_ERROR_OUT_OF_MEMORY);
+  // Each scene has its own budget.
+  ct_scene other = nullptr;
+  ASSERT_EQ(ct_scene_create(context, &other), CT_OK);
+  EXPECT_EQ(ct_scene_add_mesh(other, kCube, 8, kCubeTriangles, 12, &id), CT_OK)
+      << ct_last_error_message();
+  ct_scene_destroy(other);
+  ct_scene_destroy(scene);
+  ct_context_destroy(context);
+}
+
+TEST(SceneMemoryLimit, ZeroAndOlderCallersMeanNoLimit) {
+  // A caller of the 0.1.0 header passes 32 bytes: the limit field it does not know is not
+  // read, even if memory behind the struct holds garbage.
+  ct_context_desc desc;
+  std::memset(&desc, 0, sizeof desc);
+  desc.struct_size = 32;
+  desc.backend = CT_BACKEND_EMBREE;
+  desc.scene_memory_limit_bytes = 1;  // beyond the caller's struct_size: must be ignored
+  ct_context context = nullptr;
+  ASSERT_EQ(ct_context_create(&desc, &context), CT_OK) << ct_last_error_message();
+  ct_scene scene = nullptr;
+  ASSERT_EQ(ct_scene_create(context, &scene), CT_OK);
+  uint32_t cube = 0;
+  EXPECT_EQ(ct_scene_add_mesh(scene, kCube, 8, kCubeTriangles, 12, &cube), CT_OK)
+      << ct_last_error_message();
+  ct_scene_destroy(scene);
+  ct_context_destroy(context);
+
+  // A size that ends inside the field is no version of the struct.
+  desc.struct_size = 36;
+  context = nullptr;
+  EXPECT_EQ(ct_context_create(&desc, &context), CT_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ct_last_error_message()).find("struct_size"), std::string::npos);
+  EXPECT_EQ(context, nullptr);
+}
+
+TEST(ContextDestroy, ReportsTheScenesAndTrackersItStillOwns) {
+  Log log;
+  ct_context context = makeContext(0, &log);
+  ct_scene scene = nullptr;
+  ct_tracker tracker = nullptr;
+  ASSERT_EQ(ct_scene_create(context, &scene), CT_OK);
+  uint32_t cube = 0, id = 0;
+  ASSERT_EQ(ct_scene_add_mesh(scene, kCube, 8, kCubeTriangles, 12, &cube), CT_OK);
+  double floor[16] = {40, 0, 0, 0, 0, 1, 0, 0, 0, 0, 40, 0, 0, -0.5, 0, 1};
+  ASSERT_EQ(ct_scene_add_instance(scene, cube, floor, 0, &id), CT_OK);
+  ASSERT_EQ(ct_scene_commit(scene), CT_OK);
+  ASSERT_EQ(ct_tracker_create(scene, R"({"async": false, "tracks": 32, "steps": 10})", &tracker),
+            CT_OK)
+      << ct_last_error_message();
+  ct_scene_destroy(scene);  // the tracker keeps the scene alive
+
+  log.messages.clear();
+  ct_context_destroy(context);
+  EXPECT_TRUE(log.has(CT_LOG_WARNING, "1 scene(s) and 1 tracker(s)"))
+      << "no report of what is still alive";
+
+  // What was reported keeps working, and logs through the destroyed context's callback.
+  ct_target_state target;
+  std::memset(&target, 0, sizeof target);
+  target.struct_size = sizeof target;
+  ct_camera_pose pose;
+  std::memset(&pose, 0, sizeof pose);
+  pose.struct_size = sizeof pose;
+  for (int frame = 0; frame < 30; ++frame) {
+    target.position[2] = -0.025 * frame;
+    ASSERT_EQ(ct_tracker_update(tracker, 1.0 / 60.0, &target, &pose), CT_OK)
+        << ct_last_error_message();
+  }
+  EXPECT_TRUE(std::isfinite(pose.position[0]) && std::isfinite(pose.position[1]) &&
+              std::isfinite(pose.position[2]));
+  ct_tracker_destroy(tracker);  // frees the scene, then the context
+}
+
+TEST(ContextDestroy, SaysNothingWhenEverythingWasDestroyed) {
+  Log log;
+  ct_context context = makeContext(0, &log);
+  ct_scene scene = nullptr;
+  ASSERT_EQ(ct_scene_create(context, &scene), CT_OK);
+  ct_scene_destroy(scene);
+  log.messages.clear();
+  ct_context_destroy(context);
+  EXPECT_FALSE(log.has(CT_LOG_WARNING, "still owns"));
+}
+
+TEST(BackendChoice, AutoSaysWhatItChoseAndWhy) {
+  Log log;
+  ct_context_desc desc;
+  std::memset(&desc, 0, sizeof desc);
+  desc.struct_size = sizeof desc;
+  desc.backend = CT_BACKEND_AUTO;
+  desc.log_callback = &Log::capture;
+  desc.log_user_data = &log;
+  ct_context context = nullptr;
+  ASSERT_EQ(ct_context_create(&desc, &context), CT_OK) << ct_last_error_message();
+  ct_backend_kind kind = CT_BACKEND_AUTO;
+  ASSERT_EQ(ct_context_backend(context, &kind), CT_OK);
+  ASSERT_TRUE(kind == CT_BACKEND_EMBREE || kind == CT_BACKEND_VULKAN_RT);
+  EXPECT_TRUE(
+      log.has(CT_LOG_INFO, kind == CT_BACKEND_EMBREE ? "AUTO chose Embree" : "AUTO chose Vulkan"))
+      << "AUTO must say which backend it chose";
+  ct_context_destroy(context);
+}
+
+TEST(BackendChoice, AnUnusableVulkanIsBackendUnavailableWithAMessage) {
+  ct_context_desc desc;
+  std::memset(&desc, 0, sizeof desc);
+  desc.struct_size = sizeof desc;
+  desc.backend = CT_BACKEND_VULKAN_RT;
+  ct_context context = nullptr;
+  const ct_status status = ct_context_create(&desc, &context);
+  if (status == CT_OK) {
+    ct_context_destroy(context);
+    GTEST_SKIP() << "a Vulkan ray-tracing device is usable here; the unusable case needs a machine "
+                    "without one";
+  }
+  EXPECT_EQ(status, CT_ERROR_BACKEND_UNAVAILABLE);
+  EXPECT_GT(std::strlen(ct_last_error_message()), 0u);
+  EXPECT_EQ(context, nullptr);
+}
+
+}  // namespace

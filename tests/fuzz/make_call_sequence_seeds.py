@@ -1,0 +1,142 @@
+#!/usr/bin/env python3
+"""Writes the seed programs of the call-sequence fuzz target into corpus/call_sequence/.
+
+Each seed is a byte program in the encoding call_sequence_fuzz.cpp reads (one byte picks
+the call, the following bytes its arguments), spelled out here call by call so that the
+fuzzer starts from call sequences that reach deep states: a scene with geometry, a tracker
+planning through it, edits while it tracks, destruction in unusual orders. Run it again
+after changing the encoding.
+"""
+import os
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+OUT = os.path.join(HERE, "corpus", "call_sequence")
+
+NO = 1  # a byte that makes every chance(n) false and orNull() keep the pointer
+
+
+def fraction(value):
+    """mostlyNumber() of an ordinary value in [-20, 20)."""
+    raw = max(-32768, min(32767, int(round(value * 1638.4))))
+    return [NO] + list(struct.pack("<h", raw))
+
+
+def pick(index=0):
+    return [NO, index]
+
+
+def context_create(backend_index=1, threads_index=1):
+    return [0, 4, backend_index, threads_index, NO, NO, NO, NO]  # log, no memory limit, desc, out
+
+
+def scene_create():
+    return [2] + pick() + [NO]
+
+
+CUBE = [(-1, -1, -1), (1, -1, -1), (1, 1, -1), (-1, 1, -1), (-1, -1, 1), (1, -1, 1), (1, 1, 1), (-1, 1, 1)]
+CUBE_TRIANGLES = [0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                  3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5]
+
+
+def add_cube_mesh(scene=0):
+    program = [4, len(CUBE) - 1, len(CUBE_TRIANGLES) // 3 - 1]
+    for vertex in CUBE:
+        for c in vertex:
+            program += [NO] + fraction(c)
+    for i in CUBE_TRIANGLES:
+        program += [NO, i]
+    program += [NO, NO]  # counts kept
+    return program + pick(scene) + [NO, NO, NO]
+
+
+def transform(scale=(1, 1, 1), translation=(0, 0, 0), angle=0.0):
+    program = fraction(angle) + fraction(0) + fraction(1) + fraction(0)
+    program += fraction(scale[0] - 0.1) + fraction(scale[1] - 0.1) + [NO] + fraction(scale[2] - 0.1)
+    for t in translation:
+        program += fraction(t)
+    return program + [NO, NO]
+
+
+def add_instance(flags=0, mesh=0, **placement):
+    return [6] + transform(**placement) + [flags] + pick() + [NO, mesh] + [NO, NO]
+
+
+def set_transform(instance=0, **placement):
+    return [7] + transform(**placement) + pick() + [NO, instance] + [NO]
+
+
+def commit():
+    return [9] + pick()
+
+
+def tracker_create(config=0):
+    return [11, config] + pick() + [NO]
+
+
+def update(frames=8, z=0.0, speed=1.5):
+    program = [13] + pick() + [frames - 1, 4, 0]
+    # Per axis: position, velocity / 0.2, desired velocity / 0.2 (the target reader's order).
+    for value in (0, 0, 0, 0, 0, 0, z, -speed / 0.2, -speed / 0.2):
+        program += fraction(value)
+    program += fraction(0)  # yaw rate
+    for _ in range(frames):
+        program += [NO, 4, NO, NO]
+    return program
+
+
+def classify(rays):
+    program = [10, len(rays) - 1]
+    for origin, target in rays:
+        for o, t in zip(origin, target):
+            program += [NO] + fraction(o) + [NO] + fraction(t)
+    return program + [NO] + pick() + [NO, NO, NO]
+
+
+def stats():
+    return [18, 4] + pick() + [NO]
+
+
+def plan():
+    return [19, 4, 20] + pick() + [NO, NO]
+
+
+def world():
+    program = context_create() + scene_create() + add_cube_mesh()
+    program += add_instance(scale=(19.9, 0.5, 19.9), translation=(0, -0.5, -10))
+    program += add_instance(scale=(0.5, 1.5, 0.5), translation=(2.5, 1.5, -6))
+    program += add_instance(flags=1, scale=(0.3, 0.3, 0.3), translation=(-1, 2, -4))
+    return program + commit()
+
+
+def small_memory_limit_context():
+    return [0, 4, 1, 1, NO, 0, 5, NO, NO]  # scene_memory_limit_bytes = 64 * 5: one cube fits
+
+
+SEEDS = {
+    "memory_limit": small_memory_limit_context() + scene_create() + add_cube_mesh() + add_cube_mesh()
+    + add_instance() + add_instance(flags=1, translation=(3, 0, 0)) + commit()
+    + classify([((0, 5, 0), (0, -5, 0))]),
+    "empty_world": context_create() + scene_create() + commit(),
+    "classify": world() + classify([((0, 5, 0), (0, -5, 0)), ((0, 0.2, 0), (0, 0.2, -20)), ((2.5, 1.5, -6), (2.5, 1.5, 0))]),
+    "track": world() + tracker_create(0) + update(8) + stats() + plan() + update(8, z=-0.2),
+    "track_while_editing": world() + tracker_create(1) + update(4) + set_transform(2, scale=(0.3, 0.3, 0.3), translation=(0, 2, -3))
+    + commit() + update(4, z=-0.1) + [8] + pick() + [NO, 1] + commit() + update(8, z=-0.2),
+    "async_tracker_destroy_scene_first": world() + tracker_create(2) + update(8) + [3, 0] + update(8, z=-0.2) + [1, 0]
+    + update(4, z=-0.3) + [12, 0],
+    "context_destroyed_first": world() + tracker_create(3) + [1, 0] + update(8) + stats(),
+    "two_trackers_one_scene": world() + tracker_create(0) + tracker_create(4) + update(6) + [13, NO, 1, 5, 4, 0]
+    + fraction(0) * 9 + fraction(0) + [NO, 4, NO, NO] * 6,
+}
+
+
+def main():
+    os.makedirs(OUT, exist_ok=True)
+    for name, program in SEEDS.items():
+        with open(os.path.join(OUT, name), "wb") as f:
+            f.write(bytes(b & 0xFF for b in program))
+    print("wrote %d seeds to %s" % (len(SEEDS), OUT))
+
+
+if __name__ == "__main__":
+    main()
