@@ -23,6 +23,7 @@ using nlohmann::json;
 constexpr int64_t kMaxSteps = 1000;
 constexpr int64_t kMaxTracks = 100000;
 constexpr size_t kMaxViewpoints = 64;
+constexpr int64_t kMaxHistogramStride = 1024;
 
 std::string formatNumber(double v) {
   char buffer[32];
@@ -178,6 +179,10 @@ const std::vector<std::pair<const char*, PredictorKind>> kPredictorNames = {
     {"bullet", PredictorKind::Bullet},
     {"host", PredictorKind::Host},
     {"constant_velocity", PredictorKind::ConstantVelocity}};
+const std::vector<std::pair<const char*, EvaluationMode>> kEvaluationNames = {
+    {"exhaustive", EvaluationMode::Exhaustive}, {"pruned", EvaluationMode::Pruned}};
+const std::vector<std::pair<const char*, PlanThreadPriority>> kPriorityNames = {
+    {"normal", PlanThreadPriority::Normal}, {"low", PlanThreadPriority::Low}};
 
 template <typename Enum>
 const char* enumName(const std::vector<std::pair<const char*, Enum>>& names, Enum value) {
@@ -348,7 +353,18 @@ Status applyConfig(const json& root, PlannerConfig& c) {
       {"predictor",
        [&](const json& v, const std::string& p) { return readEnum(v, p, kPredictorNames, c.predictor); }},
       {"look_damping_s", nonNegative(c.lookDampingS)},
+      {"switch_smoothing_s", nonNegative(c.switchSmoothingS)},
       {"async", [&](const json& v, const std::string& p) { return readBool(v, p, c.async); }},
+      {"evaluation",
+       [&](const json& v, const std::string& p) { return readEnum(v, p, kEvaluationNames, c.evaluation); }},
+      {"pruned_histogram_stride",
+       [&](const json& v, const std::string& p) {
+         return readInt(v, p, 1, kMaxHistogramStride, c.prunedHistogramStride);
+       }},
+      {"plan_thread_priority",
+       [&](const json& v, const std::string& p) {
+         return readEnum(v, p, kPriorityNames, c.planThreadPriority);
+       }},
   };
   if (Status s = applyObject(root, "", table); !s) return s;
 
@@ -445,7 +461,11 @@ std::string plannerConfigToJson(const PlannerConfig& c) {
   j["continuity"] = enumName(kContinuityNames, c.continuity);
   j["predictor"] = enumName(kPredictorNames, c.predictor);
   j["look_damping_s"] = c.lookDampingS;
+  j["switch_smoothing_s"] = c.switchSmoothingS;
   j["async"] = c.async;
+  j["evaluation"] = enumName(kEvaluationNames, c.evaluation);
+  j["pruned_histogram_stride"] = c.prunedHistogramStride;
+  j["plan_thread_priority"] = enumName(kPriorityNames, c.planThreadPriority);
   return j.dump(2);
 }
 

@@ -13,9 +13,9 @@
 namespace cinetrack {
 
 struct Viewpoint {
-  double distance = 4.0;      // metres from the target sphere's centre
-  double elevationDeg = 20;   // above the target's horizontal plane
-  double azimuthDeg = 30;     // about world up; 0 = straight behind, positive = its right
+  double distance = 4.0;     // metres from the target sphere's centre
+  double elevationDeg = 20;  // above the target's horizontal plane
+  double azimuthDeg = 30;    // about world up; 0 = straight behind, positive = its right
 };
 
 struct CostWeights {
@@ -37,6 +37,13 @@ struct AdaptiveScaleConfig {
 
 enum class Continuity { Penalty, C1 };
 enum class PredictorKind { Bullet, Host, ConstantVelocity };
+// Exhaustive traces every ray of every track (the reference a GPU evaluator is checked
+// against); Pruned stops tracing a track once it can no longer be among the five
+// cheapest, which picks the same track with far fewer rays (see CpuTrackEvaluator.h).
+enum class EvaluationMode { Exhaustive, Pruned };
+// The tracker's plan worker thread: Low lowers it below the host's threads (Linux nice
+// 10 via setpriority); elsewhere Low is accepted and changes nothing.
+enum class PlanThreadPriority { Normal, Low };
 
 struct PlannerConfig {
   double horizonS = 5.0;
@@ -65,13 +72,20 @@ struct PlannerConfig {
   Continuity continuity = Continuity::Penalty;
   PredictorKind predictor = PredictorKind::Bullet;
   double lookDampingS = 0.0;
+  // Seconds over which the camera fades from the curve it played into a new plan's
+  // track (sdk/tracker/SwitchBlend.h); 0 switches at once, as the paper does.
+  double switchSmoothingS = 1.0;
   bool async = true;
+  EvaluationMode evaluation = EvaluationMode::Exhaustive;
+  // Pruned: the adaptive-scale histograms count every k-th track, traced in full.
+  int prunedHistogramStride = 4;
+  PlanThreadPriority planThreadPriority = PlanThreadPriority::Normal;
 
   double dt() const { return horizonS / steps; }
   double decaySigma() const { return decaySigmaRatio * horizonS; }
 
   static std::vector<Viewpoint> defaultViewpoints() {
-    return {{4, 20, 30}, {4, 20, -30}, {4, 15, 0},    {4, 10, 90},
+    return {{4, 20, 30},  {4, 20, -30}, {4, 15, 0},    {4, 10, 90},
             {4, 10, -90}, {4, 15, 150}, {4, 15, -150}, {6, 60, 0}};
   }
 };

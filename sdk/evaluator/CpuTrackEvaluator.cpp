@@ -6,8 +6,12 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cstring>
 #include <exception>
+#include <limits>
+#include <mutex>
 #include <new>
 #include <string>
 #include <vector>
@@ -41,9 +45,9 @@ struct CpuPreparedTracks {
 
   bool matches(const EvaluationRequest& r) const {
     const TrackSet::HalfAxisExtents& e = r.halfAxisExtents;
-    return steps == r.steps && resolution == r.histogramResolution &&
-           extents.plusX == e.plusX && extents.minusX == e.minusX && extents.plusY == e.plusY &&
-           extents.minusY == e.minusY && tracks.size() == r.tracks->size() &&
+    return steps == r.steps && resolution == r.histogramResolution && extents.plusX == e.plusX &&
+           extents.minusX == e.minusX && extents.plusY == e.plusY && extents.minusY == e.minusY &&
+           tracks.size() == r.tracks->size() &&
            std::equal(tracks.begin(), tracks.end(), r.tracks->tracks().begin(),
                       [](const CanonicalTrack& a, const CanonicalTrack& b) {
                         return a.startTangent == b.startTangent && a.endTangent == b.endTangent;
@@ -59,7 +63,7 @@ struct CpuScratch {
   std::vector<Vec3> positions;  // k = 0..steps
   std::vector<RayQuery> rays;   // steps * N
   std::vector<RayClass> classes;
-  uint64_t targetsOfPlan = 0;   // the plan whose targets `rays` holds, 0 = none
+  uint64_t targetsOfPlan = 0;  // the plan whose targets `rays` holds, 0 = none
 
   void prepareFor(uint64_t plan, const std::vector<float>& targets, int steps, int samples) {
     const size_t rayCount = static_cast<size_t>(steps) * samples;
@@ -78,6 +82,22 @@ struct CpuScratch {
 
 struct CpuWorkspace {
   tbb::enumerable_thread_specific<CpuScratch> scratch;
+  // Pruned plans: every track's camera points, track-major, k = 0..steps; one buffer
+  // per concurrent plan, kept for the next.
+  std::mutex positionsMutex;
+  std::vector<std::vector<Vec3>> sparePositions;
+
+  std::vector<Vec3> takePositions() {
+    std::lock_guard<std::mutex> lock(positionsMutex);
+    if (sparePositions.empty()) return {};
+    std::vector<Vec3> out = std::move(sparePositions.back());
+    sparePositions.pop_back();
+    return out;
+  }
+  void givePositions(std::vector<Vec3>&& buffer) {
+    std::lock_guard<std::mutex> lock(positionsMutex);
+    sparePositions.push_back(std::move(buffer));
+  }
 };
 
 }  // namespace detail
@@ -94,6 +114,7 @@ struct Tally {
   std::vector<uint64_t> success;
   uint64_t occluded = 0;
   uint64_t collided = 0;
+  uint64_t rays = 0;  // cast (pruned plans; the exhaustive count is known in advance)
 };
 
 // What every track's scoring reads, shared by all workers, and where it writes.
@@ -133,23 +154,36 @@ void countClasses(const RayClass* classes, int n, int& occluded, int& collided) 
   }
 }
 
+// Camera points k = 0..steps: M(p(u_k)) plus, with C1, the swap of start tangent (see
+// WorldTrack). Returns the sampled start tangent, which the transition cost needs.
+Vec3 placeCameraPoints(const PlanContext& plan, size_t track, Vec3* positions) {
+  const EvaluationRequest& r = plan.request;
+  const CpuPreparedTracks& prepared = plan.prepared;
+  const Vec3* canonical = &prepared.canonicalPositions[track * (plan.steps + 1)];
+  const Vec3 sampledTangent = WorldTrack::sampledStartTangent(prepared.tracks[track], r.transform);
+  const Vec3 correction = plan.replaceStartVelocity
+                              ? Vec3(plan.horizon * r.playedVelocity - sampledTangent)
+                              : Vec3::Zero();
+  for (int k = 0; k <= plan.steps; ++k)
+    positions[k] = r.transform.toWorld(canonical[k]) + prepared.startTangentWeights[k] * correction;
+  return sampledTangent;
+}
+
+double transitionOf(const PlanContext& plan, const Vec3& sampledTangent) {
+  return plan.scoreTransition
+             ? transitionCost(plan.request.playedVelocity, sampledTangent / plan.horizon,
+                              plan.request.costs.weights.transition)
+             : 0.0;
+}
+
 void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tally& tally) {
   const EvaluationRequest& r = plan.request;
   const CpuPreparedTracks& prepared = plan.prepared;
   const int steps = plan.steps;
   const int samples = plan.samples;
-  const Vec3* canonical = &prepared.canonicalPositions[track * (steps + 1)];
   const StepBins* bins = &prepared.bins[track * steps];
   Vec3* positions = scratch.positions.data();
-
-  // Camera points: M(p(u_k)) plus, with C1, the swap of start tangent (see WorldTrack).
-  const Vec3 sampledTangent = WorldTrack::sampledStartTangent(prepared.tracks[track], r.transform);
-  const Vec3 correction = plan.replaceStartVelocity
-                              ? Vec3(plan.horizon * r.playedVelocity - sampledTangent)
-                              : Vec3::Zero();
-  for (int k = 0; k <= steps; ++k)
-    positions[k] =
-        r.transform.toWorld(canonical[k]) + prepared.startTangentWeights[k] * correction;
+  const Vec3 sampledTangent = placeCameraPoints(plan, track, positions);
 
   RayQuery* ray = scratch.rays.data();  // targets already in place (prepareFor)
   for (int k = 1; k <= steps; ++k) {
@@ -197,11 +231,164 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
   tally.occluded += trackOccluded;
   tally.collided += trackCollided;
 
-  const double transition =
-      plan.scoreTransition ? transitionCost(r.playedVelocity, sampledTangent / plan.horizon,
-                                            r.costs.weights.transition)
-                           : 0.0;
-  plan.result.costs[track] = costs.finish(transition);
+  plan.result.costs[track] = costs.finish(transitionOf(plan, sampledTangent));
+}
+
+// ---- Pruned evaluation --------------------------------------------------------------
+//
+// A track's total is the sum of its ray costs (occlusion, collision: non-negative) and
+// its other costs (distance range, view angle, distance change, transition), which need
+// no ray. So the other costs alone bound the total from below, and so does every partial
+// sum of the ray costs taken in step order: rounding is monotonic, so adding a
+// non-negative term never lowers a sum, and the final total is computed by exactly the
+// expression the exhaustive path uses (TrackCostAccumulator's order of operations, split
+// into its ray and non-ray accumulators, which never mix before finish()). A track whose
+// bound exceeds the fifth-cheapest exact total found so far cannot be among the five
+// cheapest, and tracing it stops. Strictly exceeds: a track that ties is traced in full,
+// so ties still go to the lowest index. The argmin and the five cheapest totals are
+// therefore exactly the exhaustive ones, whatever the order in which workers finish;
+// only how many rays were saved depends on it.
+
+// Steps traced between two looks at the bound: 8 steps x 20 samples are ten 16-ray
+// packets, enough to keep packets full, few enough to stop soon after the bound is hit.
+constexpr int kStepsPerChunk = 8;
+
+// The ray half of TrackCostAccumulator, summed the same way.
+struct RaySums {
+  double occlusion = 0;
+  double collision = 0;
+};
+
+// TrackCostAccumulator::finish() with the ray sums put back into the non-ray breakdown.
+CostBreakdown withRaySums(const CostBreakdown& nonRay, const RaySums& sums, const CostWeights& w) {
+  CostBreakdown c = nonRay;
+  c.occlusion = w.occlusion * sums.occlusion;
+  c.collision = w.collision * sums.collision;
+  c.total =
+      c.occlusion + c.collision + c.distanceRange + c.viewAngle + c.distanceChange + c.transition;
+  return c;
+}
+
+// The five smallest exact totals seen so far, shared by the workers. bound() is the
+// fifth (infinity until five are known): a track whose lower bound exceeds it can be
+// dropped. Reads are lock-free; the rare improvements take the mutex.
+class FiveCheapest {
+ public:
+  double bound() const { return bound_.load(std::memory_order_acquire); }
+
+  void offer(double total) {
+    if (!(total < bound())) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (count_ < kCount) {
+      totals_[count_++] = total;
+    } else if (total < totals_[kCount - 1]) {
+      totals_[kCount - 1] = total;
+    } else {
+      return;
+    }
+    std::sort(totals_.begin(), totals_.begin() + count_);
+    if (count_ == kCount) bound_.store(totals_[kCount - 1], std::memory_order_release);
+  }
+
+ private:
+  static constexpr int kCount = 5;
+  std::mutex mutex_;
+  std::array<double, kCount> totals_{};
+  int count_ = 0;
+  std::atomic<double> bound_{std::numeric_limits<double>::infinity()};
+};
+
+// Phase one of a pruned plan: a track's camera points, kept for its tracing, and its
+// non-ray costs, written as its lower bound.
+void placeAndBoundTrack(const PlanContext& plan, size_t track, Vec3* positions) {
+  const EvaluationRequest& r = plan.request;
+  const Vec3 sampledTangent = placeCameraPoints(plan, track, positions);
+  TrackCostAccumulator costs(r.costs, plan.samples);
+  costs.start(r.sphereCentres[0] - positions[0]);
+  for (int k = 1; k <= plan.steps; ++k)
+    costs.addStep(r.sphereCentres[k] - positions[k], 0, 0, plan.weightDt[k]);
+  plan.result.costs[track] = costs.finish(transitionOf(plan, sampledTangent));
+}
+
+// Phase two: traces the track step chunk by step chunk, in step order. Tracks of the
+// histogram subsample (tally set) are traced in full; the others stop once their
+// bound exceeds the fifth-cheapest exact total. Marks the track exact when it finished.
+void tracePrunedTrack(const PlanContext& plan, size_t track, const Vec3* positions,
+                      CpuScratch& scratch, Tally& tally, bool countInHistograms,
+                      FiveCheapest& fiveCheapest, std::vector<uint8_t>& exact) {
+  const EvaluationRequest& r = plan.request;
+  const int steps = plan.steps;
+  const int samples = plan.samples;
+  const CostWeights& w = r.costs.weights;
+  const CostBreakdown nonRay = plan.result.costs[track];
+  if (!countInHistograms && nonRay.total > fiveCheapest.bound()) return;
+
+  const StepBins* bins = &plan.prepared.bins[track * steps];
+  const double inverseSamples = 1.0 / samples;
+  RaySums sums;
+  // The histogram subsample goes to the backend in one call, as the exhaustive path does.
+  const int chunk = countInHistograms ? steps : kStepsPerChunk;
+  for (int first = 1; first <= steps; first += chunk) {
+    const int last = std::min(steps, first + chunk - 1);
+    RayQuery* rays = scratch.rays.data() + static_cast<size_t>(first - 1) * samples;
+    RayClass* classes = scratch.classes.data() + static_cast<size_t>(first - 1) * samples;
+    RayQuery* ray = rays;  // targets already in place (prepareFor)
+    for (int k = first; k <= last; ++k) {
+      const float ox = static_cast<float>(positions[k].x());
+      const float oy = static_cast<float>(positions[k].y());
+      const float oz = static_cast<float>(positions[k].z());
+      for (int s = 0; s < samples; ++s, ++ray) {
+        ray->origin[0] = ox;
+        ray->origin[1] = oy;
+        ray->origin[2] = oz;
+      }
+    }
+    const size_t count = static_cast<size_t>(last - first + 1) * samples;
+    plan.scene.classify(rays, count, r.rayEpsilon, classes);
+    tally.rays += count;
+    for (int k = first; k <= last; ++k, classes += samples) {
+      int occluded = 0, collided = 0;
+      countClasses(classes, samples, occluded, collided);
+      tally.occluded += occluded;
+      tally.collided += collided;
+      // The same expressions, in the same order, as TrackCostAccumulator::addStep.
+      sums.occlusion += occluded * inverseSamples * plan.weightDt[k];
+      sums.collision += collided * inverseSamples * plan.weightDt[k];
+      if (!countInHistograms) continue;
+      const auto fails = static_cast<uint64_t>(occluded + collided);
+      const uint64_t successes = static_cast<uint64_t>(samples) - fails;
+      const StepBins b = bins[k - 1];
+      if (b.x >= 0) {
+        tally.fail[b.x] += fails;
+        tally.success[b.x] += successes;
+      }
+      if (b.y >= 0) {
+        tally.fail[b.y] += fails;
+        tally.success[b.y] += successes;
+      }
+    }
+    if (last < steps && !countInHistograms) {
+      const CostBreakdown partial = withRaySums(nonRay, sums, w);
+      if (partial.total > fiveCheapest.bound()) {
+        plan.result.costs[track] = partial;
+        return;
+      }
+    }
+  }
+  const CostBreakdown total = withRaySums(nonRay, sums, w);
+  plan.result.costs[track] = total;
+  exact[track] = 1;
+  fiveCheapest.offer(total.total);
+}
+
+// The argmin over exact costs only, ties to the lowest index: the exhaustive rule on the
+// tracks whose cost is known (the true argmin always is, see above).
+size_t lowestExactCostTrack(const std::vector<CostBreakdown>& costs,
+                            const std::vector<uint8_t>& exact) {
+  size_t best = costs.size();
+  for (size_t j = 0; j < costs.size(); ++j)
+    if (exact[j] && (best == costs.size() || costs[j].total < costs[best].total)) best = j;
+  return best == costs.size() ? 0 : best;
 }
 
 }  // namespace
@@ -232,22 +419,22 @@ std::shared_ptr<const CpuPreparedTracks> CpuTrackEvaluator::prepare(
   for (int k = 0; k <= steps; ++k)
     p->startTangentWeights[k] = HermiteBasis::at(static_cast<double>(k) / steps).h10;
 
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, trackCount),
-                    [&](const tbb::blocked_range<size_t>& range) {
-    for (size_t j = range.begin(); j != range.end(); ++j) {
-      Vec3* positions = &p->canonicalPositions[j * (steps + 1)];
-      for (int k = 0; k <= steps; ++k) {
-        // The same expression as WorldTrack::position(k / steps), bit for bit.
-        positions[k] = p->tracks[j].position(static_cast<double>(k) / steps);
-        if (k == 0) continue;
-        StepBins& b = p->bins[j * steps + (k - 1)];
-        b.x = static_cast<int16_t>(
-            HalfAxisHistograms::xBinIndex(positions[k], p->extents, p->resolution));
-        b.y = static_cast<int16_t>(
-            HalfAxisHistograms::yBinIndex(positions[k], p->extents, p->resolution));
-      }
-    }
-  });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, trackCount), [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t j = range.begin(); j != range.end(); ++j) {
+          Vec3* positions = &p->canonicalPositions[j * (steps + 1)];
+          for (int k = 0; k <= steps; ++k) {
+            // The same expression as WorldTrack::position(k / steps), bit for bit.
+            positions[k] = p->tracks[j].position(static_cast<double>(k) / steps);
+            if (k == 0) continue;
+            StepBins& b = p->bins[j * steps + (k - 1)];
+            b.x = static_cast<int16_t>(
+                HalfAxisHistograms::xBinIndex(positions[k], p->extents, p->resolution));
+            b.y = static_cast<int16_t>(
+                HalfAxisHistograms::yBinIndex(positions[k], p->extents, p->resolution));
+          }
+        }
+      });
   prepared_ = std::move(p);
   ++preparationCount_;
   return prepared_;
@@ -272,10 +459,18 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
       result.visibilityTexture.collided.assign(trackCount * steps, 0);
     }
 
-    PlanContext plan{nextPlanSerial_.fetch_add(1) + 1, request, *prepared, scene, steps, samples, request.horizon(),
+    PlanContext plan{nextPlanSerial_.fetch_add(1) + 1,
+                     request,
+                     *prepared,
+                     scene,
+                     steps,
+                     samples,
+                     request.horizon(),
                      request.replacesStartVelocity(),
                      !request.firstPlan && request.continuity == Continuity::Penalty,
-                     {}, {}, result};
+                     {},
+                     {},
+                     result};
     // The target samples are the same for every track: converted to float once.
     plan.targets.resize(static_cast<size_t>(steps) * samples * 3);
     float* out = plan.targets.data();
@@ -299,17 +494,66 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
       return t;
     });
 
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, trackCount),
-                      [&](const tbb::blocked_range<size_t>& range) {
-      // Isolated so that a backend that parallelises classify() internally cannot have
-      // this thread pick up another chunk of tracks mid-track and reuse its scratch.
-      tbb::this_task_arena::isolate([&] {
-        CpuScratch& scratch = workspace_->scratch.local();
-        scratch.prepareFor(plan.serial, plan.targets, steps, samples);
-        Tally& tally = tallies.local();
-        for (size_t j = range.begin(); j != range.end(); ++j) scoreTrack(plan, j, scratch, tally);
+    const bool pruned = request.mode == EvaluationMode::Pruned && !request.wantVisibilityTexture;
+    const size_t stride = static_cast<size_t>(std::max(1, request.histogramStride));
+    std::vector<uint8_t> exact;
+    if (!pruned) {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, trackCount),
+                        [&](const tbb::blocked_range<size_t>& range) {
+                          // Isolated so that a backend that parallelises classify() internally
+                          // cannot have this thread pick up another chunk of tracks mid-track and
+                          // reuse its scratch.
+                          tbb::this_task_arena::isolate([&] {
+                            CpuScratch& scratch = workspace_->scratch.local();
+                            scratch.prepareFor(plan.serial, plan.targets, steps, samples);
+                            Tally& tally = tallies.local();
+                            for (size_t j = range.begin(); j != range.end(); ++j)
+                              scoreTrack(plan, j, scratch, tally);
+                          });
+                        });
+    } else {
+      // Phase one: every track's camera points and non-ray costs (its lower bound).
+      std::vector<Vec3> positions = workspace_->takePositions();
+      const size_t perTrack = static_cast<size_t>(steps) + 1;
+      if (positions.size() < trackCount * perTrack) positions.resize(trackCount * perTrack);
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, trackCount),
+                        [&](const tbb::blocked_range<size_t>& range) {
+                          for (size_t j = range.begin(); j != range.end(); ++j)
+                            placeAndBoundTrack(plan, j, &positions[j * perTrack]);
+                        });
+      // Phase two, the most promising first, so the bound tightens early. Workers take
+      // the next few tracks of that order from a shared cursor rather than halves of
+      // it, which would send one worker to the least promising tracks first.
+      std::vector<uint32_t> order(trackCount);
+      for (size_t j = 0; j < trackCount; ++j) order[j] = static_cast<uint32_t>(j);
+      std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+        const double ta = result.costs[a].total, tb = result.costs[b].total;
+        return ta < tb || (ta == tb && a < b);
       });
-    });
+      exact.assign(trackCount, 0);
+      FiveCheapest fiveCheapest;
+      std::atomic<size_t> cursor{0};
+      constexpr size_t kTracksPerGrab = 4;
+      const int workers = std::max(1, tbb::this_task_arena::max_concurrency());
+      tbb::parallel_for(0, workers, [&](int) {
+        tbb::this_task_arena::isolate([&] {
+          CpuScratch& scratch = workspace_->scratch.local();
+          scratch.prepareFor(plan.serial, plan.targets, steps, samples);
+          Tally& tally = tallies.local();
+          for (;;) {
+            const size_t begin = cursor.fetch_add(kTracksPerGrab);
+            if (begin >= trackCount) break;
+            const size_t end = std::min(trackCount, begin + kTracksPerGrab);
+            for (size_t i = begin; i < end; ++i) {
+              const size_t j = order[i];
+              tracePrunedTrack(plan, j, &positions[j * perTrack], scratch, tally, j % stride == 0,
+                               fiveCheapest, exact);
+            }
+          }
+        });
+      });
+      workspace_->givePositions(std::move(positions));
+    }
 
     result.histograms = HalfAxisHistograms::zeros(resolution);
     std::vector<uint64_t> fail(binCount, 0), success(binCount, 0);
@@ -326,8 +570,16 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
       result.histograms.fail[i] = static_cast<uint32_t>(fail[i]);
       result.histograms.success[i] = static_cast<uint32_t>(success[i]);
     }
-    result.rayCount = static_cast<uint64_t>(trackCount) * steps * samples;
-    result.bestTrack = lowestCostTrack(result.costs);
+    if (!pruned) {
+      result.rayCount = static_cast<uint64_t>(trackCount) * steps * samples;
+      result.bestTrack = lowestCostTrack(result.costs);
+      return result;
+    }
+    result.rayCount = 0;
+    for (const Tally& t : tallies) result.rayCount += t.rays;
+    result.bestTrack = lowestExactCostTrack(result.costs, exact);
+    result.exactCost = std::move(exact);
+    result.histogramStride = static_cast<uint32_t>(stride);
     return result;
   } catch (const std::bad_alloc&) {
     return Status(StatusCode::OutOfMemory, "cpu track evaluator: out of memory");

@@ -59,6 +59,16 @@ struct EvaluationRequest {
   // parity tests); the plan itself needs only costs and histograms.
   bool wantVisibilityTexture = false;
 
+  // Appended after the first evaluators. Exhaustive (the default) traces every ray.
+  // Pruned allows an evaluator that knows how to stop tracing a track once it cannot be
+  // among the five cheapest: costs[j] is then exact only where EvaluationResult says so,
+  // and the histograms count every histogramStride-th track (j % stride == 0), traced in
+  // full. An evaluator without pruning ignores both and answers exhaustively, which is
+  // always a valid answer. A request for the visibility texture is answered
+  // exhaustively.
+  EvaluationMode mode = EvaluationMode::Exhaustive;
+  int histogramStride = 4;  // 1..1024
+
   double horizon() const { return steps * dt; }
   int targetSamples() const { return static_cast<int>(sampleOffsets.size()); }
   // Whether candidates start with playedVelocity (C1 continuity in force).

@@ -33,6 +33,16 @@ struct EvaluationResult {
   uint64_t occludedRays = 0;
   uint64_t collidedRays = 0;
 
+  // Appended for pruned evaluations (EvaluationRequest::mode). Per track, 1 where
+  // costs[j] is the track's exact cost; 0 where tracing stopped early, and costs[j] holds
+  // a lower bound of it (total and parts as summed so far), never to be used as a cost.
+  // Empty: every cost is exact. rayCount, occludedRays and collidedRays count the rays
+  // actually cast.
+  std::vector<uint8_t> exactCost;
+  // The histograms count the rays of tracks j with j % histogramStride == 0.
+  uint32_t histogramStride = 1;
+
+  bool costIsExact(size_t track) const { return exactCost.empty() || exactCost[track] != 0; }
   double bestCost() const { return costs.empty() ? 0.0 : costs[bestTrack].total; }
 };
 

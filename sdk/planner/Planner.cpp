@@ -1,6 +1,7 @@
 #include "sdk/planner/Planner.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -17,24 +18,47 @@ double PlanResult::expectedVisibility(double t) const {
   return 1.0 - static_cast<double>(chosenTrackBlocked[k - 1]) / targetSamples;
 }
 
+double meanOfFiveCheapest(const EvaluationResult& evaluation) {
+  // Kept sorted by insertion: no allocation, and five slots suffice. A pruned
+  // evaluation's inexact costs are lower bounds, never costs: skipped (the five
+  // cheapest are always among the exact ones).
+  std::array<double, 5> cheapest{};
+  size_t n = 0;
+  for (size_t j = 0; j < evaluation.costs.size(); ++j) {
+    if (!evaluation.costIsExact(j)) continue;
+    const double total = evaluation.costs[j].total;
+    if (n == cheapest.size() && !(total < cheapest[n - 1])) continue;
+    size_t i = n < cheapest.size() ? n++ : n - 1;
+    for (; i > 0 && total < cheapest[i - 1]; --i) cheapest[i] = cheapest[i - 1];
+    cheapest[i] = total;
+  }
+  double sum = 0;
+  for (size_t i = 0; i < n; ++i) sum += cheapest[i];
+  return n ? sum / n : 0.0;
+}
+
 Result<std::unique_ptr<Planner>> Planner::create(const PlannerConfig& config,
                                                  std::shared_ptr<TrackEvaluator> evaluator) {
   if (!evaluator) return invalidArgument("evaluator: null");
   auto selector = GoalSelector::fromConfig(config);
   if (!selector) return selector.status();
-  return std::unique_ptr<Planner>(new Planner(config, std::move(evaluator), std::move(selector).value()));
+  return std::unique_ptr<Planner>(
+      new Planner(config, std::move(evaluator), std::move(selector).value()));
 }
 
 Planner::Planner(const PlannerConfig& config, std::shared_ptr<TrackEvaluator> evaluator,
                  GoalSelector goalSelector)
     : config_(config),
-      tracks_(TrackSet::sample(static_cast<uint32_t>(config.tracks), config.tangentRadius, config.seed)),
+      tracks_(TrackSet::sample(static_cast<uint32_t>(config.tracks), config.tangentRadius,
+                               config.seed)),
       extents_(tracks_.halfAxisExtents(config.steps)),
       evaluator_(std::move(evaluator)),
       goalSelector_(std::move(goalSelector)),
-      requestTemplate_(EvaluationRequest::fromConfig(config)) {
-  requestTemplate_.tracks = &tracks_;
-  requestTemplate_.halfAxisExtents = extents_;
+      request_(EvaluationRequest::fromConfig(config)) {
+  request_.tracks = &tracks_;
+  request_.halfAxisExtents = extents_;
+  request_.mode = config.evaluation;
+  request_.histogramStride = config.prunedHistogramStride;
 }
 
 Result<PlanResult> Planner::plan(const PlanRequest& in) {
@@ -59,10 +83,12 @@ Result<PlanResult> Planner::plan(const PlanRequest& in) {
       TargetFrame::atPathEnd(in.predictedPath, config_.targetOffset, in.fallbackHeading);
   if (Status s = goalSelector_.select(in.viewpoints, rays, goalFrame, out.goal); !s) return s;
 
-  out.transform = AnimationTransform::build(in.startPosition, out.goal.position, goalFrame.heading(),
-                                            config_.minExtentM, in.scales);
+  out.transform = AnimationTransform::build(in.startPosition, out.goal.position,
+                                            goalFrame.heading(), config_.minExtentM, in.scales);
 
-  EvaluationRequest request = requestTemplate_;
+  // Reused plan after plan (one plan at a time per planner): only the fields that change
+  // are written, and the centres' buffer keeps its capacity.
+  EvaluationRequest& request = request_;
   request.transform = out.transform;
   request.startTime = in.startTime;
   request.sphereCentres.resize(in.predictedPath.size());
@@ -78,17 +104,7 @@ Result<PlanResult> Planner::plan(const PlanRequest& in) {
   out.trackIndex = out.evaluation.bestTrack;
   out.track = WorldTrack::fromRequest(request, out.trackIndex);
 
-  // Mean of the five cheapest totals (figure 8c).
-  {
-    std::vector<double> totals;
-    totals.reserve(out.evaluation.costs.size());
-    for (const CostBreakdown& c : out.evaluation.costs) totals.push_back(c.total);
-    const size_t n = std::min<size_t>(5, totals.size());
-    std::partial_sort(totals.begin(), totals.begin() + n, totals.end());
-    double sum = 0;
-    for (size_t i = 0; i < n; ++i) sum += totals[i];
-    out.meanCostOfFiveBest = n ? sum / n : 0.0;
-  }
+  out.meanCostOfFiveBest = meanOfFiveCheapest(out.evaluation);
 
   // The chosen track's own rays again (steps * N, about 0.05 % of the plan), so the
   // tracker knows what the camera is expected to see without the whole texture.

@@ -21,10 +21,10 @@
 namespace cinetrack {
 
 struct PlanRequest {
-  SceneSnapshotPtr scene;        // traced for the whole plan, whatever the host does meanwhile
-  double startTime = 0;          // t_i: the plan's track starts here
+  SceneSnapshotPtr scene;             // traced for the whole plan, whatever the host does meanwhile
+  double startTime = 0;               // t_i: the plan's track starts here
   Vec3 startPosition = Vec3::Zero();  // q_start: where the camera will be at t_i
-  bool firstPlan = true;         // no played track to continue from
+  bool firstPlan = true;              // no played track to continue from
   Vec3 playedVelocity = Vec3::Zero();  // the played track's velocity at t_i
   // B(t_i + k dt) for k = 0..steps: the target's predicted base position.
   std::vector<Vec3> predictedPath;
@@ -48,13 +48,17 @@ struct PlanResult {
   // planner's own expectation of what the camera will see.
   std::vector<uint8_t> chosenTrackBlocked;
   int targetSamples = 0;
-  double meanCostOfFiveBest = 0;    // paper figure 8c
-  double elapsedMs = 0;             // the whole plan, prediction included when the tracker ran it
-  bool predictorFallback = false;   // the predictor answered with constant velocity
+  double meanCostOfFiveBest = 0;   // paper figure 8c
+  double elapsedMs = 0;            // the whole plan, prediction included when the tracker ran it
+  bool predictorFallback = false;  // the predictor answered with constant velocity
 
   // Fraction of the target's samples the planner expects to see at time t.
   double expectedVisibility(double t) const;
 };
+
+// The mean of the five cheapest exact totals (fewer when there are fewer tracks), the
+// paper's figure 8c.
+double meanOfFiveCheapest(const EvaluationResult& evaluation);
 
 class Planner {
  public:
@@ -78,7 +82,7 @@ class Planner {
   TrackSet::HalfAxisExtents extents_;
   std::shared_ptr<TrackEvaluator> evaluator_;
   GoalSelector goalSelector_;
-  EvaluationRequest requestTemplate_;
+  EvaluationRequest request_;  // the config's fields set once; per-plan fields each plan
   std::vector<RayQuery> chosenRays_;
   std::vector<RayClass> chosenClasses_;
 };

@@ -3,9 +3,18 @@
 #include <exception>
 #include <new>
 
+#include "sdk/tracker/ThreadPriority.h"
+
 namespace cinetrack {
 
-AsyncPlanWorker::AsyncPlanWorker() : thread_([this] { run(); }) {}
+AsyncPlanWorker::AsyncPlanWorker(PlanThreadPriority priority)
+    : thread_([this, priority] { run(priority); }) {}
+
+bool AsyncPlanWorker::priorityApplied() const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  startedWake_.wait(lock, [this] { return started_; });
+  return priorityApplied_;
+}
 
 AsyncPlanWorker::~AsyncPlanWorker() {
   {
@@ -39,8 +48,12 @@ bool AsyncPlanWorker::busy() const {
   return running_ || pending_.has_value() || finished_.has_value();
 }
 
-void AsyncPlanWorker::run() {
+void AsyncPlanWorker::run(PlanThreadPriority priority) {
+  const bool applied = priority == PlanThreadPriority::Normal || setCurrentThreadPriority(priority);
   std::unique_lock<std::mutex> lock(mutex_);
+  started_ = true;
+  priorityApplied_ = applied;
+  startedWake_.notify_all();
   for (;;) {
     wake_.wait(lock, [this] { return stopping_ || pending_.has_value(); });
     if (stopping_) return;
@@ -52,7 +65,7 @@ void AsyncPlanWorker::run() {
 
     // The job's own errors come back as a Status; anything thrown is a bug or memory
     // exhaustion, and must not end the thread (or the host process).
-    std::optional<Result<PlanResult>> result;
+    std::optional<Result<std::shared_ptr<PlanResult>>> result;
     try {
       result.emplace(job());
     } catch (const std::bad_alloc&) {

@@ -5,10 +5,12 @@
 
 #include <condition_variable>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
 
+#include "sdk/config/PlannerConfig.h"
 #include "sdk/core/Status.h"
 #include "sdk/planner/Planner.h"
 
@@ -16,9 +18,12 @@ namespace cinetrack {
 
 class AsyncPlanWorker {
  public:
-  using Job = std::function<Result<PlanResult>()>;
+  // The job makes its result shared on the worker thread, so that the host thread takes
+  // it over without allocating.
+  using Job = std::function<Result<std::shared_ptr<PlanResult>>()>;
 
-  AsyncPlanWorker();
+  // The thread starts at once with the given priority (see ThreadPriority.h).
+  explicit AsyncPlanWorker(PlanThreadPriority priority = PlanThreadPriority::Normal);
   ~AsyncPlanWorker();  // waits for the job in flight, then stops the thread
   AsyncPlanWorker(const AsyncPlanWorker&) = delete;
   AsyncPlanWorker& operator=(const AsyncPlanWorker&) = delete;
@@ -31,14 +36,18 @@ class AsyncPlanWorker {
   // submitted). Never blocks on a running job.
   struct Finished {
     uint64_t tag = 0;
-    Result<PlanResult> result;
+    Result<std::shared_ptr<PlanResult>> result;
   };
   std::optional<Finished> poll();
 
   bool busy() const;
+  // Whether the requested priority is in force on the worker thread (a Low that the
+  // platform cannot apply reads false; Normal always reads true). Waits for the thread
+  // to have started.
+  bool priorityApplied() const;
 
  private:
-  void run();
+  void run(PlanThreadPriority priority);
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;
@@ -47,6 +56,9 @@ class AsyncPlanWorker {
   uint64_t pendingTag_ = 0;
   bool running_ = false;
   std::optional<Finished> finished_;
+  bool started_ = false;
+  bool priorityApplied_ = false;
+  mutable std::condition_variable startedWake_;
   std::thread thread_;
 };
 

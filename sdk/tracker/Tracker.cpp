@@ -1,6 +1,7 @@
 #include "sdk/tracker/Tracker.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -31,7 +32,8 @@ Status checkVector(const Vec3& v, const char* name, const char* unit) {
 Status checkTarget(const TargetState& t) {
   if (Status s = checkVector(t.position, "target_state.position", "m"); !s) return s;
   if (Status s = checkVector(t.velocity, "target_state.velocity", "m/s"); !s) return s;
-  if (Status s = checkVector(t.desiredVelocity, "target_state.desired_velocity", "m/s"); !s) return s;
+  if (Status s = checkVector(t.desiredVelocity, "target_state.desired_velocity", "m/s"); !s)
+    return s;
   if (!std::isfinite(t.yawRate)) return invalidArgument("target_state.yaw_rate: NaN or infinite");
   return Status::ok();
 }
@@ -52,14 +54,14 @@ double nextLatencyEstimate(double estimate, double measured) {
 }  // namespace
 
 Result<std::unique_ptr<Tracker>> Tracker::create(const Scene& scene, const PlannerConfig& config,
-                                                  std::shared_ptr<TrackEvaluator> evaluator,
-                                                  uint32_t workerThreads) {
+                                                 std::shared_ptr<TrackEvaluator> evaluator,
+                                                 uint32_t workerThreads) {
   auto planner = Planner::create(config, std::move(evaluator));
   if (!planner) return planner.status();
   auto selector = GoalSelector::fromConfig(config);
   if (!selector) return selector.status();
-  return std::unique_ptr<Tracker>(
-      new Tracker(scene, config, std::move(planner).value(), std::move(selector).value(), workerThreads));
+  return std::unique_ptr<Tracker>(new Tracker(scene, config, std::move(planner).value(),
+                                              std::move(selector).value(), workerThreads));
 }
 
 Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_ptr<Planner> planner,
@@ -74,20 +76,29 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
       hostPath_(std::make_shared<HostPathPredictor>()),
       bullet_(std::make_shared<BulletPredictor>()),
       predictorKind_(config.predictor) {
-  if (workerThreads > 0) arena_ = std::make_unique<tbb::task_arena>(static_cast<int>(workerThreads));
-  if (config_.async) worker_ = std::make_unique<AsyncPlanWorker>();
+  if (workerThreads > 0)
+    arena_ = std::make_unique<tbb::task_arena>(static_cast<int>(workerThreads));
+  if (config_.async) {
+    asyncJob_ = std::make_unique<PlanJob>();
+    worker_ = std::make_unique<AsyncPlanWorker>(config_.planThreadPriority);
+  }
   // A first guess of the plan latency, replaced by the measured one after the first plan.
   expectedLatencyS_ = 0.05;
   stats_.scales = adaptive_.scales();
 }
 
-Tracker::~Tracker() { worker_.reset(); }
+Tracker::~Tracker() {
+  worker_.reset();
+}
 
 std::shared_ptr<Predictor> Tracker::predictorFor(PredictorKind kind) const {
   switch (kind) {
-    case PredictorKind::Bullet: return bullet_;
-    case PredictorKind::Host: return hostPath_;
-    case PredictorKind::ConstantVelocity: return constantVelocity_;
+    case PredictorKind::Bullet:
+      return bullet_;
+    case PredictorKind::Host:
+      return hostPath_;
+    case PredictorKind::ConstantVelocity:
+      return constantVelocity_;
   }
   return constantVelocity_;
 }
@@ -111,7 +122,8 @@ Status Tracker::setViewpoints(std::vector<Viewpoint> viewpoints) {
       return invalidArgument(name + ".distance: must be finite and > 0");
     if (!std::isfinite(v.elevationDeg) || v.elevationDeg <= -90 || v.elevationDeg >= 90)
       return invalidArgument(name + ".elevation_deg: must be in (-90, 90)");
-    if (!std::isfinite(v.azimuthDeg)) return invalidArgument(name + ".azimuth_deg: NaN or infinite");
+    if (!std::isfinite(v.azimuthDeg))
+      return invalidArgument(name + ".azimuth_deg: NaN or infinite");
   }
   viewpoints_ = std::move(viewpoints);
   return Status::ok();
@@ -132,13 +144,15 @@ Status Tracker::reset(const TargetState& target, const Vec3* cameraPosition) {
     const SceneSnapshotPtr snapshot = scene_.snapshot();
     GoalSelection goal;
     const TargetFrame frame(target.position + config_.targetOffset, heading);
-    if (Status s = resetGoalSelector_.select(viewpoints_, *snapshot->rays, frame, goal); !s) return s;
+    if (Status s = resetGoalSelector_.select(viewpoints_, *snapshot->rays, frame, goal); !s)
+      return s;
     camera = goal.position;
   }
 
   ++generation_;
   current_.reset();
   next_.reset();
+  blend_ = SwitchBlend{};
   time_ = 0;
   target_ = target;
   haveTarget_ = true;
@@ -160,7 +174,86 @@ Status Tracker::reset(const TargetState& target, const Vec3* cameraPosition) {
 Vec3 Tracker::cameraPositionAt(double t) const {
   const PlanResult* plan = current_.get();
   if (!plan) return initialCamera_;
-  return plan->track.position((t - plan->startTime) / plan->horizon);
+  return plan->track.position((t - plan->startTime) / plan->horizon) + blend_.at(t).position;
+}
+
+Vec3 Tracker::cameraVelocityAt(double t) const {
+  const PlanResult* plan = current_.get();
+  if (!plan) return Vec3::Zero();
+  return plan->track.velocity((t - plan->startTime) / plan->horizon) + blend_.at(t).velocity;
+}
+
+namespace {
+
+// A played track's acceleration at t by a one-sided difference of its velocity, taken
+// on the side the camera is on: before t for the curve being left (its transform is only
+// piecewise smooth), after t for the track starting at t (whose start is the origin of
+// the half-axis scales, where the transform's pieces meet).
+Vec3 trackAcceleration(const PlanResult& plan, double t, double side) {
+  const double h = 1e-3 * side;
+  auto v = [&](double time) { return plan.track.velocity((time - plan.startTime) / plan.horizon); };
+  return (-3.0 * v(t) + 4.0 * v(t + h) - v(t + 2 * h)) / (2.0 * h);
+}
+
+// Below this a fade is no smoother than the instant switch it replaces.
+constexpr double kShortestSwitchSmoothingS = 0.1;
+
+// Whether the camera, played as plan's track plus blend, stays in the free space the
+// planner checked: no segment from a planned point to its offset point crosses a surface.
+// The planner scored the track alone, so an offset that reaches through a wall would put
+// the camera where no ray ever looked.
+bool blendStaysClear(const PlanResult& plan, const SwitchBlend& blend, const RaySnapshot& rays,
+                     float epsilon) {
+  constexpr int kChecks = 8;
+  std::array<RayQuery, kChecks> queries;
+  std::array<RayClass, kChecks> classes;
+  int count = 0;
+  for (int k = 1; k <= kChecks; ++k) {
+    const double t = blend.start + blend.duration * k / (kChecks + 1);
+    const Vec3 planned = plan.track.position((t - plan.startTime) / plan.horizon);
+    const Vec3 offset = blend.at(t).position;
+    if (offset.norm() < 1e-4) continue;
+    const Vec3 played = planned + offset;
+    RayQuery& q = queries[count++];
+    for (int i = 0; i < 3; ++i) {
+      q.origin[i] = static_cast<float>(planned[i]);
+      q.target[i] = static_cast<float>(played[i]);
+    }
+  }
+  if (count == 0) return true;
+  rays.classify(queries.data(), count, epsilon, classes.data());
+  for (int i = 0; i < count; ++i)
+    if (classes[i] != RayClass::Visible) return false;
+  return true;
+}
+
+}  // namespace
+
+void Tracker::makeCurrent(std::shared_ptr<const PlanResult> plan) {
+  const double t = plan->startTime;
+  SwitchBlend next;
+  if (current_ && config_.switchSmoothingS > 0) {
+    const SwitchBlend::State old = blend_.at(t);
+    next.start = t;
+    next.position = cameraPositionAt(t) - plan->track.position(0.0);
+    next.velocity = cameraVelocityAt(t) - plan->track.velocity(0.0);
+    next.acceleration = trackAcceleration(*current_, t, -1.0) + old.acceleration -
+                        trackAcceleration(*plan, t, +1.0);
+    // A shorter fade keeps the offset closer to the track; where even the shortest would
+    // leave the checked free space, the switch is made at once.
+    const SceneSnapshotPtr snapshot = scene_.snapshot();
+    const float epsilon = static_cast<float>(config_.rayEpsilon);
+    next.duration = std::min(config_.switchSmoothingS, plan->horizon);
+    while (next.duration >= kShortestSwitchSmoothingS &&
+           !blendStaysClear(*plan, next, *snapshot->rays, epsilon))
+      next.duration *= 0.5;
+    if (next.duration < kShortestSwitchSmoothingS) {
+      next = SwitchBlend{};
+      ++stats_.unsmoothedSwitches;
+    }
+  }
+  blend_ = next;
+  current_ = std::move(plan);
 }
 
 bool Tracker::replanDue(double startTime) const {
@@ -196,9 +289,11 @@ Result<PlanResult> Tracker::runJob(const PlanJob& job) {
   PlanRequest request = job.plan;
   request.scene = job.scene;
   request.predictedPath.resize(steps + 1);
-  for (int k = 0; k <= steps; ++k) request.predictedPath[k] = prediction.at(request.startTime + k * dt);
+  for (int k = 0; k <= steps; ++k)
+    request.predictedPath[k] = prediction.at(request.startTime + k * dt);
 
-  auto result = arena_ ? arena_->execute([&] { return planner_->plan(request); }) : planner_->plan(request);
+  auto result =
+      arena_ ? arena_->execute([&] { return planner_->plan(request); }) : planner_->plan(request);
   if (!result) return result;
   result.value().predictorFallback = prediction.usedFallback;
   result.value().elapsedMs =
@@ -207,7 +302,12 @@ Result<PlanResult> Tracker::runJob(const PlanJob& job) {
 }
 
 void Tracker::launchPlan(double startTime) {
-  PlanJob job;
+  // With async on, the job is written into the tracker's one job slot, reused plan after
+  // plan so a launch allocates nothing once the slot's vectors have their size: the
+  // worker reads the slot only while it runs the job, and a plan is launched only while
+  // the worker is idle (update() checks busy()).
+  PlanJob inlineJob;
+  PlanJob& job = worker_ ? *asyncJob_ : inlineJob;
   job.scene = scene_.snapshot();
   job.predictor = predictorFor(predictorKind_);
   job.prediction.t0 = time_;
@@ -224,7 +324,7 @@ void Tracker::launchPlan(double startTime) {
   plan.startPosition = cameraPositionAt(startTime);
   const PlanResult* played = current_.get();
   plan.firstPlan = played == nullptr;
-  if (played) plan.playedVelocity = played->track.velocity((startTime - played->startTime) / played->horizon);
+  if (played) plan.playedVelocity = cameraVelocityAt(startTime);
   plan.fallbackHeading = lastHeading_;
   plan.scales = adaptive_.scales();
   plan.viewpoints = viewpoints_;
@@ -235,8 +335,12 @@ void Tracker::launchPlan(double startTime) {
   replanRequested_ = false;
 
   if (worker_) {
-    auto shared = std::make_shared<PlanJob>(std::move(job));
-    worker_->submit(generation_, [this, shared] { return runJob(*shared); });
+    // Capturing only `this` keeps the std::function's target in its own small buffer.
+    worker_->submit(generation_, [this]() -> Result<std::shared_ptr<PlanResult>> {
+      auto result = runJob(*asyncJob_);
+      if (!result) return result.status();
+      return std::make_shared<PlanResult>(std::move(result).value());
+    });
     return;
   }
   auto result = runJob(job);
@@ -246,10 +350,11 @@ void Tracker::launchPlan(double startTime) {
     lastError_ = result.status();
     return;
   }
-  acceptPlan(std::move(result).value());
+  acceptPlan(std::make_shared<PlanResult>(std::move(result).value()));
 }
 
-void Tracker::acceptPlan(PlanResult&& plan) {
+void Tracker::acceptPlan(std::shared_ptr<PlanResult> shared) {
+  const PlanResult& plan = *shared;
   adaptive_.update(plan.evaluation.histograms);
   ++stats_.plans;
   stats_.lastPlanMs = plan.elapsedMs;
@@ -268,9 +373,8 @@ void Tracker::acceptPlan(PlanResult&& plan) {
     }
     stats_.failRatio[a] = total > 0 ? fails / total : 0.0;
   }
-  auto shared = std::make_shared<const PlanResult>(std::move(plan));
   if (shared->startTime <= time_) {
-    current_ = std::move(shared);
+    makeCurrent(std::move(shared));
     next_.reset();
   } else {
     next_ = std::move(shared);
@@ -290,9 +394,10 @@ void Tracker::collectAsyncResult() {
     lastError_ = finished->result.status();
     return;
   }
-  PlanResult plan = std::move(finished->result).value();
-  expectedLatencyS_ = nextLatencyEstimate(expectedLatencyS_, plan.elapsedMs / 1000.0);
-  if (plan.startTime < time_) {
+  // Made shared on the worker thread, so accepting it allocates nothing here.
+  std::shared_ptr<PlanResult> plan = std::move(finished->result).value();
+  expectedLatencyS_ = nextLatencyEstimate(expectedLatencyS_, plan->elapsedMs / 1000.0);
+  if (plan->startTime < time_) {
     if (current_ || next_) {
       // Too late to start where it was meant to: playing it now would jump.
       ++stats_.droppedPlans;
@@ -301,7 +406,7 @@ void Tracker::collectAsyncResult() {
     }
     // Nothing plays yet and the camera has waited at q_start: the first plan may start
     // late without a jump; only its timing against the prediction shifts by the delay.
-    plan.startTime = time_;
+    plan->startTime = time_;
   }
   acceptPlan(std::move(plan));
 }
@@ -320,7 +425,7 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
 
   if (worker_) collectAsyncResult();
   if (next_ && time_ >= next_->startTime) {
-    current_ = std::move(next_);
+    makeCurrent(std::move(next_));
     next_.reset();
   }
 
@@ -329,9 +434,9 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   // until it has started.
   if ((!worker_ || !worker_->busy()) && !next_) {
     // Async plans start ahead by the expected latency, so they are ready when due.
-    const double lead =
-        worker_ ? std::clamp(1.5 * expectedLatencyS_ + 1.5 * lastDt_, lastDt_, 0.5 * config_.horizonS)
-                : 0.0;
+    const double lead = worker_ ? std::clamp(1.5 * expectedLatencyS_ + 1.5 * lastDt_, lastDt_,
+                                             0.5 * config_.horizonS)
+                                : 0.0;
     const double start = time_ + lead;
     if (replanDue(start)) launchPlan(start);
   }
@@ -356,6 +461,8 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   return Status::ok();
 }
 
-TrackerStats Tracker::stats() const { return stats_; }
+TrackerStats Tracker::stats() const {
+  return stats_;
+}
 
 }  // namespace cinetrack

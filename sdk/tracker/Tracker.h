@@ -3,13 +3,13 @@
 // when to re-plan (SPEC decision 8), runs the plans inline or on a worker thread, keeps
 // the adaptive scales between plans and turns the played position into a look-at pose.
 
+#include <tbb/task_arena.h>
+
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
-
-#include <tbb/task_arena.h>
 
 #include "sdk/adaptive/AdaptiveScale.h"
 #include "sdk/config/PlannerConfig.h"
@@ -20,6 +20,7 @@
 #include "sdk/prediction/Predictor.h"
 #include "sdk/scene/Scene.h"
 #include "sdk/tracker/AsyncPlanWorker.h"
+#include "sdk/tracker/SwitchBlend.h"
 #include "sdk/viewpoints/GoalSelector.h"
 
 namespace cinetrack {
@@ -40,17 +41,19 @@ struct CameraPose {
 };
 
 struct TrackerStats {
-  uint64_t plans = 0;          // plans that were played
-  uint64_t droppedPlans = 0;   // finished after their start time, or outdated by a reset
+  uint64_t plans = 0;         // plans that were played
+  uint64_t droppedPlans = 0;  // finished after their start time, or outdated by a reset
   uint64_t failedPlans = 0;
+  // Switches made at once because every fade would have left the free space checked.
+  uint64_t unsmoothedSwitches = 0;
   double lastPlanMs = 0;
   double expectedLatencyMs = 0;
-  CostBreakdown bestCost;      // of the played track
+  CostBreakdown bestCost;  // of the played track
   double meanCostOfFiveBest = 0;
-  HalfAxisScales scales;       // the scales the next plan will use
+  HalfAxisScales scales;                        // the scales the next plan will use
   std::array<double, 4> failRatio{0, 0, 0, 0};  // of the last plan, per half-axis
   uint64_t lastPlanRays = 0;
-  double time = 0;             // the tracker's clock, seconds since reset
+  double time = 0;                 // the tracker's clock, seconds since reset
   bool predictorFallback = false;  // the last plan's predictor fell back to constant velocity
   bool planInFlight = false;
   int goalViewpoint = -1;
@@ -95,10 +98,14 @@ class Tracker {
   struct PlanJob;
   Result<PlanResult> runJob(const PlanJob& job);
   void launchPlan(double startTime);
-  void acceptPlan(PlanResult&& plan);
+  void acceptPlan(std::shared_ptr<PlanResult> plan);
   void collectAsyncResult();
   bool replanDue(double startTime) const;
   Vec3 cameraPositionAt(double t) const;
+  Vec3 cameraVelocityAt(double t) const;
+  // Makes plan the played one from its start time on, fading in from the curve played
+  // until then (switch_smoothing_s).
+  void makeCurrent(std::shared_ptr<const PlanResult> plan);
   std::shared_ptr<Predictor> predictorFor(PredictorKind kind) const;
 
   const Scene& scene_;
@@ -117,13 +124,14 @@ class Tracker {
   TargetState target_;
   bool haveTarget_ = false;
   Vec3 initialCamera_ = Vec3::Zero();
-  bool needsPlan_ = true;       // after reset: plan at once, no rate limit
+  bool needsPlan_ = true;         // after reset: plan at once, no rate limit
   bool replanRequested_ = false;  // a dropped or failed plan asks for another
   int32_t behaviorAtLastLaunch_ = 0;
   double lastLaunchStart_ = -1e300;
 
   std::shared_ptr<const PlanResult> current_;
   std::shared_ptr<const PlanResult> next_;  // accepted, starts later (async)
+  SwitchBlend blend_;  // the offset fading from the previous curve into current_
   Vec3 lookAt_ = Vec3::Zero();
   Quat orientation_ = Quat::Identity();
   bool havePose_ = false;
@@ -134,8 +142,9 @@ class Tracker {
   double expectedLatencyS_ = 0.0;
   double lastDt_ = 1.0 / 60.0;
   TrackerStats stats_;
-  std::unique_ptr<tbb::task_arena> arena_;  // plans run inside it when threads are limited
-  std::unique_ptr<AsyncPlanWorker> worker_;
+  std::unique_ptr<tbb::task_arena> arena_;   // plans run inside it when threads are limited
+  std::unique_ptr<PlanJob> asyncJob_;        // the job slot the worker runs (async only)
+  std::unique_ptr<AsyncPlanWorker> worker_;  // last: stopped before the slot goes
 };
 
 }  // namespace cinetrack

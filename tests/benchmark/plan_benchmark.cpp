@@ -1,24 +1,65 @@
-// One full plan (SPEC section 9) on Embree against its floor, and the host-thread update
-// call while plans run asynchronously.
+// One full plan (SPEC section 9) on Embree against its floor, its sweeps, the host-thread
+// update call while plans run asynchronously, and the peak memory of the defaults.
 //
 // FullPlanVsFloor times, in the same process and on the same snapshot, the planner's
 // whole plan (goal selection, 2400 x 100 x 20 rays through the CPU evaluator, costs,
 // histograms, argmin) and the floor: the fastest Embree call on exactly the rays the
-// evaluator casts, all of them in one classify. The counters report the best of each
-// and their ratio.
+// exhaustive evaluator casts, all of them in one classify. The counters report the best
+// of each and their ratio, for the exhaustive and the pruned evaluation. The sweeps do
+// the same over tracks, steps and scene triangles. Every benchmark reports the plan's
+// thread count (`threads`), and UpdateWhilePlanning the plan worker's priority (`nice`).
+//
+//   ./scripts/benchmark.sh runs all of it and writes docs/benchmarks/.
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <new>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "backends/embree_cpu/EmbreeRayBackend.h"
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 #include "sdk/planner/Planner.h"
+#include "sdk/tracker/ThreadPriority.h"
 #include "sdk/tracker/Tracker.h"
 #include "tests/support/RandomScenes.h"
+#include "tests/support/Shapes.h"
+
+// Counts the calling thread's operator new calls, so the update benchmark can say how
+// many allocations one host-thread update makes. new[] reaches these through the
+// standard's default forwarding; the aligned forms are not counted.
+namespace {
+thread_local uint64_t tAllocations = 0;
+}  // namespace
+
+// Kept out of line: inlined, GCC pairs the standard library's calls with malloc and free
+// and warns of a mismatch (-Wmismatched-new-delete) that is not there.
+#define CINETRACK_NOINLINE __attribute__((noinline))
+CINETRACK_NOINLINE void* operator new(std::size_t size) {
+  ++tAllocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+CINETRACK_NOINLINE void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  ++tAllocations;
+  return std::malloc(size ? size : 1);
+}
+CINETRACK_NOINLINE void operator delete(void* p) noexcept {
+  std::free(p);
+}
+CINETRACK_NOINLINE void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+CINETRACK_NOINLINE void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
 
 namespace cinetrack {
 namespace {
@@ -29,13 +70,36 @@ double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+struct MazeScene {
+  std::unique_ptr<Scene> scene;
+  size_t triangles = 0;
+};
+
 // threads: the backend's own worker count (0 = every core); Embree traces inside it.
-std::unique_ptr<Scene> makeMazeScene(int threads = 0) {
+// detailTriangles: static UV spheres scattered over the maze, about that many triangles.
+MazeScene makeMazeScene(int threads = 0, size_t detailTriangles = 0) {
+  MazeScene out;
   auto backend = EmbreeRayBackend::create(threads);
-  auto scene = std::make_unique<Scene>(std::move(backend).value());
-  test::addBoxMaze(*scene, 12, 4.0, 7);
-  (void)scene->commit();
-  return scene;
+  out.scene = std::make_unique<Scene>(std::move(backend).value());
+  Scene& scene = *out.scene;
+  out.triangles = 12 * test::addBoxMaze(scene, 12, 4.0, 7);
+  if (detailTriangles > 0) {
+    constexpr int kSpheres = 64;
+    // 2 * slices * (stacks - 1) triangles per sphere, stacks = slices / 2.
+    const int slices =
+        std::max(8, static_cast<int>(std::sqrt(static_cast<double>(detailTriangles) / kSpheres)));
+    const MeshData sphere = test::makeUvSphere(0.5, slices, slices / 2);
+    const auto mesh = scene.addMesh(sphere.positions.data(), sphere.vertexCount(),
+                                    sphere.indices.data(), sphere.triangleCount());
+    Pcg32 rng(3);
+    for (int i = 0; i < kSpheres && mesh; ++i) {
+      Mat4 m = Mat4::Identity();
+      m.topRightCorner<3, 1>() = test::uniformInBox(rng, Vec3(0, 0.5, 0), Vec3(48, 2.0, 48));
+      if (scene.addInstance(mesh.value(), m, 0)) out.triangles += sphere.triangleCount();
+    }
+  }
+  (void)scene.commit();
+  return out;
 }
 
 // The target walks along +x through the middle of a maze cell; the camera starts 4 m
@@ -47,20 +111,23 @@ PlanRequest mazeRequest(const Scene& scene, const PlannerConfig& config) {
   const Vec3 start(22.0, 0.0, 22.0);
   r.startPosition = start + Vec3(-4.0, 2.0, 0.3);
   r.predictedPath.resize(config.steps + 1);
-  for (int k = 0; k <= config.steps; ++k) r.predictedPath[k] = start + Vec3(1.4 * k * config.dt(), 0, 0);
+  for (int k = 0; k <= config.steps; ++k)
+    r.predictedPath[k] = start + Vec3(1.4 * k * config.dt(), 0, 0);
   r.fallbackHeading = Vec3(1, 0, 0);
   r.viewpoints = config.viewpoints;
   return r;
 }
 
-// The exact rays the evaluator casts for a plan whose transform and centres are known.
+// The exact rays the exhaustive evaluator casts for a plan whose transform and centres
+// are known.
 std::vector<RayQuery> planRays(const Planner& planner, const PlanResult& plan) {
   EvaluationRequest request = EvaluationRequest::fromConfig(planner.config());
   request.tracks = &planner.tracks();
   request.transform = plan.transform;
   request.startTime = plan.startTime;
   request.sphereCentres.clear();
-  for (const Vec3& b : plan.predictedPath) request.sphereCentres.push_back(b + planner.config().targetOffset);
+  for (const Vec3& b : plan.predictedPath)
+    request.sphereCentres.push_back(b + planner.config().targetOffset);
   const int steps = request.steps;
   std::vector<RayQuery> rays;
   rays.reserve(planner.tracks().size() * steps * request.sampleOffsets.size());
@@ -82,15 +149,24 @@ std::vector<RayQuery> planRays(const Planner& planner, const PlanResult& plan) {
   return rays;
 }
 
-void FullPlanVsFloor(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
-  auto scene = makeMazeScene(threads);
-  PlannerConfig config;  // the defaults: 2400 tracks x 100 steps x 20 samples
+EvaluationMode modeOf(int64_t arg) {
+  return arg ? EvaluationMode::Pruned : EvaluationMode::Exhaustive;
+}
+
+// One plan configuration against its floor on one scene: best of the iterations of
+// each, timed alternately in the same run. The exhaustive plan's choice is checked
+// against the configuration's (pruned) one.
+void planAgainstFloor(benchmark::State& state, const MazeScene& maze, PlannerConfig config,
+                      int threads) {
   auto planner = Planner::create(config, std::make_shared<CpuTrackEvaluator>()).value();
-  const PlanRequest request = mazeRequest(*scene, config);
+  const PlanRequest request = mazeRequest(*maze.scene, config);
   tbb::task_arena arena(threads);
 
   const PlanResult first = arena.execute([&] { return planner->plan(request); }).value();
+  PlannerConfig exhaustiveConfig = config;
+  exhaustiveConfig.evaluation = EvaluationMode::Exhaustive;
+  auto reference = Planner::create(exhaustiveConfig, std::make_shared<CpuTrackEvaluator>()).value();
+  const PlanResult exhaustive = arena.execute([&] { return reference->plan(request); }).value();
   const std::vector<RayQuery> rays = planRays(*planner, first);
   std::vector<RayClass> classes(rays.size());
   const RaySnapshot& snapshot = *request.scene->rays;
@@ -110,32 +186,114 @@ void FullPlanVsFloor(benchmark::State& state) {
   size_t blocked = 0;
   for (RayClass c : classes) blocked += c != RayClass::Visible;
   state.counters["threads"] = threads;
+  state.counters["pruned"] = config.evaluation == EvaluationMode::Pruned;
+  state.counters["tracks"] = config.tracks;
+  state.counters["steps"] = config.steps;
+  state.counters["triangles"] = static_cast<double>(maze.triangles);
   state.counters["rays"] = static_cast<double>(rays.size());
+  state.counters["rays_cast"] = static_cast<double>(first.evaluation.rayCount);
+  state.counters["ray_reduction"] =
+      static_cast<double>(rays.size()) / static_cast<double>(first.evaluation.rayCount);
+  state.counters["same_choice"] = first.trackIndex == exhaustive.trackIndex;
   state.counters["plan_ms"] = bestPlan;
   state.counters["floor_ms"] = bestFloor;
   state.counters["plan_over_floor"] = bestPlan / bestFloor;
   state.counters["plan_Mrays_per_s"] = rays.size() / (bestPlan * 1e3);
   state.counters["blocked_share"] = static_cast<double>(blocked) / rays.size();
 }
-BENCHMARK(FullPlanVsFloor)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+
+// Args: plan threads, pruned (0/1).
+void FullPlanVsFloor(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const MazeScene maze = makeMazeScene(threads);
+  PlannerConfig config;  // the defaults: 2400 tracks x 100 steps x 20 samples
+  config.evaluation = modeOf(state.range(1));
+  planAgainstFloor(state, maze, config, threads);
+}
+BENCHMARK(FullPlanVsFloor)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "pruned"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5)
+    ->UseRealTime();
+
+// Args: tracks, pruned. 2 threads.
+void PlanSweepTracks(benchmark::State& state) {
+  static const MazeScene maze = makeMazeScene(2);
+  PlannerConfig config;
+  config.tracks = static_cast<int>(state.range(0));
+  config.evaluation = modeOf(state.range(1));
+  planAgainstFloor(state, maze, config, 2);
+}
+BENCHMARK(PlanSweepTracks)
+    ->ArgsProduct({{100, 300, 600, 1200, 2400, 4800}, {0, 1}})
+    ->ArgNames({"tracks", "pruned"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
+
+// Args: steps, pruned. 2 threads.
+void PlanSweepSteps(benchmark::State& state) {
+  static const MazeScene maze = makeMazeScene(2);
+  PlannerConfig config;
+  config.steps = static_cast<int>(state.range(0));
+  config.evaluation = modeOf(state.range(1));
+  planAgainstFloor(state, maze, config, 2);
+}
+BENCHMARK(PlanSweepSteps)
+    ->ArgsProduct({{25, 50, 100, 200}, {0, 1}})
+    ->ArgNames({"steps", "pruned"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
+
+// Args: extra static triangles (UV spheres over the maze), pruned. 2 threads.
+void PlanSweepTriangles(benchmark::State& state) {
+  const MazeScene maze = makeMazeScene(2, static_cast<size_t>(state.range(0)));
+  PlannerConfig config;
+  config.evaluation = modeOf(state.range(1));
+  planAgainstFloor(state, maze, config, 2);
+}
+BENCHMARK(PlanSweepTriangles)
+    ->ArgsProduct({{0, 10000, 100000, 1000000}, {0, 1}})
+    ->ArgNames({"extra_triangles", "pruned"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(p * v.size()))];
+}
 
 // The host's update call while plans run on the tracker's worker. The clock advances by
 // the real time that passed, about 1 ms a frame, so plans (about 100 ms) overlap many
-// frames as they would in a game.
+// frames as they would in a game. Args: frames, plan worker priority (0 normal, 1 low),
+// pruned. Each frame is put in one class by what the update did: accepted a finished
+// plan, launched one (the first launch after the reset apart), or neither; the maximum
+// of each says where the worst frames come from. Allocations are counted on the host thread only,
+// after the first 1,000 frames.
 void UpdateWhilePlanning(benchmark::State& state) {
-  auto scene = makeMazeScene();
+  const MazeScene maze = makeMazeScene();
   PlannerConfig config;
   config.async = true;
   config.predictor = PredictorKind::ConstantVelocity;
-  auto tracker = Tracker::create(*scene, config, std::make_shared<CpuTrackEvaluator>()).value();
+  config.planThreadPriority = state.range(1) ? PlanThreadPriority::Low : PlanThreadPriority::Normal;
+  config.evaluation = modeOf(state.range(2));
+  auto tracker =
+      Tracker::create(*maze.scene, config, std::make_shared<CpuTrackEvaluator>()).value();
   TargetState target;
   target.position = Vec3(22, 0, 22);
   target.velocity = target.desiredVelocity = Vec3(1.4, 0, 0);
   (void)tracker->reset(target, nullptr);
 
   const int frames = static_cast<int>(state.range(0));
-  std::vector<double> all, duringPlans;
+  constexpr int kWarmUpFrames = 1000;
+  std::vector<double> all, duringPlans, accepting, launching, plain;
   all.reserve(frames);
+  uint64_t allocations = 0, allocatingFrames = 0, maxAllocations = 0, countedFrames = 0;
+  double firstLaunchUs = -1;
   for (auto _ : state) {
     auto last = Clock::now();
     double time = 0;
@@ -146,20 +304,32 @@ void UpdateWhilePlanning(benchmark::State& state) {
       time += dt;
       target.position = Vec3(22 + 1.4 * std::min(time, 10.0), 0, 22);
       CameraPose pose;
-      const bool inFlight = tracker->stats().planInFlight;
+      const TrackerStats before = tracker->stats();
+      const uint64_t allocationsBefore = tAllocations;
       const auto started = Clock::now();
       (void)tracker->update(dt, target, pose);
       const double us = msSince(started) * 1000.0;
+      const uint64_t made = tAllocations - allocationsBefore;
+      const TrackerStats after = tracker->stats();
       all.push_back(us);
-      if (inFlight) duringPlans.push_back(us);
+      if (before.planInFlight) duringPlans.push_back(us);
+      if (after.plans != before.plans || after.droppedPlans != before.droppedPlans)
+        accepting.push_back(us);
+      else if (!before.planInFlight && after.planInFlight && firstLaunchUs < 0)
+        firstLaunchUs = us;  // the first plan after the reset, kept apart
+      else if (!before.planInFlight && after.planInFlight)
+        launching.push_back(us);
+      else
+        plain.push_back(us);
+      if (f >= kWarmUpFrames) {
+        ++countedFrames;
+        allocations += made;
+        allocatingFrames += made > 0;
+        maxAllocations = std::max(maxAllocations, made);
+      }
       benchmark::DoNotOptimize(pose);
     }
   }
-  auto percentile = [](std::vector<double> v, double p) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    return v[std::min(v.size() - 1, static_cast<size_t>(p * v.size()))];
-  };
   const TrackerStats stats = tracker->stats();
   state.counters["frames"] = static_cast<double>(all.size());
   state.counters["p50_us"] = percentile(all, 0.50);
@@ -167,11 +337,81 @@ void UpdateWhilePlanning(benchmark::State& state) {
   state.counters["max_us"] = percentile(all, 1.0);
   state.counters["p99_us_while_planning"] = percentile(duringPlans, 0.99);
   state.counters["frames_while_planning"] = static_cast<double>(duringPlans.size());
+  state.counters["max_us_accepting"] = percentile(accepting, 1.0);
+  state.counters["max_us_launching"] = percentile(launching, 1.0);
+  state.counters["p99_us_launching"] = percentile(launching, 0.99);
+  state.counters["us_first_launch"] = firstLaunchUs;
+  state.counters["p99_us_accepting"] = percentile(accepting, 0.99);
+  state.counters["max_us_other"] = percentile(plain, 1.0);
+  state.counters["p99_us_other"] = percentile(plain, 0.99);
+  state.counters["allocs_per_update"] =
+      countedFrames ? static_cast<double>(allocations) / countedFrames : 0.0;
+  state.counters["allocating_frames"] = static_cast<double>(allocatingFrames);
+  state.counters["max_allocs_in_a_frame"] = static_cast<double>(maxAllocations);
   state.counters["plans"] = static_cast<double>(stats.plans);
   state.counters["dropped"] = static_cast<double>(stats.droppedPlans);
   state.counters["last_plan_ms"] = stats.lastPlanMs;
+  state.counters["threads"] = static_cast<double>(std::thread::hardware_concurrency());
+  state.counters["nice"] =
+      config.planThreadPriority == PlanThreadPriority::Low ? kLowPlanThreadNice : 0;
+  state.counters["pruned"] = config.evaluation == EvaluationMode::Pruned;
 }
-BENCHMARK(UpdateWhilePlanning)->Arg(10000)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(UpdateWhilePlanning)
+    ->Args({10000, 0, 0})
+    ->Args({10000, 1, 0})
+    ->Args({10000, 0, 1})
+    ->ArgNames({"frames", "low_priority", "pruned"})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The resident set's high-water mark (Linux VmHWM), MiB; 0 where unknown.
+double peakResidentMiB() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::atof(line.c_str() + 6) / 1024.0;
+  return 0.0;
+}
+
+// Peak memory of the default configuration: run alone (--benchmark_filter=PeakMemory),
+// since the high-water mark is the process's. The scene is the maze; the tracker has
+// every default but async off, so its plans run here, one after another.
+void PeakMemory(benchmark::State& state) {
+  const double atStart = peakResidentMiB();
+  const MazeScene maze = makeMazeScene();
+  const double withScene = peakResidentMiB();
+  PlannerConfig config;
+  config.async = false;
+  config.predictor = PredictorKind::ConstantVelocity;
+  config.evaluation = modeOf(state.range(0));
+  auto tracker =
+      Tracker::create(*maze.scene, config, std::make_shared<CpuTrackEvaluator>()).value();
+  TargetState target;
+  target.position = Vec3(22, 0, 22);
+  target.velocity = target.desiredVelocity = Vec3(1.4, 0, 0);
+  (void)tracker->reset(target, nullptr);
+  for (auto _ : state) {
+    for (int f = 0; f < 20; ++f) {
+      CameraPose pose;
+      target.position += Vec3(1.4 * 0.05, 0, 0);
+      (void)tracker->update(0.05, target, pose);
+    }
+  }
+  const double end = peakResidentMiB();
+  state.counters["plans"] = static_cast<double>(tracker->stats().plans);
+  state.counters["peak_MiB"] = end;
+  state.counters["process_start_MiB"] = atStart;
+  state.counters["scene_MiB"] = withScene - atStart;
+  state.counters["tracker_and_plans_MiB"] = end - withScene;
+  state.counters["pruned"] = config.evaluation == EvaluationMode::Pruned;
+}
+BENCHMARK(PeakMemory)
+    ->Arg(0)
+    ->ArgName("pruned")
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace cinetrack

@@ -219,9 +219,11 @@ void registerAll() {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }
-  benchmark::RegisterBenchmark("MoveDynamicAndCommit/100", moveAndCommit, 100)
-      ->Unit(benchmark::kMicrosecond)
-      ->UseRealTime();
+  for (int instances : {10, 100, 1000})
+    benchmark::RegisterBenchmark(("MoveDynamicAndCommit/" + std::to_string(instances)).c_str(),
+                                 moveAndCommit, instances)
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "tests/support/TrackerHarness.h"
 
@@ -37,8 +38,9 @@ TEST(TrackerRuns, WallBlockingTheFirstViewpointKeepsTheTargetInView) {
   ASSERT_FALSE(frames.empty());
   const double visibility = meanVisibilityFrom(frames, 2.0);
   RecordProperty("mean_visibility", std::to_string(visibility));
-  std::printf("mean visibility from 2 s on: %.3f, plans: %llu, last goal viewpoint: %d\n", visibility,
-              static_cast<unsigned long long>(frames.back().stats.plans), frames.back().stats.goalViewpoint);
+  std::printf("mean visibility from 2 s on: %.3f, plans: %llu, last goal viewpoint: %d\n",
+              visibility, static_cast<unsigned long long>(frames.back().stats.plans),
+              frames.back().stats.goalViewpoint);
   EXPECT_GE(visibility, 0.9);
   for (const FrameRecord& f : frames) EXPECT_LT(f.pose.position.x(), 1.5) << "t = " << f.time;
 }
@@ -62,9 +64,11 @@ TEST(TrackerRuns, AdaptiveScaleShrinksInACorridorAndRecoversInTheOpen) {
     smallestMinusX = std::min(smallestMinusX, f.stats.scales.value[kMinusX]);
     if (f.stats.scales.value[kPlusX] < 0.5 && f.stats.scales.value[kMinusX] < 0.5) shrunk = true;
   }
-  std::printf("smallest side scales in the first 10 plans: +x %.3f, -x %.3f; at the end: +x %.3f, -x %.3f\n",
-              smallestPlusX, smallestMinusX, frames.back().stats.scales.value[kPlusX],
-              frames.back().stats.scales.value[kMinusX]);
+  std::printf(
+      "smallest side scales in the first 10 plans: +x %.3f, -x %.3f; at the end: +x %.3f, -x "
+      "%.3f\n",
+      smallestPlusX, smallestMinusX, frames.back().stats.scales.value[kPlusX],
+      frames.back().stats.scales.value[kMinusX]);
   EXPECT_TRUE(shrunk);
   // At the end, far from the corridor, they are back above 0.9.
   const TrackerStats& last = frames.back().stats;
@@ -83,7 +87,8 @@ void buildPillars(BoxWorld& world) {
   world.commit();
 }
 
-const ScriptedTarget kZigZag({Vec3(0, 0, 0), Vec3(0, 0, -8), Vec3(4, 0, -14), Vec3(-2, 0, -24)}, 1.8);
+const ScriptedTarget kZigZag({Vec3(0, 0, 0), Vec3(0, 0, -8), Vec3(4, 0, -14), Vec3(-2, 0, -24)},
+                             1.8);
 
 // minSwitches: how many re-plans the run must have played for the check to mean something.
 void expectContinuousAcrossReplans(const std::vector<FrameRecord>& frames, double velocityTolerance,
@@ -98,7 +103,8 @@ void expectContinuousAcrossReplans(const std::vector<FrameRecord>& frames, doubl
     const double uOld = (t0 - previous->startTime) / previous->horizon;
     const Vec3 oldPosition = previous->track.position(uOld);
     const Vec3 newPosition = now->track.position(0.0);
-    EXPECT_LT((newPosition - oldPosition).norm(), 1e-6 * (1.0 + oldPosition.norm())) << "t0 = " << t0;
+    EXPECT_LT((newPosition - oldPosition).norm(), 1e-6 * (1.0 + oldPosition.norm()))
+        << "t0 = " << t0;
     if (velocityTolerance > 0) {
       const Vec3 oldVelocity = previous->track.velocity(uOld);
       const Vec3 newVelocity = now->track.velocity(0.0);
@@ -111,12 +117,16 @@ void expectContinuousAcrossReplans(const std::vector<FrameRecord>& frames, doubl
 TEST(TrackerRuns, PlaybackIsContinuousAcrossReplans) {
   BoxWorld world;
   buildPillars(world);
-  const auto frames = runTracker(world, fastTestConfig(), kZigZag);
+  // The tracks themselves join up; what smoothing adds on top is tested below.
+  PlannerConfig config = fastTestConfig();
+  config.switchSmoothingS = 0.0;
+  const auto frames = runTracker(world, config, kZigZag);
   expectContinuousAcrossReplans(frames, 0.0);
   // The pose itself never jumps: per frame it moves no further than the track's speed
   // allows.
   for (size_t i = 1; i < frames.size(); ++i)
-    EXPECT_LT((frames[i].pose.position - frames[i - 1].pose.position).norm(), 1.0) << frames[i].time;
+    EXPECT_LT((frames[i].pose.position - frames[i - 1].pose.position).norm(), 1.0)
+        << frames[i].time;
 }
 
 TEST(TrackerRuns, C1ContinuityKeepsTheVelocityAcrossReplans) {
@@ -124,8 +134,49 @@ TEST(TrackerRuns, C1ContinuityKeepsTheVelocityAcrossReplans) {
   buildPillars(world);
   PlannerConfig config = fastTestConfig();
   config.continuity = Continuity::C1;
+  config.switchSmoothingS = 0.0;
   const auto frames = runTracker(world, config, kZigZag);
   expectContinuousAcrossReplans(frames, 1e-6);
+}
+
+// The played pose's jerk by third differences at the frame rate: its largest value and
+// 95th percentile. An instant switch of tracks is a velocity kink, which third
+// differences show as a burst of jerk.
+std::pair<double, double> poseJerk(const std::vector<FrameRecord>& frames, double dt) {
+  std::vector<double> jerk;
+  for (size_t i = 3; i < frames.size(); ++i) {
+    const Vec3 d3 = frames[i].pose.position - 3.0 * frames[i - 1].pose.position +
+                    3.0 * frames[i - 2].pose.position - frames[i - 3].pose.position;
+    jerk.push_back(d3.norm() / (dt * dt * dt));
+  }
+  std::sort(jerk.begin(), jerk.end());
+  return {jerk.back(), jerk[jerk.size() * 95 / 100]};
+}
+
+TEST(TrackerRuns, SwitchSmoothingRemovesTheJerkOfReplans) {
+  BoxWorld world;
+  buildPillars(world);
+  PlannerConfig sharp = fastTestConfig();
+  sharp.switchSmoothingS = 0.0;
+  PlannerConfig smooth = fastTestConfig();
+  smooth.switchSmoothingS = 0.5;
+  const double dt = 1.0 / 60.0;
+  const auto sharpFrames = runTracker(world, sharp, kZigZag);
+  const auto smoothFrames = runTracker(world, smooth, kZigZag);
+  const auto [sharpMax, sharpP95] = poseJerk(sharpFrames, dt);
+  const auto [smoothMax, smoothP95] = poseJerk(smoothFrames, dt);
+  std::printf("pose jerk, m/s^3: instant switch max %.1f p95 %.1f, smoothed max %.1f p95 %.1f\n",
+              sharpMax, sharpP95, smoothMax, smoothP95);
+  EXPECT_LT(smoothMax, 0.25 * sharpMax);
+  EXPECT_LT(smoothP95, 0.5 * sharpP95);
+  // Smoothing never moves the camera far from what was planned: at most a few cm here.
+  for (size_t i = 0; i < smoothFrames.size(); ++i) {
+    const auto& plan = smoothFrames[i].plan;
+    if (!plan) continue;
+    const Vec3 planned =
+        plan->track.position((smoothFrames[i].time - plan->startTime) / plan->horizon);
+    EXPECT_LT((smoothFrames[i].pose.position - planned).norm(), 0.25) << smoothFrames[i].time;
+  }
 }
 
 TEST(TrackerRuns, SyncModeIsBitIdenticalAcrossRuns) {
@@ -137,10 +188,11 @@ TEST(TrackerRuns, SyncModeIsBitIdenticalAcrossRuns) {
   const auto b = runTracker(second, fastTestConfig(), kZigZag);
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(0, std::memcmp(a[i].pose.position.data(), b[i].pose.position.data(), 3 * sizeof(double)))
+    ASSERT_EQ(0,
+              std::memcmp(a[i].pose.position.data(), b[i].pose.position.data(), 3 * sizeof(double)))
         << "frame " << i;
-    ASSERT_EQ(0, std::memcmp(a[i].pose.orientation.coeffs().data(), b[i].pose.orientation.coeffs().data(),
-                             4 * sizeof(double)))
+    ASSERT_EQ(0, std::memcmp(a[i].pose.orientation.coeffs().data(),
+                             b[i].pose.orientation.coeffs().data(), 4 * sizeof(double)))
         << "frame " << i;
   }
 }
@@ -152,6 +204,7 @@ TEST(TrackerRuns, AsyncPlansArePlayedWithoutBlockingTheFrames) {
   buildPillars(world);
   PlannerConfig config = fastTestConfig();
   config.async = true;
+  config.switchSmoothingS = 0.0;
   const ScriptedTarget shortWalk({Vec3(0, 0, 0), Vec3(0, 0, -6)}, 1.8);
   const auto frames = runTracker(world, config, shortWalk, 1.0 / 60.0, /*realTime=*/true);
   const TrackerStats& last = frames.back().stats;

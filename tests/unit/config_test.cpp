@@ -52,6 +52,7 @@ void expectSameConfig(const PlannerConfig& a, const PlannerConfig& b) {
   EXPECT_EQ(a.continuity, b.continuity);
   EXPECT_EQ(a.predictor, b.predictor);
   EXPECT_EQ(a.lookDampingS, b.lookDampingS);
+  EXPECT_EQ(a.switchSmoothingS, b.switchSmoothingS);
   EXPECT_EQ(a.async, b.async);
 }
 
@@ -98,7 +99,7 @@ TEST(PlannerConfig, OverridesApplyOnTopOfDefaults) {
       "viewpoints": [{"distance": 3, "elevation_deg": -10, "azimuth_deg": 180}],
       "adaptive_scale": {"enabled": false, "resolution": 16},
       "continuity": "c1", "predictor": "constant_velocity", "look_damping_s": 0.2,
-      "async": false})");
+      "switch_smoothing_s": 0.25, "async": false})");
   ASSERT_TRUE(r.isOk()) << r.status().message();
   const PlannerConfig& c = r.value();
   EXPECT_EQ(c.horizonS, 4.0);
@@ -127,6 +128,7 @@ TEST(PlannerConfig, OverridesApplyOnTopOfDefaults) {
   EXPECT_EQ(c.continuity, Continuity::C1);
   EXPECT_EQ(c.predictor, PredictorKind::ConstantVelocity);
   EXPECT_EQ(c.lookDampingS, 0.2);
+  EXPECT_EQ(c.switchSmoothingS, 0.25);
   EXPECT_FALSE(c.async);
   EXPECT_TRUE(parsePlannerConfig(R"({"predictor": "host"})").value().predictor == PredictorKind::Host);
   EXPECT_TRUE(parsePlannerConfig(R"({"continuity": "penalty"})").value().continuity ==
@@ -210,6 +212,7 @@ TEST(PlannerConfig, OutOfRangeValuesAreNamed) {
   EXPECT_ERROR_NAMES(R"({"goal_max_occluded": -0.1})", "goal_max_occluded");
   EXPECT_ERROR_NAMES(R"({"distance_change_lambda": 0})", "distance_change_lambda");
   EXPECT_ERROR_NAMES(R"({"look_damping_s": -1})", "look_damping_s");
+  EXPECT_ERROR_NAMES(R"({"switch_smoothing_s": -0.1})", "switch_smoothing_s");
   EXPECT_ERROR_NAMES(R"({"ray_epsilon": -1e-4})", "ray_epsilon");
   EXPECT_ERROR_NAMES(R"({"min_extent_m": 0})", "min_extent_m");
   EXPECT_ERROR_NAMES(R"({"tangent_radius": 0})", "tangent_radius");
@@ -261,7 +264,7 @@ TEST(PlannerConfig, ToJsonWritesEveryKey) {
         "distance_change_lambda", "decay_sigma_ratio", "decay_floor", "min_extent_m",
         "goal_max_occluded", "viewpoints", "elevation_deg", "azimuth_deg", "adaptive_scale",
         "enabled", "resolution", "min", "max", "inflation", "continuity", "predictor",
-        "look_damping_s", "async"})
+        "look_damping_s", "switch_smoothing_s", "async"})
     EXPECT_NE(text.find(std::string("\"") + key + "\""), std::string::npos) << key;
   EXPECT_NE(text.find("\"penalty\""), std::string::npos);
   EXPECT_NE(text.find("\"bullet\""), std::string::npos);
@@ -292,6 +295,7 @@ TEST(PlannerConfig, RoundTripsExactly) {
   c.continuity = Continuity::C1;
   c.predictor = PredictorKind::Host;
   c.lookDampingS = 0.125;
+  c.switchSmoothingS = 0.375;
   c.async = false;
   const std::string text = plannerConfigToJson(c);
   const Result<PlannerConfig> parsed = parsePlannerConfig(text.c_str());

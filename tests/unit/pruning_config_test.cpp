@@ -1,0 +1,95 @@
+// The configuration keys of the evaluation mode and of the plan thread's priority, and
+// the priority taking effect on the tracker's plan worker.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "sdk/config/PlannerConfig.h"
+#include "sdk/tracker/AsyncPlanWorker.h"
+#include "sdk/tracker/ThreadPriority.h"
+
+namespace cinetrack {
+namespace {
+
+TEST(EvaluationConfig, DefaultsAreExhaustiveStrideFourNormalPriority) {
+  const PlannerConfig c;
+  EXPECT_EQ(c.evaluation, EvaluationMode::Exhaustive);
+  EXPECT_EQ(c.prunedHistogramStride, 4);
+  EXPECT_EQ(c.planThreadPriority, PlanThreadPriority::Normal);
+}
+
+TEST(EvaluationConfig, ParsesAndRoundTripsTheKeys) {
+  auto c = parsePlannerConfig(
+      R"({"evaluation": "pruned", "pruned_histogram_stride": 16, "plan_thread_priority": "low"})");
+  ASSERT_TRUE(c.isOk()) << c.status().message();
+  EXPECT_EQ(c.value().evaluation, EvaluationMode::Pruned);
+  EXPECT_EQ(c.value().prunedHistogramStride, 16);
+  EXPECT_EQ(c.value().planThreadPriority, PlanThreadPriority::Low);
+
+  const std::string text = plannerConfigToJson(c.value());
+  EXPECT_NE(text.find("\"evaluation\": \"pruned\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"pruned_histogram_stride\": 16"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"plan_thread_priority\": \"low\""), std::string::npos) << text;
+  auto again = parsePlannerConfig(text.c_str());
+  ASSERT_TRUE(again.isOk()) << again.status().message();
+  EXPECT_EQ(again.value().evaluation, EvaluationMode::Pruned);
+  EXPECT_EQ(again.value().prunedHistogramStride, 16);
+  EXPECT_EQ(again.value().planThreadPriority, PlanThreadPriority::Low);
+}
+
+void expectErrorNaming(const char* json, const std::string& key) {
+  auto c = parsePlannerConfig(json);
+  ASSERT_FALSE(c.isOk()) << json;
+  EXPECT_NE(c.status().message().find(key), std::string::npos) << c.status().message();
+}
+
+TEST(EvaluationConfig, RefusesBadValuesNamingTheKey) {
+  expectErrorNaming(R"({"evaluation": "fast"})", "evaluation");
+  expectErrorNaming(R"({"evaluation": true})", "evaluation");
+  expectErrorNaming(R"({"pruned_histogram_stride": 0})", "pruned_histogram_stride");
+  expectErrorNaming(R"({"pruned_histogram_stride": 1025})", "pruned_histogram_stride");
+  expectErrorNaming(R"({"pruned_histogram_stride": 2.5})", "pruned_histogram_stride");
+  expectErrorNaming(R"({"plan_thread_priority": "high"})", "plan_thread_priority");
+}
+
+// The job reports the nice value of the thread it runs on, through the track index.
+int niceSeenByAJob(AsyncPlanWorker& worker) {
+  EXPECT_TRUE(worker.submit(1, [] {
+    auto r = std::make_shared<PlanResult>();
+    r->trackIndex = static_cast<size_t>(currentThreadNice() + 100);
+    return Result<std::shared_ptr<PlanResult>>(std::move(r));
+  }));
+  for (int i = 0; i < 5000; ++i) {
+    if (auto finished = worker.poll()) {
+      EXPECT_TRUE(finished->result.isOk());
+      return static_cast<int>(finished->result.value()->trackIndex) - 100;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ADD_FAILURE() << "the job did not finish";
+  return -1000;
+}
+
+TEST(PlanThreadPriority, LowLowersOnlyTheWorkerThread) {
+  const int hostNice = currentThreadNice();
+  AsyncPlanWorker low(PlanThreadPriority::Low);
+#if defined(__linux__)
+  ASSERT_TRUE(low.priorityApplied()) << "setpriority refused nice " << kLowPlanThreadNice;
+  // Lowering is capped at 19; a host already lower than nice 10 stays where it is.
+  EXPECT_EQ(niceSeenByAJob(low), std::max(hostNice, kLowPlanThreadNice));
+#else
+  EXPECT_FALSE(low.priorityApplied()) << "a no-op outside Linux";
+#endif
+  EXPECT_EQ(currentThreadNice(), hostNice) << "the host thread keeps its priority";
+
+  AsyncPlanWorker normal(PlanThreadPriority::Normal);
+  EXPECT_TRUE(normal.priorityApplied());
+  EXPECT_EQ(niceSeenByAJob(normal), hostNice);
+}
+
+}  // namespace
+}  // namespace cinetrack

@@ -1,0 +1,252 @@
+// The pruned CPU evaluation against the exhaustive one on the same requests: the same
+// chosen track, the same five cheapest totals, bit-identical costs wherever a track was
+// traced in full, lower bounds that are lower bounds, and fewer rays. Also the rules
+// where pruning must stand aside: ties, the visibility texture, thread counts.
+
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "sdk/evaluator/CpuTrackEvaluator.h"
+#include "sdk/planner/Planner.h"
+#include "sdk/scene/Scene.h"
+#include "sdk/tracks/Pcg32.h"
+#include "tests/support/RandomScenes.h"
+
+#if CINETRACK_HAS_EMBREE
+#include "backends/embree_cpu/EmbreeRayBackend.h"
+#endif
+
+namespace cinetrack {
+namespace {
+
+constexpr int kSteps = 40;
+
+// A plan's request through a 10 x 10 maze of 4 m cells: the target walks along +x from
+// `walkStart`, the tracks run from a camera behind it to a point above and beside its
+// end position.
+EvaluationRequest mazeRequest(const TrackSet& set, const Vec3& walkStart, double side,
+                              bool firstPlan, EvaluationMode mode, int stride) {
+  PlannerConfig config;
+  config.steps = kSteps;
+  EvaluationRequest r = EvaluationRequest::fromConfig(config);
+  r.tracks = &set;
+  r.halfAxisExtents = set.halfAxisExtents(kSteps);
+  const Vec3 velocity(1.4, 0, 0);
+  for (int k = 0; k <= kSteps; ++k)
+    r.sphereCentres.push_back(walkStart + Vec3(0, 1.2, 0) + k * r.dt * velocity);
+  const Vec3 qStart = walkStart + Vec3(-4, 2, 0.3);
+  const Vec3 qGoal = r.sphereCentres.back() + Vec3(-3, 1.5, side);
+  HalfAxisScales scales;
+  scales.value = {0.7, 1.0, 0.5, 0.9};
+  r.transform = AnimationTransform::build(qStart, qGoal, Vec3(1, 0, 0), 1.0, scales);
+  r.startTime = 3.0;
+  r.firstPlan = firstPlan;
+  r.playedVelocity = Vec3(1.0, 0.2, -0.3);
+  r.mode = mode;
+  r.histogramStride = stride;
+  return r;
+}
+
+EvaluationResult evaluateOk(TrackEvaluator& evaluator, const RaySnapshot& scene,
+                            const EvaluationRequest& request) {
+  Result<EvaluationResult> r = evaluator.evaluate(scene, request);
+  EXPECT_TRUE(r.isOk()) << r.status().message();
+  return r.isOk() ? std::move(r).value() : EvaluationResult{};
+}
+
+// Every promise of a pruned result against the exhaustive one on the same request.
+void expectSameAnswer(const EvaluationResult& exhaustive, const EvaluationResult& pruned) {
+  ASSERT_EQ(pruned.costs.size(), exhaustive.costs.size());
+  ASSERT_EQ(pruned.exactCost.size(), exhaustive.costs.size());
+  EXPECT_TRUE(exhaustive.exactCost.empty());
+  EXPECT_EQ(pruned.bestTrack, exhaustive.bestTrack);
+  EXPECT_TRUE(pruned.costIsExact(pruned.bestTrack));
+  EXPECT_EQ(meanOfFiveCheapest(pruned), meanOfFiveCheapest(exhaustive));
+  for (size_t j = 0; j < exhaustive.costs.size(); ++j) {
+    const CostBreakdown& e = exhaustive.costs[j];
+    const CostBreakdown& p = pruned.costs[j];
+    if (pruned.costIsExact(j)) {
+      // Bit for bit: the same sums in the same order.
+      EXPECT_EQ(p.total, e.total) << j;
+      EXPECT_EQ(p.occlusion, e.occlusion) << j;
+      EXPECT_EQ(p.collision, e.collision) << j;
+      EXPECT_EQ(p.distanceRange, e.distanceRange) << j;
+      EXPECT_EQ(p.viewAngle, e.viewAngle) << j;
+      EXPECT_EQ(p.distanceChange, e.distanceChange) << j;
+      EXPECT_EQ(p.transition, e.transition) << j;
+    } else {
+      EXPECT_LE(p.total, e.total) << j;
+      EXPECT_EQ(p.distanceRange, e.distanceRange) << j;
+      EXPECT_EQ(p.transition, e.transition) << j;
+    }
+  }
+}
+
+#if CINETRACK_HAS_EMBREE
+class PrunedEvaluation : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene_ = std::make_unique<Scene>(EmbreeRayBackend::create(2).value());
+    test::addBoxMaze(*scene_, 10, 4.0, 11);
+    ASSERT_TRUE(scene_->commit().isOk());
+  }
+  const RaySnapshot& rays() const { return *scene_->snapshot()->rays; }
+  std::unique_ptr<Scene> scene_;
+};
+
+TEST_F(PrunedEvaluation, ChoosesTheExhaustiveTrackWithFewerRaysOnManyPlans) {
+  const TrackSet set = TrackSet::sample(500, 5.0, 3);
+  CpuTrackEvaluator exhaustiveEvaluator, prunedEvaluator;
+  Pcg32 rng(17);
+  uint64_t exhaustiveRays = 0, prunedRays = 0, inexact = 0;
+  const int plans = 12;
+  for (int plan = 0; plan < plans; ++plan) {
+    const Vec3 walkStart(2 + 36 * rng.nextDouble(), 0, 2 + 36 * rng.nextDouble());
+    const double side = -4 + 8 * rng.nextDouble();
+    const bool firstPlan = plan % 3 == 0;
+    const auto e =
+        evaluateOk(exhaustiveEvaluator, rays(),
+                   mazeRequest(set, walkStart, side, firstPlan, EvaluationMode::Exhaustive, 4));
+    const auto p =
+        evaluateOk(prunedEvaluator, rays(),
+                   mazeRequest(set, walkStart, side, firstPlan, EvaluationMode::Pruned, 4));
+    SCOPED_TRACE("plan " + std::to_string(plan));
+    expectSameAnswer(e, p);
+    EXPECT_EQ(p.histogramStride, 4u);
+    exhaustiveRays += e.rayCount;
+    prunedRays += p.rayCount;
+    inexact += std::count(p.exactCost.begin(), p.exactCost.end(), 0);
+  }
+  std::printf(
+      "rays: exhaustive %llu, pruned %llu (%.2fx fewer); %llu of %d tracks not traced in full\n",
+      static_cast<unsigned long long>(exhaustiveRays), static_cast<unsigned long long>(prunedRays),
+      static_cast<double>(exhaustiveRays) / static_cast<double>(prunedRays),
+      static_cast<unsigned long long>(inexact), plans * 500);
+  EXPECT_LT(prunedRays, exhaustiveRays / 2);
+}
+
+// The subsample's histograms are exactly the exhaustive counts of those tracks: with
+// stride 1 every track is traced in full, nothing is pruned and everything matches.
+TEST_F(PrunedEvaluation, StrideOneIsTheExhaustiveEvaluation) {
+  const TrackSet set = TrackSet::sample(200, 5.0, 5);
+  CpuTrackEvaluator evaluator;
+  const Vec3 walkStart(14, 0, 18);
+  const auto e = evaluateOk(evaluator, rays(),
+                            mazeRequest(set, walkStart, 2, false, EvaluationMode::Exhaustive, 1));
+  const auto p = evaluateOk(evaluator, rays(),
+                            mazeRequest(set, walkStart, 2, false, EvaluationMode::Pruned, 1));
+  expectSameAnswer(e, p);
+  EXPECT_EQ(std::count(p.exactCost.begin(), p.exactCost.end(), 1), 200);
+  EXPECT_EQ(p.rayCount, e.rayCount);
+  EXPECT_EQ(p.occludedRays, e.occludedRays);
+  EXPECT_EQ(p.collidedRays, e.collidedRays);
+  EXPECT_EQ(p.histograms.fail, e.histograms.fail);
+  EXPECT_EQ(p.histograms.success, e.histograms.success);
+}
+
+// The answer does not depend on how many workers raced for the bound.
+TEST_F(PrunedEvaluation, OneAndTwoWorkersChooseTheSameTrack) {
+  const TrackSet set = TrackSet::sample(400, 5.0, 8);
+  CpuTrackEvaluator evaluator;
+  const Vec3 walkStart(6, 0, 22);
+  const EvaluationRequest request =
+      mazeRequest(set, walkStart, -2, false, EvaluationMode::Pruned, 8);
+  tbb::task_arena one(1), two(2);
+  const auto a = one.execute([&] { return evaluateOk(evaluator, rays(), request); });
+  const auto b = two.execute([&] { return evaluateOk(evaluator, rays(), request); });
+  EXPECT_EQ(a.bestTrack, b.bestTrack);
+  EXPECT_EQ(meanOfFiveCheapest(a), meanOfFiveCheapest(b));
+  // Histograms come from the fixed subsample, traced in full either way.
+  EXPECT_EQ(a.histograms.fail, b.histograms.fail);
+  EXPECT_EQ(a.histograms.success, b.histograms.success);
+  for (size_t j = 0; j < set.size(); ++j)
+    if (a.costIsExact(j) && b.costIsExact(j)) {
+      EXPECT_EQ(a.costs[j].total, b.costs[j].total) << j;
+    }
+}
+
+TEST_F(PrunedEvaluation, AVisibilityTextureRequestIsAnsweredExhaustively) {
+  const TrackSet set = TrackSet::sample(100, 5.0, 2);
+  CpuTrackEvaluator evaluator;
+  EvaluationRequest request = mazeRequest(set, Vec3(10, 0, 10), 1, true, EvaluationMode::Pruned, 4);
+  request.wantVisibilityTexture = true;
+  const auto r = evaluateOk(evaluator, rays(), request);
+  EXPECT_TRUE(r.exactCost.empty());
+  EXPECT_EQ(r.histogramStride, 1u);
+  EXPECT_EQ(r.rayCount, 100u * kSteps * request.targetSamples());
+  EXPECT_EQ(r.visibilityTexture.tracks, 100);
+}
+#else
+TEST(PrunedEvaluation, NeedsEmbree) {
+  GTEST_SKIP() << "needs the Embree backend (CINETRACK_WITH_EMBREE)";
+}
+#endif
+
+// Every ray left of x = 0 is visible, every other occluded; with only the ray weights
+// non-zero, every track that stays left of the wall costs exactly 0, and those tie. The
+// lowest index among them must win, as exhaustively, and none of them may be pruned.
+class HalfSpaceSnapshot final : public RaySnapshot {
+ public:
+  void classify(const RayQuery* rays, size_t count, float, RayClass* classes) const override {
+    for (size_t i = 0; i < count; ++i)
+      classes[i] = rays[i].origin[0] < 0.0f ? RayClass::Visible : RayClass::Occluded;
+  }
+};
+
+TEST(PrunedEvaluationTies, ExactTiesGoToTheLowestIndex) {
+  const TrackSet set = TrackSet::sample(300, 5.0, 4);
+  PlannerConfig config;
+  config.steps = 20;
+  config.weights = {0.4, 0.2, 0.0, 0.0, 0.0, 0.0};
+  EvaluationRequest request = EvaluationRequest::fromConfig(config);
+  request.tracks = &set;
+  request.halfAxisExtents = set.halfAxisExtents(config.steps);
+  request.transform = AnimationTransform::build(Vec3(-1e-3, 0, 0), Vec3(-1e-3, 0, 1),
+                                                Vec3(0, 0, -1), 1.0, HalfAxisScales{});
+  for (int k = 0; k <= config.steps; ++k) request.sphereCentres.push_back(Vec3(-20, 0, 0.5));
+  const HalfSpaceSnapshot snapshot;
+  CpuTrackEvaluator evaluator;
+  const auto e = evaluateOk(evaluator, snapshot, request);
+  request.mode = EvaluationMode::Pruned;
+  request.histogramStride = 16;
+  const auto p = evaluateOk(evaluator, snapshot, request);
+
+  size_t zeroCost = 0;
+  for (const CostBreakdown& c : e.costs) zeroCost += c.total == 0.0;
+  ASSERT_GE(zeroCost, 6u) << "the scene must make several tracks tie at 0";
+  ASSERT_LT(zeroCost, set.size() / 2) << "and leave others to prune";
+  expectSameAnswer(e, p);
+  for (size_t j = 0; j < set.size(); ++j)
+    if (e.costs[j].total == 0.0) {
+      EXPECT_TRUE(p.costIsExact(j)) << j;
+    }
+  EXPECT_LT(p.rayCount, e.rayCount);
+}
+
+TEST(MeanOfFiveCheapest, SkipsBoundsAndHandlesFewTracks) {
+  EvaluationResult r;
+  for (double t : {5.0, 1.0, 4.0, 0.5, 3.0, 2.0, 0.1}) {
+    CostBreakdown c;
+    c.total = t;
+    r.costs.push_back(c);
+  }
+  EXPECT_DOUBLE_EQ(meanOfFiveCheapest(r), (0.1 + 0.5 + 1.0 + 2.0 + 3.0) / 5);
+  r.exactCost = {1, 1, 1, 1, 1, 1, 0};  // 0.1 is only a bound
+  EXPECT_DOUBLE_EQ(meanOfFiveCheapest(r), (0.5 + 1.0 + 2.0 + 3.0 + 4.0) / 5);
+  r.costs.resize(2);
+  r.exactCost.resize(2);
+  EXPECT_DOUBLE_EQ(meanOfFiveCheapest(r), 3.0);
+  r.costs.clear();
+  r.exactCost.clear();
+  EXPECT_EQ(meanOfFiveCheapest(r), 0.0);
+}
+
+}  // namespace
+}  // namespace cinetrack
