@@ -74,7 +74,7 @@ struct PlannerConfig {
   double lookDampingS = 0.0;
   // Seconds over which the camera fades from the curve it played into a new plan's
   // track (sdk/tracker/SwitchBlend.h); 0 switches at once, as the paper does.
-  double switchSmoothingS = 1.0;
+  double switchSmoothingS = 0.0;
   bool async = true;
   EvaluationMode evaluation = EvaluationMode::Exhaustive;
   // Pruned: the adaptive-scale histograms count every k-th track, traced in full.

@@ -160,6 +160,8 @@ Status Tracker::reset(const TargetState& target, const Vec3* cameraPosition) {
   adaptive_.reset();
   needsPlan_ = true;
   replanRequested_ = false;
+  cameraInside_ = false;
+  insideTriggerArmed_ = true;
   behaviorAtLastLaunch_ = target.behavior;
   lastLaunchStart_ = -1e300;
   havePose_ = false;
@@ -257,7 +259,7 @@ void Tracker::makeCurrent(std::shared_ptr<const PlanResult> plan) {
 }
 
 bool Tracker::replanDue(double startTime) const {
-  if (needsPlan_) return true;
+  if (needsPlan_ || cameraInside_) return true;
   if (startTime - lastLaunchStart_ < config_.replanMinIntervalS) return false;
   if (replanRequested_ || !current_) return true;
   if (startTime - lastLaunchStart_ >= config_.replanIntervalS) return true;
@@ -333,6 +335,7 @@ void Tracker::launchPlan(double startTime) {
   behaviorAtLastLaunch_ = target_.behavior;
   needsPlan_ = false;
   replanRequested_ = false;
+  cameraInside_ = false;
 
   if (worker_) {
     // Capturing only `this` keeps the std::function's target in its own small buffer.
@@ -449,6 +452,7 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   } else {
     lookAt_ = centre;
   }
+  checkCameraInside(pose.position, centre);
   orientation_ = lookAtOrientation(pose.position, lookAt_, orientation_);
   havePose_ = true;
   pose.orientation = orientation_;
@@ -459,6 +463,35 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   stats_.planInFlight = worker_ && worker_->busy();
   stats_.expectedLatencyMs = expectedLatencyS_ * 1000.0;
   return Status::ok();
+}
+
+void Tracker::checkCameraInside(const Vec3& camera, const Vec3& sphereCentre) {
+  // Six points on the target sphere; four back-face exits out of six say "inside", so
+  // one ray grazing an edge, or the target itself touching a wall, does not.
+  static const Vec3 kDirections[6] = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                                      Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
+  std::array<RayQuery, 6> queries;
+  std::array<RayClass, 6> classes;
+  for (int r = 0; r < 6; ++r) {
+    const Vec3 target = sphereCentre + config_.targetRadius * kDirections[r];
+    for (int i = 0; i < 3; ++i) {
+      queries[r].origin[i] = static_cast<float>(camera[i]);
+      queries[r].target[i] = static_cast<float>(target[i]);
+    }
+  }
+  const SceneSnapshotPtr snapshot = scene_.snapshot();
+  snapshot->rays->classify(queries.data(), queries.size(), static_cast<float>(config_.rayEpsilon),
+                           classes.data());
+  const auto collided = std::count(classes.begin(), classes.end(), RayClass::Collided);
+  if (collided < 4) {
+    insideTriggerArmed_ = true;
+    return;
+  }
+  if (insideTriggerArmed_) {
+    cameraInside_ = true;
+    insideTriggerArmed_ = false;
+    ++stats_.insideTriggers;
+  }
 }
 
 TrackerStats Tracker::stats() const {

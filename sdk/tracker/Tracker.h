@@ -46,6 +46,8 @@ struct TrackerStats {
   uint64_t failedPlans = 0;
   // Switches made at once because every fade would have left the free space checked.
   uint64_t unsmoothedSwitches = 0;
+  // Plans launched at once because the camera was found inside geometry.
+  uint64_t insideTriggers = 0;
   double lastPlanMs = 0;
   double expectedLatencyMs = 0;
   CostBreakdown bestCost;  // of the played track
@@ -106,6 +108,10 @@ class Tracker {
   // Makes plan the played one from its start time on, fading in from the curve played
   // until then (switch_smoothing_s).
   void makeCurrent(std::shared_ptr<const PlanResult> plan);
+  // Looks from the camera at the target sphere: when most rays leave through a back face,
+  // the camera is inside a closed mesh (a wall moved onto it, a thin wall crossed between
+  // the planner's samples) and the next update plans at once.
+  void checkCameraInside(const Vec3& camera, const Vec3& sphereCentre);
   std::shared_ptr<Predictor> predictorFor(PredictorKind kind) const;
 
   const Scene& scene_;
@@ -124,8 +130,10 @@ class Tracker {
   TargetState target_;
   bool haveTarget_ = false;
   Vec3 initialCamera_ = Vec3::Zero();
-  bool needsPlan_ = true;         // after reset: plan at once, no rate limit
-  bool replanRequested_ = false;  // a dropped or failed plan asks for another
+  bool needsPlan_ = true;           // after reset: plan at once, no rate limit
+  bool replanRequested_ = false;    // a dropped or failed plan asks for another
+  bool cameraInside_ = false;       // found inside geometry: plan at once, no rate limit
+  bool insideTriggerArmed_ = true;  // one immediate plan per time the camera gets inside
   int32_t behaviorAtLastLaunch_ = 0;
   double lastLaunchStart_ = -1e300;
 
