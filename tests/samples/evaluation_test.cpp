@@ -27,6 +27,7 @@
 #include "samples/evaluation/SceneQueries.h"
 #include "samples/evaluation/SpringArmCamera.h"
 #include "samples/evaluation/VisibilityProbe.h"
+#include "tests/samples/CtWorld.h"
 
 namespace ctsamples {
 namespace {
@@ -34,31 +35,7 @@ namespace {
 using Json = nlohmann::ordered_json;
 using Eigen::Vector3d;
 
-class CtWorld {
- public:
-  CtWorld() {
-    ct_context_desc desc;
-    std::memset(&desc, 0, sizeof desc);
-    desc.struct_size = sizeof desc;
-    desc.backend = CT_BACKEND_EMBREE;
-    if (ct_context_create(&desc, &context_) != CT_OK) {
-      desc.backend = CT_BACKEND_AUTO;
-      EXPECT_EQ(ct_context_create(&desc, &context_), CT_OK) << ct_last_error_message();
-    }
-    EXPECT_EQ(ct_scene_create(context_, &scene_), CT_OK) << ct_last_error_message();
-  }
-  ~CtWorld() {
-    ct_scene_destroy(scene_);
-    ct_context_destroy(context_);
-  }
-  CtWorld(const CtWorld&) = delete;
-  CtWorld& operator=(const CtWorld&) = delete;
-  ct_scene scene() const { return scene_; }
-
- private:
-  ct_context context_ = nullptr;
-  ct_scene scene_ = nullptr;
-};
+using test::CtWorld;
 
 // A wall across the z axis: x and y in [-5, 5], z in [wallZ - 0.1, wallZ + 0.1].
 void addWall(CtWorld& world, double wallZ, double halfWidth = 5.0) {

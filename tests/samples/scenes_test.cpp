@@ -23,6 +23,7 @@
 #include "samples/common/PrimitiveMeshes.h"
 #include "samples/common/SceneLoader.h"
 #include "samples/common/TargetDriver.h"
+#include "tests/samples/CtWorld.h"
 
 namespace ctsamples {
 namespace {
@@ -33,33 +34,7 @@ std::string scenePath(const std::string& name) {
   return std::string(CINETRACK_SAMPLE_SCENES_DIR) + "/" + name + ".json";
 }
 
-// A context and a scene, destroyed in order. Embree, the reference backend, when built;
-// else whatever AUTO picks.
-class CtWorld {
- public:
-  CtWorld() {
-    ct_context_desc desc;
-    std::memset(&desc, 0, sizeof desc);
-    desc.struct_size = sizeof desc;
-    desc.backend = CT_BACKEND_EMBREE;
-    if (ct_context_create(&desc, &context_) != CT_OK) {
-      desc.backend = CT_BACKEND_AUTO;
-      EXPECT_EQ(ct_context_create(&desc, &context_), CT_OK) << ct_last_error_message();
-    }
-    EXPECT_EQ(ct_scene_create(context_, &scene_), CT_OK) << ct_last_error_message();
-  }
-  ~CtWorld() {
-    ct_scene_destroy(scene_);
-    ct_context_destroy(context_);
-  }
-  CtWorld(const CtWorld&) = delete;
-  CtWorld& operator=(const CtWorld&) = delete;
-  ct_scene scene() const { return scene_; }
-
- private:
-  ct_context context_ = nullptr;
-  ct_scene scene_ = nullptr;
-};
+using test::CtWorld;
 
 LoadedScene loadOrFail(const std::string& name, CtWorld& world) {
   Result<LoadedScene> loaded = loadSceneFile(scenePath(name), world.scene());
