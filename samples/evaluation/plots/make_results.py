@@ -7,7 +7,7 @@ RESULTS_DIR: the evaluation's root (matrix/matrix.json and its runs, sweeps/<nam
 frames/...). FIGURES_DIR: the PNGs to embed (make_plots.py's and make_video.py's output),
 linked relative to OUT.md. Every number comes from the runs' summary.json files (means
 over seeds) or their CSVs; the criteria are the evaluation issue's. The "Discussion"
-section is a placeholder for a person to write.
+section is a placeholder for a person to write; a Discussion already in OUT.md is kept.
 """
 
 import argparse
@@ -276,9 +276,35 @@ class Report:
             for strip in strips:
                 self.figure(strip, strip[len("frames_"):-len(".png")].replace("_", " "))
 
+    def previous_discussion(self):
+        """The Discussion a person wrote into the file being replaced, if any."""
+        try:
+            with open(self.out) as f:
+                text = f.read()
+        except OSError:
+            return None
+        start = text.find("\n## Discussion\n")
+        if start < 0:
+            return None
+        body = text[start + len("\n## Discussion\n"):]
+        end = body.find("\n## ")
+        body = (body if end < 0 else body[:end]).strip()
+        body = "\n".join(l for l in body.splitlines() if not l.startswith("<!-- Discussion"))
+        if not body.strip() or "_To be written" in body:
+            return None
+        return body.strip()
+
     def discussion(self):
         self.w("## Discussion")
         self.w()
+        kept = self.previous_discussion()
+        if kept:
+            self.w("<!-- Discussion: kept from the RESULTS.md this run replaced; check it "
+                   "against the numbers above. -->")
+            self.w()
+            self.w(kept)
+            self.w()
+            return
         self.w("<!-- Discussion: written by a person after reading the numbers above; "
                "make_results.py keeps this section as a placeholder. -->")
         self.w()
