@@ -200,6 +200,17 @@ class EmbreeRaySnapshot final : public RaySnapshot {
 
   void classify(const RayQuery* rays, size_t count, float epsilon,
                 RayClass* classes) const override {
+    trace(rays, count, epsilon, classes, /*mayFork=*/true);
+  }
+
+  void classifyOnCallingThread(const RayQuery* rays, size_t count, float epsilon,
+                               RayClass* classes) const override {
+    trace(rays, count, epsilon, classes, /*mayFork=*/false);
+  }
+
+ private:
+  void trace(const RayQuery* rays, size_t count, float epsilon, RayClass* classes,
+             bool mayFork) const {
     if (count == 0) return;
     if (passes_.empty()) {  // nothing that occludes: skip Embree entirely
       std::fill(classes, classes + count, RayClass::Visible);
@@ -223,7 +234,7 @@ class EmbreeRaySnapshot final : public RaySnapshot {
           break;
       }
     };
-    if (units <= unitsPerTask || device_->threadCount() == 1) {
+    if (!mayFork || units <= unitsPerTask || device_->threadCount() == 1) {
       traceUnits(0, units);
       return;
     }
@@ -235,7 +246,6 @@ class EmbreeRaySnapshot final : public RaySnapshot {
     });
   }
 
- private:
   // Fills lanes [0, 16) from rays[first, first + 16); lanes past the batch or with nothing
   // to trace are switched off in the validity mask.
   static void loadPacket(const RayQuery* rays, size_t count, size_t first, float epsilon,

@@ -196,8 +196,8 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
       ray->origin[2] = oz;
     }
   }
-  plan.scene.classify(scratch.rays.data(), static_cast<size_t>(steps) * samples, r.rayEpsilon,
-                      scratch.classes.data());
+  plan.scene.classifyOnCallingThread(scratch.rays.data(), static_cast<size_t>(steps) * samples,
+                                     r.rayEpsilon, scratch.classes.data());
   const RayClass* classes = scratch.classes.data();
 
   VisibilityTexture& texture = plan.result.visibilityTexture;
@@ -344,7 +344,7 @@ void tracePrunedTrack(const PlanContext& plan, size_t track, const Vec3* positio
       }
     }
     const size_t count = static_cast<size_t>(last - first + 1) * samples;
-    plan.scene.classify(rays, count, r.rayEpsilon, classes);
+    plan.scene.classifyOnCallingThread(rays, count, r.rayEpsilon, classes);
     tally.rays += count;
     for (int k = first; k <= last; ++k, classes += samples) {
       int occluded = 0, collided = 0;

@@ -32,6 +32,18 @@ class RaySnapshot : public std::enable_shared_from_this<RaySnapshot> {
   // may parallelise one call internally.
   virtual void classify(const RayQuery* rays, size_t count, float epsilon,
                         RayClass* classes) const = 0;
+
+  // classify(), traced on the calling thread alone. For callers that already keep every
+  // worker busy with calls of their own (the CPU evaluator casts one call per track): a
+  // backend that splits each such call over its pool pays a hand-off per call, and its
+  // pool's slots are held by the caller's own workers, so they wait for each other. On
+  // Embree, 2,000-ray calls from 2 workers planned at 1.45x the floor this way against
+  // 1.12x on the calling thread (docs/BENCHMARKS.md). A backend whose calls run
+  // elsewhere anyway (a GPU) need not override it.
+  virtual void classifyOnCallingThread(const RayQuery* rays, size_t count, float epsilon,
+                                       RayClass* classes) const {
+    classify(rays, count, epsilon, classes);
+  }
 };
 using RaySnapshotPtr = std::shared_ptr<const RaySnapshot>;
 
@@ -44,8 +56,7 @@ class RayBackend {
   virtual Status addMesh(MeshId id, MeshDataPtr mesh) = 0;
   // Only called for meshes that no instance uses any more.
   virtual void removeMesh(MeshId id) = 0;
-  virtual Status addInstance(InstanceId id, MeshId mesh, const Mat4& transform,
-                             uint32_t flags) = 0;
+  virtual Status addInstance(InstanceId id, MeshId mesh, const Mat4& transform, uint32_t flags) = 0;
   virtual void setTransform(InstanceId id, const Mat4& transform) = 0;
   virtual void removeInstance(InstanceId id) = 0;
 

@@ -219,6 +219,12 @@ TEST(EmbreeParity, RandomClosedMeshesThroughEditsAndCommits) {
                "initial, packets");
   std::vector<RayClass> firstAnswers(firstRays.size());
   firstEmbree->classify(firstRays.data(), firstRays.size(), kEpsilon, firstAnswers.data());
+  // The calling-thread variant the CPU evaluator uses traces the same packets unsplit.
+  std::vector<RayClass> onCallingThread(firstRays.size());
+  firstEmbree->classifyOnCallingThread(firstRays.data(), firstRays.size(), kEpsilon,
+                                       onCallingThread.data());
+  EXPECT_TRUE(onCallingThread == firstAnswers)
+      << "classifyOnCallingThread answered differently from classify";
 
   twins.embreeBackend().setTraceMode(EmbreeTraceMode::SingleRays);
   twins.commit();
