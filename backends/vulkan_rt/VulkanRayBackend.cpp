@@ -585,14 +585,17 @@ Status VulkanRaySnapshot::classifyChecked(const RayQuery* rays, size_t count, fl
     std::fill(classes, classes + count, RayClass::Visible);
     return Status::ok();
   }
-  return impl_->pipeline->classify(impl_->tlas->handle, rays, count, epsilon, classes,
-                                   impl_->maxRaysPerLaunch);
+  Status status = impl_->pipeline->classify(impl_->tlas->handle, rays, count, epsilon, classes,
+                                            impl_->maxRaysPerLaunch);
+  // Launches before the failing one have written real classes: overwrite them too, so
+  // a failed batch never mixes real and conservative answers.
+  if (!status) std::fill(classes, classes + count, RayClass::Occluded);
+  return status;
 }
 
 void VulkanRaySnapshot::classify(const RayQuery* rays, size_t count, float epsilon,
                                  RayClass* classes) const {
-  if (!classifyChecked(rays, count, epsilon, classes))
-    std::fill(classes, classes + count, RayClass::Occluded);
+  (void)classifyChecked(rays, count, epsilon, classes);
 }
 
 VkAccelerationStructureKHR VulkanRaySnapshot::tlas() const {

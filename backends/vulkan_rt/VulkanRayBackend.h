@@ -25,14 +25,15 @@ class VulkanRaySnapshot final : public RaySnapshot {
   ~VulkanRaySnapshot() override;
 
   // Uploads the rays, launches the classification pipeline and reads the classes back;
-  // batches larger than one launch allows are split. Thread-safe. A failure (device
-  // lost, out of memory) cannot be returned through this interface: every class of the
-  // batch is then Occluded, the conservative answer, and the context stays lost, so the
-  // next commit reports it. classifyChecked returns the Status instead.
+  // batches larger than one launch allows are split. Thread-safe. On a failure (device
+  // lost, out of memory) every class of the batch is Occluded, the conservative answer,
+  // and a lost context stays lost, so the next commit reports it too; classifyChecked
+  // also returns the Status (DeviceLost, OutOfMemory). A snapshot without occluding
+  // instances answers Visible without the GPU, and so answers OK even on a lost device.
   void classify(const RayQuery* rays, size_t count, float epsilon,
                 RayClass* classes) const override;
   Status classifyChecked(const RayQuery* rays, size_t count, float epsilon,
-                         RayClass* classes) const;
+                         RayClass* classes) const override;
 
   // The top-level structure over every occluding instance (none is a valid, empty one).
   VkAccelerationStructureKHR tlas() const;

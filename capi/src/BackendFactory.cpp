@@ -17,9 +17,14 @@ namespace cinetrack::capi {
 namespace {
 
 #if CINETRACK_HAS_VULKAN
-// One Vulkan device for the process while anything uses it: every scene of every
-// VULKAN_RT context shares it (one device, one set of pipelines per scene). A lost
-// device is replaced by a fresh one for the next scene.
+// One Vulkan device for the process while anything uses it: every VULKAN_RT context
+// holds it (BackendChoice::device), and so do its scenes, snapshots and evaluators. It
+// is shared by weak reference only, so the device goes when the last of them does and
+// a host that destroys everything gets its GPU back; the price is that a context
+// created after every earlier one was destroyed creates the device again (about 130 ms
+// on lavapipe, backends/vulkan_rt/README.md). A lost device is replaced by a fresh one
+// for whoever asks next. The mutex makes look-up and creation one step: two threads
+// creating contexts at once get one device, never two.
 std::mutex vulkanMutex;
 std::weak_ptr<VulkanContext> sharedVulkan;
 
@@ -53,13 +58,15 @@ Result<BackendChoice> chooseAutomatically() {
         hardware = true;
     }
     if (hardware) {
-      VulkanContextOptions options;
-      options.acceptCpuDevice = false;
-      auto context = VulkanContext::create(options);
-      if (context)
+      // The shared device: device choice ranks hardware before any CPU implementation.
+      auto context = vulkanContext();
+      if (context && !context.value()->isCpuDevice())
         return BackendChoice{CT_BACKEND_VULKAN_RT,
-                             "AUTO chose Vulkan ray tracing on " + context.value()->describe()};
-      why = context.status().message();
+                             "AUTO chose Vulkan ray tracing on " + context.value()->describe(),
+                             context.value()};
+      why = context ? "the Vulkan device that could be created is " + context.value()->describe() +
+                          ", a CPU implementation"
+                    : context.status().message();
     } else if (!cpuDevices.empty()) {
       why = "the only Vulkan ray-tracing device is " + cpuDevices +
             ", a CPU implementation (slower than Embree; ask for VULKAN_RT to use it anyway)";
@@ -70,7 +77,7 @@ Result<BackendChoice> chooseAutomatically() {
     }
   }
 #if CINETRACK_HAS_EMBREE
-  return BackendChoice{CT_BACKEND_EMBREE, "AUTO chose Embree: " + why};
+  return BackendChoice{CT_BACKEND_EMBREE, "AUTO chose Embree: " + why, nullptr};
 #else
   return Status{StatusCode::BackendUnavailable, "backend: AUTO found no usable backend: " + why};
 #endif
@@ -86,13 +93,14 @@ Result<BackendChoice> chooseBackend(int32_t requested) {
       return chooseAutomatically();
 #elif CINETRACK_HAS_EMBREE
       return BackendChoice{CT_BACKEND_EMBREE,
-                           "AUTO chose Embree: this build has no Vulkan ray-tracing backend"};
+                           "AUTO chose Embree: this build has no Vulkan ray-tracing backend",
+                           nullptr};
 #else
       return Status{StatusCode::BackendUnavailable, "backend: no ray backend was built in"};
 #endif
     case CT_BACKEND_EMBREE:
 #if CINETRACK_HAS_EMBREE
-      return BackendChoice{CT_BACKEND_EMBREE, "Embree chosen explicitly"};
+      return BackendChoice{CT_BACKEND_EMBREE, "Embree chosen explicitly", nullptr};
 #else
       return Status{StatusCode::BackendUnavailable,
                     "backend: EMBREE was not built in (configure with CINETRACK_WITH_EMBREE=ON)"};
@@ -104,8 +112,10 @@ Result<BackendChoice> chooseBackend(int32_t requested) {
       if (!context)
         return Status{StatusCode::BackendUnavailable,
                       "backend: VULKAN_RT cannot run here: " + context.status().message()};
-      return BackendChoice{CT_BACKEND_VULKAN_RT, "Vulkan ray tracing chosen explicitly, on " +
-                                                     context.value()->describe()};
+      return BackendChoice{
+          CT_BACKEND_VULKAN_RT,
+          "Vulkan ray tracing chosen explicitly, on " + context.value()->describe(),
+          context.value()};
 #else
       return Status{
           StatusCode::BackendUnavailable,

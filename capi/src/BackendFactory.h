@@ -14,6 +14,10 @@ namespace cinetrack::capi {
 struct BackendChoice {
   ct_backend_kind kind = CT_BACKEND_EMBREE;
   std::string reason;  // why this one, for the log
+  // The backend's device, for the context to hold for its whole life, so that all its
+  // scenes (and those of other contexts alive at the same time) share one; opaque here
+  // (a VulkanContext for VULKAN_RT), null for Embree.
+  std::shared_ptr<void> device;
 };
 
 // Resolves AUTO and checks that an explicit choice can run here.

@@ -56,6 +56,7 @@ ct_status ct_context_create(const ct_context_desc* desc, ct_context* out_context
     context->logCallback = d.log_callback;
     context->logUserData = d.log_user_data;
     context->sceneMemoryLimitBytes = d.scene_memory_limit_bytes;
+    context->backendDevice = std::move(choice.value().device);
     context->log(CT_LOG_INFO, "cinetrack: " + choice.value().reason);
     *out_context = context.release();
     return CT_OK;

@@ -16,6 +16,9 @@ struct ct_context_t {
   ct_log_callback logCallback = nullptr;
   void* logUserData = nullptr;
   uint64_t sceneMemoryLimitBytes = 0;  // 0 = none; see ct_context_desc
+  // BackendChoice::device: keeps the backend's shared device alive as long as the context
+  // (and so every scene and tracker made from it) is.
+  std::shared_ptr<void> backendDevice;
   // One reference for the context handle and one per scene or tracker made from it, so a
   // context destroyed before its scenes lives on until the last of them is gone.
   std::atomic<int> references{1};

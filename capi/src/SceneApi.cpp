@@ -1,5 +1,6 @@
 // The ct_scene_* entry points: validation lives in cinetrack::Scene, shared by every
 // backend; here only what the C types add (NULL pointers, handle checks).
+#include <cstring>
 #include <vector>
 
 #include "capi/src/ApiBoundary.h"
@@ -149,7 +150,14 @@ ct_status ct_scene_classify_rays(ct_scene scene, const float* origins, const flo
     }
     const SceneSnapshotPtr snapshot = scene->scene->snapshot();
     static_assert(sizeof(RayClass) == sizeof(uint8_t), "classes are written as bytes");
-    snapshot->rays->classify(rays.data(), rays.size(), 1e-4f, reinterpret_cast<RayClass*>(classes_out));
+    // Into a buffer of our own: on an error (a lost GPU) classes_out stays as it was, as
+    // every output of the ABI does, instead of holding the backend's conservative answer.
+    std::vector<RayClass> classes(count);
+    if (ct_status s = fromStatus(
+            snapshot->rays->classifyChecked(rays.data(), rays.size(), 1e-4f, classes.data()));
+        s != CT_OK)
+      return s;
+    std::memcpy(classes_out, classes.data(), count);
     return CT_OK;
   });
 }

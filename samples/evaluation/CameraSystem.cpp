@@ -24,21 +24,12 @@ Result<std::unique_ptr<CameraSystem>> makeCameraSystem(const std::string& name,
       for (const auto& item : parameters.items()) config[item.key()] = item.value();
     return CinetrackCamera::create(ctScene, config);
   }
-  if (name == "deoccluder") {
-    Result<DeoccluderParameters> p = DeoccluderParameters::fromJson(parameters);
-    if (!p) return p.status();
-    return std::unique_ptr<CameraSystem>(new DeoccluderCamera(ctScene, framing, p.value()));
-  }
-  if (name == "spring_arm") {
-    Result<SpringArmParameters> p = SpringArmParameters::fromJson(parameters);
-    if (!p) return p.status();
-    return std::unique_ptr<CameraSystem>(new SpringArmCamera(ctScene, framing, p.value()));
-  }
-  if (name == "local_sampler") {
-    Result<LocalSamplerParameters> p = LocalSamplerParameters::fromJson(parameters);
-    if (!p) return p.status();
-    return std::unique_ptr<CameraSystem>(new LocalSamplerCamera(ctScene, framing, p.value()));
-  }
+  if (name == "deoccluder")
+    return DeoccluderCamera::create<DeoccluderCamera>(parameters, ctScene, framing);
+  if (name == "spring_arm")
+    return SpringArmCamera::create<SpringArmCamera>(parameters, ctScene, framing);
+  if (name == "local_sampler")
+    return LocalSamplerCamera::create<LocalSamplerCamera>(parameters, ctScene, framing);
   return Result<std::unique_ptr<CameraSystem>>::failure(
       "unknown camera system \"" + name +
       "\" (known: cinetrack, deoccluder, spring_arm, local_sampler)");

@@ -38,16 +38,6 @@ nlohmann::ordered_json DeoccluderParameters::toJson() const {
           {"minimum_occlusion_time_s", minimumOcclusionTimeS}};
 }
 
-DeoccluderCamera::DeoccluderCamera(ct_scene scene, const Framing& framing,
-                                   const DeoccluderParameters& parameters)
-    : queries_(scene), framing_(framing), parameters_(parameters) {}
-
-nlohmann::ordered_json DeoccluderCamera::config() const {
-  nlohmann::ordered_json config = parameters_.toJson();
-  config["framing"] = framing_.toJson();
-  return config;
-}
-
 Status DeoccluderCamera::reset(const FrameInput& start,
                                const std::optional<Eigen::Vector3d>& cameraStart) {
   followPosition_ =

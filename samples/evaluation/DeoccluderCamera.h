@@ -22,10 +22,7 @@
 // looks straight at the sphere's centre (no composer damping), and the camera radius is
 // kept along the pull only, not pushed out sideways from walls the line of sight misses.
 
-#include <memory>
-
-#include "samples/evaluation/CameraSystem.h"
-#include "samples/evaluation/SceneQueries.h"
+#include "samples/evaluation/BaselineCamera.h"
 
 namespace ctsamples {
 
@@ -41,19 +38,16 @@ struct DeoccluderParameters {
   nlohmann::ordered_json toJson() const;
 };
 
-class DeoccluderCamera : public CameraSystem {
+class DeoccluderCamera : public BaselineCamera<DeoccluderParameters> {
  public:
-  DeoccluderCamera(ct_scene scene, const Framing& framing, const DeoccluderParameters& parameters);
+  DeoccluderCamera(ct_scene scene, const Framing& framing, const DeoccluderParameters& parameters)
+      : BaselineCamera(scene, framing, parameters) {}
 
   std::string name() const override { return "deoccluder"; }
-  nlohmann::ordered_json config() const override;
   Status reset(const FrameInput& start, const std::optional<Eigen::Vector3d>& cameraStart) override;
   Result<CameraPose> update(const FrameInput& frame) override;
 
  private:
-  SceneQueries queries_;
-  Framing framing_;
-  DeoccluderParameters parameters_;
   Eigen::Vector3d followPosition_ = Eigen::Vector3d::Zero();  // before the deoccluder
   Eigen::Vector3d correction_ = Eigen::Vector3d::Zero();      // the deoccluder's displacement
   double occludedFor_ = 0;

@@ -63,7 +63,7 @@ nlohmann::ordered_json LocalSamplerParameters::toJson() const {
 
 LocalSamplerCamera::LocalSamplerCamera(ct_scene scene, const Framing& framing,
                                        const LocalSamplerParameters& parameters)
-    : queries_(scene), framing_(framing), parameters_(parameters) {
+    : BaselineCamera(scene, framing, parameters) {
   offsets_.push_back(Eigen::Vector3d::Zero());
   for (double radius : parameters_.candidateRadii)
     for (int x = -1; x <= 1; ++x)
@@ -79,12 +79,6 @@ LocalSamplerCamera::LocalSamplerCamera(ct_scene scene, const Framing& framing,
     spherePoints_.emplace_back(ring * std::cos(goldenAngle * i), y,
                                ring * std::sin(goldenAngle * i));
   }
-}
-
-nlohmann::ordered_json LocalSamplerCamera::config() const {
-  nlohmann::ordered_json config = parameters_.toJson();
-  config["framing"] = framing_.toJson();
-  return config;
 }
 
 Status LocalSamplerCamera::reset(const FrameInput& start,

@@ -22,8 +22,7 @@
 
 #include <vector>
 
-#include "samples/evaluation/CameraSystem.h"
-#include "samples/evaluation/SceneQueries.h"
+#include "samples/evaluation/BaselineCamera.h"
 
 namespace ctsamples {
 
@@ -42,20 +41,16 @@ struct LocalSamplerParameters {
   nlohmann::ordered_json toJson() const;
 };
 
-class LocalSamplerCamera : public CameraSystem {
+class LocalSamplerCamera : public BaselineCamera<LocalSamplerParameters> {
  public:
   LocalSamplerCamera(ct_scene scene, const Framing& framing,
                      const LocalSamplerParameters& parameters);
 
   std::string name() const override { return "local_sampler"; }
-  nlohmann::ordered_json config() const override;
   Status reset(const FrameInput& start, const std::optional<Eigen::Vector3d>& cameraStart) override;
   Result<CameraPose> update(const FrameInput& frame) override;
 
  private:
-  SceneQueries queries_;
-  Framing framing_;
-  LocalSamplerParameters parameters_;
   std::vector<Eigen::Vector3d> offsets_;       // candidate goals relative to the camera
   std::vector<Eigen::Vector3d> spherePoints_;  // unit Fibonacci set
   Eigen::Vector3d position_ = Eigen::Vector3d::Zero();

@@ -24,15 +24,8 @@ nlohmann::ordered_json SpringArmParameters::toJson() const {
           {"do_collision_test", doCollisionTest}};
 }
 
-SpringArmCamera::SpringArmCamera(ct_scene scene, const Framing& framing,
-                                 const SpringArmParameters& parameters)
-    : queries_(scene), framing_(framing), parameters_(parameters) {}
-
-nlohmann::ordered_json SpringArmCamera::config() const {
-  nlohmann::ordered_json config = parameters_.toJson();
+void SpringArmCamera::addDerivedConfig(nlohmann::ordered_json& config) const {
   config["arm_length"] = framing_.distance;
-  config["framing"] = framing_.toJson();
-  return config;
 }
 
 Status SpringArmCamera::reset(const FrameInput& start,

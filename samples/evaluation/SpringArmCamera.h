@@ -15,8 +15,7 @@
 // SPEC section 8's defaults: probe size 0.12 m (Unreal's 12 cm), lag speed 10, collision
 // test on. The camera looks at the sphere's centre.
 
-#include "samples/evaluation/CameraSystem.h"
-#include "samples/evaluation/SceneQueries.h"
+#include "samples/evaluation/BaselineCamera.h"
 
 namespace ctsamples {
 
@@ -30,19 +29,19 @@ struct SpringArmParameters {
   nlohmann::ordered_json toJson() const;
 };
 
-class SpringArmCamera : public CameraSystem {
+class SpringArmCamera : public BaselineCamera<SpringArmParameters> {
  public:
-  SpringArmCamera(ct_scene scene, const Framing& framing, const SpringArmParameters& parameters);
+  SpringArmCamera(ct_scene scene, const Framing& framing, const SpringArmParameters& parameters)
+      : BaselineCamera(scene, framing, parameters) {}
 
   std::string name() const override { return "spring_arm"; }
-  nlohmann::ordered_json config() const override;
   Status reset(const FrameInput& start, const std::optional<Eigen::Vector3d>& cameraStart) override;
   Result<CameraPose> update(const FrameInput& frame) override;
 
  private:
-  SceneQueries queries_;
-  Framing framing_;
-  SpringArmParameters parameters_;
+  // The arm's length is the framing's distance.
+  void addDerivedConfig(nlohmann::ordered_json& config) const override;
+
   Eigen::Vector3d laggedPivot_ = Eigen::Vector3d::Zero();
 };
 

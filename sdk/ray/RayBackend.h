@@ -44,6 +44,18 @@ class RaySnapshot : public std::enable_shared_from_this<RaySnapshot> {
                                        RayClass* classes) const {
     classify(rays, count, epsilon, classes);
   }
+
+  // classify(), and whether the backend could answer at all: callers that report errors
+  // to someone (ct_scene_classify_rays) need to tell a conservative answer from a real
+  // one. On failure (a lost device, no memory for the batch) every one of the count
+  // classes is Occluded, the conservative answer classify() gives too: nothing is
+  // claimed visible, nothing is left unwritten. A backend whose rays cannot fail keeps
+  // this default, which always answers OK.
+  virtual Status classifyChecked(const RayQuery* rays, size_t count, float epsilon,
+                                 RayClass* classes) const {
+    classify(rays, count, epsilon, classes);
+    return Status::ok();
+  }
 };
 using RaySnapshotPtr = std::shared_ptr<const RaySnapshot>;
 

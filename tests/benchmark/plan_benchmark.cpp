@@ -217,35 +217,42 @@ BENCHMARK(FullPlanVsFloor)
     ->Iterations(5)
     ->UseRealTime();
 
-// Args: tracks, pruned. 2 threads.
-void PlanSweepTracks(benchmark::State& state) {
+// One point of a sweep over a size of the plan: the defaults but for that size (Arg 0)
+// and the evaluation (Arg 1: pruned), 2 threads, on the maze (built once for every
+// sweep that shares it).
+void planSweepPoint(benchmark::State& state, int PlannerConfig::*size) {
   static const MazeScene maze = makeMazeScene(2);
   PlannerConfig config;
-  config.tracks = static_cast<int>(state.range(0));
+  config.*size = static_cast<int>(state.range(0));
   config.evaluation = modeOf(state.range(1));
   planAgainstFloor(state, maze, config, 2);
 }
-BENCHMARK(PlanSweepTracks)
-    ->ArgsProduct({{100, 300, 600, 1200, 2400, 4800}, {0, 1}})
-    ->ArgNames({"tracks", "pruned"})
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3)
-    ->UseRealTime();
+
+// A sweep's registration: every value of its size, exhaustive and pruned, 3 iterations.
+void sweepArguments(benchmark::internal::Benchmark* b, const std::vector<int64_t>& values,
+                    const char* sizeName) {
+  b->ArgsProduct({values, {0, 1}})
+      ->ArgNames({sizeName, "pruned"})
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(3)
+      ->UseRealTime();
+}
+
+// Args: tracks, pruned. 2 threads.
+void PlanSweepTracks(benchmark::State& state) {
+  planSweepPoint(state, &PlannerConfig::tracks);
+}
+BENCHMARK(PlanSweepTracks)->Apply([](benchmark::internal::Benchmark* b) {
+  sweepArguments(b, {100, 300, 600, 1200, 2400, 4800}, "tracks");
+});
 
 // Args: steps, pruned. 2 threads.
 void PlanSweepSteps(benchmark::State& state) {
-  static const MazeScene maze = makeMazeScene(2);
-  PlannerConfig config;
-  config.steps = static_cast<int>(state.range(0));
-  config.evaluation = modeOf(state.range(1));
-  planAgainstFloor(state, maze, config, 2);
+  planSweepPoint(state, &PlannerConfig::steps);
 }
-BENCHMARK(PlanSweepSteps)
-    ->ArgsProduct({{25, 50, 100, 200}, {0, 1}})
-    ->ArgNames({"steps", "pruned"})
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3)
-    ->UseRealTime();
+BENCHMARK(PlanSweepSteps)->Apply([](benchmark::internal::Benchmark* b) {
+  sweepArguments(b, {25, 50, 100, 200}, "steps");
+});
 
 // Args: extra static triangles (UV spheres over the maze), pruned. 2 threads.
 void PlanSweepTriangles(benchmark::State& state) {
@@ -254,12 +261,25 @@ void PlanSweepTriangles(benchmark::State& state) {
   config.evaluation = modeOf(state.range(1));
   planAgainstFloor(state, maze, config, 2);
 }
-BENCHMARK(PlanSweepTriangles)
-    ->ArgsProduct({{0, 10000, 100000, 1000000}, {0, 1}})
-    ->ArgNames({"extra_triangles", "pruned"})
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3)
-    ->UseRealTime();
+BENCHMARK(PlanSweepTriangles)->Apply([](benchmark::internal::Benchmark* b) {
+  sweepArguments(b, {0, 10000, 100000, 1000000}, "extra_triangles");
+});
+
+// A tracker on the maze (the CPU evaluator) and its target, reset where mazeRequest's
+// walk starts: in the middle of a cell, walking along +x at 1.4 m/s.
+struct MazeWalk {
+  std::unique_ptr<Tracker> tracker;
+  TargetState target;
+};
+MazeWalk startMazeWalk(const MazeScene& maze, const PlannerConfig& config) {
+  MazeWalk walk;
+  walk.tracker =
+      Tracker::create(*maze.scene, config, std::make_shared<CpuTrackEvaluator>()).value();
+  walk.target.position = Vec3(22, 0, 22);
+  walk.target.velocity = walk.target.desiredVelocity = Vec3(1.4, 0, 0);
+  (void)walk.tracker->reset(walk.target, nullptr);
+  return walk;
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
@@ -281,12 +301,9 @@ void UpdateWhilePlanning(benchmark::State& state) {
   config.predictor = PredictorKind::ConstantVelocity;
   config.planThreadPriority = state.range(1) ? PlanThreadPriority::Low : PlanThreadPriority::Normal;
   config.evaluation = modeOf(state.range(2));
-  auto tracker =
-      Tracker::create(*maze.scene, config, std::make_shared<CpuTrackEvaluator>()).value();
-  TargetState target;
-  target.position = Vec3(22, 0, 22);
-  target.velocity = target.desiredVelocity = Vec3(1.4, 0, 0);
-  (void)tracker->reset(target, nullptr);
+  MazeWalk walk = startMazeWalk(maze, config);
+  auto& tracker = walk.tracker;
+  TargetState& target = walk.target;
 
   const int frames = static_cast<int>(state.range(0));
   constexpr int kWarmUpFrames = 1000;
@@ -385,12 +402,9 @@ void PeakMemory(benchmark::State& state) {
   config.async = false;
   config.predictor = PredictorKind::ConstantVelocity;
   config.evaluation = modeOf(state.range(0));
-  auto tracker =
-      Tracker::create(*maze.scene, config, std::make_shared<CpuTrackEvaluator>()).value();
-  TargetState target;
-  target.position = Vec3(22, 0, 22);
-  target.velocity = target.desiredVelocity = Vec3(1.4, 0, 0);
-  (void)tracker->reset(target, nullptr);
+  MazeWalk walk = startMazeWalk(maze, config);
+  auto& tracker = walk.tracker;
+  TargetState& target = walk.target;
   for (auto _ : state) {
     for (int f = 0; f < 20; ++f) {
       CameraPose pose;

@@ -13,53 +13,23 @@
 #include <vector>
 
 #include "cinetrack/cinetrack.h"
+#include "tests/faults/FaultTestSupport.h"
 
 namespace {
 
-const float kCube[24] = {-0.5f, -0.5f, -0.5f, 0.5f,  -0.5f, -0.5f, 0.5f, 0.5f,
-                         -0.5f, -0.5f, 0.5f,  -0.5f, -0.5f, -0.5f, 0.5f, 0.5f,
-                         -0.5f, 0.5f,  0.5f,  0.5f,  0.5f,  -0.5f, 0.5f, 0.5f};
-const uint32_t kCubeTriangles[36] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
-                                     3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5};
+using namespace cinetrack::faults;
+
 constexpr uint64_t kCubeBytes = 8 * 12 + 12 * 12;  // as the limit counts a mesh
 constexpr uint64_t kInstanceBytes = 128;
 const double kIdentity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
 
-struct Log {
-  std::vector<std::pair<ct_log_level, std::string>> messages;
-  static void capture(void* self, ct_log_level level, const char* message) {
-    static_cast<Log*>(self)->messages.emplace_back(level, message);
-  }
-  bool has(ct_log_level level, const std::string& part) const {
-    for (const auto& [l, m] : messages)
-      if (l == level && m.find(part) != std::string::npos) return true;
-    return false;
-  }
-};
-
-ct_context makeContext(uint64_t limit, Log* log = nullptr,
-                       uint32_t structSize = sizeof(ct_context_desc)) {
-  ct_context_desc desc;
-  std::memset(&desc, 0, sizeof desc);
-  desc.struct_size = structSize;
-  desc.backend = CT_BACKEND_EMBREE;
+ct_context makeContext(uint64_t limit, Log* log = nullptr) {
+  ct_context_desc desc = contextDesc(CT_BACKEND_EMBREE, log);
   desc.worker_threads = 1;
   desc.scene_memory_limit_bytes = limit;
-  if (log) {
-    desc.log_callback = &Log::capture;
-    desc.log_user_data = log;
-  }
   ct_context context = nullptr;
   EXPECT_EQ(ct_context_create(&desc, &context), CT_OK) << ct_last_error_message();
   return context;
-}
-
-// Whether a ray straight down through x = 0 hits anything: the scene's state as rays see it.
-uint8_t classDownAt(ct_scene scene, float x) {
-  const float origin[3] = {x, 10, 0}, target[3] = {x, -10, 0};
-  uint8_t c = 0xFF;
-  EXPECT_EQ(ct_scene_classify_rays(scene, origin, target, 1, &c), CT_OK);
-  return c;
 }
 
 TEST(SceneMemoryLimit, AMeshBeyondTheLimitIsOutOfMemoryAndChangesNothing) {
@@ -141,10 +111,8 @@ TEST(SceneMemoryLimit, ASceneGrowingPastTheLimitIsRefusedAtTheAddThatPassesIt) {
 TEST(SceneMemoryLimit, ZeroAndOlderCallersMeanNoLimit) {
   // A caller of the 0.1.0 header passes 32 bytes: the limit field it does not know is not
   // read, even if memory behind the struct holds garbage.
-  ct_context_desc desc;
-  std::memset(&desc, 0, sizeof desc);
+  ct_context_desc desc = contextDesc(CT_BACKEND_EMBREE);
   desc.struct_size = 32;
-  desc.backend = CT_BACKEND_EMBREE;
   desc.scene_memory_limit_bytes = 1;  // beyond the caller's struct_size: must be ignored
   ct_context context = nullptr;
   ASSERT_EQ(ct_context_create(&desc, &context), CT_OK) << ct_last_error_message();
@@ -170,11 +138,7 @@ TEST(ContextDestroy, ReportsTheScenesAndTrackersItStillOwns) {
   ct_scene scene = nullptr;
   ct_tracker tracker = nullptr;
   ASSERT_EQ(ct_scene_create(context, &scene), CT_OK);
-  uint32_t cube = 0, id = 0;
-  ASSERT_EQ(ct_scene_add_mesh(scene, kCube, 8, kCubeTriangles, 12, &cube), CT_OK);
-  double floor[16] = {40, 0, 0, 0, 0, 1, 0, 0, 0, 0, 40, 0, 0, -0.5, 0, 1};
-  ASSERT_EQ(ct_scene_add_instance(scene, cube, floor, 0, &id), CT_OK);
-  ASSERT_EQ(ct_scene_commit(scene), CT_OK);
+  buildFloorScene(scene);
   ASSERT_EQ(ct_tracker_create(scene, R"({"async": false, "tracks": 32, "steps": 10})", &tracker),
             CT_OK)
       << ct_last_error_message();
@@ -186,12 +150,8 @@ TEST(ContextDestroy, ReportsTheScenesAndTrackersItStillOwns) {
       << "no report of what is still alive";
 
   // What was reported keeps working, and logs through the destroyed context's callback.
-  ct_target_state target;
-  std::memset(&target, 0, sizeof target);
-  target.struct_size = sizeof target;
-  ct_camera_pose pose;
-  std::memset(&pose, 0, sizeof pose);
-  pose.struct_size = sizeof pose;
+  auto target = zeroedWithSize<ct_target_state>();
+  auto pose = zeroedWithSize<ct_camera_pose>();
   for (int frame = 0; frame < 30; ++frame) {
     target.position[2] = -0.025 * frame;
     ASSERT_EQ(ct_tracker_update(tracker, 1.0 / 60.0, &target, &pose), CT_OK)
@@ -215,14 +175,8 @@ TEST(ContextDestroy, SaysNothingWhenEverythingWasDestroyed) {
 
 TEST(BackendChoice, AutoSaysWhatItChoseAndWhy) {
   Log log;
-  ct_context_desc desc;
-  std::memset(&desc, 0, sizeof desc);
-  desc.struct_size = sizeof desc;
-  desc.backend = CT_BACKEND_AUTO;
-  desc.log_callback = &Log::capture;
-  desc.log_user_data = &log;
   ct_context context = nullptr;
-  ASSERT_EQ(ct_context_create(&desc, &context), CT_OK) << ct_last_error_message();
+  ASSERT_EQ(createContext(CT_BACKEND_AUTO, &context, &log), CT_OK) << ct_last_error_message();
   ct_backend_kind kind = CT_BACKEND_AUTO;
   ASSERT_EQ(ct_context_backend(context, &kind), CT_OK);
   ASSERT_TRUE(kind == CT_BACKEND_EMBREE || kind == CT_BACKEND_VULKAN_RT);
@@ -233,12 +187,8 @@ TEST(BackendChoice, AutoSaysWhatItChoseAndWhy) {
 }
 
 TEST(BackendChoice, AnUnusableVulkanIsBackendUnavailableWithAMessage) {
-  ct_context_desc desc;
-  std::memset(&desc, 0, sizeof desc);
-  desc.struct_size = sizeof desc;
-  desc.backend = CT_BACKEND_VULKAN_RT;
   ct_context context = nullptr;
-  const ct_status status = ct_context_create(&desc, &context);
+  const ct_status status = createContext(CT_BACKEND_VULKAN_RT, &context);
   if (status == CT_OK) {
     ct_context_destroy(context);
     GTEST_SKIP() << "a Vulkan ray-tracing device is usable here; the unusable case needs a machine "

@@ -38,7 +38,7 @@ bench_value() {
 }
 
 status=0
-limit 600 "$here/bin/cinetrack_unit_tests" --gtest_filter='Vulkan*' >"$logs/unit.log" 2>&1 || status=1
+limit 600 "$here/bin/cinetrack_unit_tests" --gtest_filter='*Vulkan*' >"$logs/unit.log" 2>&1 || status=1
 limit 900 "$here/bin/cinetrack_parity_tests" >"$logs/parity.log" 2>&1 || status=1
 limit 600 "$here/bin/vulkan_classification_benchmark" --benchmark_format=csv \
   >"$logs/classification.csv" 2>"$logs/classification.err"
@@ -48,7 +48,7 @@ limit 900 "$here/bin/plan_benchmark" --benchmark_filter='FullPlanVsFloor' --benc
 device=$(grep -m1 'Vulkan device:' "$logs/parity.log" | sed 's/.*Vulkan device: //')
 printf '\ncinetrack on %s (%s cores)\n' "${device:-no Vulkan ray-tracing device found}" "$(nproc)"
 printf '%-40s %s\n' "check" "result"
-printf '%-40s %s\n' "unit tests, Vulkan*" "$(gtest_summary "$logs/unit.log")"
+printf '%-40s %s\n' "unit tests, *Vulkan*" "$(gtest_summary "$logs/unit.log")"
 printf '%-40s %s\n' "parity tests (all)" "$(gtest_summary "$logs/parity.log")"
 printf '%-40s %s\n' "classify 1M rays, Vulkan (Mrays/s)" \
   "$(bench_value "$logs/classification.csv" classify/vulkan/1048576/real_time Mrays/s)"
@@ -56,6 +56,10 @@ printf '%-40s %s\n' "classify 1M rays, Embree (Mrays/s)" \
   "$(bench_value "$logs/classification.csv" classify/embree/1048576/real_time Mrays/s)"
 printf '%-40s %s\n' "commit moving 50 instances, Vulkan (ms)" \
   "$(bench_value "$logs/classification.csv" commitMovingEverything/vulkan/real_time real_time)"
+printf '%-40s %s\n' "GPU evaluator, 2400x100x20 (ms)" \
+  "$(bench_value "$logs/classification.csv" EvaluatorPlanTime/tracks:2400/steps:100/samples:20/iterations:3/real_time gpu_ms)"
+printf '%-40s %s\n' "CPU evaluator, same request (ms)" \
+  "$(bench_value "$logs/classification.csv" EvaluatorPlanTime/tracks:2400/steps:100/samples:20/iterations:3/real_time cpu_ms)"
 printf '%-40s %s\n' "full plan on Embree (ms)" \
   "$(bench_value "$logs/plan.csv" FullPlanVsFloor real_time)"
 grep -h '^\[  FAILED  \] [A-Z]' "$logs/unit.log" "$logs/parity.log" | sed 's/^/  /'

@@ -7,12 +7,13 @@
 
 #include <array>
 #include <cstdio>
-#include <map>
+#include <memory>
 #include <vector>
 
 #include "backends/embree_cpu/EmbreeRayBackend.h"
 #include "sdk/scene/Scene.h"
 #include "tests/support/BruteForceRayBackend.h"
+#include "tests/support/LockstepScenes.h"
 #include "tests/support/RandomScenes.h"
 
 namespace cinetrack::test {
@@ -21,18 +22,6 @@ namespace {
 constexpr float kEpsilon = 1e-4f;
 constexpr size_t kRaysPerPhase = 100000;
 const Vec3 kLo = Vec3::Constant(-6.0), kHi = Vec3::Constant(6.0);
-
-const char* nameOf(RayClass c) {
-  switch (c) {
-    case RayClass::Visible:
-      return "visible";
-    case RayClass::Occluded:
-      return "occluded";
-    case RayClass::Collided:
-      return "collided";
-  }
-  return "?";
-}
 
 struct ParityReport {
   size_t rays = 0;
@@ -46,89 +35,25 @@ struct ParityReport {
 };
 
 // The same edits, applied to a Scene over Embree and a Scene over the reference.
-class TwinScenes {
+class TwinScenes : public LockstepScenes {
  public:
-  TwinScenes() {
-    auto created = EmbreeRayBackend::create(0);
-    EXPECT_TRUE(created.isOk()) << created.status().message();
-    embreeBackend_ = created.value().get();
-    embree_ = std::make_unique<Scene>(std::move(created).value());
-    reference_ = std::make_unique<Scene>(std::make_unique<BruteForceRayBackend>());
-  }
+  TwinScenes() : LockstepScenes(backends()) {}
 
-  MeshId addMesh(const Shape& shape) {
-    const MeshData& m = *shape.mesh;
-    auto a =
-        embree_->addMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
-    auto b = reference_->addMesh(m.positions.data(), m.vertexCount(), m.indices.data(),
-                                 m.triangleCount());
-    EXPECT_TRUE(a.isOk() && b.isOk());
-    EXPECT_EQ(a.value(), b.value());
-    shapeOfMesh_[a.value()] = &shape;
-    return a.value();
-  }
-  InstanceId addInstance(MeshId mesh, const Mat4& transform, uint32_t flags) {
-    auto a = embree_->addInstance(mesh, transform, flags);
-    auto b = reference_->addInstance(mesh, transform, flags);
-    EXPECT_TRUE(a.isOk() && b.isOk());
-    EXPECT_EQ(a.value(), b.value());
-    instances_[a.value()] = {mesh, transform, flags};
-    return a.value();
-  }
-  void setTransform(InstanceId id, const Mat4& transform) {
-    EXPECT_TRUE(embree_->setTransform(id, transform).isOk());
-    EXPECT_TRUE(reference_->setTransform(id, transform).isOk());
-    instances_[id].transform = transform;
-  }
-  void removeInstance(InstanceId id) {
-    EXPECT_TRUE(embree_->removeInstance(id).isOk());
-    EXPECT_TRUE(reference_->removeInstance(id).isOk());
-    instances_.erase(id);
-  }
-  void removeMesh(MeshId id) {
-    EXPECT_TRUE(embree_->removeMesh(id).isOk());
-    EXPECT_TRUE(reference_->removeMesh(id).isOk());
-  }
-  void commit() {
-    const Status a = embree_->commit(), b = reference_->commit();
-    ASSERT_TRUE(a.isOk()) << a.message();
-    ASSERT_TRUE(b.isOk()) << b.message();
-  }
-
-  RaySnapshotPtr embreeRays() const { return embree_->snapshot()->rays; }
+  RaySnapshotPtr embreeRays() const { return rays(0); }
   std::shared_ptr<const BruteForceRaySnapshot> referenceRays() const {
-    return std::dynamic_pointer_cast<const BruteForceRaySnapshot>(reference_->snapshot()->rays);
+    return raysAs<BruteForceRaySnapshot>(1);
   }
-  EmbreeRayBackend& embreeBackend() { return *embreeBackend_; }
-
-  // Occluding instances, for drawing ray origins inside them.
-  std::vector<PlacedShape> occluders() const {
-    std::vector<PlacedShape> out;
-    for (const auto& [id, record] : instances_)
-      if (!(record.flags & kInstanceNotOccluder))
-        out.push_back({shapeOfMesh_.at(record.mesh), record.transform});
-    return out;
-  }
-  std::vector<InstanceId> instanceIds(uint32_t mustHave, uint32_t mustLack) const {
-    std::vector<InstanceId> out;
-    for (const auto& [id, record] : instances_)
-      if ((record.flags & mustHave) == mustHave && (record.flags & mustLack) == 0)
-        out.push_back(id);
-    return out;
-  }
-  std::vector<InstanceId> instancesOf(MeshId mesh) const {
-    std::vector<InstanceId> out;
-    for (const auto& [id, record] : instances_)
-      if (record.mesh == mesh) out.push_back(id);
-    return out;
-  }
+  EmbreeRayBackend& embreeBackend() { return backendAs<EmbreeRayBackend>(0); }
 
  private:
-  EmbreeRayBackend* embreeBackend_ = nullptr;
-  std::unique_ptr<Scene> embree_;
-  std::unique_ptr<Scene> reference_;
-  std::map<MeshId, const Shape*> shapeOfMesh_;
-  std::map<InstanceId, InstanceRecord> instances_;
+  static std::vector<std::unique_ptr<RayBackend>> backends() {
+    std::vector<std::unique_ptr<RayBackend>> out;
+    auto created = EmbreeRayBackend::create(0);
+    EXPECT_TRUE(created.isOk()) << created.status().message();
+    out.push_back(std::move(created).value());
+    out.push_back(std::make_unique<BruteForceRayBackend>());
+    return out;
+  }
 };
 
 ParityReport compare(const RaySnapshot& embree, const BruteForceRaySnapshot& reference,
@@ -154,8 +79,8 @@ ParityReport compare(const RaySnapshot& embree, const BruteForceRaySnapshot& ref
         const RayQuery& r = rays[i];
         ADD_FAILURE() << phase << ": ray " << i << " from (" << r.origin[0] << ", " << r.origin[1]
                       << ", " << r.origin[2] << ") to (" << r.target[0] << ", " << r.target[1]
-                      << ", " << r.target[2] << "): embree " << nameOf(got[i]) << ", reference "
-                      << nameOf(expected[i]);
+                      << ", " << r.target[2] << "): embree " << rayClassName(got[i])
+                      << ", reference " << rayClassName(expected[i]);
       }
     }
   }
@@ -189,16 +114,6 @@ struct ShapeLibrary {
   };
 };
 
-Mat4 randomPlacement(Pcg32& rng) {
-  return randomAffine(rng, uniformInBox(rng, 0.8 * kLo, 0.8 * kHi), 0.5, 1.8, 0.35);
-}
-
-uint32_t randomFlags(Pcg32& rng) {
-  uint32_t flags = rng.nextDouble() < 0.5 ? uint32_t(kInstanceDynamic) : 0u;
-  if (rng.nextDouble() < 0.1) flags |= kInstanceNotOccluder;
-  return flags;
-}
-
 TEST(EmbreeParity, RandomClosedMeshesThroughEditsAndCommits) {
   Pcg32 rng(20240521);
   ShapeLibrary library;
@@ -206,7 +121,8 @@ TEST(EmbreeParity, RandomClosedMeshesThroughEditsAndCommits) {
   std::vector<MeshId> meshes;
   for (const Shape& s : library.shapes) meshes.push_back(twins.addMesh(s));
   for (int i = 0; i < 48; ++i)
-    twins.addInstance(meshes[rng.next() % meshes.size()], randomPlacement(rng), randomFlags(rng));
+    twins.addInstance(meshes[rng.next() % meshes.size()], randomPlacement(rng, kLo, kHi),
+                      randomInstanceFlags(rng));
   twins.commit();
   ASSERT_FALSE(HasFatalFailure());
 
@@ -236,15 +152,16 @@ TEST(EmbreeParity, RandomClosedMeshesThroughEditsAndCommits) {
   const auto dynamicIds = twins.instanceIds(kInstanceDynamic, 0);
   const auto staticIds = twins.instanceIds(0, kInstanceDynamic);
   for (size_t k = 0; k < dynamicIds.size(); k += 2)
-    twins.setTransform(dynamicIds[k], randomPlacement(rng));
+    twins.setTransform(dynamicIds[k], randomPlacement(rng, kLo, kHi));
   for (size_t k = 0; k < staticIds.size(); k += 3)
-    twins.setTransform(staticIds[k], randomPlacement(rng));
+    twins.setTransform(staticIds[k], randomPlacement(rng, kLo, kHi));
   twins.removeInstance(dynamicIds[1]);
   twins.removeInstance(dynamicIds[3]);
   twins.removeInstance(staticIds[1]);
   twins.removeInstance(staticIds[4]);
   for (int i = 0; i < 4; ++i)
-    twins.addInstance(meshes[rng.next() % meshes.size()], randomPlacement(rng), randomFlags(rng));
+    twins.addInstance(meshes[rng.next() % meshes.size()], randomPlacement(rng, kLo, kHi),
+                      randomInstanceFlags(rng));
   twins.commit();
   const auto movedRays = randomRays(rng, kRaysPerPhase, kLo, kHi, twins.occluders(), 0.35);
   expectParity(compare(*twins.embreeRays(), *twins.referenceRays(), movedRays, "after moves"),
@@ -263,7 +180,7 @@ TEST(EmbreeParity, RandomClosedMeshesThroughEditsAndCommits) {
   twins.commit();
   const uint64_t staticBuilds = twins.embreeBackend().staticSceneBuildCount();
   for (InstanceId id : twins.instanceIds(kInstanceDynamic, 0))
-    twins.setTransform(id, randomPlacement(rng));
+    twins.setTransform(id, randomPlacement(rng, kLo, kHi));
   twins.commit();
   EXPECT_EQ(twins.embreeBackend().staticSceneBuildCount(), staticBuilds);
   const auto lastRays = randomRays(rng, kRaysPerPhase, kLo, kHi, twins.occluders(), 0.35);
@@ -280,27 +197,12 @@ TEST(EmbreeParity, RaysAimedAtEdgesAndVerticesAreCoveredByTheDegeneracyRule) {
   const MeshId mesh = twins.addMesh(box);
   std::vector<Mat4> placements;
   for (int i = 0; i < 12; ++i) {
-    placements.push_back(randomPlacement(rng));
+    placements.push_back(randomPlacement(rng, kLo, kHi));
     twins.addInstance(mesh, placements.back(), i % 2 ? uint32_t(kInstanceDynamic) : 0u);
   }
   twins.commit();
   // Targets on box vertices and edge midpoints, from random origins.
-  std::vector<RayQuery> rays;
-  for (int i = 0; i < 20000; ++i) {
-    const Mat4& m = placements[rng.next() % placements.size()];
-    const MeshData& data = *box.mesh;
-    const uint32_t t = rng.next() % data.triangleCount();
-    const uint32_t a = data.indices[3 * t + rng.next() % 3],
-                   b = data.indices[3 * t + rng.next() % 3];
-    const Vec3 pa(data.positions[3 * a], data.positions[3 * a + 1], data.positions[3 * a + 2]);
-    const Vec3 pb(data.positions[3 * b], data.positions[3 * b + 1], data.positions[3 * b + 2]);
-    const Vec3 onEdge = transformPoint(m, 0.5 * (pa + pb));
-    const Vec3 origin = uniformInBox(rng, kLo, kHi);
-    // Aim past the edge so the segment crosses it rather than ends on it.
-    const Vec3 target = origin + 1.5 * (onEdge - origin);
-    rays.push_back({{float(origin.x()), float(origin.y()), float(origin.z())},
-                    {float(target.x()), float(target.y()), float(target.z())}});
-  }
+  const std::vector<RayQuery> rays = raysAcrossEdges(rng, *box.mesh, placements, 20000, kLo, kHi);
   const ParityReport report =
       compare(*twins.embreeRays(), *twins.referenceRays(), rays, "aimed at edges");
   EXPECT_EQ(report.disagreeClean, 0u);

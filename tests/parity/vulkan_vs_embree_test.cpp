@@ -11,13 +11,14 @@
 
 #include <array>
 #include <cstdio>
-#include <map>
+#include <memory>
 #include <vector>
 
 #include "backends/embree_cpu/EmbreeRayBackend.h"
 #include "backends/vulkan_rt/VulkanRayBackend.h"
 #include "sdk/scene/Scene.h"
 #include "tests/support/BruteForceRayBackend.h"
+#include "tests/support/LockstepScenes.h"
 #include "tests/support/RandomScenes.h"
 #include "tests/support/VulkanTestContext.h"
 
@@ -28,107 +29,35 @@ constexpr float kEpsilon = 1e-4f;
 constexpr size_t kRaysPerPhase = 40000;
 const Vec3 kLo = Vec3::Constant(-6.0), kHi = Vec3::Constant(6.0);
 
-const char* nameOf(RayClass c) {
-  switch (c) {
-    case RayClass::Visible:
-      return "visible";
-    case RayClass::Occluded:
-      return "occluded";
-    case RayClass::Collided:
-      return "collided";
-  }
-  return "?";
-}
-
 // The same edits applied to a Scene over Vulkan, one over Embree and one over the
 // brute-force reference (asked only about the rays the other two disagree on).
-class TripleScenes {
+class TripleScenes : public LockstepScenes {
  public:
-  explicit TripleScenes(std::shared_ptr<VulkanContext> context) {
+  // ready() is false when a backend could not be created (a failure of the test).
+  explicit TripleScenes(std::shared_ptr<VulkanContext> context)
+      : LockstepScenes(backends(std::move(context))) {}
+  bool ready() const { return size() == 3; }
+
+  RaySnapshotPtr vulkanRays() const { return rays(0); }
+  RaySnapshotPtr embreeRays() const { return rays(1); }
+  std::shared_ptr<const BruteForceRaySnapshot> referenceRays() const {
+    return raysAs<BruteForceRaySnapshot>(2);
+  }
+  VulkanRayBackend& vulkanBackend() { return backendAs<VulkanRayBackend>(0); }
+
+ private:
+  static std::vector<std::unique_ptr<RayBackend>> backends(std::shared_ptr<VulkanContext> context) {
     auto vulkan = VulkanRayBackend::create(std::move(context));
     EXPECT_TRUE(vulkan.isOk()) << vulkan.status().message();
     auto embree = EmbreeRayBackend::create(0);
     EXPECT_TRUE(embree.isOk()) << embree.status().message();
-    if (!vulkan || !embree) return;
-    vulkanBackend_ = vulkan.value().get();
-    scenes_[0] = std::make_unique<Scene>(std::move(vulkan).value());
-    scenes_[1] = std::make_unique<Scene>(std::move(embree).value());
-    scenes_[2] = std::make_unique<Scene>(std::make_unique<BruteForceRayBackend>());
-  }
-  bool ready() const { return vulkanBackend_ != nullptr; }
-
-  MeshId addMesh(const Shape& shape) {
-    const MeshData& m = *shape.mesh;
-    MeshId id = kInvalidId;
-    for (auto& s : scenes_) {
-      auto r = s->addMesh(m.positions.data(), m.vertexCount(), m.indices.data(), m.triangleCount());
-      EXPECT_TRUE(r.isOk()) << r.status().message();
-      if (r) id = r.value();
-    }
-    shapeOfMesh_[id] = &shape;
-    return id;
-  }
-  InstanceId addInstance(MeshId mesh, const Mat4& transform, uint32_t flags) {
-    InstanceId id = kInvalidId;
-    for (auto& s : scenes_) {
-      auto r = s->addInstance(mesh, transform, flags);
-      EXPECT_TRUE(r.isOk()) << r.status().message();
-      if (r) id = r.value();
-    }
-    instances_[id] = {mesh, transform, flags};
-    return id;
-  }
-  void setTransform(InstanceId id, const Mat4& transform) {
-    for (auto& s : scenes_) EXPECT_TRUE(s->setTransform(id, transform).isOk());
-    instances_[id].transform = transform;
-  }
-  void removeInstance(InstanceId id) {
-    for (auto& s : scenes_) EXPECT_TRUE(s->removeInstance(id).isOk());
-    instances_.erase(id);
-  }
-  void removeMesh(MeshId id) {
-    for (auto& s : scenes_) EXPECT_TRUE(s->removeMesh(id).isOk());
-  }
-  void commit() {
-    for (auto& s : scenes_) {
-      const Status status = s->commit();
-      ASSERT_TRUE(status.isOk()) << status.message();
-    }
-  }
-
-  RaySnapshotPtr vulkanRays() const { return scenes_[0]->snapshot()->rays; }
-  RaySnapshotPtr embreeRays() const { return scenes_[1]->snapshot()->rays; }
-  std::shared_ptr<const BruteForceRaySnapshot> referenceRays() const {
-    return std::dynamic_pointer_cast<const BruteForceRaySnapshot>(scenes_[2]->snapshot()->rays);
-  }
-  VulkanRayBackend& vulkanBackend() { return *vulkanBackend_; }
-
-  std::vector<PlacedShape> occluders() const {
-    std::vector<PlacedShape> out;
-    for (const auto& [id, record] : instances_)
-      if (!(record.flags & kInstanceNotOccluder))
-        out.push_back({shapeOfMesh_.at(record.mesh), record.transform});
+    std::vector<std::unique_ptr<RayBackend>> out;
+    if (!vulkan || !embree) return out;
+    out.push_back(std::move(vulkan).value());
+    out.push_back(std::move(embree).value());
+    out.push_back(std::make_unique<BruteForceRayBackend>());
     return out;
   }
-  std::vector<InstanceId> instanceIds(uint32_t mustHave, uint32_t mustLack) const {
-    std::vector<InstanceId> out;
-    for (const auto& [id, record] : instances_)
-      if ((record.flags & mustHave) == mustHave && (record.flags & mustLack) == 0)
-        out.push_back(id);
-    return out;
-  }
-  std::vector<InstanceId> instancesOf(MeshId mesh) const {
-    std::vector<InstanceId> out;
-    for (const auto& [id, record] : instances_)
-      if (record.mesh == mesh) out.push_back(id);
-    return out;
-  }
-
- private:
-  VulkanRayBackend* vulkanBackend_ = nullptr;
-  std::array<std::unique_ptr<Scene>, 3> scenes_;
-  std::map<MeshId, const Shape*> shapeOfMesh_;
-  std::map<InstanceId, InstanceRecord> instances_;
 };
 
 struct ParityReport {
@@ -183,8 +112,9 @@ ParityReport compare(const TripleScenes& scenes, const std::vector<RayQuery>& ra
       if (shown++ < 10)
         ADD_FAILURE() << phase << ": ray " << i << " from (" << r.origin[0] << ", " << r.origin[1]
                       << ", " << r.origin[2] << ") to (" << r.target[0] << ", " << r.target[1]
-                      << ", " << r.target[2] << "): vulkan " << nameOf(vulkan[i]) << ", embree "
-                      << nameOf(embree[i]) << ", reference " << nameOf(reference[k]);
+                      << ", " << r.target[2] << "): vulkan " << rayClassName(vulkan[i])
+                      << ", embree " << rayClassName(embree[i]) << ", reference "
+                      << rayClassName(reference[k]);
     }
   }
   std::printf(
@@ -219,16 +149,6 @@ struct ShapeLibrary {
   };
 };
 
-Mat4 randomPlacement(Pcg32& rng) {
-  return randomAffine(rng, uniformInBox(rng, 0.8 * kLo, 0.8 * kHi), 0.5, 1.8, 0.35);
-}
-
-uint32_t randomFlags(Pcg32& rng) {
-  uint32_t flags = rng.nextDouble() < 0.5 ? uint32_t(kInstanceDynamic) : 0u;
-  if (rng.nextDouble() < 0.1) flags |= kInstanceNotOccluder;
-  return flags;
-}
-
 TEST(VulkanParity, RandomClosedMeshesThroughEditsAndCommits) {
   CINETRACK_SKIP_WITHOUT_VULKAN(context);
   std::printf("[parity] Vulkan device: %s\n", context->describe().c_str());
@@ -239,7 +159,8 @@ TEST(VulkanParity, RandomClosedMeshesThroughEditsAndCommits) {
   std::vector<MeshId> meshes;
   for (const Shape& s : library.shapes) meshes.push_back(scenes.addMesh(s));
   for (int i = 0; i < 48; ++i)
-    scenes.addInstance(meshes[rng.next() % meshes.size()], randomPlacement(rng), randomFlags(rng));
+    scenes.addInstance(meshes[rng.next() % meshes.size()], randomPlacement(rng, kLo, kHi),
+                       randomInstanceFlags(rng));
   scenes.commit();
   ASSERT_FALSE(HasFatalFailure());
 
@@ -252,7 +173,7 @@ TEST(VulkanParity, RandomClosedMeshesThroughEditsAndCommits) {
   // Moves only, static and dynamic: the top level is refitted.
   const uint64_t refits = scenes.vulkanBackend().topLevelRefitCount();
   for (InstanceId id : scenes.instanceIds(0, 0))
-    if (rng.nextDouble() < 0.5) scenes.setTransform(id, randomPlacement(rng));
+    if (rng.nextDouble() < 0.5) scenes.setTransform(id, randomPlacement(rng, kLo, kHi));
   scenes.commit();
   EXPECT_EQ(scenes.vulkanBackend().topLevelRefitCount(), refits + 1);
   const auto movedRays = randomRays(rng, kRaysPerPhase, kLo, kHi, scenes.occluders(), 0.35);
@@ -267,7 +188,8 @@ TEST(VulkanParity, RandomClosedMeshesThroughEditsAndCommits) {
   scenes.removeInstance(staticIds[1]);
   scenes.removeInstance(staticIds[4]);
   for (int i = 0; i < 4; ++i)
-    scenes.addInstance(meshes[rng.next() % meshes.size()], randomPlacement(rng), randomFlags(rng));
+    scenes.addInstance(meshes[rng.next() % meshes.size()], randomPlacement(rng, kLo, kHi),
+                       randomInstanceFlags(rng));
   scenes.commit();
   EXPECT_EQ(scenes.vulkanBackend().topLevelBuildCount(), builds + 1);
   const auto editedRays = randomRays(rng, kRaysPerPhase, kLo, kHi, scenes.occluders(), 0.35);
@@ -299,26 +221,12 @@ TEST(VulkanParity, RaysAimedAtEdgesAndVerticesDisagreeOnlyWhereDegenerate) {
   const MeshId mesh = scenes.addMesh(box);
   std::vector<Mat4> placements;
   for (int i = 0; i < 12; ++i) {
-    placements.push_back(randomPlacement(rng));
+    placements.push_back(randomPlacement(rng, kLo, kHi));
     scenes.addInstance(mesh, placements.back(), i % 2 ? uint32_t(kInstanceDynamic) : 0u);
   }
   scenes.commit();
   ASSERT_FALSE(HasFatalFailure());
-  std::vector<RayQuery> rays;
-  const MeshData& data = *box.mesh;
-  for (int i = 0; i < 20000; ++i) {
-    const Mat4& m = placements[rng.next() % placements.size()];
-    const uint32_t t = rng.next() % data.triangleCount();
-    const uint32_t a = data.indices[3 * t + rng.next() % 3],
-                   b = data.indices[3 * t + rng.next() % 3];
-    const Vec3 pa(data.positions[3 * a], data.positions[3 * a + 1], data.positions[3 * a + 2]);
-    const Vec3 pb(data.positions[3 * b], data.positions[3 * b + 1], data.positions[3 * b + 2]);
-    const Vec3 onEdge = transformPoint(m, 0.5 * (pa + pb));
-    const Vec3 origin = uniformInBox(rng, kLo, kHi);
-    const Vec3 target = origin + 1.5 * (onEdge - origin);  // crosses the edge, not ends on it
-    rays.push_back({{float(origin.x()), float(origin.y()), float(origin.z())},
-                    {float(target.x()), float(target.y()), float(target.z())}});
-  }
+  const std::vector<RayQuery> rays = raysAcrossEdges(rng, *box.mesh, placements, 20000, kLo, kHi);
   const ParityReport report = compare(scenes, rays, "aimed at edges");
   EXPECT_EQ(report.disagreeClean, 0u);
 }

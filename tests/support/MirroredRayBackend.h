@@ -24,6 +24,10 @@ class MirroredRaySnapshot final : public RaySnapshot {
                 RayClass* classes) const override {
     primary_->classify(rays, count, epsilon, classes);
   }
+  Status classifyChecked(const RayQuery* rays, size_t count, float epsilon,
+                         RayClass* classes) const override {
+    return primary_->classifyChecked(rays, count, epsilon, classes);
+  }
 
   const RaySnapshot& primary() const { return *primary_; }
   const RaySnapshot& secondary() const { return *secondary_; }

@@ -130,4 +130,35 @@ size_t addBoxMaze(Scene& scene, int cells, double cellSize, uint64_t seed) {
   return boxes;
 }
 
+Mat4 randomPlacement(Pcg32& rng, const Vec3& lo, const Vec3& hi) {
+  return randomAffine(rng, uniformInBox(rng, 0.8 * lo, 0.8 * hi), 0.5, 1.8, 0.35);
+}
+
+uint32_t randomInstanceFlags(Pcg32& rng) {
+  uint32_t flags = rng.nextDouble() < 0.5 ? uint32_t(kInstanceDynamic) : 0u;
+  if (rng.nextDouble() < 0.1) flags |= kInstanceNotOccluder;
+  return flags;
+}
+
+std::vector<RayQuery> raysAcrossEdges(Pcg32& rng, const MeshData& mesh,
+                                      const std::vector<Mat4>& placements, size_t count,
+                                      const Vec3& lo, const Vec3& hi) {
+  std::vector<RayQuery> rays;
+  rays.reserve(count);
+  for (size_t i = 0; i < count; ++i) {
+    const Mat4& m = placements[rng.next() % placements.size()];
+    const uint32_t t = rng.next() % mesh.triangleCount();
+    const uint32_t a = mesh.indices[3 * t + rng.next() % 3],
+                   b = mesh.indices[3 * t + rng.next() % 3];
+    const Vec3 pa(mesh.positions[3 * a], mesh.positions[3 * a + 1], mesh.positions[3 * a + 2]);
+    const Vec3 pb(mesh.positions[3 * b], mesh.positions[3 * b + 1], mesh.positions[3 * b + 2]);
+    const Vec3 onEdge = transformPoint(m, 0.5 * (pa + pb));
+    const Vec3 origin = uniformInBox(rng, lo, hi);
+    const Vec3 target = origin + 1.5 * (onEdge - origin);
+    rays.push_back({{float(origin.x()), float(origin.y()), float(origin.z())},
+                    {float(target.x()), float(target.y()), float(target.z())}});
+  }
+  return rays;
+}
+
 }  // namespace cinetrack::test

@@ -48,6 +48,20 @@ struct PlacedShape {
 std::vector<RayQuery> randomRays(Pcg32& rng, size_t count, const Vec3& lo, const Vec3& hi,
                                  const std::vector<PlacedShape>& shapes, double insideShare);
 
+// What the ray parity tests place: an affine transform (scale 0.5..1.8, mirror chance
+// 0.35 per axis) at a position uniform in the inner 80 % of [lo, hi].
+Mat4 randomPlacement(Pcg32& rng, const Vec3& lo, const Vec3& hi);
+// Dynamic with probability 1/2; independently, not occluding with probability 1/10.
+uint32_t randomInstanceFlags(Pcg32& rng);
+
+// count rays from origins uniform in [lo, hi] aimed past the midpoint of a random edge
+// (or at a vertex, when both ends drawn are the same) of a random placement of mesh, so
+// that each crosses an edge rather than ends on it: where watertightness and
+// tie-breaking differ between implementations.
+std::vector<RayQuery> raysAcrossEdges(Pcg32& rng, const MeshData& mesh,
+                                      const std::vector<Mat4>& placements, size_t count,
+                                      const Vec3& lo, const Vec3& hi);
+
 // A maze of wall boxes on a floor, all static: cells x cells cells of cellSize metres,
 // each interior wall present with probability 1/2, a closed outer wall. Returns the
 // number of boxes added (each 12 triangles).

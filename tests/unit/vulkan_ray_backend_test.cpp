@@ -1,7 +1,8 @@
-// The Vulkan ray backend on plain, hand-checkable cases (the same answers as the CPU
-// backends give in embree_plain_cases_test.cpp), its commit and snapshot rules, the
-// splitting of large batches, the staging path, device loss, and the device choice.
-// Every test skips with the reason when no Vulkan ray-tracing device exists.
+// What only the Vulkan ray backend does: top-level refits and rebuilds, the splitting of
+// large batches, the staging path, device loss, and the device choice. The plain cases
+// every backend answers alike (Vulkan included, with and without staging) are in
+// ray_backend_plain_cases_test.cpp. Every test skips with the reason when no Vulkan
+// ray-tracing device exists.
 
 #include <gtest/gtest.h>
 
@@ -14,33 +15,16 @@
 #include "backends/vulkan_rt/VulkanRayBackend.h"
 #include "sdk/scene/Scene.h"
 #include "tests/support/RandomScenes.h"
+#include "tests/support/RayCaseHelpers.h"
 #include "tests/support/Shapes.h"
 #include "tests/support/VulkanTestContext.h"
 
 namespace cinetrack::test {
 namespace {
 
-constexpr float kEpsilon = 1e-4f;
+constexpr float kEpsilon = kPlainCaseEpsilon;
 // Off the faces' diagonals, so no answer depends on which of two triangles is hit.
 const Vec3 kThroughFace(0.3, 0.2, 0.0);
-
-Mat4 translation(const Vec3& t) {
-  Mat4 m = Mat4::Identity();
-  m.topRightCorner<3, 1>() = t;
-  return m;
-}
-
-RayQuery ray(const Vec3& from, const Vec3& to) {
-  return {{float(from.x()), float(from.y()), float(from.z())},
-          {float(to.x()), float(to.y()), float(to.z())}};
-}
-
-RayClass classifyOne(const RaySnapshot& snapshot, const Vec3& from, const Vec3& to) {
-  const RayQuery q = ray(from, to);
-  RayClass c = RayClass::Visible;
-  snapshot.classify(&q, 1, kEpsilon, &c);
-  return c;
-}
 
 // A Scene over a Vulkan backend on the given context, with one 2 m box mesh.
 struct VulkanScene {
@@ -72,38 +56,8 @@ struct VulkanScene {
   MeshId boxMesh = kInvalidId;
 };
 
-// The plain cases, asked of one scene; returns nothing, fails through EXPECT.
-void expectPlainBoxCases(VulkanScene& s) {
-  for (uint32_t flags : {0u, uint32_t(kInstanceDynamic)}) {
-    const InstanceId id = s.add(Mat4::Identity(), flags);
-    s.commit();
-    const RaySnapshot& r = s.rays();
-    EXPECT_EQ(classifyOne(r, kThroughFace + Vec3(0, 0, -5), kThroughFace + Vec3(0, 0, 5)),
-              RayClass::Occluded)
-        << "flags " << flags;
-    EXPECT_EQ(classifyOne(r, kThroughFace + Vec3(0, 0, 5), kThroughFace + Vec3(0, 0, -5)),
-              RayClass::Occluded);
-    EXPECT_EQ(classifyOne(r, kThroughFace, kThroughFace + Vec3(0, 0, 5)), RayClass::Collided);
-    EXPECT_EQ(classifyOne(r, Vec3(0.1, 0.2, 0.3), Vec3(-4, 3, 2)), RayClass::Collided);
-    EXPECT_EQ(classifyOne(r, Vec3(3, 3, -5), Vec3(3, 3, 5)), RayClass::Visible);
-    const Vec3 camera = kThroughFace + Vec3(0, 0, -5);
-    EXPECT_EQ(classifyOne(r, camera, kThroughFace + Vec3(0, 0, -2)), RayClass::Visible);
-    // A target on the surface is seen: the ray stops epsilon short of it.
-    EXPECT_EQ(classifyOne(r, camera, kThroughFace + Vec3(0, 0, -1)), RayClass::Visible);
-    EXPECT_EQ(classifyOne(r, camera, kThroughFace + Vec3(0, 0, -0.99)), RayClass::Occluded);
-    EXPECT_EQ(classifyOne(r, camera, camera), RayClass::Visible);  // zero length
-    ASSERT_TRUE(s.scene->removeInstance(id).isOk());
-  }
-}
-
-TEST(VulkanRayBackend, PlainBoxCases) {
-  CINETRACK_SKIP_WITHOUT_VULKAN(context);
-  VulkanScene s(context);
-  ASSERT_NE(s.scene, nullptr);
-  expectPlainBoxCases(s);
-}
-
-TEST(VulkanRayBackend, PlainBoxCasesThroughTheStagingPath) {
+// The plain cases through staging are PlainCases/VulkanStaging; here the buffer itself.
+TEST(VulkanRayBackend, DeviceLocalBufferRoundTripsThroughStaging) {
   CINETRACK_SKIP_WITHOUT_VULKAN(shared);
   VulkanContextOptions options;
   options.acceptCpuDevice = true;
@@ -111,11 +65,7 @@ TEST(VulkanRayBackend, PlainBoxCasesThroughTheStagingPath) {
   auto context = VulkanContext::create(options);
   ASSERT_TRUE(context.isOk()) << context.status().message();
   ASSERT_TRUE(context.value()->stagingForced());
-  VulkanScene s(context.value());
-  ASSERT_NE(s.scene, nullptr);
-  expectPlainBoxCases(s);
 
-  // A device-local buffer round-trips through staging.
   auto buffer =
       VulkanBuffer::create(context.value(), 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
   ASSERT_TRUE(buffer.isOk()) << buffer.status().message();
@@ -127,39 +77,16 @@ TEST(VulkanRayBackend, PlainBoxCasesThroughTheStagingPath) {
   EXPECT_EQ(in, out);
 }
 
-TEST(VulkanRayBackend, EmptySceneIsAllVisible) {
+// No occluding instance: an empty top level, and the rays never reach the GPU.
+TEST(VulkanRayBackend, OnlyNotOccludingInstancesLeaveTheTopLevelEmpty) {
   CINETRACK_SKIP_WITHOUT_VULKAN(context);
   VulkanScene s(context);
   ASSERT_NE(s.scene, nullptr);
-  Pcg32 rng(7);
-  auto queries = randomRays(rng, 5000, Vec3::Constant(-10), Vec3::Constant(10), {}, 0.0);
-  std::vector<RayClass> classes(queries.size(), RayClass::Collided);
-  s.rays().classify(queries.data(), queries.size(), kEpsilon, classes.data());
-  for (RayClass c : classes) ASSERT_EQ(c, RayClass::Visible);
-  // Only a not-occluding instance: still nothing to hit.
   s.add(Mat4::Identity(), kInstanceNotOccluder);
   s.commit();
   EXPECT_EQ(classifyOne(s.rays(), kThroughFace + Vec3(0, 0, -5), kThroughFace + Vec3(0, 0, 5)),
             RayClass::Visible);
   EXPECT_EQ(dynamic_cast<const VulkanRaySnapshot&>(s.rays()).instanceCount(), 0u);
-}
-
-TEST(VulkanRayBackend, MirroredInstanceKeepsItsOutsideOutside) {
-  CINETRACK_SKIP_WITHOUT_VULKAN(context);
-  VulkanScene s(context);
-  ASSERT_NE(s.scene, nullptr);
-  for (const Vec3& mirror : {Vec3(-1, 1, 1), Vec3(1, 1, -1), Vec3(-1, -1, -1)}) {
-    Mat4 m = translation(Vec3(0, 0, 0));
-    m.topLeftCorner<3, 3>() =
-        Vec3(1.5 * mirror.x(), 0.5 * mirror.y(), 2.0 * mirror.z()).asDiagonal();
-    const InstanceId id = s.add(m, kInstanceDynamic);
-    s.commit();
-    EXPECT_EQ(classifyOne(s.rays(), Vec3(0.3, 0.2, -6), Vec3(0.3, 0.2, 6)), RayClass::Occluded)
-        << mirror.transpose();
-    EXPECT_EQ(classifyOne(s.rays(), Vec3(0.3, 0.2, 0.1), Vec3(0.3, 0.2, 6)), RayClass::Collided)
-        << mirror.transpose();
-    ASSERT_TRUE(s.scene->removeInstance(id).isOk());
-  }
 }
 
 TEST(VulkanRayBackend, MovesAndRemovalsShowAfterCommitAndOldSnapshotsStay) {
