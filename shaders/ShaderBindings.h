@@ -65,10 +65,13 @@ namespace cinetrack::shader {
 #define CT_EVAL_BINDING_TARGETS 5  // float[3 * steps * N]: world ray targets, k = 1..steps
 #define CT_EVAL_BINDING_PLAN 6     // TrackPlanParameters
 // Written by the shaders.
-#define CT_EVAL_BINDING_TEXTURE 7     // uint[tracks * steps]: occluded | collided << 8
+#define CT_EVAL_BINDING_TEXTURE 7     // uint[tracks * steps]: occluded | collided << 8 | crossed
 #define CT_EVAL_BINDING_COSTS 8       // float[CT_EVAL_COSTS_PER_TRACK * tracks]
 #define CT_EVAL_BINDING_HISTOGRAMS 9  // uint[CT_EVAL_HISTOGRAM_WORDS], zeroed per plan
 #define CT_EVAL_BINDING_COUNT 10
+
+// The texel bit set when the step's sweep ray (camera point k - 1 to k) hit a surface.
+#define CT_EVAL_TEXEL_CROSSED (1u << 16)
 
 // Per track in the costs buffer: the unweighted time integrals of occlusion, collision,
 // distance range, view angle and distance change, then 1 when some camera point came
@@ -78,14 +81,16 @@ namespace cinetrack::shader {
 #define CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS 5
 #define CT_EVAL_DISTANCE_RANGE_MARGIN 1e-4
 // The histogram buffer: fail[4 * R], success[4 * R] at fixed offsets for the largest R,
-// then the plan's occluded and collided ray counts.
+// then the plan's occluded and collided target-ray counts and its crossed steps.
 #define CT_EVAL_MAX_HISTOGRAM_BINS 256  // 4 half-axes * kMaxHistogramResolution
 #define CT_EVAL_HISTOGRAM_SUCCESS_OFFSET CT_EVAL_MAX_HISTOGRAM_BINS
 #define CT_EVAL_OCCLUDED_COUNT_OFFSET (2 * CT_EVAL_MAX_HISTOGRAM_BINS)
 #define CT_EVAL_COLLIDED_COUNT_OFFSET (2 * CT_EVAL_MAX_HISTOGRAM_BINS + 1)
-#define CT_EVAL_HISTOGRAM_WORDS (2 * CT_EVAL_MAX_HISTOGRAM_BINS + 2)
+#define CT_EVAL_CROSSED_COUNT_OFFSET (2 * CT_EVAL_MAX_HISTOGRAM_BINS + 2)
+#define CT_EVAL_HISTOGRAM_WORDS (2 * CT_EVAL_MAX_HISTOGRAM_BINS + 3)
 
 #define CT_EVAL_FLAG_REPLACE_START_VELOCITY 1u  // C1: candidates start with the played velocity
+#define CT_EVAL_FLAG_SWEPT_COLLISION 2u  // one sweep ray per track and step, after the target rays
 #define CT_EVAL_COSTS_WORKGROUP_SIZE 64
 
 // One time step k = 0..steps. Scalars only: the same layout in std430 and C++.
@@ -108,9 +113,11 @@ struct TrackPlanParameters {
   CT_SHADER_UINT trackCount, steps, samples, flags;  // flags: CT_EVAL_FLAG_*
 };
 
-// One ray-generation invocation per ray, numbered track-major: ray = (track * steps +
-// k - 1) * N + sample. A launch is a 2D grid (each dimension within the device's limits)
-// over rays firstRay .. firstRay + rayCount - 1: ray = firstRay + y * launchWidth + x.
+// One ray-generation invocation per ray. The target rays come first, numbered
+// track-major: ray = (track * steps + k - 1) * N + sample, below tracks * steps * N. With
+// CT_EVAL_FLAG_SWEPT_COLLISION the sweep rays follow: ray = tracks * steps * N + track *
+// steps + k - 1. A launch is a 2D grid (each dimension within the device's limits) over
+// rays firstRay .. firstRay + rayCount - 1: ray = firstRay + y * launchWidth + x.
 struct TrackEvaluationPushConstants {
   CT_SHADER_UINT firstRay;
   CT_SHADER_UINT rayCount;

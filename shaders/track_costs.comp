@@ -5,8 +5,11 @@
 // CPU evaluator step by step, in float with compensated sums (so 100 steps add no more
 // than a rounding or two). The distance-range cost is a step: a track with a camera point
 // within CT_EVAL_DISTANCE_RANGE_MARGIN of a bound is flagged, and the host recomputes
-// that one term in double. Histograms and ray counts are summed per workgroup in shared
-// memory, then added to the plan's totals with atomics.
+// that one term in double. A crossed step (its sweep ray hit, CT_EVAL_TEXEL_CROSSED)
+// counts as N collided rays in the collision cost, as TrackCostAccumulator::collisionCount
+// does; the histograms and ray counts stay those of the target rays. Histograms and ray
+// counts are summed per workgroup in shared memory, then added to the plan's totals with
+// atomics.
 
 #include "ShaderBindings.h"
 #include "evaluate_tracks.glsl"
@@ -69,12 +72,13 @@ void scoreTrack(uint track) {
   vec2 occlusion = vec2(0.0), collision = vec2(0.0), distanceRange = vec2(0.0),
        viewAngle = vec2(0.0), distanceChange = vec2(0.0);
   bool ambiguous = false;
-  uint trackOccluded = 0u, trackCollided = 0u;
+  uint trackOccluded = 0u, trackCollided = 0u, trackCrossed = 0u;
   for (uint k = 1u; k <= steps; ++k) {
     const uint texelIndex = track * steps + (k - 1u);
     const uint texel = texels[texelIndex];
     const uint occluded = texel & 0xFFu;
     const uint collided = (texel >> 8) & 0xFFu;
+    const bool crossed = (texel & CT_EVAL_TEXEL_CROSSED) != 0u;
     const TrackEvaluationStep step = stepData[k];
     const float weightDt = step.weightDt;
 
@@ -82,7 +86,8 @@ void scoreTrack(uint track) {
                       cameraOffset(track, k, correction);
     const float distance = length(view);
     addCompensated(occlusion, float(occluded) * plan.inverseSamples * weightDt);
-    addCompensated(collision, float(collided) * plan.inverseSamples * weightDt);
+    addCompensated(collision,
+                   float(crossed ? plan.samples : collided) * plan.inverseSamples * weightDt);
     const bool outOfRange = distance < plan.distanceMin || distance > plan.distanceMax;
     if (outOfRange) addCompensated(distanceRange, weightDt);
     ambiguous = ambiguous || nearBound(distance, plan.distanceMin) ||
@@ -100,6 +105,7 @@ void scoreTrack(uint track) {
     countRays(bin.y, fails, plan.samples - fails);
     trackOccluded += occluded;
     trackCollided += collided;
+    if (crossed) ++trackCrossed;
   }
 
   const uint base = track * CT_EVAL_COSTS_PER_TRACK;
@@ -111,6 +117,7 @@ void scoreTrack(uint track) {
   costs[base + CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS] = ambiguous ? 1.0 : 0.0;
   if (trackOccluded != 0u) atomicAdd(localWords[CT_EVAL_OCCLUDED_COUNT_OFFSET], trackOccluded);
   if (trackCollided != 0u) atomicAdd(localWords[CT_EVAL_COLLIDED_COUNT_OFFSET], trackCollided);
+  if (trackCrossed != 0u) atomicAdd(localWords[CT_EVAL_CROSSED_COUNT_OFFSET], trackCrossed);
 }
 
 void main() {

@@ -99,7 +99,7 @@ struct VulkanTrackEvaluator::DeviceState {
   Status prepare(const EvaluationRequest& r);
   Status uploadPlan(const EvaluationRequest& r);
   void writeDescriptors(VkAccelerationStructureKHR tlas);
-  void record(VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples) const;
+  void record(VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples, bool swept) const;
   Result<EvaluationResult> collect(const EvaluationRequest& r);
 };
 
@@ -382,7 +382,8 @@ Status VulkanTrackEvaluator::DeviceState::uploadPlan(const EvaluationRequest& r)
   plan.trackCount = static_cast<uint32_t>(r.tracks->size());
   plan.steps = static_cast<uint32_t>(r.steps);
   plan.samples = static_cast<uint32_t>(samples);
-  plan.flags = r.replacesStartVelocity() ? CT_EVAL_FLAG_REPLACE_START_VELOCITY : 0u;
+  plan.flags = (r.replacesStartVelocity() ? CT_EVAL_FLAG_REPLACE_START_VELOCITY : 0u) |
+               (r.sweptCollision ? CT_EVAL_FLAG_SWEPT_COLLISION : 0u);
 
   // The time weights exactly as the CPU evaluator computes them.
   const TimeWeight weight(r.startTime, r.costs.decaySigma, r.costs.decayFloor);
@@ -463,7 +464,7 @@ void VulkanTrackEvaluator::DeviceState::writeDescriptors(VkAccelerationStructure
 }
 
 void VulkanTrackEvaluator::DeviceState::record(VkCommandBuffer cmd, uint32_t trackCount,
-                                               uint32_t samples) const {
+                                               uint32_t samples, bool swept) const {
   const VulkanFunctions& fn = context->fn();
   const VkPhysicalDeviceLimits& limits = context->limits();
 
@@ -480,12 +481,14 @@ void VulkanTrackEvaluator::DeviceState::record(VkCommandBuffer cmd, uint32_t tra
       VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
       &barrier, 0, nullptr, 0, nullptr);
 
-  // The texture: one invocation per ray, in launches of at most the device's limits
-  // (and 65535 per dimension), each a 2D grid over a run of consecutive rays.
+  // The texture: one invocation per ray (the target rays, then the sweep rays), in
+  // launches of at most the device's limits (and 65535 per dimension), each a 2D grid
+  // over a run of consecutive rays; a launch may hold target and sweep rays alike.
   fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, rayPipeline);
   fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipelineLayout, 0, 1,
                              &descriptorSet, 0, nullptr);
-  const uint64_t totalRays = uint64_t(trackCount) * stepCount * samples;
+  const uint64_t texelCount = uint64_t(trackCount) * stepCount;
+  const uint64_t totalRays = texelCount * samples + (swept ? texelCount : 0);
   const uint64_t maxWidth = std::min<uint64_t>(
       65535u, uint64_t(limits.maxComputeWorkGroupCount[0]) * limits.maxComputeWorkGroupSize[0]);
   const uint64_t maxHeight = std::min<uint64_t>(
@@ -533,7 +536,6 @@ void VulkanTrackEvaluator::DeviceState::record(VkCommandBuffer cmd, uint32_t tra
 
 Result<EvaluationResult> VulkanTrackEvaluator::DeviceState::collect(const EvaluationRequest& r) {
   const size_t trackCount = r.tracks->size();
-  const int samples = r.targetSamples();
   const int R = r.histogramResolution;
 
   costs.resize(trackCount * CT_EVAL_COSTS_PER_TRACK);
@@ -549,7 +551,8 @@ Result<EvaluationResult> VulkanTrackEvaluator::DeviceState::collect(const Evalua
   }
   result.occludedRays = words[CT_EVAL_OCCLUDED_COUNT_OFFSET];
   result.collidedRays = words[CT_EVAL_COLLIDED_COUNT_OFFSET];
-  result.rayCount = static_cast<uint64_t>(trackCount) * r.steps * samples;
+  result.crossedSteps = words[CT_EVAL_CROSSED_COUNT_OFFSET];
+  result.rayCount = static_cast<uint64_t>(trackCount) * r.steps * r.raysPerStep();
 
   if (r.wantVisibilityTexture) {
     texels.resize(trackCount * r.steps);
@@ -560,9 +563,11 @@ Result<EvaluationResult> VulkanTrackEvaluator::DeviceState::collect(const Evalua
     t.steps = r.steps;
     t.occluded.resize(texels.size());
     t.collided.resize(texels.size());
+    t.crossed.resize(texels.size());
     for (size_t i = 0; i < texels.size(); ++i) {
       t.occluded[i] = static_cast<uint8_t>(texels[i] & 0xFFu);
       t.collided[i] = static_cast<uint8_t>((texels[i] >> 8) & 0xFFu);
+      t.crossed[i] = (texels[i] & CT_EVAL_TEXEL_CROSSED) != 0u ? 1 : 0;
     }
   }
 
@@ -644,8 +649,10 @@ Result<EvaluationResult> VulkanTrackEvaluator::evaluate(const RaySnapshot& scene
     d.writeDescriptors(snapshot->tlas());
     const uint32_t trackCount = static_cast<uint32_t>(request.tracks->size());
     const uint32_t samples = static_cast<uint32_t>(request.targetSamples());
+    const bool swept = request.sweptCollision;
     if (Status s = context->submitAndWait(
-            [&](VkCommandBuffer cmd) { d.record(cmd, trackCount, samples); }, "track evaluation");
+            [&](VkCommandBuffer cmd) { d.record(cmd, trackCount, samples, swept); },
+            "track evaluation");
         !s)
       return errorIn(s, "evaluation");
     Result<EvaluationResult> result = d.collect(request);

@@ -2,9 +2,11 @@
 // The track evaluator on the GPU (SPEC section 6, paper section 5.3): one plan's whole
 // evaluation on the device that holds the scene. A ray-tracing pipeline fills the
 // visibility texture (occluded and collided counts per track and step, the paper's
-// figure 5) and a compute shader turns it into every track's costs and the half-axis
-// histograms; the host reads back only those (and the texture on request), adds the
-// per-track transition term and takes the argmin with the shared lowestCostTrack rule.
+// figure 5, and with swept collision a crossed bit from one more ray per step, camera
+// point k - 1 to k) and a compute shader turns it into every track's costs and the
+// half-axis histograms; the host reads back only those (and the texture on request),
+// adds the per-track transition term and takes the argmin with the shared
+// lowestCostTrack rule.
 //
 // What depends only on the track set (canonical positions at every step, start tangents,
 // histogram bins) is uploaded once and reused while the set's content, the step count,

@@ -326,6 +326,7 @@ Status applyConfig(const json& root, PlannerConfig& c) {
        }},
       {"replan_deviation_m", positive(c.replanDeviationM)},
       {"replan_min_interval_s", nonNegative(c.replanMinIntervalS)},
+      {"teleport_distance_m", nonNegative(c.teleportDistanceM)},
       {"weights", [&](const json& v, const std::string& p) { return readWeights(v, p, c.weights); }},
       {"distance_change_lambda", positive(c.distanceChangeLambda)},
       {"decay_sigma_ratio", positive(c.decaySigmaRatio)},
@@ -354,6 +355,8 @@ Status applyConfig(const json& root, PlannerConfig& c) {
        [&](const json& v, const std::string& p) { return readEnum(v, p, kPredictorNames, c.predictor); }},
       {"look_damping_s", nonNegative(c.lookDampingS)},
       {"switch_smoothing_s", nonNegative(c.switchSmoothingS)},
+      {"swept_collision",
+       [&](const json& v, const std::string& p) { return readBool(v, p, c.sweptCollision); }},
       {"async", [&](const json& v, const std::string& p) { return readBool(v, p, c.async); }},
       {"evaluation",
        [&](const json& v, const std::string& p) { return readEnum(v, p, kEvaluationNames, c.evaluation); }},
@@ -368,12 +371,16 @@ Status applyConfig(const json& root, PlannerConfig& c) {
   };
   if (Status s = applyObject(root, "", table); !s) return s;
 
-  // Histogram bins and ray counters are 32-bit on every backend.
-  const uint64_t rays = static_cast<uint64_t>(c.tracks) * static_cast<uint64_t>(c.steps) *
-                        static_cast<uint64_t>(c.targetSamples);
+  // Histogram bins and ray counters are 32-bit on every backend; the ray counter also
+  // counts the sweep rays, one per track and step.
+  const uint64_t raysPerStep = static_cast<uint64_t>(c.targetSamples) + (c.sweptCollision ? 1 : 0);
+  const uint64_t rays =
+      static_cast<uint64_t>(c.tracks) * static_cast<uint64_t>(c.steps) * raysPerStep;
   if (rays > std::numeric_limits<uint32_t>::max())
-    return invalidArgument("config: tracks * steps * target_samples must be at most 4294967295 "
-                           "rays per plan, got " + std::to_string(rays));
+    return invalidArgument(
+        std::string("config: tracks * steps * target_samples rays") +
+        (c.sweptCollision ? ", plus tracks * steps sweep rays (swept_collision)," : "") +
+        " must be at most 4294967295 per plan, got " + std::to_string(rays));
   return Status::ok();
 }
 
@@ -428,6 +435,7 @@ std::string plannerConfigToJson(const PlannerConfig& c) {
   j["replan_progress"] = c.replanProgress;
   j["replan_deviation_m"] = c.replanDeviationM;
   j["replan_min_interval_s"] = c.replanMinIntervalS;
+  j["teleport_distance_m"] = c.teleportDistanceM;
   ordered weights;
   weights["occlusion"] = c.weights.occlusion;
   weights["collision"] = c.weights.collision;
@@ -462,6 +470,7 @@ std::string plannerConfigToJson(const PlannerConfig& c) {
   j["predictor"] = enumName(kPredictorNames, c.predictor);
   j["look_damping_s"] = c.lookDampingS;
   j["switch_smoothing_s"] = c.switchSmoothingS;
+  j["swept_collision"] = c.sweptCollision;
   j["async"] = c.async;
   j["evaluation"] = enumName(kEvaluationNames, c.evaluation);
   j["pruned_histogram_stride"] = c.prunedHistogramStride;

@@ -59,6 +59,10 @@ struct PlannerConfig {
   double replanProgress = 0.1;
   double replanDeviationM = 0.5;
   double replanMinIntervalS = 0.1;
+  // A target further than this from where it was the frame before (beyond what its
+  // velocity explains), or from the camera, has jumped: the tracker cuts as on a reset
+  // (sdk/tracker/Tracker.h). 0 turns the detector off.
+  double teleportDistanceM = 24.0;
   CostWeights weights;
   double distanceChangeLambda = 4e-3;
   double decaySigmaRatio = 0.25;
@@ -75,6 +79,10 @@ struct PlannerConfig {
   // Seconds over which the camera fades from the curve it played into a new plan's
   // track (sdk/tracker/SwitchBlend.h); 0 switches at once, as the paper does.
   double switchSmoothingS = 0.0;
+  // One more ray per track and step, from the camera point before to the one after: a
+  // step whose segment passes through a surface counts as fully collided, so a track
+  // cannot cut through a wall thinner than the distance between two samples.
+  bool sweptCollision = true;
   bool async = true;
   EvaluationMode evaluation = EvaluationMode::Exhaustive;
   // Pruned: the adaptive-scale histograms count every k-th track, traced in full.

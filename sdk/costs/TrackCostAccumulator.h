@@ -1,7 +1,8 @@
 #pragma once
 // Sums one track's time-weighted costs step by step (SPEC decision 5):
 //   cost = sum over k = 1..steps of C(t_k) * weight(t_k) * dt,
-// where the per-step criteria (occlusion, collision, distance range) are taken at t_k and
+// where the per-step criteria (occlusion, collision, distance range) are taken at t_k
+// (collision also on the segment (t_{k-1}, t_k) with swept collision, see addStep) and
 // the pair criteria (view angle, distance change) on (t_{k-1}, t_k) with the weight of
 // the pair's later end. Header-only and allocation-free: it runs once per track and
 // step inside the evaluator's hot loop.
@@ -15,7 +16,9 @@ namespace cinetrack {
 class TrackCostAccumulator {
  public:
   TrackCostAccumulator(const CostParameters& parameters, int targetSamples)
-      : parameters_(parameters), inverseSamples_(1.0 / targetSamples) {}
+      : parameters_(parameters),
+        targetSamples_(targetSamples),
+        inverseSamples_(1.0 / targetSamples) {}
 
   // viewVector: D(t_i) = sphere centre - camera at the plan's start (k = 0).
   void start(const Vec3& viewVector) {
@@ -24,12 +27,21 @@ class TrackCostAccumulator {
     occlusion_ = collision_ = distanceRange_ = viewAngle_ = distanceChange_ = 0;
   }
 
+  // The collision criterion's count at a step: max(collided / N, crossed ? 1 : 0) as a
+  // number of rays out of N. A step whose segment passes through a surface (its sweep
+  // ray hit, EvaluationRequest::sweptCollision) counts as if every target ray collided:
+  // the camera is inside geometry for part of the step whatever the samples say. Shared
+  // with the pruned evaluation, which must sum exactly the same terms.
+  static int collisionCount(int collided, bool crossed, int targetSamples) {
+    return crossed ? targetSamples : collided;
+  }
+
   // One step k >= 1: D(t_k), the number of occluded and collided rays out of the
-  // target samples, and weight(t_k) * dt.
-  void addStep(const Vec3& viewVector, int occluded, int collided, double weightDt) {
+  // target samples, whether the step's sweep ray hit, and weight(t_k) * dt.
+  void addStep(const Vec3& viewVector, int occluded, int collided, bool crossed, double weightDt) {
     const double distance = viewVector.norm();
     occlusion_ += occluded * inverseSamples_ * weightDt;
-    collision_ += collided * inverseSamples_ * weightDt;
+    collision_ += collisionCount(collided, crossed, targetSamples_) * inverseSamples_ * weightDt;
     distanceRange_ +=
         distanceRangeCost(distance, parameters_.distanceMin, parameters_.distanceMax) * weightDt;
     viewAngle_ += viewAngleCost(previousView_, viewVector) * weightDt;
@@ -38,6 +50,11 @@ class TrackCostAccumulator {
         weightDt;
     previousView_ = viewVector;
     previousDistance_ = distance;
+  }
+
+  // A step without a sweep ray (or whose sweep ray hit nothing).
+  void addStep(const Vec3& viewVector, int occluded, int collided, double weightDt) {
+    addStep(viewVector, occluded, collided, false, weightDt);
   }
 
   // The weighted breakdown; transition is already weighted (see transitionCost).
@@ -50,18 +67,18 @@ class TrackCostAccumulator {
     c.viewAngle = w.viewAngle * viewAngle_;
     c.distanceChange = w.distanceChange * distanceChange_;
     c.transition = transition;
-    c.total = c.occlusion + c.collision + c.distanceRange + c.viewAngle + c.distanceChange +
-              c.transition;
+    c.total =
+        c.occlusion + c.collision + c.distanceRange + c.viewAngle + c.distanceChange + c.transition;
     return c;
   }
 
  private:
   const CostParameters& parameters_;
+  int targetSamples_;
   double inverseSamples_;
   Vec3 previousView_ = Vec3::Zero();
   double previousDistance_ = 0;
-  double occlusion_ = 0, collision_ = 0, distanceRange_ = 0, viewAngle_ = 0,
-         distanceChange_ = 0;
+  double occlusion_ = 0, collision_ = 0, distanceRange_ = 0, viewAngle_ = 0, distanceChange_ = 0;
 };
 
 }  // namespace cinetrack

@@ -58,45 +58,69 @@ struct CpuPreparedTracks {
 // One worker's buffers for one track, grown to the largest plan seen and then reused:
 // the hot loop allocates nothing. Every track of a plan casts to the same targets, so
 // they are written into the ray buffer once per plan and each track only rewrites the
-// origins.
+// origins (and both ends of its sweep rays).
+//
+// Layout, step-major: step k's N target rays, then with swept collision its sweep ray,
+// so that any run of consecutive steps is one contiguous batch (the pruned path traces a
+// few steps at a time, each run in one classify call with its sweeps).
 struct CpuScratch {
-  std::vector<Vec3> positions;  // k = 0..steps
-  std::vector<RayQuery> rays;   // steps * N
+  std::vector<Vec3> positions;     // k = 0..steps
+  std::vector<RayQuery> rays;      // steps * raysPerStep
+  std::vector<RayQuery> gathered;  // pruned plans: the steps traced together, packed
+  std::vector<int> stepList;       // pruned plans: which steps those are
   std::vector<RayClass> classes;
   uint64_t targetsOfPlan = 0;  // the plan whose targets `rays` holds, 0 = none
 
-  void prepareFor(uint64_t plan, const std::vector<float>& targets, int steps, int samples) {
-    const size_t rayCount = static_cast<size_t>(steps) * samples;
+  void prepareFor(uint64_t plan, const std::vector<float>& targets, int steps, int samples,
+                  int raysPerStep) {
+    const size_t rayCount = static_cast<size_t>(steps) * raysPerStep;
     if (positions.size() < static_cast<size_t>(steps) + 1) positions.resize(steps + 1);
     if (rays.size() < rayCount) rays.resize(rayCount);
+    if (gathered.size() < rayCount) gathered.resize(rayCount);
+    if (stepList.size() < static_cast<size_t>(steps)) stepList.resize(steps);
     if (classes.size() < rayCount) classes.resize(rayCount);
     if (targetsOfPlan == plan) return;
-    for (size_t i = 0; i < rayCount; ++i) {
-      rays[i].target[0] = targets[3 * i];
-      rays[i].target[1] = targets[3 * i + 1];
-      rays[i].target[2] = targets[3 * i + 2];
-    }
+    const float* target = targets.data();
+    for (int k = 0; k < steps; ++k)
+      for (int s = 0; s < samples; ++s, target += 3)
+        std::memcpy(rays[static_cast<size_t>(k) * raysPerStep + s].target, target,
+                    3 * sizeof(float));
     targetsOfPlan = plan;
   }
 };
 
+// One step of one track in a pruned plan, once traced.
+struct KnownStep {
+  uint8_t occluded = 0;
+  uint8_t collided = 0;
+  uint8_t crossed = 0;
+  uint8_t known = 0;
+};
+
+// What a pruned plan keeps per track, track-major: camera points (k = 0..steps), the
+// steps traced so far (k = 1..steps) and the non-ray costs.
+struct PrunedBuffers {
+  std::vector<Vec3> positions;
+  std::vector<KnownStep> steps;
+  std::vector<CostBreakdown> nonRay;
+};
+
 struct CpuWorkspace {
   tbb::enumerable_thread_specific<CpuScratch> scratch;
-  // Pruned plans: every track's camera points, track-major, k = 0..steps; one buffer
-  // per concurrent plan, kept for the next.
-  std::mutex positionsMutex;
-  std::vector<std::vector<Vec3>> sparePositions;
+  // One set of pruned-plan buffers per concurrent plan, kept for the next.
+  std::mutex pruneMutex;
+  std::vector<PrunedBuffers> spareBuffers;
 
-  std::vector<Vec3> takePositions() {
-    std::lock_guard<std::mutex> lock(positionsMutex);
-    if (sparePositions.empty()) return {};
-    std::vector<Vec3> out = std::move(sparePositions.back());
-    sparePositions.pop_back();
+  PrunedBuffers takeBuffers() {
+    std::lock_guard<std::mutex> lock(pruneMutex);
+    if (spareBuffers.empty()) return {};
+    PrunedBuffers out = std::move(spareBuffers.back());
+    spareBuffers.pop_back();
     return out;
   }
-  void givePositions(std::vector<Vec3>&& buffer) {
-    std::lock_guard<std::mutex> lock(positionsMutex);
-    sparePositions.push_back(std::move(buffer));
+  void giveBuffers(PrunedBuffers&& buffers) {
+    std::lock_guard<std::mutex> lock(pruneMutex);
+    spareBuffers.push_back(std::move(buffers));
   }
 };
 
@@ -106,6 +130,8 @@ namespace {
 
 using detail::CpuPreparedTracks;
 using detail::CpuScratch;
+using detail::KnownStep;
+using detail::PrunedBuffers;
 using detail::StepBins;
 
 // One worker's share of the plan-wide integer sums.
@@ -114,7 +140,8 @@ struct Tally {
   std::vector<uint64_t> success;
   uint64_t occluded = 0;
   uint64_t collided = 0;
-  uint64_t rays = 0;  // cast (pruned plans; the exhaustive count is known in advance)
+  uint64_t crossed = 0;  // steps whose sweep ray hit
+  uint64_t rays = 0;     // cast (pruned plans; the exhaustive count is known in advance)
 };
 
 // What every track's scoring reads, shared by all workers, and where it writes.
@@ -125,6 +152,8 @@ struct PlanContext {
   const RaySnapshot& scene;
   int steps = 0;
   int samples = 0;
+  bool swept = false;   // one sweep ray per step, after its target rays
+  int raysPerStep = 0;  // samples, plus 1 when swept
   double horizon = 0;
   bool replaceStartVelocity = false;
   bool scoreTransition = false;
@@ -154,6 +183,60 @@ void countClasses(const RayClass* classes, int n, int& occluded, int& collided) 
   }
 }
 
+void roundToFloat(const Vec3& p, float* out) {
+  out[0] = static_cast<float>(p.x());
+  out[1] = static_cast<float>(p.y());
+  out[2] = static_cast<float>(p.z());
+}
+
+// The rays of steps first..last that change from track to track: the target rays'
+// origins (their targets are in place, CpuScratch::prepareFor) and the sweep rays, from
+// the camera point before the step to the step's own, rounded to float exactly as the
+// target rays' origins are.
+void writeTrackRays(const PlanContext& plan, const Vec3* positions, int first, int last,
+                    RayQuery* rays) {
+  RayQuery* ray = rays;
+  for (int k = first; k <= last; ++k) {
+    float camera[3];
+    roundToFloat(positions[k], camera);
+    for (int s = 0; s < plan.samples; ++s, ++ray) std::memcpy(ray->origin, camera, sizeof camera);
+    if (!plan.swept) continue;
+    roundToFloat(positions[k - 1], ray->origin);
+    std::memcpy(ray->target, camera, sizeof camera);
+    ++ray;
+  }
+}
+
+// One step's classes: its target rays, then its sweep ray if there is one.
+struct StepClasses {
+  int occluded = 0;
+  int collided = 0;
+  bool crossed = false;
+};
+
+StepClasses countStep(const PlanContext& plan, const RayClass* classes) {
+  StepClasses c;
+  countClasses(classes, plan.samples, c.occluded, c.collided);
+  c.crossed = plan.swept && classes[plan.samples] != RayClass::Visible;
+  return c;
+}
+
+// Target rays only (SPEC decision 7, the paper's rule): a crossing is not a ray to the
+// target, and says nothing about how far out along a half-axis the target stays visible.
+void addToHistograms(const PlanContext& plan, const StepBins& bins, const StepClasses& c,
+                     Tally& tally) {
+  const auto fails = static_cast<uint64_t>(c.occluded + c.collided);
+  const uint64_t successes = static_cast<uint64_t>(plan.samples) - fails;
+  if (bins.x >= 0) {
+    tally.fail[bins.x] += fails;
+    tally.success[bins.x] += successes;
+  }
+  if (bins.y >= 0) {
+    tally.fail[bins.y] += fails;
+    tally.success[bins.y] += successes;
+  }
+}
+
 // Camera points k = 0..steps: M(p(u_k)) plus, with C1, the swap of start tangent (see
 // WorldTrack). Returns the sampled start tangent, which the transition cost needs.
 Vec3 placeCameraPoints(const PlanContext& plan, size_t track, Vec3* positions) {
@@ -178,58 +261,40 @@ double transitionOf(const PlanContext& plan, const Vec3& sampledTangent) {
 
 void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tally& tally) {
   const EvaluationRequest& r = plan.request;
-  const CpuPreparedTracks& prepared = plan.prepared;
   const int steps = plan.steps;
-  const int samples = plan.samples;
-  const StepBins* bins = &prepared.bins[track * steps];
+  const StepBins* bins = &plan.prepared.bins[track * steps];
   Vec3* positions = scratch.positions.data();
   const Vec3 sampledTangent = placeCameraPoints(plan, track, positions);
 
-  RayQuery* ray = scratch.rays.data();  // targets already in place (prepareFor)
-  for (int k = 1; k <= steps; ++k) {
-    const float ox = static_cast<float>(positions[k].x());
-    const float oy = static_cast<float>(positions[k].y());
-    const float oz = static_cast<float>(positions[k].z());
-    for (int s = 0; s < samples; ++s, ++ray) {
-      ray->origin[0] = ox;
-      ray->origin[1] = oy;
-      ray->origin[2] = oz;
-    }
-  }
-  plan.scene.classifyOnCallingThread(scratch.rays.data(), static_cast<size_t>(steps) * samples,
-                                     r.rayEpsilon, scratch.classes.data());
+  writeTrackRays(plan, positions, 1, steps, scratch.rays.data());
+  plan.scene.classifyOnCallingThread(scratch.rays.data(),
+                                     static_cast<size_t>(steps) * plan.raysPerStep, r.rayEpsilon,
+                                     scratch.classes.data());
   const RayClass* classes = scratch.classes.data();
 
   VisibilityTexture& texture = plan.result.visibilityTexture;
   const bool writeTexture = r.wantVisibilityTexture;
-  TrackCostAccumulator costs(r.costs, samples);
+  TrackCostAccumulator costs(r.costs, plan.samples);
   costs.start(r.sphereCentres[0] - positions[0]);
-  uint64_t trackOccluded = 0, trackCollided = 0;
-  for (int k = 1; k <= steps; ++k, classes += samples) {
-    int occluded = 0, collided = 0;
-    countClasses(classes, samples, occluded, collided);
+  uint64_t trackOccluded = 0, trackCollided = 0, trackCrossed = 0;
+  for (int k = 1; k <= steps; ++k, classes += plan.raysPerStep) {
+    const StepClasses c = countStep(plan, classes);
     if (writeTexture) {
       const size_t texel = texture.index(track, k);
-      texture.occluded[texel] = static_cast<uint8_t>(occluded);
-      texture.collided[texel] = static_cast<uint8_t>(collided);
+      texture.occluded[texel] = static_cast<uint8_t>(c.occluded);
+      texture.collided[texel] = static_cast<uint8_t>(c.collided);
+      texture.crossed[texel] = c.crossed ? 1 : 0;
     }
-    const auto fails = static_cast<uint64_t>(occluded + collided);
-    const uint64_t successes = static_cast<uint64_t>(samples) - fails;
-    const StepBins b = bins[k - 1];
-    if (b.x >= 0) {
-      tally.fail[b.x] += fails;
-      tally.success[b.x] += successes;
-    }
-    if (b.y >= 0) {
-      tally.fail[b.y] += fails;
-      tally.success[b.y] += successes;
-    }
-    trackOccluded += occluded;
-    trackCollided += collided;
-    costs.addStep(r.sphereCentres[k] - positions[k], occluded, collided, plan.weightDt[k]);
+    addToHistograms(plan, bins[k - 1], c, tally);
+    trackOccluded += c.occluded;
+    trackCollided += c.collided;
+    trackCrossed += c.crossed;
+    costs.addStep(r.sphereCentres[k] - positions[k], c.occluded, c.collided, c.crossed,
+                  plan.weightDt[k]);
   }
   tally.occluded += trackOccluded;
   tally.collided += trackCollided;
+  tally.crossed += trackCrossed;
 
   plan.result.costs[track] = costs.finish(transitionOf(plan, sampledTangent));
 }
@@ -238,19 +303,29 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
 //
 // A track's total is the sum of its ray costs (occlusion, collision: non-negative) and
 // its other costs (distance range, view angle, distance change, transition), which need
-// no ray. So the other costs alone bound the total from below, and so does every partial
-// sum of the ray costs taken in step order: rounding is monotonic, so adding a
-// non-negative term never lowers a sum, and the final total is computed by exactly the
-// expression the exhaustive path uses (TrackCostAccumulator's order of operations, split
-// into its ray and non-ray accumulators, which never mix before finish()). A track whose
-// bound exceeds the fifth-cheapest exact total found so far cannot be among the five
-// cheapest, and tracing it stops. Strictly exceeds: a track that ties is traced in full,
-// so ties still go to the lowest index. The argmin and the five cheapest totals are
-// therefore exactly the exhaustive ones, whatever the order in which workers finish;
-// only how many rays were saved depends on it.
+// no ray. A crossed step (its sweep ray hit) raises the step's collision count, a ray
+// cost traced with the step's target rays, so it is non-negative too. So the other
+// costs alone bound the total from below, and so does the sum over any set of traced
+// steps taken in step order: rounded addition is monotonic in each operand, so putting
+// the missing non-negative terms back into the running sum never lowers it, and the
+// final total is computed by exactly the expression the exhaustive path uses
+// (TrackCostAccumulator's order of operations, split into its ray and non-ray
+// accumulators, which never mix before finish()). A track whose bound exceeds the
+// fifth-cheapest exact total found so far cannot be among the five cheapest, and tracing
+// it stops. Strictly exceeds: a track that ties is traced in full, so ties still go to
+// the lowest index. The argmin and the five cheapest totals are therefore exactly the
+// exhaustive ones, whatever the order in which workers finish; only how many rays were
+// saved depends on it.
+//
+// The adaptive-scale histograms count every histogramStride-th step (k % stride == 0)
+// of every track, traced first. Steps along one track are strongly correlated and
+// tracks are not, so this subsample follows the exhaustive histograms far more closely
+// than every stride-th track traced in full, for the same number of rays (at 2400 x 100,
+// stride 4: the next scales within 5 % in 113 of 120 replayed plans against 70 of 120;
+// docs/BENCHMARKS.md). Those steps also start every track's bound.
 
-// Steps traced between two looks at the bound: 8 steps x 20 samples are ten 16-ray
-// packets, enough to keep packets full, few enough to stop soon after the bound is hit.
+// Steps looked at between two looks at the bound: 8 steps x 21 rays, enough to keep
+// packets full, few enough to stop soon after the bound is hit.
 constexpr int kStepsPerChunk = 8;
 
 // The ray half of TrackCostAccumulator, summed the same way.
@@ -267,6 +342,58 @@ CostBreakdown withRaySums(const CostBreakdown& nonRay, const RaySums& sums, cons
   c.total =
       c.occlusion + c.collision + c.distanceRange + c.viewAngle + c.distanceChange + c.transition;
   return c;
+}
+
+// The ray sums over the traced steps, in step order, with TrackCostAccumulator::addStep's
+// expressions; complete says whether every step was traced (the sums are then exact).
+RaySums knownRaySums(const PlanContext& plan, const KnownStep* known, bool& complete) {
+  const double inverseSamples = 1.0 / plan.samples;
+  RaySums sums;
+  complete = true;
+  for (int k = 1; k <= plan.steps; ++k) {
+    const KnownStep& step = known[k - 1];
+    if (!step.known) {
+      complete = false;
+      continue;
+    }
+    const int occluded = step.occluded, collided = step.collided;
+    sums.occlusion += occluded * inverseSamples * plan.weightDt[k];
+    sums.collision +=
+        TrackCostAccumulator::collisionCount(collided, step.crossed != 0, plan.samples) *
+        inverseSamples * plan.weightDt[k];
+  }
+  return sums;
+}
+
+// Traces steps[0..n) of one track (ascending) in one classify call: each step's rays
+// are written in place, where its targets already are, and packed into one batch.
+void traceSteps(const PlanContext& plan, const Vec3* positions, const int* steps, int n,
+                CpuScratch& scratch, Tally& tally, KnownStep* known,
+                const StepBins* binsForHistograms) {
+  const int perStep = plan.raysPerStep;
+  RayQuery* packed = scratch.gathered.data();
+  for (int i = 0; i < n; ++i) {
+    RayQuery* slot = scratch.rays.data() + static_cast<size_t>(steps[i] - 1) * perStep;
+    writeTrackRays(plan, positions, steps[i], steps[i], slot);
+    std::memcpy(packed + static_cast<size_t>(i) * perStep, slot, perStep * sizeof(RayQuery));
+  }
+  const size_t count = static_cast<size_t>(n) * perStep;
+  plan.scene.classifyOnCallingThread(packed, count, plan.request.rayEpsilon,
+                                     scratch.classes.data());
+  tally.rays += count;
+  const RayClass* classes = scratch.classes.data();
+  for (int i = 0; i < n; ++i, classes += perStep) {
+    const StepClasses c = countStep(plan, classes);
+    tally.occluded += c.occluded;
+    tally.collided += c.collided;
+    tally.crossed += c.crossed;
+    KnownStep& step = known[steps[i] - 1];
+    step.occluded = static_cast<uint8_t>(c.occluded);
+    step.collided = static_cast<uint8_t>(c.collided);
+    step.crossed = c.crossed ? 1 : 0;
+    step.known = 1;
+    if (binsForHistograms) addToHistograms(plan, binsForHistograms[steps[i] - 1], c, tally);
+  }
 }
 
 // The five smallest exact totals seen so far, shared by the workers. bound() is the
@@ -299,83 +426,67 @@ class FiveCheapest {
 };
 
 // Phase one of a pruned plan: a track's camera points, kept for its tracing, and its
-// non-ray costs, written as its lower bound.
-void placeAndBoundTrack(const PlanContext& plan, size_t track, Vec3* positions) {
+// non-ray costs; then its histogram steps, traced, which make its first bound.
+void placeAndSampleTrack(const PlanContext& plan, size_t track, PrunedBuffers& buffers, int stride,
+                         CpuScratch& scratch, Tally& tally) {
   const EvaluationRequest& r = plan.request;
+  const int steps = plan.steps;
+  Vec3* positions = &buffers.positions[track * (static_cast<size_t>(steps) + 1)];
+  KnownStep* known = &buffers.steps[track * static_cast<size_t>(steps)];
   const Vec3 sampledTangent = placeCameraPoints(plan, track, positions);
   TrackCostAccumulator costs(r.costs, plan.samples);
   costs.start(r.sphereCentres[0] - positions[0]);
-  for (int k = 1; k <= plan.steps; ++k)
-    costs.addStep(r.sphereCentres[k] - positions[k], 0, 0, plan.weightDt[k]);
-  plan.result.costs[track] = costs.finish(transitionOf(plan, sampledTangent));
+  for (int k = 1; k <= steps; ++k) {
+    costs.addStep(r.sphereCentres[k] - positions[k], 0, 0, false, plan.weightDt[k]);
+    known[k - 1] = KnownStep{};
+  }
+  buffers.nonRay[track] = costs.finish(transitionOf(plan, sampledTangent));
+
+  int* sampled = scratch.stepList.data();
+  int n = 0;
+  for (int k = stride; k <= steps; k += stride) sampled[n++] = k;
+  if (n > 0)
+    traceSteps(plan, positions, sampled, n, scratch, tally, known,
+               &plan.prepared.bins[track * static_cast<size_t>(steps)]);
+  bool complete = false;
+  plan.result.costs[track] =
+      withRaySums(buffers.nonRay[track], knownRaySums(plan, known, complete), r.costs.weights);
 }
 
-// Phase two: traces the track step chunk by step chunk, in step order. Tracks of the
-// histogram subsample (tally set) are traced in full; the others stop once their
-// bound exceeds the fifth-cheapest exact total. Marks the track exact when it finished.
-void tracePrunedTrack(const PlanContext& plan, size_t track, const Vec3* positions,
-                      CpuScratch& scratch, Tally& tally, bool countInHistograms,
-                      FiveCheapest& fiveCheapest, std::vector<uint8_t>& exact) {
-  const EvaluationRequest& r = plan.request;
+// Phase two: traces the steps not yet traced, chunk by chunk in step order, and stops
+// once the track's bound exceeds the fifth-cheapest exact total. Marks the track exact
+// when every step is known.
+void traceRestOfTrack(const PlanContext& plan, size_t track, PrunedBuffers& buffers,
+                      CpuScratch& scratch, Tally& tally, FiveCheapest& fiveCheapest,
+                      std::vector<uint8_t>& exact) {
   const int steps = plan.steps;
-  const int samples = plan.samples;
-  const CostWeights& w = r.costs.weights;
-  const CostBreakdown nonRay = plan.result.costs[track];
-  if (!countInHistograms && nonRay.total > fiveCheapest.bound()) return;
+  const CostWeights& w = plan.request.costs.weights;
+  const Vec3* positions = &buffers.positions[track * (static_cast<size_t>(steps) + 1)];
+  KnownStep* known = &buffers.steps[track * static_cast<size_t>(steps)];
+  const CostBreakdown& nonRay = buffers.nonRay[track];
+  bool traced = false;  // every step already known (histogram stride 1): the cost is exact
+  knownRaySums(plan, known, traced);
+  if (!traced && plan.result.costs[track].total > fiveCheapest.bound()) return;
 
-  const StepBins* bins = &plan.prepared.bins[track * steps];
-  const double inverseSamples = 1.0 / samples;
-  RaySums sums;
-  // The histogram subsample goes to the backend in one call, as the exhaustive path does.
-  const int chunk = countInHistograms ? steps : kStepsPerChunk;
-  for (int first = 1; first <= steps; first += chunk) {
-    const int last = std::min(steps, first + chunk - 1);
-    RayQuery* rays = scratch.rays.data() + static_cast<size_t>(first - 1) * samples;
-    RayClass* classes = scratch.classes.data() + static_cast<size_t>(first - 1) * samples;
-    RayQuery* ray = rays;  // targets already in place (prepareFor)
-    for (int k = first; k <= last; ++k) {
-      const float ox = static_cast<float>(positions[k].x());
-      const float oy = static_cast<float>(positions[k].y());
-      const float oz = static_cast<float>(positions[k].z());
-      for (int s = 0; s < samples; ++s, ++ray) {
-        ray->origin[0] = ox;
-        ray->origin[1] = oy;
-        ray->origin[2] = oz;
-      }
-    }
-    const size_t count = static_cast<size_t>(last - first + 1) * samples;
-    plan.scene.classifyOnCallingThread(rays, count, r.rayEpsilon, classes);
-    tally.rays += count;
-    for (int k = first; k <= last; ++k, classes += samples) {
-      int occluded = 0, collided = 0;
-      countClasses(classes, samples, occluded, collided);
-      tally.occluded += occluded;
-      tally.collided += collided;
-      // The same expressions, in the same order, as TrackCostAccumulator::addStep.
-      sums.occlusion += occluded * inverseSamples * plan.weightDt[k];
-      sums.collision += collided * inverseSamples * plan.weightDt[k];
-      if (!countInHistograms) continue;
-      const auto fails = static_cast<uint64_t>(occluded + collided);
-      const uint64_t successes = static_cast<uint64_t>(samples) - fails;
-      const StepBins b = bins[k - 1];
-      if (b.x >= 0) {
-        tally.fail[b.x] += fails;
-        tally.success[b.x] += successes;
-      }
-      if (b.y >= 0) {
-        tally.fail[b.y] += fails;
-        tally.success[b.y] += successes;
-      }
-    }
-    if (last < steps && !countInHistograms) {
-      const CostBreakdown partial = withRaySums(nonRay, sums, w);
+  int chunk[kStepsPerChunk];
+  for (int first = 1; first <= steps; first += kStepsPerChunk) {
+    const int last = std::min(steps, first + kStepsPerChunk - 1);
+    int n = 0;
+    for (int k = first; k <= last; ++k)
+      if (!known[k - 1].known) chunk[n++] = k;
+    if (n == 0) continue;
+    traceSteps(plan, positions, chunk, n, scratch, tally, known, nullptr);
+    if (last < steps) {
+      bool complete = false;
+      const CostBreakdown partial = withRaySums(nonRay, knownRaySums(plan, known, complete), w);
       if (partial.total > fiveCheapest.bound()) {
         plan.result.costs[track] = partial;
         return;
       }
     }
   }
-  const CostBreakdown total = withRaySums(nonRay, sums, w);
+  bool complete = false;
+  const CostBreakdown total = withRaySums(nonRay, knownRaySums(plan, known, complete), w);
   plan.result.costs[track] = total;
   exact[track] = 1;
   fiveCheapest.offer(total.total);
@@ -457,6 +568,7 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
       result.visibilityTexture.steps = steps;
       result.visibilityTexture.occluded.assign(trackCount * steps, 0);
       result.visibilityTexture.collided.assign(trackCount * steps, 0);
+      result.visibilityTexture.crossed.assign(trackCount * steps, 0);
     }
 
     PlanContext plan{nextPlanSerial_.fetch_add(1) + 1,
@@ -465,6 +577,8 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
                      scene,
                      steps,
                      samples,
+                     request.sweptCollision,
+                     request.raysPerStep(),
                      request.horizon(),
                      request.replacesStartVelocity(),
                      !request.firstPlan && request.continuity == Continuity::Penalty,
@@ -498,29 +612,38 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
     const size_t stride = static_cast<size_t>(std::max(1, request.histogramStride));
     std::vector<uint8_t> exact;
     if (!pruned) {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, trackCount),
-                        [&](const tbb::blocked_range<size_t>& range) {
-                          // Isolated so that a backend that parallelises classify() internally
-                          // cannot have this thread pick up another chunk of tracks mid-track and
-                          // reuse its scratch.
-                          tbb::this_task_arena::isolate([&] {
-                            CpuScratch& scratch = workspace_->scratch.local();
-                            scratch.prepareFor(plan.serial, plan.targets, steps, samples);
-                            Tally& tally = tallies.local();
-                            for (size_t j = range.begin(); j != range.end(); ++j)
-                              scoreTrack(plan, j, scratch, tally);
-                          });
-                        });
+      tbb::parallel_for(
+          tbb::blocked_range<size_t>(0, trackCount), [&](const tbb::blocked_range<size_t>& range) {
+            // Isolated so that a backend that parallelises classify() internally
+            // cannot have this thread pick up another chunk of tracks mid-track and
+            // reuse its scratch.
+            tbb::this_task_arena::isolate([&] {
+              CpuScratch& scratch = workspace_->scratch.local();
+              scratch.prepareFor(plan.serial, plan.targets, steps, samples, plan.raysPerStep);
+              Tally& tally = tallies.local();
+              for (size_t j = range.begin(); j != range.end(); ++j)
+                scoreTrack(plan, j, scratch, tally);
+            });
+          });
     } else {
-      // Phase one: every track's camera points and non-ray costs (its lower bound).
-      std::vector<Vec3> positions = workspace_->takePositions();
+      // Phase one: every track's camera points, non-ray costs and histogram steps.
+      PrunedBuffers buffers = workspace_->takeBuffers();
       const size_t perTrack = static_cast<size_t>(steps) + 1;
-      if (positions.size() < trackCount * perTrack) positions.resize(trackCount * perTrack);
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, trackCount),
-                        [&](const tbb::blocked_range<size_t>& range) {
-                          for (size_t j = range.begin(); j != range.end(); ++j)
-                            placeAndBoundTrack(plan, j, &positions[j * perTrack]);
-                        });
+      if (buffers.positions.size() < trackCount * perTrack)
+        buffers.positions.resize(trackCount * perTrack);
+      if (buffers.steps.size() < trackCount * steps) buffers.steps.resize(trackCount * steps);
+      if (buffers.nonRay.size() < trackCount) buffers.nonRay.resize(trackCount);
+      const int strideSteps = static_cast<int>(stride);
+      tbb::parallel_for(
+          tbb::blocked_range<size_t>(0, trackCount), [&](const tbb::blocked_range<size_t>& range) {
+            tbb::this_task_arena::isolate([&] {
+              CpuScratch& scratch = workspace_->scratch.local();
+              scratch.prepareFor(plan.serial, plan.targets, steps, samples, plan.raysPerStep);
+              Tally& tally = tallies.local();
+              for (size_t j = range.begin(); j != range.end(); ++j)
+                placeAndSampleTrack(plan, j, buffers, strideSteps, scratch, tally);
+            });
+          });
       // Phase two, the most promising first, so the bound tightens early. Workers take
       // the next few tracks of that order from a shared cursor rather than halves of
       // it, which would send one worker to the least promising tracks first.
@@ -538,21 +661,18 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
       tbb::parallel_for(0, workers, [&](int) {
         tbb::this_task_arena::isolate([&] {
           CpuScratch& scratch = workspace_->scratch.local();
-          scratch.prepareFor(plan.serial, plan.targets, steps, samples);
+          scratch.prepareFor(plan.serial, plan.targets, steps, samples, plan.raysPerStep);
           Tally& tally = tallies.local();
           for (;;) {
             const size_t begin = cursor.fetch_add(kTracksPerGrab);
             if (begin >= trackCount) break;
             const size_t end = std::min(trackCount, begin + kTracksPerGrab);
-            for (size_t i = begin; i < end; ++i) {
-              const size_t j = order[i];
-              tracePrunedTrack(plan, j, &positions[j * perTrack], scratch, tally, j % stride == 0,
-                               fiveCheapest, exact);
-            }
+            for (size_t i = begin; i < end; ++i)
+              traceRestOfTrack(plan, order[i], buffers, scratch, tally, fiveCheapest, exact);
           }
         });
       });
-      workspace_->givePositions(std::move(positions));
+      workspace_->giveBuffers(std::move(buffers));
     }
 
     result.histograms = HalfAxisHistograms::zeros(resolution);
@@ -564,6 +684,7 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
       }
       result.occludedRays += t.occluded;
       result.collidedRays += t.collided;
+      result.crossedSteps += t.crossed;
     }
     // validate() bounds the total ray count by 2^32 - 1, so every bin fits.
     for (size_t i = 0; i < binCount; ++i) {
@@ -571,7 +692,7 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
       result.histograms.success[i] = static_cast<uint32_t>(success[i]);
     }
     if (!pruned) {
-      result.rayCount = static_cast<uint64_t>(trackCount) * steps * samples;
+      result.rayCount = static_cast<uint64_t>(trackCount) * steps * plan.raysPerStep;
       result.bestTrack = lowestCostTrack(result.costs);
       return result;
     }

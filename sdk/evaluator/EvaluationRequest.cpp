@@ -21,13 +21,18 @@ EvaluationRequest EvaluationRequest::fromConfig(const PlannerConfig& config) {
   r.rayEpsilon = static_cast<float>(config.rayEpsilon);
   r.continuity = config.continuity;
   r.histogramResolution = config.adaptiveScale.resolution;
+  r.sweptCollision = config.sweptCollision;
   return r;
 }
 
 namespace {
 
-bool finite(double v) { return std::isfinite(v); }
-bool finite(const Vec3& v) { return v.allFinite(); }
+bool finite(double v) {
+  return std::isfinite(v);
+}
+bool finite(const Vec3& v) {
+  return v.allFinite();
+}
 
 Status fieldError(const std::string& field, const std::string& problem) {
   return invalidArgument("evaluation request: " + field + " " + problem);
@@ -38,15 +43,17 @@ Status validateTransform(const AnimationTransform& m) {
       !finite(m.baseLength()))
     return fieldError("transform", "has non-finite numbers");
   for (double s : m.scales().value)
-    if (!finite(s) || s < 0) return fieldError("transform", "has a half-axis scale that is not finite and >= 0");
+    if (!finite(s) || s < 0)
+      return fieldError("transform", "has a half-axis scale that is not finite and >= 0");
   return Status::ok();
 }
 
 Status validateCosts(const CostParameters& c) {
   const CostWeights& w = c.weights;
-  for (double weight : {w.occlusion, w.collision, w.distanceRange, w.viewAngle,
-                        w.distanceChange, w.transition})
-    if (!finite(weight) || weight < 0) return fieldError("costs.weights", "must be finite and >= 0");
+  for (double weight :
+       {w.occlusion, w.collision, w.distanceRange, w.viewAngle, w.distanceChange, w.transition})
+    if (!finite(weight) || weight < 0)
+      return fieldError("costs.weights", "must be finite and >= 0");
   if (!finite(c.distanceChangeLambda) || c.distanceChangeLambda <= 0)
     return fieldError("costs.distanceChangeLambda", "must be finite and > 0");
   if (!finite(c.decaySigma) || c.decaySigma <= 0)
@@ -76,24 +83,26 @@ Status EvaluationRequest::validate() const {
   for (const Vec3& s : sampleOffsets)
     if (!finite(s)) return fieldError("sampleOffsets", "has non-finite numbers");
 
-  const uint64_t raysPerTrack = static_cast<uint64_t>(steps) * sampleOffsets.size();
+  const uint64_t raysPerTrack = static_cast<uint64_t>(steps) * raysPerStep();
   if (raysPerTrack > kMaxRaysPerCall)
     return fieldError("steps * samples", "exceeds the rays one classify call may take");
   if (raysPerTrack * tracks->size() > std::numeric_limits<uint32_t>::max())
-    return fieldError("tracks * steps * samples", "exceeds 2^32 - 1 rays");
+    return fieldError("tracks * steps * samples", sweptCollision
+                                                      ? "plus the sweep rays exceeds 2^32 - 1 rays"
+                                                      : "exceeds 2^32 - 1 rays");
 
   if (Status s = validateTransform(transform); !s) return s;
   if (Status s = validateCosts(costs); !s) return s;
   if (!std::isfinite(rayEpsilon) || rayEpsilon < 0)
     return fieldError("rayEpsilon", "must be finite and >= 0");
-  if (!firstPlan && !finite(playedVelocity))
-    return fieldError("playedVelocity", "is not finite");
+  if (!firstPlan && !finite(playedVelocity)) return fieldError("playedVelocity", "is not finite");
   if (histogramResolution < 1 || histogramResolution > kMaxHistogramResolution)
     return fieldError("histogramResolution",
                       "must be in [1, " + std::to_string(kMaxHistogramResolution) + "]");
   const TrackSet::HalfAxisExtents& e = halfAxisExtents;
   for (double extent : {e.plusX, e.minusX, e.plusY, e.minusY})
-    if (!finite(extent) || extent < 0) return fieldError("halfAxisExtents", "must be finite and >= 0");
+    if (!finite(extent) || extent < 0)
+      return fieldError("halfAxisExtents", "must be finite and >= 0");
   return Status::ok();
 }
 

@@ -62,27 +62,38 @@ struct EvaluationRequest {
   // Appended after the first evaluators. Exhaustive (the default) traces every ray.
   // Pruned allows an evaluator that knows how to stop tracing a track once it cannot be
   // among the five cheapest: costs[j] is then exact only where EvaluationResult says so,
-  // and the histograms count every histogramStride-th track (j % stride == 0), traced in
-  // full. An evaluator without pruning ignores both and answers exhaustively, which is
+  // and the histograms count every histogramStride-th step (k % stride == 0) of every
+  // track, all of which are traced. An evaluator without pruning ignores both and answers exhaustively, which is
   // always a valid answer. A request for the visibility texture is answered
   // exhaustively.
   EvaluationMode mode = EvaluationMode::Exhaustive;
   int histogramStride = 4;  // 1..1024
 
+  // Appended with swept collision (config swept_collision). Per track and step k, one
+  // more ray from the camera point at k - 1 to the one at k, cast like the target rays
+  // (float end points, tfar = length - rayEpsilon): any hit means the camera passes
+  // through a surface during the step, and the step's collision criterion becomes 1
+  // (as if all N rays collided). The histograms and the occluded/collided ray counts
+  // stay those of the target rays; EvaluationResult::rayCount counts the sweep rays too.
+  // False: no sweep ray, the costs of the evaluators before it.
+  bool sweptCollision = true;
+
   double horizon() const { return steps * dt; }
   int targetSamples() const { return static_cast<int>(sampleOffsets.size()); }
+  // Rays cast per track and step: the N target rays and, with sweptCollision, the sweep.
+  int raysPerStep() const { return targetSamples() + (sweptCollision ? 1 : 0); }
   // Whether candidates start with playedVelocity (C1 continuity in force).
   bool replacesStartVelocity() const { return continuity == Continuity::C1 && !firstPlan; }
 
   // The fields that come straight from the config: steps, dt, sample offsets, cost
-  // parameters, ray epsilon, continuity, histogram resolution. The caller adds the
+  // parameters, ray epsilon, continuity, histogram resolution, swept collision. The caller adds the
   // tracks, transform, start time, sphere centres, played velocity and extents.
   static EvaluationRequest fromConfig(const PlannerConfig& config);
 
   // InvalidArgument naming the first field that no backend can evaluate: missing or
   // empty tracks, sizes that do not match steps, non-finite numbers, counts over the
-  // documented maxima (including more than 2^32 - 1 rays in total, the histograms'
-  // and ray counters' range).
+  // documented maxima (including more than 2^32 - 1 rays in total, sweep rays included,
+  // the histograms' and ray counters' range).
   Status validate() const;
 };
 

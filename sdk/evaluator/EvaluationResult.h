@@ -12,11 +12,14 @@ namespace cinetrack {
 
 // The paper's figure 5: per track and step, how many of the N rays were occluded and
 // how many collided. Track-major: index = track * steps + (k - 1), k = 1..steps.
+// crossed: 1 where the step's sweep ray (EvaluationRequest::sweptCollision) hit a
+// surface between the camera points k - 1 and k, else 0 (all 0 without sweep rays).
 struct VisibilityTexture {
   int tracks = 0;
   int steps = 0;
   std::vector<uint8_t> occluded;
   std::vector<uint8_t> collided;
+  std::vector<uint8_t> crossed;
 
   size_t index(size_t track, int k) const { return track * steps + static_cast<size_t>(k - 1); }
 };
@@ -29,17 +32,21 @@ struct EvaluationResult {
   // Empty (tracks = steps = 0) unless the request asked for it.
   VisibilityTexture visibilityTexture;
   HalfAxisHistograms histograms;
+  // Every ray cast, the sweep rays included (tracks * steps * (N + 1) for an exhaustive
+  // evaluation with swept collision). occludedRays and collidedRays count target rays
+  // only, as the histograms do; crossedSteps counts the steps whose sweep ray hit.
   uint64_t rayCount = 0;
   uint64_t occludedRays = 0;
   uint64_t collidedRays = 0;
+  uint64_t crossedSteps = 0;
 
   // Appended for pruned evaluations (EvaluationRequest::mode). Per track, 1 where
   // costs[j] is the track's exact cost; 0 where tracing stopped early, and costs[j] holds
   // a lower bound of it (total and parts as summed so far), never to be used as a cost.
-  // Empty: every cost is exact. rayCount, occludedRays and collidedRays count the rays
-  // actually cast.
+  // Empty: every cost is exact. rayCount, occludedRays, collidedRays and crossedSteps
+  // count the rays actually cast.
   std::vector<uint8_t> exactCost;
-  // The histograms count the rays of tracks j with j % histogramStride == 0.
+  // The histograms count the rays of steps k with k % histogramStride == 0, every track.
   uint32_t histogramStride = 1;
 
   bool costIsExact(size_t track) const { return exactCost.empty() || exactCost[track] != 0; }

@@ -4,8 +4,10 @@
 // at least 99.9 % of rays agreeing), the histograms and ray counts, every track's cost
 // within 1e-5 plus the weight of its differing rays, and the GPU's choice within 2e-3 of
 // the CPU's minimum by the CPU's costs. The scenes must exercise every class: at least
-// 20 % occluded and 5 % collided rays. Also: the track set is uploaded once, bad input
-// and a lost device give a Status, and the validation layer reports nothing.
+// 20 % occluded and 5 % collided target rays, and steps whose sweep ray (swept collision,
+// on by default) crosses a surface, which must agree under the same degeneracy rule. Also: the
+// track set is uploaded once, bad input and a lost device give a Status, and the validation layer
+// reports nothing.
 //
 // Sizes stay small (a few hundred tracks, a few steps and samples): lavapipe, the CPU
 // Vulkan driver CI runs on, traces about 1.6 M rays/s on 2 cores.
@@ -86,6 +88,20 @@ std::vector<RayQuery> raysOf(const EvaluationRequest& r, size_t track, int k) {
   return rays;
 }
 
+// The sweep ray of one (track, step) as the CPU evaluator casts it: camera point k - 1
+// to camera point k, both rounded to float.
+RayQuery sweepOf(const EvaluationRequest& r, size_t track, int k) {
+  const WorldTrack world = WorldTrack::fromRequest(r, track);
+  const Vec3 from = world.position(static_cast<double>(k - 1) / r.steps);
+  const Vec3 to = world.position(static_cast<double>(k) / r.steps);
+  RayQuery ray{};
+  for (int a = 0; a < 3; ++a) {
+    ray.origin[a] = static_cast<float>(from[a]);
+    ray.target[a] = static_cast<float>(to[a]);
+  }
+  return ray;
+}
+
 // How many of the rays the brute-force reference calls degenerate (SPEC section 6: a hit
 // near an edge, a front/back tie, an end point near a surface).
 int degenerateRays(const BruteForceRaySnapshot& reference, const std::vector<RayQuery>& rays,
@@ -98,10 +114,13 @@ int degenerateRays(const BruteForceRaySnapshot& reference, const std::vector<Ray
 }
 
 struct ParityTally {
-  uint64_t rays = 0;
-  uint64_t occluded = 0;  // by the CPU
+  uint64_t rays = 0;        // every ray cast, sweeps included
+  uint64_t targetRays = 0;  // the shares below are of these
+  uint64_t occluded = 0;    // by the CPU
   uint64_t collided = 0;
-  uint64_t differingRays = 0;  // sum over texels of |d occluded| + |d collided|
+  uint64_t crossedSteps = 0;
+  uint64_t differingRays = 0;  // sum over texels of |d occluded| + |d collided| + |d crossed|
+  uint64_t differingSweeps = 0;
   uint64_t unexplainedTexels = 0;
   double worstCostExcess = -1;  // max over tracks of |d cost| - its allowance
   double worstChoiceExcess = 0;
@@ -118,12 +137,15 @@ void compareEvaluations(const EvaluationRequest& r, const EvaluationResult& cpu,
   ASSERT_EQ(gpu.visibilityTexture.tracks, static_cast<int>(tracks));
   ASSERT_EQ(gpu.visibilityTexture.steps, steps);
   ASSERT_EQ(gpu.visibilityTexture.occluded.size(), cpu.visibilityTexture.occluded.size());
+  ASSERT_EQ(gpu.visibilityTexture.crossed.size(), cpu.visibilityTexture.crossed.size());
+  ASSERT_EQ(cpu.visibilityTexture.crossed.size(), cpu.visibilityTexture.occluded.size());
   EXPECT_EQ(gpu.rayCount, cpu.rayCount);
+  EXPECT_EQ(cpu.rayCount, uint64_t(tracks) * steps * r.raysPerStep());
   EXPECT_TRUE(gpu.exactCost.empty());
 
   const TimeWeight weight(r.startTime, r.costs.decaySigma, r.costs.decayFloor);
   const CostWeights& w = r.costs.weights;
-  uint64_t differing = 0;
+  uint64_t differing = 0, differingSweeps = 0;
   for (size_t j = 0; j < tracks; ++j) {
     double allowance = 1e-5;
     for (int k = 1; k <= steps; ++k) {
@@ -132,6 +154,20 @@ void compareEvaluations(const EvaluationRequest& r, const EvaluationResult& cpu,
           std::abs(int(gpu.visibilityTexture.occluded[t]) - int(cpu.visibilityTexture.occluded[t]));
       const int dCollided =
           std::abs(int(gpu.visibilityTexture.collided[t]) - int(cpu.visibilityTexture.collided[t]));
+      const bool dCrossed = gpu.visibilityTexture.crossed[t] != cpu.visibilityTexture.crossed[t];
+      if (dCrossed) {
+        // A step crossed on one side only: its whole collision term may differ.
+        ++differingSweeps;
+        allowance += w.collision * weight(r.startTime + k * r.dt) * r.dt;
+        const RayQuery sweep = sweepOf(r, j, k);
+        if (degenerateRays(reference, {sweep}, r.rayEpsilon) == 0) {
+          ++tally.unexplainedTexels;
+          ADD_FAILURE() << "track " << j << " step " << k << ": crossed on the cpu "
+                        << int(cpu.visibilityTexture.crossed[t]) << ", on the gpu "
+                        << int(gpu.visibilityTexture.crossed[t])
+                        << ", and the sweep ray is not degenerate";
+        }
+      }
       if (dOccluded == 0 && dCollided == 0) continue;
       differing += dOccluded + dCollided;
       allowance += (dOccluded * w.occlusion + dCollided * w.collision) *
@@ -170,6 +206,11 @@ void compareEvaluations(const EvaluationRequest& r, const EvaluationResult& cpu,
   EXPECT_LE(histogramDifference, 4 * differing);
   EXPECT_LE(uint64_t(std::abs(int64_t(gpu.occludedRays) - int64_t(cpu.occludedRays))), differing);
   EXPECT_LE(uint64_t(std::abs(int64_t(gpu.collidedRays) - int64_t(cpu.collidedRays))), differing);
+  EXPECT_LE(uint64_t(std::abs(int64_t(gpu.crossedSteps) - int64_t(cpu.crossedSteps))),
+            differingSweeps);
+  uint64_t crossedTexels = 0;
+  for (uint8_t c : cpu.visibilityTexture.crossed) crossedTexels += c;
+  EXPECT_EQ(crossedTexels, cpu.crossedSteps);
 
   const double excess = cpu.costs[gpu.bestTrack].total - cpu.costs[cpu.bestTrack].total;
   EXPECT_LE(excess, 2e-3);
@@ -177,9 +218,12 @@ void compareEvaluations(const EvaluationRequest& r, const EvaluationResult& cpu,
   tally.identicalChoices += gpu.bestTrack == cpu.bestTrack;
   ++tally.plans;
   tally.rays += cpu.rayCount;
+  tally.targetRays += uint64_t(tracks) * steps * r.targetSamples();
   tally.occluded += cpu.occludedRays;
   tally.collided += cpu.collidedRays;
-  tally.differingRays += differing;
+  tally.crossedSteps += cpu.crossedSteps;
+  tally.differingRays += differing + differingSweeps;
+  tally.differingSweeps += differingSweeps;
 }
 
 class VulkanEvaluatorParity : public ::testing::Test {
@@ -215,17 +259,23 @@ class VulkanEvaluatorParity : public ::testing::Test {
     }
     EXPECT_EQ(gpu.preparationCount(), 1u);
 
-    const double occludedShare = double(tally.occluded) / tally.rays;
-    const double collidedShare = double(tally.collided) / tally.rays;
+    const double occludedShare = double(tally.occluded) / tally.targetRays;
+    const double collidedShare = double(tally.collided) / tally.targetRays;
     const double differingShare = double(tally.differingRays) / tally.rays;
+    const uint64_t sweeps = tally.rays - tally.targetRays;
     std::printf(
-        "%s: %zu plans, %llu rays, %.1f %% occluded, %.1f %% collided, %.4f %% differing, "
-        "%zu identical choices, worst choice excess %.2e, worst cost excess %.2e\n",
-        file, tally.plans, static_cast<unsigned long long>(tally.rays), 100 * occludedShare,
-        100 * collidedShare, 100 * differingShare, tally.identicalChoices, tally.worstChoiceExcess,
-        tally.worstCostExcess);
+        "%s: %zu plans, %llu rays (%llu sweeps), %.1f %% occluded, %.1f %% collided, %llu "
+        "crossed steps (%.1f %% of sweeps, %llu differing), %.4f %% differing, %zu identical "
+        "choices, worst choice excess %.2e, worst cost excess %.2e\n",
+        file, tally.plans, static_cast<unsigned long long>(tally.rays),
+        static_cast<unsigned long long>(sweeps), 100 * occludedShare, 100 * collidedShare,
+        static_cast<unsigned long long>(tally.crossedSteps),
+        100.0 * double(tally.crossedSteps) / double(std::max<uint64_t>(sweeps, 1)),
+        static_cast<unsigned long long>(tally.differingSweeps), 100 * differingShare,
+        tally.identicalChoices, tally.worstChoiceExcess, tally.worstCostExcess);
     EXPECT_GE(occludedShare, 0.20) << "the scene must exercise occlusion";
     EXPECT_GE(collidedShare, 0.05) << "the scene must exercise collision";
+    EXPECT_GT(tally.crossedSteps, 0u) << "the scene must exercise swept collision";
     EXPECT_LE(differingShare, 1e-3);
     EXPECT_EQ(tally.unexplainedTexels, 0u);
   }
@@ -311,6 +361,47 @@ TEST_F(VulkanEvaluatorParity, TextureOnRequestAndPrunedRequestsAnsweredExhaustiv
   EXPECT_EQ(without.value().rayCount, withTexture.value().rayCount);
 }
 
+// swept_collision off: neither evaluator casts a sweep ray, nothing is crossed, and the
+// collision costs are those of the target rays alone (never more than with sweeps).
+TEST_F(VulkanEvaluatorParity, WithoutSweptCollisionNoSweepRayIsCast) {
+  auto loaded = loadMirroredScene("toy_maze.json", context_);
+  ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
+  const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  PlannerConfig config = paritySizeConfig();
+  config.tracks = 128;
+  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  EvaluationRequest r = requestsAlong(loaded.value().waypoints, config, tracks, 1).front();
+
+  VulkanTrackEvaluator gpu;
+  CpuTrackEvaluator cpu;
+  auto swept = gpu.evaluate(mirrored.secondary(), r);
+  ASSERT_TRUE(swept.isOk()) << swept.status().message();
+  r.sweptCollision = false;
+  auto gpuOff = gpu.evaluate(mirrored.secondary(), r);
+  auto cpuOff = cpu.evaluate(mirrored.primary(), r);
+  ASSERT_TRUE(gpuOff.isOk()) << gpuOff.status().message();
+  ASSERT_TRUE(cpuOff.isOk()) << cpuOff.status().message();
+  const uint64_t targetRays = uint64_t(config.tracks) * config.steps * config.targetSamples;
+  EXPECT_EQ(gpuOff.value().rayCount, targetRays);
+  EXPECT_EQ(cpuOff.value().rayCount, targetRays);
+  EXPECT_EQ(swept.value().rayCount, targetRays + uint64_t(config.tracks) * config.steps);
+  EXPECT_EQ(gpuOff.value().crossedSteps, 0u);
+  EXPECT_EQ(std::count(gpuOff.value().visibilityTexture.crossed.begin(),
+                       gpuOff.value().visibilityTexture.crossed.end(), uint8_t{1}),
+            0);
+  EXPECT_GT(swept.value().crossedSteps, 0u);
+  // The target rays are cast alike either way: the same texture and histograms.
+  EXPECT_EQ(gpuOff.value().visibilityTexture.occluded, swept.value().visibilityTexture.occluded);
+  EXPECT_EQ(gpuOff.value().visibilityTexture.collided, swept.value().visibilityTexture.collided);
+  EXPECT_EQ(gpuOff.value().histograms.fail, swept.value().histograms.fail);
+  for (size_t j = 0; j < tracks.size(); ++j)
+    EXPECT_LE(gpuOff.value().costs[j].collision, swept.value().costs[j].collision + 1e-6) << j;
+  ParityTally tally;
+  compareEvaluations(r, cpuOff.value(), gpuOff.value(), *loaded.value().reference, tally);
+  EXPECT_EQ(tally.unexplainedTexels, 0u);
+}
+
 TEST_F(VulkanEvaluatorParity, ALostDeviceIsAStatusNotACrash) {
   auto own = newVulkanContext();
   ASSERT_TRUE(own.isOk()) << own.status().message();
@@ -357,56 +448,6 @@ TEST_F(VulkanEvaluatorParity, ValidationLayerReportsNoError) {
   std::printf("validation: %zu errors, %zu warnings, %zu suppressed\n",
               validated.log->errors().size(), validated.log->warnings().size(),
               validated.log->suppressedCount());
-}
-
-// Not a test but a measurement, run on demand (no timing is asserted):
-//   cinetrack_parity_tests --gtest_also_run_disabled_tests --gtest_filter='*PlanTime*'
-// One plan on the toy maze at the CI size and at larger ones, GPU against CPU on the
-// same requests; the best of a few after a warm-up.
-TEST_F(VulkanEvaluatorParity, DISABLED_PlanTimeAgainstTheCpuEvaluator) {
-  auto loaded = loadMirroredScene("toy_maze.json", context_);
-  ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
-  const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
-  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
-  std::printf("device: %s\n", context_->describe().c_str());
-  struct Size {
-    int tracks, steps, samples;
-  };
-  for (const Size size : {Size{320, 10, 8}, Size{800, 50, 20}, Size{2400, 100, 20}}) {
-    PlannerConfig config = paritySizeConfig();
-    config.tracks = size.tracks;
-    config.steps = size.steps;
-    config.targetSamples = size.samples;
-    const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
-    EvaluationRequest r = requestsAlong(loaded.value().waypoints, config, tracks, 2).back();
-    r.wantVisibilityTexture = false;
-    CpuTrackEvaluator cpu;
-    VulkanTrackEvaluator gpu;
-    auto bestOf = [&](TrackEvaluator& evaluator, const RaySnapshot& scene) {
-      double best = 1e300;
-      for (int i = 0; i < 4; ++i) {
-        const auto start = std::chrono::steady_clock::now();
-        auto result = evaluator.evaluate(scene, r);
-        const double ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                .count();
-        EXPECT_TRUE(result.isOk()) << result.status().message();
-        if (i > 0) best = std::min(best, ms);  // the first uploads the set and warms up
-      }
-      return best;
-    };
-    const double gpuMs = bestOf(gpu, mirrored.secondary());
-    const double cpuMs = bestOf(cpu, mirrored.primary());
-    // The CPU evaluator casting through the Vulkan backend's classify: the same rays on
-    // the same device, one classify call per track.
-    const double cpuOnVulkanMs = bestOf(cpu, mirrored.secondary());
-    const double rays = double(size.tracks) * size.steps * size.samples;
-    std::printf(
-        "%d x %d x %d (%.0f k rays): vulkan evaluator %.1f ms (%.2f Mrays/s), cpu "
-        "evaluator on embree %.1f ms (%.2f Mrays/s), on vulkan classify %.1f ms\n",
-        size.tracks, size.steps, size.samples, rays / 1e3, gpuMs, rays / gpuMs / 1e3, cpuMs,
-        rays / cpuMs / 1e3, cpuOnVulkanMs);
-  }
 }
 
 // Needs no device: the evaluator refuses what it cannot trace before touching one.

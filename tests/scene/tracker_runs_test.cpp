@@ -170,13 +170,17 @@ TEST(TrackerRuns, SwitchSmoothingRemovesTheJerkOfReplans) {
               sharpMax, sharpP95, smoothMax, smoothP95);
   EXPECT_LT(smoothMax, 0.25 * sharpMax);
   EXPECT_LT(smoothP95, 0.5 * sharpP95);
-  // Smoothing never moves the camera far from what was planned: under 0.3 m here.
+  // Smoothing keeps the camera near what was planned. Re-plans (every 0.25 s) come
+  // before a 0.5 s fade ends, so the offset is always there; it is bounded by the
+  // switches' velocity differences times a fraction of the fade (0.3 m with the paper's
+  // costs, 0.75 m with swept collision, which picks other tracks here). A fade that
+  // accumulated instead of fading would exceed it.
   for (size_t i = 0; i < smoothFrames.size(); ++i) {
     const auto& plan = smoothFrames[i].plan;
     if (!plan) continue;
     const Vec3 planned =
         plan->track.position((smoothFrames[i].time - plan->startTime) / plan->horizon);
-    EXPECT_LT((smoothFrames[i].pose.position - planned).norm(), 0.4) << smoothFrames[i].time;
+    EXPECT_LT((smoothFrames[i].pose.position - planned).norm(), 1.0) << smoothFrames[i].time;
   }
 }
 

@@ -53,6 +53,7 @@ void expectSameConfig(const PlannerConfig& a, const PlannerConfig& b) {
   EXPECT_EQ(a.predictor, b.predictor);
   EXPECT_EQ(a.lookDampingS, b.lookDampingS);
   EXPECT_EQ(a.switchSmoothingS, b.switchSmoothingS);
+  EXPECT_EQ(a.sweptCollision, b.sweptCollision);
   EXPECT_EQ(a.async, b.async);
 }
 
@@ -65,11 +66,11 @@ std::string errorOf(const char* json) {
   return r.status().message();
 }
 
-#define EXPECT_ERROR_NAMES(json, fragment)                                   \
-  do {                                                                       \
-    const std::string message = errorOf(json);                               \
-    EXPECT_NE(message.find(fragment), std::string::npos)                     \
-        << "message \"" << message << "\" does not name " << (fragment);     \
+#define EXPECT_ERROR_NAMES(json, fragment)                               \
+  do {                                                                   \
+    const std::string message = errorOf(json);                           \
+    EXPECT_NE(message.find(fragment), std::string::npos)                 \
+        << "message \"" << message << "\" does not name " << (fragment); \
   } while (0)
 
 TEST(PlannerConfig, NullEmptyAndEmptyObjectGiveTheDefaults) {
@@ -130,7 +131,8 @@ TEST(PlannerConfig, OverridesApplyOnTopOfDefaults) {
   EXPECT_EQ(c.lookDampingS, 0.2);
   EXPECT_EQ(c.switchSmoothingS, 0.25);
   EXPECT_FALSE(c.async);
-  EXPECT_TRUE(parsePlannerConfig(R"({"predictor": "host"})").value().predictor == PredictorKind::Host);
+  EXPECT_TRUE(parsePlannerConfig(R"({"predictor": "host"})").value().predictor ==
+              PredictorKind::Host);
   EXPECT_TRUE(parsePlannerConfig(R"({"continuity": "penalty"})").value().continuity ==
               Continuity::Penalty);
 }
@@ -196,15 +198,12 @@ TEST(PlannerConfig, OutOfRangeValuesAreNamed) {
   EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"min": 0}})", "adaptive_scale.min");
   EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"inflation": 0.9}})", "adaptive_scale.inflation");
   EXPECT_ERROR_NAMES(R"({"viewpoints": []})", "viewpoints");
-  EXPECT_ERROR_NAMES(
-      R"({"viewpoints": [{"distance": 4, "elevation_deg": 90, "azimuth_deg": 0}]})",
-      "viewpoints[0].elevation_deg");
-  EXPECT_ERROR_NAMES(
-      R"({"viewpoints": [{"distance": 4, "elevation_deg": -90, "azimuth_deg": 0}]})",
-      "viewpoints[0].elevation_deg");
-  EXPECT_ERROR_NAMES(
-      R"({"viewpoints": [{"distance": 0, "elevation_deg": 10, "azimuth_deg": 0}]})",
-      "viewpoints[0].distance");
+  EXPECT_ERROR_NAMES(R"({"viewpoints": [{"distance": 4, "elevation_deg": 90, "azimuth_deg": 0}]})",
+                     "viewpoints[0].elevation_deg");
+  EXPECT_ERROR_NAMES(R"({"viewpoints": [{"distance": 4, "elevation_deg": -90, "azimuth_deg": 0}]})",
+                     "viewpoints[0].elevation_deg");
+  EXPECT_ERROR_NAMES(R"({"viewpoints": [{"distance": 0, "elevation_deg": 10, "azimuth_deg": 0}]})",
+                     "viewpoints[0].distance");
   EXPECT_ERROR_NAMES(R"({"viewpoints": [{"distance": 4, "elevation_deg": 10}]})",
                      "viewpoints[0].azimuth_deg: missing");
   EXPECT_ERROR_NAMES(R"({"decay_floor": 1.5})", "decay_floor");
@@ -230,7 +229,9 @@ TEST(PlannerConfig, SixtyFiveViewpointsAreTooMany) {
     text += std::string(i ? "," : "") + R"({"distance": 4, "elevation_deg": 10, "azimuth_deg": 0})";
   text += "]}";
   EXPECT_ERROR_NAMES(text.c_str(), "viewpoints");
-  text.replace(text.find(R"({"distance")"), std::string(R"({"distance": 4, "elevation_deg": 10, "azimuth_deg": 0},)").size(), "");
+  text.replace(text.find(R"({"distance")"),
+               std::string(R"({"distance": 4, "elevation_deg": 10, "azimuth_deg": 0},)").size(),
+               "");
   EXPECT_TRUE(parsePlannerConfig(text.c_str()).isOk());  // 64 is the maximum
 }
 
@@ -256,15 +257,47 @@ TEST(PlannerConfig, TopLevelMustBeAnObject) {
 
 TEST(PlannerConfig, ToJsonWritesEveryKey) {
   const std::string text = plannerConfigToJson(PlannerConfig{});
-  for (const char* key :
-       {"horizon_s", "steps", "tracks", "tangent_radius", "seed", "target_radius",
-        "target_offset", "target_samples", "ray_epsilon", "replan_interval_s", "replan_progress",
-        "replan_deviation_m", "replan_min_interval_s", "weights", "occlusion", "collision",
-        "distance_range", "view_angle", "distance_change", "transition",
-        "distance_change_lambda", "decay_sigma_ratio", "decay_floor", "min_extent_m",
-        "goal_max_occluded", "viewpoints", "elevation_deg", "azimuth_deg", "adaptive_scale",
-        "enabled", "resolution", "min", "max", "inflation", "continuity", "predictor",
-        "look_damping_s", "switch_smoothing_s", "async"})
+  for (const char* key : {"horizon_s",
+                          "steps",
+                          "tracks",
+                          "tangent_radius",
+                          "seed",
+                          "target_radius",
+                          "target_offset",
+                          "target_samples",
+                          "ray_epsilon",
+                          "replan_interval_s",
+                          "replan_progress",
+                          "replan_deviation_m",
+                          "replan_min_interval_s",
+                          "teleport_distance_m",
+                          "weights",
+                          "occlusion",
+                          "collision",
+                          "distance_range",
+                          "view_angle",
+                          "distance_change",
+                          "transition",
+                          "distance_change_lambda",
+                          "decay_sigma_ratio",
+                          "decay_floor",
+                          "min_extent_m",
+                          "goal_max_occluded",
+                          "viewpoints",
+                          "elevation_deg",
+                          "azimuth_deg",
+                          "adaptive_scale",
+                          "enabled",
+                          "resolution",
+                          "min",
+                          "max",
+                          "inflation",
+                          "continuity",
+                          "predictor",
+                          "look_damping_s",
+                          "switch_smoothing_s",
+                          "swept_collision",
+                          "async"})
     EXPECT_NE(text.find(std::string("\"") + key + "\""), std::string::npos) << key;
   EXPECT_NE(text.find("\"penalty\""), std::string::npos);
   EXPECT_NE(text.find("\"bullet\""), std::string::npos);
@@ -297,11 +330,35 @@ TEST(PlannerConfig, RoundTripsExactly) {
   c.lookDampingS = 0.125;
   c.switchSmoothingS = 0.375;
   c.async = false;
+  c.sweptCollision = false;
   const std::string text = plannerConfigToJson(c);
   const Result<PlannerConfig> parsed = parsePlannerConfig(text.c_str());
   ASSERT_TRUE(parsed.isOk()) << parsed.status().message() << "\n" << text;
   expectSameConfig(parsed.value(), c);
   EXPECT_EQ(plannerConfigToJson(parsed.value()), text);
+}
+
+TEST(PlannerConfig, SweptCollisionIsABooleanOnByDefault) {
+  EXPECT_TRUE(PlannerConfig{}.sweptCollision);
+  const Result<PlannerConfig> off = parsePlannerConfig(R"({"swept_collision": false})");
+  ASSERT_TRUE(off.isOk()) << off.status().message();
+  EXPECT_FALSE(off.value().sweptCollision);
+  const Result<PlannerConfig> on = parsePlannerConfig(R"({"swept_collision": true})");
+  ASSERT_TRUE(on.isOk()) << on.status().message();
+  EXPECT_TRUE(on.value().sweptCollision);
+  EXPECT_NE(plannerConfigToJson(off.value()).find("\"swept_collision\": false"), std::string::npos);
+
+  EXPECT_ERROR_NAMES(R"({"swept_collision": 1})", "swept_collision: expected a boolean");
+  EXPECT_ERROR_NAMES(R"({"swept_collision": "true"})", "swept_collision: expected a boolean");
+  EXPECT_ERROR_NAMES(R"({"swept_collision": null})", "swept_collision");
+  EXPECT_ERROR_NAMES(R"({"swept_colision": true})", "swept_colision: unknown key");
+
+  // The sweep rays count against the 2^32 - 1 rays of a plan: 100000 * 1000 * 42 target
+  // rays fit, but not with one sweep ray per step (43 rays per step).
+  EXPECT_ERROR_NAMES(R"({"tracks": 100000, "steps": 1000, "target_samples": 42})", "sweep rays");
+  EXPECT_TRUE(parsePlannerConfig(R"({"tracks": 100000, "steps": 1000, "target_samples": 42,
+                                     "swept_collision": false})")
+                  .isOk());
 }
 
 }  // namespace

@@ -1,30 +1,42 @@
 // The CPU track evaluator against fake ray snapshots defined here: an analytic infinite
 // wall (rays crossing it from its front side are occluded, from its back side collided),
-// a recorder of every ray cast, and a scripted snapshot whose class is a hash of the ray.
-// Expected texture, histogram and cost values follow from the geometry by hand.
+// a recorder of every ray cast, and a scripted snapshot whose class is a hash of the ray;
+// and swept collision against thin slabs and a box in an Embree scene. Expected texture,
+// histogram and cost values follow from the geometry by hand.
 
 #include <gtest/gtest.h>
-
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "sdk/costs/TimeWeight.h"
 #include "sdk/costs/TrackCostAccumulator.h"
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 #include "sdk/evaluator/WorldTrack.h"
+#include "sdk/scene/Scene.h"
+#include "tests/support/Shapes.h"
+
+#if CINETRACK_HAS_EMBREE
+#include "backends/embree_cpu/EmbreeRayBackend.h"
+#endif
 
 namespace cinetrack {
 namespace {
 
-Vec3 toVec3(const float* p) { return Vec3(p[0], p[1], p[2]); }
+Vec3 toVec3(const float* p) {
+  return Vec3(p[0], p[1], p[2]);
+}
 
 // The plane normal . x = offset, normal pointing to its front side. A ray whose traced
 // segment (tfar = length - epsilon) crosses it strictly hits it: from the front side a
@@ -101,9 +113,8 @@ HalfAxisScales scales(double plusX, double minusX, double plusY, double minusY) 
 
 // A request over `set` with the config's defaults but `steps` steps, M from q_start to
 // q_goal, and the sphere centre at each step given by `centre(k)`.
-EvaluationRequest makeRequest(const TrackSet& set, int steps, const Vec3& qStart,
-                              const Vec3& qGoal, const HalfAxisScales& s,
-                              const std::function<Vec3(int)>& centre) {
+EvaluationRequest makeRequest(const TrackSet& set, int steps, const Vec3& qStart, const Vec3& qGoal,
+                              const HalfAxisScales& s, const std::function<Vec3(int)>& centre) {
   PlannerConfig config;
   config.steps = steps;
   EvaluationRequest r = EvaluationRequest::fromConfig(config);
@@ -127,15 +138,23 @@ double weightDt(const EvaluationRequest& r, int k) {
   return w(r.startTime + k * r.dt) * r.dt;
 }
 
+// Whether the camera's segment from step k - 1 to step k of canonical track `track`
+// passes through the plane x = 0 (M the identity, so canonical is world).
+bool crossesPlaneXZero(const CanonicalTrack& track, int steps, int k) {
+  const double before = track.position(static_cast<double>(k - 1) / steps).x();
+  const double after = track.position(static_cast<double>(k) / steps).x();
+  return (before > 0 && after < 0) || (before < 0 && after > 0);
+}
+
 TEST(CpuTrackEvaluator, WallInFrontOccludesExactlyTheCameraPointsOnItsFarSide) {
   // M is the identity (q_start = 0, q_goal = (0,0,1), scales 1): world = canonical.
   // Wall x = 0 facing +x; the target sits at x = -10. A camera point with x > 0 looks
   // through the wall's front: all N rays occluded. With x < 0 nothing is in the way.
   const int steps = 10;
   const TrackSet set = TrackSet::sample(40, 5.0, 1);
-  EvaluationRequest request = makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 1),
-                                          scales(1, 1, 1, 1),
-                                          [](int) { return Vec3(-10, 0, 0.5); });
+  EvaluationRequest request =
+      makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 1), scales(1, 1, 1, 1),
+                  [](int) { return Vec3(-10, 0, 0.5); });
   request.wantVisibilityTexture = true;
   const int n = request.targetSamples();
   CpuTrackEvaluator evaluator;
@@ -144,30 +163,39 @@ TEST(CpuTrackEvaluator, WallInFrontOccludesExactlyTheCameraPointsOnItsFarSide) {
   ASSERT_EQ(result.visibilityTexture.tracks, 40);
   ASSERT_EQ(result.visibilityTexture.steps, steps);
   uint64_t occludedPoints = 0, plusXPoints = 0, minusXPoints = 0, failOnY = 0, successOnY = 0;
+  uint64_t crossedSteps = 0;
   for (size_t j = 0; j < set.size(); ++j) {
-    double occlusionIntegral = 0;
+    double occlusionIntegral = 0, crossingIntegral = 0;
     for (int k = 1; k <= steps; ++k) {
       const Vec3 p = set[j].position(static_cast<double>(k) / steps);
       const bool behindWall = p.x() > 0;
+      const bool crosses = crossesPlaneXZero(set[j], steps, k);
       const size_t texel = result.visibilityTexture.index(j, k);
       EXPECT_EQ(result.visibilityTexture.occluded[texel], behindWall ? n : 0) << j << " " << k;
       EXPECT_EQ(result.visibilityTexture.collided[texel], 0);
+      EXPECT_EQ(result.visibilityTexture.crossed[texel], crosses ? 1 : 0) << j << " " << k;
       occludedPoints += behindWall;
+      crossedSteps += crosses;
       plusXPoints += p.x() >= 1e-6;
       minusXPoints += p.x() <= -1e-6;
       if (std::abs(p.y()) >= 1e-6) (behindWall ? failOnY : successOnY) += n;
       if (behindWall) occlusionIntegral += weightDt(request, k);
+      if (crosses) crossingIntegral += weightDt(request, k);
     }
     EXPECT_NEAR(result.costs[j].occlusion, 0.4 * occlusionIntegral, 1e-12) << j;
-    EXPECT_EQ(result.costs[j].collision, 0.0);
+    // No target ray collides; a step whose segment goes through the wall counts in full.
+    EXPECT_NEAR(result.costs[j].collision, 0.2 * crossingIntegral, 1e-12) << j;
   }
   ASSERT_GT(occludedPoints, 50u);
   ASSERT_LT(occludedPoints, 350u);
-  EXPECT_EQ(result.rayCount, 40u * steps * n);
+  ASSERT_GT(crossedSteps, 10u);
+  EXPECT_EQ(result.rayCount, 40u * steps * (n + 1));  // the sweep rays are cast too
   EXPECT_EQ(result.occludedRays, occludedPoints * n);
   EXPECT_EQ(result.collidedRays, 0u);
+  EXPECT_EQ(result.crossedSteps, crossedSteps);
 
-  // Histograms: every +x point fails all N rays, every -x point succeeds with all N.
+  // Histograms (target rays only, the crossings are not counted): every +x point fails
+  // all N rays, every -x point succeeds with all N.
   const HalfAxisHistograms& h = result.histograms;
   ASSERT_EQ(h.resolution, 8);
   auto sum = [&](const std::vector<uint32_t>& v, HalfAxis axis) {
@@ -202,8 +230,7 @@ TEST(CpuTrackEvaluator, CameraInsideTheWallSideCollides) {
   const int steps = 10;
   const TrackSet set = TrackSet::sample(30, 5.0, 2);
   EvaluationRequest request = makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 1),
-                                          scales(1, 1, 1, 1),
-                                          [](int) { return Vec3(10, 0, 0.5); });
+                                          scales(1, 1, 1, 1), [](int) { return Vec3(10, 0, 0.5); });
   request.wantVisibilityTexture = true;
   const int n = request.targetSamples();
   CpuTrackEvaluator evaluator;
@@ -213,17 +240,36 @@ TEST(CpuTrackEvaluator, CameraInsideTheWallSideCollides) {
     double collisionIntegral = 0;
     for (int k = 1; k <= steps; ++k) {
       const bool isInside = set[j].position(static_cast<double>(k) / steps).x() < 0;
+      const bool crosses = crossesPlaneXZero(set[j], steps, k);
       const size_t texel = result.visibilityTexture.index(j, k);
       EXPECT_EQ(result.visibilityTexture.collided[texel], isInside ? n : 0);
       EXPECT_EQ(result.visibilityTexture.occluded[texel], 0);
+      EXPECT_EQ(result.visibilityTexture.crossed[texel], crosses ? 1 : 0);
       inside += isInside;
-      if (isInside) collisionIntegral += weightDt(request, k);
+      // max(collided / N, crossed): inside or crossing, the step costs in full, once.
+      if (isInside || crosses) collisionIntegral += weightDt(request, k);
     }
     EXPECT_NEAR(result.costs[j].collision, 0.2 * collisionIntegral, 1e-12);
     EXPECT_EQ(result.costs[j].occlusion, 0.0);
   }
   EXPECT_EQ(result.collidedRays, inside * n);
   EXPECT_EQ(result.occludedRays, 0u);
+  EXPECT_GT(result.crossedSteps, 0u);
+
+  // Without sweep rays, collision is the share of collided target rays alone.
+  request.sweptCollision = false;
+  const EvaluationResult targetsOnly =
+      evaluateOk(evaluator, WallSnapshot(Vec3(1, 0, 0), 0.0), request);
+  for (size_t j = 0; j < set.size(); ++j) {
+    double collisionIntegral = 0;
+    for (int k = 1; k <= steps; ++k)
+      if (set[j].position(static_cast<double>(k) / steps).x() < 0)
+        collisionIntegral += weightDt(request, k);
+    EXPECT_NEAR(targetsOnly.costs[j].collision, 0.2 * collisionIntegral, 1e-12);
+  }
+  EXPECT_EQ(targetsOnly.crossedSteps, 0u);
+  EXPECT_EQ(targetsOnly.collidedRays, inside * n);
+  EXPECT_EQ(targetsOnly.rayCount, 30u * steps * n);
 }
 
 TEST(CpuTrackEvaluator, CameraPointsUseTheHalfAxisScales) {
@@ -234,9 +280,9 @@ TEST(CpuTrackEvaluator, CameraPointsUseTheHalfAxisScales) {
   // 5 - 2 p.x < 4.8, i.e. p.x > 0.1; negative p.x moves the camera away from the wall.
   const int steps = 12;
   const TrackSet set = TrackSet::sample(60, 5.0, 4);
-  EvaluationRequest request = makeRequest(set, steps, Vec3(5, 1, 2), Vec3(5, 1, -2),
-                                          scales(0.5, 2.0, 1, 1),
-                                          [](int) { return Vec3(20, 1, 0); });
+  EvaluationRequest request =
+      makeRequest(set, steps, Vec3(5, 1, 2), Vec3(5, 1, -2), scales(0.5, 2.0, 1, 1),
+                  [](int) { return Vec3(20, 1, 0); });
   request.wantVisibilityTexture = true;
   const int n = request.targetSamples();
   CpuTrackEvaluator evaluator;
@@ -259,64 +305,75 @@ TEST(CpuTrackEvaluator, CameraPointsUseTheHalfAxisScales) {
 TEST(CpuTrackEvaluator, CastsOneBatchPerTrackFromTheWorldTrackToTheSphereSamples) {
   const int steps = 7;
   const TrackSet set = TrackSet::sample(25, 5.0, 1);
-  for (Continuity continuity : {Continuity::Penalty, Continuity::C1}) {
-    EvaluationRequest request = makeRequest(
-        set, steps, Vec3(1, 0, 1), Vec3(4, 1, -2), scales(0.7, 0.4, 1.3, 0.9),
-        [](int k) { return Vec3(3 + 0.1 * k, 1.2, -1 - 0.2 * k); });
-    request.continuity = continuity;
-    request.firstPlan = false;
-    request.playedVelocity = Vec3(0.5, 0.1, -1.5);
-    request.rayEpsilon = 2.5e-4f;
-    const int n = request.targetSamples();
+  for (bool swept : {true, false})
+    for (Continuity continuity : {Continuity::Penalty, Continuity::C1}) {
+      SCOPED_TRACE(std::string(swept ? "swept" : "not swept") +
+                   (continuity == Continuity::C1 ? ", c1" : ", penalty"));
+      EvaluationRequest request =
+          makeRequest(set, steps, Vec3(1, 0, 1), Vec3(4, 1, -2), scales(0.7, 0.4, 1.3, 0.9),
+                      [](int k) { return Vec3(3 + 0.1 * k, 1.2, -1 - 0.2 * k); });
+      request.continuity = continuity;
+      request.firstPlan = false;
+      request.playedVelocity = Vec3(0.5, 0.1, -1.5);
+      request.rayEpsilon = 2.5e-4f;
+      request.sweptCollision = swept;
+      const int n = request.targetSamples();
 
-    RecordingSnapshot recorder;
-    CpuTrackEvaluator evaluator;
-    evaluateOk(evaluator, recorder, request);
-    ASSERT_EQ(recorder.batches.size(), set.size());
-    for (float e : recorder.epsilons) EXPECT_EQ(e, 2.5e-4f);
+      RecordingSnapshot recorder;
+      CpuTrackEvaluator evaluator;
+      const EvaluationResult result = evaluateOk(evaluator, recorder, request);
+      ASSERT_EQ(recorder.batches.size(), set.size());
+      for (float e : recorder.epsilons) EXPECT_EQ(e, 2.5e-4f);
+      EXPECT_EQ(result.rayCount, set.size() * steps * (n + (swept ? 1 : 0)));
 
-    // The rays each track must cast, in order: step-major, then sample.
-    std::map<std::vector<char>, size_t> trackOfFirstOrigin;
-    std::vector<std::vector<RayQuery>> expected(set.size());
-    for (size_t j = 0; j < set.size(); ++j) {
-      const WorldTrack track = WorldTrack::fromRequest(request, j);
-      for (int k = 1; k <= steps; ++k) {
-        const Vec3 origin = track.position(static_cast<double>(k) / steps);
-        for (int s = 0; s < n; ++s) {
-          const Vec3 target = request.sphereCentres[k] + request.sampleOffsets[s];
-          RayQuery ray{};
-          for (int c = 0; c < 3; ++c) {
-            ray.origin[c] = static_cast<float>(origin[c]);
-            ray.target[c] = static_cast<float>(target[c]);
-          }
-          expected[j].push_back(ray);
+      // The rays each track must cast, in order: step-major, the step's samples, then
+      // with swept collision the segment from the previous camera point to this one.
+      std::map<std::vector<char>, size_t> trackOfFirstOrigin;
+      std::vector<std::vector<RayQuery>> expected(set.size());
+      auto asFloats = [](const Vec3& from, const Vec3& to) {
+        RayQuery ray{};
+        for (int c = 0; c < 3; ++c) {
+          ray.origin[c] = static_cast<float>(from[c]);
+          ray.target[c] = static_cast<float>(to[c]);
         }
+        return ray;
+      };
+      for (size_t j = 0; j < set.size(); ++j) {
+        const WorldTrack track = WorldTrack::fromRequest(request, j);
+        for (int k = 1; k <= steps; ++k) {
+          const Vec3 origin = track.position(static_cast<double>(k) / steps);
+          for (int s = 0; s < n; ++s)
+            expected[j].push_back(
+                asFloats(origin, request.sphereCentres[k] + request.sampleOffsets[s]));
+          if (swept)
+            expected[j].push_back(
+                asFloats(track.position(static_cast<double>(k - 1) / steps), origin));
+        }
+        const char* first = reinterpret_cast<const char*>(expected[j][0].origin);
+        trackOfFirstOrigin[std::vector<char>(first, first + 12)] = j;
       }
-      const char* first = reinterpret_cast<const char*>(expected[j][0].origin);
-      trackOfFirstOrigin[std::vector<char>(first, first + 12)] = j;
+      ASSERT_EQ(trackOfFirstOrigin.size(), set.size());
+      std::vector<int> seen(set.size(), 0);
+      for (const std::vector<RayQuery>& batch : recorder.batches) {
+        ASSERT_EQ(batch.size(), static_cast<size_t>(steps) * (n + (swept ? 1 : 0)));
+        const char* first = reinterpret_cast<const char*>(batch[0].origin);
+        const auto it = trackOfFirstOrigin.find(std::vector<char>(first, first + 12));
+        ASSERT_NE(it, trackOfFirstOrigin.end());
+        const size_t j = it->second;
+        ++seen[j];
+        EXPECT_EQ(std::memcmp(batch.data(), expected[j].data(), batch.size() * sizeof(RayQuery)), 0)
+            << "track " << j;
+      }
+      for (int count : seen) EXPECT_EQ(count, 1);
     }
-    ASSERT_EQ(trackOfFirstOrigin.size(), set.size());
-    std::vector<int> seen(set.size(), 0);
-    for (const std::vector<RayQuery>& batch : recorder.batches) {
-      ASSERT_EQ(batch.size(), static_cast<size_t>(steps) * n);
-      const char* first = reinterpret_cast<const char*>(batch[0].origin);
-      const auto it = trackOfFirstOrigin.find(std::vector<char>(first, first + 12));
-      ASSERT_NE(it, trackOfFirstOrigin.end());
-      const size_t j = it->second;
-      ++seen[j];
-      EXPECT_EQ(std::memcmp(batch.data(), expected[j].data(), batch.size() * sizeof(RayQuery)), 0)
-          << "track " << j;
-    }
-    for (int count : seen) EXPECT_EQ(count, 1);
-  }
 }
 
 TEST(CpuTrackEvaluator, C1StartsEveryCandidateWithThePlayedVelocity) {
   const int steps = 20;
   const TrackSet set = TrackSet::sample(50, 5.0, 1);
-  EvaluationRequest request = makeRequest(set, steps, Vec3(0, 2, 0), Vec3(3, 2, -3),
-                                          scales(0.6, 1.0, 0.8, 0.3),
-                                          [](int k) { return Vec3(1, 1.2, -0.1 * k); });
+  EvaluationRequest request =
+      makeRequest(set, steps, Vec3(0, 2, 0), Vec3(3, 2, -3), scales(0.6, 1.0, 0.8, 0.3),
+                  [](int k) { return Vec3(1, 1.2, -0.1 * k); });
   request.firstPlan = false;
   request.playedVelocity = Vec3(1.0, 0.2, -0.5);
   request.continuity = Continuity::C1;
@@ -364,8 +421,7 @@ TEST(CpuTrackEvaluator, StraightTrackPastAFixedTargetCostsItsGeometry) {
   const int steps = 25;
   const TrackSet set = TrackSet::sample(3, 1e-9, 1);
   EvaluationRequest request = makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 1),
-                                          scales(1, 1, 1, 1),
-                                          [](int) { return Vec3(3, 0, 0); });
+                                          scales(1, 1, 1, 1), [](int) { return Vec3(3, 0, 0); });
   request.costs.weights = {1, 1, 1, 1, 1, 1};
   request.costs.distanceMin = 3.05;  // steps with z_k < sqrt(3.05^2 - 9) = 0.5500 are out
   CpuTrackEvaluator evaluator;
@@ -395,9 +451,9 @@ TEST(CpuTrackEvaluator, StraightTrackPastAFixedTargetCostsItsGeometry) {
 TEST(CpuTrackEvaluator, TransitionCostCanChangeTheChoice) {
   const int steps = 10;
   const TrackSet set = TrackSet::sample(60, 5.0, 1);
-  EvaluationRequest request = makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 4),
-                                          scales(1, 1, 1, 1),
-                                          [](int k) { return Vec3(3, 1.2, 0.4 * k); });
+  EvaluationRequest request =
+      makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 4), scales(1, 1, 1, 1),
+                  [](int k) { return Vec3(3, 1.2, 0.4 * k); });
   request.costs.weights = {0, 0, 0, 0.04, 0, 1.0};
   CpuTrackEvaluator evaluator;
   const EvaluationResult first = evaluateOk(evaluator, EmptySnapshot(), request);
@@ -411,7 +467,8 @@ TEST(CpuTrackEvaluator, TransitionCostCanChangeTheChoice) {
   // Play the runner-up's start velocity: it pays no transition, the winner pays for
   // the turn between the two, which outweighs their difference.
   request.firstPlan = false;
-  request.playedVelocity = WorldTrack(set[second], request.transform, request.horizon()).velocity(0.0);
+  request.playedVelocity =
+      WorldTrack(set[second], request.transform, request.horizon()).velocity(0.0);
   const EvaluationResult next = evaluateOk(evaluator, EmptySnapshot(), request);
   EXPECT_EQ(next.costs[second].transition, 0.0);
   ASSERT_GT(next.costs[best].transition, first.costs[second].total - first.costs[best].total);
@@ -436,8 +493,7 @@ TEST(CpuTrackEvaluator, TiesGoToTheLowestIndex) {
 
   // Every weight 0: every track costs 0, the first one wins.
   const TrackSet set = TrackSet::sample(30, 5.0, 1);
-  EvaluationRequest request = makeRequest(set, 5, Vec3::Zero(), Vec3(0, 0, 2),
-                                          scales(1, 1, 1, 1),
+  EvaluationRequest request = makeRequest(set, 5, Vec3::Zero(), Vec3(0, 0, 2), scales(1, 1, 1, 1),
                                           [](int) { return Vec3(3, 0, 0); });
   request.costs.weights = {0, 0, 0, 0, 0, 0};
   CpuTrackEvaluator evaluator;
@@ -449,9 +505,9 @@ TEST(CpuTrackEvaluator, TiesGoToTheLowestIndex) {
 TEST(CpuTrackEvaluator, MatchesAStraightforwardReferenceAndIsDeterministic) {
   const int steps = 30;
   const TrackSet set = TrackSet::sample(200, 5.0, 9);
-  EvaluationRequest request = makeRequest(set, steps, Vec3(2, 1, 0), Vec3(-1, 1.5, 4),
-                                          scales(0.8, 0.5, 1.0, 0.25),
-                                          [](int k) { return Vec3(-2 + 0.05 * k, 1.2, 3); });
+  EvaluationRequest request =
+      makeRequest(set, steps, Vec3(2, 1, 0), Vec3(-1, 1.5, 4), scales(0.8, 0.5, 1.0, 0.25),
+                  [](int k) { return Vec3(-2 + 0.05 * k, 1.2, 3); });
   request.firstPlan = false;
   request.playedVelocity = Vec3(-0.3, 0, 0.9);
   request.wantVisibilityTexture = true;
@@ -462,6 +518,7 @@ TEST(CpuTrackEvaluator, MatchesAStraightforwardReferenceAndIsDeterministic) {
 
   // The same plan scored track by track, the simple way.
   HalfAxisHistograms histograms = HalfAxisHistograms::zeros(request.histogramResolution);
+  uint64_t crossedSteps = 0;
   for (size_t j = 0; j < set.size(); ++j) {
     const WorldTrack track = WorldTrack::fromRequest(request, j);
     TrackCostAccumulator acc(request.costs, n);
@@ -480,8 +537,17 @@ TEST(CpuTrackEvaluator, MatchesAStraightforwardReferenceAndIsDeterministic) {
         occluded += cls == RayClass::Occluded;
         collided += cls == RayClass::Collided;
       }
+      RayQuery sweep{};
+      const Vec3 previous = track.position(static_cast<double>(k - 1) / steps);
+      for (int c = 0; c < 3; ++c) {
+        sweep.origin[c] = static_cast<float>(previous[c]);
+        sweep.target[c] = static_cast<float>(camera[c]);
+      }
+      const bool crossed = hashedClass(sweep) != RayClass::Visible;
+      crossedSteps += crossed;
       ASSERT_EQ(a.visibilityTexture.occluded[a.visibilityTexture.index(j, k)], occluded);
       ASSERT_EQ(a.visibilityTexture.collided[a.visibilityTexture.index(j, k)], collided);
+      ASSERT_EQ(a.visibilityTexture.crossed[a.visibilityTexture.index(j, k)], crossed ? 1 : 0);
       const Vec3 canonical = set[j].position(static_cast<double>(k) / steps);
       for (int bin : {HalfAxisHistograms::xBinIndex(canonical, request.halfAxisExtents, 8),
                       HalfAxisHistograms::yBinIndex(canonical, request.halfAxisExtents, 8)})
@@ -489,11 +555,13 @@ TEST(CpuTrackEvaluator, MatchesAStraightforwardReferenceAndIsDeterministic) {
           histograms.fail[bin] += occluded + collided;
           histograms.success[bin] += n - occluded - collided;
         }
-      acc.addStep(request.sphereCentres[k] - camera, occluded, collided, weightDt(request, k));
+      acc.addStep(request.sphereCentres[k] - camera, occluded, collided, crossed,
+                  weightDt(request, k));
     }
-    const double transition = transitionCost(
-        request.playedVelocity, WorldTrack(set[j], request.transform, request.horizon()).velocity(0.0),
-        request.costs.weights.transition);
+    const double transition =
+        transitionCost(request.playedVelocity,
+                       WorldTrack(set[j], request.transform, request.horizon()).velocity(0.0),
+                       request.costs.weights.transition);
     const CostBreakdown expected = acc.finish(transition);
     EXPECT_NEAR(a.costs[j].total, expected.total, 1e-12) << j;
     EXPECT_NEAR(a.costs[j].occlusion, expected.occlusion, 1e-12);
@@ -507,16 +575,20 @@ TEST(CpuTrackEvaluator, MatchesAStraightforwardReferenceAndIsDeterministic) {
   EXPECT_EQ(a.histograms.success, histograms.success);
   EXPECT_GT(a.occludedRays, a.rayCount / 5);
   EXPECT_GT(a.collidedRays, a.rayCount / 10);
+  EXPECT_EQ(a.crossedSteps, crossedSteps);
+  EXPECT_GT(crossedSteps, set.size() * steps / 5);
 
   // Bit-identical again, and on one thread.
   auto expectIdentical = [&](const EvaluationResult& b) {
     ASSERT_EQ(b.costs.size(), a.costs.size());
-    EXPECT_EQ(std::memcmp(b.costs.data(), a.costs.data(), a.costs.size() * sizeof(CostBreakdown)), 0);
+    EXPECT_EQ(std::memcmp(b.costs.data(), a.costs.data(), a.costs.size() * sizeof(CostBreakdown)),
+              0);
     EXPECT_EQ(b.bestTrack, a.bestTrack);
     EXPECT_EQ(b.histograms.fail, a.histograms.fail);
     EXPECT_EQ(b.histograms.success, a.histograms.success);
     EXPECT_EQ(b.visibilityTexture.occluded, a.visibilityTexture.occluded);
     EXPECT_EQ(b.visibilityTexture.collided, a.visibilityTexture.collided);
+    EXPECT_EQ(b.visibilityTexture.crossed, a.visibilityTexture.crossed);
     EXPECT_EQ(b.occludedRays, a.occludedRays);
     EXPECT_EQ(b.collidedRays, a.collidedRays);
   };
@@ -531,7 +603,8 @@ TEST(CpuTrackEvaluator, MatchesAStraightforwardReferenceAndIsDeterministic) {
   const EvaluationResult plain = evaluateOk(evaluator, scene, request);
   EXPECT_TRUE(plain.visibilityTexture.occluded.empty());
   EXPECT_EQ(plain.visibilityTexture.tracks, 0);
-  EXPECT_EQ(std::memcmp(plain.costs.data(), a.costs.data(), a.costs.size() * sizeof(CostBreakdown)), 0);
+  EXPECT_EQ(std::memcmp(plain.costs.data(), a.costs.data(), a.costs.size() * sizeof(CostBreakdown)),
+            0);
 }
 
 TEST(CpuTrackEvaluator, ConcurrentPlansOnOneEvaluatorKeepTheirOwnRays) {
@@ -539,10 +612,12 @@ TEST(CpuTrackEvaluator, ConcurrentPlansOnOneEvaluatorKeepTheirOwnRays) {
   // hold the targets of the plan it is scoring, never the other's.
   const int steps = 20;
   const TrackSet set = TrackSet::sample(120, 5.0, 1);
-  const EvaluationRequest a = makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 3),
-                                          scales(1, 1, 1, 1), [](int k) { return Vec3(2, 1, 0.1 * k); });
-  const EvaluationRequest b = makeRequest(set, steps, Vec3(1, 0, 0), Vec3(-2, 1, 2),
-                                          scales(0.5, 1, 1, 0.5), [](int k) { return Vec3(-1, 2, -0.1 * k); });
+  const EvaluationRequest a =
+      makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 3), scales(1, 1, 1, 1),
+                  [](int k) { return Vec3(2, 1, 0.1 * k); });
+  const EvaluationRequest b =
+      makeRequest(set, steps, Vec3(1, 0, 0), Vec3(-2, 1, 2), scales(0.5, 1, 1, 0.5),
+                  [](int k) { return Vec3(-1, 2, -0.1 * k); });
   const HashSnapshot scene;
   CpuTrackEvaluator evaluator;
   const EvaluationResult expectedA = evaluateOk(evaluator, scene, a);
@@ -551,8 +626,9 @@ TEST(CpuTrackEvaluator, ConcurrentPlansOnOneEvaluatorKeepTheirOwnRays) {
   auto run = [&](const EvaluationRequest& request, const EvaluationResult& expected) {
     for (int i = 0; i < 8; ++i) {
       Result<EvaluationResult> r = evaluator.evaluate(scene, request);
-      if (!r.isOk() || std::memcmp(r.value().costs.data(), expected.costs.data(),
-                                   expected.costs.size() * sizeof(CostBreakdown)) != 0 ||
+      if (!r.isOk() ||
+          std::memcmp(r.value().costs.data(), expected.costs.data(),
+                      expected.costs.size() * sizeof(CostBreakdown)) != 0 ||
           r.value().histograms.fail != expected.histograms.fail)
         ++mismatches;
     }
@@ -578,7 +654,7 @@ TEST(CpuTrackEvaluator, PreparesEachTrackSetOnce) {
   moved.transform = AnimationTransform::build(Vec3(1, 1, 1), Vec3(4, 0, 2), Vec3(1, 0, 0), 1.0,
                                               scales(0.5, 0.5, 0.5, 0.5));
   evaluateOk(evaluator, scene, moved);  // a new transform reuses the preparation
-  const TrackSet copy = set;             // the same content is the same set
+  const TrackSet copy = set;            // the same content is the same set
   evaluateOk(evaluator, scene, request(copy, 10));
   EXPECT_EQ(evaluator.preparationCount(), 1u);
   evaluateOk(evaluator, scene, request(set, 12));
@@ -645,6 +721,157 @@ TEST(CpuTrackEvaluator, RefusesRequestsNoBackendCanEvaluate) {
   expectRefused(r, "halfAxisExtents");
 }
 
+// ---- Swept collision -------------------------------------------------------------------
+//
+// Straight tracks (tangent radius 1e-9) from (0, 0, 0) to (0, 0, 4): camera point k is at
+// z_k = 4 h01(k / 10) = 0.112, 0.416, 0.864, 1.408, 2.0, 2.592, 3.136, 3.584, 3.888, 4.0.
+// The target sphere's centre keeps level with the camera, 3 m to its side, so the target
+// rays run nearly horizontal (their z changes by at most 0.4 / 3 per metre of x) and miss
+// the thin shapes below whenever the camera point is outside them.
+
+#if CINETRACK_HAS_EMBREE
+constexpr int kSweptSteps = 10;
+
+// A committed Embree scene of axis-aligned boxes, each (centre, half extents).
+std::unique_ptr<Scene> boxScene(const std::vector<std::pair<Vec3, Vec3>>& boxes) {
+  auto scene = std::make_unique<Scene>(EmbreeRayBackend::create(0).value());
+  for (const auto& [centre, halfExtents] : boxes) {
+    const MeshData box = test::makeBox(halfExtents);
+    const MeshId mesh = scene
+                            ->addMesh(box.positions.data(), box.vertexCount(), box.indices.data(),
+                                      box.triangleCount())
+                            .value();
+    Mat4 transform = Mat4::Identity();
+    transform.block<3, 1>(0, 3) = centre;
+    EXPECT_TRUE(scene->addInstance(mesh, transform, 0).isOk());
+  }
+  EXPECT_TRUE(scene->commit().isOk());
+  return scene;
+}
+
+EvaluationRequest straightTrackRequest(const TrackSet& set) {
+  EvaluationRequest r =
+      makeRequest(set, kSweptSteps, Vec3::Zero(), Vec3(0, 0, 4), scales(1, 1, 1, 1), [](int k) {
+        const double u = static_cast<double>(k) / kSweptSteps;
+        return Vec3(3, 0, 4 * (3 * u * u - 2 * u * u * u));
+      });
+  r.wantVisibilityTexture = true;
+  return r;
+}
+
+// weight(t_k) * dt by the formula of SPEC decision 5, written out.
+double handWeightDt(const EvaluationRequest& r, int k) {
+  const double t = k * r.dt;  // t_k - t_i
+  const double sigma = r.costs.decaySigma;
+  return (r.costs.decayFloor + (1 - r.costs.decayFloor) * std::exp(-t * t / (2 * sigma * sigma))) *
+         r.dt;
+}
+
+TEST(CpuTrackEvaluatorSweptCollision, AThinSlabBetweenTwoSamplesCrossesExactlyThoseSteps) {
+  // Two 0.1 m and 0.05 m slabs, at z 1.6..1.7 (between z_4 and z_5) and 3.3..3.35
+  // (between z_7 and z_8): no camera point is inside either, every target ray misses
+  // them, and only the segments of steps 5 and 8 pass through.
+  const auto scene = boxScene(
+      {{Vec3(0, 0, 1.65), Vec3(0.5, 0.5, 0.05)}, {Vec3(0, 0, 3.325), Vec3(0.5, 0.5, 0.025)}});
+  const RaySnapshot& rays = *scene->snapshot()->rays;
+  const TrackSet set = TrackSet::sample(3, 1e-9, 1);
+  EvaluationRequest request = straightTrackRequest(set);
+  const int n = request.targetSamples();
+  CpuTrackEvaluator evaluator;
+
+  const EvaluationResult swept = evaluateOk(evaluator, rays, request);
+  const double expectedCollision = 0.2 * (handWeightDt(request, 5) + handWeightDt(request, 8));
+  for (size_t j = 0; j < set.size(); ++j) {
+    for (int k = 1; k <= kSweptSteps; ++k) {
+      const size_t texel = swept.visibilityTexture.index(j, k);
+      EXPECT_EQ(swept.visibilityTexture.crossed[texel], k == 5 || k == 8 ? 1 : 0)
+          << "track " << j << " step " << k;
+      EXPECT_EQ(swept.visibilityTexture.occluded[texel], 0) << "track " << j << " step " << k;
+      EXPECT_EQ(swept.visibilityTexture.collided[texel], 0) << "track " << j << " step " << k;
+    }
+    EXPECT_NEAR(swept.costs[j].collision, expectedCollision, 1e-12) << j;
+    EXPECT_EQ(swept.costs[j].occlusion, 0.0);
+  }
+  EXPECT_EQ(swept.crossedSteps, 2 * set.size());
+  EXPECT_EQ(swept.collidedRays, 0u);
+  EXPECT_EQ(swept.rayCount, set.size() * kSweptSteps * (n + 1));
+  // Off: no sweep ray, so nothing is crossed and the track goes through for free.
+  request.sweptCollision = false;
+  const EvaluationResult unswept = evaluateOk(evaluator, rays, request);
+  for (size_t j = 0; j < set.size(); ++j) {
+    EXPECT_EQ(unswept.costs[j].collision, 0.0);
+    EXPECT_EQ(unswept.costs[j].distanceChange, swept.costs[j].distanceChange);
+    EXPECT_NEAR(unswept.costs[j].total + expectedCollision, swept.costs[j].total, 1e-12);
+  }
+  EXPECT_EQ(std::count(unswept.visibilityTexture.crossed.begin(),
+                       unswept.visibilityTexture.crossed.end(), uint8_t{1}),
+            0);
+  EXPECT_EQ(unswept.crossedSteps, 0u);
+  EXPECT_EQ(unswept.rayCount, set.size() * kSweptSteps * n);
+
+  // The pruned path traces the same sweeps in its chunks: bit for bit the same costs.
+  request.sweptCollision = true;
+  request.wantVisibilityTexture = false;
+  request.mode = EvaluationMode::Pruned;
+  request.histogramStride = 1;
+  const EvaluationResult pruned = evaluateOk(evaluator, rays, request);
+  for (size_t j = 0; j < set.size(); ++j) {
+    ASSERT_TRUE(pruned.costIsExact(j));
+    EXPECT_EQ(pruned.costs[j].collision, swept.costs[j].collision) << j;
+    EXPECT_EQ(pruned.costs[j].total, swept.costs[j].total) << j;
+  }
+  EXPECT_EQ(pruned.crossedSteps, swept.crossedSteps);
+  EXPECT_EQ(pruned.rayCount, swept.rayCount);
+}
+
+TEST(CpuTrackEvaluatorSweptCollision, ACameraThatStaysInsideABoxDoesNotCross) {
+  // A box over z 0.7..2.8 holds camera points 3 to 6: step 3 enters it (crossed, and its
+  // target rays collide), steps 4 to 6 stay inside (collided rays, no crossing), step 7
+  // leaves it (crossed, its camera point outside again).
+  const auto scene = boxScene({{Vec3(0, 0, 1.75), Vec3(0.5, 0.5, 1.05)}});
+  const RaySnapshot& rays = *scene->snapshot()->rays;
+  const TrackSet set = TrackSet::sample(2, 1e-9, 1);
+  const EvaluationRequest request = straightTrackRequest(set);
+  const int n = request.targetSamples();
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult result = evaluateOk(evaluator, rays, request);
+  double expectedCollision = 0;
+  for (int k = 3; k <= 7; ++k) expectedCollision += 0.2 * handWeightDt(request, k);
+  for (size_t j = 0; j < set.size(); ++j) {
+    for (int k = 1; k <= kSweptSteps; ++k) {
+      const size_t texel = result.visibilityTexture.index(j, k);
+      const bool inside = k >= 3 && k <= 6;
+      EXPECT_EQ(result.visibilityTexture.collided[texel], inside ? n : 0) << "step " << k;
+      EXPECT_EQ(result.visibilityTexture.crossed[texel], k == 3 || k == 7 ? 1 : 0) << "step " << k;
+    }
+    // Step 3 is collided and crossed: it counts once, as max(N / N, 1).
+    EXPECT_NEAR(result.costs[j].collision, expectedCollision, 1e-12) << j;
+  }
+  EXPECT_EQ(result.crossedSteps, 2 * set.size());
+  EXPECT_EQ(result.collidedRays, 4 * n * set.size());
+}
+#else
+TEST(CpuTrackEvaluatorSweptCollision, NeedsEmbree) {
+  GTEST_SKIP() << "needs the Embree backend (CINETRACK_WITH_EMBREE) for its slab scenes";
+}
+#endif
+
+TEST(TrackCostAccumulator, ACrossedStepCountsAsEveryRayCollided) {
+  CostParameters parameters;
+  parameters.weights = {0, 1, 0, 0, 0, 0};
+  TrackCostAccumulator a(parameters, 20), b(parameters, 20);
+  a.start(Vec3(3, 0, 0));
+  b.start(Vec3(3, 0, 0));
+  a.addStep(Vec3(3, 0, 0), 0, 5, true, 0.1);  // 5 of 20 collided, and crossed: 1
+  b.addStep(Vec3(3, 0, 0), 0, 20, false, 0.1);
+  a.addStep(Vec3(3, 0, 0), 0, 5, false, 0.1);  // not crossed: 5 / 20
+  b.addStep(Vec3(3, 0, 0), 0, 5, 0.1);
+  EXPECT_EQ(a.finish(0).collision, b.finish(0).collision);
+  EXPECT_NEAR(a.finish(0).collision, 0.1 + 0.025, 1e-15);
+  EXPECT_EQ(TrackCostAccumulator::collisionCount(3, true, 20), 20);
+  EXPECT_EQ(TrackCostAccumulator::collisionCount(3, false, 20), 3);
+}
+
 TEST(EvaluationRequest, FromConfigTakesEveryScoringSetting) {
   PlannerConfig config;
   config.steps = 40;
@@ -655,6 +882,7 @@ TEST(EvaluationRequest, FromConfigTakesEveryScoringSetting) {
   config.continuity = Continuity::C1;
   config.adaptiveScale.resolution = 16;
   config.weights.collision = 0.7;
+  config.sweptCollision = false;
   const EvaluationRequest r = EvaluationRequest::fromConfig(config);
   EXPECT_EQ(r.steps, 40);
   EXPECT_DOUBLE_EQ(r.dt, 0.1);
@@ -667,6 +895,9 @@ TEST(EvaluationRequest, FromConfigTakesEveryScoringSetting) {
   EXPECT_DOUBLE_EQ(r.costs.weights.collision, 0.7);
   EXPECT_DOUBLE_EQ(r.costs.decaySigma, 1.0);
   EXPECT_TRUE(r.firstPlan);
+  EXPECT_FALSE(r.sweptCollision);
+  EXPECT_EQ(r.raysPerStep(), 12);
+  EXPECT_TRUE(EvaluationRequest::fromConfig(PlannerConfig{}).sweptCollision);
 }
 
 }  // namespace

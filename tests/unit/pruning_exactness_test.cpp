@@ -1,6 +1,8 @@
 // The pruned CPU evaluation against the exhaustive one on the same requests: the same
 // chosen track, the same five cheapest totals, bit-identical costs wherever a track was
-// traced in full, lower bounds that are lower bounds, and fewer rays. Also the rules
+// traced in full, lower bounds that are lower bounds, and fewer rays. The requests use
+// the default swept collision, so the sweep rays are part of every comparison; one plan
+// set runs without them too. Also the rules
 // where pruning must stand aside: ties, the visibility texture, thread counts.
 
 #include <gtest/gtest.h>
@@ -13,6 +15,7 @@
 #include <memory>
 #include <vector>
 
+#include "sdk/adaptive/HalfAxisHistograms.h"
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 #include "sdk/planner/Planner.h"
 #include "sdk/scene/Scene.h"
@@ -125,11 +128,35 @@ TEST_F(PrunedEvaluation, ChoosesTheExhaustiveTrackWithFewerRaysOnManyPlans) {
     inexact += std::count(p.exactCost.begin(), p.exactCost.end(), 0);
   }
   std::printf(
-      "rays: exhaustive %llu, pruned %llu (%.2fx fewer); %llu of %d tracks not traced in full\n",
+      "rays (sweeps included): exhaustive %llu, pruned %llu (%.2fx fewer); %llu of %d tracks "
+      "not traced in full\n",
       static_cast<unsigned long long>(exhaustiveRays), static_cast<unsigned long long>(prunedRays),
       static_cast<double>(exhaustiveRays) / static_cast<double>(prunedRays),
       static_cast<unsigned long long>(inexact), plans * 500);
   EXPECT_LT(prunedRays, exhaustiveRays / 2);
+}
+
+// swept_collision off: the evaluation before the sweep rays, pruned and exhaustive still
+// agreeing, with no sweep ray cast or counted.
+TEST_F(PrunedEvaluation, WithoutSweptCollisionTheAnswerStillMatches) {
+  const TrackSet set = TrackSet::sample(300, 5.0, 6);
+  CpuTrackEvaluator evaluator;
+  Pcg32 rng(5);
+  for (int plan = 0; plan < 3; ++plan) {
+    const Vec3 walkStart(2 + 36 * rng.nextDouble(), 0, 2 + 36 * rng.nextDouble());
+    EvaluationRequest exhaustive =
+        mazeRequest(set, walkStart, 1.5, plan == 0, EvaluationMode::Exhaustive, 4);
+    EvaluationRequest pruned =
+        mazeRequest(set, walkStart, 1.5, plan == 0, EvaluationMode::Pruned, 4);
+    exhaustive.sweptCollision = pruned.sweptCollision = false;
+    const auto e = evaluateOk(evaluator, rays(), exhaustive);
+    const auto p = evaluateOk(evaluator, rays(), pruned);
+    SCOPED_TRACE("plan " + std::to_string(plan));
+    expectSameAnswer(e, p);
+    EXPECT_EQ(e.rayCount, 300u * kSteps * exhaustive.targetSamples());
+    EXPECT_EQ(e.crossedSteps, 0u);
+    EXPECT_EQ(p.crossedSteps, 0u);
+  }
 }
 
 // The subsample's histograms are exactly the exhaustive counts of those tracks: with
@@ -147,8 +174,49 @@ TEST_F(PrunedEvaluation, StrideOneIsTheExhaustiveEvaluation) {
   EXPECT_EQ(p.rayCount, e.rayCount);
   EXPECT_EQ(p.occludedRays, e.occludedRays);
   EXPECT_EQ(p.collidedRays, e.collidedRays);
+  // The maze's walls cut some tracks between samples: the sweep rays count, identically.
+  EXPECT_GT(e.crossedSteps, 0u);
+  EXPECT_EQ(p.crossedSteps, e.crossedSteps);
   EXPECT_EQ(p.histograms.fail, e.histograms.fail);
   EXPECT_EQ(p.histograms.success, e.histograms.success);
+}
+
+// The documented subsample: the pruned histograms are exactly the exhaustive counts of
+// the steps k with k % stride == 0 of every track, read off the visibility texture.
+TEST_F(PrunedEvaluation, HistogramsCountEveryStrideThStepOfEveryTrack) {
+  const TrackSet set = TrackSet::sample(300, 5.0, 6);
+  CpuTrackEvaluator evaluator;
+  const Vec3 walkStart(10, 0, 14);
+  const int stride = 4;
+  EvaluationRequest withTexture =
+      mazeRequest(set, walkStart, 1.5, false, EvaluationMode::Exhaustive, stride);
+  withTexture.wantVisibilityTexture = true;
+  const auto e = evaluateOk(evaluator, rays(), withTexture);
+  const auto p = evaluateOk(
+      evaluator, rays(), mazeRequest(set, walkStart, 1.5, false, EvaluationMode::Pruned, stride));
+  const int samples = withTexture.targetSamples();
+  HalfAxisHistograms expected = HalfAxisHistograms::zeros(withTexture.histogramResolution);
+  uint64_t fails = 0;
+  for (size_t j = 0; j < set.size(); ++j)
+    for (int k = stride; k <= kSteps; k += stride) {
+      const Vec3 canonical = set[j].position(static_cast<double>(k) / kSteps);
+      const size_t texel = e.visibilityTexture.index(j, k);
+      const uint32_t fail =
+          e.visibilityTexture.occluded[texel] + e.visibilityTexture.collided[texel];
+      fails += fail;
+      for (int bin : {HalfAxisHistograms::xBinIndex(canonical, withTexture.halfAxisExtents,
+                                                    withTexture.histogramResolution),
+                      HalfAxisHistograms::yBinIndex(canonical, withTexture.halfAxisExtents,
+                                                    withTexture.histogramResolution)}) {
+        if (bin < 0) continue;
+        expected.fail[bin] += fail;
+        expected.success[bin] += samples - fail;
+      }
+    }
+  ASSERT_GT(fails, 0u) << "the maze must block some of the sampled steps' rays";
+  EXPECT_EQ(p.histograms.fail, expected.fail);
+  EXPECT_EQ(p.histograms.success, expected.success);
+  EXPECT_EQ(p.histogramStride, static_cast<uint32_t>(stride));
 }
 
 // The answer does not depend on how many workers raced for the bound.
@@ -180,7 +248,9 @@ TEST_F(PrunedEvaluation, AVisibilityTextureRequestIsAnsweredExhaustively) {
   const auto r = evaluateOk(evaluator, rays(), request);
   EXPECT_TRUE(r.exactCost.empty());
   EXPECT_EQ(r.histogramStride, 1u);
-  EXPECT_EQ(r.rayCount, 100u * kSteps * request.targetSamples());
+  // Every target ray and, with the default swept collision, one sweep ray per step.
+  ASSERT_TRUE(request.sweptCollision);
+  EXPECT_EQ(r.rayCount, 100u * kSteps * (request.targetSamples() + 1));
   EXPECT_EQ(r.visibilityTexture.tracks, 100);
 }
 #else
