@@ -1,4 +1,5 @@
 // The ct_tracker_* entry points: C structs in, cinetrack::Tracker calls, C structs out.
+#include <cstddef>
 #include <cstring>
 #include <vector>
 
@@ -11,7 +12,8 @@ using namespace cinetrack;
 using namespace cinetrack::capi;
 
 static_assert(sizeof(ct_target_state) == kTargetStateSizeV0_1 && sizeof(ct_camera_pose) == kCameraPoseSizeV0_1 &&
-                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 && sizeof(ct_plan_info) == kPlanInfoSizeV0_1,
+                  offsetof(ct_tracker_stats, teleport_cuts) == kTrackerStatsSizeV0_1 &&
+                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 8 && sizeof(ct_plan_info) == kPlanInfoSizeV0_1,
               "an ABI struct changed size: append fields and keep the first-version sizes");
 
 namespace {
@@ -156,6 +158,11 @@ ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats) 
   return guarded("ct_tracker_get_stats", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
     if (ct_status s = checkOutput(out_stats, kTrackerStatsSizeV0_1, "out_stats"); s != CT_OK) return s;
+    // Sizes come from some version of the header: one that cuts a field in two is a bug.
+    const size_t cutsField = offsetof(ct_tracker_stats, teleport_cuts);
+    if (out_stats->struct_size > cutsField && out_stats->struct_size < cutsField + sizeof(uint64_t))
+      return fail(CT_ERROR_INVALID_ARGUMENT, "out_stats.struct_size: " + std::to_string(out_stats->struct_size) +
+                                                 " ends inside teleport_cuts");
     const TrackerStats st = tracker->tracker->stats();
     ct_tracker_stats o;
     std::memset(&o, 0, sizeof o);
@@ -183,6 +190,7 @@ ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats) 
     o.predictor = toC(tracker->tracker->predictorKind());
     o.plan_in_flight = st.planInFlight ? 1u : 0u;
     o.predictor_fallback = st.predictorFallback ? 1u : 0u;
+    o.teleport_cuts = st.teleportCuts;
     writeVersioned(o, out_stats);
     return CT_OK;
   });

@@ -45,6 +45,11 @@ Vec3 currentHeading(const TargetState& t, const Vec3& previous) {
   return previous;
 }
 
+// Beyond this many times distance_range's max from the target, a camera is lost rather
+// than lagging: in normal tracking it stays within about 1.1 times (the soak's farthest,
+// docs/RELIABILITY.md), so plans there keep their continuity.
+constexpr double kLostCameraDistanceRatio = 1.5;
+
 // How fast the latency estimate follows: up at once, down slowly, so that a plan is
 // rarely launched too late to be used.
 double nextLatencyEstimate(double estimate, double measured) {
@@ -138,22 +143,35 @@ Status Tracker::reset(const TargetState& target, const Vec3* cameraPosition) {
   Vec3 camera;
   if (cameraPosition) {
     camera = *cameraPosition;
-  } else {
-    // The best viewpoint around the target as it stands, so the camera does not start
-    // inside a wall.
-    const SceneSnapshotPtr snapshot = scene_.snapshot();
-    GoalSelection goal;
-    const TargetFrame frame(target.position + config_.targetOffset, heading);
-    if (Status s = resetGoalSelector_.select(viewpoints_, *snapshot->rays, frame, goal); !s)
-      return s;
-    camera = goal.position;
+  } else if (Status s = bestViewpoint(target, heading, camera); !s) {
+    return s;
   }
 
+  restartAt(target, heading, camera);
+  time_ = 0;
+  const double latency = expectedLatencyS_;
+  stats_ = TrackerStats{};
+  stats_.scales = adaptive_.scales();
+  expectedLatencyS_ = latency;  // the machine did not get faster
+  return Status::ok();
+}
+
+Status Tracker::bestViewpoint(const TargetState& target, const Vec3& heading, Vec3& camera) {
+  // Chosen by rays rather than placed at a fixed offset, so the camera does not start
+  // inside a wall.
+  const SceneSnapshotPtr snapshot = scene_.snapshot();
+  GoalSelection goal;
+  const TargetFrame frame(target.position + config_.targetOffset, heading);
+  if (Status s = resetGoalSelector_.select(viewpoints_, *snapshot->rays, frame, goal); !s) return s;
+  camera = goal.position;
+  return Status::ok();
+}
+
+void Tracker::restartAt(const TargetState& target, const Vec3& heading, const Vec3& camera) {
   ++generation_;
   current_.reset();
   next_.reset();
   blend_ = SwitchBlend{};
-  time_ = 0;
   target_ = target;
   haveTarget_ = true;
   initialCamera_ = camera;
@@ -162,14 +180,43 @@ Status Tracker::reset(const TargetState& target, const Vec3* cameraPosition) {
   replanRequested_ = false;
   cameraInside_ = false;
   insideTriggerArmed_ = true;
+  cameraDistanceArmed_ = false;
   behaviorAtLastLaunch_ = target.behavior;
   lastLaunchStart_ = -1e300;
   havePose_ = false;
   lastHeading_ = heading;
-  const double latency = expectedLatencyS_;
-  stats_ = TrackerStats{};
+}
+
+bool Tracker::targetJumped(double dt, const TargetState& target) const {
+  const double limit = config_.teleportDistanceM;
+  if (limit <= 0) return false;
+  // The speeds the host reports excuse the distance they cover, so a long frame of a
+  // fast vehicle is not taken for a jump.
+  const double covered = std::max(target_.velocity.norm(), target.velocity.norm()) * dt;
+  return (target.position - target_.position).norm() > limit + covered;
+}
+
+bool Tracker::cameraLeftBehind() {
+  const double limit = config_.teleportDistanceM;
+  if (limit <= 0) return false;
+  const double distance =
+      (cameraPositionAt(time_) - (target_.position + config_.targetOffset)).norm();
+  if (distance <= limit) {
+    cameraDistanceArmed_ = true;
+    return false;
+  }
+  return cameraDistanceArmed_;
+}
+
+Status Tracker::cutTo(const TargetState& target) {
+  // What a host's reset would have done, but the clock goes on (a host path set before
+  // is timed by it) and so do the statistics (the cut is one of them).
+  const Vec3 heading = currentHeading(target, lastHeading_);
+  Vec3 camera;
+  if (Status s = bestViewpoint(target, heading, camera); !s) return s;
+  restartAt(target, heading, camera);
+  ++stats_.teleportCuts;
   stats_.scales = adaptive_.scales();
-  expectedLatencyS_ = latency;  // the machine did not get faster
   return Status::ok();
 }
 
@@ -325,8 +372,14 @@ void Tracker::launchPlan(double startTime) {
   plan.startTime = startTime;
   plan.startPosition = cameraPositionAt(startTime);
   const PlanResult* played = current_.get();
-  plan.firstPlan = played == nullptr;
-  if (played) plan.playedVelocity = cameraVelocityAt(startTime);
+  // A camera left far behind (a jump under teleport_distance_m, a target faster than
+  // the sampled tracks can follow) plans as if nothing played: holding on to its course
+  // through the transition cost, or its velocity under c1, is what carried it further
+  // away plan after plan.
+  const bool lost = (plan.startPosition - (target_.position + config_.targetOffset)).norm() >
+                    kLostCameraDistanceRatio * config_.distanceMax;
+  plan.firstPlan = played == nullptr || lost;
+  if (played && !lost) plan.playedVelocity = cameraVelocityAt(startTime);
   plan.fallbackHeading = lastHeading_;
   plan.scales = adaptive_.scales();
   plan.viewpoints = viewpoints_;
@@ -418,8 +471,11 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   if (!std::isfinite(dt) || dt < 0 || dt > 60)
     return invalidArgument("dt: must be finite and in [0, 60] seconds");
   if (Status s = checkTarget(target); !s) return s;
-  if (!haveTarget_)
+  if (!haveTarget_) {
     if (Status s = reset(target, nullptr); !s) return s;
+  } else if (targetJumped(dt, target)) {
+    if (Status s = cutTo(target); !s) return s;
+  }
 
   time_ += dt;
   if (dt > 0) lastDt_ = dt;
@@ -431,6 +487,10 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
     makeCurrent(std::move(next_));
     next_.reset();
   }
+  // After the clock moved, so that a long frame compares the camera and the target at
+  // the same time. The update has changed things by now, so a cut that cannot find its
+  // viewpoint (the scene's rays failed) is left for the next update instead of failing it.
+  if (cameraLeftBehind()) static_cast<void>(cutTo(target));
 
   // A plan launched while an accepted one waits for its start would continue from the
   // waiting plan's track; the waiting plan must be played first, so the next launch waits

@@ -48,6 +48,9 @@ struct TrackerStats {
   uint64_t unsmoothedSwitches = 0;
   // Plans launched at once because the camera was found inside geometry.
   uint64_t insideTriggers = 0;
+  // Jumps of the target that the host did not announce with a reset, answered with a cut
+  // (teleport_distance_m).
+  uint64_t teleportCuts = 0;
   double lastPlanMs = 0;
   double expectedLatencyMs = 0;
   CostBreakdown bestCost;  // of the played track
@@ -76,7 +79,10 @@ class Tracker {
   Status reset(const TargetState& target, const Vec3* cameraPosition);
 
   // Advances the clock by dt (seconds, >= 0) and returns the camera pose for the new
-  // time. With async on this never waits for a plan.
+  // time. With async on this never waits for a plan. A target that jumped, or that left
+  // the camera far behind (teleport_distance_m: targetJumped, cameraLeftBehind), is
+  // answered as reset() would answer it, with the camera cut to the best viewpoint, but
+  // the clock and the statistics go on.
   Status update(double dt, const TargetState& target, CameraPose& pose);
 
   Status setViewpoints(std::vector<Viewpoint> viewpoints);
@@ -98,6 +104,21 @@ class Tracker {
           GoalSelector resetGoalSelector, uint32_t workerThreads);
 
   struct PlanJob;
+  // Forgets every plan and starts again from camera, planning at once; the clock and
+  // the statistics are the callers' business.
+  void restartAt(const TargetState& target, const Vec3& heading, const Vec3& camera);
+  // The best viewpoint around the target as it stands, against the last committed scene.
+  Status bestViewpoint(const TargetState& target, const Vec3& heading, Vec3& camera);
+  // Whether the target moved further than teleport_distance_m since the last update,
+  // beyond what its reported speed covers in dt.
+  bool targetJumped(double dt, const TargetState& target) const;
+  // Whether the camera is further than teleport_distance_m from the target now, once it
+  // has been within that distance since the last reset (so a host may start the camera
+  // further out and let it fly in).
+  bool cameraLeftBehind();
+  // A reset that the host did not ask for: to the best viewpoint, planning at once,
+  // counted in the statistics.
+  Status cutTo(const TargetState& target);
   Result<PlanResult> runJob(const PlanJob& job);
   void launchPlan(double startTime);
   void acceptPlan(std::shared_ptr<PlanResult> plan);
@@ -130,10 +151,11 @@ class Tracker {
   TargetState target_;
   bool haveTarget_ = false;
   Vec3 initialCamera_ = Vec3::Zero();
-  bool needsPlan_ = true;           // after reset: plan at once, no rate limit
-  bool replanRequested_ = false;    // a dropped or failed plan asks for another
-  bool cameraInside_ = false;       // found inside geometry: plan at once, no rate limit
-  bool insideTriggerArmed_ = true;  // one immediate plan per time the camera gets inside
+  bool needsPlan_ = true;             // after reset: plan at once, no rate limit
+  bool replanRequested_ = false;      // a dropped or failed plan asks for another
+  bool cameraInside_ = false;         // found inside geometry: plan at once, no rate limit
+  bool insideTriggerArmed_ = true;    // one immediate plan per time the camera gets inside
+  bool cameraDistanceArmed_ = false;  // the camera came within teleport_distance_m
   int32_t behaviorAtLastLaunch_ = 0;
   double lastLaunchStart_ = -1e300;
 

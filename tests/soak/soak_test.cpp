@@ -15,11 +15,15 @@
 // range within one plan after a teleport, never more than 100 m from the target, no
 // failed plan.
 //
-// The length comes from the environment (scripts/soak.sh sets the full form):
+// Soak.DynamicSceneRun takes its length from the environment (scripts/soak.sh sets the
+// full form):
 //   CINETRACK_SOAK_SECONDS   simulated seconds (default 150: the CI form)
 //   CINETRACK_SOAK_TRACKS    tracks per plan (default 200: the CI form's reduced count)
 //   CINETRACK_SOAK_REPORT    a file to write the figures to as JSON (default: none)
 //   CINETRACK_SOAK_UNANNOUNCED_TELEPORTS=1   do not call ct_tracker_reset on a teleport
+// Soak.UnannouncedTeleportsShortRun is a fixed short run in which the host never calls
+// ct_tracker_reset (the tracker's teleport_distance_m must notice every jump), long
+// enough for the timed jump at 53 s and the path's restart after it.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -66,8 +70,9 @@ constexpr double kCameraTrapLifetimeS = 6.0;  // then removed
 constexpr size_t kDebrisAlive = 16;
 constexpr double kWarmUpShare = 0.25;  // of the run, at least kMinWarmUpS
 constexpr double kMinWarmUpS = 30.0;
-constexpr double kRunawayM = 100.0;      // the farthest the camera may be from the target
-constexpr double kCiGrowthLimit = 0.20;  // the CI form's bound; the goal is 5 %
+constexpr double kRunawayM = 100.0;          // the farthest the camera may be from the target
+constexpr double kTeleportDistanceM = 24.0;  // the config's teleport_distance_m (the default)
+constexpr double kCiGrowthLimit = 0.20;      // the CI form's bound; the goal is 5 %
 
 double envNumber(const char* name, double fallback) {
   const char* text = std::getenv(name);
@@ -125,6 +130,10 @@ struct Figures {
   int insideEpisodes = 0;
   double worstInsideToPlanS = 0, worstInsideDurationS = 0;
   int teleports = 0;
+  double longestJumpM = 0;
+  uint64_t teleportCuts = 0;     // the tracker's own
+  int jumpsOverCutDistance = 0;  // teleports longer than teleport_distance_m
+  int cutsWithoutJump = 0;       // cuts with no jump awaiting recovery
   int teleportsOverOneHorizon = 0;
   double worstTeleportRecoveryS = 0;
   int violations = 0;
@@ -145,13 +154,23 @@ void writeReport(const std::string& path, const Figures& f) {
       << ",\n  \"inside_episodes\": " << f.insideEpisodes
       << ",\n  \"worst_inside_to_plan_s\": " << f.worstInsideToPlanS
       << ",\n  \"worst_inside_duration_s\": " << f.worstInsideDurationS
-      << ",\n  \"teleports\": " << f.teleports
+      << ",\n  \"teleports\": " << f.teleports << ",\n  \"longest_jump_m\": " << f.longestJumpM
+      << ",\n  \"teleport_cuts\": " << f.teleportCuts
+      << ",\n  \"jumps_over_cut_distance\": " << f.jumpsOverCutDistance
+      << ",\n  \"cuts_without_jump\": " << f.cutsWithoutJump
       << ",\n  \"worst_teleport_recovery_s\": " << f.worstTeleportRecoveryS
       << ",\n  \"teleports_over_one_horizon\": " << f.teleportsOverOneHorizon
       << ",\n  \"violations\": " << f.violations
       << ",\n  \"non_finite_poses\": " << f.nonFinitePoses
       << ",\n  \"farthest_from_target_m\": " << f.farthestFromTargetM << "\n}\n";
 }
+
+struct SoakOptions {
+  double runS = 150;
+  int tracks = 200;
+  bool unannouncedTeleports = false;
+  std::string report;  // a file for the figures as JSON; empty: none
+};
 
 class Soak : public ::testing::Test {
  protected:
@@ -160,16 +179,35 @@ class Soak : public ::testing::Test {
     ct_scene_destroy(scene_);
     ct_context_destroy(context_);
   }
+  void run(const SoakOptions& options);
+
   ct_context context_ = nullptr;
   ct_scene scene_ = nullptr;
   ct_tracker tracker_ = nullptr;
 };
 
 TEST_F(Soak, DynamicSceneRun) {
+  SoakOptions options;
+  options.runS = envNumber("CINETRACK_SOAK_SECONDS", options.runS);
+  options.tracks = static_cast<int>(envNumber("CINETRACK_SOAK_TRACKS", options.tracks));
+  options.unannouncedTeleports = envNumber("CINETRACK_SOAK_UNANNOUNCED_TELEPORTS", 0.0) > 0;
+  if (const char* report = std::getenv("CINETRACK_SOAK_REPORT")) options.report = report;
+  run(options);
+}
+
+TEST_F(Soak, UnannouncedTeleportsShortRun) {
+  SoakOptions options;
+  options.runS = 75;     // the jump at 53 s and the path's restart (46 m) after it
+  options.tracks = 100;  // fewer tracks made the camera run away before the detector
+  options.unannouncedTeleports = true;
+  run(options);
+}
+
+void Soak::run(const SoakOptions& options) {
   using namespace ctsamples;
-  const double runS = envNumber("CINETRACK_SOAK_SECONDS", 150.0);
-  const bool unannouncedTeleports = envNumber("CINETRACK_SOAK_UNANNOUNCED_TELEPORTS", 0.0) > 0;
-  const int tracks = static_cast<int>(envNumber("CINETRACK_SOAK_TRACKS", 200.0));
+  const double runS = options.runS;
+  const bool unannouncedTeleports = options.unannouncedTeleports;
+  const int tracks = options.tracks;
   const auto wallStart = std::chrono::steady_clock::now();
 
   ct_context_desc desc{};
@@ -221,6 +259,7 @@ TEST_F(Soak, DynamicSceneRun) {
 
   // The target: the recorded path, looped, plus jumps along it at each teleport.
   double pathTime = 0;
+  Vector3d previousTargetPosition = Vector3d::Zero();
   double nextTeleport = kTeleportEveryS;
   double nextTrap = kCameraTrapEveryS * 0.5;
   double teleportAt = -1;   // awaiting recovery since then
@@ -235,6 +274,7 @@ TEST_F(Soak, DynamicSceneRun) {
   ct_tracker_stats stats{};
   stats.struct_size = sizeof stats;
   uint64_t plansBefore = 0, failedBefore = 0, droppedBefore = 0;  // counted before resets
+  uint64_t cutsBefore = 0;
 
   const uint64_t frames = static_cast<uint64_t>(std::llround(runS / kFrame));
   for (uint64_t frame = 1; frame <= frames; ++frame) {
@@ -252,9 +292,13 @@ TEST_F(Soak, DynamicSceneRun) {
       teleported = true;
     }
     const ct_target_state target = TargetDriver::toTargetState(driver->timeline().sample(pathTime));
+    const Vector3d targetPosition(target.position[0], target.position[1], target.position[2]);
     if (teleported) {
       ++figures.teleports;
       teleportAt = now;
+      const double jump = (targetPosition - previousTargetPosition).norm();
+      figures.longestJumpM = std::max(figures.longestJumpM, jump);
+      if (jump > kTeleportDistanceM) ++figures.jumpsOverCutDistance;
       // What docs/INTEGRATION.md asks of a host on a teleport; with
       // CINETRACK_SOAK_UNANNOUNCED_TELEPORTS=1 the tracker is left to notice by itself.
       if (!unannouncedTeleports) {
@@ -263,6 +307,7 @@ TEST_F(Soak, DynamicSceneRun) {
         plansBefore += stats.plans;
         failedBefore += stats.failed_plans;
         droppedBefore += stats.dropped_plans;
+        cutsBefore += stats.teleport_cuts;
         CT_ASSERT_OK(ct_tracker_reset(tracker_, &target, nullptr));
       }
     }
@@ -270,7 +315,7 @@ TEST_F(Soak, DynamicSceneRun) {
     // The scene's own motion, then the host's debris.
     ASSERT_TRUE(simulation.value()->advance(kFrame).ok());
     ASSERT_TRUE(simulation.value()->publish(loaded->geometry, scene_).ok());
-    const Vector3d targetPosition(target.position[0], target.position[1], target.position[2]);
+    previousTargetPosition = targetPosition;
     {
       Debris d;
       const double angle = random.uniform(0, 2 * M_PI);
@@ -317,6 +362,13 @@ TEST_F(Soak, DynamicSceneRun) {
     // The camera.
     CT_ASSERT_OK(ct_tracker_update(tracker_, kFrame, &target, &pose));
     CT_ASSERT_OK(ct_tracker_get_stats(tracker_, &stats));
+    if (cutsBefore + stats.teleport_cuts > figures.teleportCuts) {
+      figures.teleportCuts = cutsBefore + stats.teleport_cuts;
+      if (teleportAt < 0) {  // no jump, or the camera had already recovered from it
+        ++figures.cutsWithoutJump;
+        ADD_FAILURE() << "the tracker cut at t = " << now << " s, where the target did not jump";
+      }
+    }
     const Vector3d position(pose.position[0], pose.position[1], pose.position[2]);
     const bool finite = position.allFinite() && std::isfinite(pose.orientation[0]) &&
                         std::isfinite(pose.orientation[1]) && std::isfinite(pose.orientation[2]) &&
@@ -370,8 +422,7 @@ TEST_F(Soak, DynamicSceneRun) {
     }
 
     // Teleports: back within the distance range of the target's sphere within one plan
-    // after the reset. Left unannounced, each re-plan aims one horizon ahead of the moving
-    // target and the camera closes in over a horizon or more: two are allowed then.
+    // after the jump, whether the host reset the tracker or the tracker noticed.
     if (teleportAt >= 0) {
       const Vector3d centre = targetPosition + Vector3d(0, 1.2, 0);
       const double distance = (position - centre).norm();
@@ -379,8 +430,7 @@ TEST_F(Soak, DynamicSceneRun) {
         figures.worstTeleportRecoveryS = std::max(figures.worstTeleportRecoveryS, now - teleportAt);
         if (now - teleportAt > kHorizonS + kReplanIntervalS) ++figures.teleportsOverOneHorizon;
         teleportAt = -1;
-      } else if (now - teleportAt >
-                 (unannouncedTeleports ? 2 * kHorizonS : kHorizonS + kReplanIntervalS)) {
+      } else if (now - teleportAt > kHorizonS + kReplanIntervalS) {
         violation("the camera has not recovered from a teleport", teleportAt);
         teleportAt = -1;
       }
@@ -427,17 +477,24 @@ TEST_F(Soak, DynamicSceneRun) {
       "soak: %d inside-geometry episodes: plan after at most %.3f s, out after at most %.3f s\n",
       figures.insideEpisodes, figures.worstInsideToPlanS, figures.worstInsideDurationS);
   std::printf(
-      "soak: %d teleports, back in the distance range after at most %.3f s (%d after more "
-      "than one horizon)\n",
-      figures.teleports, figures.worstTeleportRecoveryS, figures.teleportsOverOneHorizon);
-  if (const char* report = std::getenv("CINETRACK_SOAK_REPORT"); report && *report)
-    writeReport(report, figures);
+      "soak: %d teleports (%s; the longest %.1f m), back in the distance range after at most "
+      "%.3f s (%d after more than one horizon); %llu cut by the tracker itself\n",
+      figures.teleports, unannouncedTeleports ? "unannounced" : "each with a reset",
+      figures.longestJumpM, figures.worstTeleportRecoveryS, figures.teleportsOverOneHorizon,
+      static_cast<unsigned long long>(figures.teleportCuts));
+  if (!options.report.empty()) writeReport(options.report, figures);
 
   EXPECT_EQ(figures.nonFinitePoses, 0);
   EXPECT_EQ(figures.violations, 0);
   EXPECT_EQ(figures.failedPlans, 0u);
   EXPECT_GT(figures.insideEpisodes, 0) << "the run never put the camera inside geometry";
   EXPECT_GT(figures.teleports, 0);
+  if (unannouncedTeleports) {
+    EXPECT_GT(figures.jumpsOverCutDistance, 0) << "no jump long enough to need a cut";
+    EXPECT_GE(figures.teleportCuts, static_cast<uint64_t>(figures.jumpsOverCutDistance));
+  } else {
+    EXPECT_EQ(figures.teleportCuts, 0u) << "the host reset on every jump: nothing was left to cut";
+  }
 #if defined(CINETRACK_SOAK_UNDER_ASAN)
   // ASan keeps freed blocks in quarantine (up to 256 MiB), so the resident set grows by
   // design; LeakSanitizer checks for leaks there instead.

@@ -205,6 +205,7 @@ namespace Cinetrack
         public int Predictor;
         public uint PlanInFlight;
         public uint PredictorFallback;
+        public ulong TeleportCuts;
 
         public static readonly uint Size = (uint)Marshal.SizeOf(typeof(TrackerStats));
         public static TrackerStats Create() { var s = new TrackerStats(); s.StructSize = Size; return s; }

@@ -235,6 +235,7 @@ class TrackerStats(_SizedStructure):
         ("predictor", ctypes.c_int32),
         ("plan_in_flight", ctypes.c_uint32),
         ("predictor_fallback", ctypes.c_uint32),
+        ("teleport_cuts", ctypes.c_uint64),
     ]
 
 

@@ -151,6 +151,9 @@ typedef struct ct_tracker_stats {
   int32_t predictor;            /* ct_predictor_kind in use */
   uint32_t plan_in_flight;      /* 1 while an async plan runs */
   uint32_t predictor_fallback;  /* 1 when the last plan's predictor fell back to constant velocity */
+  /* Appended after 0.1.0: jumps of the target that no ct_tracker_reset announced, answered
+   * with a cut to the best viewpoint (config key teleport_distance_m), since the last reset. */
+  uint64_t teleport_cuts;
 } ct_tracker_stats;
 
 /* The played plan, for debug drawing. */
@@ -271,7 +274,11 @@ CT_API ct_status ct_scene_commit(ct_scene scene);
  * targets[i] (xyz floats, world), stopping 1e-4 m short of the target.
  *   classes_out   count bytes, each a ct_ray_class. Caller-owned.
  * count must be 1..CT_MAX_RAYS_PER_CALL. Thread-safe against other classify calls on the
- * same scene, not against edits of it. */
+ * same scene, not against edits of it.
+ * Errors: INVALID_ARGUMENT (NULL pointers, count, a non-finite or out-of-bound
+ * coordinate); DEVICE_LOST (VULKAN_RT: the GPU was lost; destroy and recreate the
+ * context); OUT_OF_MEMORY (no device memory for the batch). On any error classes_out is
+ * left untouched. */
 CT_API ct_status ct_scene_classify_rays(ct_scene scene, const float* origins, const float* targets,
                                         uint32_t count, uint8_t* classes_out);
 
@@ -308,7 +315,9 @@ CT_API ct_status ct_tracker_reset(ct_tracker tracker, const ct_target_state* tar
  * time into out_pose (whose struct_size the caller sets). With "async" on, plans run on
  * the tracker's worker and this call never waits for one; with it off, a plan that falls
  * due runs inside this call (deterministic: same inputs, same poses). The first update
- * after creation resets at the given target state. */
+ * after creation resets at the given target state. A target that jumped further than the
+ * config's teleport_distance_m without a ct_tracker_reset gets one (a cut to the best
+ * viewpoint, counted in ct_tracker_stats.teleport_cuts) but the clock keeps running. */
 CT_API ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_target_state* target,
                                    ct_camera_pose* out_pose);
 

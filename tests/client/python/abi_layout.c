@@ -52,6 +52,7 @@ int main(void) {
   FIELD(ct_tracker_stats, predictor);
   FIELD(ct_tracker_stats, plan_in_flight);
   FIELD(ct_tracker_stats, predictor_fallback);
+  FIELD(ct_tracker_stats, teleport_cuts);
 
   STRUCT(ct_plan_info);
   FIELD(ct_plan_info, struct_size);
