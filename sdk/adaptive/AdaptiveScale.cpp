@@ -4,7 +4,9 @@
 
 namespace cinetrack {
 
-AdaptiveScale::AdaptiveScale(const AdaptiveScaleConfig& config) : config_(config) { reset(); }
+AdaptiveScale::AdaptiveScale(const AdaptiveScaleConfig& config) : config_(config) {
+  reset();
+}
 
 void AdaptiveScale::reset() {
   const double start = config_.enabled ? std::clamp(1.0, config_.min, config_.max) : 1.0;
@@ -34,17 +36,25 @@ double AdaptiveScale::nextScale(double scale, const uint32_t* fail, const uint32
   return scale * inflation;
 }
 
+HalfAxisScales AdaptiveScale::nextScales(const HalfAxisScales& from,
+                                         const HalfAxisHistograms& histograms,
+                                         const AdaptiveScaleConfig& config) {
+  HalfAxisScales next = from;
+  for (int a = 0; a < 4; ++a) {
+    const auto axis = static_cast<HalfAxis>(a);
+    next.value[a] =
+        std::clamp(nextScale(from.value[a], histograms.failOf(axis), histograms.successOf(axis),
+                             histograms.resolution, config.inflation),
+                   config.min, config.max);
+  }
+  return next;
+}
+
 void AdaptiveScale::update(const HalfAxisHistograms& histograms) {
   if (!config_.enabled || histograms.resolution != config_.resolution) return;
   const size_t expected = 4 * static_cast<size_t>(histograms.resolution);
   if (histograms.fail.size() != expected || histograms.success.size() != expected) return;
-  for (int a = 0; a < 4; ++a) {
-    const auto axis = static_cast<HalfAxis>(a);
-    const double next = nextScale(scales_.value[a], histograms.failOf(axis),
-                                  histograms.successOf(axis), histograms.resolution,
-                                  config_.inflation);
-    scales_.value[a] = std::clamp(next, config_.min, config_.max);
-  }
+  scales_ = nextScales(scales_, histograms, config_);
 }
 
 }  // namespace cinetrack

@@ -40,6 +40,11 @@ class AdaptiveScale {
   // The 1-based median bin as defined above, 0 when every count is zero.
   static int medianBin(const uint32_t* counts, int resolution);
 
+  // The four scales after a plan's histograms, from the given ones and clamped: what
+  // update() does, for callers that compare histograms (pruned against exhaustive).
+  static HalfAxisScales nextScales(const HalfAxisScales& from, const HalfAxisHistograms& histograms,
+                                   const AdaptiveScaleConfig& config);
+
   // One half-axis's next scale, before clamping.
   static double nextScale(double scale, const uint32_t* fail, const uint32_t* success,
                           int resolution, double inflation);

@@ -60,9 +60,12 @@ struct CpuPreparedTracks {
 // they are written into the ray buffer once per plan and each track only rewrites the
 // origins (and both ends of its sweep rays).
 //
-// Layout, step-major: step k's N target rays, then with swept collision its sweep ray,
-// so that any run of consecutive steps is one contiguous batch (the pruned path traces a
-// few steps at a time, each run in one classify call with its sweeps).
+// Layout of a batch: the target rays of its steps, step-major, then with swept collision
+// one sweep ray per step in the same order. Kept apart because a 16-ray packet of
+// target rays shares one origin and a narrow cone of directions, which Embree traverses
+// far faster than a packet that mixes in a sweep (interleaved, the sweeps cost 23 % of
+// plan time for 5 % of the rays; docs/BENCHMARKS.md). `rays` holds a whole track so laid
+// out; the pruned path packs the steps it traces into `gathered` the same way.
 struct CpuScratch {
   std::vector<Vec3> positions;     // k = 0..steps
   std::vector<RayQuery> rays;      // steps * raysPerStep
@@ -83,8 +86,7 @@ struct CpuScratch {
     const float* target = targets.data();
     for (int k = 0; k < steps; ++k)
       for (int s = 0; s < samples; ++s, target += 3)
-        std::memcpy(rays[static_cast<size_t>(k) * raysPerStep + s].target, target,
-                    3 * sizeof(float));
+        std::memcpy(rays[static_cast<size_t>(k) * samples + s].target, target, 3 * sizeof(float));
     targetsOfPlan = plan;
   }
 };
@@ -189,35 +191,32 @@ void roundToFloat(const Vec3& p, float* out) {
   out[2] = static_cast<float>(p.z());
 }
 
-// The rays of steps first..last that change from track to track: the target rays'
-// origins (their targets are in place, CpuScratch::prepareFor) and the sweep rays, from
-// the camera point before the step to the step's own, rounded to float exactly as the
-// target rays' origins are.
-void writeTrackRays(const PlanContext& plan, const Vec3* positions, int first, int last,
-                    RayQuery* rays) {
-  RayQuery* ray = rays;
-  for (int k = first; k <= last; ++k) {
-    float camera[3];
-    roundToFloat(positions[k], camera);
-    for (int s = 0; s < plan.samples; ++s, ++ray) std::memcpy(ray->origin, camera, sizeof camera);
-    if (!plan.swept) continue;
-    roundToFloat(positions[k - 1], ray->origin);
-    std::memcpy(ray->target, camera, sizeof camera);
-    ++ray;
-  }
+// What changes from track to track in step k's rays: the origins of its N target rays
+// (their targets are in place, CpuScratch::prepareFor), and its sweep ray, from the
+// camera point before the step to the step's own, rounded to float exactly as the target
+// rays' origins are.
+void writeTargetOrigins(const PlanContext& plan, const Vec3* positions, int k, RayQuery* rays) {
+  float camera[3];
+  roundToFloat(positions[k], camera);
+  for (int s = 0; s < plan.samples; ++s) std::memcpy(rays[s].origin, camera, sizeof camera);
+}
+void writeSweep(const Vec3* positions, int k, RayQuery& ray) {
+  roundToFloat(positions[k - 1], ray.origin);
+  roundToFloat(positions[k], ray.target);
 }
 
-// One step's classes: its target rays, then its sweep ray if there is one.
+// One step's classes: its target rays and its sweep ray, if there is one.
 struct StepClasses {
   int occluded = 0;
   int collided = 0;
   bool crossed = false;
 };
 
-StepClasses countStep(const PlanContext& plan, const RayClass* classes) {
+StepClasses countStep(const PlanContext& plan, const RayClass* targetClasses,
+                      const RayClass* sweepClass) {
   StepClasses c;
-  countClasses(classes, plan.samples, c.occluded, c.collided);
-  c.crossed = plan.swept && classes[plan.samples] != RayClass::Visible;
+  countClasses(targetClasses, plan.samples, c.occluded, c.collided);
+  c.crossed = sweepClass && *sweepClass != RayClass::Visible;
   return c;
 }
 
@@ -266,19 +265,24 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
   Vec3* positions = scratch.positions.data();
   const Vec3 sampledTangent = placeCameraPoints(plan, track, positions);
 
-  writeTrackRays(plan, positions, 1, steps, scratch.rays.data());
-  plan.scene.classifyOnCallingThread(scratch.rays.data(),
-                                     static_cast<size_t>(steps) * plan.raysPerStep, r.rayEpsilon,
-                                     scratch.classes.data());
+  RayQuery* rays = scratch.rays.data();
+  RayQuery* sweeps = rays + static_cast<size_t>(steps) * plan.samples;
+  for (int k = 1; k <= steps; ++k) {
+    writeTargetOrigins(plan, positions, k, rays + static_cast<size_t>(k - 1) * plan.samples);
+    if (plan.swept) writeSweep(positions, k, sweeps[k - 1]);
+  }
+  plan.scene.classifyOnCallingThread(rays, static_cast<size_t>(steps) * plan.raysPerStep,
+                                     r.rayEpsilon, scratch.classes.data());
   const RayClass* classes = scratch.classes.data();
+  const RayClass* sweepClasses = classes + static_cast<size_t>(steps) * plan.samples;
 
   VisibilityTexture& texture = plan.result.visibilityTexture;
   const bool writeTexture = r.wantVisibilityTexture;
   TrackCostAccumulator costs(r.costs, plan.samples);
   costs.start(r.sphereCentres[0] - positions[0]);
   uint64_t trackOccluded = 0, trackCollided = 0, trackCrossed = 0;
-  for (int k = 1; k <= steps; ++k, classes += plan.raysPerStep) {
-    const StepClasses c = countStep(plan, classes);
+  for (int k = 1; k <= steps; ++k, classes += plan.samples) {
+    const StepClasses c = countStep(plan, classes, plan.swept ? &sweepClasses[k - 1] : nullptr);
     if (writeTexture) {
       const size_t texel = texture.index(track, k);
       texture.occluded[texel] = static_cast<uint8_t>(c.occluded);
@@ -365,25 +369,29 @@ RaySums knownRaySums(const PlanContext& plan, const KnownStep* known, bool& comp
   return sums;
 }
 
-// Traces steps[0..n) of one track (ascending) in one classify call: each step's rays
-// are written in place, where its targets already are, and packed into one batch.
+// Traces steps[0..n) of one track (ascending) in one classify call: each step's target
+// rays are written in place, where their targets already are, and packed into one batch
+// laid out as CpuScratch's.
 void traceSteps(const PlanContext& plan, const Vec3* positions, const int* steps, int n,
                 CpuScratch& scratch, Tally& tally, KnownStep* known,
                 const StepBins* binsForHistograms) {
-  const int perStep = plan.raysPerStep;
+  const int samples = plan.samples;
   RayQuery* packed = scratch.gathered.data();
+  RayQuery* sweeps = packed + static_cast<size_t>(n) * samples;
   for (int i = 0; i < n; ++i) {
-    RayQuery* slot = scratch.rays.data() + static_cast<size_t>(steps[i] - 1) * perStep;
-    writeTrackRays(plan, positions, steps[i], steps[i], slot);
-    std::memcpy(packed + static_cast<size_t>(i) * perStep, slot, perStep * sizeof(RayQuery));
+    RayQuery* slot = scratch.rays.data() + static_cast<size_t>(steps[i] - 1) * samples;
+    writeTargetOrigins(plan, positions, steps[i], slot);
+    std::memcpy(packed + static_cast<size_t>(i) * samples, slot, samples * sizeof(RayQuery));
+    if (plan.swept) writeSweep(positions, steps[i], sweeps[i]);
   }
-  const size_t count = static_cast<size_t>(n) * perStep;
+  const size_t count = static_cast<size_t>(n) * plan.raysPerStep;
   plan.scene.classifyOnCallingThread(packed, count, plan.request.rayEpsilon,
                                      scratch.classes.data());
   tally.rays += count;
   const RayClass* classes = scratch.classes.data();
-  for (int i = 0; i < n; ++i, classes += perStep) {
-    const StepClasses c = countStep(plan, classes);
+  const RayClass* sweepClasses = classes + static_cast<size_t>(n) * samples;
+  for (int i = 0; i < n; ++i, classes += samples) {
+    const StepClasses c = countStep(plan, classes, plan.swept ? &sweepClasses[i] : nullptr);
     tally.occluded += c.occluded;
     tally.collided += c.collided;
     tally.crossed += c.crossed;

@@ -29,6 +29,7 @@
 #include "sdk/planner/Planner.h"
 #include "sdk/tracker/ThreadPriority.h"
 #include "sdk/tracker/Tracker.h"
+#include "tests/benchmark/ExhaustiveRays.h"
 #include "tests/support/RandomScenes.h"
 #include "tests/support/Shapes.h"
 
@@ -128,25 +129,7 @@ std::vector<RayQuery> planRays(const Planner& planner, const PlanResult& plan) {
   request.sphereCentres.clear();
   for (const Vec3& b : plan.predictedPath)
     request.sphereCentres.push_back(b + planner.config().targetOffset);
-  const int steps = request.steps;
-  std::vector<RayQuery> rays;
-  rays.reserve(planner.tracks().size() * steps * request.sampleOffsets.size());
-  for (size_t j = 0; j < planner.tracks().size(); ++j) {
-    const WorldTrack track = WorldTrack::fromRequest(request, j);
-    for (int k = 1; k <= steps; ++k) {
-      const Vec3 camera = track.position(static_cast<double>(k) / steps);
-      for (const Vec3& offset : request.sampleOffsets) {
-        const Vec3 target = request.sphereCentres[k] + offset;
-        RayQuery q;
-        for (int a = 0; a < 3; ++a) {
-          q.origin[a] = static_cast<float>(camera[a]);
-          q.target[a] = static_cast<float>(target[a]);
-        }
-        rays.push_back(q);
-      }
-    }
-  }
-  return rays;
+  return bench::exhaustiveRays(request);
 }
 
 EvaluationMode modeOf(int64_t arg) {

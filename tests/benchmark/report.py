@@ -53,7 +53,7 @@ def main():
     full = rows(plan, "FullPlanVsFloor")
     if full:
         print("### One full plan against its floor (generated maze, 2400 x 100 x 20)\n")
-        print(table(["evaluation", "plan threads", "plan ms", "floor ms", "plan / floor", "Mrays/s (4.8 M / plan time)",
+        print(table(["evaluation", "plan threads", "plan ms", "floor ms", "plan / floor", "Mrays/s (rays / plan time)",
                      "rays cast", "fewer rays", "same track"],
                     [[evaluation(b), b["threads"], b["plan_ms"], b["floor_ms"], b["plan_over_floor"],
                       b["plan_Mrays_per_s"], b["rays_cast"], b["ray_reduction"], "yes" if b["same_choice"] else "NO"]
@@ -64,9 +64,10 @@ def main():
     if toy:
         print("### Toy maze (samples/scenes/toy_maze.json), recorded plans, 2400 x 100 x 20\n")
         print(table(["evaluation", "plan threads", "triangles", "recorded plans", "same track", "fewer rays",
-                     "evaluation ms", "floor ms", "evaluation / floor"],
+                     "next scales within 5 %", "evaluation ms", "floor ms", "evaluation / floor"],
                     [[evaluation(b), b["threads"], b["triangles"], b["recorded_plans"], b["identical_choices"],
-                      b["ray_reduction"], b["evaluation_ms"], b["floor_ms"], b["evaluation_over_floor"]] for b in toy]))
+                      b["ray_reduction"], b.get("scales_within_5pct", "-"), b["evaluation_ms"], b["floor_ms"],
+                      b["evaluation_over_floor"]] for b in toy]))
         print()
 
     sweeps = {

@@ -16,16 +16,19 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "backends/embree_cpu/EmbreeRayBackend.h"
+#include "sdk/adaptive/AdaptiveScale.h"
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 #include "sdk/evaluator/WorldTrack.h"
 #include "sdk/planner/Planner.h"
-#include "tests/support/SampleSceneMirror.h"
+#include "tests/benchmark/ExhaustiveRays.h"
 #include "tests/support/RecordingTrackEvaluator.h"
+#include "tests/support/SampleSceneMirror.h"
 
 namespace cinetrack::test {
 namespace {
@@ -77,27 +80,7 @@ const RecordedRun& toyMazeRun() {
   return run;
 }
 
-// The rays the exhaustive evaluation casts for a request, in its order.
-std::vector<RayQuery> exhaustiveRays(const EvaluationRequest& request) {
-  std::vector<RayQuery> rays;
-  rays.reserve(request.tracks->size() * request.steps * request.sampleOffsets.size());
-  for (size_t j = 0; j < request.tracks->size(); ++j) {
-    const WorldTrack track = WorldTrack::fromRequest(request, j);
-    for (int k = 1; k <= request.steps; ++k) {
-      const Vec3 camera = track.position(static_cast<double>(k) / request.steps);
-      for (const Vec3& offset : request.sampleOffsets) {
-        const Vec3 target = request.sphereCentres[k] + offset;
-        RayQuery q;
-        for (int a = 0; a < 3; ++a) {
-          q.origin[a] = static_cast<float>(camera[a]);
-          q.target[a] = static_cast<float>(target[a]);
-        }
-        rays.push_back(q);
-      }
-    }
-  }
-  return rays;
-}
+using bench::exhaustiveRays;
 
 // Args: pruned (0/1), threads.
 void ToyMazeEvaluationVsFloor(benchmark::State& state) {
@@ -113,7 +96,8 @@ void ToyMazeEvaluationVsFloor(benchmark::State& state) {
 
   // Every recorded plan through the evaluation under test: identical choices and rays.
   uint64_t exhaustiveRayCount = 0, castRayCount = 0;
-  size_t identical = 0;
+  size_t identical = 0, scalesWithin = 0;
+  const AdaptiveScaleConfig adaptive;  // the run's, the defaults
   for (const RecordedPlan& plan : run.plans) {
     EvaluationRequest request = plan.request;
     request.mode = pruned ? EvaluationMode::Pruned : EvaluationMode::Exhaustive;
@@ -123,6 +107,14 @@ void ToyMazeEvaluationVsFloor(benchmark::State& state) {
       return;
     }
     identical += r.value().bestTrack == plan.result.bestTrack;
+    // The adaptive scales the two evaluations' histograms lead to, from the same scales.
+    const HalfAxisScales& from = plan.request.transform.scales();
+    const HalfAxisScales a = AdaptiveScale::nextScales(from, plan.result.histograms, adaptive);
+    const HalfAxisScales b = AdaptiveScale::nextScales(from, r.value().histograms, adaptive);
+    double deviation = 0;
+    for (int axis = 0; axis < 4; ++axis)
+      deviation = std::max(deviation, std::abs(b.value[axis] / a.value[axis] - 1.0));
+    scalesWithin += deviation <= 0.05;
     exhaustiveRayCount += plan.result.rayCount;
     castRayCount += r.value().rayCount;
   }
@@ -164,6 +156,7 @@ void ToyMazeEvaluationVsFloor(benchmark::State& state) {
   state.counters["recorded_plans"] = static_cast<double>(run.plans.size());
   state.counters["timed_plans"] = static_cast<double>(timed.size());
   state.counters["identical_choices"] = static_cast<double>(identical);
+  state.counters["scales_within_5pct"] = static_cast<double>(scalesWithin);
   state.counters["ray_reduction"] =
       static_cast<double>(exhaustiveRayCount) / static_cast<double>(castRayCount);
   state.counters["evaluation_ms"] = bestEvaluation;

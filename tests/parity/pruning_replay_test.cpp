@@ -3,7 +3,8 @@
 // off), then every plan is replayed through the pruned one on the same request and
 // snapshot. The chosen track and the mean of the five cheapest totals must be identical
 // in 100 % of the plans. Prints the rays saved per scene and how often the adaptive
-// scales from the subsampled histograms stay within 5 % of the exhaustive ones.
+// scales from the subsampled histograms (every 4th step of every track) stay within 5 %
+// of the exhaustive ones.
 //
 // Short runs at a reduced size (300 tracks x 50 steps x 20 samples) keep the test to
 // seconds; the full-size reduction is measured by plan_benchmark (docs/BENCHMARKS.md).
@@ -74,19 +75,6 @@ std::vector<RecordedPlan> recordRun(const std::string& file, const PlannerConfig
   return recorder->plans();
 }
 
-// One half-axis scale after a plan's histograms, as AdaptiveScale::update computes it.
-HalfAxisScales nextScales(const HalfAxisScales& from, const HalfAxisHistograms& h,
-                          const AdaptiveScaleConfig& c) {
-  HalfAxisScales out = from;
-  for (int axis = 0; axis < 4; ++axis) {
-    const size_t first = static_cast<size_t>(axis) * h.resolution;
-    const double next = AdaptiveScale::nextScale(from.value[axis], &h.fail[first],
-                                                 &h.success[first], h.resolution, c.inflation);
-    out.value[axis] = std::clamp(next, c.min, c.max);
-  }
-  return out;
-}
-
 struct SceneReplay {
   size_t plans = 0;
   size_t identicalChoices = 0;
@@ -117,8 +105,8 @@ SceneReplay replayPruned(const std::vector<RecordedPlan>& plans,
     out.prunedRays += candidate.rayCount;
 
     const HalfAxisScales& from = request.transform.scales();
-    const HalfAxisScales a = nextScales(from, reference.histograms, adaptive);
-    const HalfAxisScales b = nextScales(from, candidate.histograms, adaptive);
+    const HalfAxisScales a = AdaptiveScale::nextScales(from, reference.histograms, adaptive);
+    const HalfAxisScales b = AdaptiveScale::nextScales(from, candidate.histograms, adaptive);
     double deviation = 0;
     for (int axis = 0; axis < 4; ++axis)
       deviation = std::max(deviation, std::abs(b.value[axis] / a.value[axis] - 1.0));

@@ -326,8 +326,9 @@ TEST(CpuTrackEvaluator, CastsOneBatchPerTrackFromTheWorldTrackToTheSphereSamples
       for (float e : recorder.epsilons) EXPECT_EQ(e, 2.5e-4f);
       EXPECT_EQ(result.rayCount, set.size() * steps * (n + (swept ? 1 : 0)));
 
-      // The rays each track must cast, in order: step-major, the step's samples, then
-      // with swept collision the segment from the previous camera point to this one.
+      // The rays each track must cast, in order: step-major, each step's samples; then
+      // with swept collision one segment per step, from the previous camera point to
+      // the step's own.
       std::map<std::vector<char>, size_t> trackOfFirstOrigin;
       std::vector<std::vector<RayQuery>> expected(set.size());
       auto asFloats = [](const Vec3& from, const Vec3& to) {
@@ -345,10 +346,10 @@ TEST(CpuTrackEvaluator, CastsOneBatchPerTrackFromTheWorldTrackToTheSphereSamples
           for (int s = 0; s < n; ++s)
             expected[j].push_back(
                 asFloats(origin, request.sphereCentres[k] + request.sampleOffsets[s]));
-          if (swept)
-            expected[j].push_back(
-                asFloats(track.position(static_cast<double>(k - 1) / steps), origin));
         }
+        for (int k = 1; swept && k <= steps; ++k)
+          expected[j].push_back(asFloats(track.position(static_cast<double>(k - 1) / steps),
+                                         track.position(static_cast<double>(k) / steps)));
         const char* first = reinterpret_cast<const char*>(expected[j][0].origin);
         trackOfFirstOrigin[std::vector<char>(first, first + 12)] = j;
       }

@@ -1,0 +1,42 @@
+#pragma once
+// The rays the exhaustive CPU evaluation casts for a request, in its order (per track,
+// every step's N target rays, then with swept collision one sweep ray per step):
+// the floor a plan is timed against is one Embree call on exactly these.
+
+#include <vector>
+
+#include "sdk/evaluator/EvaluationRequest.h"
+#include "sdk/evaluator/WorldTrack.h"
+#include "sdk/ray/RayTypes.h"
+
+namespace cinetrack::bench {
+
+inline void setRayEnds(const Vec3& from, const Vec3& to, RayQuery& q) {
+  for (int a = 0; a < 3; ++a) {
+    q.origin[a] = static_cast<float>(from[a]);
+    q.target[a] = static_cast<float>(to[a]);
+  }
+}
+
+inline std::vector<RayQuery> exhaustiveRays(const EvaluationRequest& request) {
+  std::vector<RayQuery> rays;
+  rays.reserve(request.tracks->size() * request.steps * request.raysPerStep());
+  for (size_t j = 0; j < request.tracks->size(); ++j) {
+    const WorldTrack track = WorldTrack::fromRequest(request, j);
+    for (int k = 1; k <= request.steps; ++k) {
+      const Vec3 camera = track.position(static_cast<double>(k) / request.steps);
+      for (const Vec3& offset : request.sampleOffsets) {
+        rays.emplace_back();
+        setRayEnds(camera, request.sphereCentres[k] + offset, rays.back());
+      }
+    }
+    for (int k = 1; request.sweptCollision && k <= request.steps; ++k) {
+      rays.emplace_back();
+      setRayEnds(track.position(static_cast<double>(k - 1) / request.steps),
+                 track.position(static_cast<double>(k) / request.steps), rays.back());
+    }
+  }
+  return rays;
+}
+
+}  // namespace cinetrack::bench
