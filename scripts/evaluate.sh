@@ -3,7 +3,7 @@
 # and the sweeps the paper's figures need, draws the plots, renders a few frames and writes
 # docs/RESULTS.md with its figures under docs/results/.
 #
-#   scripts/evaluate.sh                  everything (30 to 40 minutes on 2 shared cores)
+#   scripts/evaluate.sh                  everything (7 to 10 minutes on 2 idle cores)
 #   scripts/evaluate.sh --quick          a smoke run: 15 s per run, one seed, no sweeps
 #                                        beyond one of each (minutes; never for RESULTS.md)
 #   scripts/evaluate.sh --no-docs        leave docs/ alone; results only under --out
@@ -20,6 +20,9 @@
 #   sweeps/c1             continuity=c1 (against the default "penalty")
 #   sweeps/lambda<X>      distance_change_lambda=0.001 and 0.016 (default 0.004), seed 1 only
 #   sweeps/seeds          seeds 4..10, with the matrix's 1..3 the 10 seeds of fig 9
+#   sweeps/pruned         evaluation=pruned (the same choices; scales from its histogram subsample)
+#   sweeps/swept_off      swept_collision=false (the paper's sampling only)
+#   sweeps/smoothing1.0   switch_smoothing_s=1.0 (fades into each new track)
 #   frames                rendered runs (toy maze: cinetrack and deoccluder; dynamic:
 #                         cinetrack), every 30th frame at 640x360, and their videos
 set -euo pipefail
@@ -102,6 +105,11 @@ for lambda in 0.001 0.016; do
   sweep "lambda$lambda" --seeds 1 --set distance_change_lambda=$lambda
 done
 sweep seeds --seeds "$more_seeds"
+# What the defaults beyond the paper change: the pruned evaluation's histogram
+# subsample (same choices, other scales), swept collision off, switch smoothing on.
+sweep pruned --seeds "$sweep_seeds" --set evaluation=pruned
+sweep swept_off --seeds "$sweep_seeds" --set swept_collision=false
+sweep smoothing1.0 --seeds "$sweep_seeds" --set switch_smoothing_s=1.0
 
 # Rendered runs: the same runs as the matrix's seed 1 (deterministic), with frames.
 render() {

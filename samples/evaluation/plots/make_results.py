@@ -209,25 +209,29 @@ class Report:
         self.w()
         self.w("Each row changes one setting against the defaults (docs/CONFIG.md); the first "
                "row is the matrix's own cinetrack runs. Mean cost of the five best tracks: the "
-               "mean over frames of the CSV's `mean5_cost`.")
+               "mean over frames of the CSV's `mean5_cost`; mean scales: the four half-axis "
+               "scales (+x, -x, +y, -y) averaged over frames, which shows whether a setting "
+               "(the pruned evaluation's histogram subsample, say) moves the adaptive scale.")
         self.w()
         self.w("| runs | setting | seeds | vis. mean | occl. ep. mean s | inside frames | in range | "
-               "speed p95 | jerk p95 | mean5 cost | plan ms mean |")
-        self.w("|---|---|---|---|---|---|---|---|---|---|---|")
+               "speed p95 | jerk p95 | mean5 cost | mean scales | plan ms mean |")
+        self.w("|---|---|---|---|---|---|---|---|---|---|---|---|")
         rows = [(self.main, "defaults")] + [(l, self.setting(l)) for l in labels]
         for label, setting in rows:
             runs = ed.select(self.runs, label=label, scene="toy_maze", system="cinetrack")
             if not runs:
                 continue
             cost = np.nanmean(np.concatenate([r.series["mean5_cost"] for r in runs]))
-            self.w("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %.3f | %s |" % (
+            scales = "/".join("%.2f" % np.nanmean(np.concatenate([r.series["scale_" + axis] for r in runs]))
+                              for axis in ("px", "nx", "py", "ny"))
+            self.w("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %.3f | %s | %s |" % (
                 label, setting, ",".join(str(r.seed) for r in runs),
                 fmt(mean_metric(runs, "visibility_mean"), "%.3f"),
                 fmt(mean_metric(runs, "partial_occlusion_mean_s"), "%.2f"),
                 fmt(mean_metric(runs, "inside_geometry_frames"), "%.1f"),
                 fmt(mean_metric(runs, "in_range_share"), "%.3f"),
                 fmt(mean_metric(runs, "speed_p95"), "%.2f"),
-                fmt(mean_metric(runs, "jerk_p95"), "%.0f"), cost,
+                fmt(mean_metric(runs, "jerk_p95"), "%.0f"), cost, scales,
                 fmt(mean_metric(runs, "plan_ms_mean"), "%.1f")))
         self.w()
 
