@@ -619,7 +619,8 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
     const bool pruned = request.mode == EvaluationMode::Pruned && !request.wantVisibilityTexture;
     const size_t stride = static_cast<size_t>(std::max(1, request.histogramStride));
     std::vector<uint8_t> exact;
-    if (!pruned) {
+    // Every track once, in parallel, each worker with its own scratch and tally.
+    auto forEachTrack = [&](const auto& work) {
       tbb::parallel_for(
           tbb::blocked_range<size_t>(0, trackCount), [&](const tbb::blocked_range<size_t>& range) {
             // Isolated so that a backend that parallelises classify() internally
@@ -629,10 +630,14 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
               CpuScratch& scratch = workspace_->scratch.local();
               scratch.prepareFor(plan.serial, plan.targets, steps, samples, plan.raysPerStep);
               Tally& tally = tallies.local();
-              for (size_t j = range.begin(); j != range.end(); ++j)
-                scoreTrack(plan, j, scratch, tally);
+              for (size_t j = range.begin(); j != range.end(); ++j) work(j, scratch, tally);
             });
           });
+    };
+    if (!pruned) {
+      forEachTrack([&](size_t j, CpuScratch& scratch, Tally& tally) {
+        scoreTrack(plan, j, scratch, tally);
+      });
     } else {
       // Phase one: every track's camera points, non-ray costs and histogram steps.
       PrunedBuffers buffers = workspace_->takeBuffers();
@@ -642,16 +647,9 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
       if (buffers.steps.size() < trackCount * steps) buffers.steps.resize(trackCount * steps);
       if (buffers.nonRay.size() < trackCount) buffers.nonRay.resize(trackCount);
       const int strideSteps = static_cast<int>(stride);
-      tbb::parallel_for(
-          tbb::blocked_range<size_t>(0, trackCount), [&](const tbb::blocked_range<size_t>& range) {
-            tbb::this_task_arena::isolate([&] {
-              CpuScratch& scratch = workspace_->scratch.local();
-              scratch.prepareFor(plan.serial, plan.targets, steps, samples, plan.raysPerStep);
-              Tally& tally = tallies.local();
-              for (size_t j = range.begin(); j != range.end(); ++j)
-                placeAndSampleTrack(plan, j, buffers, strideSteps, scratch, tally);
-            });
-          });
+      forEachTrack([&](size_t j, CpuScratch& scratch, Tally& tally) {
+        placeAndSampleTrack(plan, j, buffers, strideSteps, scratch, tally);
+      });
       // Phase two, the most promising first, so the bound tightens early. Workers take
       // the next few tracks of that order from a shared cursor rather than halves of
       // it, which would send one worker to the least promising tracks first.
