@@ -324,9 +324,9 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
 // The adaptive-scale histograms count every histogramStride-th step (k % stride == 0)
 // of every track, traced first. Steps along one track are strongly correlated and
 // tracks are not, so this subsample follows the exhaustive histograms far more closely
-// than every stride-th track traced in full, for the same number of rays (at 2400 x 100,
-// stride 4: the next scales within 5 % in 113 of 120 replayed plans against 70 of 120;
-// docs/BENCHMARKS.md). Those steps also start every track's bound.
+// than every stride-th track traced in full, for the same number of rays (stride 4, the
+// four scenes' replayed plans at 300 x 50: the next scales within 5 % in 103 of 120
+// against 60 of 120; docs/BENCHMARKS.md). Those steps also start every track's bound.
 
 // Steps looked at between two looks at the bound: 8 steps x 21 rays, enough to keep
 // packets full, few enough to stop soon after the bound is hit.

@@ -42,6 +42,8 @@ static void section(const char* name) {
   fflush(stdout);
 }
 
+/* Its own check, which also counts the checks and names the section. */
+#undef EXPECT
 #define EXPECT(cond)                                                                         \
   do {                                                                                       \
     ++g_checks;                                                                              \

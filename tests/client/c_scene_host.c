@@ -7,16 +7,6 @@
 
 #include "c_test_support.h"
 
-static int failures = 0;
-
-#define EXPECT(cond)                                                 \
-  do {                                                               \
-    if (!(cond)) {                                                   \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                    \
-    }                                                                \
-  } while (0)
-
 /* A call that must fail with the given status and a message naming the argument. */
 #define EXPECT_ERROR(call, status, word)                                        \
   do {                                                                          \
@@ -125,8 +115,8 @@ int main(void) {
   ct_context_destroy(context);
   ct_context_destroy(NULL);
 
-  if (failures) {
-    fprintf(stderr, "%d check(s) failed\n", failures);
+  if (ct_test_failures()) {
+    fprintf(stderr, "%d check(s) failed\n", ct_test_failures());
     return 1;
   }
   printf("c_scene_host: all checks passed\n");

@@ -1,4 +1,5 @@
-/* What the C hosts of the ABI share: a status check that ends the host, and the unit cube
+/* What the C hosts of the ABI share: a status check that ends the host, a check that
+ * counts and goes on, and the unit cube
  * every one of them builds its scene from. Plain C99, header only: each host is one
  * translation unit. */
 #ifndef CINETRACK_TESTS_C_TEST_SUPPORT_H
@@ -19,6 +20,23 @@
               ct_status_name(s_), ct_last_error_message());                     \
       return 1;                                                                 \
     }                                                                           \
+  } while (0)
+
+/* For checks after which the host goes on: prints the failed condition and counts it;
+ * the host's main returns non-zero when ct_test_failures() is. */
+static inline int* ct_test_failure_count(void) {
+  static int count = 0;
+  return &count;
+}
+static inline int ct_test_failures(void) {
+  return *ct_test_failure_count();
+}
+#define EXPECT(cond)                                                           \
+  do {                                                                         \
+    if (!(cond)) {                                                             \
+      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
+      ++*ct_test_failure_count();                                              \
+    }                                                                          \
   } while (0)
 
 /* A unit cube centred on the origin, counter-clockwise seen from outside. */

@@ -9,16 +9,6 @@
 #include "c_test_support.h"
 #include "cinetrack/cinetrack_unreal.h"
 
-static int failures = 0;
-
-#define EXPECT(cond)                                                        \
-  do {                                                                      \
-    if (!(cond)) {                                                          \
-      fprintf(stderr, "%s:%d: expected %s\n", __FILE__, __LINE__, #cond);   \
-      ++failures;                                                           \
-    }                                                                       \
-  } while (0)
-
 static int near3(const double a[3], const double b[3], double tol) {
   return fabs(a[0] - b[0]) <= tol && fabs(a[1] - b[1]) <= tol && fabs(a[2] - b[2]) <= tol;
 }
@@ -390,8 +380,8 @@ int main(void) {
   checkCamera();
   checkTargetState();
   if (checkBoxThroughLibrary() != 0) return 1;
-  if (failures) {
-    fprintf(stderr, "%d check(s) failed\n", failures);
+  if (ct_test_failures()) {
+    fprintf(stderr, "%d check(s) failed\n", ct_test_failures());
     return 1;
   }
   printf("unreal conversions: all checks passed\n");

@@ -7,16 +7,6 @@
 
 #include "c_test_support.h"
 
-static int failures = 0;
-
-#define EXPECT(cond)                                                           \
-  do {                                                                         \
-    if (!(cond)) {                                                             \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                              \
-    }                                                                          \
-  } while (0)
-
 /* The context's messages, concatenated: the backend choice is logged at creation. */
 static char logged[4096];
 
@@ -96,7 +86,7 @@ int main(void) {
   ct_context_destroy(vulkan);
   ct_context_destroy(automatic);
   ct_context_destroy(embree);
-  if (failures) return 1;
+  if (ct_test_failures()) return 1;
   if (explicitStatus != CT_OK) {
     printf("skipped: no Vulkan ray-tracing device\n");
     return 77;
