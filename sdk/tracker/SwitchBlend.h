@@ -8,6 +8,7 @@
 // first two derivatives are zero at the end). The played curve is then C2 across every
 // switch, and after `duration` it is exactly the planned track again.
 
+#include "sdk/math/QuinticFade.h"
 #include "sdk/math/Types.h"
 
 namespace cinetrack {
@@ -31,23 +32,12 @@ struct SwitchBlend {
     if (duration <= 0 || t < start || t >= start + duration) return out;
     const double T = duration;
     const double s = (t - start) / T;
-    const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
-    // Quintic Hermite basis with value, slope and curvature given at s = 0 and all three
-    // zero at s = 1.
-    const double h0 = 1 - 10 * s3 + 15 * s4 - 6 * s5;
-    const double h1 = s - 6 * s3 + 8 * s4 - 3 * s5;
-    const double h2 = 0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5;
-    const double d0 = -30 * s2 + 60 * s3 - 30 * s4;
-    const double d1 = 1 - 18 * s2 + 32 * s3 - 15 * s4;
-    const double d2 = s - 4.5 * s2 + 6 * s3 - 2.5 * s4;
-    const double a0 = -60 * s + 180 * s2 - 120 * s3;
-    const double a1 = -36 * s + 96 * s2 - 60 * s3;
-    const double a2 = 1 - 9 * s + 18 * s2 - 10 * s3;
+    const QuinticFade f = QuinticFade::at(s);
     // In s, the slope is T * velocity and the curvature T^2 * acceleration.
     const Vec3 p = position, v = T * velocity, a = T * T * acceleration;
-    out.position = h0 * p + h1 * v + h2 * a;
-    out.velocity = (d0 * p + d1 * v + d2 * a) / T;
-    out.acceleration = (a0 * p + a1 * v + a2 * a) / (T * T);
+    out.position = f.value[0] * p + f.value[1] * v + f.value[2] * a;
+    out.velocity = (f.slope[0] * p + f.slope[1] * v + f.slope[2] * a) / T;
+    out.acceleration = (f.curvature[0] * p + f.curvature[1] * v + f.curvature[2] * a) / (T * T);
     return out;
   }
 };
