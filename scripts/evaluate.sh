@@ -17,12 +17,20 @@
 #   matrix                4 scenes x 4 systems x seeds 1,2,3, each scene's own duration
 #   sweeps/adaptive_off   adaptive_scale.enabled=false (the paper's naive scale, fig 8)
 #   sweeps/tracks<N>      tracks=100, 800, 1600 (2400, the default, is the matrix's; figs 10-12)
-#   sweeps/c1             continuity=c1 (against the default "penalty")
+#   sweeps/penalty        continuity=penalty (the paper's rule, against the default "blend")
+#   sweeps/c1             continuity=c1
+#   sweeps/blend<T>       continuity_blend_s=0.25 and 0.6 (default 0.4)
+#   sweeps/paper_defaults continuity=penalty, weights.collision=0.2, adaptive_scale.min=0.1
+#                         (SPEC's defaults, which these three replace)
+#   sweeps/collision0.2   weights.collision=0.2 (default 1.0)
+#   sweeps/scale_min0.1   adaptive_scale.min=0.1 (default 0.3)
 #   sweeps/lambda<X>      distance_change_lambda=0.001 and 0.016 (default 0.004), seed 1 only
 #   sweeps/seeds          seeds 4..10, with the matrix's 1..3 the 10 seeds of fig 9
 #   sweeps/pruned         evaluation=pruned (the same choices; scales from its histogram subsample)
 #   sweeps/swept_off      swept_collision=false (the paper's sampling only)
-#   sweeps/smoothing1.0   switch_smoothing_s=1.0 (fades into each new track)
+#   sweeps/penalty_smoothing1.0
+#                         continuity=penalty, switch_smoothing_s=1.0 (an unscored fade into
+#                         each new track, what blend replaced)
 #   frames                rendered runs (toy maze: cinetrack and deoccluder; dynamic:
 #                         cinetrack), every 30th frame at 640x360, and their videos
 set -euo pipefail
@@ -41,7 +49,7 @@ while [ $# -gt 0 ]; do
     --resume) resume=1 ;;
     --out) out=${2:?--out needs a directory}; shift ;;
     --build-dir) build=${2:?--build-dir needs a directory}; shift ;;
-    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,35p' "$0"; exit 0 ;;
     *) echo "evaluate.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -98,7 +106,15 @@ sweep adaptive_off --seeds "$sweep_seeds" --set adaptive_scale.enabled=false
 for tracks in 100 800 1600; do
   sweep "tracks$tracks" --seeds "$sweep_seeds" --set tracks=$tracks
 done
+sweep penalty --seeds "$sweep_seeds" --set continuity=penalty
 sweep c1 --seeds "$sweep_seeds" --set continuity=c1
+for blend in 0.25 0.6; do
+  sweep "blend$blend" --seeds "$sweep_seeds" --set continuity_blend_s=$blend
+done
+sweep paper_defaults --seeds "$sweep_seeds" --set continuity=penalty --set weights.collision=0.2 \
+  --set adaptive_scale.min=0.1
+sweep collision0.2 --seeds "$sweep_seeds" --set weights.collision=0.2
+sweep scale_min0.1 --seeds "$sweep_seeds" --set adaptive_scale.min=0.1
 # One seed each: the lambda moves distance and jerk far more than the seeds do, and the
 # evaluation stays within about 30 minutes on 2 cores.
 for lambda in 0.001 0.016; do
@@ -106,10 +122,12 @@ for lambda in 0.001 0.016; do
 done
 sweep seeds --seeds "$more_seeds"
 # What the defaults beyond the paper change: the pruned evaluation's histogram
-# subsample (same choices, other scales), swept collision off, switch smoothing on.
+# subsample (same choices, other scales), swept collision off, and the unscored switch
+# smoothing that came before blend continuity.
 sweep pruned --seeds "$sweep_seeds" --set evaluation=pruned
 sweep swept_off --seeds "$sweep_seeds" --set swept_collision=false
-sweep smoothing1.0 --seeds "$sweep_seeds" --set switch_smoothing_s=1.0
+sweep penalty_smoothing1.0 --seeds "$sweep_seeds" --set continuity=penalty \
+  --set switch_smoothing_s=1.0
 
 # Rendered runs: the same runs as the matrix's seed 1 (deterministic), with frames.
 render() {

@@ -58,7 +58,7 @@ namespace cinetrack::shader {
 // Uploaded once per track set.
 #define CT_EVAL_BINDING_TLAS 0       // accelerationStructureEXT
 #define CT_EVAL_BINDING_CANONICAL 1  // vec4[tracks * (steps + 1)]: canonical p(u_k), k = 0..steps
-#define CT_EVAL_BINDING_START_TANGENTS 2  // vec4[tracks]: canonical start tangent
+#define CT_EVAL_BINDING_START_TANGENTS 2  // vec4[2 * tracks]: canonical start tangent, curvature
 #define CT_EVAL_BINDING_BINS 3            // ivec2[tracks * steps]: flat x, y bin of k >= 1, or -1
 // Uploaded per plan.
 #define CT_EVAL_BINDING_STEPS 4    // TrackEvaluationStep[steps + 1]
@@ -89,16 +89,18 @@ namespace cinetrack::shader {
 #define CT_EVAL_CROSSED_COUNT_OFFSET (2 * CT_EVAL_MAX_HISTOGRAM_BINS + 2)
 #define CT_EVAL_HISTOGRAM_WORDS (2 * CT_EVAL_MAX_HISTOGRAM_BINS + 3)
 
-#define CT_EVAL_FLAG_REPLACE_START_VELOCITY 1u  // C1: candidates start with the played velocity
-#define CT_EVAL_FLAG_SWEPT_COLLISION 2u  // one sweep ray per track and step, after the target rays
+#define CT_EVAL_FLAG_START_CONTINUITY 1u  // C1 or blend: candidates start with the played velocity
+#define CT_EVAL_FLAG_SWEPT_COLLISION 2u   // one sweep ray per track and step, after the target rays
+#define CT_EVAL_FLAG_MATCH_START_ACCELERATION 4u  // blend: and with the played acceleration
 #define CT_EVAL_COSTS_WORKGROUP_SIZE 64
 
 // One time step k = 0..steps. Scalars only: the same layout in std430 and C++.
 struct TrackEvaluationStep {
   CT_SHADER_FLOAT centreX, centreY, centreZ;  // sphere centre - q_start
   CT_SHADER_FLOAT weightDt;                   // weight(t_k) * dt (0 at k = 0)
-  CT_SHADER_FLOAT startTangentWeight;         // h10(u_k), for the C1 swap
-  CT_SHADER_FLOAT reserved0, reserved1, reserved2;
+  CT_SHADER_FLOAT velocityWeight;             // w_v(u_k) of StartContinuity.h
+  CT_SHADER_FLOAT accelerationWeight;         // w_a(u_k)
+  CT_SHADER_FLOAT reserved1, reserved2;
 };
 
 struct TrackPlanParameters {
@@ -108,8 +110,10 @@ struct TrackPlanParameters {
   CT_SHADER_FLOAT unitYX, unitYY, unitYZ, distanceChangeLambda;
   // baseLength * scale of each half-axis: +x, -x, +y, -y.
   CT_SHADER_FLOAT extentPlusX, extentMinusX, extentPlusY, extentMinusY;
-  // h * v_played (C1 swap), and 1 / N.
+  // h * v_played (C1 and blend), and 1 / N.
   CT_SHADER_FLOAT playedTangentX, playedTangentY, playedTangentZ, inverseSamples;
+  // h^2 * a_played (blend).
+  CT_SHADER_FLOAT playedCurvatureX, playedCurvatureY, playedCurvatureZ, reserved3;
   CT_SHADER_UINT trackCount, steps, samples, flags;  // flags: CT_EVAL_FLAG_*
 };
 
@@ -127,7 +131,7 @@ struct TrackEvaluationPushConstants {
 
 #ifdef __cplusplus
 static_assert(sizeof(TrackEvaluationStep) == 32, "TrackEvaluationStep must match std430");
-static_assert(sizeof(TrackPlanParameters) == 28 * 4, "TrackPlanParameters must match std430");
+static_assert(sizeof(TrackPlanParameters) == 32 * 4, "TrackPlanParameters must match std430");
 static_assert(sizeof(TrackEvaluationPushConstants) == 16,
               "push constants must match the GLSL layout");
 }  // namespace cinetrack::shader

@@ -63,7 +63,7 @@ bool nearBound(float distance, float bound) {
 
 void scoreTrack(uint track) {
   const uint steps = plan.steps;
-  const vec3 correction = startTangentCorrection(track);
+  const StartCorrections correction = startCorrections(track);
   const TrackEvaluationStep first = stepData[0];
 
   vec3 previousView = vec3(first.centreX, first.centreY, first.centreZ) -

@@ -67,7 +67,6 @@ struct VulkanTrackEvaluator::DeviceState {
   int steps = 0;
   int resolution = 0;
   TrackSet::HalfAxisExtents extents;
-  std::vector<Vec3> canonicalPositions;  // track-major, k = 0..steps
   std::unique_ptr<VulkanBuffer> canonicalBuffer, startTangentBuffer, binBuffer;
   std::unique_ptr<VulkanBuffer> textureBuffer, costBuffer;
 
@@ -293,17 +292,19 @@ Status VulkanTrackEvaluator::DeviceState::prepare(const EvaluationRequest& r) {
   const size_t trackCount = tracks.size();
   const size_t points = static_cast<size_t>(steps) + 1;
 
-  canonicalPositions.resize(trackCount * points);
   std::vector<float> canonical(trackCount * points * 4, 0.0f);
-  std::vector<float> startTangents(trackCount * 4, 0.0f);
+  // Per track its start tangent, then its start curvature d^2p/du^2 (blend continuity).
+  std::vector<float> startTangents(trackCount * 8, 0.0f);
   std::vector<int32_t> bins(trackCount * steps * 2);
   for (size_t j = 0; j < trackCount; ++j) {
-    for (int a = 0; a < 3; ++a)
-      startTangents[4 * j + a] = static_cast<float>(tracks[j].startTangent[a]);
+    const Vec3 curvature = tracks[j].curvature(0.0);
+    for (int a = 0; a < 3; ++a) {
+      startTangents[8 * j + a] = static_cast<float>(tracks[j].startTangent[a]);
+      startTangents[8 * j + 4 + a] = static_cast<float>(curvature[a]);
+    }
     for (int k = 0; k <= steps; ++k) {
       // The same expression as CpuTrackEvaluator's preparation, and so the same bins.
       const Vec3 p = tracks[j].position(static_cast<double>(k) / steps);
-      canonicalPositions[j * points + k] = p;
       for (int a = 0; a < 3; ++a) canonical[4 * (j * points + k) + a] = static_cast<float>(p[a]);
       if (k == 0) continue;
       const size_t texel = j * steps + (k - 1);
@@ -374,15 +375,21 @@ Status VulkanTrackEvaluator::DeviceState::uploadPlan(const EvaluationRequest& r)
   plan.extentMinusX = static_cast<float>(m.baseLength() * scales[kMinusX]);
   plan.extentPlusY = static_cast<float>(m.baseLength() * scales[kPlusY]);
   plan.extentMinusY = static_cast<float>(m.baseLength() * scales[kMinusY]);
+  const StartContinuity continuity = r.startContinuity();
   const Vec3 playedTangent = r.horizon() * r.playedVelocity;
   plan.playedTangentX = static_cast<float>(playedTangent.x());
   plan.playedTangentY = static_cast<float>(playedTangent.y());
   plan.playedTangentZ = static_cast<float>(playedTangent.z());
+  const Vec3 playedCurvature = r.horizon() * r.horizon() * r.playedAcceleration;
+  plan.playedCurvatureX = static_cast<float>(playedCurvature.x());
+  plan.playedCurvatureY = static_cast<float>(playedCurvature.y());
+  plan.playedCurvatureZ = static_cast<float>(playedCurvature.z());
   plan.inverseSamples = static_cast<float>(1.0 / samples);
   plan.trackCount = static_cast<uint32_t>(r.tracks->size());
   plan.steps = static_cast<uint32_t>(r.steps);
   plan.samples = static_cast<uint32_t>(samples);
-  plan.flags = (r.replacesStartVelocity() ? CT_EVAL_FLAG_REPLACE_START_VELOCITY : 0u) |
+  plan.flags = (continuity.corrects() ? CT_EVAL_FLAG_START_CONTINUITY : 0u) |
+               (continuity.matchesAcceleration() ? CT_EVAL_FLAG_MATCH_START_ACCELERATION : 0u) |
                (r.sweptCollision ? CT_EVAL_FLAG_SWEPT_COLLISION : 0u);
 
   // The time weights exactly as the CPU evaluator computes them.
@@ -397,8 +404,9 @@ Status VulkanTrackEvaluator::DeviceState::uploadPlan(const EvaluationRequest& r)
     s.centreY = static_cast<float>(centre.y());
     s.centreZ = static_cast<float>(centre.z());
     s.weightDt = static_cast<float>(weightDt[k]);
-    s.startTangentWeight =
-        static_cast<float>(HermiteBasis::at(static_cast<double>(k) / r.steps).h10);
+    const StartContinuityWeights w = continuity.weights(static_cast<double>(k) / r.steps);
+    s.velocityWeight = static_cast<float>(w.velocity);
+    s.accelerationWeight = static_cast<float>(w.acceleration);
   }
   // The ray targets as the CPU evaluator rounds them.
   targets.resize(static_cast<size_t>(r.steps) * samples * 3);
@@ -572,10 +580,8 @@ Result<EvaluationResult> VulkanTrackEvaluator::DeviceState::collect(const Evalua
   }
 
   const CostWeights& w = r.costs.weights;
-  const bool scoreTransition = !r.firstPlan && r.continuity == Continuity::Penalty;
-  const bool replaceStart = r.replacesStartVelocity();
+  const bool scoreTransition = r.scoresTransition();
   const double horizon = r.horizon();
-  const size_t points = static_cast<size_t>(r.steps) + 1;
   result.costs.resize(trackCount);
   for (size_t j = 0; j < trackCount; ++j) {
     const float* raw = &costs[j * CT_EVAL_COSTS_PER_TRACK];
@@ -583,12 +589,10 @@ Result<EvaluationResult> VulkanTrackEvaluator::DeviceState::collect(const Evalua
     const Vec3 sampledTangent = WorldTrack::sampledStartTangent(tracks[j], r.transform);
     if (raw[CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS] != 0.0f) {
       // A camera point within the margin of a bound: the CPU evaluator's arithmetic.
-      const Vec3 correction =
-          replaceStart ? Vec3(horizon * r.playedVelocity - sampledTangent) : Vec3::Zero();
+      const WorldTrack track = WorldTrack::fromRequest(r, j);
       distanceRange = 0;
       for (int k = 1; k <= r.steps; ++k) {
-        const Vec3 position = r.transform.toWorld(canonicalPositions[j * points + k]) +
-                              HermiteBasis::at(static_cast<double>(k) / r.steps).h10 * correction;
+        const Vec3 position = track.position(static_cast<double>(k) / r.steps);
         distanceRange += distanceRangeCost((r.sphereCentres[k] - position).norm(),
                                            r.costs.distanceMin, r.costs.distanceMax) *
                          weightDt[k];

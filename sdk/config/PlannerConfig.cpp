@@ -174,7 +174,7 @@ Status readNumberArray(const json& v, const std::string& path, size_t count, dou
 }
 
 const std::vector<std::pair<const char*, Continuity>> kContinuityNames = {
-    {"penalty", Continuity::Penalty}, {"c1", Continuity::C1}};
+    {"penalty", Continuity::Penalty}, {"c1", Continuity::C1}, {"blend", Continuity::Blend}};
 const std::vector<std::pair<const char*, PredictorKind>> kPredictorNames = {
     {"bullet", PredictorKind::Bullet},
     {"host", PredictorKind::Host},
@@ -351,6 +351,7 @@ Status applyConfig(const json& root, PlannerConfig& c) {
        [&](const json& v, const std::string& p) { return readAdaptiveScale(v, p, c.adaptiveScale); }},
       {"continuity",
        [&](const json& v, const std::string& p) { return readEnum(v, p, kContinuityNames, c.continuity); }},
+      {"continuity_blend_s", positive(c.continuityBlendS)},
       {"predictor",
        [&](const json& v, const std::string& p) { return readEnum(v, p, kPredictorNames, c.predictor); }},
       {"look_damping_s", nonNegative(c.lookDampingS)},
@@ -371,6 +372,9 @@ Status applyConfig(const json& root, PlannerConfig& c) {
   };
   if (Status s = applyObject(root, "", table); !s) return s;
 
+  if (c.continuity == Continuity::Blend && c.continuityBlendS > c.horizonS)
+    return keyError("continuity_blend_s", "must be at most horizon_s (" + formatNumber(c.horizonS) +
+                                              "), got " + formatNumber(c.continuityBlendS));
   // Histogram bins and ray counters are 32-bit on every backend; the ray counter also
   // counts the sweep rays, one per track and step.
   const uint64_t raysPerStep = static_cast<uint64_t>(c.targetSamples) + (c.sweptCollision ? 1 : 0);
@@ -467,6 +471,7 @@ std::string plannerConfigToJson(const PlannerConfig& c) {
   adaptive["inflation"] = c.adaptiveScale.inflation;
   j["adaptive_scale"] = adaptive;
   j["continuity"] = enumName(kContinuityNames, c.continuity);
+  j["continuity_blend_s"] = c.continuityBlendS;
   j["predictor"] = enumName(kPredictorNames, c.predictor);
   j["look_damping_s"] = c.lookDampingS;
   j["switch_smoothing_s"] = c.switchSmoothingS;

@@ -20,7 +20,10 @@ struct Viewpoint {
 
 struct CostWeights {
   double occlusion = 0.4;
-  double collision = 0.2;
+  // 1.0, not SPEC's 0.2: at 0.2 a candidate that cuts through a wall beside a door for
+  // a third of a second costs less than one that keeps the target in view around the
+  // frame, and the toy maze's camera entered the wall (docs/RESULTS.md).
+  double collision = 1.0;
   double distanceRange = 0.12;
   double viewAngle = 0.04;
   double distanceChange = 0.04;
@@ -30,12 +33,14 @@ struct CostWeights {
 struct AdaptiveScaleConfig {
   bool enabled = true;
   int resolution = 8;
-  double min = 0.1;
+  // 0.3, not SPEC's 0.1: inside a room every side fails, the scales shrink to their
+  // floor and at 0.1 no candidate reaches the door the target walks through.
+  double min = 0.3;
   double max = 1.0;
   double inflation = 1.1;
 };
 
-enum class Continuity { Penalty, C1 };
+enum class Continuity { Penalty, C1, Blend };
 enum class PredictorKind { Bullet, Host, ConstantVelocity };
 // Exhaustive traces every ray of every track (the reference a GPU evaluator is checked
 // against); Pruned stops tracing a track once it can no longer be among the five
@@ -73,7 +78,12 @@ struct PlannerConfig {
   double goalMaxOccluded = 0.1;
   std::vector<Viewpoint> viewpoints = defaultViewpoints();
   AdaptiveScaleConfig adaptiveScale;
-  Continuity continuity = Continuity::Penalty;
+  // Blend by default, not the paper's penalty: every re-plan under penalty is a velocity
+  // kink, which a 60 Hz camera shows as a burst of jerk (docs/RESULTS.md).
+  Continuity continuity = Continuity::Blend;
+  // Blend continuity: how long a candidate takes to fade from the played velocity and
+  // acceleration into its own course (sdk/evaluator/StartContinuity.h).
+  double continuityBlendS = 0.4;
   PredictorKind predictor = PredictorKind::Bullet;
   double lookDampingS = 0.0;
   // Seconds over which the camera fades from the curve it played into a new plan's
@@ -85,7 +95,7 @@ struct PlannerConfig {
   bool sweptCollision = true;
   bool async = true;
   EvaluationMode evaluation = EvaluationMode::Exhaustive;
-  // Pruned: the adaptive-scale histograms count every k-th track, traced in full.
+  // Pruned: the adaptive-scale histograms count every k-th step of every track.
   int prunedHistogramStride = 4;
   PlanThreadPriority planThreadPriority = PlanThreadPriority::Normal;
 

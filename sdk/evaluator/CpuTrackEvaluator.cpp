@@ -39,9 +39,8 @@ struct CpuPreparedTracks {
   int resolution = 0;
   TrackSet::HalfAxisExtents extents;
 
-  std::vector<Vec3> canonicalPositions;     // track-major, k = 0..steps
-  std::vector<StepBins> bins;               // track-major, k = 1..steps
-  std::vector<double> startTangentWeights;  // h10(u_k), k = 0..steps
+  std::vector<Vec3> canonicalPositions;  // track-major, k = 0..steps
+  std::vector<StepBins> bins;            // track-major, k = 1..steps
 
   bool matches(const EvaluationRequest& r) const {
     const TrackSet::HalfAxisExtents& e = r.halfAxisExtents;
@@ -157,9 +156,10 @@ struct PlanContext {
   bool swept = false;   // one sweep ray per step, after its target rays
   int raysPerStep = 0;  // samples, plus 1 when swept
   double horizon = 0;
-  bool replaceStartVelocity = false;
+  StartContinuity continuity;
   bool scoreTransition = false;
-  std::vector<float> targets;    // steps * N * xyz, k = 1..steps, world
+  std::vector<StartContinuityWeights> continuityWeights;  // k = 0..steps
+  std::vector<float> targets;                             // steps * N * xyz, k = 1..steps, world
   std::vector<double> weightDt;  // weight(t_k) * dt, k = 0..steps (0 unused)
   EvaluationResult& result;
 };
@@ -236,19 +236,22 @@ void addToHistograms(const PlanContext& plan, const StepBins& bins, const StepCl
   }
 }
 
-// Camera points k = 0..steps: M(p(u_k)) plus, with C1, the swap of start tangent (see
-// WorldTrack). Returns the sampled start tangent, which the transition cost needs.
+// Camera points k = 0..steps: M(p(u_k)) plus the continuity rule's correction, the
+// arithmetic of WorldTrack::position bit for bit. Returns the sampled start tangent,
+// which the transition cost needs.
 Vec3 placeCameraPoints(const PlanContext& plan, size_t track, Vec3* positions) {
   const EvaluationRequest& r = plan.request;
   const CpuPreparedTracks& prepared = plan.prepared;
   const Vec3* canonical = &prepared.canonicalPositions[track * (plan.steps + 1)];
-  const Vec3 sampledTangent = WorldTrack::sampledStartTangent(prepared.tracks[track], r.transform);
-  const Vec3 correction = plan.replaceStartVelocity
-                              ? Vec3(plan.horizon * r.playedVelocity - sampledTangent)
-                              : Vec3::Zero();
-  for (int k = 0; k <= plan.steps; ++k)
-    positions[k] = r.transform.toWorld(canonical[k]) + prepared.startTangentWeights[k] * correction;
-  return sampledTangent;
+  const CanonicalTrack& sampled = prepared.tracks[track];
+  const StartContinuity::Corrections c =
+      plan.continuity.corrections(sampled, r.transform, r.playedVelocity, r.playedAcceleration);
+  for (int k = 0; k <= plan.steps; ++k) {
+    const StartContinuityWeights& w = plan.continuityWeights[k];
+    positions[k] = r.transform.toWorld(canonical[k]) + w.velocity * c.velocity +
+                   w.acceleration * c.acceleration;
+  }
+  return WorldTrack::sampledStartTangent(sampled, r.transform);
 }
 
 double transitionOf(const PlanContext& plan, const Vec3& sampledTangent) {
@@ -534,9 +537,6 @@ std::shared_ptr<const CpuPreparedTracks> CpuTrackEvaluator::prepare(
   p->extents = request.halfAxisExtents;
   p->canonicalPositions.resize(trackCount * (steps + 1));
   p->bins.resize(trackCount * steps);
-  p->startTangentWeights.resize(steps + 1);
-  for (int k = 0; k <= steps; ++k)
-    p->startTangentWeights[k] = HermiteBasis::at(static_cast<double>(k) / steps).h10;
 
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, trackCount), [&](const tbb::blocked_range<size_t>& range) {
@@ -588,8 +588,9 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
                      request.sweptCollision,
                      request.raysPerStep(),
                      request.horizon(),
-                     request.replacesStartVelocity(),
-                     !request.firstPlan && request.continuity == Continuity::Penalty,
+                     request.startContinuity(),
+                     request.scoresTransition(),
+                     {},
                      {},
                      {},
                      result};
@@ -603,6 +604,9 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
         out[1] = static_cast<float>(p.y());
         out[2] = static_cast<float>(p.z());
       }
+    plan.continuityWeights.resize(steps + 1);
+    for (int k = 0; k <= steps; ++k)
+      plan.continuityWeights[k] = plan.continuity.weights(static_cast<double>(k) / steps);
     const TimeWeight weight(request.startTime, request.costs.decaySigma, request.costs.decayFloor);
     plan.weightDt.assign(steps + 1, 0.0);
     for (int k = 1; k <= steps; ++k)

@@ -20,6 +20,7 @@ EvaluationRequest EvaluationRequest::fromConfig(const PlannerConfig& config) {
   r.costs = CostParameters::fromConfig(config);
   r.rayEpsilon = static_cast<float>(config.rayEpsilon);
   r.continuity = config.continuity;
+  r.continuityBlendS = config.continuityBlendS;
   r.histogramResolution = config.adaptiveScale.resolution;
   r.sweptCollision = config.sweptCollision;
   return r;
@@ -96,6 +97,11 @@ Status EvaluationRequest::validate() const {
   if (!std::isfinite(rayEpsilon) || rayEpsilon < 0)
     return fieldError("rayEpsilon", "must be finite and >= 0");
   if (!firstPlan && !finite(playedVelocity)) return fieldError("playedVelocity", "is not finite");
+  if (!firstPlan && !finite(playedAcceleration))
+    return fieldError("playedAcceleration", "is not finite");
+  if (continuity == Continuity::Blend &&
+      !(finite(continuityBlendS) && continuityBlendS > 0 && continuityBlendS <= horizon()))
+    return fieldError("continuityBlendS", "must be finite and in (0, steps * dt]");
   if (histogramResolution < 1 || histogramResolution > kMaxHistogramResolution)
     return fieldError("histogramResolution",
                       "must be in [1, " + std::to_string(kMaxHistogramResolution) + "]");

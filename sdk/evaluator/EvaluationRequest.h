@@ -12,6 +12,7 @@
 #include "sdk/config/PlannerConfig.h"
 #include "sdk/core/Status.h"
 #include "sdk/costs/CostParameters.h"
+#include "sdk/evaluator/StartContinuity.h"
 #include "sdk/math/Types.h"
 #include "sdk/tracks/AnimationTransform.h"
 #include "sdk/tracks/TrackSet.h"
@@ -42,13 +43,17 @@ struct EvaluationRequest {
   float rayEpsilon = 1e-4f;  // tfar = distance - rayEpsilon
 
   // The velocity (m/s, world) the camera plays at startTime, for the transition cost and
-  // for C1 continuity. Ignored on the first plan, when there is no played track.
+  // for C1 and blend continuity. Ignored on the first plan, when there is no played track.
   bool firstPlan = true;
   Vec3 playedVelocity = Vec3::Zero();
-  // Penalty: the transition cost of paper equation 10. C1 (not on the first plan):
-  // every candidate starts with playedVelocity instead of its own start tangent, see
-  // WorldTrack; the transition cost is then 0.
+  // Penalty: the transition cost of paper equation 10. C1 and blend (not on the first
+  // plan): every candidate starts with playedVelocity, see StartContinuity.h; under C1
+  // the transition cost is then 0, under blend it scores the sampled track's own start.
   Continuity continuity = Continuity::Penalty;
+  // Appended with blend continuity: the played acceleration (m/s^2) at startTime, which
+  // blend candidates also start with, and the fade's length in seconds (0 < T_b <= h).
+  Vec3 playedAcceleration = Vec3::Zero();
+  double continuityBlendS = 0.4;
 
   // Adaptive-scale histograms: R bins per half-axis over these extents, normally
   // tracks->halfAxisExtents(steps), computed once per track set by the caller.
@@ -82,8 +87,13 @@ struct EvaluationRequest {
   int targetSamples() const { return static_cast<int>(sampleOffsets.size()); }
   // Rays cast per track and step: the N target rays and, with sweptCollision, the sweep.
   int raysPerStep() const { return targetSamples() + (sweptCollision ? 1 : 0); }
-  // Whether candidates start with playedVelocity (C1 continuity in force).
-  bool replacesStartVelocity() const { return continuity == Continuity::C1 && !firstPlan; }
+  // The continuity rule in force: penalty on the first plan, whatever the config says.
+  StartContinuity startContinuity() const {
+    return StartContinuity{firstPlan ? Continuity::Penalty : continuity, horizon(), continuityBlendS};
+  }
+  // Whether the transition cost is scored: after the first plan, unless C1 makes every
+  // candidate leave along the played velocity.
+  bool scoresTransition() const { return !firstPlan && continuity != Continuity::C1; }
 
   // The fields that come straight from the config: steps, dt, sample offsets, cost
   // parameters, ray epsilon, continuity, histogram resolution, swept collision. The caller adds the

@@ -6,19 +6,21 @@ namespace cinetrack {
 
 WorldTrack::WorldTrack(const CanonicalTrack& track, const AnimationTransform& transform,
                        double horizon)
-    : track_(track), transform_(transform), horizon_(horizon) {}
-
-WorldTrack::WorldTrack(const CanonicalTrack& track, const AnimationTransform& transform,
-                       double horizon, const Vec3& startVelocity)
-    : WorldTrack(track, transform, horizon) {
-  correction_ = horizon * startVelocity - sampledStartTangent(track, transform);
+    : track_(track), transform_(transform) {
+  continuity_.horizon = horizon;
 }
 
+WorldTrack::WorldTrack(const CanonicalTrack& track, const AnimationTransform& transform,
+                       const StartContinuity& continuity, const Vec3& playedVelocity,
+                       const Vec3& playedAcceleration)
+    : track_(track),
+      transform_(transform),
+      continuity_(continuity),
+      corrections_(continuity.corrections(track, transform, playedVelocity, playedAcceleration)) {}
+
 WorldTrack WorldTrack::fromRequest(const EvaluationRequest& request, size_t trackIndex) {
-  const CanonicalTrack& track = (*request.tracks)[trackIndex];
-  if (request.replacesStartVelocity())
-    return WorldTrack(track, request.transform, request.horizon(), request.playedVelocity);
-  return WorldTrack(track, request.transform, request.horizon());
+  return WorldTrack((*request.tracks)[trackIndex], request.transform, request.startContinuity(),
+                    request.playedVelocity, request.playedAcceleration);
 }
 
 Vec3 WorldTrack::sampledStartTangent(const CanonicalTrack& track,
@@ -27,13 +29,26 @@ Vec3 WorldTrack::sampledStartTangent(const CanonicalTrack& track,
 }
 
 Vec3 WorldTrack::position(double u) const {
-  return transform_.toWorld(track_.position(u)) + HermiteBasis::at(u).h10 * correction_;
+  const StartContinuityWeights w = continuity_.weights(u);
+  return transform_.toWorld(track_.position(u)) + w.velocity * corrections_.velocity +
+         w.acceleration * corrections_.acceleration;
 }
 
 Vec3 WorldTrack::velocity(double u) const {
+  const StartContinuityWeights w = continuity_.weights(u);
   const Vec3 dqdu = transform_.tangentToWorld(track_.position(u), track_.tangent(u)) +
-                    HermiteBasis::at(u).d10 * correction_;
-  return dqdu / horizon_;
+                    w.velocityRate * corrections_.velocity +
+                    w.accelerationRate * corrections_.acceleration;
+  return dqdu / continuity_.horizon;
+}
+
+Vec3 WorldTrack::acceleration(double u) const {
+  const StartContinuityWeights w = continuity_.weights(u);
+  const Vec3 d2qdu2 =
+      transform_.curvatureToWorld(track_.position(u), track_.tangent(u), track_.curvature(u)) +
+      w.velocityCurvature * corrections_.velocity +
+      w.accelerationCurvature * corrections_.acceleration;
+  return d2qdu2 / (continuity_.horizon * continuity_.horizon);
 }
 
 }  // namespace cinetrack

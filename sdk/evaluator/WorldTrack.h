@@ -2,14 +2,15 @@
 // One candidate track placed in the world: exactly the curve the evaluator scores and
 // the camera then plays, so the tracker and every backend agree on it.
 //
-// position(u) = M(p(u)) + h10(u) * correction, where p is the canonical Hermite curve,
-// M the plan's AnimationTransform and correction = 0, or with C1 continuity
-// h * v_played - T, T = M's image of the start tangent (dq/du at u = 0). Hermite curves
-// are linear in their tangents, so this swaps the candidate's own start tangent for the
-// played velocity and leaves both end points and the end tangent alone.
+// position(u) = M(p(u)) + w_v(u) * c_v + w_a(u) * c_a, where p is the canonical Hermite
+// curve, M the plan's AnimationTransform and the correction that of the plan's
+// continuity rule (StartContinuity.h): zero under penalty, the start tangent swapped for
+// the played velocity under C1, a fade from the played velocity and acceleration under
+// blend.
 
 #include <cstddef>
 
+#include "sdk/evaluator/StartContinuity.h"
 #include "sdk/math/Types.h"
 #include "sdk/tracks/AnimationTransform.h"
 #include "sdk/tracks/TrackSet.h"
@@ -22,9 +23,11 @@ class WorldTrack {
  public:
   // The candidate as sampled.
   WorldTrack(const CanonicalTrack& track, const AnimationTransform& transform, double horizon);
-  // The candidate starting with startVelocity (m/s) instead: C1 continuity.
-  WorldTrack(const CanonicalTrack& track, const AnimationTransform& transform, double horizon,
-             const Vec3& startVelocity);
+  // The candidate under a continuity rule, for a camera playing this velocity (m/s) and
+  // acceleration (m/s^2) at its start.
+  WorldTrack(const CanonicalTrack& track, const AnimationTransform& transform,
+             const StartContinuity& continuity, const Vec3& playedVelocity,
+             const Vec3& playedAcceleration);
   // Track trackIndex of a request, with the request's continuity rule applied.
   static WorldTrack fromRequest(const EvaluationRequest& request, size_t trackIndex);
 
@@ -37,14 +40,15 @@ class WorldTrack {
   Vec3 position(double u) const;
   // dq/dt in m/s.
   Vec3 velocity(double u) const;
-
-  const Vec3& startTangentCorrection() const { return correction_; }
+  // d^2q/dt^2 in m/s^2. Where the canonical curve crosses a half-axis plane M changes
+  // its linear piece, so the velocity has a kink there and this is one-sided.
+  Vec3 acceleration(double u) const;
 
  private:
   CanonicalTrack track_;
   AnimationTransform transform_;
-  double horizon_;
-  Vec3 correction_ = Vec3::Zero();
+  StartContinuity continuity_;
+  StartContinuity::Corrections corrections_;
 };
 
 }  // namespace cinetrack

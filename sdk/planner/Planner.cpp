@@ -96,6 +96,7 @@ Result<PlanResult> Planner::plan(const PlanRequest& in) {
     request.sphereCentres[k] = in.predictedPath[k] + config_.targetOffset;
   request.firstPlan = in.firstPlan;
   request.playedVelocity = in.playedVelocity;
+  request.playedAcceleration = in.playedAcceleration;
   request.wantVisibilityTexture = in.wantVisibilityTexture;
 
   auto evaluated = evaluator_->evaluate(rays, request);

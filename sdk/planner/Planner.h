@@ -25,7 +25,8 @@ struct PlanRequest {
   double startTime = 0;               // t_i: the plan's track starts here
   Vec3 startPosition = Vec3::Zero();  // q_start: where the camera will be at t_i
   bool firstPlan = true;              // no played track to continue from
-  Vec3 playedVelocity = Vec3::Zero();  // the played track's velocity at t_i
+  Vec3 playedVelocity = Vec3::Zero();      // the played track's velocity at t_i
+  Vec3 playedAcceleration = Vec3::Zero();  // and its acceleration (blend continuity)
   // B(t_i + k dt) for k = 0..steps: the target's predicted base position.
   std::vector<Vec3> predictedPath;
   Vec3 fallbackHeading{0, 0, -1};  // the last known heading of the target

@@ -232,6 +232,13 @@ Vec3 Tracker::cameraVelocityAt(double t) const {
   return plan->track.velocity((t - plan->startTime) / plan->horizon) + blend_.at(t).velocity;
 }
 
+Vec3 Tracker::cameraAccelerationAt(double t) const {
+  const PlanResult* plan = current_.get();
+  if (!plan) return Vec3::Zero();
+  return plan->track.acceleration((t - plan->startTime) / plan->horizon) +
+         blend_.at(t).acceleration;
+}
+
 namespace {
 
 // A played track's acceleration at t by a one-sided difference of its velocity, taken
@@ -379,7 +386,10 @@ void Tracker::launchPlan(double startTime) {
   const bool lost = (plan.startPosition - (target_.position + config_.targetOffset)).norm() >
                     kLostCameraDistanceRatio * config_.distanceMax;
   plan.firstPlan = played == nullptr || lost;
-  if (played && !lost) plan.playedVelocity = cameraVelocityAt(startTime);
+  if (played && !lost) {
+    plan.playedVelocity = cameraVelocityAt(startTime);
+    plan.playedAcceleration = cameraAccelerationAt(startTime);
+  }
   plan.fallbackHeading = lastHeading_;
   plan.scales = adaptive_.scales();
   plan.viewpoints = viewpoints_;

@@ -126,6 +126,7 @@ class Tracker {
   bool replanDue(double startTime) const;
   Vec3 cameraPositionAt(double t) const;
   Vec3 cameraVelocityAt(double t) const;
+  Vec3 cameraAccelerationAt(double t) const;
   // Makes plan the played one from its start time on, fading in from the curve played
   // until then (switch_smoothing_s).
   void makeCurrent(std::shared_ptr<const PlanResult> plan);

@@ -59,4 +59,15 @@ Vec3 AnimationTransform::tangentToWorld(const Vec3& p, const Vec3& d) const {
   return d.z() * axisZ_ + (d.x() * baseLength_ * sx) * unitX_ + (d.y() * baseLength_ * sy) * unitY_;
 }
 
+Vec3 AnimationTransform::curvatureToWorld(const Vec3& p, const Vec3& d, const Vec3& c) const {
+  constexpr double kOnAxis = 1e-6;
+  auto side = [&](double pi, double di, double ci) {
+    if (std::abs(pi) >= kOnAxis) return pi;
+    return std::abs(di) >= kOnAxis ? di : ci;
+  };
+  const double sx = side(p.x(), d.x(), c.x()) >= 0 ? scales_.value[kPlusX] : scales_.value[kMinusX];
+  const double sy = side(p.y(), d.y(), c.y()) >= 0 ? scales_.value[kPlusY] : scales_.value[kMinusY];
+  return c.z() * axisZ_ + (c.x() * baseLength_ * sx) * unitX_ + (c.y() * baseLength_ * sy) * unitY_;
+}
+
 }  // namespace cinetrack

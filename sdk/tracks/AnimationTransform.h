@@ -34,6 +34,12 @@ class AnimationTransform {
   // Canonical tangent at a canonical point to world; on the axis (|x| or |y| below
   // 1e-6) the tangent's own sign picks the half-axis scale.
   Vec3 tangentToWorld(const Vec3& canonicalPoint, const Vec3& canonicalTangent) const;
+  // A canonical second derivative at a point where the curve has that tangent: M is
+  // linear on each quadrant, so it maps the curvature by the quadrant's linear part,
+  // picked by the point, on the axis by the tangent, and where the tangent lies on the
+  // axis too by the curvature itself (the side the curve bends into).
+  Vec3 curvatureToWorld(const Vec3& canonicalPoint, const Vec3& canonicalTangent,
+                        const Vec3& canonicalCurvature) const;
 
   // Per-half-axis world vectors: toWorld(p) = origin + p.z * axisZ
   //   + |p.x| * (p.x >= 0 ? plusX : minusX) + |p.y| * (p.y >= 0 ? plusY : minusY).

@@ -32,6 +32,11 @@ Vec3 CanonicalTrack::tangent(double u) const {
   return b.d10 * startTangent + b.d01 * Vec3(0, 0, 1) + b.d11 * endTangent;
 }
 
+Vec3 CanonicalTrack::curvature(double u) const {
+  // Second derivatives of h10, h01 and h11.
+  return (6 * u - 4) * startTangent + (6 - 12 * u) * Vec3(0, 0, 1) + (6 * u - 2) * endTangent;
+}
+
 namespace {
 Vec3 sampleBall(Pcg32& rng, double radius) {
   for (;;) {

@@ -23,6 +23,7 @@ struct CanonicalTrack {
 
   Vec3 position(double u) const;
   Vec3 tangent(double u) const;  // dq/du
+  Vec3 curvature(double u) const;  // d^2q/du^2
 };
 
 class TrackSet {

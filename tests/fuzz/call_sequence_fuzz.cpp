@@ -120,7 +120,7 @@ const char* const kConfigs[] = {
     R"({"tracks": 8, "steps": 4, "target_samples": 4, "async": false, "predictor": "constant_velocity"})",
     R"({"tracks": 12, "steps": 6, "target_samples": 6, "async": true})",
     R"({"tracks": 8, "steps": 5, "async": false, "continuity": "c1", "look_damping_s": 0.2, "predictor": "host"})",
-    R"({"tracks": 10, "steps": 6, "async": false, "adaptive_scale": {"enabled": false}})",
+    R"({"tracks": 10, "steps": 6, "async": false, "adaptive_scale": {"enabled": false}, "continuity": "penalty"})",
 };
 
 struct Harness {

@@ -50,8 +50,8 @@ PlannerConfig paritySizeConfig() {
 
 // Requests along a scene's recorded path, the way the planner places them: the camera
 // behind and above the target, the goal ahead, the sphere walking to the next waypoint.
-// Alternately a first plan, a re-plan scored with the transition penalty and a C1
-// re-plan, so every continuity rule runs.
+// In turn a first plan and re-plans under the transition penalty, C1 and blend, so every
+// continuity rule runs.
 std::vector<EvaluationRequest> requestsAlong(const std::vector<Vec3>& waypoints,
                                              const PlannerConfig& base, const TrackSet& tracks,
                                              size_t count, double cameraHeight = 1.6) {
@@ -64,10 +64,14 @@ std::vector<EvaluationRequest> requestsAlong(const std::vector<Vec3>& waypoints,
     const Vec3 qStart = from - 3.0 * heading + Vec3(0.4, cameraHeight, 0);
     const Vec3 qGoal = from + velocity * base.horizonS - 3.5 * heading + Vec3(-0.5, 1.4, 0);
     PlannerConfig config = base;
-    config.continuity = requests.size() % 3 == 2 ? Continuity::C1 : Continuity::Penalty;
+    const size_t turn = requests.size() % 4;
+    config.continuity = turn == 2   ? Continuity::C1
+                        : turn == 3 ? Continuity::Blend
+                                    : Continuity::Penalty;
     EvaluationRequest r = makeRequest(config, tracks, qStart, qGoal, from + offset, velocity);
-    r.firstPlan = requests.size() % 3 == 0;
+    r.firstPlan = turn == 0;
     r.playedVelocity = Vec3(0.3, -0.2, 0) + 1.2 * heading;
+    r.playedAcceleration = Vec3(0.5, 0.1, -0.4) - 0.8 * heading;
     requests.push_back(std::move(r));
   }
   return requests;

@@ -118,7 +118,7 @@ def main():
             check(os.path.join(figures, name) in written, "make_plots.py did not write " + name)
             check(os.path.getsize(os.path.join(figures, name)) > 1000, name + " is empty")
         check(not os.path.exists(os.path.join(figures, "continuity.png")),
-              "continuity.png drawn without sweeps/c1")
+              "continuity.png drawn without sweeps/penalty or sweeps/c1")
 
         out = os.path.join(work, "RESULTS.md")
         run(os.path.join(PLOTS, "make_results.py"), results, figures, out)

@@ -92,8 +92,9 @@ const ScriptedTarget kZigZag({Vec3(0, 0, 0), Vec3(0, 0, -8), Vec3(4, 0, -14), Ve
                              1.8);
 
 // minSwitches: how many re-plans the run must have played for the check to mean something.
+// A tolerance of 0 skips that derivative.
 void expectContinuousAcrossReplans(const std::vector<FrameRecord>& frames, double velocityTolerance,
-                                   int minSwitches = 21) {
+                                   double accelerationTolerance = 0, int minSwitches = 21) {
   int switches = 0;
   for (size_t i = 1; i < frames.size(); ++i) {
     const auto& previous = frames[i - 1].plan;
@@ -110,6 +111,11 @@ void expectContinuousAcrossReplans(const std::vector<FrameRecord>& frames, doubl
       const Vec3 oldVelocity = previous->track.velocity(uOld);
       const Vec3 newVelocity = now->track.velocity(0.0);
       EXPECT_LT((newVelocity - oldVelocity).norm(), velocityTolerance) << "t0 = " << t0;
+    }
+    if (accelerationTolerance > 0) {
+      const Vec3 oldAcceleration = previous->track.acceleration(uOld);
+      const Vec3 newAcceleration = now->track.acceleration(0.0);
+      EXPECT_LT((newAcceleration - oldAcceleration).norm(), accelerationTolerance) << "t0 = " << t0;
     }
   }
   EXPECT_GE(switches, minSwitches);
@@ -128,6 +134,16 @@ TEST(TrackerRuns, PlaybackIsContinuousAcrossReplans) {
   for (size_t i = 1; i < frames.size(); ++i)
     EXPECT_LT((frames[i].pose.position - frames[i - 1].pose.position).norm(), 1.0)
         << frames[i].time;
+}
+
+TEST(TrackerRuns, BlendContinuityKeepsVelocityAndAccelerationAcrossReplans) {
+  BoxWorld world;
+  buildPillars(world);
+  PlannerConfig config = fastTestConfig();
+  config.continuity = Continuity::Blend;
+  config.switchSmoothingS = 0.0;
+  const auto frames = runTracker(world, config, kZigZag);
+  expectContinuousAcrossReplans(frames, 1e-6, 1e-5);
 }
 
 TEST(TrackerRuns, C1ContinuityKeepsTheVelocityAcrossReplans) {
@@ -157,9 +173,11 @@ std::pair<double, double> poseJerk(const std::vector<FrameRecord>& frames, doubl
 TEST(TrackerRuns, SwitchSmoothingRemovesTheJerkOfReplans) {
   BoxWorld world;
   buildPillars(world);
+  // Under the paper's penalty rule, whose switches are kinks; blend candidates have none.
   PlannerConfig sharp = fastTestConfig();
+  sharp.continuity = Continuity::Penalty;
   sharp.switchSmoothingS = 0.0;
-  PlannerConfig smooth = fastTestConfig();
+  PlannerConfig smooth = sharp;
   smooth.switchSmoothingS = 0.5;
   const double dt = 1.0 / 60.0;
   const auto sharpFrames = runTracker(world, sharp, kZigZag);
@@ -187,6 +205,24 @@ TEST(TrackerRuns, SwitchSmoothingRemovesTheJerkOfReplans) {
 // A wall moved onto the camera: the camera finds itself inside geometry and the next
 // update plans at once, long before the regular re-plan would, and the new plan takes it
 // out. Regular re-plans are pushed far away so that only the trigger can launch one.
+// The blend candidates are C2 across re-plans where the paper's penalty rule is only C0:
+// the played pose's jerk drops by far more than the noise between two runs.
+TEST(TrackerRuns, BlendContinuityRemovesTheJerkOfReplans) {
+  BoxWorld world;
+  buildPillars(world);
+  PlannerConfig penalty = fastTestConfig();
+  penalty.continuity = Continuity::Penalty;
+  PlannerConfig blend = fastTestConfig();
+  blend.continuity = Continuity::Blend;
+  const double dt = 1.0 / 60.0;
+  const auto [penaltyMax, penaltyP95] = poseJerk(runTracker(world, penalty, kZigZag), dt);
+  const auto [blendMax, blendP95] = poseJerk(runTracker(world, blend, kZigZag), dt);
+  std::printf("pose jerk, m/s^3: penalty max %.1f p95 %.1f, blend max %.1f p95 %.1f\n", penaltyMax,
+              penaltyP95, blendMax, blendP95);
+  EXPECT_LT(blendMax, 0.5 * penaltyMax);
+  EXPECT_LT(blendP95, 0.5 * penaltyP95);
+}
+
 TEST(TrackerRuns, CameraInsideGeometryTriggersAnImmediatePlan) {
   BoxWorld world;
   world.addBox(Vec3(-40, -1, -40), Vec3(40, 0, 40));  // floor
@@ -250,7 +286,7 @@ TEST(TrackerRuns, AsyncPlansArePlayedWithoutBlockingTheFrames) {
   EXPECT_GE(last.plans, 4u);
   for (const FrameRecord& f : frames) ASSERT_TRUE(f.pose.position.allFinite());
   // Dropped plans are never played, so fewer switches than plans are expected.
-  expectContinuousAcrossReplans(frames, 0.0, /*minSwitches=*/3);
+  expectContinuousAcrossReplans(frames, 0.0, 0.0, /*minSwitches=*/3);
 }
 
 }  // namespace

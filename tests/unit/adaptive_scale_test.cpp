@@ -69,7 +69,9 @@ HalfAxisHistograms histogramsWith(int r, HalfAxis axis, int failBin, int success
 }
 
 TEST(AdaptiveScale, UpdatesEachHalfAxisOnItsOwnAndClamps) {
-  AdaptiveScaleConfig config;  // R = 8, [0.1, 1.0], inflation 1.1
+  AdaptiveScaleConfig config;  // R = 8, inflation 1.1
+  config.min = 0.1;            // a floor below the default, so each step shows
+  ASSERT_EQ(config.max, 1.0);
   AdaptiveScale adaptive(config);
   for (double s : adaptive.scales().value) EXPECT_DOUBLE_EQ(s, 1.0);
 

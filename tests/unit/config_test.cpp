@@ -50,6 +50,7 @@ void expectSameConfig(const PlannerConfig& a, const PlannerConfig& b) {
   EXPECT_EQ(a.adaptiveScale.max, b.adaptiveScale.max);
   EXPECT_EQ(a.adaptiveScale.inflation, b.adaptiveScale.inflation);
   EXPECT_EQ(a.continuity, b.continuity);
+  EXPECT_EQ(a.continuityBlendS, b.continuityBlendS);
   EXPECT_EQ(a.predictor, b.predictor);
   EXPECT_EQ(a.lookDampingS, b.lookDampingS);
   EXPECT_EQ(a.switchSmoothingS, b.switchSmoothingS);
@@ -114,7 +115,7 @@ TEST(PlannerConfig, OverridesApplyOnTopOfDefaults) {
   EXPECT_EQ(c.replanProgress, 1.0);
   EXPECT_EQ(c.weights.occlusion, 1.5);
   EXPECT_EQ(c.weights.transition, 0.0);
-  EXPECT_EQ(c.weights.collision, 0.2);  // untouched keys keep their defaults
+  EXPECT_EQ(c.weights.collision, 1.0);  // untouched keys keep their defaults
   EXPECT_EQ(c.distanceChangeLambda, 1e-4);
   EXPECT_EQ(c.decayFloor, 0.0);
   EXPECT_EQ(c.distanceMin, 0.4);
@@ -192,7 +193,7 @@ TEST(PlannerConfig, OutOfRangeValuesAreNamed) {
   EXPECT_ERROR_NAMES(R"({"distance_range": [8, 2]})", "distance_range");
   EXPECT_ERROR_NAMES(R"({"distance_range": [-1, 2]})", "distance_range[0]");
   EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"min": 0.5, "max": 0.4}})", "adaptive_scale");
-  EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"max": 0.05}})", "adaptive_scale");  // min 0.1
+  EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"max": 0.05}})", "adaptive_scale");  // min 0.3
   EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"resolution": 0}})", "adaptive_scale.resolution");
   EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"resolution": 65}})", "adaptive_scale.resolution");
   EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"min": 0}})", "adaptive_scale.min");
@@ -212,6 +213,9 @@ TEST(PlannerConfig, OutOfRangeValuesAreNamed) {
   EXPECT_ERROR_NAMES(R"({"distance_change_lambda": 0})", "distance_change_lambda");
   EXPECT_ERROR_NAMES(R"({"look_damping_s": -1})", "look_damping_s");
   EXPECT_ERROR_NAMES(R"({"switch_smoothing_s": -0.1})", "switch_smoothing_s");
+  EXPECT_ERROR_NAMES(R"({"continuity_blend_s": 0})", "continuity_blend_s");
+  EXPECT_ERROR_NAMES(R"({"continuity_blend_s": 5.5})", "continuity_blend_s");  // > horizon_s
+  EXPECT_ERROR_NAMES(R"({"horizon_s": 0.3})", "continuity_blend_s");  // below its default 0.4
   EXPECT_ERROR_NAMES(R"({"ray_epsilon": -1e-4})", "ray_epsilon");
   EXPECT_ERROR_NAMES(R"({"min_extent_m": 0})", "min_extent_m");
   EXPECT_ERROR_NAMES(R"({"tangent_radius": 0})", "tangent_radius");
@@ -293,13 +297,14 @@ TEST(PlannerConfig, ToJsonWritesEveryKey) {
                           "max",
                           "inflation",
                           "continuity",
+                          "continuity_blend_s",
                           "predictor",
                           "look_damping_s",
                           "switch_smoothing_s",
                           "swept_collision",
                           "async"})
     EXPECT_NE(text.find(std::string("\"") + key + "\""), std::string::npos) << key;
-  EXPECT_NE(text.find("\"penalty\""), std::string::npos);
+  EXPECT_NE(text.find("\"blend\""), std::string::npos);
   EXPECT_NE(text.find("\"bullet\""), std::string::npos);
 }
 
@@ -326,6 +331,7 @@ TEST(PlannerConfig, RoundTripsExactly) {
   c.viewpoints = {{2.5, -89.999, 720}, {6, 60, -30}};
   c.adaptiveScale = {false, 64, 0.05, 3.5, 1.0};
   c.continuity = Continuity::C1;
+  c.continuityBlendS = 1.0 / 7.0;
   c.predictor = PredictorKind::Host;
   c.lookDampingS = 0.125;
   c.switchSmoothingS = 0.375;

@@ -184,7 +184,9 @@ TEST(CpuTrackEvaluator, WallInFrontOccludesExactlyTheCameraPointsOnItsFarSide) {
     }
     EXPECT_NEAR(result.costs[j].occlusion, 0.4 * occlusionIntegral, 1e-12) << j;
     // No target ray collides; a step whose segment goes through the wall counts in full.
-    EXPECT_NEAR(result.costs[j].collision, 0.2 * crossingIntegral, 1e-12) << j;
+    EXPECT_NEAR(result.costs[j].collision, request.costs.weights.collision * crossingIntegral,
+                1e-12)
+        << j;
   }
   ASSERT_GT(occludedPoints, 50u);
   ASSERT_LT(occludedPoints, 350u);
@@ -249,7 +251,8 @@ TEST(CpuTrackEvaluator, CameraInsideTheWallSideCollides) {
       // max(collided / N, crossed): inside or crossing, the step costs in full, once.
       if (isInside || crosses) collisionIntegral += weightDt(request, k);
     }
-    EXPECT_NEAR(result.costs[j].collision, 0.2 * collisionIntegral, 1e-12);
+    EXPECT_NEAR(result.costs[j].collision, request.costs.weights.collision * collisionIntegral,
+                1e-12);
     EXPECT_EQ(result.costs[j].occlusion, 0.0);
   }
   EXPECT_EQ(result.collidedRays, inside * n);
@@ -265,7 +268,8 @@ TEST(CpuTrackEvaluator, CameraInsideTheWallSideCollides) {
     for (int k = 1; k <= steps; ++k)
       if (set[j].position(static_cast<double>(k) / steps).x() < 0)
         collisionIntegral += weightDt(request, k);
-    EXPECT_NEAR(targetsOnly.costs[j].collision, 0.2 * collisionIntegral, 1e-12);
+    EXPECT_NEAR(targetsOnly.costs[j].collision, request.costs.weights.collision * collisionIntegral,
+                1e-12);
   }
   EXPECT_EQ(targetsOnly.crossedSteps, 0u);
   EXPECT_EQ(targetsOnly.collidedRays, inside * n);
@@ -306,15 +310,17 @@ TEST(CpuTrackEvaluator, CastsOneBatchPerTrackFromTheWorldTrackToTheSphereSamples
   const int steps = 7;
   const TrackSet set = TrackSet::sample(25, 5.0, 1);
   for (bool swept : {true, false})
-    for (Continuity continuity : {Continuity::Penalty, Continuity::C1}) {
-      SCOPED_TRACE(std::string(swept ? "swept" : "not swept") +
-                   (continuity == Continuity::C1 ? ", c1" : ", penalty"));
+    for (Continuity continuity : {Continuity::Penalty, Continuity::C1, Continuity::Blend}) {
+      SCOPED_TRACE(std::string(swept ? "swept" : "not swept") + ", continuity " +
+                   std::to_string(static_cast<int>(continuity)));
       EvaluationRequest request =
           makeRequest(set, steps, Vec3(1, 0, 1), Vec3(4, 1, -2), scales(0.7, 0.4, 1.3, 0.9),
                       [](int k) { return Vec3(3 + 0.1 * k, 1.2, -1 - 0.2 * k); });
       request.continuity = continuity;
       request.firstPlan = false;
       request.playedVelocity = Vec3(0.5, 0.1, -1.5);
+      request.playedAcceleration = Vec3(-1.0, 0.3, 2.0);
+      request.continuityBlendS = 0.2;  // of a 0.35 s horizon: steps 1 to 4 of 7 in the fade
       request.rayEpsilon = 2.5e-4f;
       request.sweptCollision = swept;
       const int n = request.targetSamples();
@@ -781,7 +787,8 @@ TEST(CpuTrackEvaluatorSweptCollision, AThinSlabBetweenTwoSamplesCrossesExactlyTh
   CpuTrackEvaluator evaluator;
 
   const EvaluationResult swept = evaluateOk(evaluator, rays, request);
-  const double expectedCollision = 0.2 * (handWeightDt(request, 5) + handWeightDt(request, 8));
+  const double expectedCollision =
+      request.costs.weights.collision * (handWeightDt(request, 5) + handWeightDt(request, 8));
   for (size_t j = 0; j < set.size(); ++j) {
     for (int k = 1; k <= kSweptSteps; ++k) {
       const size_t texel = swept.visibilityTexture.index(j, k);
@@ -837,7 +844,8 @@ TEST(CpuTrackEvaluatorSweptCollision, ACameraThatStaysInsideABoxDoesNotCross) {
   CpuTrackEvaluator evaluator;
   const EvaluationResult result = evaluateOk(evaluator, rays, request);
   double expectedCollision = 0;
-  for (int k = 3; k <= 7; ++k) expectedCollision += 0.2 * handWeightDt(request, k);
+  for (int k = 3; k <= 7; ++k)
+    expectedCollision += request.costs.weights.collision * handWeightDt(request, k);
   for (size_t j = 0; j < set.size(); ++j) {
     for (int k = 1; k <= kSweptSteps; ++k) {
       const size_t texel = result.visibilityTexture.index(j, k);

@@ -16,7 +16,7 @@ what is there decides what is drawn:
                             tracks, adaptive against naive (sweeps/adaptive_off)
   seeds.png                 fig 9: mean over seeds with a 95 % interval
   tracks.png                figs 10-12: 100 / 800 / 1600 / 2400 tracks (sweeps/tracks<N>)
-  continuity.png            "penalty" against "c1" (sweeps/c1)
+  continuity.png            "blend" against "penalty" and "c1" (sweeps/penalty, sweeps/c1)
   distance_lambda.png       distance_change_lambda values (sweeps/lambda<X>)
 
 Prints each file it writes. Needs Debian's matplotlib and numpy (python3-matplotlib,
@@ -362,12 +362,14 @@ class Plotter:
         self.sweep_figure(ordered, "tracks.png", "%s: the number of sampled tracks" % REFERENCE_SCENE)
 
     def continuity(self):
+        penalty = self.sweep_runs("sweeps/penalty")
         c1 = self.sweep_runs("sweeps/c1")
-        if not c1:
+        if not penalty and not c1:
             return
-        seeds = {r.seed for r in c1}
-        penalty = [r for r in self.default_runs() if r.seed in seeds]
-        self.sweep_figure([('"penalty" (default)', penalty), ('"c1"', c1)], "continuity.png",
+        seeds = {r.seed for r in penalty + c1}
+        blend = [r for r in self.default_runs() if r.seed in seeds]
+        groups = [('"blend" (default)', blend), ('"penalty" (paper)', penalty), ('"c1"', c1)]
+        self.sweep_figure([g for g in groups if g[1]], "continuity.png",
                           "%s: how a new track joins the played one" % REFERENCE_SCENE)
 
     def distance_lambda(self):

@@ -262,7 +262,7 @@ class Report:
         for name, title in [("adaptive_scale.png", "Adaptive against naive scale (fig. 8)"),
                             ("seeds.png", "Runs over seeds with a 95 % interval (fig. 9)"),
                             ("tracks.png", "Number of tracks (figs. 10-12)"),
-                            ("continuity.png", "Continuity: penalty against c1"),
+                            ("continuity.png", "Continuity: blend against penalty and c1"),
                             ("distance_lambda.png", "Distance-change lambda")]:
             if os.path.isfile(os.path.join(self.figures, name)):
                 self.w("### %s" % title)
