@@ -20,8 +20,9 @@
 #   sweeps/penalty        continuity=penalty (the paper's rule, against the default "blend")
 #   sweeps/c1             continuity=c1
 #   sweeps/blend<T>       continuity_blend_s=0.25 and 0.6 (default 0.4)
-#   sweeps/paper_defaults continuity=penalty, weights.collision=0.2, adaptive_scale.min=0.1
-#                         (SPEC's defaults, which these three replace)
+#   sweeps/paper_defaults continuity=penalty, weights.occlusion=0.4, weights.collision=0.2,
+#                         adaptive_scale.min=0.1 (SPEC's defaults, which these four replace)
+#   sweeps/occlusion0.4   weights.occlusion=0.4 (default 0.8)
 #   sweeps/collision0.2   weights.collision=0.2 (default 1.0)
 #   sweeps/scale_min0.1   adaptive_scale.min=0.1 (default 0.3)
 #   sweeps/lambda<X>      distance_change_lambda=0.001 and 0.016 (default 0.004), seed 1 only
@@ -49,7 +50,7 @@ while [ $# -gt 0 ]; do
     --resume) resume=1 ;;
     --out) out=${2:?--out needs a directory}; shift ;;
     --build-dir) build=${2:?--build-dir needs a directory}; shift ;;
-    -h|--help) sed -n '2,35p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,37p' "$0"; exit 0 ;;
     *) echo "evaluate.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -111,8 +112,9 @@ sweep c1 --seeds "$sweep_seeds" --set continuity=c1
 for blend in 0.25 0.6; do
   sweep "blend$blend" --seeds "$sweep_seeds" --set continuity_blend_s=$blend
 done
-sweep paper_defaults --seeds "$sweep_seeds" --set continuity=penalty --set weights.collision=0.2 \
-  --set adaptive_scale.min=0.1
+sweep paper_defaults --seeds "$sweep_seeds" --set continuity=penalty --set weights.occlusion=0.4 \
+  --set weights.collision=0.2 --set adaptive_scale.min=0.1
+sweep occlusion0.4 --seeds "$sweep_seeds" --set weights.occlusion=0.4
 sweep collision0.2 --seeds "$sweep_seeds" --set weights.collision=0.2
 sweep scale_min0.1 --seeds "$sweep_seeds" --set adaptive_scale.min=0.1
 # One seed each: the lambda moves distance and jerk far more than the seeds do, and the

@@ -19,10 +19,13 @@ struct Viewpoint {
 };
 
 struct CostWeights {
-  double occlusion = 0.4;
-  // 1.0, not SPEC's 0.2: at 0.2 a candidate that cuts through a wall beside a door for
-  // a third of a second costs less than one that keeps the target in view around the
-  // frame, and the toy maze's camera entered the wall (docs/RESULTS.md).
+  // 0.8 and 1.0 where SPEC has 0.4 and 0.2: with blend continuity the smoothness is in
+  // the curves themselves, and the rays' criteria may outweigh the motion terms more.
+  // Evidence for each in docs/RESULTS.md (sweeps occlusion0.4, collision0.2).
+  double occlusion = 0.8;
+  // At 0.2 a candidate that cuts through a wall beside a door for a third of a second
+  // costs less than one that keeps the target in view around the frame, and the toy
+  // maze's camera entered the wall.
   double collision = 1.0;
   double distanceRange = 0.12;
   double viewAngle = 0.04;

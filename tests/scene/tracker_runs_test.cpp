@@ -121,13 +121,21 @@ void expectContinuousAcrossReplans(const std::vector<FrameRecord>& frames, doubl
   EXPECT_GE(switches, minSwitches);
 }
 
-TEST(TrackerRuns, PlaybackIsContinuousAcrossReplans) {
+// The zig-zag walk through the pillars under one continuity rule, played as planned
+// (no switch smoothing).
+std::vector<FrameRecord> zigZagUnder(Continuity continuity) {
   BoxWorld world;
   buildPillars(world);
-  // The tracks themselves join up; what smoothing adds on top is tested below.
   PlannerConfig config = fastTestConfig();
+  config.continuity = continuity;
   config.switchSmoothingS = 0.0;
-  const auto frames = runTracker(world, config, kZigZag);
+  return runTracker(world, config, kZigZag);
+}
+
+TEST(TrackerRuns, PlaybackIsContinuousAcrossReplans) {
+  // Even the paper's rule, whose tracks start with their own velocity, joins up in
+  // position; what smoothing adds on top is tested below.
+  const auto frames = zigZagUnder(Continuity::Penalty);
   expectContinuousAcrossReplans(frames, 0.0);
   // The pose itself never jumps: per frame it moves no further than the track's speed
   // allows.
@@ -137,23 +145,11 @@ TEST(TrackerRuns, PlaybackIsContinuousAcrossReplans) {
 }
 
 TEST(TrackerRuns, BlendContinuityKeepsVelocityAndAccelerationAcrossReplans) {
-  BoxWorld world;
-  buildPillars(world);
-  PlannerConfig config = fastTestConfig();
-  config.continuity = Continuity::Blend;
-  config.switchSmoothingS = 0.0;
-  const auto frames = runTracker(world, config, kZigZag);
-  expectContinuousAcrossReplans(frames, 1e-6, 1e-5);
+  expectContinuousAcrossReplans(zigZagUnder(Continuity::Blend), 1e-6, 1e-5);
 }
 
 TEST(TrackerRuns, C1ContinuityKeepsTheVelocityAcrossReplans) {
-  BoxWorld world;
-  buildPillars(world);
-  PlannerConfig config = fastTestConfig();
-  config.continuity = Continuity::C1;
-  config.switchSmoothingS = 0.0;
-  const auto frames = runTracker(world, config, kZigZag);
-  expectContinuousAcrossReplans(frames, 1e-6);
+  expectContinuousAcrossReplans(zigZagUnder(Continuity::C1), 1e-6);
 }
 
 // The played pose's jerk by third differences at the frame rate: its largest value and
@@ -208,15 +204,9 @@ TEST(TrackerRuns, SwitchSmoothingRemovesTheJerkOfReplans) {
 // The blend candidates are C2 across re-plans where the paper's penalty rule is only C0:
 // the played pose's jerk drops by far more than the noise between two runs.
 TEST(TrackerRuns, BlendContinuityRemovesTheJerkOfReplans) {
-  BoxWorld world;
-  buildPillars(world);
-  PlannerConfig penalty = fastTestConfig();
-  penalty.continuity = Continuity::Penalty;
-  PlannerConfig blend = fastTestConfig();
-  blend.continuity = Continuity::Blend;
   const double dt = 1.0 / 60.0;
-  const auto [penaltyMax, penaltyP95] = poseJerk(runTracker(world, penalty, kZigZag), dt);
-  const auto [blendMax, blendP95] = poseJerk(runTracker(world, blend, kZigZag), dt);
+  const auto [penaltyMax, penaltyP95] = poseJerk(zigZagUnder(Continuity::Penalty), dt);
+  const auto [blendMax, blendP95] = poseJerk(zigZagUnder(Continuity::Blend), dt);
   std::printf("pose jerk, m/s^3: penalty max %.1f p95 %.1f, blend max %.1f p95 %.1f\n", penaltyMax,
               penaltyP95, blendMax, blendP95);
   EXPECT_LT(blendMax, 0.5 * penaltyMax);

@@ -182,7 +182,8 @@ TEST(CpuTrackEvaluator, WallInFrontOccludesExactlyTheCameraPointsOnItsFarSide) {
       if (behindWall) occlusionIntegral += weightDt(request, k);
       if (crosses) crossingIntegral += weightDt(request, k);
     }
-    EXPECT_NEAR(result.costs[j].occlusion, 0.4 * occlusionIntegral, 1e-12) << j;
+    EXPECT_NEAR(result.costs[j].occlusion, request.costs.weights.occlusion * occlusionIntegral, 1e-12)
+        << j;
     // No target ray collides; a step whose segment goes through the wall counts in full.
     EXPECT_NEAR(result.costs[j].collision, request.costs.weights.collision * crossingIntegral,
                 1e-12)
