@@ -328,7 +328,7 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
 // of every track, traced first. Steps along one track are strongly correlated and
 // tracks are not, so this subsample follows the exhaustive histograms far more closely
 // than every stride-th track traced in full, for the same number of rays (stride 4, the
-// four scenes' replayed plans at 300 x 50: the next scales within 5 % in 103 of 120
+// four scenes' replayed plans at 300 x 50: the next scales within 5 % in 102 of 120
 // against 60 of 120; docs/BENCHMARKS.md). Those steps also start every track's bound.
 
 // Steps looked at between two looks at the bound: 8 steps x 21 rays, enough to keep
