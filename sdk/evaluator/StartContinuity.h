@@ -26,9 +26,10 @@
 //   parallel to its sampled course. The curve the camera plays is C2 across re-plans,
 //   and the fade is part of the candidate, so it is what the rays score.
 //   Why not return the position within T_b too (the quintic for w_v): such a fade must
-//   overshoot by 44 % of the velocity difference, re-plans every 0.25 s inherit the
-//   overshoot, and at speed the loop swings the camera out (a 30 m/s target was lost
-//   within 2.5 s); its jerk is also 36 / T_b^2 per m/s against 5.8 / T_b^2 here.
+//   overshoot by 44 % of the velocity difference (the quintic slope function's minimum,
+//   -0.4375), re-plans every 0.25 s inherit the overshoot, and at speed the loop swings
+//   the camera out of range (it failed TrackerTeleport.FastContinuousTargetNeverCuts);
+//   its jerk is also 36 / T_b^2 per m/s against 5.8 / T_b^2 here.
 
 #include "sdk/config/PlannerConfig.h"
 #include "sdk/math/QuinticFade.h"
