@@ -241,16 +241,6 @@ Vec3 Tracker::cameraAccelerationAt(double t) const {
 
 namespace {
 
-// A played track's acceleration at t by a one-sided difference of its velocity, taken
-// on the side the camera is on: before t for the curve being left (its transform is only
-// piecewise smooth), after t for the track starting at t (whose start is the origin of
-// the half-axis scales, where the transform's pieces meet).
-Vec3 trackAcceleration(const PlanResult& plan, double t, double side) {
-  const double h = 1e-3 * side;
-  auto v = [&](double time) { return plan.track.velocity((time - plan.startTime) / plan.horizon); };
-  return (-3.0 * v(t) + 4.0 * v(t + h) - v(t + 2 * h)) / (2.0 * h);
-}
-
 // Below this a fade is no smoother than the instant switch it replaces.
 constexpr double kShortestSwitchSmoothingS = 0.1;
 
@@ -289,12 +279,12 @@ void Tracker::makeCurrent(std::shared_ptr<const PlanResult> plan) {
   const double t = plan->startTime;
   SwitchBlend next;
   if (current_ && config_.switchSmoothingS > 0) {
-    const SwitchBlend::State old = blend_.at(t);
     next.start = t;
     next.position = cameraPositionAt(t) - plan->track.position(0.0);
     next.velocity = cameraVelocityAt(t) - plan->track.velocity(0.0);
-    next.acceleration = trackAcceleration(*current_, t, -1.0) + old.acceleration -
-                        trackAcceleration(*plan, t, +1.0);
+    // Analytic on both sides: WorldTrack takes the transform's piece the curve is on,
+    // and at the new track's start the one its tangent leaves into.
+    next.acceleration = cameraAccelerationAt(t) - plan->track.acceleration(0.0);
     // A shorter fade keeps the offset closer to the track; where even the shortest would
     // leave the checked free space, the switch is made at once.
     const SceneSnapshotPtr snapshot = scene_.snapshot();

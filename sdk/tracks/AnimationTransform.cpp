@@ -35,10 +35,14 @@ AnimationTransform AnimationTransform::build(const Vec3& qStart, const Vec3& qGo
 
 Vec3 AnimationTransform::halfAxisVector(HalfAxis a) const {
   switch (a) {
-    case kPlusX: return baseLength_ * scales_.value[kPlusX] * unitX_;
-    case kMinusX: return -baseLength_ * scales_.value[kMinusX] * unitX_;
-    case kPlusY: return baseLength_ * scales_.value[kPlusY] * unitY_;
-    case kMinusY: return -baseLength_ * scales_.value[kMinusY] * unitY_;
+    case kPlusX:
+      return baseLength_ * scales_.value[kPlusX] * unitX_;
+    case kMinusX:
+      return -baseLength_ * scales_.value[kMinusX] * unitX_;
+    case kPlusY:
+      return baseLength_ * scales_.value[kPlusY] * unitY_;
+    case kMinusY:
+      return -baseLength_ * scales_.value[kMinusY] * unitY_;
   }
   return Vec3::Zero();
 }
@@ -50,24 +54,27 @@ Vec3 AnimationTransform::toWorld(const Vec3& p) const {
          (p.y() * baseLength_ * sy) * unitY_;
 }
 
+namespace {
+constexpr double kOnAxis = 1e-6;
+}  // namespace
+
+Vec3 AnimationTransform::linearPart(const Vec3& v, double xSide, double ySide) const {
+  const double sx = xSide >= 0 ? scales_.value[kPlusX] : scales_.value[kMinusX];
+  const double sy = ySide >= 0 ? scales_.value[kPlusY] : scales_.value[kMinusY];
+  return v.z() * axisZ_ + (v.x() * baseLength_ * sx) * unitX_ + (v.y() * baseLength_ * sy) * unitY_;
+}
+
 Vec3 AnimationTransform::tangentToWorld(const Vec3& p, const Vec3& d) const {
-  constexpr double kOnAxis = 1e-6;
-  const double xSign = std::abs(p.x()) < kOnAxis ? d.x() : p.x();
-  const double ySign = std::abs(p.y()) < kOnAxis ? d.y() : p.y();
-  const double sx = xSign >= 0 ? scales_.value[kPlusX] : scales_.value[kMinusX];
-  const double sy = ySign >= 0 ? scales_.value[kPlusY] : scales_.value[kMinusY];
-  return d.z() * axisZ_ + (d.x() * baseLength_ * sx) * unitX_ + (d.y() * baseLength_ * sy) * unitY_;
+  return linearPart(d, std::abs(p.x()) < kOnAxis ? d.x() : p.x(),
+                    std::abs(p.y()) < kOnAxis ? d.y() : p.y());
 }
 
 Vec3 AnimationTransform::curvatureToWorld(const Vec3& p, const Vec3& d, const Vec3& c) const {
-  constexpr double kOnAxis = 1e-6;
-  auto side = [&](double pi, double di, double ci) {
+  auto side = [](double pi, double di, double ci) {
     if (std::abs(pi) >= kOnAxis) return pi;
     return std::abs(di) >= kOnAxis ? di : ci;
   };
-  const double sx = side(p.x(), d.x(), c.x()) >= 0 ? scales_.value[kPlusX] : scales_.value[kMinusX];
-  const double sy = side(p.y(), d.y(), c.y()) >= 0 ? scales_.value[kPlusY] : scales_.value[kMinusY];
-  return c.z() * axisZ_ + (c.x() * baseLength_ * sx) * unitX_ + (c.y() * baseLength_ * sy) * unitY_;
+  return linearPart(c, side(p.x(), d.x(), c.x()), side(p.y(), d.y(), c.y()));
 }
 
 }  // namespace cinetrack

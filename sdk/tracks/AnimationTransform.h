@@ -54,6 +54,9 @@ class AnimationTransform {
   Vec3 halfAxisVector(HalfAxis a) const;
 
  private:
+  // The linear part of the quadrant on the given sides (>= 0: plus) applied to v.
+  Vec3 linearPart(const Vec3& v, double xSide, double ySide) const;
+
   Vec3 origin_ = Vec3::Zero();
   Vec3 axisZ_ = Vec3::UnitZ();
   Vec3 unitX_ = Vec3::UnitX();
