@@ -44,6 +44,8 @@ struct AdaptiveScaleConfig {
 };
 
 enum class Continuity { Penalty, C1, Blend };
+// continuity_blend_s's default, shared by the config, the evaluation request and the rule.
+constexpr double kDefaultContinuityBlendS = 0.4;
 enum class PredictorKind { Bullet, Host, ConstantVelocity };
 // Exhaustive traces every ray of every track (the reference a GPU evaluator is checked
 // against); Pruned stops tracing a track once it can no longer be among the five
@@ -86,7 +88,7 @@ struct PlannerConfig {
   Continuity continuity = Continuity::Blend;
   // Blend continuity: how long a candidate takes to fade from the played velocity and
   // acceleration into its own course (sdk/evaluator/StartContinuity.h).
-  double continuityBlendS = 0.4;
+  double continuityBlendS = kDefaultContinuityBlendS;
   PredictorKind predictor = PredictorKind::Bullet;
   double lookDampingS = 0.0;
   // Seconds over which the camera fades from the curve it played into a new plan's

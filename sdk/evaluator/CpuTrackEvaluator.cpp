@@ -236,8 +236,8 @@ void addToHistograms(const PlanContext& plan, const StepBins& bins, const StepCl
   }
 }
 
-// Camera points k = 0..steps: M(p(u_k)) plus the continuity rule's correction, the
-// arithmetic of WorldTrack::position bit for bit. Returns the sampled start tangent,
+// Camera points k = 0..steps: M(p(u_k)) plus the continuity rule's correction, by
+// WorldTrack::position's own expression. Returns the sampled start tangent,
 // which the transition cost needs.
 Vec3 placeCameraPoints(const PlanContext& plan, size_t track, Vec3* positions) {
   const EvaluationRequest& r = plan.request;
@@ -246,11 +246,9 @@ Vec3 placeCameraPoints(const PlanContext& plan, size_t track, Vec3* positions) {
   const CanonicalTrack& sampled = prepared.tracks[track];
   const StartContinuity::Corrections c =
       plan.continuity.corrections(sampled, r.transform, r.playedVelocity, r.playedAcceleration);
-  for (int k = 0; k <= plan.steps; ++k) {
-    const StartContinuityWeights& w = plan.continuityWeights[k];
-    positions[k] = r.transform.toWorld(canonical[k]) + w.velocity * c.velocity +
-                   w.acceleration * c.acceleration;
-  }
+  for (int k = 0; k <= plan.steps; ++k)
+    positions[k] =
+        StartContinuity::corrected(r.transform.toWorld(canonical[k]), plan.continuityWeights[k], c);
   return WorldTrack::sampledStartTangent(sampled, r.transform);
 }
 

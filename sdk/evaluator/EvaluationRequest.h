@@ -53,7 +53,7 @@ struct EvaluationRequest {
   // Appended with blend continuity: the played acceleration (m/s^2) at startTime, which
   // blend candidates also start with, and the fade's length in seconds (0 < T_b <= h).
   Vec3 playedAcceleration = Vec3::Zero();
-  double continuityBlendS = 0.4;
+  double continuityBlendS = kDefaultContinuityBlendS;
 
   // Adaptive-scale histograms: R bins per half-axis over these extents, normally
   // tracks->halfAxisExtents(steps), computed once per track set by the caller.

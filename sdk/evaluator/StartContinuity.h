@@ -47,8 +47,8 @@ struct StartContinuityWeights {
 
 struct StartContinuity {
   Continuity rule = Continuity::Penalty;
-  double horizon = 5.0;  // h, seconds
-  double blendS = 0.4;   // T_b, seconds (blend only)
+  double horizon = 5.0;                      // h, seconds
+  double blendS = kDefaultContinuityBlendS;  // T_b, seconds (blend only)
 
   // Whether candidates carry a correction at all (not on a first plan: nothing played).
   bool corrects() const { return rule != Continuity::Penalty; }
@@ -103,6 +103,13 @@ struct StartContinuity {
     Vec3 velocity = Vec3::Zero();
     Vec3 acceleration = Vec3::Zero();
   };
+  // The candidate's point from the sampled one: the one expression WorldTrack and every
+  // evaluator use, so their camera points agree bit for bit.
+  static Vec3 corrected(const Vec3& sampled, const StartContinuityWeights& w,
+                        const Corrections& c) {
+    return sampled + w.velocity * c.velocity + w.acceleration * c.acceleration;
+  }
+
   Corrections corrections(const CanonicalTrack& track, const AnimationTransform& transform,
                           const Vec3& playedVelocity, const Vec3& playedAcceleration) const {
     Corrections c;

@@ -29,9 +29,8 @@ Vec3 WorldTrack::sampledStartTangent(const CanonicalTrack& track,
 }
 
 Vec3 WorldTrack::position(double u) const {
-  const StartContinuityWeights w = continuity_.weights(u);
-  return transform_.toWorld(track_.position(u)) + w.velocity * corrections_.velocity +
-         w.acceleration * corrections_.acceleration;
+  return StartContinuity::corrected(transform_.toWorld(track_.position(u)),
+                                    continuity_.weights(u), corrections_);
 }
 
 Vec3 WorldTrack::velocity(double u) const {
