@@ -68,8 +68,8 @@ struct EvaluationRequest {
   // Pruned allows an evaluator that knows how to stop tracing a track once it cannot be
   // among the five cheapest: costs[j] is then exact only where EvaluationResult says so,
   // and the histograms count every histogramStride-th step (k % stride == 0) of every
-  // track, all of which are traced. An evaluator without pruning ignores both and answers exhaustively, which is
-  // always a valid answer. A request for the visibility texture is answered
+  // track, all of which are traced. An evaluator without pruning ignores both and answers
+  // exhaustively, which is always a valid answer. A request for the visibility texture is answered
   // exhaustively.
   EvaluationMode mode = EvaluationMode::Exhaustive;
   int histogramStride = 4;  // 1..1024
@@ -89,7 +89,8 @@ struct EvaluationRequest {
   int raysPerStep() const { return targetSamples() + (sweptCollision ? 1 : 0); }
   // The continuity rule in force: penalty on the first plan, whatever the config says.
   StartContinuity startContinuity() const {
-    return StartContinuity{firstPlan ? Continuity::Penalty : continuity, horizon(), continuityBlendS};
+    return StartContinuity{firstPlan ? Continuity::Penalty : continuity, horizon(),
+                           continuityBlendS};
   }
   // Whether the transition cost is scored: after the first plan, unless C1 makes every
   // candidate leave along the played velocity.

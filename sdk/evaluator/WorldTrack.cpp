@@ -29,8 +29,8 @@ Vec3 WorldTrack::sampledStartTangent(const CanonicalTrack& track,
 }
 
 Vec3 WorldTrack::position(double u) const {
-  return StartContinuity::corrected(transform_.toWorld(track_.position(u)),
-                                    continuity_.weights(u), corrections_);
+  return StartContinuity::corrected(transform_.toWorld(track_.position(u)), continuity_.weights(u),
+                                    corrections_);
 }
 
 Vec3 WorldTrack::velocity(double u) const {
