@@ -72,6 +72,12 @@ struct DynamicSimulation::World {
   std::vector<SceneObject> objects;
   std::vector<FallingBox> boxes;
   std::vector<Slider> sliders;
+  // The avatar's kinematic capsule, if any: its motion state, the centre offset from the
+  // feet, and where the feet were and will be at the end of the frame being advanced.
+  btDefaultMotionState* avatarMotion = nullptr;
+  Vec3 avatarCentreOffset = Vec3::Zero();
+  Vec3 avatarFrom = Vec3::Zero();
+  Vec3 avatarTo = Vec3::Zero();
   double stepSeconds = 1.0 / 120.0;
   uint64_t steps = 0;
   uint64_t throwCount = 0;
@@ -226,7 +232,29 @@ struct DynamicSimulation::World {
     throwBox(boxes.back());
   }
 
-  void step() {
+  void addAvatar(const DynamicSimulation::AvatarBody& avatar) {
+    const double radius = avatar.radius;
+    // The cylinder between the two hemisphere centres; none when the target sphere is
+    // already down at the feet.
+    const double cylinder = std::max(0.0, avatar.centreHeight - radius);
+    if (cylinder > 0)
+      shapes.push_back(std::make_unique<btCapsuleShape>(static_cast<btScalar>(radius),
+                                                        static_cast<btScalar>(cylinder)));
+    else
+      shapes.push_back(std::make_unique<btSphereShape>(static_cast<btScalar>(radius)));
+    avatarCentreOffset = Vec3(0, radius + 0.5 * cylinder, 0);
+    avatarFrom = avatarTo = avatar.feet;
+    addBody(shapes.back().get(),
+            toBullet(avatar.feet + avatarCentreOffset, Eigen::Matrix3d::Identity()), 0, true,
+            &avatarMotion);
+  }
+
+  void step(double frameProgress) {
+    if (avatarMotion) {
+      const Vec3 feet = avatarFrom + frameProgress * (avatarTo - avatarFrom);
+      avatarMotion->setWorldTransform(
+          toBullet(feet + avatarCentreOffset, Eigen::Matrix3d::Identity()));
+    }
     for (Slider& slider : sliders) {
       advanceSlider(slider, stepSeconds);
       slider.motion->setWorldTransform(toBullet(sliderPosition(slider), slider.rotation));
@@ -260,7 +288,8 @@ struct DynamicSimulation::World {
 DynamicSimulation::DynamicSimulation(std::unique_ptr<World> world) : world_(std::move(world)) {}
 DynamicSimulation::~DynamicSimulation() = default;
 
-Result<std::unique_ptr<DynamicSimulation>> DynamicSimulation::create(const LoadedScene& scene) {
+Result<std::unique_ptr<DynamicSimulation>> DynamicSimulation::create(
+    const LoadedScene& scene, const std::optional<AvatarBody>& avatar) {
   using Out = Result<std::unique_ptr<DynamicSimulation>>;
   try {
     auto world = std::make_unique<World>();
@@ -288,6 +317,13 @@ Result<std::unique_ptr<DynamicSimulation>> DynamicSimulation::create(const Loade
           break;
       }
     }
+    if (avatar) {
+      if (!(avatar->radius > 0) || !std::isfinite(avatar->centreHeight) ||
+          !avatar->feet.allFinite())
+        return Out::failure(scene.description.source +
+                            ": the avatar body needs a radius > 0 and finite numbers");
+      world->addAvatar(*avatar);
+    }
     return std::unique_ptr<DynamicSimulation>(new DynamicSimulation(std::move(world)));
   } catch (const std::bad_alloc&) {
     return Out::failure(scene.description.source +
@@ -308,7 +344,10 @@ Status DynamicSimulation::advance(double frameSeconds) {
     world_->steps += static_cast<uint64_t>(steps);
     return Status();
   }
-  for (uint64_t k = 0; k < static_cast<uint64_t>(steps); ++k) world_->step();
+  const uint64_t count = static_cast<uint64_t>(steps);
+  for (uint64_t k = 0; k < count; ++k)
+    world_->step(static_cast<double>(k + 1) / static_cast<double>(count));
+  world_->avatarFrom = world_->avatarTo;
   return Status();
 }
 
@@ -337,6 +376,10 @@ uint64_t DynamicSimulation::physicsSteps() const {
 double DynamicSimulation::physicsStepSeconds() const {
   return world_->stepSeconds;
 }
+void DynamicSimulation::moveAvatarTo(const Eigen::Vector3d& feet) {
+  world_->avatarTo = feet;
+}
+
 bool DynamicSimulation::hasMotion() const {
   return !world_->boxes.empty() || !world_->sliders.empty();
 }

@@ -5,10 +5,13 @@
 // SampleRandom, so every run, and so every camera system compared on the scene, sees
 // exactly the same motion.
 //
-// The tracked target is not in this world: boxes fall through it rather than being
-// pushed. Letting it push them would make the boxes' motion depend on the target's, which
-// is the same in every run, but also on details of how the capsule is simulated; keeping
-// it out makes the scene's motion a function of the seed alone.
+// The tracked target can be given a body (AvatarBody): a kinematic capsule that follows
+// the replayed path, pushes boxes and is pushed by nothing, so boxes bounce off the
+// avatar instead of passing through it. The motion is then a function of the seed and
+// the path, both the same for every camera system. Without a body, boxes that land on the
+// path sit around the target as it walks through them: part of the target sphere is
+// inside a box, and no camera anywhere can see that part (in the evaluation's dynamic
+// scene this made up most of every system's partial-occlusion time).
 //
 // A sliding object is kinematic: it pushes boxes, nothing pushes it. Its collision shape
 // is a box for boxes and the convex hull of its mesh otherwise.
@@ -19,6 +22,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "cinetrack/cinetrack.h"
@@ -29,15 +33,30 @@ namespace ctsamples {
 
 class DynamicSimulation {
  public:
-  // A scene without moving parts gives a simulation with nothing to do.
-  static Result<std::unique_ptr<DynamicSimulation>> create(const LoadedScene& scene);
+  // The avatar's body: its top hemisphere is the target sphere (radius, centre
+  // centreHeight above the feet), its bottom one stands on the feet.
+  struct AvatarBody {
+    double radius = 0.4;
+    double centreHeight = 1.2;
+    Eigen::Vector3d feet = Eigen::Vector3d::Zero();  // where it starts
+  };
+
+  // A scene without moving parts gives a simulation with nothing to do. Without an
+  // avatar, nothing stands for the target in the world.
+  static Result<std::unique_ptr<DynamicSimulation>> create(
+      const LoadedScene& scene, const std::optional<AvatarBody>& avatar = std::nullopt);
   ~DynamicSimulation();
   DynamicSimulation(const DynamicSimulation&) = delete;
   DynamicSimulation& operator=(const DynamicSimulation&) = delete;
 
   // Advances by frameSeconds, which must be a whole number (>= 1) of physics steps
   // (1/60 s at the default 120 Hz is 2).
+  // With an avatar, its feet move in a straight line from where they were to the last
+  // moveAvatarTo() over the frame's physics steps.
   Status advance(double frameSeconds);
+  // Where the avatar's feet are at the end of the next advance(). Nothing to do without
+  // an avatar.
+  void moveAvatarTo(const Eigen::Vector3d& feet);
   // Writes every moving instance's current transform into geometry and through
   // ct_scene_set_transform into ctScene, then commits it. Nothing to do for a static scene.
   Status publish(SceneGeometry& geometry, ct_scene ctScene) const;

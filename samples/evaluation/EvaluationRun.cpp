@@ -149,13 +149,17 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
   if (!geometry) return geometry.status();
   LoadedScene scene{std::move(description).value(), std::move(geometry).value()};
   if (Status s = uploadSceneGeometry(scene.geometry, ctScene); !s) return s;
-  Result<std::unique_ptr<DynamicSimulation>> simulation = DynamicSimulation::create(scene);
-  if (!simulation) return simulation.status();
   Result<TargetDriver> driver =
       TargetDriver::create(scene.description.target, kEvaluationFrameSeconds);
   if (!driver) return driver.status();
-
   const Framing framing;
+  // The target has a body in the dynamic world, its top hemisphere the framed sphere:
+  // boxes bounce off the avatar rather than sitting inside the sphere every camera probes.
+  const DynamicSimulation::AvatarBody avatar{framing.targetRadius, framing.targetOffset.y(),
+                                             vec(driver->state().position)};
+  Result<std::unique_ptr<DynamicSimulation>> simulation = DynamicSimulation::create(scene, avatar);
+  if (!simulation) return simulation.status();
+
   Result<std::unique_ptr<CameraSystem>> made =
       makeCameraSystem(request.system, request.parameters, ctScene, framing, request.seed);
   if (!made) return made.status();
@@ -193,6 +197,7 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
   RunMetrics metrics(dt);
   for (int f = 0; f < frames; ++f) {
     const ct_target_state& target = driver->step();
+    simulation.value()->moveAvatarTo(vec(target.position));
     if (Status s = simulation.value()->advance(dt); !s) return s;
     if (Status s = simulation.value()->publish(scene.geometry, ctScene); !s) return s;
     input = frameInput(target, driver->time(), dt, framing, heading);
@@ -219,6 +224,7 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
     record.insideStatic =
         record.insideGeometry &&
         findInstanceContaining(scene.geometry, record.camera, InstanceFilter::StaticOnly) >= 0;
+    record.targetPointsInside = probe.pointsInside(scene.geometry, record.targetCentre);
     record.distance = (record.camera - record.targetCentre).norm();
     record.inRange = framing.inRange(record.distance);
     record.updateUs = std::chrono::duration<double, std::micro>(ended - began).count();

@@ -72,6 +72,7 @@ nlohmann::ordered_json RunMetrics::summary() const {
   const double frames = n ? static_cast<double>(n) : 1.0;
   double visibilitySum = 0;
   size_t fullyVisible = 0, fullyOccluded = 0, inside = 0, insideStatic = 0, inRange = 0;
+  size_t targetInside = 0;
   std::vector<double> episodes, updateUs, planMs;
   size_t episodeFrames = 0;
   uint64_t lastPlans = 0;
@@ -82,6 +83,7 @@ nlohmann::ordered_json RunMetrics::summary() const {
     fullyOccluded += r.visibility <= 0.0;
     inside += r.insideGeometry;
     insideStatic += r.insideStatic;
+    targetInside += r.targetPointsInside > 0;
     inRange += r.inRange;
     updateUs.push_back(r.updateUs);
     if (r.visibility < 1.0) {
@@ -125,6 +127,7 @@ nlohmann::ordered_json RunMetrics::summary() const {
   m["plan_ms_max"] = planner ? nlohmann::ordered_json(maxOf(planMs)) : nullptr;
   m["occlusion_episodes"] = episodes.size();
   m["inside_static_frames"] = insideStatic;
+  m["target_inside_geometry_frames"] = targetInside;
   m["plans"] = planner ? nlohmann::ordered_json(lastPlans) : nullptr;
   return m;
 }
@@ -133,7 +136,7 @@ const char* RunMetrics::csvHeader() {
   return "frame,time,target_x,target_y,target_z,cam_x,cam_y,cam_z,look_x,look_y,look_z,"
          "visibility,inside_geometry,distance,in_range,speed,accel,jerk,update_us,plan_count,"
          "scale_px,scale_nx,scale_py,scale_ny,fail_px,fail_nx,fail_py,fail_ny,best_cost,"
-         "mean5_cost,plan_ms";
+         "mean5_cost,plan_ms,target_points_inside";
 }
 
 Status RunMetrics::writeCsv(const std::string& path) const {
@@ -173,7 +176,7 @@ Status RunMetrics::writeCsv(const std::string& path) const {
     } else {
       std::fputs(",,,,,,,,,,,,", f);  // the 12 planner columns, empty
     }
-    std::fputc('\n', f);
+    std::fprintf(f, ",%d\n", r.targetPointsInside);
   }
   if (std::ferror(f)) return Status::failure("error writing " + path);
   return {};

@@ -22,6 +22,7 @@ struct FrameRecord {
   double visibility = 0;
   bool insideGeometry = false;  // any instance
   bool insideStatic = false;    // a static instance
+  int targetPointsInside = 0;   // probe points on the target sphere inside geometry
   double distance = 0;
   bool inRange = false;
   double updateUs = 0;

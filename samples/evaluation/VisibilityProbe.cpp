@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "samples/common/PointInMesh.h"
+
 namespace ctsamples {
 
 VisibilityProbe::VisibilityProbe(const SceneQueries& queries, double targetRadius)
@@ -26,6 +28,14 @@ Result<double> VisibilityProbe::measure(const Eigen::Vector3d& camera,
   if (Status s = queries_.classify(origins_, targets_, classes_); !s) return s;
   const auto visible = std::count(classes_.begin(), classes_.end(), uint8_t{CT_RAY_VISIBLE});
   return static_cast<double>(visible) / kRays;
+}
+
+int VisibilityProbe::pointsInside(const SceneGeometry& geometry,
+                                  const Eigen::Vector3d& centre) const {
+  int inside = 0;
+  for (const Eigen::Vector3d& u : unitPoints_)
+    inside += findInstanceContaining(geometry, centre + radius_ * u) >= 0;
+  return inside;
 }
 
 }  // namespace ctsamples

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "samples/common/Result.h"
+#include "samples/common/SceneGeometry.h"
 #include "samples/evaluation/SceneQueries.h"
 
 namespace ctsamples {
@@ -22,6 +23,9 @@ class VisibilityProbe {
 
   // Share of the rays that reach the sphere, in [0, 1].
   Result<double> measure(const Eigen::Vector3d& camera, const Eigen::Vector3d& centre) const;
+  // How many of the probe's points on the sphere lie inside some instance of geometry: no
+  // camera can see those, so a frame with any is occluded for every system alike.
+  int pointsInside(const SceneGeometry& geometry, const Eigen::Vector3d& centre) const;
 
  private:
   const SceneQueries& queries_;

@@ -126,6 +126,31 @@ TEST(VisibilityProbe, CountsRaysThatReachTheSphere) {
   EXPECT_EQ(v.value(), 0.0);
 }
 
+// A box that the target sphere overlaps hides the part inside it from every camera; the
+// probe counts that part so a run can tell such frames from a camera's own occlusions.
+TEST(VisibilityProbe, CountsSpherePointsInsideGeometry) {
+  CtWorld world;
+  const SceneQueries queries(world.scene());
+  const VisibilityProbe probe(queries, 0.4);
+  SceneGeometry geometry;
+  GeometryMesh mesh;
+  mesh.key = "box";
+  mesh.data = makeUnitBox();
+  mesh.localBounds = mesh.data.bounds();
+  geometry.meshes.push_back(mesh);
+  GeometryInstance box;
+  box.name = "box";
+  geometry.instances.push_back(box);
+  // x in [0, 2], y and z in [-1, 1].
+  geometry.setTransform(0, objectTransform(Vector3d(1, 0, 0), Vector3d::Zero(), Vector3d(2, 2, 2)));
+  EXPECT_EQ(probe.pointsInside(geometry, Vector3d(-3, 0, 0)), 0);
+  EXPECT_EQ(probe.pointsInside(geometry, Vector3d(1, 0, 0)), VisibilityProbe::kRays);
+  // Centred on the face x = 0: the points with x > 0, about half of them.
+  const int half = probe.pointsInside(geometry, Vector3d(0, 0, 0));
+  EXPECT_GT(half, VisibilityProbe::kRays / 2 - 6);
+  EXPECT_LT(half, VisibilityProbe::kRays / 2 + 6);
+}
+
 // ---- Metrics ------------------------------------------------------------------------------
 
 TEST(RunMetrics, FiniteDifferencesAtTheFrameStep) {
@@ -164,9 +189,11 @@ TEST(RunMetrics, OcclusionEpisodesAndShares) {
     r.visibility = v;
     r.distance = 4;
     r.inRange = v > 0.5;
+    r.targetPointsInside = v == 0 ? 3 : 0;
     metrics.add(r);
   }
   const Json m = metrics.summary();
+  EXPECT_EQ(m["target_inside_geometry_frames"].get<int>(), 3);
   EXPECT_EQ(m["occlusion_episodes"].get<int>(), 3);
   EXPECT_NEAR(m["partial_occlusion_mean_s"].get<double>(), 2.0 * dt, 1e-12);
   EXPECT_NEAR(m["partial_occlusion_max_s"].get<double>(), 3.0 * dt, 1e-12);
@@ -303,6 +330,7 @@ const char* const kMetricKeys[] = {"visibility_mean",
                                    "partial_occlusion_p95_s",
                                    "partial_occlusion_max_s",
                                    "inside_geometry_frames",
+                                   "target_inside_geometry_frames",
                                    "in_range_share",
                                    "speed_median",
                                    "speed_p95",
@@ -366,7 +394,7 @@ void checkShortRun(const std::string& system) {
   ASSERT_TRUE(std::getline(csv, line));
   EXPECT_EQ(line, RunMetrics::csvHeader());
   const std::vector<std::string> header = splitCsvLine(line);
-  ASSERT_EQ(header.size(), 31u);
+  ASSERT_EQ(header.size(), 32u);
   int rows = 0;
   double visibilitySum = 0;
   while (std::getline(csv, line)) {
@@ -375,7 +403,8 @@ void checkShortRun(const std::string& system) {
     EXPECT_EQ(std::stoi(fields[0]), rows);
     for (size_t c = 0; c < fields.size(); ++c) {
       const std::string& name = header[c];
-      const bool plannerColumn = c >= 19;
+      // The 12 planner columns, before the last (target_points_inside).
+      const bool plannerColumn = c >= 19 && c < 31;
       const bool historyColumn = name == "speed" || name == "accel" || name == "jerk";
       const int needsHistory = name == "speed" ? 1 : name == "accel" ? 2 : 3;
       if ((plannerColumn && !planner) || (historyColumn && rows < needsHistory)) {

@@ -25,7 +25,7 @@ PLOTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "sa
 COLUMNS = ("frame,time,target_x,target_y,target_z,cam_x,cam_y,cam_z,look_x,look_y,look_z,"
            "visibility,inside_geometry,distance,in_range,speed,accel,jerk,update_us,plan_count,"
            "scale_px,scale_nx,scale_py,scale_ny,fail_px,fail_nx,fail_py,fail_ny,best_cost,"
-           "mean5_cost,plan_ms").split(",")
+           "mean5_cost,plan_ms,target_points_inside").split(",")
 FRAMES = 180
 
 

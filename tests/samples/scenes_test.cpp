@@ -569,6 +569,73 @@ TEST(DynamicScene, PublishedTransformsReachTheRays) {
   EXPECT_GE(collided, static_cast<int>(classes.size()) - 2) << collided << " of " << classes.size();
 }
 
+// The target walks the scene's path through the falling boxes. Without a body, boxes that
+// land on the path end up around the target sphere; with the avatar body they are pushed
+// aside. Counts the frames in which a point of the sphere, 5 cm inside its surface (room
+// for Bullet's contact margin), lies inside a box. Also returns the final poses.
+struct AvatarRun {
+  int buriedFrames = 0;
+  std::vector<DynamicSimulation::Pose> poses;
+};
+
+AvatarRun walkThroughBoxes(LoadedScene& scene, bool withBody, double seconds) {
+  constexpr double kRadius = 0.4, kCentreHeight = 1.2, kTolerance = 0.05;
+  Result<TargetDriver> driver = TargetDriver::create(scene.description.target, 1.0 / 60.0);
+  EXPECT_TRUE(driver) << driver.error();
+  if (!driver) return {};
+  std::optional<DynamicSimulation::AvatarBody> body;
+  if (withBody)
+    body = DynamicSimulation::AvatarBody{kRadius, kCentreHeight, toVec3(driver->state().position)};
+  Result<std::unique_ptr<DynamicSimulation>> simulation = DynamicSimulation::create(scene, body);
+  EXPECT_TRUE(simulation) << simulation.error();
+  if (!simulation) return {};
+  DynamicSimulation& sim = *simulation.value();
+  const Vec3 probes[] = {{0, 0, 0},  {1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
+                         {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  AvatarRun run;
+  const int frames = static_cast<int>(std::lround(seconds * 60.0));
+  for (int f = 0; f < frames; ++f) {
+    const Vec3 feet = toVec3(driver->step().position);
+    sim.moveAvatarTo(feet);
+    EXPECT_TRUE(sim.advance(1.0 / 60.0));
+    for (const DynamicSimulation::Pose& pose : sim.poses())
+      scene.geometry.setTransform(pose.instance, pose.transform);
+    const Vec3 centre = feet + Vec3(0, kCentreHeight, 0);
+    bool buried = false;
+    for (const Vec3& u : probes)
+      buried = buried || findInstanceContaining(scene.geometry, centre + (kRadius - kTolerance) * u,
+                                                InstanceFilter::All) >= 0;
+    run.buriedFrames += buried;
+  }
+  run.poses = sim.poses();
+  return run;
+}
+
+TEST(DynamicScene, AvatarBodyPushesBoxesOutOfTheTargetSphere) {
+  CtWorld world;
+  LoadedScene scene = loadOrFail("dynamic", world);
+  const double seconds = scene.description.durationS;
+  // The case the body is for: without it this seed buries part of the sphere for seconds.
+  const AvatarRun bodiless = walkThroughBoxes(scene, false, seconds);
+  EXPECT_GT(bodiless.buriedFrames, 60);
+  const AvatarRun first = walkThroughBoxes(scene, true, seconds);
+  EXPECT_EQ(first.buriedFrames, 0);
+  // Still a function of the seed and the path alone.
+  const AvatarRun second = walkThroughBoxes(scene, true, seconds);
+  EXPECT_TRUE(bitIdentical(first.poses, second.poses));
+  EXPECT_FALSE(bitIdentical(first.poses, bodiless.poses));
+}
+
+TEST(DynamicScene, AvatarBodyNeedsARadius) {
+  CtWorld world;
+  const LoadedScene scene = loadOrFail("dynamic", world);
+  const auto refused =
+      DynamicSimulation::create(scene, DynamicSimulation::AvatarBody{0.0, 1.2, Vec3::Zero()});
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().find("avatar body needs a radius > 0"), std::string::npos)
+      << refused.error();
+}
+
 // ---- The target driver ----------------------------------------------------------------
 
 bool sameState(const ct_target_state& a, const ct_target_state& b) {

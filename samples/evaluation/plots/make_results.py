@@ -32,6 +32,7 @@ TABLE_COLUMNS = [
     ("partial_occlusion_p95_s", "p95 s", "%.2f"),
     ("partial_occlusion_max_s", "max s", "%.2f"),
     ("inside_geometry_frames", "inside frames", "%.1f"),
+    ("target_inside_geometry_frames", "target buried frames", "%.1f"),
     ("in_range_share", "in range", "%.3f"),
     ("speed_p95", "speed p95", "%.2f"),
     ("accel_p95", "accel p95", "%.1f"),
