@@ -29,6 +29,7 @@
 #   sweeps/seeds          seeds 4..10, with the matrix's 1..3 the 10 seeds of fig 9
 #   sweeps/pruned         evaluation=pruned (the same choices; scales from its histogram subsample)
 #   sweeps/swept_off      swept_collision=false (the paper's sampling only)
+#   sweeps/occlusion_trigger_off  replan_occluded_rays=0, on the dynamic scene (default 2)
 #   sweeps/penalty_smoothing1.0
 #                         continuity=penalty, switch_smoothing_s=1.0 (an unscored fade into
 #                         each new track, what blend replaced)
@@ -130,6 +131,10 @@ sweep pruned --seeds "$sweep_seeds" --set evaluation=pruned
 sweep swept_off --seeds "$sweep_seeds" --set swept_collision=false
 sweep penalty_smoothing1.0 --seeds "$sweep_seeds" --set continuity=penalty \
   --set switch_smoothing_s=1.0
+# The re-plan at the onset of an occlusion is for moving occluders: off, in the dynamic
+# scene.
+matrix sweeps/occlusion_trigger_off --scenes dynamic --systems cinetrack --seeds "$sweep_seeds" \
+  --set replan_occluded_rays=0
 
 # Rendered runs: the same runs as the matrix's seed 1 (deterministic), with frames.
 render() {

@@ -326,6 +326,10 @@ Status applyConfig(const json& root, PlannerConfig& c) {
        }},
       {"replan_deviation_m", positive(c.replanDeviationM)},
       {"replan_min_interval_s", nonNegative(c.replanMinIntervalS)},
+      {"replan_occluded_rays",
+       [&](const json& v, const std::string& p) {
+         return readInt(v, p, 0, kTrackerSphereRays, c.replanOccludedRays);
+       }},
       {"teleport_distance_m", nonNegative(c.teleportDistanceM)},
       {"weights", [&](const json& v, const std::string& p) { return readWeights(v, p, c.weights); }},
       {"distance_change_lambda", positive(c.distanceChangeLambda)},
@@ -439,6 +443,7 @@ std::string plannerConfigToJson(const PlannerConfig& c) {
   j["replan_progress"] = c.replanProgress;
   j["replan_deviation_m"] = c.replanDeviationM;
   j["replan_min_interval_s"] = c.replanMinIntervalS;
+  j["replan_occluded_rays"] = c.replanOccludedRays;
   j["teleport_distance_m"] = c.teleportDistanceM;
   ordered weights;
   weights["occlusion"] = c.weights.occlusion;

@@ -46,6 +46,8 @@ struct AdaptiveScaleConfig {
 enum class Continuity { Penalty, C1, Blend };
 // continuity_blend_s's default, shared by the config, the evaluation request and the rule.
 constexpr double kDefaultContinuityBlendS = 0.4;
+// Rays the tracker casts each frame from the camera to points on the target sphere.
+constexpr int kTrackerSphereRays = 6;
 enum class PredictorKind { Bullet, Host, ConstantVelocity };
 // Exhaustive traces every ray of every track (the reference a GPU evaluator is checked
 // against); Pruned stops tracing a track once it can no longer be among the five
@@ -69,6 +71,9 @@ struct PlannerConfig {
   double replanProgress = 0.1;
   double replanDeviationM = 0.5;
   double replanMinIntervalS = 0.1;
+  // Plan at once when at least this many of the tracker's per-frame rays from the camera
+  // to the target sphere (kTrackerSphereRays of them) start to be blocked; 0 never.
+  int replanOccludedRays = 2;
   // A target further than this from where it was the frame before (beyond what its
   // velocity explains), or from the camera, has jumped: the tracker cuts as on a reset
   // (sdk/tracker/Tracker.h). 0 turns the detector off.

@@ -180,6 +180,7 @@ void Tracker::restartAt(const TargetState& target, const Vec3& heading, const Ve
   replanRequested_ = false;
   cameraInside_ = false;
   insideTriggerArmed_ = true;
+  occlusionTriggerArmed_ = true;
   cameraDistanceArmed_ = false;
   behaviorAtLastLaunch_ = target.behavior;
   lastLaunchStart_ = -1e300;
@@ -512,7 +513,7 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   } else {
     lookAt_ = centre;
   }
-  checkCameraInside(pose.position, centre);
+  checkSphereRays(pose.position, centre);
   orientation_ = lookAtOrientation(pose.position, lookAt_, orientation_);
   havePose_ = true;
   pose.orientation = orientation_;
@@ -525,14 +526,14 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   return Status::ok();
 }
 
-void Tracker::checkCameraInside(const Vec3& camera, const Vec3& sphereCentre) {
+void Tracker::checkSphereRays(const Vec3& camera, const Vec3& sphereCentre) {
   // Six points on the target sphere; four back-face exits out of six say "inside", so
   // one ray grazing an edge, or the target itself touching a wall, does not.
-  static const Vec3 kDirections[6] = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
-                                      Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
-  std::array<RayQuery, 6> queries;
-  std::array<RayClass, 6> classes;
-  for (int r = 0; r < 6; ++r) {
+  static const Vec3 kDirections[kTrackerSphereRays] = {
+      Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  std::array<RayQuery, kTrackerSphereRays> queries;
+  std::array<RayClass, kTrackerSphereRays> classes;
+  for (int r = 0; r < kTrackerSphereRays; ++r) {
     const Vec3 target = sphereCentre + config_.targetRadius * kDirections[r];
     for (int i = 0; i < 3; ++i) {
       queries[r].origin[i] = static_cast<float>(camera[i]);
@@ -542,6 +543,21 @@ void Tracker::checkCameraInside(const Vec3& camera, const Vec3& sphereCentre) {
   const SceneSnapshotPtr snapshot = scene_.snapshot();
   snapshot->rays->classify(queries.data(), queries.size(), static_cast<float>(config_.rayEpsilon),
                            classes.data());
+
+  // The plan scored the scene as it was when it started; a box flying into the line of
+  // sight since then is news to it. Re-planning at the onset, not at the next 4 Hz tick,
+  // lets the next plan look for a way around it up to 0.25 s sooner.
+  if (config_.replanOccludedRays > 0) {
+    const auto occluded = std::count(classes.begin(), classes.end(), RayClass::Occluded);
+    if (occluded < config_.replanOccludedRays) {
+      occlusionTriggerArmed_ = true;
+    } else if (occlusionTriggerArmed_) {
+      replanRequested_ = true;
+      occlusionTriggerArmed_ = false;
+      ++stats_.occlusionTriggers;
+    }
+  }
+
   const auto collided = std::count(classes.begin(), classes.end(), RayClass::Collided);
   if (collided < 4) {
     insideTriggerArmed_ = true;

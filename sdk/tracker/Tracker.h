@@ -48,6 +48,9 @@ struct TrackerStats {
   uint64_t unsmoothedSwitches = 0;
   // Plans launched at once because the camera was found inside geometry.
   uint64_t insideTriggers = 0;
+  // Plans asked for at once because the view of the target began to be blocked
+  // (replan_occluded_rays).
+  uint64_t occlusionTriggers = 0;
   // Jumps of the target that the host did not announce with a reset, answered with a cut
   // (teleport_distance_m).
   uint64_t teleportCuts = 0;
@@ -130,10 +133,13 @@ class Tracker {
   // Makes plan the played one from its start time on, fading in from the curve played
   // until then (switch_smoothing_s).
   void makeCurrent(std::shared_ptr<const PlanResult> plan);
-  // Looks from the camera at the target sphere: when most rays leave through a back face,
-  // the camera is inside a closed mesh (a wall moved onto it, a thin wall crossed between
-  // the planner's samples) and the next update plans at once.
-  void checkCameraInside(const Vec3& camera, const Vec3& sphereCentre);
+  // Looks from the camera at the target sphere with kTrackerSphereRays rays. When most
+  // leave through a back face, the camera is inside a closed mesh (a wall moved onto it, a
+  // thin wall crossed between the planner's samples) and the next update plans at once.
+  // When replan_occluded_rays of them start to hit front faces, something has come into
+  // the view since the plan scored it (a moving object), and the next update plans as
+  // soon as replan_min_interval_s allows.
+  void checkSphereRays(const Vec3& camera, const Vec3& sphereCentre);
   std::shared_ptr<Predictor> predictorFor(PredictorKind kind) const;
 
   const Scene& scene_;
@@ -152,11 +158,12 @@ class Tracker {
   TargetState target_;
   bool haveTarget_ = false;
   Vec3 initialCamera_ = Vec3::Zero();
-  bool needsPlan_ = true;             // after reset: plan at once, no rate limit
-  bool replanRequested_ = false;      // a dropped or failed plan asks for another
-  bool cameraInside_ = false;         // found inside geometry: plan at once, no rate limit
-  bool insideTriggerArmed_ = true;    // one immediate plan per time the camera gets inside
-  bool cameraDistanceArmed_ = false;  // the camera came within teleport_distance_m
+  bool needsPlan_ = true;           // after reset: plan at once, no rate limit
+  bool replanRequested_ = false;    // a dropped or failed plan, or an occlusion, asks for another
+  bool cameraInside_ = false;       // found inside geometry: plan at once, no rate limit
+  bool insideTriggerArmed_ = true;  // one immediate plan per time the camera gets inside
+  bool occlusionTriggerArmed_ = true;  // one plan request per onset of an occlusion
+  bool cameraDistanceArmed_ = false;   // the camera came within teleport_distance_m
   int32_t behaviorAtLastLaunch_ = 0;
   double lastLaunchStart_ = -1e300;
 

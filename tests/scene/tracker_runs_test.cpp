@@ -244,6 +244,48 @@ TEST(TrackerRuns, CameraInsideGeometryTriggersAnImmediatePlan) {
   EXPECT_EQ(tracker.stats().insideTriggers, 1u);
 }
 
+// A wall slides into the line of sight: the tracker sees its own rays to the target
+// blocked and plans as soon as replan_min_interval_s allows, not at the next regular
+// re-plan (pushed far away here); with the trigger off, nothing plans.
+uint64_t plansAfterAWallCutsTheView(int replanOccludedRays, uint64_t& triggers) {
+  BoxWorld world;
+  world.addBox(Vec3(-40, -1, -40), Vec3(40, 0, 40));  // floor
+  world.commit();
+  PlannerConfig config = fastTestConfig();
+  config.replanIntervalS = 100;
+  config.replanProgress = 1.0;
+  config.replanDeviationM = 100;
+  config.replanOccludedRays = replanOccludedRays;
+  auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(), 2);
+  EXPECT_TRUE(created.isOk()) << created.status().message();
+  if (!created.isOk()) return 0;
+  Tracker& tracker = *created.value();
+  TargetState target;  // stands still at the origin
+  CameraPose pose;
+  const double dt = 1.0 / 60.0;
+  for (int frame = 0; frame < 60; ++frame) EXPECT_TRUE(tracker.update(dt, target, pose).isOk());
+  const uint64_t plansBefore = tracker.stats().plans;
+  EXPECT_EQ(tracker.stats().occlusionTriggers, 0u);
+
+  // A thin wall half way between the camera and the sphere centre, across the sight line.
+  const Vec3 centre = target.position + config.targetOffset;
+  const Vec3 middle = 0.5 * (pose.position + centre);
+  world.addBox(middle - Vec3::Constant(1.0), middle + Vec3::Constant(1.0), true);
+  world.commit();
+  for (int frame = 0; frame < 12; ++frame) EXPECT_TRUE(tracker.update(dt, target, pose).isOk());
+  triggers = tracker.stats().occlusionTriggers;
+  return tracker.stats().plans - plansBefore;
+}
+
+TEST(TrackerRuns, AnOcclusionOnsetTriggersAPlan) {
+  uint64_t triggers = 0;
+  EXPECT_GE(plansAfterAWallCutsTheView(2, triggers), 1u);
+  // One request per onset: a view that stays blocked does not plan every frame.
+  EXPECT_EQ(triggers, 1u);
+  EXPECT_EQ(plansAfterAWallCutsTheView(0, triggers), 0u);
+  EXPECT_EQ(triggers, 0u);
+}
+
 TEST(TrackerRuns, SyncModeIsBitIdenticalAcrossRuns) {
   BoxWorld first;
   buildPillars(first);

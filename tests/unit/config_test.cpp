@@ -25,6 +25,7 @@ void expectSameConfig(const PlannerConfig& a, const PlannerConfig& b) {
   EXPECT_EQ(a.replanProgress, b.replanProgress);
   EXPECT_EQ(a.replanDeviationM, b.replanDeviationM);
   EXPECT_EQ(a.replanMinIntervalS, b.replanMinIntervalS);
+  EXPECT_EQ(a.replanOccludedRays, b.replanOccludedRays);
   EXPECT_EQ(a.weights.occlusion, b.weights.occlusion);
   EXPECT_EQ(a.weights.collision, b.weights.collision);
   EXPECT_EQ(a.weights.distanceRange, b.weights.distanceRange);
@@ -94,7 +95,7 @@ TEST(PlannerConfig, OverridesApplyOnTopOfDefaults) {
       "horizon_s": 4, "steps": 50, "tracks": 1000, "tangent_radius": 3.5, "seed": 18446744073709551615,
       "target_radius": 0.3, "target_offset": [0, 1.5, -0.25], "target_samples": 32,
       "ray_epsilon": 0, "replan_interval_s": 0.5, "replan_progress": 1,
-      "replan_deviation_m": 0.75, "replan_min_interval_s": 0,
+      "replan_deviation_m": 0.75, "replan_min_interval_s": 0, "replan_occluded_rays": 6,
       "weights": {"occlusion": 1.5, "transition": 0},
       "distance_change_lambda": 1e-4, "decay_sigma_ratio": 0.5, "decay_floor": 0,
       "distance_range": [0.4, 1], "min_extent_m": 2, "goal_max_occluded": 0.25,
@@ -113,6 +114,7 @@ TEST(PlannerConfig, OverridesApplyOnTopOfDefaults) {
   EXPECT_EQ(c.targetSamples, 32);
   EXPECT_EQ(c.rayEpsilon, 0.0);
   EXPECT_EQ(c.replanProgress, 1.0);
+  EXPECT_EQ(c.replanOccludedRays, 6);
   EXPECT_EQ(c.weights.occlusion, 1.5);
   EXPECT_EQ(c.weights.transition, 0.0);
   EXPECT_EQ(c.weights.collision, 1.0);  // untouched keys keep their defaults
@@ -145,6 +147,10 @@ TEST(PlannerConfig, IntegralFloatsAreIntegers) {
   EXPECT_EQ(r.value().seed, 7u);
   EXPECT_ERROR_NAMES(R"({"steps": 100.5})", "steps");
   EXPECT_ERROR_NAMES(R"({"seed": 1e30})", "seed");
+  // A count of the tracker's six sphere rays.
+  EXPECT_ERROR_NAMES(R"({"replan_occluded_rays": 7})",
+                     "replan_occluded_rays: must be an integer in [0, 6]");
+  EXPECT_ERROR_NAMES(R"({"replan_occluded_rays": -1})", "replan_occluded_rays");
 }
 
 TEST(PlannerConfig, UnknownKeysAreNamedWithTheirPath) {
@@ -274,6 +280,7 @@ TEST(PlannerConfig, ToJsonWritesEveryKey) {
                           "replan_progress",
                           "replan_deviation_m",
                           "replan_min_interval_s",
+                          "replan_occluded_rays",
                           "teleport_distance_m",
                           "weights",
                           "occlusion",

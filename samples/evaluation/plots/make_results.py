@@ -206,34 +206,39 @@ class Report:
         labels = sorted({r.label for r in self.runs if r.label.startswith("sweeps/")}, key=_natural)
         if not labels:
             return
-        self.w("## Sweeps (cinetrack on toy_maze)")
+        sweep_runs = [r for r in self.runs if r.label in labels]
+        scenes = sorted({r.scene for r in sweep_runs}, key=ed.scene_order)
+        self.w("## Sweeps (cinetrack)")
         self.w()
-        self.w("Each row changes one setting against the defaults (docs/CONFIG.md); the first "
-               "row is the matrix's own cinetrack runs. Mean cost of the five best tracks: the "
-               "mean over frames of the CSV's `mean5_cost`; mean scales: the four half-axis "
-               "scales (+x, -x, +y, -y) averaged over frames, which shows whether a setting "
-               "(the pruned evaluation's histogram subsample, say) moves the adaptive scale.")
+        self.w("Each row changes one setting against the defaults (docs/CONFIG.md); the "
+               "defaults row of each scene is the matrix's own cinetrack runs. Mean cost of the "
+               "five best tracks: the mean over frames of the CSV's `mean5_cost`; mean scales: "
+               "the four half-axis scales (+x, -x, +y, -y) averaged over frames, which shows "
+               "whether a setting (the pruned evaluation's histogram subsample, say) moves the "
+               "adaptive scale.")
         self.w()
-        self.w("| runs | setting | seeds | vis. mean | occl. ep. mean s | inside frames | in range | "
-               "speed p95 | jerk p95 | mean5 cost | mean scales | plan ms mean |")
-        self.w("|---|---|---|---|---|---|---|---|---|---|---|---|")
-        rows = [(self.main, "defaults")] + [(l, self.setting(l)) for l in labels]
-        for label, setting in rows:
-            runs = ed.select(self.runs, label=label, scene="toy_maze", system="cinetrack")
-            if not runs:
-                continue
-            cost = np.nanmean(np.concatenate([r.series["mean5_cost"] for r in runs]))
-            scales = "/".join("%.2f" % np.nanmean(np.concatenate([r.series["scale_" + axis] for r in runs]))
-                              for axis in ("px", "nx", "py", "ny"))
-            self.w("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %.3f | %s | %s |" % (
-                label, setting, ",".join(str(r.seed) for r in runs),
-                fmt(mean_metric(runs, "visibility_mean"), "%.3f"),
-                fmt(mean_metric(runs, "partial_occlusion_mean_s"), "%.2f"),
-                fmt(mean_metric(runs, "inside_geometry_frames"), "%.1f"),
-                fmt(mean_metric(runs, "in_range_share"), "%.3f"),
-                fmt(mean_metric(runs, "speed_p95"), "%.2f"),
-                fmt(mean_metric(runs, "jerk_p95"), "%.0f"), cost, scales,
-                fmt(mean_metric(runs, "plan_ms_mean"), "%.1f")))
+        self.w("| scene | runs | setting | seeds | vis. mean | occl. ep. mean s | inside frames | "
+               "in range | speed p95 | jerk p95 | mean5 cost | mean scales | plan ms mean |")
+        self.w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for scene in scenes:
+            rows = [(self.main, "defaults")] + [(l, self.setting(l)) for l in labels]
+            for label, setting in rows:
+                runs = ed.select(self.runs, label=label, scene=scene, system="cinetrack")
+                if not runs:
+                    continue
+                cost = np.nanmean(np.concatenate([r.series["mean5_cost"] for r in runs]))
+                scales = "/".join(
+                    "%.2f" % np.nanmean(np.concatenate([r.series["scale_" + axis] for r in runs]))
+                    for axis in ("px", "nx", "py", "ny"))
+                self.w("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %.3f | %s | %s |" % (
+                    scene, label, setting, ",".join(str(r.seed) for r in runs),
+                    fmt(mean_metric(runs, "visibility_mean"), "%.3f"),
+                    fmt(mean_metric(runs, "partial_occlusion_mean_s"), "%.2f"),
+                    fmt(mean_metric(runs, "inside_geometry_frames"), "%.1f"),
+                    fmt(mean_metric(runs, "in_range_share"), "%.3f"),
+                    fmt(mean_metric(runs, "speed_p95"), "%.2f"),
+                    fmt(mean_metric(runs, "jerk_p95"), "%.0f"), cost, scales,
+                    fmt(mean_metric(runs, "plan_ms_mean"), "%.1f")))
         self.w()
 
     def setting(self, label):
