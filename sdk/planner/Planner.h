@@ -52,6 +52,7 @@ struct PlanResult {
   double meanCostOfFiveBest = 0;   // paper figure 8c
   double elapsedMs = 0;            // the whole plan, prediction included when the tracker ran it
   bool predictorFallback = false;  // the predictor answered with constant velocity
+  uint64_t sceneVersion = 0;       // of the committed scene the plan traced
 
   // Fraction of the target's samples the planner expects to see at time t.
   double expectedVisibility(double t) const;

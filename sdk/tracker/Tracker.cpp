@@ -343,6 +343,7 @@ Result<PlanResult> Tracker::runJob(const PlanJob& job) {
       arena_ ? arena_->execute([&] { return planner_->plan(request); }) : planner_->plan(request);
   if (!result) return result;
   result.value().predictorFallback = prediction.usedFallback;
+  result.value().sceneVersion = job.scene->version;
   result.value().elapsedMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   return result;
@@ -544,14 +545,18 @@ void Tracker::checkSphereRays(const Vec3& camera, const Vec3& sphereCentre) {
   snapshot->rays->classify(queries.data(), queries.size(), static_cast<float>(config_.rayEpsilon),
                            classes.data());
 
-  // The plan scored the scene as it was when it started; a box flying into the line of
-  // sight since then is news to it. Re-planning at the onset, not at the next 4 Hz tick,
-  // lets the next plan look for a way around it up to 0.25 s sooner.
+  // The plan scored the scene as it was committed when it started; a box flying into the
+  // line of sight since then is news to it. Re-planning at the onset, not at the next 4 Hz
+  // tick, lets the next plan look for a way around it up to 0.25 s sooner.
   if (config_.replanOccludedRays > 0) {
     const auto occluded = std::count(classes.begin(), classes.end(), RayClass::Occluded);
+    // Only what changed since the plan looked is news: a static wall that blocks part of
+    // the view was scored by the plan, and re-planning at its edge would only trade the
+    // chosen way past it for another (in the toy maze, one that cut a wall).
+    const bool sceneMoved = !current_ || snapshot->version != current_->sceneVersion;
     if (occluded < config_.replanOccludedRays) {
       occlusionTriggerArmed_ = true;
-    } else if (occlusionTriggerArmed_) {
+    } else if (occlusionTriggerArmed_ && sceneMoved) {
       replanRequested_ = true;
       occlusionTriggerArmed_ = false;
       ++stats_.occlusionTriggers;

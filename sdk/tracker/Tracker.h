@@ -136,9 +136,10 @@ class Tracker {
   // Looks from the camera at the target sphere with kTrackerSphereRays rays. When most
   // leave through a back face, the camera is inside a closed mesh (a wall moved onto it, a
   // thin wall crossed between the planner's samples) and the next update plans at once.
-  // When replan_occluded_rays of them start to hit front faces, something has come into
-  // the view since the plan scored it (a moving object), and the next update plans as
-  // soon as replan_min_interval_s allows.
+  // When replan_occluded_rays of them start to hit front faces and the scene has been
+  // committed since the played plan traced it, something has come into the view that the
+  // plan never saw (a moving object), and the next update plans as soon as
+  // replan_min_interval_s allows.
   void checkSphereRays(const Vec3& camera, const Vec3& sphereCentre);
   std::shared_ptr<Predictor> predictorFor(PredictorKind kind) const;
 

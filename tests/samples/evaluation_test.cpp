@@ -37,19 +37,24 @@ using Eigen::Vector3d;
 
 using test::CtWorld;
 
-// A wall across the z axis: x and y in [-5, 5], z in [wallZ - 0.1, wallZ + 0.1].
-void addWall(CtWorld& world, double wallZ, double halfWidth = 5.0) {
+// One box, centre and full size given, as the only instance of a SceneGeometry.
+SceneGeometry oneBox(const std::string& name, const Vector3d& centre, const Vector3d& size) {
   SceneGeometry geometry;
   GeometryMesh mesh;
   mesh.key = "box";
   mesh.data = makeUnitBox();
   mesh.localBounds = mesh.data.bounds();
   geometry.meshes.push_back(mesh);
-  GeometryInstance wall;
-  wall.name = "wall";
-  geometry.instances.push_back(wall);
-  geometry.setTransform(0, objectTransform(Vector3d(0, 0, wallZ), Vector3d::Zero(),
-                                           Vector3d(2 * halfWidth, 10, 0.2)));
+  GeometryInstance box;
+  box.name = name;
+  geometry.instances.push_back(box);
+  geometry.setTransform(0, objectTransform(centre, Vector3d::Zero(), size));
+  return geometry;
+}
+
+// A wall across the z axis: x and y in [-5, 5], z in [wallZ - 0.1, wallZ + 0.1].
+void addWall(CtWorld& world, double wallZ, double halfWidth = 5.0) {
+  SceneGeometry geometry = oneBox("wall", Vector3d(0, 0, wallZ), Vector3d(2 * halfWidth, 10, 0.2));
   const Status uploaded = uploadSceneGeometry(geometry, world.scene());
   ASSERT_TRUE(uploaded) << uploaded.message();
 }
@@ -132,17 +137,8 @@ TEST(VisibilityProbe, CountsSpherePointsInsideGeometry) {
   CtWorld world;
   const SceneQueries queries(world.scene());
   const VisibilityProbe probe(queries, 0.4);
-  SceneGeometry geometry;
-  GeometryMesh mesh;
-  mesh.key = "box";
-  mesh.data = makeUnitBox();
-  mesh.localBounds = mesh.data.bounds();
-  geometry.meshes.push_back(mesh);
-  GeometryInstance box;
-  box.name = "box";
-  geometry.instances.push_back(box);
   // x in [0, 2], y and z in [-1, 1].
-  geometry.setTransform(0, objectTransform(Vector3d(1, 0, 0), Vector3d::Zero(), Vector3d(2, 2, 2)));
+  const SceneGeometry geometry = oneBox("box", Vector3d(1, 0, 0), Vector3d(2, 2, 2));
   EXPECT_EQ(probe.pointsInside(geometry, Vector3d(-3, 0, 0)), 0);
   EXPECT_EQ(probe.pointsInside(geometry, Vector3d(1, 0, 0)), VisibilityProbe::kRays);
   // Centred on the face x = 0: the points with x > 0, about half of them.

@@ -213,21 +213,42 @@ TEST(TrackerRuns, BlendContinuityRemovesTheJerkOfReplans) {
   EXPECT_LT(blendP95, 0.5 * penaltyP95);
 }
 
-TEST(TrackerRuns, CameraInsideGeometryTriggersAnImmediatePlan) {
+// A tracker over a floor whose regular re-plans are pushed far away, so that only a
+// trigger can launch a plan, after a second of standing still at the origin.
+struct TriggerOnlyRun {
   BoxWorld world;
-  world.addBox(Vec3(-40, -1, -40), Vec3(40, 0, 40));  // floor
-  world.commit();
+  std::unique_ptr<Tracker> tracker;
   PlannerConfig config = fastTestConfig();
-  config.replanIntervalS = 100;
-  config.replanProgress = 1.0;
-  config.replanDeviationM = 100;
-  auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(), 2);
-  ASSERT_TRUE(created.isOk()) << created.status().message();
-  Tracker& tracker = *created.value();
   TargetState target;  // stands still at the origin
   CameraPose pose;
-  const double dt = 1.0 / 60.0;
-  for (int frame = 0; frame < 60; ++frame) ASSERT_TRUE(tracker.update(dt, target, pose).isOk());
+  static constexpr double kDt = 1.0 / 60.0;
+
+  explicit TriggerOnlyRun(int replanOccludedRays) {
+    world.addBox(Vec3(-40, -1, -40), Vec3(40, 0, 40));  // floor
+    world.commit();
+    config.replanIntervalS = 100;
+    config.replanProgress = 1.0;
+    config.replanDeviationM = 100;
+    config.replanOccludedRays = replanOccludedRays;
+    auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(), 2);
+    EXPECT_TRUE(created.isOk()) << created.status().message();
+    if (!created.isOk()) return;
+    tracker = std::move(created).value();
+    frames(60);
+  }
+  void frames(int n) {
+    for (int frame = 0; frame < n; ++frame) EXPECT_TRUE(tracker->update(kDt, target, pose).isOk());
+  }
+};
+
+TEST(TrackerRuns, CameraInsideGeometryTriggersAnImmediatePlan) {
+  TriggerOnlyRun run(PlannerConfig{}.replanOccludedRays);  // the default trigger
+  ASSERT_TRUE(run.tracker);
+  BoxWorld& world = run.world;
+  Tracker& tracker = *run.tracker;
+  const TargetState& target = run.target;
+  CameraPose& pose = run.pose;
+  const double dt = TriggerOnlyRun::kDt;
   const uint64_t plansBefore = tracker.stats().plans;
   EXPECT_EQ(tracker.stats().insideTriggers, 0u);
 
@@ -248,33 +269,19 @@ TEST(TrackerRuns, CameraInsideGeometryTriggersAnImmediatePlan) {
 // blocked and plans as soon as replan_min_interval_s allows, not at the next regular
 // re-plan (pushed far away here); with the trigger off, nothing plans.
 uint64_t plansAfterAWallCutsTheView(int replanOccludedRays, uint64_t& triggers) {
-  BoxWorld world;
-  world.addBox(Vec3(-40, -1, -40), Vec3(40, 0, 40));  // floor
-  world.commit();
-  PlannerConfig config = fastTestConfig();
-  config.replanIntervalS = 100;
-  config.replanProgress = 1.0;
-  config.replanDeviationM = 100;
-  config.replanOccludedRays = replanOccludedRays;
-  auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(), 2);
-  EXPECT_TRUE(created.isOk()) << created.status().message();
-  if (!created.isOk()) return 0;
-  Tracker& tracker = *created.value();
-  TargetState target;  // stands still at the origin
-  CameraPose pose;
-  const double dt = 1.0 / 60.0;
-  for (int frame = 0; frame < 60; ++frame) EXPECT_TRUE(tracker.update(dt, target, pose).isOk());
-  const uint64_t plansBefore = tracker.stats().plans;
-  EXPECT_EQ(tracker.stats().occlusionTriggers, 0u);
+  TriggerOnlyRun run(replanOccludedRays);
+  if (!run.tracker) return 0;
+  const uint64_t plansBefore = run.tracker->stats().plans;
+  EXPECT_EQ(run.tracker->stats().occlusionTriggers, 0u);
 
-  // A thin wall half way between the camera and the sphere centre, across the sight line.
-  const Vec3 centre = target.position + config.targetOffset;
-  const Vec3 middle = 0.5 * (pose.position + centre);
-  world.addBox(middle - Vec3::Constant(1.0), middle + Vec3::Constant(1.0), true);
-  world.commit();
-  for (int frame = 0; frame < 12; ++frame) EXPECT_TRUE(tracker.update(dt, target, pose).isOk());
-  triggers = tracker.stats().occlusionTriggers;
-  return tracker.stats().plans - plansBefore;
+  // A 2 m box half way between the camera and the sphere centre, across the sight line.
+  const Vec3 centre = run.target.position + run.config.targetOffset;
+  const Vec3 middle = 0.5 * (run.pose.position + centre);
+  run.world.addBox(middle - Vec3::Constant(1.0), middle + Vec3::Constant(1.0), true);
+  run.world.commit();
+  run.frames(12);
+  triggers = run.tracker->stats().occlusionTriggers;
+  return run.tracker->stats().plans - plansBefore;
 }
 
 TEST(TrackerRuns, AnOcclusionOnsetTriggersAPlan) {
