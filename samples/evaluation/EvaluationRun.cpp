@@ -155,8 +155,10 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
   const Framing framing;
   // The target has a body in the dynamic world, its top hemisphere the framed sphere:
   // boxes bounce off the avatar rather than sitting inside the sphere every camera probes.
-  const DynamicSimulation::AvatarBody avatar{framing.targetRadius, framing.targetOffset.y(),
-                                             vec(driver->state().position)};
+  std::optional<DynamicSimulation::AvatarBody> avatar;
+  if (request.targetBody)
+    avatar = DynamicSimulation::AvatarBody{framing.targetRadius, framing.targetOffset.y(),
+                                           vec(driver->state().position)};
   Result<std::unique_ptr<DynamicSimulation>> simulation = DynamicSimulation::create(scene, avatar);
   if (!simulation) return simulation.status();
 
@@ -259,6 +261,7 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
   summary["metrics"] = metrics.summary();
   summary["scene_file"] = std::filesystem::path(request.scenePath).filename().string();
   summary["scene_seed"] = sceneSeed ? Json(*sceneSeed) : Json(nullptr);
+  summary["target_body"] = request.targetBody;
   if (Status s = writeJson((runDir / "summary.json").string(), summary); !s) return s;
   return summary;
 }

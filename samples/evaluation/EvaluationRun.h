@@ -26,6 +26,9 @@ struct RunRequest {
   int renderWidth = 640;
   int renderHeight = 360;
   uint32_t workerThreads = 0;  // cinetrack's context; 0 = all cores
+  // The target's body in the dynamic simulation (DynamicSimulation::AvatarBody); off
+  // reproduces the runs from before it had one.
+  bool targetBody = true;
 };
 
 // A scene argument: a file path as it is, or the stem of a shipped scene.

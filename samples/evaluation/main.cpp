@@ -24,8 +24,10 @@ const char* const kUsage = R"(usage:
   cinetrack_evaluate --scene <file|name> --system <name> --seed S --out DIR
                      [--duration SECONDS] [--config-json FILE] [--set key=value ...]
                      [--render-every N] [--render-size WxH] [--threads N]
+                     [--no-target-body]
   cinetrack_evaluate --matrix --out DIR [--seeds 1,2,3] [--systems a,b] [--scenes a,b]
                      [--duration SECONDS] [--config-json FILE] [--set key=value ...]
+                     [--no-target-body]
 
 Plays a scene at a fixed 60 Hz (simulated time) with one camera system and writes
 DIR/<scene>/<system>/seed<S>/timeseries.csv and summary.json; --matrix runs every scene x
@@ -46,6 +48,8 @@ system x seed, writes DIR/matrix.json and prints a table.
   --render-every  write every N-th frame to <run dir>/frames/frame_%05d.png (0 = off)
   --render-size   rendered frame size, default 640x360
   --threads       cinetrack's worker threads (0 = all cores, the default)
+  --no-target-body  the dynamic scene as it ran before the target had a body: boxes pass
+                  through the target (and sit inside its sphere), for comparison
   --matrix        run scenes x systems x seeds (default: 4 scenes, 4 systems, seeds 1,2,3)
   --seeds, --systems, --scenes   comma-separated subsets for --matrix
 cinetrack runs with "async": false and "seed": S unless the config sets them.
@@ -60,6 +64,7 @@ struct Options {
   std::vector<std::string> sets;
   int renderEvery = 0, renderWidth = 640, renderHeight = 360;
   uint32_t threads = 0;
+  bool targetBody = true;
   std::vector<uint64_t> seeds = {1, 2, 3};
   std::vector<std::string> systems, scenes;
 };
@@ -100,6 +105,8 @@ std::optional<std::string> parseArguments(int argc, char** argv, Options& o) {
     std::string v;
     if (arg == "--matrix") {
       o.matrix = true;
+    } else if (arg == "--no-target-body") {
+      o.targetBody = false;
     } else if (arg == "--scene" || arg == "--system" || arg == "--out" || arg == "--seed" ||
                arg == "--duration" || arg == "--config-json" || arg == "--set" ||
                arg == "--render-every" || arg == "--render-size" || arg == "--threads" ||
@@ -219,6 +226,7 @@ int runSingle(const Options& o, const Json& parameters) {
   request.renderWidth = o.renderWidth;
   request.renderHeight = o.renderHeight;
   request.workerThreads = o.threads;
+  request.targetBody = o.targetBody;
   const std::string label = runLabel(sceneNameOf(request.scenePath), o.system, o.seed);
   Result<int> frames = plannedFrames(request.scenePath, o.duration);
   if (!frames) {
@@ -271,6 +279,7 @@ int runMatrix(const Options& o, const Json& cinetrackParameters) {
         p.request.durationS = o.duration;
         p.request.outRoot = o.out;
         p.request.workerThreads = o.threads;
+        p.request.targetBody = o.targetBody;
         if (system == "cinetrack") p.request.parameters = cinetrackParameters;
         p.label = runLabel(sceneNameOf(p.request.scenePath), system, seed);
         Result<int> frames = plannedFrames(p.request.scenePath, o.duration);

@@ -492,6 +492,25 @@ TEST(EvaluateCommand, HelpAndBadArguments) {
   std::filesystem::remove_all(dir);
 }
 
+// The dynamic scene with and without the target's body: the same camera, another scene
+// motion, and only the bodiless one has boxes standing inside the target sphere (the
+// scene's own seed buries it from 10.4 s on).
+TEST(EvaluateCommand, NoTargetBodyLetsBoxesBuryTheTarget) {
+  const std::filesystem::path dir = freshDirectory("body");
+  const std::string common = "--scene dynamic --system deoccluder --duration 12 --out \"";
+  ASSERT_EQ(runCli(common + (dir / "with").string() + "\"", dir / "log"), 0);
+  ASSERT_EQ(runCli(common + (dir / "without").string() + "\" --no-target-body", dir / "log"), 0);
+  const Json with = readJson(dir / "with" / "dynamic" / "deoccluder" / "seed1" / "summary.json");
+  const Json without =
+      readJson(dir / "without" / "dynamic" / "deoccluder" / "seed1" / "summary.json");
+  ASSERT_FALSE(with.is_discarded() || without.is_discarded());
+  EXPECT_EQ(with["target_body"], true);
+  EXPECT_EQ(without["target_body"], false);
+  EXPECT_EQ(with["metrics"]["target_inside_geometry_frames"].get<int>(), 0);
+  EXPECT_GT(without["metrics"]["target_inside_geometry_frames"].get<int>(), 10);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(EvaluateCommand, SetReachesTheConfigAndMatrixWritesEveryRun) {
   const std::filesystem::path dir = freshDirectory("matrix");
   ASSERT_EQ(runCli("--scene columns_gate --duration 0.5 --out \"" + dir.string() +
