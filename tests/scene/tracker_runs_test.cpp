@@ -293,6 +293,35 @@ TEST(TrackerRuns, AnOcclusionOnsetTriggersAPlan) {
   EXPECT_EQ(triggers, 0u);
 }
 
+// The trigger is for what the played plan never saw. A box is committed beside the line
+// of sight, a plan is made that traces it (a behaviour change asks for one), and then the
+// target steps sideways so that the box blocks the view: the plan knew of the box, so no
+// trigger, unless the scene was committed again after that plan.
+uint64_t triggersWhenTheTargetStepsBehindAKnownBox(bool commitAgain) {
+  TriggerOnlyRun run(PlannerConfig{}.replanOccludedRays);
+  if (!run.tracker) return 0;
+  const Vec3 step(3, 0, 0);
+  const Vec3 hiddenCentre = run.target.position + step + run.config.targetOffset;
+  const Vec3 middle = 0.5 * (run.pose.position + hiddenCentre);
+  run.world.addBox(middle - Vec3::Constant(0.5), middle + Vec3::Constant(0.5), true);
+  run.world.commit();
+  run.target.behavior = 1;
+  const uint64_t plansBefore = run.tracker->stats().plans;
+  run.frames(2);
+  EXPECT_EQ(run.tracker->stats().plans, plansBefore + 1) << "the behaviour change plans";
+  EXPECT_EQ(run.tracker->stats().occlusionTriggers, 0u) << "the box is beside the view";
+  if (commitAgain) run.world.commit();
+  run.target.position += step;
+  run.frames(3);
+  return run.tracker->stats().occlusionTriggers;
+}
+
+TEST(TrackerRuns, AnOcclusionThePlanTracedDoesNotTrigger) {
+  EXPECT_EQ(triggersWhenTheTargetStepsBehindAKnownBox(false), 0u);
+  // A commit counts as a change even without edits: the trigger cannot tell.
+  EXPECT_EQ(triggersWhenTheTargetStepsBehindAKnownBox(true), 1u);
+}
+
 TEST(TrackerRuns, SyncModeIsBitIdenticalAcrossRuns) {
   BoxWorld first;
   buildPillars(first);
