@@ -123,6 +123,9 @@ Status Scene::setTransform(InstanceId instance, const Mat4& transform) {
   if (it == instances_.end())
     return notFound("instance_id: " + std::to_string(instance) + " is not an instance of this scene");
   if (Status s = checkTransform(transform); !s) return s;
+  // Hosts often push every transform every frame; one that did not move is no edit, so
+  // the commit after it can keep the snapshot (and its version) instead of rebuilding.
+  if (transform == it->second.transform) return Status::ok();
   backend_->setTransform(instance, transform);
   it->second.transform = transform;
   dirty_ = true;
@@ -141,6 +144,10 @@ Status Scene::removeInstance(InstanceId instance) {
 }
 
 Status Scene::commit() {
+  // Nothing to publish: the current snapshot already is this scene. Keeping it (and its
+  // version) tells the tracker that nothing new came into view, whatever the host's habit
+  // of committing every frame.
+  if (!dirty_) return Status::ok();
   auto rays = backend_->commit();
   if (!rays) return rays.status();
   auto snap = std::make_shared<SceneSnapshot>();

@@ -29,7 +29,7 @@ struct InstanceRecord {
 // What a committed scene holds: the backend's ray snapshot plus a copy of the instance
 // table, for consumers such as the physics predictor that need the geometry itself.
 struct SceneSnapshot {
-  uint64_t version = 0;
+  uint64_t version = 0;  // one more at every commit that published edits
   RaySnapshotPtr rays;
   std::unordered_map<MeshId, MeshDataPtr> meshes;
   std::unordered_map<InstanceId, InstanceRecord> instances;
@@ -52,7 +52,9 @@ class Scene {
   Status removeInstance(InstanceId instance);
 
   // Publishes every edit since the last commit. The new snapshot replaces the current
-  // one; snapshots already handed out stay valid.
+  // one; snapshots already handed out stay valid. Without edits since the last commit
+  // (a transform set to the one the instance has is none), the current snapshot stays,
+  // version and all.
   Status commit();
 
   // The last committed snapshot (an empty scene before the first commit). Safe to call

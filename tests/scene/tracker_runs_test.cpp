@@ -296,8 +296,11 @@ TEST(TrackerRuns, AnOcclusionOnsetTriggersAPlan) {
 // The trigger is for what the played plan never saw. A box is committed beside the line
 // of sight, a plan is made that traces it (a behaviour change asks for one), and then the
 // target steps sideways so that the box blocks the view: the plan knew of the box, so no
-// trigger, unless the scene was committed again after that plan.
-uint64_t triggersWhenTheTargetStepsBehindAKnownBox(bool commitAgain) {
+// trigger, also when the host commits again without edits; only an edit committed after
+// that plan (a box added far away) makes the scene one the plan did not trace.
+enum class AfterThePlan { Nothing, CommitWithoutEdits, CommitAnEdit };
+
+uint64_t triggersWhenTheTargetStepsBehindAKnownBox(AfterThePlan after) {
   TriggerOnlyRun run(PlannerConfig{}.replanOccludedRays);
   if (!run.tracker) return 0;
   const Vec3 step(3, 0, 0);
@@ -310,16 +313,20 @@ uint64_t triggersWhenTheTargetStepsBehindAKnownBox(bool commitAgain) {
   run.frames(2);
   EXPECT_EQ(run.tracker->stats().plans, plansBefore + 1) << "the behaviour change plans";
   EXPECT_EQ(run.tracker->stats().occlusionTriggers, 0u) << "the box is beside the view";
-  if (commitAgain) run.world.commit();
+  if (after == AfterThePlan::CommitAnEdit) run.world.addBox(Vec3(30, 0, 30), Vec3(31, 1, 31), true);
+  if (after != AfterThePlan::Nothing) run.world.commit();
   run.target.position += step;
-  run.frames(3);
+  for (int frame = 0; frame < 3; ++frame) {
+    if (after == AfterThePlan::CommitWithoutEdits) run.world.commit();  // every frame
+    run.frames(1);
+  }
   return run.tracker->stats().occlusionTriggers;
 }
 
 TEST(TrackerRuns, AnOcclusionThePlanTracedDoesNotTrigger) {
-  EXPECT_EQ(triggersWhenTheTargetStepsBehindAKnownBox(false), 0u);
-  // A commit counts as a change even without edits: the trigger cannot tell.
-  EXPECT_EQ(triggersWhenTheTargetStepsBehindAKnownBox(true), 1u);
+  EXPECT_EQ(triggersWhenTheTargetStepsBehindAKnownBox(AfterThePlan::Nothing), 0u);
+  EXPECT_EQ(triggersWhenTheTargetStepsBehindAKnownBox(AfterThePlan::CommitWithoutEdits), 0u);
+  EXPECT_EQ(triggersWhenTheTargetStepsBehindAKnownBox(AfterThePlan::CommitAnEdit), 1u);
 }
 
 TEST(TrackerRuns, SyncModeIsBitIdenticalAcrossRuns) {

@@ -88,13 +88,13 @@ class SceneValidation : public ::testing::TestWithParam<BackendKind> {
     return classes;
   }
 
-  // The refused edit changed nothing: counts and pending state as before, and a commit
-  // now publishes a scene that traces exactly like the one before it.
+  // The refused edit changed nothing: counts and pending state as before, a commit now
+  // publishes nothing new, and the scene traces exactly like the one before it.
   void expectUnchanged() {
     EXPECT_TRUE(state() == before_) << "counts or pending-edit state changed";
     const uint64_t version = scene_->snapshot()->version;
     ASSERT_TRUE(scene_->commit().isOk());
-    EXPECT_EQ(scene_->snapshot()->version, version + 1);
+    EXPECT_EQ(scene_->snapshot()->version, version) << "the refused edit left an edit pending";
     EXPECT_EQ(trace(), baseline_);
     const auto& instances = scene_->snapshot()->instances;
     ASSERT_EQ(instances.size(), 2u);
@@ -306,6 +306,24 @@ TEST_P(SceneValidation, EditsAreInvisibleUntilCommit) {
   const std::vector<RayClass> moved = trace();
   EXPECT_EQ(moved[2], RayClass::Visible);
   EXPECT_EQ(moved[4], RayClass::Occluded);
+}
+
+// A commit publishes a new snapshot only for real edits: committing again, or after
+// setting the transform an instance already has, keeps the very snapshot and its version
+// (the tracker reads a new version as "something the plan never saw").
+TEST_P(SceneValidation, ACommitWithoutEditsKeepsTheSnapshot) {
+  const SceneSnapshotPtr committed = scene_->snapshot();
+  ASSERT_TRUE(scene_->commit().isOk());
+  EXPECT_EQ(scene_->snapshot(), committed);
+  ASSERT_TRUE(scene_->setTransform(moving_, translation(Vec3(4, 0, 0))).isOk());
+  EXPECT_FALSE(scene_->hasUncommittedEdits()) << "the same transform counted as an edit";
+  ASSERT_TRUE(scene_->commit().isOk());
+  EXPECT_EQ(scene_->snapshot(), committed);
+
+  ASSERT_TRUE(scene_->setTransform(moving_, translation(Vec3(4, 0, 1e-3))).isOk());
+  ASSERT_TRUE(scene_->commit().isOk());
+  EXPECT_NE(scene_->snapshot(), committed);
+  EXPECT_EQ(scene_->snapshot()->version, committed->version + 1);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -258,7 +258,8 @@ CT_API ct_status ct_scene_remove_mesh(ct_scene scene, uint32_t mesh_id);
 CT_API ct_status ct_scene_add_instance(ct_scene scene, uint32_t mesh_id, const double* transform16,
                                        uint32_t flags, uint32_t* out_instance_id);
 
-/* Moves an instance. Visible to rays after the next ct_scene_commit. */
+/* Moves an instance. Visible to rays after the next ct_scene_commit. Setting the
+ * transform the instance already has is no edit. */
 CT_API ct_status ct_scene_set_transform(ct_scene scene, uint32_t instance_id,
                                         const double* transform16);
 
@@ -267,7 +268,10 @@ CT_API ct_status ct_scene_remove_instance(ct_scene scene, uint32_t instance_id);
 
 /* Publishes every edit since the last commit to rays and plans. Plans already in flight
  * keep tracing the scene as it was when they started. Cost: rebuilds the structure of
- * dynamic instances; static geometry only when a static instance changed. */
+ * dynamic instances; static geometry only when a static instance changed. A commit
+ * without edits since the last one publishes nothing and costs nothing, so committing
+ * every frame is fine: the tracker then sees the same scene, and its occlusion trigger
+ * (config replan_occluded_rays) does not take a static wall for something new. */
 CT_API ct_status ct_scene_commit(ct_scene scene);
 
 /* Classifies rays against the last committed scene: each ray runs from origins[i] to
