@@ -3,7 +3,7 @@
 # and the sweeps the paper's figures need, draws the plots, renders a few frames and writes
 # docs/RESULTS.md with its figures under docs/results/.
 #
-#   scripts/evaluate.sh                  everything (about 12 minutes on 2 idle cores)
+#   scripts/evaluate.sh                  everything (about 16 minutes on 2 idle cores)
 #   scripts/evaluate.sh --quick          a smoke run: 15 s per run, one seed, no sweeps
 #                                        beyond one of each (minutes; never for RESULTS.md)
 #   scripts/evaluate.sh --no-docs        leave docs/ alone; results only under --out
@@ -30,6 +30,9 @@
 #   sweeps/pruned         evaluation=pruned (the same choices; scales from its histogram subsample)
 #   sweeps/swept_off      swept_collision=false (the paper's sampling only)
 #   sweeps/occlusion_trigger_off  replan_occluded_rays=0, on the dynamic scene (default 2)
+#   more_seeds            the dynamic scene x 4 systems x seeds 4..10: its seed picks the
+#                         boxes' motion, and three motions say little about a few
+#                         hundredths of a second of occlusion
 #   sweeps/penalty_smoothing1.0
 #                         continuity=penalty, switch_smoothing_s=1.0 (an unscored fade into
 #                         each new track, what blend replaced)
@@ -51,7 +54,7 @@ while [ $# -gt 0 ]; do
     --resume) resume=1 ;;
     --out) out=${2:?--out needs a directory}; shift ;;
     --build-dir) build=${2:?--build-dir needs a directory}; shift ;;
-    -h|--help) sed -n '2,37p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,40p' "$0"; exit 0 ;;
     *) echo "evaluate.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -135,6 +138,7 @@ sweep penalty_smoothing1.0 --seeds "$sweep_seeds" --set continuity=penalty \
 # scene.
 matrix sweeps/occlusion_trigger_off --scenes dynamic --systems cinetrack --seeds "$sweep_seeds" \
   --set replan_occluded_rays=0
+matrix more_seeds --scenes dynamic --seeds "$more_seeds"
 
 # Rendered runs: the same runs as the matrix's seed 1 (deterministic), with frames.
 render() {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <numeric>
 
 namespace ctsamples {
 namespace {
@@ -109,6 +110,9 @@ nlohmann::ordered_json RunMetrics::summary() const {
   m["partial_occlusion_mean_s"] = meanOf(episodes);
   m["partial_occlusion_p95_s"] = quantile(episodes, 0.95);
   m["partial_occlusion_max_s"] = maxOf(episodes);
+  // The mean alone rewards flicker: a run that avoids a few one-frame episodes but keeps a
+  // long one scores a longer mean. The total and the count say how much was lost.
+  m["partial_occlusion_total_s"] = std::accumulate(episodes.begin(), episodes.end(), 0.0);
   m["inside_geometry_frames"] = inside;
   m["in_range_share"] = static_cast<double>(inRange) / frames;
   m["speed_median"] = quantile(speeds, 0.5);

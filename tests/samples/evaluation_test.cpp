@@ -193,6 +193,7 @@ TEST(RunMetrics, OcclusionEpisodesAndShares) {
   EXPECT_EQ(m["occlusion_episodes"].get<int>(), 3);
   EXPECT_NEAR(m["partial_occlusion_mean_s"].get<double>(), 2.0 * dt, 1e-12);
   EXPECT_NEAR(m["partial_occlusion_max_s"].get<double>(), 3.0 * dt, 1e-12);
+  EXPECT_NEAR(m["partial_occlusion_total_s"].get<double>(), 6.0 * dt, 1e-12);
   EXPECT_NEAR(m["partial_occlusion_p95_s"].get<double>(), quantile({3 * dt, dt, 2 * dt}, 0.95),
               1e-12);
   EXPECT_NEAR(m["visibility_mean"].get<double>(), 5.5 / 10, 1e-12);
@@ -325,6 +326,7 @@ const char* const kMetricKeys[] = {"visibility_mean",
                                    "partial_occlusion_mean_s",
                                    "partial_occlusion_p95_s",
                                    "partial_occlusion_max_s",
+                                   "partial_occlusion_total_s",
                                    "inside_geometry_frames",
                                    "target_inside_geometry_frames",
                                    "in_range_share",

@@ -59,6 +59,7 @@ def write_run(root, scene, system, seed, visibility, jerk_p95, episode_s, inside
         "visibility_mean": 1.0 - (1.0 - visibility) * 30 / FRAMES, "fully_visible_share": 150 / FRAMES,
         "fully_occluded_share": 0.0, "partial_occlusion_mean_s": episode_s,
         "partial_occlusion_p95_s": episode_s, "partial_occlusion_max_s": episode_s,
+        "partial_occlusion_total_s": episode_s, "occlusion_episodes": 1,
         "inside_geometry_frames": inside, "in_range_share": 1.0, "speed_median": 1.4,
         "speed_p95": 1.4, "speed_max": 1.4, "accel_median": 0.1, "accel_p95": 0.1, "accel_max": 0.1,
         "jerk_median": 1.0, "jerk_p95": jerk_p95, "jerk_max": jerk_p95, "update_us_p50": 100,
@@ -107,6 +108,9 @@ def main():
             write_run(os.path.join(results, "sweeps", "tracks100"), "toy_maze", "cinetrack", seed,
                       0.6, 300, 0.8, config={"tracks": 100})
         write_run(os.path.join(results, "sweeps", "seeds"), "toy_maze", "cinetrack", 3, 0.9, 50, 0.2)
+        # More seeds of every system, joined to the matrix's seeds 1 and 2.
+        for system, episode_s in (("cinetrack", 0.4), ("deoccluder", 0.7)):
+            write_run(os.path.join(results, "more_seeds"), "columns_gate", system, 3, 0.9, 50, episode_s)
         with open(os.path.join(matrix, "matrix.json"), "w") as f:
             json.dump({"commit": "test-commit", "date": "2000-01-01T00:00:00Z",
                        "machine": {"cpu": "test cpu", "cores": 2}, "runs": summaries}, f)
@@ -145,6 +149,11 @@ def main():
               "occlusion criterion applied to toy_maze")
         check("Met: 3 of 7 checks." in text, "wrong count of met checks")
         check("| sweeps/tracks100 | `tracks=100` | 1,2 |" in text, "sweep row missing")
+        check("### columns_gate, seeds 1,2,3" in text, "more-seeds table missing")
+        # cinetrack episodes: 0.9, 0.9 (matrix) and 0.4 (more_seeds); visibility 0.917, 0.917, 0.983.
+        check("| cinetrack | 3 | 0.939 | 0.733 | 1.0 | 0.73 | 2.0 | 150 |" in text,
+              "more-seeds row of cinetrack:\n" + text[text.find("## More seeds"):][:900])
+        check("| 3 | 0.400 | 0.700 |" in text, "per-seed row of seed 3")
 
         table = run(os.path.join(PLOTS, "print_table.py"), results)
         check("columns_gate  cinetrack" in table and "0.917" in table, "print_table.py output:\n" + table)

@@ -23,6 +23,7 @@ import evaldata as ed  # noqa: E402
 STATIC_SCENES = ["toy_maze", "columns_gate", "spheres"]
 OCCLUSION_SCENES = ["columns_gate", "spheres", "dynamic"]
 VISIBILITY_TOLERANCE = 0.02
+MORE_SEEDS_LABEL = "more_seeds"
 
 TABLE_COLUMNS = [
     ("visibility_mean", "vis. mean", "%.3f"),
@@ -31,6 +32,8 @@ TABLE_COLUMNS = [
     ("partial_occlusion_mean_s", "occl. ep. mean s", "%.2f"),
     ("partial_occlusion_p95_s", "p95 s", "%.2f"),
     ("partial_occlusion_max_s", "max s", "%.2f"),
+    ("occlusion_episodes", "episodes", "%.1f"),
+    ("partial_occlusion_total_s", "occl. total s", "%.2f"),
     ("inside_geometry_frames", "inside frames", "%.1f"),
     ("target_inside_geometry_frames", "target buried frames", "%.1f"),
     ("in_range_share", "in range", "%.3f"),
@@ -241,6 +244,55 @@ class Report:
                     fmt(mean_metric(runs, "plan_ms_mean"), "%.1f")))
         self.w()
 
+    def more_seeds(self):
+        """The dynamic scene over ten motions, every system: its seed picks the boxes'
+        motion, so three seeds say little about a difference of a few hundredths of a second."""
+        extra = [r for r in self.runs if r.label == MORE_SEEDS_LABEL]
+        if not extra:
+            return
+        scenes = sorted({r.scene for r in extra}, key=ed.scene_order)
+        self.w("## More seeds, every system")
+        self.w()
+        self.w("The matrix's seeds together with `%s` (the same runner, more seeds). In the "
+               "dynamic scene the seed picks the boxes' motion, the same for every system. "
+               "Episodes: per run; occl. total: seconds per run with visibility < 1, the "
+               "episodes summed." % MORE_SEEDS_LABEL)
+        self.w()
+        for scene in scenes:
+            def runs_of(system):
+                runs = self.runs_of(scene, system) + ed.select(
+                    self.runs, label=MORE_SEEDS_LABEL, scene=scene, system=system)
+                return sorted(runs, key=lambda r: r.seed)
+            systems = [s for s in ed.SYSTEMS if runs_of(s)]
+            seeds = sorted({r.seed for s in systems for r in runs_of(s)})
+            self.w("### %s, seeds %s" % (scene, ",".join(map(str, seeds))))
+            self.w()
+            self.w("| system | runs | vis. mean | occl. ep. mean s | episodes | occl. total s | "
+                   "inside frames | jerk p95 |")
+            self.w("|---|---|---|---|---|---|---|---|")
+            for system in systems:
+                runs = runs_of(system)
+                self.w("| %s | %d | %s | %s | %s | %s | %s | %s |" % (
+                    system, len(runs), fmt(mean_metric(runs, "visibility_mean"), "%.3f"),
+                    fmt(mean_metric(runs, "partial_occlusion_mean_s"), "%.3f"),
+                    fmt(mean_metric(runs, "occlusion_episodes"), "%.1f"),
+                    fmt(mean_metric(runs, "partial_occlusion_total_s"), "%.2f"),
+                    fmt(mean_metric(runs, "inside_geometry_frames"), "%.1f"),
+                    fmt(mean_metric(runs, "jerk_p95"), "%.0f")))
+            self.w()
+            self.w("Mean occlusion episode (s) per seed:")
+            self.w()
+            self.w("| seed | " + " | ".join(systems) + " |")
+            self.w("|---|" + "---|" * len(systems))
+            for seed in seeds:
+                cells = []
+                for system in systems:
+                    run = [r for r in runs_of(system) if r.seed == seed]
+                    cells.append(fmt(run[0].metrics.get("partial_occlusion_mean_s") if run else None,
+                                     "%.3f"))
+                self.w("| %d | %s |" % (seed, " | ".join(cells)))
+            self.w()
+
     def setting(self, label):
         runs = ed.select(self.runs, label=label)
         config = dict(runs[0].config) if runs else {}
@@ -329,6 +381,7 @@ class Report:
         self.criteria()
         self.tables()
         self.sweeps()
+        self.more_seeds()
         self.discussion()
         self.figures_section()
         with open(self.out, "w") as f:
