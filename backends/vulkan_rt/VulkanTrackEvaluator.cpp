@@ -625,6 +625,12 @@ uint64_t VulkanTrackEvaluator::preparationCount() const {
 Result<EvaluationResult> VulkanTrackEvaluator::evaluate(const RaySnapshot& scene,
                                                         const EvaluationRequest& request) {
   if (Status s = request.validate(); !s) return s;
+  // Not yet: one launch traces every step against one TLAS. The planner never asks
+  // (tracesMotionSlices() is false); a caller that does gets told, not a frozen answer.
+  if (!request.motionSlices.empty())
+    return invalidArgument(
+        "motionSlices: the vulkan track evaluator does not trace motion slices; plan with "
+        "the CPU evaluator, or without instance velocities");
   const auto* snapshot = dynamic_cast<const VulkanRaySnapshot*>(&scene);
   if (!snapshot)
     return invalidArgument(

@@ -108,6 +108,20 @@ ct_status ct_scene_set_transform(ct_scene scene, uint32_t instance_id, const dou
   });
 }
 
+ct_status ct_scene_set_instance_velocity(ct_scene scene, uint32_t instance_id,
+                                         const double* linear_velocity3,
+                                         const double* angular_velocity3) {
+  return guarded("ct_scene_set_instance_velocity", [&]() -> ct_status {
+    if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(linear_velocity3, "linear_velocity3"); s != CT_OK) return s;
+    const Vec3 linear(linear_velocity3[0], linear_velocity3[1], linear_velocity3[2]);
+    const Vec3 angular =
+        angular_velocity3 ? Vec3(angular_velocity3[0], angular_velocity3[1], angular_velocity3[2])
+                          : Vec3::Zero();
+    return fromStatus(scene->scene->setVelocity(instance_id, linear, angular));
+  });
+}
+
 ct_status ct_scene_remove_instance(ct_scene scene, uint32_t instance_id) {
   return guarded("ct_scene_remove_instance", [&]() -> ct_status {
     if (ct_status s = requireNotNull(scene, "scene"); s != CT_OK) return s;

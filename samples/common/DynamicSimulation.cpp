@@ -280,6 +280,13 @@ struct DynamicSimulation::World {
     return m;
   }
 
+  // Along the slide axis while on a leg, none while resting.
+  Vec3 velocityOf(const Slider& slider) const {
+    if (slider.pauseLeft > 0 || slider.offset == slider.goal) return Vec3::Zero();
+    return slider.object->slide->axis *
+           (slider.goal > slider.offset ? slider.speed : -slider.speed);
+  }
+
   Eigen::Matrix4d transformOf(const Slider& slider) const {
     return objectTransform(sliderPosition(slider), slider.object->rotationDeg, slider.object->size);
   }
@@ -360,6 +367,12 @@ Status DynamicSimulation::publish(SceneGeometry& geometry, ct_scene ctScene) con
       return Status::failure(
           "ct_scene_set_transform for '" + geometry.instances[pose.instance].name +
           "' failed: " + ct_status_name(s) + " (" + ct_last_error_message() + ")");
+    if (const ct_status s = ct_scene_set_instance_velocity(ctScene, id, pose.linearVelocity.data(),
+                                                           pose.angularVelocity.data());
+        s != CT_OK)
+      return Status::failure(
+          "ct_scene_set_instance_velocity for '" + geometry.instances[pose.instance].name +
+          "' failed: " + ct_status_name(s) + " (" + ct_last_error_message() + ")");
   }
   if (const ct_status s = ct_scene_commit(ctScene); s != CT_OK)
     return Status::failure(std::string("ct_scene_commit failed: ") + ct_status_name(s) + " (" +
@@ -391,9 +404,12 @@ std::vector<DynamicSimulation::Pose> DynamicSimulation::poses() const {
   std::vector<Pose> out;
   out.reserve(world_->sliders.size() + world_->boxes.size());
   for (const World::Slider& slider : world_->sliders)
-    out.push_back({slider.instance, world_->transformOf(slider)});
+    out.push_back(
+        {slider.instance, world_->transformOf(slider), world_->velocityOf(slider), Vec3::Zero()});
   for (const World::FallingBox& box : world_->boxes)
-    out.push_back({box.instance, world_->transformOf(box)});
+    out.push_back({box.instance, world_->transformOf(box),
+                   fromBullet(box.body->getLinearVelocity()),
+                   fromBullet(box.body->getAngularVelocity())});
   std::sort(out.begin(), out.end(),
             [](const Pose& a, const Pose& b) { return a.instance < b.instance; });
   return out;

@@ -58,7 +58,9 @@ class DynamicSimulation {
   // an avatar.
   void moveAvatarTo(const Eigen::Vector3d& feet);
   // Writes every moving instance's current transform into geometry and through
-  // ct_scene_set_transform into ctScene, then commits it. Nothing to do for a static scene.
+  // ct_scene_set_transform into ctScene, with its velocity through
+  // ct_scene_set_instance_velocity (as an engine would hand over its rigid bodies'
+  // velocities), then commits it. Nothing to do for a static scene.
   Status publish(SceneGeometry& geometry, ct_scene ctScene) const;
 
   double time() const;  // seconds since the start
@@ -70,6 +72,8 @@ class DynamicSimulation {
   struct Pose {
     size_t instance;            // index in SceneGeometry::instances
     Eigen::Matrix4d transform;  // world from mesh
+    Eigen::Vector3d linearVelocity = Eigen::Vector3d::Zero();   // m/s
+    Eigen::Vector3d angularVelocity = Eigen::Vector3d::Zero();  // rad/s, about the origin
   };
   std::vector<Pose> poses() const;
   uint64_t throwCount() const;  // falling boxes thrown so far, the first throws included

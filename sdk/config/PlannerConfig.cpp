@@ -330,6 +330,8 @@ Status applyConfig(const json& root, PlannerConfig& c) {
        [&](const json& v, const std::string& p) {
          return readInt(v, p, 0, kTrackerSphereRays, c.replanOccludedRays);
        }},
+      {"predict_instance_motion",
+       [&](const json& v, const std::string& p) { return readBool(v, p, c.predictInstanceMotion); }},
       {"teleport_distance_m", nonNegative(c.teleportDistanceM)},
       {"weights", [&](const json& v, const std::string& p) { return readWeights(v, p, c.weights); }},
       {"distance_change_lambda", positive(c.distanceChangeLambda)},
@@ -444,6 +446,7 @@ std::string plannerConfigToJson(const PlannerConfig& c) {
   j["replan_deviation_m"] = c.replanDeviationM;
   j["replan_min_interval_s"] = c.replanMinIntervalS;
   j["replan_occluded_rays"] = c.replanOccludedRays;
+  j["predict_instance_motion"] = c.predictInstanceMotion;
   j["teleport_distance_m"] = c.teleportDistanceM;
   ordered weights;
   weights["occlusion"] = c.weights.occlusion;

@@ -74,6 +74,9 @@ struct PlannerConfig {
   // Plan at once when at least this many of the tracker's per-frame rays from the camera
   // to the target sphere (kTrackerSphereRays of them) start to be blocked; 0 never.
   int replanOccludedRays = 2;
+  // Trace moving instances where their velocities (ct_scene_set_instance_velocity) carry
+  // them over the first 1.5 s of a plan, rather than frozen at the commit.
+  bool predictInstanceMotion = true;
   // A target further than this from where it was the frame before (beyond what its
   // velocity explains), or from the camera, has jumped: the tracker cuts as on a reset
   // (sdk/tracker/Tracker.h). 0 turns the detector off.

@@ -162,6 +162,12 @@ struct PlanContext {
   std::vector<float> targets;                             // steps * N * xyz, k = 1..steps, world
   std::vector<double> weightDt;  // weight(t_k) * dt, k = 0..steps (0 unused)
   EvaluationResult& result;
+  // Runs of consecutive steps traced against one snapshot: the scene, or a motion slice.
+  struct SliceRun {
+    int first, last;  // steps, 1..steps
+    const RaySnapshot* scene;
+  };
+  std::vector<SliceRun> sliceRuns;
 };
 
 // Occluded and collided among n classes. The classes are the bytes 0, 1, 2, so bit 0
@@ -272,8 +278,23 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
     writeTargetOrigins(plan, positions, k, rays + static_cast<size_t>(k - 1) * plan.samples);
     if (plan.swept) writeSweep(positions, k, sweeps[k - 1]);
   }
-  plan.scene.classifyOnCallingThread(rays, static_cast<size_t>(steps) * plan.raysPerStep,
-                                     r.rayEpsilon, scratch.classes.data());
+  if (plan.sliceRuns.size() == 1) {
+    plan.scene.classifyOnCallingThread(rays, static_cast<size_t>(steps) * plan.raysPerStep,
+                                       r.rayEpsilon, scratch.classes.data());
+  } else {
+    // The same rays and classes as above, a run of steps at a time: target rays, then
+    // the run's sweep rays, each against the run's slice.
+    RayClass* allClasses = scratch.classes.data();
+    RayClass* sweepOut = allClasses + static_cast<size_t>(steps) * plan.samples;
+    for (const PlanContext::SliceRun& run : plan.sliceRuns) {
+      const size_t first = static_cast<size_t>(run.first - 1);
+      const size_t count = static_cast<size_t>(run.last - run.first + 1);
+      run.scene->classifyOnCallingThread(rays + first * plan.samples, count * plan.samples,
+                                         r.rayEpsilon, allClasses + first * plan.samples);
+      if (plan.swept)
+        run.scene->classifyOnCallingThread(sweeps + first, count, r.rayEpsilon, sweepOut + first);
+    }
+  }
   const RayClass* classes = scratch.classes.data();
   const RayClass* sweepClasses = classes + static_cast<size_t>(steps) * plan.samples;
 
@@ -591,7 +612,8 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
                      {},
                      {},
                      {},
-                     result};
+                     result,
+                     {}};
     // The target samples are the same for every track: converted to float once.
     plan.targets.resize(static_cast<size_t>(steps) * samples * 3);
     float* out = plan.targets.data();
@@ -618,7 +640,18 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
       return t;
     });
 
-    const bool pruned = request.mode == EvaluationMode::Pruned && !request.wantVisibilityTexture;
+    for (int k = 1; k <= steps; ++k) {
+      const int slice = request.motionSliceOfStep(k);
+      const RaySnapshot* stepScene = slice == 0 ? &scene : request.motionSlices[slice - 1].get();
+      if (plan.sliceRuns.empty() || plan.sliceRuns.back().scene != stepScene)
+        plan.sliceRuns.push_back({k, k, stepScene});
+      else
+        plan.sliceRuns.back().last = k;
+    }
+    // The pruned order of tracing packs rays of many steps into one call; with slices
+    // the exhaustive answer, always a valid one, is given instead.
+    const bool pruned = request.mode == EvaluationMode::Pruned && !request.wantVisibilityTexture &&
+                        request.motionSlices.empty();
     const size_t stride = static_cast<size_t>(std::max(1, request.histogramStride));
     std::vector<uint8_t> exact;
     // Every track once, in parallel, each worker with its own scratch and tally.

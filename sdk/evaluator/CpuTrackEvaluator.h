@@ -36,6 +36,9 @@ class CpuTrackEvaluator final : public TrackEvaluator {
 
   Result<EvaluationResult> evaluate(const RaySnapshot& scene,
                                     const EvaluationRequest& request) override;
+  // Each run of steps that share a slice is one classify call per track; a pruned
+  // request with slices is answered exhaustively.
+  bool tracesMotionSlices() const override { return true; }
 
   // How many times the per-set preparation ran (tests check that it is reused).
   uint64_t preparationCount() const;

@@ -109,6 +109,14 @@ Status EvaluationRequest::validate() const {
   for (double extent : {e.plusX, e.minusX, e.plusY, e.minusY})
     if (!finite(extent) || extent < 0)
       return fieldError("halfAxisExtents", "must be finite and >= 0");
+  if (!motionSlices.empty()) {
+    if (!(finite(motionSliceS) && motionSliceS > 0))
+      return fieldError("motionSliceS", "must be finite and > 0");
+    if (motionSlices.size() > static_cast<size_t>(kMaxMotionSlices))
+      return fieldError("motionSlices", "more than " + std::to_string(kMaxMotionSlices));
+    for (const RaySnapshotPtr& slice : motionSlices)
+      if (!slice) return fieldError("motionSlices", "holds a null snapshot");
+  }
   return Status::ok();
 }
 

@@ -7,6 +7,8 @@
 // horizon h = steps * dt. Step 0 is the plan's start (the camera at q_start); rays and
 // per-step costs are taken at k = 1..steps only.
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "sdk/config/PlannerConfig.h"
@@ -14,6 +16,7 @@
 #include "sdk/costs/CostParameters.h"
 #include "sdk/evaluator/StartContinuity.h"
 #include "sdk/math/Types.h"
+#include "sdk/ray/RayBackend.h"
 #include "sdk/tracks/AnimationTransform.h"
 #include "sdk/tracks/TrackSet.h"
 
@@ -21,6 +24,7 @@ namespace cinetrack {
 
 // Upper bounds a backend may size fixed arrays by. Visibility counts are 8-bit.
 constexpr int kMaxTargetSamples = 255;
+constexpr int kMaxMotionSlices = 64;
 
 struct EvaluationRequest {
   // Not owned; must outlive the call. A backend may keep a prepared copy of the set
@@ -82,6 +86,22 @@ struct EvaluationRequest {
   // stay those of the target rays; EvaluationResult::rayCount counts the sweep rays too.
   // False: no sweep ray, the costs of the evaluators before it.
   bool sweptCollision = true;
+
+  // Appended with motion prediction. The scene as it will be, motionSliceS apart after
+  // the scene the request is evaluated against (slice 0): step k traces the slice
+  // nearest its time since the start, k * dt, and every step past the last slice that
+  // one. Empty: every step traces the scene passed to evaluate(), as before. An
+  // evaluator that cannot trace slices says so (TrackEvaluator::tracesMotionSlices) and
+  // is never given any.
+  std::vector<RaySnapshotPtr> motionSlices;
+  double motionSliceS = 0.125;
+
+  // 0 for the scene passed to evaluate(), s for motionSlices[s - 1].
+  int motionSliceOfStep(int k) const {
+    if (motionSlices.empty()) return 0;
+    const long slice = std::lround(k * dt / motionSliceS);
+    return static_cast<int>(std::min<long>(slice, static_cast<long>(motionSlices.size())));
+  }
 
   double horizon() const { return steps * dt; }
   int targetSamples() const { return static_cast<int>(sampleOffsets.size()); }

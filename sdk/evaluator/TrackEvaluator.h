@@ -23,6 +23,11 @@ class TrackEvaluator {
   // evaluator are allowed (the tracker runs at most one plan at a time per tracker).
   virtual Result<EvaluationResult> evaluate(const RaySnapshot& scene,
                                             const EvaluationRequest& request) = 0;
+
+  // Whether evaluate() traces EvaluationRequest::motionSlices. One that does not is
+  // never given any: the planner then scores the scene as committed, moving instances
+  // frozen.
+  virtual bool tracesMotionSlices() const { return false; }
 };
 
 }  // namespace cinetrack

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "sdk/prediction/PathHeading.h"
+#include "sdk/scene/Scene.h"
 #include "sdk/viewpoints/TargetFrame.h"
 
 namespace cinetrack {
@@ -61,6 +62,10 @@ Planner::Planner(const PlannerConfig& config, std::shared_ptr<TrackEvaluator> ev
   request_.histogramStride = config.prunedHistogramStride;
 }
 
+bool Planner::tracesMotionSlices() const {
+  return config_.predictInstanceMotion && evaluator_->tracesMotionSlices();
+}
+
 Result<PlanResult> Planner::plan(const PlanRequest& in) {
   const auto started = std::chrono::steady_clock::now();
   const int steps = config_.steps;
@@ -98,6 +103,13 @@ Result<PlanResult> Planner::plan(const PlanRequest& in) {
   request.playedVelocity = in.playedVelocity;
   request.playedAcceleration = in.playedAcceleration;
   request.wantVisibilityTexture = in.wantVisibilityTexture;
+  // The host's velocities carry moving instances on over the first steps; an evaluator
+  // that cannot trace slices, or a config that turns this off, scores them frozen.
+  if (tracesMotionSlices())
+    request.motionSlices = in.motionSlices;
+  else
+    request.motionSlices.clear();
+  request.motionSliceS = kMotionSliceS;
 
   auto evaluated = evaluator_->evaluate(rays, request);
   if (!evaluated) return evaluated.status();
@@ -123,7 +135,16 @@ Result<PlanResult> Planner::plan(const PlanRequest& in) {
       }
     }
   }
-  rays.classify(chosenRays_.data(), chosenRays_.size(), request.rayEpsilon, chosenClasses_.data());
+  for (int k = 1; k <= steps;) {  // runs of steps that trace the same slice
+    const int slice = request.motionSliceOfStep(k);
+    int last = k;
+    while (last < steps && request.motionSliceOfStep(last + 1) == slice) ++last;
+    const RaySnapshot& stepRays = slice == 0 ? rays : *request.motionSlices[slice - 1];
+    const size_t first = static_cast<size_t>(k - 1) * samples;
+    stepRays.classify(chosenRays_.data() + first, static_cast<size_t>(last - k + 1) * samples,
+                      request.rayEpsilon, chosenClasses_.data() + first);
+    k = last + 1;
+  }
   out.chosenTrackBlocked.assign(steps, 0);
   for (size_t i = 0; i < chosenClasses_.size(); ++i)
     if (chosenClasses_[i] != RayClass::Visible) ++out.chosenTrackBlocked[i / samples];

@@ -33,6 +33,8 @@ struct PlanRequest {
   HalfAxisScales scales;           // current adaptive scales
   std::vector<Viewpoint> viewpoints;
   bool wantVisibilityTexture = false;
+  // Scene::motionSlices of scene, when the planner traces them (tracesMotionSlices()).
+  std::vector<RaySnapshotPtr> motionSlices;
 };
 
 struct PlanResult {
@@ -74,6 +76,9 @@ class Planner {
   const PlannerConfig& config() const { return config_; }
   const TrackSet& tracks() const { return tracks_; }
   const TrackEvaluator& evaluator() const { return *evaluator_; }
+  // Whether plans use PlanRequest::motionSlices: the config asks for them and the
+  // evaluator traces them. Callers need not build slices otherwise.
+  bool tracesMotionSlices() const;
 
  private:
   Planner(const PlannerConfig& config, std::shared_ptr<TrackEvaluator> evaluator,

@@ -19,7 +19,25 @@ bool allWithinBounds(const float* v, uint64_t n) {
   return true;
 }
 
+Status checkVelocity(const Vec3& v, const char* argument) {
+  if (!v.allFinite()) return invalidArgument(std::string(argument) + ": not finite");
+  if (!(v.norm() <= kMaxInstanceSpeed))
+    return invalidArgument(std::string(argument) + ": above the maximum speed of 1e4");
+  return Status::ok();
+}
+
 }  // namespace
+
+Mat4 InstanceRecord::transformAfter(double seconds) const {
+  Mat4 moved = transform;
+  moved.topRightCorner<3, 1>() += linearVelocity * seconds;
+  const double angle = angularVelocity.norm() * seconds;
+  if (angle > 0) {
+    const Mat3 turn = Eigen::AngleAxisd(angle, angularVelocity.normalized()).toRotationMatrix();
+    moved.topLeftCorner<3, 3>() = turn * transform.topLeftCorner<3, 3>();
+  }
+  return moved;
+}
 
 Scene::Scene(std::unique_ptr<RayBackend> backend) : backend_(std::move(backend)) {
   auto empty = std::make_shared<SceneSnapshot>();
@@ -132,6 +150,59 @@ Status Scene::setTransform(InstanceId instance, const Mat4& transform) {
   return Status::ok();
 }
 
+Status Scene::setVelocity(InstanceId instance, const Vec3& linear, const Vec3& angular) {
+  auto it = instances_.find(instance);
+  if (it == instances_.end())
+    return notFound("instance_id: " + std::to_string(instance) +
+                    " is not an instance of this scene");
+  if (!(it->second.flags & kInstanceDynamic))
+    return {StatusCode::InvalidState, "instance_id: " + std::to_string(instance) +
+                                          " is static; only DYNAMIC instances have a velocity"};
+  if (Status s = checkVelocity(linear, "linear_velocity"); !s) return s;
+  if (Status s = checkVelocity(angular, "angular_velocity"); !s) return s;
+  if (linear == it->second.linearVelocity && angular == it->second.angularVelocity)
+    return Status::ok();
+  it->second.linearVelocity = linear;
+  it->second.angularVelocity = angular;
+  dirty_ = true;
+  return Status::ok();
+}
+
+Result<std::vector<RaySnapshotPtr>> Scene::motionSlices(const SceneSnapshot& snapshot) const {
+  if (snapshot.version != version_ || dirty_) return std::vector<RaySnapshotPtr>{};
+  if (slicesVersion_ != version_) {
+    auto built = commitMotionSlices();
+    if (!built) return built.status();
+    slices_ = std::move(built).value();
+    slicesVersion_ = version_;
+  }
+  return slices_;
+}
+
+Result<std::vector<RaySnapshotPtr>> Scene::commitMotionSlices() const {
+  std::vector<const std::pair<const InstanceId, InstanceRecord>*> moving;
+  for (const auto& entry : instances_)
+    if (entry.second.moves()) moving.push_back(&entry);
+  std::vector<RaySnapshotPtr> slices;
+  if (moving.empty()) return slices;
+  slices.reserve(kMotionSlices);
+  Status failed = Status::ok();
+  for (int slice = 1; slice <= kMotionSlices && failed; ++slice) {
+    for (const auto* entry : moving)
+      backend_->setTransform(entry->first, entry->second.transformAfter(slice * kMotionSliceS));
+    auto rays = backend_->commit();
+    if (rays)
+      slices.push_back(std::move(rays).value());
+    else
+      failed = rays.status();
+  }
+  // The backend's pending state is the scene's again; the next commit rebuilds the
+  // dynamic structure anyway.
+  for (const auto* entry : moving) backend_->setTransform(entry->first, entry->second.transform);
+  if (!failed) return failed;
+  return slices;
+}
+
 Status Scene::removeInstance(InstanceId instance) {
   auto it = instances_.find(instance);
   if (it == instances_.end())
@@ -160,6 +231,8 @@ Status Scene::commit() {
     snapshot_ = std::move(snap);
   }
   dirty_ = false;
+  slices_.clear();
+  slicesVersion_ = 0;
   return Status::ok();
 }
 

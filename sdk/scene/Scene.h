@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <unordered_map>
+#include <vector>
 
 #include "sdk/core/Status.h"
 #include "sdk/math/Types.h"
@@ -20,10 +21,27 @@ constexpr uint64_t kMaxMeshVertices = 1u << 26;
 constexpr uint64_t kMaxMeshTriangles = 1u << 26;
 constexpr uint64_t kMaxRaysPerCall = 1u << 26;
 
+// Motion prediction of moving instances: for a committed scene whose dynamic instances
+// have velocities, Scene::motionSlices gives the scene as it will be (each instance
+// carried on at its linear and angular velocity) every kMotionSliceS seconds up to
+// kMotionSlices of them, 1.5 s. Past that a guess of constant velocity is worse than
+// none (a falling box has landed). Each slice is one more commit of the dynamic
+// structure on the host thread, so slices are built when a plan asks, not per commit.
+constexpr double kMotionSliceS = 0.125;
+constexpr int kMotionSlices = 12;
+// Above this a velocity is taken for a mistake (metres or radians per second).
+constexpr double kMaxInstanceSpeed = 1e4;
+
 struct InstanceRecord {
   MeshId mesh = kInvalidId;
   Mat4 transform = Mat4::Identity();
   uint32_t flags = 0;
+  Vec3 linearVelocity = Vec3::Zero();   // m/s, world
+  Vec3 angularVelocity = Vec3::Zero();  // rad/s, world axis through the instance's origin
+
+  bool moves() const { return !linearVelocity.isZero(0) || !angularVelocity.isZero(0); }
+  // The transform carried on at constant velocity for seconds.
+  Mat4 transformAfter(double seconds) const;
 };
 
 // What a committed scene holds: the backend's ray snapshot plus a copy of the instance
@@ -49,6 +67,10 @@ class Scene {
   Status removeMesh(MeshId mesh);
   Result<InstanceId> addInstance(MeshId mesh, const Mat4& transform, uint32_t flags);
   Status setTransform(InstanceId instance, const Mat4& transform);
+  // The instance's velocity, kept until set again, for the motion slices of the commits
+  // that follow. Only DYNAMIC instances move (InvalidState otherwise); numbers must be
+  // finite and at most kMaxInstanceSpeed. Zero stops the prediction of this instance.
+  Status setVelocity(InstanceId instance, const Vec3& linear, const Vec3& angular);
   Status removeInstance(InstanceId instance);
 
   // Publishes every edit since the last commit. The new snapshot replaces the current
@@ -61,12 +83,23 @@ class Scene {
   // from any thread, also while the owning thread edits and commits.
   SceneSnapshotPtr snapshot() const;
 
+  // The motion slices of the committed snapshot (see kMotionSliceS): element s - 1 is
+  // the scene s * kMotionSliceS seconds after the commit. Built at the first call after
+  // each commit and kept until the next. Empty when no instance has a velocity, when
+  // snapshot is not the current one, or while edits are pending (the backend holds
+  // them, and slices must show the committed scene). Only on the thread that edits and
+  // commits (the one that updates the trackers), like every edit.
+  Result<std::vector<RaySnapshotPtr>> motionSlices(const SceneSnapshot& snapshot) const;
+
   size_t meshCount() const { return meshes_.size(); }
   size_t instanceCount() const { return instances_.size(); }
   bool hasUncommittedEdits() const { return dirty_; }
 
  private:
   Status checkTransform(const Mat4& transform) const;
+  // Commits the backend once per motion slice with the moving instances carried on, then
+  // puts them back. Empty when nothing moves.
+  Result<std::vector<RaySnapshotPtr>> commitMotionSlices() const;
 
   std::unique_ptr<RayBackend> backend_;
   std::unordered_map<MeshId, MeshDataPtr> meshes_;
@@ -76,6 +109,10 @@ class Scene {
   InstanceId nextInstanceId_ = 1;
   bool dirty_ = false;
   uint64_t version_ = 0;
+
+  // The slices of version slicesVersion_ (0: none built since the last commit).
+  mutable uint64_t slicesVersion_ = 0;
+  mutable std::vector<RaySnapshotPtr> slices_;
 
   mutable std::mutex snapshotMutex_;
   SceneSnapshotPtr snapshot_;

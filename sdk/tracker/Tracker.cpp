@@ -357,6 +357,12 @@ void Tracker::launchPlan(double startTime) {
   PlanJob inlineJob;
   PlanJob& job = worker_ ? *asyncJob_ : inlineJob;
   job.scene = scene_.snapshot();
+  // Built here, on the host thread, at most once per commit: the plan may run on the
+  // worker. Slices that cannot be built (no memory) leave the plan to the committed scene.
+  job.plan.motionSlices.clear();
+  if (planner_->tracesMotionSlices())
+    if (auto slices = scene_.motionSlices(*job.scene))
+      job.plan.motionSlices = std::move(slices).value();
   job.predictor = predictorFor(predictorKind_);
   job.prediction.t0 = time_;
   job.prediction.position = target_.position;

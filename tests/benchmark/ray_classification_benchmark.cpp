@@ -179,7 +179,10 @@ void classifyPlan(benchmark::State& state, EmbreeTraceMode mode, int threads,
 }
 
 // Host frame: move every dynamic instance, commit. The static maze must not be rebuilt.
-void moveAndCommit(benchmark::State& state, int instances) {
+// withVelocities: also hand over each instance's velocity and build the 12 motion slices
+// of the commit (ct_scene_set_instance_velocity), what a frame that launches a plan pays;
+// the other frames of a 60 Hz host with 4 Hz plans pay the plain commit.
+void moveAndCommit(benchmark::State& state, int instances, bool withVelocities) {
   auto world = makeWorld(2, 0, instances);
   if (!world) {
     state.SkipWithError("could not build the scene");
@@ -195,12 +198,21 @@ void moveAndCommit(benchmark::State& state, int instances) {
           Vec3(3.0 * (i % 16) + std::sin(phase + i), 0.4, 3.0 * (i / 16) + 1.5);
       if (!world->scene->setTransform(world->crates[i], m))
         state.SkipWithError("setTransform failed");
+      if (withVelocities && !world->scene->setVelocity(
+                                world->crates[i], Vec3(std::cos(phase + i), 0, 0), Vec3(0, 0.5, 0)))
+        state.SkipWithError("setVelocity failed");
     }
     if (!world->scene->commit()) state.SkipWithError("commit failed");
+    if (withVelocities) {
+      auto slices = world->scene->motionSlices(*world->scene->snapshot());
+      if (!slices || slices.value().size() != static_cast<size_t>(kMotionSlices))
+        state.SkipWithError("no motion slices");
+    }
   }
   if (world->embree->staticSceneBuildCount() != staticBuilds)
     state.SkipWithError("static scene was rebuilt");
   state.counters["instances"] = instances;
+  state.counters["motion_slices"] = withVelocities ? kMotionSlices : 0;
 }
 
 void registerAll() {
@@ -219,11 +231,15 @@ void registerAll() {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }
-  for (int instances : {10, 100, 1000})
-    benchmark::RegisterBenchmark(("MoveDynamicAndCommit/" + std::to_string(instances)).c_str(),
-                                 moveAndCommit, instances)
-        ->Unit(benchmark::kMicrosecond)
-        ->UseRealTime();
+  for (bool withVelocities : {false, true})
+    for (int instances : {10, 100, 1000})
+      benchmark::RegisterBenchmark(
+          ((withVelocities ? "MoveDynamicCommitAndSlice/" : "MoveDynamicAndCommit/") +
+           std::to_string(instances))
+              .c_str(),
+          moveAndCommit, instances, withVelocities)
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
 }
 
 }  // namespace

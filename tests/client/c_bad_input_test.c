@@ -605,6 +605,35 @@ static void test_scene_set_transform(void) {
   SCENE_UNCHANGED();
 }
 
+static void test_scene_set_instance_velocity(void) {
+  const double still[3] = {0, 0, 0};
+  const double fast[3] = {0, 0, 2e4};
+  double bad[3] = {1, 0, 0};
+  section("ct_scene_set_instance_velocity");
+  EXPECT_ERROR(ct_scene_set_instance_velocity(NULL, g_dynamic, still, NULL),
+               CT_ERROR_INVALID_ARGUMENT, "scene");
+  EXPECT_ERROR(ct_scene_set_instance_velocity(g_scene, g_dynamic, NULL, still),
+               CT_ERROR_INVALID_ARGUMENT, "linear_velocity3");
+  EXPECT_ERROR(ct_scene_set_instance_velocity(g_scene, 9999, still, NULL), CT_ERROR_NOT_FOUND,
+               "instance_id");
+  EXPECT_ERROR(ct_scene_set_instance_velocity(g_scene, g_wall, still, NULL), CT_ERROR_INVALID_STATE,
+               "instance_id");
+  EXPECT_ERROR(ct_scene_set_instance_velocity(g_scene, g_dynamic, fast, NULL),
+               CT_ERROR_INVALID_ARGUMENT, "linear_velocity");
+  bad[1] = NAN;
+  EXPECT_ERROR(ct_scene_set_instance_velocity(g_scene, g_dynamic, bad, NULL),
+               CT_ERROR_INVALID_ARGUMENT, "linear_velocity");
+  EXPECT_ERROR(ct_scene_set_instance_velocity(g_scene, g_dynamic, still, bad),
+               CT_ERROR_INVALID_ARGUMENT, "angular_velocity");
+  SCENE_UNCHANGED();
+  /* A velocity moves nothing now: the committed scene is the scene without motion. */
+  bad[1] = 0;
+  EXPECT_OK(ct_scene_set_instance_velocity(g_scene, g_dynamic, bad, still));
+  SCENE_UNCHANGED();
+  EXPECT_OK(ct_scene_set_instance_velocity(g_scene, g_dynamic, still, NULL));
+  SCENE_UNCHANGED();
+}
+
 static void test_scene_remove_instance(void) {
   double probe[16];
   uint32_t removed = 0;
@@ -1336,6 +1365,7 @@ int main(void) {
   test_scene_remove_mesh();
   test_scene_add_instance();
   test_scene_set_transform();
+  test_scene_set_instance_velocity();
   test_scene_remove_instance();
   test_scene_commit();
   test_scene_classify_rays();

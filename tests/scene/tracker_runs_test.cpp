@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "sdk/evaluator/CpuTrackEvaluator.h"
+#include "tests/support/RecordingTrackEvaluator.h"
 #include "tests/support/TrackerHarness.h"
 
 namespace cinetrack::test {
@@ -327,6 +328,51 @@ TEST(TrackerRuns, AnOcclusionThePlanTracedDoesNotTrigger) {
   EXPECT_EQ(triggersWhenTheTargetStepsBehindAKnownBox(AfterThePlan::Nothing), 0u);
   EXPECT_EQ(triggersWhenTheTargetStepsBehindAKnownBox(AfterThePlan::CommitWithoutEdits), 0u);
   EXPECT_EQ(triggersWhenTheTargetStepsBehindAKnownBox(AfterThePlan::CommitAnEdit), 1u);
+}
+
+// An evaluator like the CPU one that does not trace motion slices (as the Vulkan one).
+class FrozenOnlyEvaluator final : public TrackEvaluator {
+ public:
+  const char* name() const override { return "frozen-only"; }
+  Result<EvaluationResult> evaluate(const RaySnapshot& scene,
+                                    const EvaluationRequest& request) override {
+    if (!request.motionSlices.empty()) return invalidArgument("motionSlices: not traced here");
+    return cpu_.evaluate(scene, request);
+  }
+
+ private:
+  CpuTrackEvaluator cpu_;
+};
+
+// The slices a run's plans were given: a box with a velocity makes every commit carry
+// kMotionSlices of them to the plans, unless the config turns prediction off or the
+// evaluator cannot trace them (it then gets none rather than an error).
+std::vector<size_t> slicesGivenToPlans(bool predict, std::shared_ptr<TrackEvaluator> inner) {
+  BoxWorld world;
+  world.addBox(Vec3(-40, -1, -40), Vec3(40, 0, 40));  // floor
+  const InstanceId box = world.addBox(Vec3(6, 0, -4), Vec3(7, 1, -3), true);
+  EXPECT_TRUE(world.scene().setVelocity(box, Vec3(0, 0, 2), Vec3(0, 1, 0)).isOk());
+  world.commit();
+  PlannerConfig config = fastTestConfig();
+  config.predictInstanceMotion = predict;
+  auto recorder = std::make_shared<RecordingTrackEvaluator>(std::move(inner));
+  const ScriptedTarget walk({Vec3(0, 0, 0), Vec3(0, 0, -2)}, 1.5);
+  runTracker(world.scene(), config, walk, 1.0 / 60.0, false, recorder);
+  std::vector<size_t> slices;
+  for (const RecordedPlan& plan : recorder->plans())
+    slices.push_back(plan.request.motionSlices.size());
+  return slices;
+}
+
+TEST(TrackerRuns, PlansTraceMovingInstancesOnlyWhereTheyCan) {
+  const auto predicted = slicesGivenToPlans(true, std::make_shared<CpuTrackEvaluator>());
+  ASSERT_GE(predicted.size(), 3u);
+  for (size_t n : predicted) EXPECT_EQ(n, static_cast<size_t>(kMotionSlices));
+  for (size_t n : slicesGivenToPlans(false, std::make_shared<CpuTrackEvaluator>()))
+    EXPECT_EQ(n, 0u);
+  const auto frozen = slicesGivenToPlans(true, std::make_shared<FrozenOnlyEvaluator>());
+  ASSERT_EQ(frozen.size(), predicted.size()) << "a plan failed";
+  for (size_t n : frozen) EXPECT_EQ(n, 0u);
 }
 
 TEST(TrackerRuns, SyncModeIsBitIdenticalAcrossRuns) {

@@ -39,6 +39,7 @@ class RecordingTrackEvaluator final : public TrackEvaluator {
   explicit RecordingTrackEvaluator(std::shared_ptr<TrackEvaluator> inner);
 
   const char* name() const override { return inner_->name(); }
+  bool tracesMotionSlices() const override { return inner_->tracesMotionSlices(); }
   Result<EvaluationResult> evaluate(const RaySnapshot& scene,
                                     const EvaluationRequest& request) override;
 

@@ -72,8 +72,8 @@ class EmptySnapshot final : public RaySnapshot {
 
 // A class for every ray that depends only on its bits: the same on every run and
 // thread, and all three classes well mixed.
-RayClass hashedClass(const RayQuery& ray) {
-  uint64_t h = 1469598103934665603ull;
+RayClass hashedClass(const RayQuery& ray, uint64_t salt = 0) {
+  uint64_t h = 1469598103934665603ull ^ (salt * 0x9e3779b97f4a7c15ull);
   unsigned char bytes[sizeof(RayQuery)];
   std::memcpy(bytes, &ray, sizeof ray);
   for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
@@ -81,11 +81,16 @@ RayClass hashedClass(const RayQuery& ray) {
   return r < 5 ? RayClass::Visible : r < 8 ? RayClass::Occluded : RayClass::Collided;
 }
 
+// A scene that classifies each ray by a hash of its bytes; the salt makes another scene.
 class HashSnapshot final : public RaySnapshot {
  public:
+  explicit HashSnapshot(uint64_t salt = 0) : salt_(salt) {}
   void classify(const RayQuery* rays, size_t count, float, RayClass* classes) const override {
-    for (size_t i = 0; i < count; ++i) classes[i] = hashedClass(rays[i]);
+    for (size_t i = 0; i < count; ++i) classes[i] = hashedClass(rays[i], salt_);
   }
+
+ private:
+  uint64_t salt_;
 };
 
 // Keeps every batch (one per classify call) for inspection; everything is visible.
@@ -865,6 +870,89 @@ TEST(CpuTrackEvaluatorSweptCollision, NeedsEmbree) {
   GTEST_SKIP() << "needs the Embree backend (CINETRACK_WITH_EMBREE) for its slab scenes";
 }
 #endif
+
+// Motion slices: each step's target and sweep rays are classified against the slice
+// nearest its time (0.05 s steps, 0.125 s slices: step k traces round(0.4 k), the scene
+// itself for k = 1, the last of the six slices from step 14 on), and a pruned request
+// with slices gets the exhaustive answer.
+TEST(CpuTrackEvaluator, EachStepTracesTheMotionSliceOfItsTime) {
+  const int steps = 30;
+  const TrackSet set = TrackSet::sample(60, 5.0, 4);
+  EvaluationRequest request =
+      makeRequest(set, steps, Vec3(2, 1, 0), Vec3(-1, 1.5, 4), scales(0.8, 0.5, 1.0, 0.25),
+                  [](int k) { return Vec3(-2 + 0.05 * k, 1.2, 3); });
+  request.dt = 0.05;  // a 1.5 s horizon
+  request.wantVisibilityTexture = true;
+  for (uint64_t salt = 1; salt <= 6; ++salt)
+    request.motionSlices.push_back(std::make_shared<HashSnapshot>(salt));
+  EXPECT_EQ(request.motionSliceOfStep(1), 0);
+  EXPECT_EQ(request.motionSliceOfStep(4), 2);  // 0.2 s: 1.6 slices
+  EXPECT_EQ(request.motionSliceOfStep(14), 6);
+  EXPECT_EQ(request.motionSliceOfStep(30), 6);
+  const int n = request.targetSamples();
+  const HashSnapshot scene;
+  CpuTrackEvaluator evaluator;
+  ASSERT_TRUE(evaluator.tracesMotionSlices());
+  const EvaluationResult a = evaluateOk(evaluator, scene, request);
+  ASSERT_EQ(a.visibilityTexture.occluded.size(), set.size() * steps);
+
+  std::vector<int> stepsPerSlice(7, 0);
+  for (size_t j = 0; j < set.size(); ++j) {
+    const WorldTrack track = WorldTrack::fromRequest(request, j);
+    for (int k = 1; k <= steps; ++k) {
+      const uint64_t salt = static_cast<uint64_t>(request.motionSliceOfStep(k));
+      if (j == 0) ++stepsPerSlice[salt];
+      const Vec3 camera = track.position(static_cast<double>(k) / steps);
+      int occluded = 0, collided = 0;
+      for (int s = 0; s < n; ++s) {
+        RayQuery ray{};
+        const Vec3 target = request.sphereCentres[k] + request.sampleOffsets[s];
+        for (int c = 0; c < 3; ++c) {
+          ray.origin[c] = static_cast<float>(camera[c]);
+          ray.target[c] = static_cast<float>(target[c]);
+        }
+        const RayClass cls = hashedClass(ray, salt);
+        occluded += cls == RayClass::Occluded;
+        collided += cls == RayClass::Collided;
+      }
+      RayQuery sweep{};
+      const Vec3 previous = track.position(static_cast<double>(k - 1) / steps);
+      for (int c = 0; c < 3; ++c) {
+        sweep.origin[c] = static_cast<float>(previous[c]);
+        sweep.target[c] = static_cast<float>(camera[c]);
+      }
+      const bool crossed = hashedClass(sweep, salt) != RayClass::Visible;
+      const size_t texel = a.visibilityTexture.index(j, k);
+      ASSERT_EQ(a.visibilityTexture.occluded[texel], occluded) << j << " " << k;
+      ASSERT_EQ(a.visibilityTexture.collided[texel], collided) << j << " " << k;
+      ASSERT_EQ(a.visibilityTexture.crossed[texel], crossed ? 1 : 0) << j << " " << k;
+    }
+  }
+  EXPECT_EQ(stepsPerSlice, (std::vector<int>{1, 2, 3, 2, 3, 2, 17}));
+
+  request.wantVisibilityTexture = false;
+  const EvaluationResult exhaustive = evaluateOk(evaluator, scene, request);
+  request.mode = EvaluationMode::Pruned;
+  const EvaluationResult pruned = evaluateOk(evaluator, scene, request);
+  EXPECT_EQ(pruned.bestTrack, exhaustive.bestTrack);
+  EXPECT_EQ(pruned.rayCount, exhaustive.rayCount) << "a pruned request with slices is exhaustive";
+  for (size_t j = 0; j < set.size(); ++j)
+    EXPECT_EQ(pruned.costs[j].total, exhaustive.costs[j].total);
+
+  // The same request without slices traces the scene at every step: other textures.
+  request.motionSlices.clear();
+  request.mode = EvaluationMode::Exhaustive;
+  const EvaluationResult frozen = evaluateOk(evaluator, scene, request);
+  size_t differing = 0;
+  for (size_t j = 0; j < set.size(); ++j)
+    differing += frozen.costs[j].total != exhaustive.costs[j].total;
+  EXPECT_GT(differing, set.size() / 2);
+
+  request.motionSlices = {nullptr};
+  const Result<EvaluationResult> refused = evaluator.evaluate(scene, request);
+  ASSERT_FALSE(refused.isOk());
+  EXPECT_NE(refused.status().message().find("motionSlices"), std::string::npos);
+}
 
 TEST(TrackCostAccumulator, ACrossedStepCountsAsEveryRayCollided) {
   CostParameters parameters;

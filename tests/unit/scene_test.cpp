@@ -326,6 +326,73 @@ TEST_P(SceneValidation, ACommitWithoutEditsKeepsTheSnapshot) {
   EXPECT_EQ(scene_->snapshot()->version, committed->version + 1);
 }
 
+TEST_P(SceneValidation, SetVelocityRefusesBadInputAndKeepsTheScene) {
+  const Vec3 none = Vec3::Zero();
+  expectRefused(scene_->setVelocity(77, Vec3(1, 0, 0), none), StatusCode::NotFound, "instance_id");
+  expectRefused(scene_->setVelocity(fixed_, Vec3(1, 0, 0), none), StatusCode::InvalidState,
+                "instance_id");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  expectRefused(scene_->setVelocity(moving_, Vec3(nan, 0, 0), none), StatusCode::InvalidArgument,
+                "linear_velocity");
+  expectRefused(scene_->setVelocity(moving_, Vec3(0, 0, 2e4), none), StatusCode::InvalidArgument,
+                "linear_velocity");
+  expectRefused(scene_->setVelocity(moving_, none, Vec3(0, INFINITY, 0)),
+                StatusCode::InvalidArgument, "angular_velocity");
+  expectUnchanged();
+  auto slices = scene_->motionSlices(*scene_->snapshot());
+  ASSERT_TRUE(slices.isOk());
+  EXPECT_TRUE(slices.value().empty());
+}
+
+// The box over x = 3..5 moving along +x at 4 m/s: slice s is the scene s * 0.125 s
+// later, the box over 3 + 0.5 s .. 5 + 0.5 s. The probe ray at x = 4.3 (index 2) sees
+// it up to slice 2, the one at x = 8.3 (index 4) in slices 7 to 10; the committed scene
+// is the one without motion.
+TEST_P(SceneValidation, AMovingInstanceIsTracedWhereItWillBe) {
+  ASSERT_TRUE(scene_->setVelocity(moving_, Vec3(4, 0, 0), Vec3::Zero()).isOk());
+  EXPECT_TRUE(scene_->hasUncommittedEdits());
+  ASSERT_TRUE(scene_->commit().isOk());
+  const SceneSnapshotPtr snapshot = scene_->snapshot();
+  EXPECT_EQ(trace(), baseline_);
+  auto built = scene_->motionSlices(*snapshot);
+  ASSERT_TRUE(built.isOk()) << built.status().message();
+  const std::vector<RaySnapshotPtr> slices = built.value();
+  ASSERT_EQ(slices.size(), static_cast<size_t>(kMotionSlices));
+  EXPECT_EQ(scene_->motionSlices(*snapshot).value(), slices) << "built again for one commit";
+  const auto rays = probeRays();
+  auto traceSlice = [&](int slice) {
+    std::vector<RayClass> classes(rays.size());
+    slices[slice - 1]->classify(rays.data(), rays.size(), kEpsilon, classes.data());
+    return classes;
+  };
+  EXPECT_EQ(traceSlice(2)[2], RayClass::Occluded);  // x = 4..6
+  EXPECT_EQ(traceSlice(3)[2], RayClass::Visible);   // x = 4.5..6.5
+  EXPECT_EQ(traceSlice(6)[4], RayClass::Visible);   // x = 6..8
+  EXPECT_EQ(traceSlice(8)[4], RayClass::Occluded);  // x = 7..9
+  EXPECT_EQ(traceSlice(12)[4], RayClass::Visible);  // x = 9..11
+  EXPECT_EQ(traceSlice(8)[0], baseline_[0]);        // the fixed box stays
+  // Slices start from each commit's transforms: moved on, they start from there. While
+  // an edit is pending, or for a snapshot that is not the current one, there are none.
+  ASSERT_TRUE(scene_->setTransform(moving_, translation(Vec3(6, 0, 0))).isOk());
+  EXPECT_TRUE(scene_->motionSlices(*snapshot).value().empty()) << "edits pending";
+  ASSERT_TRUE(scene_->commit().isOk());
+  EXPECT_TRUE(scene_->motionSlices(*snapshot).value().empty()) << "an old snapshot";
+  const std::vector<RaySnapshotPtr> moved = scene_->motionSlices(*scene_->snapshot()).value();
+  ASSERT_EQ(moved.size(), static_cast<size_t>(kMotionSlices));
+  std::vector<RayClass> classes(rays.size());
+  moved[1]->classify(rays.data(), rays.size(), kEpsilon, classes.data());
+  EXPECT_EQ(classes[4], RayClass::Visible);  // 0.25 s later: x = 6..8
+  moved[3]->classify(rays.data(), rays.size(), kEpsilon, classes.data());
+  EXPECT_EQ(classes[4], RayClass::Occluded);  // 0.5 s later: x = 7..9
+  EXPECT_EQ(trace(), (std::vector<RayClass>{baseline_[0], baseline_[1], RayClass::Visible,
+                                            RayClass::Visible, RayClass::Visible, baseline_[5]}))
+      << "building slices changed the committed scene";
+  // No velocity, no slices.
+  ASSERT_TRUE(scene_->setVelocity(moving_, Vec3::Zero(), Vec3::Zero()).isOk());
+  ASSERT_TRUE(scene_->commit().isOk());
+  EXPECT_TRUE(scene_->motionSlices(*scene_->snapshot()).value().empty());
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Backends, SceneValidation,
     ::testing::Values(BackendKind{"BruteForce",
@@ -334,6 +401,24 @@ INSTANTIATE_TEST_SUITE_P(
                                   }},
                       BackendKind{"Embree", [] { return createEmbreeRayBackend(1); }}),
     [](const auto& info) { return info.param.name; });
+
+// Hand-computed: a quarter turn about +y in one second at pi/2 rad/s turns the mesh's x
+// axis onto -z and keeps its origin, which the linear velocity moves.
+TEST(InstanceRecord, TransformAfterCarriesItOnAtConstantVelocity) {
+  InstanceRecord record;
+  record.transform = translation(Vec3(4, 0, 0));
+  record.transform(0, 0) = 2.0;  // a scale along x, kept by the turn
+  record.linearVelocity = Vec3(0, 1, 0);
+  record.angularVelocity = Vec3(0, M_PI / 2, 0);
+  EXPECT_TRUE(record.moves());
+  const Mat4 after = record.transformAfter(1.0);
+  const Vec3 xAxis = after.block<3, 1>(0, 0);
+  EXPECT_LT((xAxis - Vec3(0, 0, -2)).norm(), 1e-12);
+  EXPECT_LT((after.block<3, 1>(0, 1) - Vec3(0, 1, 0)).norm(), 1e-12);
+  EXPECT_LT((after.block<3, 1>(0, 3) - Vec3(4, 1, 0)).norm(), 1e-12);
+  EXPECT_TRUE(record.transformAfter(0.0) == record.transform);
+  EXPECT_FALSE(InstanceRecord{}.moves());
+}
 
 // A refusal that only the backend can know of (Embree running out of memory) leaves the
 // scene unchanged too.

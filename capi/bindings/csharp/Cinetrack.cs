@@ -326,6 +326,11 @@ namespace Cinetrack
         public static extern Status ct_scene_set_transform(SceneHandle scene, uint instanceId, double[] transform16);
 
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
+        public static extern Status ct_scene_set_instance_velocity(SceneHandle scene, uint instanceId,
+                                                                   double[] linearVelocity3,
+                                                                   double[] angularVelocity3);
+
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
         public static extern Status ct_scene_remove_instance(SceneHandle scene, uint instanceId);
 
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
@@ -643,6 +648,18 @@ namespace Cinetrack
         public void SetTransform(uint instanceId, double[] transform16)
         {
             Native.Check(Native.ct_scene_set_transform(Handle, instanceId, Matrix(transform16)), "ct_scene_set_transform");
+        }
+
+        /// <summary>A DYNAMIC instance's velocity (m/s; rad/s about its origin, null for
+        /// none), which the following commits carry it on at for motion prediction.</summary>
+        public void SetInstanceVelocity(uint instanceId, double[] linearVelocity3, double[] angularVelocity3 = null)
+        {
+            if (linearVelocity3 == null || linearVelocity3.Length != 3)
+                throw new ArgumentException("linearVelocity3: expected 3 doubles", "linearVelocity3");
+            if (angularVelocity3 != null && angularVelocity3.Length != 3)
+                throw new ArgumentException("angularVelocity3: expected 3 doubles", "angularVelocity3");
+            Native.Check(Native.ct_scene_set_instance_velocity(Handle, instanceId, linearVelocity3, angularVelocity3),
+                         "ct_scene_set_instance_velocity");
         }
 
         public void RemoveInstance(uint instanceId)

@@ -299,6 +299,8 @@ PROTOTYPES = [
     ("ct_scene_add_instance", _STATUS, [SceneHandle, ctypes.c_uint32, _P(ctypes.c_double),
                                         ctypes.c_uint32, _P(ctypes.c_uint32)]),
     ("ct_scene_set_transform", _STATUS, [SceneHandle, ctypes.c_uint32, _P(ctypes.c_double)]),
+    ("ct_scene_set_instance_velocity", _STATUS,
+     [SceneHandle, ctypes.c_uint32, _P(ctypes.c_double), _P(ctypes.c_double)]),
     ("ct_scene_remove_instance", _STATUS, [SceneHandle, ctypes.c_uint32]),
     ("ct_scene_commit", _STATUS, [SceneHandle]),
     ("ct_scene_classify_rays", _STATUS, [SceneHandle, _P(ctypes.c_float), _P(ctypes.c_float),
@@ -652,6 +654,19 @@ class Scene(_Handle):
 
     def set_transform(self, instance_id, transform):
         _lib.ct_scene_set_transform(self.handle, instance_id, _matrix(transform))
+
+    def set_instance_velocity(self, instance_id, linear, angular=None):
+        """A DYNAMIC instance's velocity (m/s, and rad/s about its origin; None = none),
+        which the following commits carry it on at for motion prediction."""
+        lin, n = _array(ctypes.c_double, linear, "linear_velocity3")
+        if n != 3:
+            raise ValueError("linear_velocity3: expected 3 numbers, got %d" % n)
+        ang = None
+        if angular is not None:
+            ang, n = _array(ctypes.c_double, angular, "angular_velocity3")
+            if n != 3:
+                raise ValueError("angular_velocity3: expected 3 numbers, got %d" % n)
+        _lib.ct_scene_set_instance_velocity(self.handle, instance_id, lin, ang)
 
     def remove_instance(self, instance_id):
         _lib.ct_scene_remove_instance(self.handle, instance_id)

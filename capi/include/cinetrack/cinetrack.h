@@ -263,6 +263,24 @@ CT_API ct_status ct_scene_add_instance(ct_scene scene, uint32_t mesh_id, const d
 CT_API ct_status ct_scene_set_transform(ct_scene scene, uint32_t instance_id,
                                         const double* transform16);
 
+/* The velocity of a DYNAMIC instance, for motion prediction: plans of the commits that
+ * follow also trace the scene as it will be every 0.125 s up to 1.5 s ahead, the
+ * instance carried on at these velocities (config predict_instance_motion), so they
+ * steer around a box about to fly into the view rather than react once it has.
+ *   linear_velocity3    m/s, world, 3 doubles. Not NULL.
+ *   angular_velocity3   rad/s, world, about an axis through the instance's origin (the
+ *                       translation of its transform; a rigid body's centre of mass
+ *                       when the mesh is centred on it). NULL for none.
+ * Kept until set again; zero for both ends the prediction of the instance. Cost: while
+ * any instance has a velocity, the first tracker update after a commit that launches a
+ * plan rebuilds the dynamic structure 12 more times (1.4 ms for 100 instances on 2 CPU
+ * cores); other frames pay nothing more.
+ * Errors: INVALID_ARGUMENT (NULL scene or linear_velocity3, a non-finite number, a speed
+ * above 1e4), NOT_FOUND (instance_id), INVALID_STATE (a static instance). */
+CT_API ct_status ct_scene_set_instance_velocity(ct_scene scene, uint32_t instance_id,
+                                                const double* linear_velocity3,
+                                                const double* angular_velocity3);
+
 /* Removes an instance. */
 CT_API ct_status ct_scene_remove_instance(ct_scene scene, uint32_t instance_id);
 

@@ -48,6 +48,23 @@ class SceneTest(unittest.TestCase):
         self.assertEqual(caught.exception.status, Status.ERROR_NOT_FOUND)
         self.scene.remove_mesh(self.box)
 
+    def test_instance_velocity(self):
+        moving = self.scene.add_instance(self.box, scenario.box_transform(-1, -1, -6, 1, 1, -4), dynamic=True)
+        still = self.scene.add_instance(self.box, scenario.box_transform(4, -1, -6, 6, 1, -4))
+        self.scene.set_instance_velocity(moving, (3, 0, 0))
+        self.scene.set_instance_velocity(moving, [0, 0, 1], angular=(0, 0.5, 0))
+        self.scene.commit()
+        # The committed scene is the one without motion.
+        self.assertEqual(self.classify_one((0, 0, 0), (0, 0, -10)), RayClass.OCCLUDED)
+        with self.assertRaises(CinetrackError) as caught:
+            self.scene.set_instance_velocity(still, (1, 0, 0))
+        self.assertEqual(caught.exception.status, Status.ERROR_INVALID_STATE)
+        with self.assertRaises(CinetrackError) as caught:
+            self.scene.set_instance_velocity(moving, (float("nan"), 0, 0))
+        self.assertIn("linear_velocity", caught.exception.message)
+        with self.assertRaises(ValueError):
+            self.scene.set_instance_velocity(moving, (1, 0))
+
     def test_not_occluder_flag(self):
         self.scene.add_instance(self.box, scenario.box_transform(-1, -1, -6, 1, 1, -4), not_occluder=True)
         self.scene.commit()
