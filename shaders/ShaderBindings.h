@@ -117,22 +117,27 @@ struct TrackPlanParameters {
   CT_SHADER_UINT trackCount, steps, samples, flags;  // flags: CT_EVAL_FLAG_*
 };
 
-// One ray-generation invocation per ray. The target rays come first, numbered
-// track-major: ray = (track * steps + k - 1) * N + sample, below tracks * steps * N. With
-// CT_EVAL_FLAG_SWEPT_COLLISION the sweep rays follow: ray = tracks * steps * N + track *
-// steps + k - 1. A launch is a 2D grid (each dimension within the device's limits) over
-// rays firstRay .. firstRay + rayCount - 1: ray = firstRay + y * launchWidth + x.
+// One ray-generation invocation per ray of one run of steps, stepFirst .. stepFirst +
+// stepCount - 1 (1-based), all traced against the one scene (or motion slice) bound for
+// the run; without slices the run is every step. Within a run the target rays come
+// first, numbered track-major: ray = (track * stepCount + k - stepFirst) * N + sample,
+// below tracks * stepCount * N. With CT_EVAL_FLAG_SWEPT_COLLISION the run's sweep rays
+// follow: ray = tracks * stepCount * N + track * stepCount + k - stepFirst. A launch is a
+// 2D grid (each dimension within the device's limits) over the run's rays firstRay ..
+// firstRay + rayCount - 1: ray = firstRay + y * launchWidth + x.
 struct TrackEvaluationPushConstants {
   CT_SHADER_UINT firstRay;
   CT_SHADER_UINT rayCount;
   CT_SHADER_UINT launchWidth;
-  CT_SHADER_UINT reserved;
+  CT_SHADER_UINT stepFirst;
+  CT_SHADER_UINT stepCount;
+  CT_SHADER_UINT reserved0, reserved1, reserved2;
 };
 
 #ifdef __cplusplus
 static_assert(sizeof(TrackEvaluationStep) == 32, "TrackEvaluationStep must match std430");
 static_assert(sizeof(TrackPlanParameters) == 32 * 4, "TrackPlanParameters must match std430");
-static_assert(sizeof(TrackEvaluationPushConstants) == 16,
+static_assert(sizeof(TrackEvaluationPushConstants) == 32,
               "push constants must match the GLSL layout");
 }  // namespace cinetrack::shader
 #endif

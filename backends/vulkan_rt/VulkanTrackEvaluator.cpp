@@ -25,6 +25,9 @@ using shader::TrackEvaluationStep;
 using shader::TrackPlanParameters;
 
 constexpr uint32_t kBindingCount = CT_EVAL_BINDING_COUNT;
+// Descriptor sets: one for the scene and one per motion slice a request may carry, each
+// binding its own TLAS with the same buffers.
+constexpr uint32_t kMaxSceneSets = 1 + VulkanTrackEvaluator::kMaxMotionSlices;
 constexpr VkShaderStageFlags kEvaluationStages =
     VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_COMPUTE_BIT;
 
@@ -56,7 +59,7 @@ struct VulkanTrackEvaluator::DeviceState {
   VkPipeline rayPipeline = VK_NULL_HANDLE;
   VkPipeline costPipeline = VK_NULL_HANDLE;
   VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
-  VkDescriptorSet descriptorSet = VK_NULL_HANDLE;
+  std::array<VkDescriptorSet, kMaxSceneSets> descriptorSets{};
   std::unique_ptr<VulkanBuffer> bindingTable;
   VkStridedDeviceAddressRegionKHR raygenRegion{}, missRegion{}, hitRegion{}, callableRegion{};
 
@@ -97,8 +100,13 @@ struct VulkanTrackEvaluator::DeviceState {
   bool matches(const EvaluationRequest& r) const;
   Status prepare(const EvaluationRequest& r);
   Status uploadPlan(const EvaluationRequest& r);
-  void writeDescriptors(VkAccelerationStructureKHR tlas);
-  void record(VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples, bool swept) const;
+  void writeDescriptors(VkDescriptorSet set, VkAccelerationStructureKHR tlas);
+  // Steps first .. last (1-based) traced with descriptorSets[set].
+  struct StepRun {
+    uint32_t first, last, set;
+  };
+  void record(VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples, bool swept,
+              const std::vector<StepRun>& runs) const;
   Result<EvaluationResult> collect(const EvaluationRequest& r);
 };
 
@@ -141,23 +149,26 @@ Status VulkanTrackEvaluator::DeviceState::createPipelines() {
     return context->statusOf(r, "vkCreatePipelineLayout");
 
   const std::array<VkDescriptorPoolSize, 2> poolSizes{{
-      {VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1},
-      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindingCount - 1},
+      {VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, kMaxSceneSets},
+      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (kBindingCount - 1) * kMaxSceneSets},
   }};
   VkDescriptorPoolCreateInfo poolInfo{};
   poolInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-  poolInfo.maxSets = 1;
+  poolInfo.maxSets = kMaxSceneSets;
   poolInfo.poolSizeCount = static_cast<uint32_t>(poolSizes.size());
   poolInfo.pPoolSizes = poolSizes.data();
   if (VkResult r = fn.vkCreateDescriptorPool(device, &poolInfo, nullptr, &descriptorPool);
       r != VK_SUCCESS)
     return context->statusOf(r, "vkCreateDescriptorPool");
+  std::array<VkDescriptorSetLayout, kMaxSceneSets> layouts;
+  layouts.fill(setLayout);
   VkDescriptorSetAllocateInfo allocInfo{};
   allocInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
   allocInfo.descriptorPool = descriptorPool;
-  allocInfo.descriptorSetCount = 1;
-  allocInfo.pSetLayouts = &setLayout;
-  if (VkResult r = fn.vkAllocateDescriptorSets(device, &allocInfo, &descriptorSet); r != VK_SUCCESS)
+  allocInfo.descriptorSetCount = kMaxSceneSets;
+  allocInfo.pSetLayouts = layouts.data();
+  if (VkResult r = fn.vkAllocateDescriptorSets(device, &allocInfo, descriptorSets.data());
+      r != VK_SUCCESS)
     return context->statusOf(r, "vkAllocateDescriptorSets");
 
   // Modules are needed only while the pipelines are created.
@@ -434,7 +445,8 @@ Status VulkanTrackEvaluator::DeviceState::uploadPlan(const EvaluationRequest& r)
   return planBuffer->upload(&plan, sizeof(plan));
 }
 
-void VulkanTrackEvaluator::DeviceState::writeDescriptors(VkAccelerationStructureKHR tlas) {
+void VulkanTrackEvaluator::DeviceState::writeDescriptors(VkDescriptorSet set,
+                                                         VkAccelerationStructureKHR tlas) {
   std::array<VkDescriptorBufferInfo, kBindingCount> infos{};
   const VulkanBuffer* buffers[kBindingCount] = {};
   buffers[CT_EVAL_BINDING_CANONICAL] = canonicalBuffer.get();
@@ -456,7 +468,7 @@ void VulkanTrackEvaluator::DeviceState::writeDescriptors(VkAccelerationStructure
   for (uint32_t i = 0; i < kBindingCount; ++i) {
     VkWriteDescriptorSet& w = writes[i];
     w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    w.dstSet = descriptorSet;
+    w.dstSet = set;
     w.dstBinding = i;
     w.descriptorCount = 1;
     if (i == CT_EVAL_BINDING_TLAS) {
@@ -472,7 +484,8 @@ void VulkanTrackEvaluator::DeviceState::writeDescriptors(VkAccelerationStructure
 }
 
 void VulkanTrackEvaluator::DeviceState::record(VkCommandBuffer cmd, uint32_t trackCount,
-                                               uint32_t samples, bool swept) const {
+                                               uint32_t samples, bool swept,
+                                               const std::vector<StepRun>& runs) const {
   const VulkanFunctions& fn = context->fn();
   const VkPhysicalDeviceLimits& limits = context->limits();
 
@@ -489,14 +502,12 @@ void VulkanTrackEvaluator::DeviceState::record(VkCommandBuffer cmd, uint32_t tra
       VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
       &barrier, 0, nullptr, 0, nullptr);
 
-  // The texture: one invocation per ray (the target rays, then the sweep rays), in
-  // launches of at most the device's limits (and 65535 per dimension), each a 2D grid
-  // over a run of consecutive rays; a launch may hold target and sweep rays alike.
+  // The texture: one invocation per ray, a run of steps at a time against the run's
+  // scene or motion slice (the run's target rays, then its sweep rays), in launches of
+  // at most the device's limits (and 65535 per dimension), each a 2D grid over a range of
+  // the run's rays; a launch may hold target and sweep rays alike. Runs write disjoint
+  // texels, so their launches need no barrier between them.
   fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, rayPipeline);
-  fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipelineLayout, 0, 1,
-                             &descriptorSet, 0, nullptr);
-  const uint64_t texelCount = uint64_t(trackCount) * stepCount;
-  const uint64_t totalRays = texelCount * samples + (swept ? texelCount : 0);
   const uint64_t maxWidth = std::min<uint64_t>(
       65535u, uint64_t(limits.maxComputeWorkGroupCount[0]) * limits.maxComputeWorkGroupSize[0]);
   const uint64_t maxHeight = std::min<uint64_t>(
@@ -505,17 +516,30 @@ void VulkanTrackEvaluator::DeviceState::record(VkCommandBuffer cmd, uint32_t tra
       std::min<uint64_t>(context->rayTracingProperties().maxRayDispatchInvocationCount,
                          maxWidth * maxHeight),
       1);
-  const uint32_t width = static_cast<uint32_t>(std::min(totalRays, maxWidth));
-  for (uint64_t first = 0; first < totalRays;) {
-    const uint64_t count = std::min(totalRays - first, maxInvocations / width * width);
-    const uint32_t height = static_cast<uint32_t>((count + width - 1) / width);
-    const TrackEvaluationPushConstants push{static_cast<uint32_t>(first),
-                                            static_cast<uint32_t>(count), width, 0};
-    fn.vkCmdPushConstants(cmd, pipelineLayout, VK_SHADER_STAGE_RAYGEN_BIT_KHR, 0, sizeof(push),
-                          &push);
-    fn.vkCmdTraceRaysKHR(cmd, &raygenRegion, &missRegion, &hitRegion, &callableRegion, width,
-                         height, 1);
-    first += count;
+  for (const StepRun& run : runs) {
+    fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipelineLayout, 0, 1,
+                               &descriptorSets[run.set], 0, nullptr);
+    const uint32_t runSteps = run.last - run.first + 1;
+    const uint64_t runTexels = uint64_t(trackCount) * runSteps;
+    const uint64_t totalRays = runTexels * samples + (swept ? runTexels : 0);
+    const uint32_t width = static_cast<uint32_t>(std::min(totalRays, maxWidth));
+    for (uint64_t first = 0; first < totalRays;) {
+      const uint64_t count = std::min(totalRays - first, maxInvocations / width * width);
+      const uint32_t height = static_cast<uint32_t>((count + width - 1) / width);
+      const TrackEvaluationPushConstants push{static_cast<uint32_t>(first),
+                                              static_cast<uint32_t>(count),
+                                              width,
+                                              run.first,
+                                              runSteps,
+                                              0,
+                                              0,
+                                              0};
+      fn.vkCmdPushConstants(cmd, pipelineLayout, VK_SHADER_STAGE_RAYGEN_BIT_KHR, 0, sizeof(push),
+                            &push);
+      fn.vkCmdTraceRaysKHR(cmd, &raygenRegion, &missRegion, &hitRegion, &callableRegion, width,
+                           height, 1);
+      first += count;
+    }
   }
   barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
   barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
@@ -526,7 +550,7 @@ void VulkanTrackEvaluator::DeviceState::record(VkCommandBuffer cmd, uint32_t tra
   // Costs and histograms: one invocation per track, the groups on a 2D grid.
   fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, costPipeline);
   fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout, 0, 1,
-                             &descriptorSet, 0, nullptr);
+                             &descriptorSets[0], 0, nullptr);
   const uint32_t groups =
       (trackCount + CT_EVAL_COSTS_WORKGROUP_SIZE - 1) / CT_EVAL_COSTS_WORKGROUP_SIZE;
   const uint32_t groupsX = std::min(groups, std::min(limits.maxComputeWorkGroupCount[0], 65535u));
@@ -625,12 +649,10 @@ uint64_t VulkanTrackEvaluator::preparationCount() const {
 Result<EvaluationResult> VulkanTrackEvaluator::evaluate(const RaySnapshot& scene,
                                                         const EvaluationRequest& request) {
   if (Status s = request.validate(); !s) return s;
-  // Not yet: one launch traces every step against one TLAS. The planner never asks
-  // (tracesMotionSlices() is false); a caller that does gets told, not a frozen answer.
-  if (!request.motionSlices.empty())
-    return invalidArgument(
-        "motionSlices: the vulkan track evaluator does not trace motion slices; plan with "
-        "the CPU evaluator, or without instance velocities");
+  if (request.motionSlices.size() > kMaxMotionSlices)
+    return invalidArgument("motionSlices: the vulkan track evaluator traces at most " +
+                           std::to_string(kMaxMotionSlices) + " slices, got " +
+                           std::to_string(request.motionSlices.size()));
   const auto* snapshot = dynamic_cast<const VulkanRaySnapshot*>(&scene);
   if (!snapshot)
     return invalidArgument(
@@ -639,6 +661,25 @@ Result<EvaluationResult> VulkanTrackEvaluator::evaluate(const RaySnapshot& scene
         "any other)");
   const std::shared_ptr<VulkanContext>& context = snapshot->context();
   if (!context) return invalidArgument("vulkan track evaluator: the snapshot has no context");
+  // The TLAS of the scene (set 0) and of each motion slice (set s), and the runs of
+  // consecutive steps that trace the same one (EvaluationRequest::motionSliceOfStep).
+  std::array<VkAccelerationStructureKHR, kMaxSceneSets> tlases{};
+  tlases[0] = snapshot->tlas();
+  for (size_t i = 0; i < request.motionSlices.size(); ++i) {
+    const auto* slice = dynamic_cast<const VulkanRaySnapshot*>(request.motionSlices[i].get());
+    if (!slice || slice->context() != context)
+      return invalidArgument("motionSlices: slice " + std::to_string(i + 1) +
+                             " is not a VulkanRaySnapshot of the scene's device");
+    tlases[i + 1] = slice->tlas();
+  }
+  std::vector<DeviceState::StepRun> runs;
+  for (int k = 1; k <= request.steps; ++k) {
+    const uint32_t set = static_cast<uint32_t>(request.motionSliceOfStep(k));
+    if (runs.empty() || runs.back().set != set)
+      runs.push_back({static_cast<uint32_t>(k), static_cast<uint32_t>(k), set});
+    else
+      runs.back().last = static_cast<uint32_t>(k);
+  }
 
   std::lock_guard<std::mutex> lock(mutex_);
   try {
@@ -656,12 +697,13 @@ Result<EvaluationResult> VulkanTrackEvaluator::evaluate(const RaySnapshot& scene
       ++preparationCount_;
     }
     if (Status s = d.uploadPlan(request); !s) return errorIn(s, "plan upload");
-    d.writeDescriptors(snapshot->tlas());
+    for (size_t set = 0; set <= request.motionSlices.size(); ++set)
+      d.writeDescriptors(d.descriptorSets[set], tlases[set]);
     const uint32_t trackCount = static_cast<uint32_t>(request.tracks->size());
     const uint32_t samples = static_cast<uint32_t>(request.targetSamples());
     const bool swept = request.sweptCollision;
     if (Status s = context->submitAndWait(
-            [&](VkCommandBuffer cmd) { d.record(cmd, trackCount, samples, swept); },
+            [&](VkCommandBuffer cmd) { d.record(cmd, trackCount, samples, swept, runs); },
             "track evaluation");
         !s)
       return errorIn(s, "evaluation");

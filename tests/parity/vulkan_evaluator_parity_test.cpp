@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 #include <vector>
 
 #include "backends/embree_cpu/EmbreeRayBackend.h"
@@ -27,6 +28,8 @@
 #include "sdk/evaluator/WorldTrack.h"
 #include "tests/parity/VulkanEvaluatorFixtures.h"
 #include "tests/support/MirroredRayBackend.h"
+#include "tests/support/RayCaseHelpers.h"
+#include "tests/support/Shapes.h"
 #include "tests/support/VulkanTestContext.h"
 
 #if CINETRACK_VULKAN_PARITY_TESTS
@@ -452,6 +455,93 @@ TEST_F(VulkanEvaluatorParity, ValidationLayerReportsNoError) {
   std::printf("validation: %zu errors, %zu warnings, %zu suppressed\n",
               validated.log->errors().size(), validated.log->warnings().size(),
               validated.log->suppressedCount());
+}
+
+// Motion slices: boxes flying across the view with linear and angular velocities, in one
+// Scene over Embree and Vulkan; every slice is then a MirroredRaySnapshot. The CPU
+// evaluator on the Embree slices and the GPU evaluator on the Vulkan ones see the same
+// rays per step, and without the slices the GPU texture is another one (so the slices
+// are traced, not ignored). 20 steps of 0.1 s: the steps trace 12 different slices.
+TEST_F(VulkanEvaluatorParity, MotionSlicesMatchTheCpuEvaluator) {
+  auto embree = EmbreeRayBackend::create(0);
+  ASSERT_TRUE(embree.isOk());
+  auto vulkan = VulkanRayBackend::create(context_);
+  ASSERT_TRUE(vulkan.isOk()) << vulkan.status().message();
+  Scene scene(
+      std::make_unique<MirroredRayBackend>(std::move(embree).value(), std::move(vulkan).value()));
+  const MeshData box = makeBox(Vec3(0.5, 0.5, 0.5));
+  auto mesh = scene.addMesh(box.positions.data(), box.vertexCount(), box.indices.data(),
+                            box.triangleCount());
+  ASSERT_TRUE(mesh.isOk());
+  Mat4 floor = translation(Vec3(0, -0.5013, 0));
+  floor.topLeftCorner<3, 3>() = Vec3(40, 1, 40).asDiagonal();
+  ASSERT_TRUE(scene.addInstance(mesh.value(), floor, 0).isOk());
+  for (int i = 0; i < 6; ++i) {
+    const Vec3 at(-4.0 + 1.37 * i, 0.9 + 0.31 * i, 2.1 + 0.23 * i);
+    auto id = scene.addInstance(mesh.value(), translation(at), kInstanceDynamic);
+    ASSERT_TRUE(id.isOk());
+    const Vec3 velocity((i % 2 ? -3.1 : 2.7), 0.4 * (i - 2), -0.6);
+    ASSERT_TRUE(scene.setVelocity(id.value(), velocity, Vec3(0.3 * i, 1.1, -0.7)).isOk());
+  }
+  ASSERT_TRUE(scene.commit().isOk());
+  const SceneSnapshotPtr snapshot = scene.snapshot();
+  auto slices = scene.motionSlices(*snapshot);
+  ASSERT_TRUE(slices.isOk()) << slices.status().message();
+  ASSERT_EQ(slices.value().size(), static_cast<size_t>(kMotionSlices));
+
+  PlannerConfig config = paritySizeConfig();
+  config.steps = 20;
+  config.horizonS = 2.0;
+  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  EvaluationRequest cpuRequest =
+      makeRequest(config, tracks, Vec3(0.3, 2.4, 5.6), Vec3(2.9, 2.2, 4.1), Vec3(0, 1.2, 0),
+                  Vec3(0.2, 0, -1.1));
+  EvaluationRequest gpuRequest = cpuRequest;
+  for (const RaySnapshotPtr& slice : slices.value()) {
+    const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*slice);
+    cpuRequest.motionSlices.push_back(mirrored.primary().shared_from_this());
+    gpuRequest.motionSlices.push_back(mirrored.secondary().shared_from_this());
+  }
+  std::vector<int> slicesTraced;
+  for (int k = 1; k <= config.steps; ++k) slicesTraced.push_back(cpuRequest.motionSliceOfStep(k));
+  EXPECT_EQ(std::set<int>(slicesTraced.begin(), slicesTraced.end()).size(), 12u);
+
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  CpuTrackEvaluator cpu;
+  VulkanTrackEvaluator gpu;
+  ASSERT_TRUE(gpu.tracesMotionSlices());
+  auto expected = cpu.evaluate(mirrored.primary(), cpuRequest);
+  ASSERT_TRUE(expected.isOk()) << expected.status().message();
+  auto actual = gpu.evaluate(mirrored.secondary(), gpuRequest);
+  ASSERT_TRUE(actual.isOk()) << actual.status().message();
+  gpuRequest.motionSlices.clear();
+  auto frozen = gpu.evaluate(mirrored.secondary(), gpuRequest);
+  ASSERT_TRUE(frozen.isOk()) << frozen.status().message();
+
+  const VisibilityTexture& a = expected.value().visibilityTexture;
+  const VisibilityTexture& b = actual.value().visibilityTexture;
+  const VisibilityTexture& f = frozen.value().visibilityTexture;
+  ASSERT_EQ(a.occluded.size(), b.occluded.size());
+  uint64_t differing = 0, differingFromFrozen = 0, blocked = 0;
+  for (size_t t = 0; t < a.occluded.size(); ++t) {
+    differing += std::abs(int(a.occluded[t]) - int(b.occluded[t])) +
+                 std::abs(int(a.collided[t]) - int(b.collided[t])) + (a.crossed[t] != b.crossed[t]);
+    differingFromFrozen += a.occluded[t] != f.occluded[t] || a.collided[t] != f.collided[t];
+    blocked += a.occluded[t] + a.collided[t];
+  }
+  const uint64_t rays = expected.value().rayCount;
+  std::printf(
+      "motion slices: %llu rays, %llu blocked, %llu differing, %llu of %zu texels "
+      "differ from the frozen scene\n",
+      static_cast<unsigned long long>(rays), static_cast<unsigned long long>(blocked),
+      static_cast<unsigned long long>(differing),
+      static_cast<unsigned long long>(differingFromFrozen), a.occluded.size());
+  EXPECT_LE(differing, rays / 1000);
+  EXPECT_GE(blocked, rays / 50) << "the boxes must block the view";
+  EXPECT_GE(differingFromFrozen, a.occluded.size() / 100) << "the slices were not traced";
+  EXPECT_EQ(actual.value().bestTrack, expected.value().bestTrack);
+  for (size_t j = 0; j < tracks.size(); ++j)
+    EXPECT_NEAR(actual.value().costs[j].total, expected.value().costs[j].total, 2e-3) << j;
 }
 
 // Needs no device: the evaluator refuses what it cannot trace before touching one.

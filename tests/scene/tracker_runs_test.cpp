@@ -330,7 +330,8 @@ TEST(TrackerRuns, AnOcclusionThePlanTracedDoesNotTrigger) {
   EXPECT_EQ(triggersWhenTheTargetStepsBehindAKnownBox(AfterThePlan::CommitAnEdit), 1u);
 }
 
-// An evaluator like the CPU one that does not trace motion slices (as the Vulkan one).
+// An evaluator like the CPU one that does not trace motion slices, as a third-party
+// TrackEvaluator need not.
 class FrozenOnlyEvaluator final : public TrackEvaluator {
  public:
   const char* name() const override { return "frozen-only"; }
