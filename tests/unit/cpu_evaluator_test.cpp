@@ -93,6 +93,38 @@ class HashSnapshot final : public RaySnapshot {
   uint64_t salt_;
 };
 
+// Step k of a track classified the simple way against the scene hashedClass(., salt)
+// stands for: the N target rays from the camera point, and the sweep from the point before.
+struct ReferenceStep {
+  int occluded = 0, collided = 0;
+  bool crossed = false;
+};
+ReferenceStep referenceStep(const EvaluationRequest& request, const WorldTrack& track, int k,
+                            uint64_t salt = 0) {
+  const double steps = request.steps;
+  const Vec3 camera = track.position(k / steps);
+  ReferenceStep step;
+  for (const Vec3& offset : request.sampleOffsets) {
+    RayQuery ray{};
+    const Vec3 target = request.sphereCentres[k] + offset;
+    for (int c = 0; c < 3; ++c) {
+      ray.origin[c] = static_cast<float>(camera[c]);
+      ray.target[c] = static_cast<float>(target[c]);
+    }
+    const RayClass cls = hashedClass(ray, salt);
+    step.occluded += cls == RayClass::Occluded;
+    step.collided += cls == RayClass::Collided;
+  }
+  RayQuery sweep{};
+  const Vec3 previous = track.position((k - 1) / steps);
+  for (int c = 0; c < 3; ++c) {
+    sweep.origin[c] = static_cast<float>(previous[c]);
+    sweep.target[c] = static_cast<float>(camera[c]);
+  }
+  step.crossed = hashedClass(sweep, salt) != RayClass::Visible;
+  return step;
+}
+
 // Keeps every batch (one per classify call) for inspection; everything is visible.
 class RecordingSnapshot final : public RaySnapshot {
  public:
@@ -538,25 +570,7 @@ TEST(CpuTrackEvaluator, MatchesAStraightforwardReferenceAndIsDeterministic) {
     acc.start(request.sphereCentres[0] - track.position(0.0));
     for (int k = 1; k <= steps; ++k) {
       const Vec3 camera = track.position(static_cast<double>(k) / steps);
-      int occluded = 0, collided = 0;
-      for (int s = 0; s < n; ++s) {
-        RayQuery ray{};
-        const Vec3 target = request.sphereCentres[k] + request.sampleOffsets[s];
-        for (int c = 0; c < 3; ++c) {
-          ray.origin[c] = static_cast<float>(camera[c]);
-          ray.target[c] = static_cast<float>(target[c]);
-        }
-        const RayClass cls = hashedClass(ray);
-        occluded += cls == RayClass::Occluded;
-        collided += cls == RayClass::Collided;
-      }
-      RayQuery sweep{};
-      const Vec3 previous = track.position(static_cast<double>(k - 1) / steps);
-      for (int c = 0; c < 3; ++c) {
-        sweep.origin[c] = static_cast<float>(previous[c]);
-        sweep.target[c] = static_cast<float>(camera[c]);
-      }
-      const bool crossed = hashedClass(sweep) != RayClass::Visible;
+      const auto [occluded, collided, crossed] = referenceStep(request, track, k);
       crossedSteps += crossed;
       ASSERT_EQ(a.visibilityTexture.occluded[a.visibilityTexture.index(j, k)], occluded);
       ASSERT_EQ(a.visibilityTexture.collided[a.visibilityTexture.index(j, k)], collided);
@@ -889,7 +903,6 @@ TEST(CpuTrackEvaluator, EachStepTracesTheMotionSliceOfItsTime) {
   EXPECT_EQ(request.motionSliceOfStep(4), 2);  // 0.2 s: 1.6 slices
   EXPECT_EQ(request.motionSliceOfStep(14), 6);
   EXPECT_EQ(request.motionSliceOfStep(30), 6);
-  const int n = request.targetSamples();
   const HashSnapshot scene;
   CpuTrackEvaluator evaluator;
   ASSERT_TRUE(evaluator.tracesMotionSlices());
@@ -902,26 +915,7 @@ TEST(CpuTrackEvaluator, EachStepTracesTheMotionSliceOfItsTime) {
     for (int k = 1; k <= steps; ++k) {
       const uint64_t salt = static_cast<uint64_t>(request.motionSliceOfStep(k));
       if (j == 0) ++stepsPerSlice[salt];
-      const Vec3 camera = track.position(static_cast<double>(k) / steps);
-      int occluded = 0, collided = 0;
-      for (int s = 0; s < n; ++s) {
-        RayQuery ray{};
-        const Vec3 target = request.sphereCentres[k] + request.sampleOffsets[s];
-        for (int c = 0; c < 3; ++c) {
-          ray.origin[c] = static_cast<float>(camera[c]);
-          ray.target[c] = static_cast<float>(target[c]);
-        }
-        const RayClass cls = hashedClass(ray, salt);
-        occluded += cls == RayClass::Occluded;
-        collided += cls == RayClass::Collided;
-      }
-      RayQuery sweep{};
-      const Vec3 previous = track.position(static_cast<double>(k - 1) / steps);
-      for (int c = 0; c < 3; ++c) {
-        sweep.origin[c] = static_cast<float>(previous[c]);
-        sweep.target[c] = static_cast<float>(camera[c]);
-      }
-      const bool crossed = hashedClass(sweep, salt) != RayClass::Visible;
+      const auto [occluded, collided, crossed] = referenceStep(request, track, k, salt);
       const size_t texel = a.visibilityTexture.index(j, k);
       ASSERT_EQ(a.visibilityTexture.occluded[texel], occluded) << j << " " << k;
       ASSERT_EQ(a.visibilityTexture.collided[texel], collided) << j << " " << k;
