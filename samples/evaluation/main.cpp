@@ -293,6 +293,9 @@ int runMatrix(const Options& o, const Json& cinetrackParameters) {
       }
 
   const std::string started = utcNow();
+  // Read now, not when the runs are done: the tree at the start is the one the runner was
+  // built from, and edits made while the matrix plays must not mark it dirty.
+  const std::string commit = sourceCommit();
   Json runs = Json::array(), failures = Json::array();
   {
     ProgressBar bar(totalUnits);
@@ -317,7 +320,7 @@ int runMatrix(const Options& o, const Json& cinetrackParameters) {
   }
 
   Json matrix;
-  matrix["commit"] = sourceCommit();
+  matrix["commit"] = commit;
   matrix["date"] = started;
   matrix["machine"] = machineDescription();
   matrix["runs"] = runs;
