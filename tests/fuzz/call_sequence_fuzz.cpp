@@ -226,7 +226,7 @@ struct Harness {
   }
 
   void step(uint8_t op) {
-    switch (op % 22) {
+    switch (op % 23) {
       case 0: {  // ct_context_create
         if (contexts.size() >= 2) return;
         ct_context_desc desc{};
@@ -493,6 +493,17 @@ struct Harness {
         checkStatus(s, "ct_context_backend");
         if (s == CT_OK && kind != CT_BACKEND_EMBREE && kind != CT_BACKEND_VULKAN_RT)
           broken("ct_context_backend: not a concrete backend");
+        return;
+      }
+      case 21: {  // ct_scene_set_instance_velocity: plans after it build motion slices
+        double linear[3], angular[3];
+        for (double& v : linear) v = in.number();
+        for (double& v : angular) v = in.mostlyNumber();
+        ct_scene scene = pick(scenes);
+        const uint32_t id = pickId(instanceIds);
+        checkStatus(
+            ct_scene_set_instance_velocity(scene, id, in.orNull(linear), in.orNull(angular)),
+            "ct_scene_set_instance_velocity");
         return;
       }
       default: {
