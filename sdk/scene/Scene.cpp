@@ -186,20 +186,20 @@ Result<std::vector<RaySnapshotPtr>> Scene::commitMotionSlices() const {
   std::vector<RaySnapshotPtr> slices;
   if (moving.empty()) return slices;
   slices.reserve(kMotionSlices);
-  Status failed = Status::ok();
-  for (int slice = 1; slice <= kMotionSlices && failed; ++slice) {
+  Status status = Status::ok();
+  for (int slice = 1; slice <= kMotionSlices && status; ++slice) {
     for (const auto* entry : moving)
       backend_->setTransform(entry->first, entry->second.transformAfter(slice * kMotionSliceS));
     auto rays = backend_->commit();
     if (rays)
       slices.push_back(std::move(rays).value());
     else
-      failed = rays.status();
+      status = rays.status();
   }
   // The backend's pending state is the scene's again; the next commit rebuilds the
   // dynamic structure anyway.
   for (const auto* entry : moving) backend_->setTransform(entry->first, entry->second.transform);
-  if (!failed) return failed;
+  if (!status) return status;
   return slices;
 }
 
