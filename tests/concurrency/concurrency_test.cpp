@@ -100,6 +100,12 @@ void moveAndCommit(TestScene& s, int frame) {
     boxTransform(m, 2.0 * std::sin(phase), 2.5 + 0.5 * std::cos(phase),
                  -6.0 * static_cast<double>(i) - 0.02 * frame, 0.6, 0.6, 0.6);
     CT_EXPECT_OK(ct_scene_set_transform(s.scene, s.movers[i], m));
+    // The velocity of that motion: the plans launched after this commit build and trace
+    // motion slices on this thread while other plans trace older ones on the workers.
+    const double velocity[3] = {0.05 * 2.0 * std::cos(phase) / kFrame,
+                                -0.05 * 0.5 * std::sin(phase) / kFrame, -0.02 / kFrame};
+    const double spin[3] = {0, 0.5, 0};
+    CT_EXPECT_OK(ct_scene_set_instance_velocity(s.scene, s.movers[i], velocity, spin));
   }
   CT_EXPECT_OK(ct_scene_commit(s.scene));
 }
