@@ -673,13 +673,9 @@ Result<EvaluationResult> VulkanTrackEvaluator::evaluate(const RaySnapshot& scene
     tlases[i + 1] = slice->tlas();
   }
   std::vector<DeviceState::StepRun> runs;
-  for (int k = 1; k <= request.steps; ++k) {
-    const uint32_t set = static_cast<uint32_t>(request.motionSliceOfStep(k));
-    if (runs.empty() || runs.back().set != set)
-      runs.push_back({static_cast<uint32_t>(k), static_cast<uint32_t>(k), set});
-    else
-      runs.back().last = static_cast<uint32_t>(k);
-  }
+  for (const EvaluationRequest::SliceRun& run : request.motionSliceRuns())
+    runs.push_back({static_cast<uint32_t>(run.first), static_cast<uint32_t>(run.last),
+                    static_cast<uint32_t>(run.slice)});
 
   std::lock_guard<std::mutex> lock(mutex_);
   try {

@@ -162,7 +162,7 @@ struct PlanContext {
   std::vector<float> targets;                             // steps * N * xyz, k = 1..steps, world
   std::vector<double> weightDt;  // weight(t_k) * dt, k = 0..steps (0 unused)
   EvaluationResult& result;
-  // Runs of consecutive steps traced against one snapshot: the scene, or a motion slice.
+  // EvaluationRequest::motionSliceRuns, each with the snapshot its steps trace.
   struct SliceRun {
     int first, last;  // steps, 1..steps
     const RaySnapshot* scene;
@@ -640,14 +640,10 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
       return t;
     });
 
-    for (int k = 1; k <= steps; ++k) {
-      const int slice = request.motionSliceOfStep(k);
-      const RaySnapshot* stepScene = slice == 0 ? &scene : request.motionSlices[slice - 1].get();
-      if (plan.sliceRuns.empty() || plan.sliceRuns.back().scene != stepScene)
-        plan.sliceRuns.push_back({k, k, stepScene});
-      else
-        plan.sliceRuns.back().last = k;
-    }
+    for (const EvaluationRequest::SliceRun& run : request.motionSliceRuns())
+      plan.sliceRuns.push_back(
+          {run.first, run.last,
+           run.slice == 0 ? &scene : request.motionSlices[run.slice - 1].get()});
     // The pruned order of tracing packs rays of many steps into one call; with slices
     // the exhaustive answer, always a valid one, is given instead.
     const bool pruned = request.mode == EvaluationMode::Pruned && !request.wantVisibilityTexture &&

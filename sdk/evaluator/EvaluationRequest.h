@@ -102,6 +102,22 @@ struct EvaluationRequest {
     const long slice = std::lround(k * dt / motionSliceS);
     return static_cast<int>(std::min<long>(slice, static_cast<long>(motionSlices.size())));
   }
+  // Steps first..last (1-based) that trace one slice (motionSliceOfStep), in step order:
+  // what an evaluator casts in one go. One run of every step without slices.
+  struct SliceRun {
+    int first = 1, last = 1, slice = 0;
+  };
+  std::vector<SliceRun> motionSliceRuns() const {
+    std::vector<SliceRun> runs;
+    for (int k = 1; k <= steps; ++k) {
+      const int slice = motionSliceOfStep(k);
+      if (runs.empty() || runs.back().slice != slice)
+        runs.push_back({k, k, slice});
+      else
+        runs.back().last = k;
+    }
+    return runs;
+  }
 
   double horizon() const { return steps * dt; }
   int targetSamples() const { return static_cast<int>(sampleOffsets.size()); }

@@ -135,15 +135,12 @@ Result<PlanResult> Planner::plan(const PlanRequest& in) {
       }
     }
   }
-  for (int k = 1; k <= steps;) {  // runs of steps that trace the same slice
-    const int slice = request.motionSliceOfStep(k);
-    int last = k;
-    while (last < steps && request.motionSliceOfStep(last + 1) == slice) ++last;
-    const RaySnapshot& stepRays = slice == 0 ? rays : *request.motionSlices[slice - 1];
-    const size_t first = static_cast<size_t>(k - 1) * samples;
-    stepRays.classify(chosenRays_.data() + first, static_cast<size_t>(last - k + 1) * samples,
-                      request.rayEpsilon, chosenClasses_.data() + first);
-    k = last + 1;
+  for (const EvaluationRequest::SliceRun& run : request.motionSliceRuns()) {
+    const RaySnapshot& runRays = run.slice == 0 ? rays : *request.motionSlices[run.slice - 1];
+    const size_t first = static_cast<size_t>(run.first - 1) * samples;
+    runRays.classify(chosenRays_.data() + first,
+                     static_cast<size_t>(run.last - run.first + 1) * samples, request.rayEpsilon,
+                     chosenClasses_.data() + first);
   }
   out.chosenTrackBlocked.assign(steps, 0);
   for (size_t i = 0; i < chosenClasses_.size(); ++i)

@@ -903,6 +903,12 @@ TEST(CpuTrackEvaluator, EachStepTracesTheMotionSliceOfItsTime) {
   EXPECT_EQ(request.motionSliceOfStep(4), 2);  // 0.2 s: 1.6 slices
   EXPECT_EQ(request.motionSliceOfStep(14), 6);
   EXPECT_EQ(request.motionSliceOfStep(30), 6);
+  const auto runs = request.motionSliceRuns();
+  ASSERT_EQ(runs.size(), 7u);  // slices 0 to 6, each over consecutive steps
+  EXPECT_EQ(runs[2].first, 4);
+  EXPECT_EQ(runs[2].last, 6);
+  EXPECT_EQ(runs[6].first, 14);
+  EXPECT_EQ(runs[6].last, 30);
   const HashSnapshot scene;
   CpuTrackEvaluator evaluator;
   ASSERT_TRUE(evaluator.tracesMotionSlices());
