@@ -27,7 +27,7 @@ using shader::TrackPlanParameters;
 constexpr uint32_t kBindingCount = CT_EVAL_BINDING_COUNT;
 // Descriptor sets: one for the scene and one per motion slice a request may carry, each
 // binding its own TLAS with the same buffers.
-constexpr uint32_t kMaxSceneSets = 1 + VulkanTrackEvaluator::kMaxMotionSlices;
+constexpr uint32_t kMaxSceneSets = 1 + kMaxMotionSlices;
 constexpr VkShaderStageFlags kEvaluationStages =
     VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_COMPUTE_BIT;
 
@@ -649,10 +649,6 @@ uint64_t VulkanTrackEvaluator::preparationCount() const {
 Result<EvaluationResult> VulkanTrackEvaluator::evaluate(const RaySnapshot& scene,
                                                         const EvaluationRequest& request) {
   if (Status s = request.validate(); !s) return s;
-  if (request.motionSlices.size() > kMaxMotionSlices)
-    return invalidArgument("motionSlices: the vulkan track evaluator traces at most " +
-                           std::to_string(kMaxMotionSlices) + " slices, got " +
-                           std::to_string(request.motionSlices.size()));
   const auto* snapshot = dynamic_cast<const VulkanRaySnapshot*>(&scene);
   if (!snapshot)
     return invalidArgument(

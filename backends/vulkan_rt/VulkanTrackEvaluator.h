@@ -46,9 +46,9 @@ class VulkanTrackEvaluator final : public TrackEvaluator {
   Result<EvaluationResult> evaluate(const RaySnapshot& scene,
                                     const EvaluationRequest& request) override;
 
-  // Motion slices (VulkanRaySnapshots of the same device): each run of steps that shares
-  // a slice is traced in launches of its own, with the slice's TLAS bound.
-  static constexpr size_t kMaxMotionSlices = 16;
+  // Motion slices (VulkanRaySnapshots of the same device, at most kMaxMotionSlices): each
+  // run of steps that shares a slice is traced in launches of its own, with the slice's
+  // TLAS bound.
   bool tracesMotionSlices() const override { return true; }
 
   // How many times a track set was prepared and uploaded (tests check that it is reused).

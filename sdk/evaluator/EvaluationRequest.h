@@ -24,7 +24,6 @@ namespace cinetrack {
 
 // Upper bounds a backend may size fixed arrays by. Visibility counts are 8-bit.
 constexpr int kMaxTargetSamples = 255;
-constexpr int kMaxMotionSlices = 64;
 
 struct EvaluationRequest {
   // Not owned; must outlive the call. A backend may keep a prepared copy of the set
@@ -94,7 +93,7 @@ struct EvaluationRequest {
   // evaluator that cannot trace slices says so (TrackEvaluator::tracesMotionSlices) and
   // is never given any.
   std::vector<RaySnapshotPtr> motionSlices;
-  double motionSliceS = 0.125;
+  double motionSliceS = kMotionSliceS;
 
   // 0 for the scene passed to evaluate(), s for motionSlices[s - 1].
   int motionSliceOfStep(int k) const {

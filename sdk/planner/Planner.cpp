@@ -109,7 +109,6 @@ Result<PlanResult> Planner::plan(const PlanRequest& in) {
     request.motionSlices = in.motionSlices;
   else
     request.motionSlices.clear();
-  request.motionSliceS = kMotionSliceS;
 
   auto evaluated = evaluator_->evaluate(rays, request);
   if (!evaluated) return evaluated.status();

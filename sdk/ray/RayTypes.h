@@ -45,4 +45,12 @@ struct MeshData {
 };
 using MeshDataPtr = std::shared_ptr<const MeshData>;
 
+// Motion slices (Scene::motionSlices, EvaluationRequest::motionSlices): the committed
+// scene with its moving instances carried on every kMotionSliceS seconds, kMotionSlices
+// of them (1.5 s); evaluators trace at most kMaxMotionSlices in one request.
+constexpr double kMotionSliceS = 0.125;
+constexpr int kMotionSlices = 12;
+constexpr int kMaxMotionSlices = 16;
+static_assert(kMotionSlices <= kMaxMotionSlices, "every evaluator must trace the scene's slices");
+
 }  // namespace cinetrack

@@ -27,8 +27,7 @@ constexpr uint64_t kMaxRaysPerCall = 1u << 26;
 // kMotionSlices of them, 1.5 s. Past that a guess of constant velocity is worse than
 // none (a falling box has landed). Each slice is one more commit of the dynamic
 // structure on the host thread, so slices are built when a plan asks, not per commit.
-constexpr double kMotionSliceS = 0.125;
-constexpr int kMotionSlices = 12;
+// kMotionSliceS and kMotionSlices: sdk/ray/RayTypes.h.
 // Above this a velocity is taken for a mistake (metres or radians per second).
 constexpr double kMaxInstanceSpeed = 1e4;
 
