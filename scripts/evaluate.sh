@@ -26,7 +26,8 @@
 #   sweeps/collision0.2   weights.collision=0.2 (default 1.0)
 #   sweeps/scale_min0.1   adaptive_scale.min=0.1 (default 0.3)
 #   sweeps/lambda<X>      distance_change_lambda=0.001 and 0.016 (default 0.004), seed 1 only
-#   sweeps/seeds          seeds 4..10, with the matrix's 1..3 the 10 seeds of fig 9
+#   sweeps/seeds          seeds 4..10 on the three static scenes, with the matrix's 1..3
+#                         ten track-sampling seeds (fig 9 shows the toy maze's)
 #   sweeps/pruned         evaluation=pruned (the same choices; scales from its histogram subsample)
 #   sweeps/swept_off      swept_collision=false (the paper's sampling only)
 #   sweeps/occlusion_trigger_off  replan_occluded_rays=0, on the dynamic scene (default 2)
@@ -128,7 +129,8 @@ sweep scale_min0.1 --seeds "$sweep_seeds" --set adaptive_scale.min=0.1
 for lambda in 0.001 0.016; do
   sweep "lambda$lambda" --seeds 1 --set distance_change_lambda=$lambda
 done
-sweep seeds --seeds "$more_seeds"
+matrix sweeps/seeds --scenes toy_maze,columns_gate,spheres --systems cinetrack \
+  --seeds "$more_seeds"
 # What the defaults beyond the paper change: the pruned evaluation's histogram
 # subsample (same choices, other scales), swept collision off, and the unscored switch
 # smoothing that came before blend continuity.

@@ -108,6 +108,9 @@ def main():
             write_run(os.path.join(results, "sweeps", "tracks100"), "toy_maze", "cinetrack", seed,
                       0.6, 300, 0.8, config={"tracks": 100})
         write_run(os.path.join(results, "sweeps", "seeds"), "toy_maze", "cinetrack", 3, 0.9, 50, 0.2)
+        # A good third seed does not rescue columns_gate: its first two are inside geometry.
+        write_run(os.path.join(results, "sweeps", "seeds"), "columns_gate", "cinetrack", 3, 0.95, 50,
+                  0.1)
         # More seeds of every system, joined to the matrix's seeds 1 and 2.
         for system, episode_s in (("cinetrack", 0.4), ("deoccluder", 0.7)):
             write_run(os.path.join(results, "more_seeds"), "columns_gate", system, 3, 0.9, 50, episode_s)
@@ -154,6 +157,14 @@ def main():
         check("| cinetrack | 3 | 0.939 | 0.733 | 1.0 | 0.73 | 2.0 | 150 |" in text,
               "more-seeds row of cinetrack:\n" + text[text.find("## More seeds"):][:900])
         check("| 3 | 0.400 | 0.700 |" in text, "per-seed row of seed 3")
+        # The static scenes' checks again over cinetrack's seeds 1, 2 (matrix) and 3
+        # (sweeps/seeds) against the baselines' matrix runs.
+        static = text[text.find("## The static scenes over more"):]
+        check("| toy_maze | 1,2,3 | 0.983 / deoccluder 0.967 / 0.950 | 50 / 80 / 90 | (no check) "
+              "| 0/0/0 | yes |" in static, "static-seeds row of toy_maze:\n" + static[:1200])
+        check("| columns_gate | 1,2,3 | 0.942 / deoccluder 0.983 / 0.933 | 150 / 100 / 150 | "
+              "0.633 / deoccluder 0.300 | 3/3/0 | **no** |" in static,
+              "static-seeds row of columns_gate:\n" + static[:1200])
 
         table = run(os.path.join(PLOTS, "print_table.py"), results)
         check("columns_gate  cinetrack" in table and "0.917" in table, "print_table.py output:\n" + table)

@@ -24,6 +24,9 @@ STATIC_SCENES = ["toy_maze", "columns_gate", "spheres"]
 OCCLUSION_SCENES = ["columns_gate", "spheres", "dynamic"]
 VISIBILITY_TOLERANCE = 0.02
 MORE_SEEDS_LABEL = "more_seeds"
+# cinetrack alone on the static scenes, seeds 4..10: there the seed is only its track
+# sampling, and the baselines, which draw no random numbers, would repeat their runs.
+SEED_SWEEP_LABEL = "sweeps/seeds"
 
 TABLE_COLUMNS = [
     ("visibility_mean", "vis. mean", "%.3f"),
@@ -293,6 +296,54 @@ class Report:
                 self.w("| %d | %s |" % (seed, " | ".join(cells)))
             self.w()
 
+    def static_seeds(self):
+        """The checks of the static scenes again, with cinetrack over the matrix's seeds and
+        sweeps/seeds: three track-sampling seeds are what its settings were picked on."""
+        scenes = [s for s in STATIC_SCENES if s in self.scenes()
+                  and ed.select(self.runs, label=SEED_SWEEP_LABEL, scene=s, system="cinetrack")]
+        if not scenes:
+            return
+        self.w("## The static scenes over more track-sampling seeds")
+        self.w()
+        self.w("cinetrack's runs of the matrix and of `%s` together; each baseline's matrix "
+               "runs, which are the same at every seed (they draw no random numbers). The "
+               "checks of the criteria table, on these runs." % SEED_SWEEP_LABEL)
+        self.w()
+        self.w("| scene | cinetrack seeds | vis. mean: cinetrack / best other / local sampler | "
+               "jerk p95: cinetrack / deoccluder / local sampler | occl. ep. mean s: cinetrack "
+               "/ shortest other | inside frames, every seed | all met |")
+        self.w("|---|---|---|---|---|---|---|")
+        for scene in scenes:
+            mine = sorted(self.runs_of(scene, "cinetrack") + ed.select(
+                self.runs, label=SEED_SWEEP_LABEL, scene=scene, system="cinetrack"),
+                key=lambda r: r.seed)
+            others = [s for s in self.systems(scene) if s != "cinetrack"]
+
+            def mean_of(system, key):
+                return mean_metric(mine if system == "cinetrack" else self.runs_of(scene, system), key)
+
+            vis = {s: mean_of(s, "visibility_mean") for s in ["cinetrack"] + others}
+            best = max(others, key=lambda s: vis[s])
+            local = vis.get("local_sampler")
+            vis_ok = vis["cinetrack"] >= max(vis.values()) - VISIBILITY_TOLERANCE and (
+                local is None or vis["cinetrack"] > local)
+            jerk = {s: mean_of(s, "jerk_p95") for s in ["cinetrack"] + others}
+            jerk_ok = all(jerk["cinetrack"] < jerk[s] for s in ("deoccluder", "local_sampler")
+                          if s in jerk)
+            dur = {s: mean_of(s, "partial_occlusion_mean_s") for s in ["cinetrack"] + others}
+            shortest = min(others, key=lambda s: dur[s])
+            dur_ok = scene not in OCCLUSION_SCENES or dur["cinetrack"] <= dur[shortest]
+            inside = [int(r.metrics.get("inside_geometry_frames", 0)) for r in mine]
+            self.w("| %s | %s | %.3f / %s %.3f / %s | %.0f / %s / %s | %s | %s | %s |" % (
+                scene, ",".join(str(r.seed) for r in mine), vis["cinetrack"], best, vis[best],
+                fmt(local, "%.3f"), jerk["cinetrack"], fmt(jerk.get("deoccluder"), "%.0f"),
+                fmt(jerk.get("local_sampler"), "%.0f"),
+                "%.3f / %s %.3f" % (dur["cinetrack"], shortest, dur[shortest])
+                if scene in OCCLUSION_SCENES else "(no check)",
+                "/".join(map(str, inside)),
+                "yes" if vis_ok and jerk_ok and dur_ok and not any(inside) else "**no**"))
+        self.w()
+
     def setting(self, label):
         runs = ed.select(self.runs, label=label)
         config = dict(runs[0].config) if runs else {}
@@ -382,6 +433,7 @@ class Report:
         self.tables()
         self.sweeps()
         self.more_seeds()
+        self.static_seeds()
         self.discussion()
         self.figures_section()
         with open(self.out, "w") as f:
