@@ -101,12 +101,9 @@ struct VulkanTrackEvaluator::DeviceState {
   Status prepare(const EvaluationRequest& r);
   Status uploadPlan(const EvaluationRequest& r);
   void writeDescriptors(VkDescriptorSet set, VkAccelerationStructureKHR tlas);
-  // Steps first .. last (1-based) traced with descriptorSets[set].
-  struct StepRun {
-    uint32_t first, last, set;
-  };
+  // Each run's steps are traced with descriptorSets[run.slice].
   void record(VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples, bool swept,
-              const std::vector<StepRun>& runs) const;
+              const std::vector<EvaluationRequest::SliceRun>& runs) const;
   Result<EvaluationResult> collect(const EvaluationRequest& r);
 };
 
@@ -483,9 +480,9 @@ void VulkanTrackEvaluator::DeviceState::writeDescriptors(VkDescriptorSet set,
   context->fn().vkUpdateDescriptorSets(context->device(), kBindingCount, writes.data(), 0, nullptr);
 }
 
-void VulkanTrackEvaluator::DeviceState::record(VkCommandBuffer cmd, uint32_t trackCount,
-                                               uint32_t samples, bool swept,
-                                               const std::vector<StepRun>& runs) const {
+void VulkanTrackEvaluator::DeviceState::record(
+    VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples, bool swept,
+    const std::vector<EvaluationRequest::SliceRun>& runs) const {
   const VulkanFunctions& fn = context->fn();
   const VkPhysicalDeviceLimits& limits = context->limits();
 
@@ -516,10 +513,11 @@ void VulkanTrackEvaluator::DeviceState::record(VkCommandBuffer cmd, uint32_t tra
       std::min<uint64_t>(context->rayTracingProperties().maxRayDispatchInvocationCount,
                          maxWidth * maxHeight),
       1);
-  for (const StepRun& run : runs) {
+  for (const EvaluationRequest::SliceRun& run : runs) {
     fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipelineLayout, 0, 1,
-                               &descriptorSets[run.set], 0, nullptr);
-    const uint32_t runSteps = run.last - run.first + 1;
+                               &descriptorSets[static_cast<size_t>(run.slice)], 0, nullptr);
+    const uint32_t runFirst = static_cast<uint32_t>(run.first);
+    const uint32_t runSteps = static_cast<uint32_t>(run.last - run.first + 1);
     const uint64_t runTexels = uint64_t(trackCount) * runSteps;
     const uint64_t totalRays = runTexels * samples + (swept ? runTexels : 0);
     const uint32_t width = static_cast<uint32_t>(std::min(totalRays, maxWidth));
@@ -529,7 +527,7 @@ void VulkanTrackEvaluator::DeviceState::record(VkCommandBuffer cmd, uint32_t tra
       const TrackEvaluationPushConstants push{static_cast<uint32_t>(first),
                                               static_cast<uint32_t>(count),
                                               width,
-                                              run.first,
+                                              runFirst,
                                               runSteps,
                                               0,
                                               0,
@@ -668,10 +666,7 @@ Result<EvaluationResult> VulkanTrackEvaluator::evaluate(const RaySnapshot& scene
                              " is not a VulkanRaySnapshot of the scene's device");
     tlases[i + 1] = slice->tlas();
   }
-  std::vector<DeviceState::StepRun> runs;
-  for (const EvaluationRequest::SliceRun& run : request.motionSliceRuns())
-    runs.push_back({static_cast<uint32_t>(run.first), static_cast<uint32_t>(run.last),
-                    static_cast<uint32_t>(run.slice)});
+  const std::vector<EvaluationRequest::SliceRun> runs = request.motionSliceRuns();
 
   std::lock_guard<std::mutex> lock(mutex_);
   try {

@@ -163,6 +163,13 @@ EvaluationRequest makeRequest(const TrackSet& set, int steps, const Vec3& qStart
   return r;
 }
 
+// A request with nothing symmetric about it (M off the axes, unequal scales, a target
+// walking sideways), so a step, axis or sign mixed up anywhere shows in the costs.
+EvaluationRequest makeOffAxisRequest(const TrackSet& set, int steps) {
+  return makeRequest(set, steps, Vec3(2, 1, 0), Vec3(-1, 1.5, 4), scales(0.8, 0.5, 1.0, 0.25),
+                     [](int k) { return Vec3(-2 + 0.05 * k, 1.2, 3); });
+}
+
 EvaluationResult evaluateOk(TrackEvaluator& evaluator, const RaySnapshot& scene,
                             const EvaluationRequest& request) {
   Result<EvaluationResult> r = evaluator.evaluate(scene, request);
@@ -550,9 +557,7 @@ TEST(CpuTrackEvaluator, TiesGoToTheLowestIndex) {
 TEST(CpuTrackEvaluator, MatchesAStraightforwardReferenceAndIsDeterministic) {
   const int steps = 30;
   const TrackSet set = TrackSet::sample(200, 5.0, 9);
-  EvaluationRequest request =
-      makeRequest(set, steps, Vec3(2, 1, 0), Vec3(-1, 1.5, 4), scales(0.8, 0.5, 1.0, 0.25),
-                  [](int k) { return Vec3(-2 + 0.05 * k, 1.2, 3); });
+  EvaluationRequest request = makeOffAxisRequest(set, steps);
   request.firstPlan = false;
   request.playedVelocity = Vec3(-0.3, 0, 0.9);
   request.wantVisibilityTexture = true;
@@ -892,9 +897,7 @@ TEST(CpuTrackEvaluatorSweptCollision, NeedsEmbree) {
 TEST(CpuTrackEvaluator, EachStepTracesTheMotionSliceOfItsTime) {
   const int steps = 30;
   const TrackSet set = TrackSet::sample(60, 5.0, 4);
-  EvaluationRequest request =
-      makeRequest(set, steps, Vec3(2, 1, 0), Vec3(-1, 1.5, 4), scales(0.8, 0.5, 1.0, 0.25),
-                  [](int k) { return Vec3(-2 + 0.05 * k, 1.2, 3); });
+  EvaluationRequest request = makeOffAxisRequest(set, steps);
   request.dt = 0.05;  // a 1.5 s horizon
   request.wantVisibilityTexture = true;
   for (uint64_t salt = 1; salt <= 6; ++salt)
