@@ -56,6 +56,24 @@ def mean_metric(runs, key):
     return float(np.mean(values)) if values else None
 
 
+def visibility_met(vis):
+    """vis: system -> mean visibility, cinetrack among them."""
+    local = vis.get("local_sampler")
+    return (vis["cinetrack"] >= max(vis.values()) - VISIBILITY_TOLERANCE
+            and (local is None or vis["cinetrack"] > local))
+
+
+JERK_RIVALS = ("deoccluder", "local_sampler")
+
+
+def jerk_met(jerk):
+    return all(jerk["cinetrack"] < jerk[s] for s in JERK_RIVALS if s in jerk)
+
+
+def duration_met(dur):
+    return all(dur["cinetrack"] <= d for d in dur.values())
+
+
 def fmt(value, pattern):
     return "-" if value is None else pattern % value
 
@@ -140,7 +158,7 @@ class Report:
             best = max(vis, key=lambda s: vis[s])
             mine = vis["cinetrack"]
             local = vis.get("local_sampler")
-            ok = mine >= vis[best] - VISIBILITY_TOLERANCE and (local is None or mine > local)
+            ok = visibility_met(vis)
             row("mean visibility within %.2f of the best and above the local sampler's" % VISIBILITY_TOLERANCE,
                 scene, "cinetrack %.3f, best %s %.3f, local sampler %s" % (
                     mine, best, vis[best], fmt(local, "%.3f")), ok)
@@ -149,8 +167,8 @@ class Report:
             if "cinetrack" not in systems:
                 continue
             jerk = {s: self.metric(scene, s, "jerk_p95") for s in systems}
-            others = [s for s in ("deoccluder", "local_sampler") if s in jerk]
-            ok = all(jerk["cinetrack"] < jerk[s] for s in others)
+            others = [s for s in JERK_RIVALS if s in jerk]
+            ok = jerk_met(jerk)
             row("p95 jerk below the deoccluder's and the local sampler's", scene,
                 "cinetrack %.0f, %s m/s³" % (jerk["cinetrack"], ", ".join(
                     "%s %.0f" % (s, jerk[s]) for s in others)), ok)
@@ -159,7 +177,7 @@ class Report:
             if "cinetrack" not in systems:
                 continue
             dur = {s: self.metric(scene, s, "partial_occlusion_mean_s") for s in systems}
-            ok = all(dur["cinetrack"] <= dur[s] for s in systems)
+            ok = duration_met(dur)
             row("mean partial-occlusion duration at most every other system's", scene,
                 ", ".join("%s %.3f s" % (s, dur[s]) for s in systems), ok)
         for scene in [s for s in STATIC_SCENES if s in self.scenes()]:
@@ -325,14 +343,11 @@ class Report:
             vis = {s: mean_of(s, "visibility_mean") for s in ["cinetrack"] + others}
             best = max(others, key=lambda s: vis[s])
             local = vis.get("local_sampler")
-            vis_ok = vis["cinetrack"] >= max(vis.values()) - VISIBILITY_TOLERANCE and (
-                local is None or vis["cinetrack"] > local)
             jerk = {s: mean_of(s, "jerk_p95") for s in ["cinetrack"] + others}
-            jerk_ok = all(jerk["cinetrack"] < jerk[s] for s in ("deoccluder", "local_sampler")
-                          if s in jerk)
             dur = {s: mean_of(s, "partial_occlusion_mean_s") for s in ["cinetrack"] + others}
             shortest = min(others, key=lambda s: dur[s])
-            dur_ok = scene not in OCCLUSION_SCENES or dur["cinetrack"] <= dur[shortest]
+            met = visibility_met(vis) and jerk_met(jerk) and (
+                scene not in OCCLUSION_SCENES or duration_met(dur))
             inside = [int(r.metrics.get("inside_geometry_frames", 0)) for r in mine]
             self.w("| %s | %s | %.3f / %s %.3f / %s | %.0f / %s / %s | %s | %s | %s |" % (
                 scene, ",".join(str(r.seed) for r in mine), vis["cinetrack"], best, vis[best],
@@ -341,7 +356,7 @@ class Report:
                 "%.3f / %s %.3f" % (dur["cinetrack"], shortest, dur[shortest])
                 if scene in OCCLUSION_SCENES else "(no check)",
                 "/".join(map(str, inside)),
-                "yes" if vis_ok and jerk_ok and dur_ok and not any(inside) else "**no**"))
+                "yes" if met and not any(inside) else "**no**"))
         self.w()
 
     def setting(self, label):
