@@ -3,7 +3,7 @@
 # and the sweeps the paper's figures need, draws the plots, renders a few frames and writes
 # docs/RESULTS.md with its figures under docs/results/.
 #
-#   scripts/evaluate.sh                  everything (about 20 minutes on 2 idle cores)
+#   scripts/evaluate.sh                  everything (about 23 minutes on 2 idle cores)
 #   scripts/evaluate.sh --quick          a smoke run: 15 s per run, one seed, no sweeps
 #                                        beyond one of each (minutes; never for RESULTS.md)
 #   scripts/evaluate.sh --no-docs        leave docs/ alone; results only under --out
@@ -33,6 +33,8 @@
 #   sweeps/occlusion_trigger_off  replan_occluded_rays=0, on the dynamic scene (default 2)
 #   sweeps/motion_prediction_off  predict_instance_motion=false, on the dynamic scene,
 #                         seeds 1..10 (default true)
+#   sweeps/moving_margin0 moving_margin_m=0, on the dynamic scene, seeds 1..10 (default
+#                         0.5: moving instances traced that much larger in the slices)
 #   more_seeds            the dynamic scene x 4 systems x seeds 4..10: its seed picks the
 #                         boxes' motion, and three motions say little about a few
 #                         hundredths of a second of occlusion
@@ -57,7 +59,7 @@ while [ $# -gt 0 ]; do
     --resume) resume=1 ;;
     --out) out=${2:?--out needs a directory}; shift ;;
     --build-dir) build=${2:?--build-dir needs a directory}; shift ;;
-    -h|--help) sed -n '2,42p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,45p' "$0"; exit 0 ;;
     *) echo "evaluate.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -146,6 +148,9 @@ matrix more_seeds --scenes dynamic --seeds "$more_seeds"
 # Moving instances traced where their velocities carry them: off, on all ten motions.
 matrix sweeps/motion_prediction_off --scenes dynamic --systems cinetrack \
   --seeds "$sweep_seeds,$more_seeds" --set predict_instance_motion=false
+# The margin round them: none, on all ten motions.
+matrix sweeps/moving_margin0 --scenes dynamic --systems cinetrack \
+  --seeds "$sweep_seeds,$more_seeds" --set moving_margin_m=0
 
 # Rendered runs: the same runs as the matrix's seed 1 (deterministic), with frames.
 render() {

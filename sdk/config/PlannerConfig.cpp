@@ -332,6 +332,11 @@ Status applyConfig(const json& root, PlannerConfig& c) {
        }},
       {"predict_instance_motion",
        [&](const json& v, const std::string& p) { return readBool(v, p, c.predictInstanceMotion); }},
+      {"moving_margin_m",
+       [&](const json& v, const std::string& p) {
+         return readRanged(v, p, c.movingMarginM, 0.0, Bound::Closed, kMaxMovingMarginM,
+                           Bound::Closed);
+       }},
       {"teleport_distance_m", nonNegative(c.teleportDistanceM)},
       {"weights", [&](const json& v, const std::string& p) { return readWeights(v, p, c.weights); }},
       {"distance_change_lambda", positive(c.distanceChangeLambda)},
@@ -447,6 +452,7 @@ std::string plannerConfigToJson(const PlannerConfig& c) {
   j["replan_min_interval_s"] = c.replanMinIntervalS;
   j["replan_occluded_rays"] = c.replanOccludedRays;
   j["predict_instance_motion"] = c.predictInstanceMotion;
+  j["moving_margin_m"] = c.movingMarginM;
   j["teleport_distance_m"] = c.teleportDistanceM;
   ordered weights;
   weights["occlusion"] = c.weights.occlusion;

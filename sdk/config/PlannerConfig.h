@@ -57,6 +57,10 @@ enum class EvaluationMode { Exhaustive, Pruned };
 // 10 via setpriority); elsewhere Low is accepted and changes nothing.
 enum class PlanThreadPriority { Normal, Low };
 
+// Beyond this a moving instance's margin (moving_margin_m) is taken for a mistake: a box
+// grown by tens of metres hides the whole scene.
+constexpr double kMaxMovingMarginM = 10.0;
+
 struct PlannerConfig {
   double horizonS = 5.0;
   int steps = 100;
@@ -77,6 +81,10 @@ struct PlannerConfig {
   // Trace moving instances where their velocities (ct_scene_set_instance_velocity) carry
   // them over the first 1.5 s of a plan, rather than frozen at the commit.
   bool predictInstanceMotion = true;
+  // With predictInstanceMotion, how much larger each moving instance is traced on every
+  // side (metres), for what a straight-line guess misses: a fall, a bounce, a tumble.
+  // Tracks whose camera or line of sight passes this close to a box pay for it.
+  double movingMarginM = 0.5;
   // A target further than this from where it was the frame before (beyond what its
   // velocity explains), or from the camera, has jumped: the tracker cuts as on a reset
   // (sdk/tracker/Tracker.h). 0 turns the detector off.

@@ -1,6 +1,7 @@
 #include "sdk/scene/Scene.h"
 
 #include <cmath>
+#include <limits>
 #include <new>
 #include <string>
 
@@ -38,6 +39,26 @@ Mat4 InstanceRecord::transformAfter(double seconds) const {
   }
   return moved;
 }
+
+namespace {
+
+// transform applied after the mesh is scaled about bounds' centre so that, in world
+// space, each face of the bounds moves out by marginM: the scale along a local axis is
+// measured through the transform's column for it, so a scaled instance grows by metres,
+// not by local units. A flat axis (no extent) stays flat.
+Mat4 grownBy(const Mat4& transform, const Vec3& centre, const Vec3& halfExtent, double marginM) {
+  Mat4 grow = Mat4::Identity();
+  for (int a = 0; a < 3; ++a) {
+    const double worldPerLocal = transform.block<3, 1>(0, a).norm();
+    if (!(halfExtent[a] > 0) || !(worldPerLocal > 0)) continue;
+    const double scale = 1.0 + marginM / (worldPerLocal * halfExtent[a]);
+    grow(a, a) = scale;
+    grow(a, 3) = centre[a] * (1.0 - scale);
+  }
+  return transform * grow;
+}
+
+}  // namespace
 
 Scene::Scene(std::unique_ptr<RayBackend> backend) : backend_(std::move(backend)) {
   auto empty = std::make_shared<SceneSnapshot>();
@@ -92,11 +113,19 @@ Result<MeshId> Scene::addMesh(const float* positions, uint64_t vertexCount,
   auto mesh = std::make_shared<MeshData>();
   mesh->positions.assign(positions, positions + vertexCount * 3);
   mesh->indices.assign(indices, indices + triangleCount * 3);
+  Vec3 lower = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 upper = -lower;
+  for (uint64_t v = 0; v < vertexCount; ++v) {
+    const Vec3 p(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+    lower = lower.cwiseMin(p);
+    upper = upper.cwiseMax(p);
+  }
 
   const MeshId id = nextMeshId_;
   if (Status s = backend_->addMesh(id, mesh); !s) return s;
   ++nextMeshId_;
   meshes_.emplace(id, std::move(mesh));
+  meshBounds_[id] = MeshBounds{0.5 * (lower + upper), 0.5 * (upper - lower)};
   meshUseCount_[id] = 0;
   dirty_ = true;
   return id;
@@ -111,6 +140,7 @@ Status Scene::removeMesh(MeshId mesh) {
                                           " instance(s); remove them first"};
   backend_->removeMesh(mesh);
   meshes_.erase(it);
+  meshBounds_.erase(mesh);
   meshUseCount_.erase(mesh);
   dirty_ = true;
   return Status::ok();
@@ -168,18 +198,20 @@ Status Scene::setVelocity(InstanceId instance, const Vec3& linear, const Vec3& a
   return Status::ok();
 }
 
-Result<std::vector<RaySnapshotPtr>> Scene::motionSlices(const SceneSnapshot& snapshot) const {
+Result<std::vector<RaySnapshotPtr>> Scene::motionSlices(const SceneSnapshot& snapshot,
+                                                        double marginM) const {
   if (snapshot.version != version_ || dirty_) return std::vector<RaySnapshotPtr>{};
-  if (slicesVersion_ != version_) {
-    auto built = commitMotionSlices();
+  if (slicesVersion_ != version_ || slicesMarginM_ != marginM) {
+    auto built = commitMotionSlices(marginM);
     if (!built) return built.status();
     slices_ = std::move(built).value();
     slicesVersion_ = version_;
+    slicesMarginM_ = marginM;
   }
   return slices_;
 }
 
-Result<std::vector<RaySnapshotPtr>> Scene::commitMotionSlices() const {
+Result<std::vector<RaySnapshotPtr>> Scene::commitMotionSlices(double marginM) const {
   std::vector<const std::pair<const InstanceId, InstanceRecord>*> moving;
   for (const auto& entry : instances_)
     if (entry.second.moves()) moving.push_back(&entry);
@@ -188,8 +220,14 @@ Result<std::vector<RaySnapshotPtr>> Scene::commitMotionSlices() const {
   slices.reserve(kMotionSlices);
   Status status = Status::ok();
   for (int slice = 1; slice <= kMotionSlices && status; ++slice) {
-    for (const auto* entry : moving)
-      backend_->setTransform(entry->first, entry->second.transformAfter(slice * kMotionSliceS));
+    for (const auto* entry : moving) {
+      Mat4 transform = entry->second.transformAfter(slice * kMotionSliceS);
+      if (marginM > 0) {
+        const MeshBounds& bounds = meshBounds_.at(entry->second.mesh);
+        transform = grownBy(transform, bounds.centre, bounds.halfExtent, marginM);
+      }
+      backend_->setTransform(entry->first, transform);
+    }
     auto rays = backend_->commit();
     if (rays)
       slices.push_back(std::move(rays).value());

@@ -27,6 +27,9 @@ constexpr uint64_t kMaxRaysPerCall = 1u << 26;
 // kMotionSlices of them, 1.5 s. Past that a guess of constant velocity is worse than
 // none (a falling box has landed). Each slice is one more commit of the dynamic
 // structure on the host thread, so slices are built when a plan asks, not per commit.
+// A margin grows each moving instance in the slices: the straight-line guess misses a
+// fall, a bounce or a tumble, and a box that passes this close to the line of sight or
+// the camera may well cross it.
 // kMotionSliceS and kMotionSlices: sdk/ray/RayTypes.h.
 // Above this a velocity is taken for a mistake (metres or radians per second).
 constexpr double kMaxInstanceSpeed = 1e4;
@@ -83,12 +86,16 @@ class Scene {
   SceneSnapshotPtr snapshot() const;
 
   // The motion slices of the committed snapshot (see kMotionSliceS): element s - 1 is
-  // the scene s * kMotionSliceS seconds after the commit. Built at the first call after
-  // each commit and kept until the next. Empty when no instance has a velocity, when
-  // snapshot is not the current one, or while edits are pending (the backend holds
-  // them, and slices must show the committed scene). Only on the thread that edits and
-  // commits (the one that updates the trackers), like every edit.
-  Result<std::vector<RaySnapshotPtr>> motionSlices(const SceneSnapshot& snapshot) const;
+  // the scene s * kMotionSliceS seconds after the commit, each moving instance grown by
+  // marginM metres on every side of its mesh's bounds (the mesh scaled about their
+  // centre; 0: as predicted). Built at the first call after each commit and kept until
+  // the next, or until a call with another margin. Empty when no instance has a
+  // velocity, when snapshot is not the current one, or while edits are pending (the
+  // backend holds them, and slices must show the committed scene). marginM must be
+  // finite and >= 0 (the config checks it). Only on the thread that edits and commits
+  // (the one that updates the trackers), like every edit.
+  Result<std::vector<RaySnapshotPtr>> motionSlices(const SceneSnapshot& snapshot,
+                                                   double marginM) const;
 
   size_t meshCount() const { return meshes_.size(); }
   size_t instanceCount() const { return instances_.size(); }
@@ -96,12 +103,19 @@ class Scene {
 
  private:
   Status checkTransform(const Mat4& transform) const;
-  // Commits the backend once per motion slice with the moving instances carried on, then
-  // puts them back. Empty when nothing moves.
-  Result<std::vector<RaySnapshotPtr>> commitMotionSlices() const;
+  // Commits the backend once per motion slice with the moving instances carried on and
+  // grown by marginM, then puts them back. Empty when nothing moves.
+  Result<std::vector<RaySnapshotPtr>> commitMotionSlices(double marginM) const;
+
+  // A mesh's axis-aligned bounds in its own space, kept from addMesh for the margin.
+  struct MeshBounds {
+    Vec3 centre;
+    Vec3 halfExtent;
+  };
 
   std::unique_ptr<RayBackend> backend_;
   std::unordered_map<MeshId, MeshDataPtr> meshes_;
+  std::unordered_map<MeshId, MeshBounds> meshBounds_;
   std::unordered_map<MeshId, uint32_t> meshUseCount_;
   std::unordered_map<InstanceId, InstanceRecord> instances_;
   MeshId nextMeshId_ = 1;
@@ -109,8 +123,10 @@ class Scene {
   bool dirty_ = false;
   uint64_t version_ = 0;
 
-  // The slices of version slicesVersion_ (0: none built since the last commit).
+  // The slices of version slicesVersion_ (0: none built since the last commit), grown by
+  // slicesMarginM_.
   mutable uint64_t slicesVersion_ = 0;
+  mutable double slicesMarginM_ = 0;
   mutable std::vector<RaySnapshotPtr> slices_;
 
   mutable std::mutex snapshotMutex_;

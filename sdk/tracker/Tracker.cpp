@@ -361,7 +361,7 @@ void Tracker::launchPlan(double startTime) {
   // worker. Slices that cannot be built (no memory) leave the plan to the committed scene.
   job.plan.motionSlices.clear();
   if (planner_->tracesMotionSlices())
-    if (auto slices = scene_.motionSlices(*job.scene))
+    if (auto slices = scene_.motionSlices(*job.scene, config_.movingMarginM))
       job.plan.motionSlices = std::move(slices).value();
   job.predictor = predictorFor(predictorKind_);
   job.prediction.t0 = time_;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "backends/embree_cpu/EmbreeRayBackend.h"
+#include "sdk/config/PlannerConfig.h"
 #include "sdk/math/FibonacciSphere.h"
 #include "sdk/scene/Scene.h"
 #include "sdk/tracks/AnimationTransform.h"
@@ -204,7 +205,8 @@ void moveAndCommit(benchmark::State& state, int instances, bool withVelocities) 
     }
     if (!world->scene->commit()) state.SkipWithError("commit failed");
     if (withVelocities) {
-      auto slices = world->scene->motionSlices(*world->scene->snapshot());
+      auto slices =
+          world->scene->motionSlices(*world->scene->snapshot(), PlannerConfig{}.movingMarginM);
       if (!slices || slices.value().size() != static_cast<size_t>(kMotionSlices))
         state.SkipWithError("no motion slices");
     }

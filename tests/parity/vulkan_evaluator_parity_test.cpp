@@ -485,7 +485,7 @@ TEST_F(VulkanEvaluatorParity, MotionSlicesMatchTheCpuEvaluator) {
   }
   ASSERT_TRUE(scene.commit().isOk());
   const SceneSnapshotPtr snapshot = scene.snapshot();
-  auto slices = scene.motionSlices(*snapshot);
+  auto slices = scene.motionSlices(*snapshot, PlannerConfig{}.movingMarginM);
   ASSERT_TRUE(slices.isOk()) << slices.status().message();
   ASSERT_EQ(slices.value().size(), static_cast<size_t>(kMotionSlices));
 

@@ -96,7 +96,7 @@ TEST(PlannerConfig, OverridesApplyOnTopOfDefaults) {
       "target_radius": 0.3, "target_offset": [0, 1.5, -0.25], "target_samples": 32,
       "ray_epsilon": 0, "replan_interval_s": 0.5, "replan_progress": 1,
       "replan_deviation_m": 0.75, "replan_min_interval_s": 0, "replan_occluded_rays": 6,
-      "predict_instance_motion": false,
+      "predict_instance_motion": false, "moving_margin_m": 0,
       "weights": {"occlusion": 1.5, "transition": 0},
       "distance_change_lambda": 1e-4, "decay_sigma_ratio": 0.5, "decay_floor": 0,
       "distance_range": [0.4, 1], "min_extent_m": 2, "goal_max_occluded": 0.25,
@@ -113,6 +113,8 @@ TEST(PlannerConfig, OverridesApplyOnTopOfDefaults) {
   EXPECT_EQ(c.seed, 18446744073709551615ull);
   EXPECT_FALSE(c.predictInstanceMotion);
   EXPECT_TRUE(PlannerConfig{}.predictInstanceMotion);
+  EXPECT_EQ(c.movingMarginM, 0.0);
+  EXPECT_EQ(PlannerConfig{}.movingMarginM, 0.5);
   EXPECT_EQ(c.targetOffset, Vec3(0, 1.5, -0.25));
   EXPECT_EQ(c.targetSamples, 32);
   EXPECT_EQ(c.rayEpsilon, 0.0);
@@ -155,6 +157,9 @@ TEST(PlannerConfig, IntegralFloatsAreIntegers) {
                      "replan_occluded_rays: must be an integer in [0, 6]");
   EXPECT_ERROR_NAMES(R"({"replan_occluded_rays": -1})", "replan_occluded_rays");
   EXPECT_ERROR_NAMES(R"({"predict_instance_motion": 1})", "predict_instance_motion");
+  EXPECT_ERROR_NAMES(R"({"moving_margin_m": -0.1})", "moving_margin_m: must be in [0, 10]");
+  EXPECT_ERROR_NAMES(R"({"moving_margin_m": 11})", "moving_margin_m: must be in [0, 10]");
+  EXPECT_ERROR_NAMES(R"({"moving_margin_m": "0.5"})", "moving_margin_m");
 }
 
 TEST(PlannerConfig, UnknownKeysAreNamedWithTheirPath) {
@@ -286,6 +291,7 @@ TEST(PlannerConfig, ToJsonWritesEveryKey) {
                           "replan_min_interval_s",
                           "replan_occluded_rays",
                           "predict_instance_motion",
+                          "moving_margin_m",
                           "teleport_distance_m",
                           "weights",
                           "occlusion",

@@ -339,7 +339,7 @@ TEST_P(SceneValidation, SetVelocityRefusesBadInputAndKeepsTheScene) {
   expectRefused(scene_->setVelocity(moving_, none, Vec3(0, INFINITY, 0)),
                 StatusCode::InvalidArgument, "angular_velocity");
   expectUnchanged();
-  auto slices = scene_->motionSlices(*scene_->snapshot());
+  auto slices = scene_->motionSlices(*scene_->snapshot(), 0.0);
   ASSERT_TRUE(slices.isOk());
   EXPECT_TRUE(slices.value().empty());
 }
@@ -354,11 +354,11 @@ TEST_P(SceneValidation, AMovingInstanceIsTracedWhereItWillBe) {
   ASSERT_TRUE(scene_->commit().isOk());
   const SceneSnapshotPtr snapshot = scene_->snapshot();
   EXPECT_EQ(trace(), baseline_);
-  auto built = scene_->motionSlices(*snapshot);
+  auto built = scene_->motionSlices(*snapshot, 0.0);
   ASSERT_TRUE(built.isOk()) << built.status().message();
   const std::vector<RaySnapshotPtr> slices = built.value();
   ASSERT_EQ(slices.size(), static_cast<size_t>(kMotionSlices));
-  EXPECT_EQ(scene_->motionSlices(*snapshot).value(), slices) << "built again for one commit";
+  EXPECT_EQ(scene_->motionSlices(*snapshot, 0.0).value(), slices) << "built again for one commit";
   const auto rays = probeRays();
   auto traceSlice = [&](int slice) {
     std::vector<RayClass> classes(rays.size());
@@ -374,10 +374,10 @@ TEST_P(SceneValidation, AMovingInstanceIsTracedWhereItWillBe) {
   // Slices start from each commit's transforms: moved on, they start from there. While
   // an edit is pending, or for a snapshot that is not the current one, there are none.
   ASSERT_TRUE(scene_->setTransform(moving_, translation(Vec3(6, 0, 0))).isOk());
-  EXPECT_TRUE(scene_->motionSlices(*snapshot).value().empty()) << "edits pending";
+  EXPECT_TRUE(scene_->motionSlices(*snapshot, 0.0).value().empty()) << "edits pending";
   ASSERT_TRUE(scene_->commit().isOk());
-  EXPECT_TRUE(scene_->motionSlices(*snapshot).value().empty()) << "an old snapshot";
-  const std::vector<RaySnapshotPtr> moved = scene_->motionSlices(*scene_->snapshot()).value();
+  EXPECT_TRUE(scene_->motionSlices(*snapshot, 0.0).value().empty()) << "an old snapshot";
+  const std::vector<RaySnapshotPtr> moved = scene_->motionSlices(*scene_->snapshot(), 0.0).value();
   ASSERT_EQ(moved.size(), static_cast<size_t>(kMotionSlices));
   std::vector<RayClass> classes(rays.size());
   moved[1]->classify(rays.data(), rays.size(), kEpsilon, classes.data());
@@ -390,7 +390,67 @@ TEST_P(SceneValidation, AMovingInstanceIsTracedWhereItWillBe) {
   // No velocity, no slices.
   ASSERT_TRUE(scene_->setVelocity(moving_, Vec3::Zero(), Vec3::Zero()).isOk());
   ASSERT_TRUE(scene_->commit().isOk());
-  EXPECT_TRUE(scene_->motionSlices(*scene_->snapshot()).value().empty());
+  EXPECT_TRUE(scene_->motionSlices(*scene_->snapshot(), 0.0).value().empty());
+}
+
+// The moving box over x = 3..5 (y and z -1..1) at 4 m/s along +x is over 3.5..5.5 in
+// slice 1; a margin of 0.5 m grows it to 3.0..6.0 (y and z -1.5..1.5) there and nowhere
+// else: not in the committed scene, not the fixed box. Rays along +z at y = 0.2 unless
+// said otherwise.
+TEST_P(SceneValidation, AMarginGrowsMovingInstancesInTheSlicesOnly) {
+  ASSERT_TRUE(scene_->setVelocity(moving_, Vec3(4, 0, 0), Vec3::Zero()).isOk());
+  ASSERT_TRUE(scene_->commit().isOk());
+  auto along = [](double x, double y, double z0) {
+    return RayQuery{{float(x), float(y), float(z0)}, {float(x), float(y), 5.0f}};
+  };
+  const std::vector<RayQuery> rays = {
+      along(5.8, 0.2, -5.0),  // 0: past the predicted box, inside its margin
+      along(6.2, 0.2, -5.0),  // 1: past the margin too
+      along(4.5, 1.3, -5.0),  // 2: above the box, inside the margin
+      along(5.8, 0.2, 1.3),   // 3: starts inside the margin: a camera inside a grown box
+      along(1.3, 0.2, -5.0),  // 4: beside the fixed box, which has no velocity
+  };
+  auto traceSlice = [&](const RaySnapshotPtr& slice) {
+    std::vector<RayClass> classes(rays.size());
+    slice->classify(rays.data(), rays.size(), kEpsilon, classes.data());
+    return classes;
+  };
+  const RayClass kVisible = RayClass::Visible;
+  const RayClass kOccluded = RayClass::Occluded;
+  const RayClass kCollided = RayClass::Collided;
+
+  const SceneSnapshotPtr snapshot = scene_->snapshot();
+  auto grown = scene_->motionSlices(*snapshot, 0.5);
+  ASSERT_TRUE(grown.isOk()) << grown.status().message();
+  ASSERT_EQ(grown.value().size(), static_cast<size_t>(kMotionSlices));
+  EXPECT_EQ(traceSlice(grown.value()[0]),
+            (std::vector<RayClass>{kOccluded, kVisible, kOccluded, kCollided, kVisible}));
+  EXPECT_EQ(scene_->motionSlices(*snapshot, 0.5).value(), grown.value())
+      << "built again for the same margin";
+  EXPECT_EQ(traceSlice(snapshot->rays),
+            (std::vector<RayClass>{kVisible, kVisible, kVisible, kVisible, kVisible}))
+      << "the committed scene was grown";
+
+  // Another margin builds the slices again.
+  auto exact = scene_->motionSlices(*snapshot, 0.0);
+  ASSERT_TRUE(exact.isOk());
+  EXPECT_NE(exact.value(), grown.value());
+  EXPECT_EQ(traceSlice(exact.value()[0]),
+            (std::vector<RayClass>{kVisible, kVisible, kVisible, kVisible, kVisible}));
+
+  // The margin is in metres whatever the instance's scale: stretched twice along x, the
+  // box is over 2.5..6.5 in slice 1 and grows to 2.0..7.0, not to 1.5..7.5.
+  Mat4 stretched = translation(Vec3(4, 0, 0));
+  stretched(0, 0) = 2.0;
+  ASSERT_TRUE(scene_->setTransform(moving_, stretched).isOk());
+  ASSERT_TRUE(scene_->commit().isOk());
+  const std::vector<RaySnapshotPtr> slices = scene_->motionSlices(*scene_->snapshot(), 0.5).value();
+  ASSERT_EQ(slices.size(), static_cast<size_t>(kMotionSlices));
+  const std::vector<RayQuery> beside = {along(6.8, 0.2, -5.0), along(7.2, 0.2, -5.0),
+                                        along(1.8, 0.2, -5.0)};
+  std::vector<RayClass> classes(beside.size());
+  slices[0]->classify(beside.data(), beside.size(), kEpsilon, classes.data());
+  EXPECT_EQ(classes, (std::vector<RayClass>{kOccluded, kVisible, kVisible}));
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -265,8 +265,9 @@ CT_API ct_status ct_scene_set_transform(ct_scene scene, uint32_t instance_id,
 
 /* The velocity of a DYNAMIC instance, for motion prediction: plans of the commits that
  * follow also trace the scene as it will be every 0.125 s up to 1.5 s ahead, the
- * instance carried on at these velocities (config predict_instance_motion), so they
- * steer around a box about to fly into the view rather than react once it has.
+ * instance carried on at these velocities (config predict_instance_motion) and grown
+ * by a margin for what a straight line misses (config moving_margin_m), so they steer
+ * around a box about to fly into the view rather than react once it has.
  *   linear_velocity3    m/s, world, 3 doubles. Not NULL.
  *   angular_velocity3   rad/s, world, about an axis through the instance's origin (the
  *                       translation of its transform; a rigid body's centre of mass
