@@ -42,10 +42,10 @@ Mat4 InstanceRecord::transformAfter(double seconds) const {
 
 namespace {
 
-// transform applied after the mesh is scaled about bounds' centre so that, in world
-// space, each face of the bounds moves out by marginM: the scale along a local axis is
-// measured through the transform's column for it, so a scaled instance grows by metres,
-// not by local units. A flat axis (no extent) stays flat.
+// An instance's transform with its mesh first scaled about the centre of the mesh's
+// bounds, so that every face of the bounds moves out by marginM in world space. Each
+// local axis's scale is read through the transform's column for it, so a scaled instance
+// grows by metres, not by local units; a flat axis (no extent) stays flat.
 Mat4 grownBy(const Mat4& transform, const Vec3& centre, const Vec3& halfExtent, double marginM) {
   Mat4 grow = Mat4::Identity();
   for (int a = 0; a < 3; ++a) {
