@@ -105,12 +105,9 @@ Result<std::unique_ptr<MeshShape>> buildMeshShape(MeshId id, const MeshDataPtr& 
   auto shape = std::make_unique<MeshShape>();
   shape->mesh = mesh;
   const float* vertices = mesh->positions.data();
-  shape->boundsMin = shape->boundsMax = Vec3(vertices[0], vertices[1], vertices[2]);
-  for (size_t v = 1; v < mesh->vertexCount(); ++v) {
-    const Vec3 p(vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]);
-    shape->boundsMin = shape->boundsMin.cwiseMin(p);
-    shape->boundsMax = shape->boundsMax.cwiseMax(p);
-  }
+  const MeshBounds bounds = meshBounds(*mesh);
+  shape->boundsMin = bounds.lower;
+  shape->boundsMax = bounds.upper;
   btIndexedMesh part;
   part.m_numTriangles = static_cast<int>(mesh->triangleCount());
   part.m_triangleIndexBase = reinterpret_cast<const unsigned char*>(mesh->indices.data());

@@ -40,13 +40,26 @@ Mat4 InstanceRecord::transformAfter(double seconds) const {
   return moved;
 }
 
+MeshBounds meshBounds(const MeshData& mesh) {
+  MeshBounds bounds{Vec3::Constant(std::numeric_limits<double>::infinity()),
+                    Vec3::Constant(-std::numeric_limits<double>::infinity())};
+  for (size_t v = 0; v < mesh.vertexCount(); ++v) {
+    const float* p = &mesh.positions[3 * v];
+    bounds.lower = bounds.lower.cwiseMin(Vec3(p[0], p[1], p[2]));
+    bounds.upper = bounds.upper.cwiseMax(Vec3(p[0], p[1], p[2]));
+  }
+  return bounds;
+}
+
 namespace {
 
 // An instance's transform with its mesh first scaled about the centre of the mesh's
 // bounds, so that every face of the bounds moves out by marginM in world space. Each
 // local axis's scale is read through the transform's column for it, so a scaled instance
 // grows by metres, not by local units; a flat axis (no extent) stays flat.
-Mat4 grownBy(const Mat4& transform, const Vec3& centre, const Vec3& halfExtent, double marginM) {
+Mat4 grownBy(const Mat4& transform, const MeshBounds& bounds, double marginM) {
+  const Vec3 centre = 0.5 * (bounds.lower + bounds.upper);
+  const Vec3 halfExtent = 0.5 * (bounds.upper - bounds.lower);
   Mat4 grow = Mat4::Identity();
   for (int a = 0; a < 3; ++a) {
     const double worldPerLocal = transform.block<3, 1>(0, a).norm();
@@ -113,19 +126,12 @@ Result<MeshId> Scene::addMesh(const float* positions, uint64_t vertexCount,
   auto mesh = std::make_shared<MeshData>();
   mesh->positions.assign(positions, positions + vertexCount * 3);
   mesh->indices.assign(indices, indices + triangleCount * 3);
-  Vec3 lower = Vec3::Constant(std::numeric_limits<double>::infinity());
-  Vec3 upper = -lower;
-  for (uint64_t v = 0; v < vertexCount; ++v) {
-    const Vec3 p(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
-    lower = lower.cwiseMin(p);
-    upper = upper.cwiseMax(p);
-  }
 
   const MeshId id = nextMeshId_;
   if (Status s = backend_->addMesh(id, mesh); !s) return s;
   ++nextMeshId_;
+  meshBounds_[id] = meshBounds(*mesh);
   meshes_.emplace(id, std::move(mesh));
-  meshBounds_[id] = MeshBounds{0.5 * (lower + upper), 0.5 * (upper - lower)};
   meshUseCount_[id] = 0;
   dirty_ = true;
   return id;
@@ -223,8 +229,7 @@ Result<std::vector<RaySnapshotPtr>> Scene::commitMotionSlices(double marginM) co
     for (const auto* entry : moving) {
       Mat4 transform = entry->second.transformAfter(slice * kMotionSliceS);
       if (marginM > 0) {
-        const MeshBounds& bounds = meshBounds_.at(entry->second.mesh);
-        transform = grownBy(transform, bounds.centre, bounds.halfExtent, marginM);
+        transform = grownBy(transform, meshBounds_.at(entry->second.mesh), marginM);
       }
       backend_->setTransform(entry->first, transform);
     }

@@ -46,6 +46,13 @@ struct InstanceRecord {
   Mat4 transformAfter(double seconds) const;
 };
 
+// The axis-aligned bounds of a mesh's vertices, in the mesh's own space.
+struct MeshBounds {
+  Vec3 lower;
+  Vec3 upper;
+};
+MeshBounds meshBounds(const MeshData& mesh);
+
 // What a committed scene holds: the backend's ray snapshot plus a copy of the instance
 // table, for consumers such as the physics predictor that need the geometry itself.
 struct SceneSnapshot {
@@ -107,15 +114,9 @@ class Scene {
   // grown by marginM, then puts them back. Empty when nothing moves.
   Result<std::vector<RaySnapshotPtr>> commitMotionSlices(double marginM) const;
 
-  // A mesh's axis-aligned bounds in its own space, kept from addMesh for the margin.
-  struct MeshBounds {
-    Vec3 centre;
-    Vec3 halfExtent;
-  };
-
   std::unique_ptr<RayBackend> backend_;
   std::unordered_map<MeshId, MeshDataPtr> meshes_;
-  std::unordered_map<MeshId, MeshBounds> meshBounds_;
+  std::unordered_map<MeshId, MeshBounds> meshBounds_;  // kept from addMesh for the margin
   std::unordered_map<MeshId, uint32_t> meshUseCount_;
   std::unordered_map<InstanceId, InstanceRecord> instances_;
   MeshId nextMeshId_ = 1;
