@@ -207,14 +207,12 @@ Status Scene::setVelocity(InstanceId instance, const Vec3& linear, const Vec3& a
 Result<std::vector<RaySnapshotPtr>> Scene::motionSlices(const SceneSnapshot& snapshot,
                                                         double marginM) const {
   if (snapshot.version != version_ || dirty_) return std::vector<RaySnapshotPtr>{};
-  if (slicesVersion_ != version_ || slicesMarginM_ != marginM) {
-    auto built = commitMotionSlices(marginM);
-    if (!built) return built.status();
-    slices_ = std::move(built).value();
-    slicesVersion_ = version_;
-    slicesMarginM_ = marginM;
-  }
-  return slices_;
+  for (const auto& [margin, slices] : slicesByMargin_)
+    if (margin == marginM) return slices;
+  auto built = commitMotionSlices(marginM);
+  if (!built) return built.status();
+  slicesByMargin_.emplace_back(marginM, built.value());
+  return built;
 }
 
 Result<std::vector<RaySnapshotPtr>> Scene::commitMotionSlices(double marginM) const {
@@ -274,8 +272,7 @@ Status Scene::commit() {
     snapshot_ = std::move(snap);
   }
   dirty_ = false;
-  slices_.clear();
-  slicesVersion_ = 0;
+  slicesByMargin_.clear();
   return Status::ok();
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "sdk/core/Status.h"
@@ -95,12 +96,12 @@ class Scene {
   // The motion slices of the committed snapshot (see kMotionSliceS): element s - 1 is
   // the scene s * kMotionSliceS seconds after the commit, each moving instance grown by
   // marginM metres on every side of its mesh's bounds (the mesh scaled about their
-  // centre; 0: as predicted). Built at the first call after each commit and kept until
-  // the next, or until a call with another margin. Empty when no instance has a
-  // velocity, when snapshot is not the current one, or while edits are pending (the
-  // backend holds them, and slices must show the committed scene). marginM must be
-  // finite and >= 0 (the config checks it). Only on the thread that edits and commits
-  // (the one that updates the trackers), like every edit.
+  // centre; 0: as predicted). Built at the first call after each commit for each margin
+  // (trackers sharing the scene may differ) and kept until the next commit. Empty when no instance
+  // has a velocity, when snapshot is not the current one, or while edits are pending (the backend
+  // holds them, and slices must show the committed scene). marginM must be finite and >= 0 (the
+  // config checks it). Only on the thread that edits and commits (the one that updates the
+  // trackers), like every edit.
   Result<std::vector<RaySnapshotPtr>> motionSlices(const SceneSnapshot& snapshot,
                                                    double marginM) const;
 
@@ -124,11 +125,8 @@ class Scene {
   bool dirty_ = false;
   uint64_t version_ = 0;
 
-  // The slices of version slicesVersion_ (0: none built since the last commit), grown by
-  // slicesMarginM_.
-  mutable uint64_t slicesVersion_ = 0;
-  mutable double slicesMarginM_ = 0;
-  mutable std::vector<RaySnapshotPtr> slices_;
+  // The current commit's slices, one entry per margin asked for since it (usually one).
+  mutable std::vector<std::pair<double, std::vector<RaySnapshotPtr>>> slicesByMargin_;
 
   mutable std::mutex snapshotMutex_;
   SceneSnapshotPtr snapshot_;

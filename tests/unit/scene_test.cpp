@@ -431,10 +431,13 @@ TEST_P(SceneValidation, AMarginGrowsMovingInstancesInTheSlicesOnly) {
             (std::vector<RayClass>{kVisible, kVisible, kVisible, kVisible, kVisible}))
       << "the committed scene was grown";
 
-  // Another margin builds the slices again.
+  // Another margin builds its own slices, and each margin's are kept for the commit
+  // (two trackers with different margins sharing the scene do not rebuild every plan).
   auto exact = scene_->motionSlices(*snapshot, 0.0);
   ASSERT_TRUE(exact.isOk());
   EXPECT_NE(exact.value(), grown.value());
+  EXPECT_EQ(scene_->motionSlices(*snapshot, 0.5).value(), grown.value())
+      << "built again after another margin";
   EXPECT_EQ(traceSlice(exact.value()[0]),
             (std::vector<RayClass>{kVisible, kVisible, kVisible, kVisible, kVisible}));
 
