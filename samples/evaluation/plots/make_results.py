@@ -328,8 +328,9 @@ class Report:
                "checks of the criteria table, on these runs." % SEED_SWEEP_LABEL)
         self.w()
         self.w("| scene | cinetrack seeds | vis. mean: cinetrack / best other / local sampler | "
-               "jerk p95: cinetrack / deoccluder / local sampler | occl. ep. mean s: cinetrack "
-               "/ shortest other | inside frames, every seed | all met |")
+               "jerk p95: cinetrack / %s | occl. ep. mean s: cinetrack / shortest other | "
+               "inside frames, every seed | all met |" % " / ".join(
+                   s.replace("_", " ") for s in JERK_RIVALS))
         self.w("|---|---|---|---|---|---|---|")
         for scene in scenes:
             mine = sorted(self.runs_of(scene, "cinetrack") + ed.select(
@@ -340,19 +341,22 @@ class Report:
             def mean_of(system, key):
                 return mean_metric(mine if system == "cinetrack" else self.runs_of(scene, system), key)
 
-            vis = {s: mean_of(s, "visibility_mean") for s in ["cinetrack"] + others}
+            def per_system(key):
+                return {s: mean_of(s, key) for s in ["cinetrack"] + others}
+
+            vis = per_system("visibility_mean")
             best = max(others, key=lambda s: vis[s])
             local = vis.get("local_sampler")
-            jerk = {s: mean_of(s, "jerk_p95") for s in ["cinetrack"] + others}
-            dur = {s: mean_of(s, "partial_occlusion_mean_s") for s in ["cinetrack"] + others}
+            jerk = per_system("jerk_p95")
+            dur = per_system("partial_occlusion_mean_s")
             shortest = min(others, key=lambda s: dur[s])
             met = visibility_met(vis) and jerk_met(jerk) and (
                 scene not in OCCLUSION_SCENES or duration_met(dur))
             inside = [int(r.metrics.get("inside_geometry_frames", 0)) for r in mine]
-            self.w("| %s | %s | %.3f / %s %.3f / %s | %.0f / %s / %s | %s | %s | %s |" % (
+            self.w("| %s | %s | %.3f / %s %.3f / %s | %.0f / %s | %s | %s | %s |" % (
                 scene, ",".join(str(r.seed) for r in mine), vis["cinetrack"], best, vis[best],
-                fmt(local, "%.3f"), jerk["cinetrack"], fmt(jerk.get("deoccluder"), "%.0f"),
-                fmt(jerk.get("local_sampler"), "%.0f"),
+                fmt(local, "%.3f"), jerk["cinetrack"],
+                " / ".join(fmt(jerk.get(s), "%.0f") for s in JERK_RIVALS),
                 "%.3f / %s %.3f" % (dur["cinetrack"], shortest, dur[shortest])
                 if scene in OCCLUSION_SCENES else "(no check)",
                 "/".join(map(str, inside)),
