@@ -3,7 +3,7 @@
 # and the sweeps the paper's figures need, draws the plots, renders a few frames and writes
 # docs/RESULTS.md with its figures under docs/results/.
 #
-#   scripts/evaluate.sh                  everything (about 23 minutes on 2 idle cores)
+#   scripts/evaluate.sh                  everything (about 31 minutes on 2 idle cores)
 #   scripts/evaluate.sh --quick          a smoke run: 15 s per run, one seed, no sweeps
 #                                        beyond one of each (minutes; never for RESULTS.md)
 #   scripts/evaluate.sh --no-docs        leave docs/ alone; results only under --out
@@ -38,6 +38,9 @@
 #   more_seeds            the dynamic scene x 4 systems x seeds 4..10: its seed picks the
 #                         boxes' motion, and three motions say little about a few
 #                         hundredths of a second of occlusion
+#   track_draws/seed<K>   cinetrack on the dynamic scene's seeds 1,2,3 with its tracks drawn
+#                         from seed K = 101..110 (the matrix draws them from the run's seed,
+#                         the draw the settings were chosen on)
 #   sweeps/penalty_smoothing1.0
 #                         continuity=penalty, switch_smoothing_s=1.0 (an unscored fade into
 #                         each new track, what blend replaced)
@@ -59,7 +62,7 @@ while [ $# -gt 0 ]; do
     --resume) resume=1 ;;
     --out) out=${2:?--out needs a directory}; shift ;;
     --build-dir) build=${2:?--build-dir needs a directory}; shift ;;
-    -h|--help) sed -n '2,45p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,48p' "$0"; exit 0 ;;
     *) echo "evaluate.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -88,11 +91,13 @@ if [ $quick = 1 ]; then
   duration=(--duration 15)
   sweep_seeds=1
   more_seeds=2
+  track_draws=101
 else
   seeds=1,2,3
   duration=()
   sweep_seeds=1,2,3
   more_seeds=4,5,6,7,8,9,10
+  track_draws="101 102 103 104 105 106 107 108 109 110"
 fi
 
 # One --matrix call into $out/<name>, unless --resume finds it done.
@@ -151,6 +156,12 @@ matrix sweeps/motion_prediction_off --scenes dynamic --systems cinetrack \
 # The margin round them: none, on all ten motions.
 matrix sweeps/moving_margin0 --scenes dynamic --systems cinetrack \
   --seeds "$sweep_seeds,$more_seeds" --set moving_margin_m=0
+# The matrix's dynamic runs with other draws of cinetrack's tracks: how much of its
+# criteria is the one draw the settings were chosen on.
+for draw in $track_draws; do
+  matrix "track_draws/seed$draw" --scenes dynamic --systems cinetrack --seeds "$sweep_seeds" \
+    --set seed="$draw"
+done
 
 # Rendered runs: the same runs as the matrix's seed 1 (deterministic), with frames.
 render() {

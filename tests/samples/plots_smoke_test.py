@@ -107,6 +107,11 @@ def main():
                       0.85, 60, 0.3, config={"adaptive_scale": {"enabled": False}})
             write_run(os.path.join(results, "sweeps", "tracks100"), "toy_maze", "cinetrack", seed,
                       0.6, 300, 0.8, config={"tracks": 100})
+            # Other draws of the tracks: 101 loses the visibility check, 102 the jerk check.
+            write_run(os.path.join(results, "track_draws", "seed101"), "toy_maze", "cinetrack", seed,
+                      0.6, 60, 0.2, config={"seed": 101})
+            write_run(os.path.join(results, "track_draws", "seed102"), "toy_maze", "cinetrack", seed,
+                      0.9, 95, 0.3, config={"seed": 102})
         write_run(os.path.join(results, "sweeps", "seeds"), "toy_maze", "cinetrack", 3, 0.9, 50, 0.2)
         # A good third seed does not rescue columns_gate: its first two are inside geometry.
         write_run(os.path.join(results, "sweeps", "seeds"), "columns_gate", "cinetrack", 3, 0.95, 50,
@@ -165,6 +170,17 @@ def main():
         check("| columns_gate | 1,2,3 | 0.942 / deoccluder 0.983 / 0.933 | 150 / 100 / 150 | "
               "0.633 / deoccluder 0.300 | 3/3/0 | **no** |" in static,
               "static-seeds row of columns_gate:\n" + static[:1200])
+
+        draws = text[text.find("## Other draws of cinetrack's tracks"):]
+        check("| the matrix's seed (matrix) | 1,2 | 0.9833 | 0.200 | 0.20 | 0.0 | 50 | yes | yes |"
+              in draws, "track-draws row of the matrix:\n" + draws[:1500])
+        check("| seed 101 (`track_draws/seed101`) | 1,2 | 0.9333 | 0.200 | 0.20 | 0.0 | 60 | **no** "
+              "| yes |" in draws, "track-draws row of seed 101:\n" + draws[:1500])
+        check("| seed 102 (`track_draws/seed102`) | 1,2 | 0.9833 | 0.300 | 0.30 | 0.0 | 95 | yes "
+              "| **no** |" in draws, "track-draws row of seed 102:\n" + draws[:1500])
+        check("checks met on visibility 1 of 2, jerk 1 of 2." in draws,
+              "track-draws summary:\n" + draws[:1500])
+        check("Met: 3 of 7 checks." in text, "the other draws changed the criteria table")
 
         table = run(os.path.join(PLOTS, "print_table.py"), results)
         check("columns_gate  cinetrack" in table and "0.917" in table, "print_table.py output:\n" + table)

@@ -27,6 +27,9 @@ MORE_SEEDS_LABEL = "more_seeds"
 # cinetrack alone on the static scenes, seeds 4..10: there the seed is only its track
 # sampling, and the baselines, which draw no random numbers, would repeat their runs.
 SEED_SWEEP_LABEL = "sweeps/seeds"
+# cinetrack on the matrix's seeds with its tracks drawn from other seeds (--set seed=K):
+# the matrix's own draw is the one its settings were chosen on.
+TRACK_DRAWS_PREFIX = "track_draws/"
 
 TABLE_COLUMNS = [
     ("visibility_mean", "vis. mean", "%.3f"),
@@ -363,6 +366,75 @@ class Report:
                 "yes" if met and not any(inside) else "**no**"))
         self.w()
 
+    def track_draws(self):
+        """The criteria of each scene that has track_draws/ runs, judged again with cinetrack's
+        tracks drawn from other seeds, against the baselines' matrix runs."""
+        labels = sorted({r.label for r in self.runs if r.label.startswith(TRACK_DRAWS_PREFIX)},
+                        key=_natural)
+        scenes = [s for s in self.scenes()
+                  if any(ed.select(self.runs, label=l, scene=s, system="cinetrack") for l in labels)]
+        if not scenes:
+            return
+        self.w("## Other draws of cinetrack's tracks")
+        self.w()
+        self.w("In the matrix cinetrack's seed is also the seed of its sampled tracks, and that "
+               "draw is the one its settings were chosen on. These runs play the matrix's seeds "
+               "again with the tracks drawn from other seeds (`--set seed=K`; in the dynamic "
+               "scene the boxes' motion still follows the matrix's seed), and judge the scene's "
+               "checks against the baselines' matrix runs.")
+        self.w()
+        for scene in scenes:
+            others = [s for s in self.systems(scene) if s != "cinetrack"]
+            theirs = {key: {s: self.metric(scene, s, key) for s in others}
+                      for key in ("visibility_mean", "jerk_p95", "partial_occlusion_mean_s")}
+            checked = ["visibility", "jerk"] + (["episodes"] if scene in OCCLUSION_SCENES else [])
+            self.w("### %s" % scene)
+            self.w()
+            self.w("| tracks drawn from | seeds | vis. mean | occl. ep. mean s | occl. total s | "
+                   "inside frames | jerk p95 | %s |" % " | ".join(c + " check" for c in checked))
+            self.w("|---|---|---|---|---|---|---|" + "---|" * len(checked))
+            met_counts = {c: 0 for c in checked}
+            drawn = []
+            for label in [self.main] + labels:
+                runs = ed.select(self.runs, label=label, scene=scene, system="cinetrack")
+                if not runs:
+                    continue
+
+                def mine(key):
+                    return mean_metric(runs, key)
+
+                met = {
+                    "visibility": visibility_met(dict(theirs["visibility_mean"],
+                                                      cinetrack=mine("visibility_mean"))),
+                    "jerk": jerk_met(dict(theirs["jerk_p95"], cinetrack=mine("jerk_p95"))),
+                    "episodes": duration_met(dict(theirs["partial_occlusion_mean_s"],
+                                                  cinetrack=mine("partial_occlusion_mean_s"))),
+                }
+                if label == self.main:
+                    source = "the matrix's seed (matrix)"
+                else:
+                    source = "seed %s (`%s`)" % (runs[0].config.get("seed", "?"), label)
+                    drawn.append((mine("visibility_mean"), mine("partial_occlusion_mean_s")))
+                    for c in checked:
+                        met_counts[c] += met[c]
+                self.w("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
+                    source, ",".join(str(r.seed) for r in runs),
+                    fmt(mine("visibility_mean"), "%.4f"),
+                    fmt(mine("partial_occlusion_mean_s"), "%.3f"),
+                    fmt(mine("partial_occlusion_total_s"), "%.2f"),
+                    fmt(mine("inside_geometry_frames"), "%.1f"), fmt(mine("jerk_p95"), "%.0f"),
+                    " | ".join("yes" if met[c] else "**no**" for c in checked)))
+            self.w()
+            if drawn:
+                vis = [v for v, _ in drawn]
+                dur = [d for _, d in drawn]
+                self.w("Over the %d other draws: visibility %.4f on average (%.4f to %.4f), mean "
+                       "episode %.3f s (%.3f to %.3f s); checks met on %s." % (
+                           len(drawn), np.mean(vis), min(vis), max(vis), np.mean(dur), min(dur),
+                           max(dur), ", ".join("%s %d of %d" % (c, met_counts[c], len(drawn))
+                                               for c in checked)))
+                self.w()
+
     def setting(self, label):
         runs = ed.select(self.runs, label=label)
         config = dict(runs[0].config) if runs else {}
@@ -453,6 +525,7 @@ class Report:
         self.sweeps()
         self.more_seeds()
         self.static_seeds()
+        self.track_draws()
         self.discussion()
         self.figures_section()
         with open(self.out, "w") as f:
