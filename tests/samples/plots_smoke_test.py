@@ -107,11 +107,12 @@ def main():
                       0.85, 60, 0.3, config={"adaptive_scale": {"enabled": False}})
             write_run(os.path.join(results, "sweeps", "tracks100"), "toy_maze", "cinetrack", seed,
                       0.6, 300, 0.8, config={"tracks": 100})
-            # Other draws of the tracks: 101 loses the visibility check, 102 the jerk check.
+            # Other draws of the tracks: 101 loses the visibility check, 102 the jerk check and,
+            # inside geometry at seed 2, the walls check.
             write_run(os.path.join(results, "track_draws", "seed101"), "toy_maze", "cinetrack", seed,
                       0.6, 60, 0.2, config={"seed": 101})
             write_run(os.path.join(results, "track_draws", "seed102"), "toy_maze", "cinetrack", seed,
-                      0.9, 95, 0.3, config={"seed": 102})
+                      0.9, 95, 0.3, inside=2 * (seed == 2), config={"seed": 102})
         write_run(os.path.join(results, "sweeps", "seeds"), "toy_maze", "cinetrack", 3, 0.9, 50, 0.2)
         # A good third seed does not rescue columns_gate: its first two are inside geometry.
         write_run(os.path.join(results, "sweeps", "seeds"), "columns_gate", "cinetrack", 3, 0.95, 50,
@@ -172,13 +173,13 @@ def main():
               "static-seeds row of columns_gate:\n" + static[:1200])
 
         draws = text[text.find("## Other draws of cinetrack's tracks"):]
-        check("| the matrix's seed (matrix) | 1,2 | 0.9833 | 0.200 | 0.20 | 0.0 | 50 | yes | yes |"
-              in draws, "track-draws row of the matrix:\n" + draws[:1500])
+        check("| the matrix's seed (matrix) | 1,2 | 0.9833 | 0.200 | 0.20 | 0.0 | 50 | yes | yes "
+              "| yes |" in draws, "track-draws row of the matrix:\n" + draws[:1500])
         check("| seed 101 (`track_draws/seed101`) | 1,2 | 0.9333 | 0.200 | 0.20 | 0.0 | 60 | **no** "
-              "| yes |" in draws, "track-draws row of seed 101:\n" + draws[:1500])
-        check("| seed 102 (`track_draws/seed102`) | 1,2 | 0.9833 | 0.300 | 0.30 | 0.0 | 95 | yes "
-              "| **no** |" in draws, "track-draws row of seed 102:\n" + draws[:1500])
-        check("checks met on visibility 1 of 2, jerk 1 of 2." in draws,
+              "| yes | yes |" in draws, "track-draws row of seed 101:\n" + draws[:1500])
+        check("| seed 102 (`track_draws/seed102`) | 1,2 | 0.9833 | 0.300 | 0.30 | 1.0 | 95 | yes "
+              "| **no** | **no** |" in draws, "track-draws row of seed 102:\n" + draws[:1500])
+        check("checks met on visibility 1 of 2, jerk 1 of 2, walls 1 of 2." in draws,
               "track-draws summary:\n" + draws[:1500])
         check("Met: 3 of 7 checks." in text, "the other draws changed the criteria table")
 

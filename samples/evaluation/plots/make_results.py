@@ -387,7 +387,8 @@ class Report:
             others = [s for s in self.systems(scene) if s != "cinetrack"]
             theirs = {key: {s: self.metric(scene, s, key) for s in others}
                       for key in ("visibility_mean", "jerk_p95", "partial_occlusion_mean_s")}
-            checked = ["visibility", "jerk"] + (["episodes"] if scene in OCCLUSION_SCENES else [])
+            checked = (["visibility", "jerk"] + (["episodes"] if scene in OCCLUSION_SCENES else [])
+                       + (["walls"] if scene in STATIC_SCENES else []))
             self.w("### %s" % scene)
             self.w()
             self.w("| tracks drawn from | seeds | vis. mean | occl. ep. mean s | occl. total s | "
@@ -409,6 +410,7 @@ class Report:
                     "jerk": jerk_met(dict(theirs["jerk_p95"], cinetrack=mine("jerk_p95"))),
                     "episodes": duration_met(dict(theirs["partial_occlusion_mean_s"],
                                                   cinetrack=mine("partial_occlusion_mean_s"))),
+                    "walls": not any(r.metrics.get("inside_geometry_frames", 0) for r in runs),
                 }
                 if label == self.main:
                     source = "the matrix's seed (matrix)"
