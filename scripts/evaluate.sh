@@ -3,7 +3,7 @@
 # and the sweeps the paper's figures need, draws the plots, renders a few frames and writes
 # docs/RESULTS.md with its figures under docs/results/.
 #
-#   scripts/evaluate.sh                  everything (about 31 minutes on 2 idle cores)
+#   scripts/evaluate.sh                  everything (about 34 minutes on 2 idle cores)
 #   scripts/evaluate.sh --quick          a smoke run: 15 s per run, one seed, no sweeps
 #                                        beyond one of each (minutes; never for RESULTS.md)
 #   scripts/evaluate.sh --no-docs        leave docs/ alone; results only under --out
@@ -35,6 +35,9 @@
 #                         seeds 1..10 (default true)
 #   sweeps/moving_margin0 moving_margin_m=0, on the dynamic scene, seeds 1..10 (default
 #                         0.5: moving instances traced that much larger in the slices)
+#   sweeps/view_guard_off view_guard_release_s=0, on the dynamic scene, seeds 1..10
+#                         (default 0.5: the shown camera steps off its track while
+#                         something the plan never saw blocks the view)
 #   more_seeds            the dynamic scene x 4 systems x seeds 4..10: its seed picks the
 #                         boxes' motion, and three motions say little about a few
 #                         hundredths of a second of occlusion
@@ -156,6 +159,9 @@ matrix sweeps/motion_prediction_off --scenes dynamic --systems cinetrack \
 # The margin round them: none, on all ten motions.
 matrix sweeps/moving_margin0 --scenes dynamic --systems cinetrack \
   --seeds "$sweep_seeds,$more_seeds" --set moving_margin_m=0
+# The view guard: off, on all ten motions.
+matrix sweeps/view_guard_off --scenes dynamic --systems cinetrack \
+  --seeds "$sweep_seeds,$more_seeds" --set view_guard_release_s=0
 # The matrix's dynamic runs with other draws of cinetrack's tracks: how much of its
 # criteria is the one draw the settings were chosen on.
 for draw in $track_draws; do

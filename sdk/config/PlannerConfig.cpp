@@ -338,6 +338,12 @@ Status applyConfig(const json& root, PlannerConfig& c) {
                            Bound::Closed);
        }},
       {"teleport_distance_m", nonNegative(c.teleportDistanceM)},
+      {"view_guard_release_s",
+       [&](const json& v, const std::string& p) {
+         return readRanged(v, p, c.viewGuardReleaseS, 0.0, Bound::Closed, kMaxViewGuardReleaseS,
+                           Bound::Closed);
+       }},
+      {"view_guard_min_distance_m", nonNegative(c.viewGuardMinDistanceM)},
       {"weights", [&](const json& v, const std::string& p) { return readWeights(v, p, c.weights); }},
       {"distance_change_lambda", positive(c.distanceChangeLambda)},
       {"decay_sigma_ratio", positive(c.decaySigmaRatio)},
@@ -454,6 +460,8 @@ std::string plannerConfigToJson(const PlannerConfig& c) {
   j["predict_instance_motion"] = c.predictInstanceMotion;
   j["moving_margin_m"] = c.movingMarginM;
   j["teleport_distance_m"] = c.teleportDistanceM;
+  j["view_guard_release_s"] = c.viewGuardReleaseS;
+  j["view_guard_min_distance_m"] = c.viewGuardMinDistanceM;
   ordered weights;
   weights["occlusion"] = c.weights.occlusion;
   weights["collision"] = c.weights.collision;

@@ -60,6 +60,9 @@ enum class PlanThreadPriority { Normal, Low };
 // Beyond this a moving instance's margin (moving_margin_m) is taken for a mistake: a box
 // grown by tens of metres hides the whole scene.
 constexpr double kMaxMovingMarginM = 10.0;
+// A fade back longer than this leaves the camera off its track for good: taken for a
+// mistake, like a margin of tens of metres.
+constexpr double kMaxViewGuardReleaseS = 10.0;
 
 struct PlannerConfig {
   double horizonS = 5.0;
@@ -89,6 +92,13 @@ struct PlannerConfig {
   // velocity explains), or from the camera, has jumped: the tracker cuts as on a reset
   // (sdk/tracker/Tracker.h). 0 turns the detector off.
   double teleportDistanceM = 24.0;
+  // The view guard (sdk/tracker/ViewGuard.h): while something committed since the played
+  // plan blocks the view, show the camera at the nearest nearby spot with the target in
+  // full view, and fade back onto the track with this time constant once clear; 0 turns
+  // the guard off. It never shows the camera closer than view_guard_min_distance_m to the
+  // sphere's centre.
+  double viewGuardReleaseS = 0.5;
+  double viewGuardMinDistanceM = 1.0;
   CostWeights weights;
   double distanceChangeLambda = 4e-3;
   double decaySigmaRatio = 0.25;

@@ -80,7 +80,9 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
       constantVelocity_(std::make_shared<ConstantVelocityPredictor>()),
       hostPath_(std::make_shared<HostPathPredictor>()),
       bullet_(std::make_shared<BulletPredictor>()),
-      predictorKind_(config.predictor) {
+      predictorKind_(config.predictor),
+      viewGuard_(ViewGuardSettings{config.viewGuardReleaseS, config.viewGuardMinDistanceM,
+                                   config.targetRadius, static_cast<float>(config.rayEpsilon)}) {
   if (workerThreads > 0)
     arena_ = std::make_unique<tbb::task_arena>(static_cast<int>(workerThreads));
   if (config_.async) {
@@ -172,6 +174,7 @@ void Tracker::restartAt(const TargetState& target, const Vec3& heading, const Ve
   current_.reset();
   next_.reset();
   blend_ = SwitchBlend{};
+  viewGuard_.reset();
   target_ = target;
   haveTarget_ = true;
   initialCamera_ = camera;
@@ -520,7 +523,16 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   } else {
     lookAt_ = centre;
   }
+  // The tracker's own checks (inside geometry, the occlusion trigger) are about the
+  // played curve, which the plans continue; the guard only moves what is shown.
   checkSphereRays(pose.position, centre);
+  {
+    const SceneSnapshotPtr snapshot = scene_.snapshot();
+    const uint64_t movesBefore = viewGuard_.moves();
+    pose.position = viewGuard_.apply(*snapshot->rays, pose.position, centre, dt,
+                                     sceneChangedSincePlan(*snapshot));
+    stats_.viewGuardMoves += viewGuard_.moves() - movesBefore;
+  }
   orientation_ = lookAtOrientation(pose.position, lookAt_, orientation_);
   havePose_ = true;
   pose.orientation = orientation_;
@@ -559,7 +571,7 @@ void Tracker::checkSphereRays(const Vec3& camera, const Vec3& sphereCentre) {
     // Only what changed since the plan looked is news: a static wall that blocks part of
     // the view was scored by the plan, and re-planning at its edge would only trade the
     // chosen way past it for another (in the toy maze, one that cut a wall).
-    const bool sceneMoved = !current_ || snapshot->version != current_->sceneVersion;
+    const bool sceneMoved = sceneChangedSincePlan(*snapshot);
     if (occluded < config_.replanOccludedRays) {
       occlusionTriggerArmed_ = true;
     } else if (occlusionTriggerArmed_ && sceneMoved) {
@@ -579,6 +591,10 @@ void Tracker::checkSphereRays(const Vec3& camera, const Vec3& sphereCentre) {
     insideTriggerArmed_ = false;
     ++stats_.insideTriggers;
   }
+}
+
+bool Tracker::sceneChangedSincePlan(const SceneSnapshot& snapshot) const {
+  return !current_ || snapshot.version != current_->sceneVersion;
 }
 
 TrackerStats Tracker::stats() const {

@@ -21,6 +21,7 @@
 #include "sdk/scene/Scene.h"
 #include "sdk/tracker/AsyncPlanWorker.h"
 #include "sdk/tracker/SwitchBlend.h"
+#include "sdk/tracker/ViewGuard.h"
 #include "sdk/viewpoints/GoalSelector.h"
 
 namespace cinetrack {
@@ -51,6 +52,9 @@ struct TrackerStats {
   // Plans asked for at once because the view of the target began to be blocked
   // (replan_occluded_rays).
   uint64_t occlusionTriggers = 0;
+  // Frames in which the view guard (view_guard_release_s) found the view from where it
+  // showed the camera blocked and moved it to another spot.
+  uint64_t viewGuardMoves = 0;
   // Jumps of the target that the host did not announce with a reset, answered with a cut
   // (teleport_distance_m).
   uint64_t teleportCuts = 0;
@@ -141,6 +145,8 @@ class Tracker {
   // plan never saw (a moving object), and the next update plans as soon as
   // replan_min_interval_s allows.
   void checkSphereRays(const Vec3& camera, const Vec3& sphereCentre);
+  // Whether the scene was committed since the played plan traced it.
+  bool sceneChangedSincePlan(const SceneSnapshot& snapshot) const;
   std::shared_ptr<Predictor> predictorFor(PredictorKind kind) const;
 
   const Scene& scene_;
@@ -171,6 +177,7 @@ class Tracker {
   std::shared_ptr<const PlanResult> current_;
   std::shared_ptr<const PlanResult> next_;  // accepted, starts later (async)
   SwitchBlend blend_;  // the offset fading from the previous curve into current_
+  ViewGuard viewGuard_;  // where the shown camera leaves the played curve for a clear view
   Vec3 lookAt_ = Vec3::Zero();
   Quat orientation_ = Quat::Identity();
   bool havePose_ = false;

@@ -224,9 +224,11 @@ struct TriggerOnlyRun {
   CameraPose pose;
   static constexpr double kDt = 1.0 / 60.0;
 
-  explicit TriggerOnlyRun(int replanOccludedRays) {
+  explicit TriggerOnlyRun(int replanOccludedRays,
+                          double viewGuardReleaseS = PlannerConfig{}.viewGuardReleaseS) {
     world.addBox(Vec3(-40, -1, -40), Vec3(40, 0, 40));  // floor
     world.commit();
+    config.viewGuardReleaseS = viewGuardReleaseS;
     config.replanIntervalS = 100;
     config.replanProgress = 1.0;
     config.replanDeviationM = 100;
@@ -292,6 +294,31 @@ TEST(TrackerRuns, AnOcclusionOnsetTriggersAPlan) {
   EXPECT_EQ(triggers, 1u);
   EXPECT_EQ(plansAfterAWallCutsTheView(0, triggers), 0u);
   EXPECT_EQ(triggers, 0u);
+}
+
+// A box committed across the line of sight, close to the camera: in the very frame it
+// appears the view guard shows the camera where the whole target sphere is in view (the
+// played curve, which the trigger re-plans from, is still behind the box); without the
+// guard the camera stays behind the box until a plan takes it round.
+double visibilityAfterABoxCutsTheView(double viewGuardReleaseS, uint64_t& moves) {
+  TriggerOnlyRun run(PlannerConfig{}.replanOccludedRays, viewGuardReleaseS);
+  if (!run.tracker) return -1;
+  const Vec3 centre = run.target.position + run.config.targetOffset;
+  const Vec3 nearCamera = run.pose.position + 0.3 * (centre - run.pose.position);
+  run.world.addBox(nearCamera - Vec3::Constant(0.3), nearCamera + Vec3::Constant(0.3), true);
+  run.world.commit();
+  run.frames(1);
+  moves = run.tracker->stats().viewGuardMoves;
+  return probeVisibility(*run.world.scene().snapshot()->rays, run.pose.position, centre,
+                         run.config.targetRadius);
+}
+
+TEST(TrackerRuns, TheViewGuardClearsTheViewInTheFrameABoxAppears) {
+  uint64_t moves = 0;
+  EXPECT_EQ(visibilityAfterABoxCutsTheView(PlannerConfig{}.viewGuardReleaseS, moves), 1.0);
+  EXPECT_EQ(moves, 1u);
+  EXPECT_LT(visibilityAfterABoxCutsTheView(0.0, moves), 0.9);
+  EXPECT_EQ(moves, 0u);
 }
 
 // The trigger is for what the played plan never saw. A box is committed beside the line

@@ -5,9 +5,10 @@
 // Every frame the scene's own simulation moves its boxes and its sliding wall, and the
 // host adds one piece of debris (a mesh of its own and a dynamic instance of it), moves
 // every piece alive and removes the oldest, so meshes and instances churn all run long.
-// Now and then a box is dropped around the camera (the camera is then inside geometry) and
-// the target is teleported to another point of its path; the host then calls
-// ct_tracker_reset, as docs/INTEGRATION.md asks.
+// Now and then a box is dropped around the camera (its track is then inside geometry; the
+// view guard shows the camera outside the box at once) and the target is teleported to
+// another point of its path; the host then calls ct_tracker_reset, as
+// docs/INTEGRATION.md asks.
 //
 // Checked: memory flat after warm-up (resident set from /proc/self/statm), every pose
 // finite, a camera found inside geometry answered by a plan within one re-plan interval
@@ -127,6 +128,7 @@ struct Figures {
   double rssWarmMiB = 0, rssMaxAfterWarmMiB = 0, rssEndMiB = 0, rssGrowth = 0;
   uint64_t plans = 0, failedPlans = 0, droppedPlans = 0;
   uint64_t debrisAdded = 0;
+  int cameraTraps = 0;
   int insideEpisodes = 0;
   double worstInsideToPlanS = 0, worstInsideDurationS = 0;
   int teleports = 0;
@@ -151,6 +153,7 @@ void writeReport(const std::string& path, const Figures& f) {
       << ",\n  \"rss_end_mib\": " << f.rssEndMiB << ",\n  \"rss_growth\": " << f.rssGrowth
       << ",\n  \"plans\": " << f.plans << ",\n  \"failed_plans\": " << f.failedPlans
       << ",\n  \"dropped_plans\": " << f.droppedPlans << ",\n  \"debris_added\": " << f.debrisAdded
+      << ",\n  \"camera_traps\": " << f.cameraTraps
       << ",\n  \"inside_episodes\": " << f.insideEpisodes
       << ",\n  \"worst_inside_to_plan_s\": " << f.worstInsideToPlanS
       << ",\n  \"worst_inside_duration_s\": " << f.worstInsideDurationS
@@ -347,6 +350,7 @@ void Soak::run(const SoakOptions& options) {
       trap.removeAt = now + kCameraTrapLifetimeS;
       CT_ASSERT_OK(addDebris(trap));
       traps.push_back(trap);
+      ++figures.cameraTraps;
       nextTrap += kCameraTrapEveryS;
     }
     for (size_t i = 0; i < traps.size();) {
@@ -474,8 +478,10 @@ void Soak::run(const SoakOptions& options) {
               static_cast<unsigned long long>(figures.failedPlans),
               static_cast<unsigned long long>(figures.debrisAdded));
   std::printf(
-      "soak: %d inside-geometry episodes: plan after at most %.3f s, out after at most %.3f s\n",
-      figures.insideEpisodes, figures.worstInsideToPlanS, figures.worstInsideDurationS);
+      "soak: %d boxes dropped round the camera; %d inside-geometry episodes: plan after at most "
+      "%.3f s, out after at most %.3f s\n",
+      figures.cameraTraps, figures.insideEpisodes, figures.worstInsideToPlanS,
+      figures.worstInsideDurationS);
   std::printf(
       "soak: %d teleports (%s; the longest %.1f m), back in the distance range after at most "
       "%.3f s (%d after more than one horizon); %llu cut by the tracker itself\n",
@@ -487,7 +493,9 @@ void Soak::run(const SoakOptions& options) {
   EXPECT_EQ(figures.nonFinitePoses, 0);
   EXPECT_EQ(figures.violations, 0);
   EXPECT_EQ(figures.failedPlans, 0u);
-  EXPECT_GT(figures.insideEpisodes, 0) << "the run never put the camera inside geometry";
+  // With the view guard (on by default) the shown camera steps out of a box dropped round
+  // it in the same frame, so the episodes may be none; the traps must still have come.
+  EXPECT_GT(figures.cameraTraps, 0) << "the run never dropped a box round the camera";
   EXPECT_GT(figures.teleports, 0);
   if (unannouncedTeleports) {
     EXPECT_GT(figures.jumpsOverCutDistance, 0) << "no jump long enough to need a cut";

@@ -26,6 +26,11 @@ void expectSameConfig(const PlannerConfig& a, const PlannerConfig& b) {
   EXPECT_EQ(a.replanDeviationM, b.replanDeviationM);
   EXPECT_EQ(a.replanMinIntervalS, b.replanMinIntervalS);
   EXPECT_EQ(a.replanOccludedRays, b.replanOccludedRays);
+  EXPECT_EQ(a.predictInstanceMotion, b.predictInstanceMotion);
+  EXPECT_EQ(a.movingMarginM, b.movingMarginM);
+  EXPECT_EQ(a.teleportDistanceM, b.teleportDistanceM);
+  EXPECT_EQ(a.viewGuardReleaseS, b.viewGuardReleaseS);
+  EXPECT_EQ(a.viewGuardMinDistanceM, b.viewGuardMinDistanceM);
   EXPECT_EQ(a.weights.occlusion, b.weights.occlusion);
   EXPECT_EQ(a.weights.collision, b.weights.collision);
   EXPECT_EQ(a.weights.distanceRange, b.weights.distanceRange);
@@ -97,6 +102,7 @@ TEST(PlannerConfig, OverridesApplyOnTopOfDefaults) {
       "ray_epsilon": 0, "replan_interval_s": 0.5, "replan_progress": 1,
       "replan_deviation_m": 0.75, "replan_min_interval_s": 0, "replan_occluded_rays": 6,
       "predict_instance_motion": false, "moving_margin_m": 0,
+      "view_guard_release_s": 0.25, "view_guard_min_distance_m": 2.5,
       "weights": {"occlusion": 1.5, "transition": 0},
       "distance_change_lambda": 1e-4, "decay_sigma_ratio": 0.5, "decay_floor": 0,
       "distance_range": [0.4, 1], "min_extent_m": 2, "goal_max_occluded": 0.25,
@@ -115,6 +121,8 @@ TEST(PlannerConfig, OverridesApplyOnTopOfDefaults) {
   EXPECT_TRUE(PlannerConfig{}.predictInstanceMotion);
   EXPECT_EQ(c.movingMarginM, 0.0);
   EXPECT_EQ(PlannerConfig{}.movingMarginM, 0.5);
+  EXPECT_EQ(c.viewGuardReleaseS, 0.25);
+  EXPECT_EQ(c.viewGuardMinDistanceM, 2.5);
   EXPECT_EQ(c.targetOffset, Vec3(0, 1.5, -0.25));
   EXPECT_EQ(c.targetSamples, 32);
   EXPECT_EQ(c.rayEpsilon, 0.0);
@@ -160,6 +168,11 @@ TEST(PlannerConfig, IntegralFloatsAreIntegers) {
   EXPECT_ERROR_NAMES(R"({"moving_margin_m": -0.1})", "moving_margin_m: must be in [0, 10]");
   EXPECT_ERROR_NAMES(R"({"moving_margin_m": 11})", "moving_margin_m: must be in [0, 10]");
   EXPECT_ERROR_NAMES(R"({"moving_margin_m": "0.5"})", "moving_margin_m");
+  EXPECT_ERROR_NAMES(R"({"view_guard_release_s": -0.1})",
+                     "view_guard_release_s: must be in [0, 10]");
+  EXPECT_ERROR_NAMES(R"({"view_guard_release_s": 10.5})",
+                     "view_guard_release_s: must be in [0, 10]");
+  EXPECT_ERROR_NAMES(R"({"view_guard_min_distance_m": -1})", "view_guard_min_distance_m");
 }
 
 TEST(PlannerConfig, UnknownKeysAreNamedWithTheirPath) {
@@ -293,6 +306,8 @@ TEST(PlannerConfig, ToJsonWritesEveryKey) {
                           "predict_instance_motion",
                           "moving_margin_m",
                           "teleport_distance_m",
+                          "view_guard_release_s",
+                          "view_guard_min_distance_m",
                           "weights",
                           "occlusion",
                           "collision",
@@ -343,6 +358,8 @@ TEST(PlannerConfig, RoundTripsExactly) {
   c.rayEpsilon = 0.0;
   c.weights = {0.1, 0.0, 3.0, 1e-9, 0.5, 2.0};
   c.distanceChangeLambda = 1e-4;
+  c.viewGuardReleaseS = 1.0 / 7.0;
+  c.viewGuardMinDistanceM = 0.0;
   c.decayFloor = 1.0;
   c.distanceMin = 0.4;
   c.distanceMax = 1.0;

@@ -340,7 +340,10 @@ CT_API ct_status ct_tracker_reset(ct_tracker tracker, const ct_target_state* tar
  * due runs inside this call (deterministic: same inputs, same poses). The first update
  * after creation resets at the given target state. A target that jumped further than the
  * config's teleport_distance_m without a ct_tracker_reset gets one (a cut to the best
- * viewpoint, counted in ct_tracker_stats.teleport_cuts) but the clock keeps running. */
+ * viewpoint, counted in ct_tracker_stats.teleport_cuts) but the clock keeps running.
+ * The pose is the played track's point, except while the config's view guard
+ * (view_guard_release_s) holds the camera off it because something committed since the
+ * plan blocks the view; ct_tracker_get_plan always gives the track itself. */
 CT_API ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_target_state* target,
                                    ct_camera_pose* out_pose);
 

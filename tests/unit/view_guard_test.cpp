@@ -1,0 +1,154 @@
+// The view guard (sdk/tracker/ViewGuard.h) on boxes whose answers are worked out by hand:
+// the track's camera at (0, 1.2, 8) looks at a sphere of radius 0.4 at (0, 1.2, 0), so
+// the line of sight runs along -z, the sideways axis is +x and the spots along the line
+// of sight lie k * 7/16 m apart (k = 1..16, the last 1 m from the centre).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sdk/tracker/ViewGuard.h"
+#include "tests/support/TrackerHarness.h"
+
+namespace cinetrack {
+namespace {
+
+using test::BoxWorld;
+
+const Vec3 kPlanned(0, 1.2, 8);
+const Vec3 kCentre(0, 1.2, 0);
+constexpr double kDt = 0.1;
+
+ViewGuardSettings settings(double releaseS = 0.5) {
+  ViewGuardSettings s;
+  s.releaseS = releaseS;
+  s.minDistanceM = 1.0;
+  s.targetRadius = 0.4;
+  return s;
+}
+
+// A 0.4 m cube on the line of sight, 2 m in front of the camera.
+void addSmallBlocker(BoxWorld& world) {
+  world.addBox(Vec3(-0.2, 1.0, 5.8), Vec3(0.2, 1.4, 6.2), true);
+}
+
+double visibilityFrom(BoxWorld& world, const Vec3& camera) {
+  return test::probeVisibility(*world.scene().snapshot()->rays, camera, kCentre, 0.4);
+}
+
+TEST(ViewGuard, AClearViewLeavesTheTrackAlone) {
+  BoxWorld world;
+  world.addBox(Vec3(-40, -1, -40), Vec3(40, 0, 40));  // floor
+  world.commit();
+  ViewGuard guard(settings());
+  const Vec3 shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, true);
+  EXPECT_EQ(shown, kPlanned);
+  EXPECT_EQ(guard.moves(), 0u);
+}
+
+TEST(ViewGuard, ASmallBoxIsPassedByTheSmallestJumpUp) {
+  BoxWorld world;
+  addSmallBlocker(world);
+  world.commit();
+  ASSERT_LT(visibilityFrom(world, kPlanned), 1.0);
+  ViewGuard guard(settings());
+  const Vec3 shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, true);
+  // Lifted by 0.5 m, the lowest ray to the sphere (to y >= 0.8) is still at y >= 1.45 where
+  // it leaves the cube (top y = 1.4, far face z = 5.8); up is tried before the sides,
+  // which tie with it at 0.5 m.
+  EXPECT_NEAR((shown - Vec3(0, 1.7, 8)).norm(), 0, 1e-12);
+  EXPECT_EQ(visibilityFrom(world, shown), 1.0);
+  EXPECT_EQ(guard.moves(), 1u);
+}
+
+TEST(ViewGuard, NeverJumpsThroughASurface) {
+  BoxWorld world;
+  addSmallBlocker(world);
+  // A thin ceiling 0.3 m above the camera, ending 1 m in front of it: the lifted spots see
+  // the sphere over it, but the way up crosses it.
+  world.addBox(Vec3(-5, 1.5, 7), Vec3(5, 1.52, 9));
+  world.commit();
+  ViewGuard guard(settings());
+  const Vec3 shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, true);
+  // The side spot 0.5 m along +x: its rays leave the cube's depth at x >= 0.25,
+  // beside the cube (|x| <= 0.2).
+  EXPECT_NEAR((shown - Vec3(0.5, 1.2, 8)).norm(), 0, 1e-12);
+  EXPECT_EQ(visibilityFrom(world, shown), 1.0);
+}
+
+TEST(ViewGuard, AWideWallIsPassedAlongTheLineOfSight) {
+  BoxWorld world;
+  // 20 m wide and high, 2 m in front of the camera: no spot within 2 m to a side or up
+  // sees past it, and the first spot along the line of sight in front of it is k = 5.
+  world.addBox(Vec3(-10, -8, 5.9), Vec3(10, 12, 6.1), true);
+  world.commit();
+  ViewGuard guard(settings());
+  const Vec3 shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, true);
+  EXPECT_NEAR((shown - Vec3(0, 1.2, 8 - 5 * 7.0 / 16.0)).norm(), 0, 1e-12);
+  EXPECT_EQ(visibilityFrom(world, shown), 1.0);
+}
+
+TEST(ViewGuard, FadesBackOnceTheViewIsClear) {
+  BoxWorld world;
+  const InstanceId box = world.addBox(Vec3(-10, -8, 5.9), Vec3(10, 12, 6.1), true);
+  world.commit();
+  ViewGuard guard(settings(0.5));
+  guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, true);
+  const Vec3 pulled(0, 0, -5 * 7.0 / 16.0);
+  ASSERT_NEAR((guard.offset() - pulled).norm(), 0, 1e-12);
+
+  ASSERT_TRUE(world.scene().removeInstance(box).isOk());
+  world.commit();
+  // Each frame the offset shrinks by exp(-dt / release); after the plan's own commit
+  // (sceneChanged false) the fade still runs.
+  Vec3 shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, true);
+  EXPECT_NEAR((shown - (kPlanned + std::exp(-0.2) * pulled)).norm(), 0, 1e-12);
+  shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, false);
+  EXPECT_NEAR((shown - (kPlanned + std::exp(-0.4) * pulled)).norm(), 0, 1e-12);
+  for (int frame = 0; frame < 60; ++frame)
+    shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, false);
+  EXPECT_EQ(shown, kPlanned) << "an offset under 1 mm is dropped";
+  EXPECT_EQ(guard.moves(), 1u);
+}
+
+TEST(ViewGuard, WhatThePlanTracedIsLeftToThePlan) {
+  BoxWorld world;
+  addSmallBlocker(world);
+  world.commit();
+  ViewGuard guard(settings());
+  // No commit since the plan: the plan scored this box and chose to pass behind it.
+  const Vec3 shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, false);
+  EXPECT_EQ(shown, kPlanned);
+  EXPECT_EQ(guard.moves(), 0u);
+}
+
+TEST(ViewGuard, ReleaseZeroTurnsItOff) {
+  BoxWorld world;
+  addSmallBlocker(world);
+  world.commit();
+  ViewGuard guard(settings(0.0));
+  const Vec3 shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, true);
+  EXPECT_EQ(shown, kPlanned);
+  EXPECT_EQ(guard.moves(), 0u);
+}
+
+TEST(ViewGuard, NeverComesCloserThanTheMinimumDistance) {
+  BoxWorld world;
+  // A wall 1.5 m from the centre, the camera 2 m from it: with a minimum of 1 m the
+  // spots along the line of sight in front of the wall are 1.0 to 1.375 m out; with a
+  // minimum of 1.6 m there are none, and the camera stays where the track has it.
+  world.addBox(Vec3(-10, -8, 1.4), Vec3(10, 12, 1.6), true);
+  world.commit();
+  const Vec3 planned(0, 1.2, 2);
+  ViewGuardSettings close = settings();
+  ViewGuard guard(close);
+  const Vec3 shown = guard.apply(*world.scene().snapshot()->rays, planned, kCentre, kDt, true);
+  EXPECT_LT(shown.z(), 1.4);
+  EXPECT_GE((shown - kCentre).norm(), 1.0 - 1e-12);
+  ViewGuardSettings far = settings();
+  far.minDistanceM = 1.6;
+  ViewGuard farGuard(far);
+  EXPECT_EQ(farGuard.apply(*world.scene().snapshot()->rays, planned, kCentre, kDt, true), planned);
+}
+
+}  // namespace
+}  // namespace cinetrack
