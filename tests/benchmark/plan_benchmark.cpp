@@ -8,6 +8,8 @@
 // of each and their ratio, for the exhaustive and the pruned evaluation. The sweeps do
 // the same over tracks, steps and scene triangles. Every benchmark reports the plan's
 // thread count (`threads`), and UpdateWhilePlanning the plan worker's priority (`nice`).
+// ViewGuardPerFrame is what the view guard adds to an update in a scene that changed
+// since the plan.
 //
 //   ./scripts/benchmark.sh runs all of it and writes docs/benchmarks/.
 #include <benchmark/benchmark.h>
@@ -29,6 +31,7 @@
 #include "sdk/planner/Planner.h"
 #include "sdk/tracker/ThreadPriority.h"
 #include "sdk/tracker/Tracker.h"
+#include "sdk/tracker/ViewGuard.h"
 #include "tests/benchmark/ExhaustiveRays.h"
 #include "tests/support/RandomScenes.h"
 #include "tests/support/Shapes.h"
@@ -364,6 +367,63 @@ BENCHMARK(UpdateWhilePlanning)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// The view guard's share of an update (sdk/tracker/ViewGuard.h) on a floor with 40 boxes
+// about, as in the dynamic scene, the camera 4 m from the target. blocked = 0: the view
+// is clear, the frame costs the 16 sphere rays (and one zero-length path ray) of the spot
+// the camera is shown at. blocked = 1: a 0.6 m box committed since the plan stands on
+// the line of sight, and the guard searches its 37 spots (17 rays each) and moves.
+void ViewGuardPerFrame(benchmark::State& state) {
+  const bool blocked = state.range(0) != 0;
+  Scene scene(EmbreeRayBackend::create(0).value());
+  const MeshData box = test::makeBox(Vec3(0.5, 0.5, 0.5));
+  const MeshId mesh =
+      scene
+          .addMesh(box.positions.data(), box.vertexCount(), box.indices.data(), box.triangleCount())
+          .value();
+  auto place = [&](const Vec3& min, const Vec3& max, uint32_t flags) {
+    Mat4 t = Mat4::Identity();
+    t.topLeftCorner<3, 3>() = (max - min).asDiagonal();
+    t.topRightCorner<3, 1>() = 0.5 * (min + max);
+    (void)scene.addInstance(mesh, t, flags).value();
+  };
+  place(Vec3(-40, -1, -40), Vec3(40, 0, 40), 0);  // the floor
+  Pcg32 rng(5);
+  for (int i = 0; i < 40; ++i) {
+    // Beside the view: x in +-[6, 20], z in [-20, 20].
+    const double side = rng.nextDouble() < 0.5 ? -1.0 : 1.0;
+    const double x = side * rng.uniform(6, 20);
+    const double y = rng.uniform(0.5, 4.5);
+    const double z = rng.uniform(-20, 20);
+    const Vec3 at(x, y, z);
+    place(at - Vec3::Constant(0.5), at + Vec3::Constant(0.5), kInstanceDynamic);
+  }
+  const PlannerConfig defaults;
+  const Vec3 centre = defaults.targetOffset;
+  const Vec3 planned = centre + Vec3(0, 1.5, 3.7);
+  if (blocked) {
+    const Vec3 at = planned + 0.3 * (centre - planned);
+    place(at - Vec3::Constant(0.3), at + Vec3::Constant(0.3), kInstanceDynamic);
+  }
+  if (!scene.commit()) {
+    state.SkipWithError("commit failed");
+    return;
+  }
+  const SceneSnapshotPtr snapshot = scene.snapshot();
+  ViewGuard guard(ViewGuardSettings{defaults.viewGuardReleaseS, defaults.viewGuardMinDistanceM,
+                                    defaults.targetRadius,
+                                    static_cast<float>(defaults.rayEpsilon)});
+  uint64_t calls = 0;
+  for (auto _ : state) {
+    guard.reset();  // every call starts on the track, so a blocked view searches each time
+    Vec3 shown = guard.apply(*snapshot->rays, planned, centre, 1.0 / 60.0, true);
+    benchmark::DoNotOptimize(shown);
+    ++calls;
+  }
+  state.counters["moves_per_call"] = calls ? static_cast<double>(guard.moves()) / calls : 0.0;
+  state.counters["threads"] = static_cast<double>(std::thread::hardware_concurrency());
+}
+BENCHMARK(ViewGuardPerFrame)->Arg(0)->Arg(1)->ArgName("blocked")->Unit(benchmark::kMicrosecond);
 
 // The resident set's high-water mark (Linux VmHWM), MiB; 0 where unknown.
 double peakResidentMiB() {
