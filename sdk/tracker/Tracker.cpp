@@ -524,15 +524,14 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
     lookAt_ = centre;
   }
   // The tracker's own checks (inside geometry, the occlusion trigger) are about the
-  // played curve, which the plans continue; the guard only moves what is shown.
-  checkSphereRays(pose.position, centre);
-  {
-    const SceneSnapshotPtr snapshot = scene_.snapshot();
-    const uint64_t movesBefore = viewGuard_.moves();
-    pose.position = viewGuard_.apply(*snapshot->rays, pose.position, centre, dt,
-                                     sceneChangedSincePlan(*snapshot));
-    stats_.viewGuardMoves += viewGuard_.moves() - movesBefore;
-  }
+  // played curve, which the plans continue; the guard only moves what is shown. Both look
+  // at the same committed scene.
+  const SceneSnapshotPtr snapshot = scene_.snapshot();
+  checkSphereRays(*snapshot, pose.position, centre);
+  const uint64_t movesBefore = viewGuard_.moves();
+  pose.position = viewGuard_.apply(*snapshot->rays, pose.position, centre, dt,
+                                   sceneChangedSincePlan(*snapshot));
+  stats_.viewGuardMoves += viewGuard_.moves() - movesBefore;
   orientation_ = lookAtOrientation(pose.position, lookAt_, orientation_);
   havePose_ = true;
   pose.orientation = orientation_;
@@ -545,7 +544,8 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   return Status::ok();
 }
 
-void Tracker::checkSphereRays(const Vec3& camera, const Vec3& sphereCentre) {
+void Tracker::checkSphereRays(const SceneSnapshot& snapshot, const Vec3& camera,
+                              const Vec3& sphereCentre) {
   // Six points on the target sphere; four back-face exits out of six say "inside", so
   // one ray grazing an edge, or the target itself touching a wall, does not.
   static const Vec3 kDirections[kTrackerSphereRays] = {
@@ -559,9 +559,8 @@ void Tracker::checkSphereRays(const Vec3& camera, const Vec3& sphereCentre) {
       queries[r].target[i] = static_cast<float>(target[i]);
     }
   }
-  const SceneSnapshotPtr snapshot = scene_.snapshot();
-  snapshot->rays->classify(queries.data(), queries.size(), static_cast<float>(config_.rayEpsilon),
-                           classes.data());
+  snapshot.rays->classify(queries.data(), queries.size(), static_cast<float>(config_.rayEpsilon),
+                          classes.data());
 
   // The plan scored the scene as it was committed when it started; a box flying into the
   // line of sight since then is news to it. Re-planning at the onset, not at the next 4 Hz
@@ -571,7 +570,7 @@ void Tracker::checkSphereRays(const Vec3& camera, const Vec3& sphereCentre) {
     // Only what changed since the plan looked is news: a static wall that blocks part of
     // the view was scored by the plan, and re-planning at its edge would only trade the
     // chosen way past it for another (in the toy maze, one that cut a wall).
-    const bool sceneMoved = sceneChangedSincePlan(*snapshot);
+    const bool sceneMoved = sceneChangedSincePlan(snapshot);
     if (occluded < config_.replanOccludedRays) {
       occlusionTriggerArmed_ = true;
     } else if (occlusionTriggerArmed_ && sceneMoved) {

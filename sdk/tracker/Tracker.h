@@ -144,7 +144,7 @@ class Tracker {
   // committed since the played plan traced it, something has come into the view that the
   // plan never saw (a moving object), and the next update plans as soon as
   // replan_min_interval_s allows.
-  void checkSphereRays(const Vec3& camera, const Vec3& sphereCentre);
+  void checkSphereRays(const SceneSnapshot& snapshot, const Vec3& camera, const Vec3& sphereCentre);
   // Whether the scene was committed since the played plan traced it.
   bool sceneChangedSincePlan(const SceneSnapshot& snapshot) const;
   std::shared_ptr<Predictor> predictorFor(PredictorKind kind) const;
