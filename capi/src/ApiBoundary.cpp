@@ -5,7 +5,13 @@ namespace {
 thread_local std::string tLastError;
 }
 
-void setLastError(std::string message) { tLastError = std::move(message); }
+// A message names the argument and the rule; the values it quotes are abbreviated where
+// they are made, and this bound catches any that is not.
+constexpr size_t kMessageLimit = 1024;
+
+void setLastError(std::string message) {
+  tLastError = message.size() <= kMessageLimit ? std::move(message) : abbreviated(message, kMessageLimit);
+}
 void clearLastError() { tLastError.clear(); }
 
 ct_status fail(ct_status status, std::string message) {

@@ -32,7 +32,7 @@ std::string formatNumber(double v) {
 }
 
 Status keyError(const std::string& path, const std::string& problem) {
-  return invalidArgument("config: " + path + ": " + problem);
+  return invalidArgument("config: " + abbreviated(path) + ": " + problem);
 }
 
 std::string typeName(const json& v) {
@@ -160,7 +160,7 @@ Status readEnum(const json& v, const std::string& path,
       out = value;
       return Status::ok();
     }
-  return keyError(path, "must be one of " + choices + ", got \"" + s + "\"");
+  return keyError(path, "must be one of " + choices + ", got \"" + abbreviated(s) + "\"");
 }
 
 Status readNumberArray(const json& v, const std::string& path, size_t count, double* out) {
@@ -254,7 +254,7 @@ Status readViewpoint(const json& v, const std::string& path, Viewpoint& out) {
       {"distance",
        [&](const json& x, const std::string& p) {
          seen[0] = true;
-         return readRanged(x, p, out.distance, 0.0, Bound::Open);
+         return readRanged(x, p, out.distance, 0.0, Bound::Open, kMaxCameraDistance, Bound::Closed);
        }},
       // Never straight up or down: a look-at with zero roll is undefined there.
       {"elevation_deg",
@@ -303,16 +303,34 @@ Status applyConfig(const json& root, PlannerConfig& c) {
       return readRanged(v, p, field, 0.0, Bound::Closed, 1.0, Bound::Closed);
     };
   };
+  // A length that places the camera relative to the target: see kMaxCameraDistance.
+  auto length = [](double& field, Bound lo) {
+    return [&field, lo](const json& v, const std::string& p) {
+      return readRanged(v, p, field, 0.0, lo, kMaxCameraDistance, Bound::Closed);
+    };
+  };
   const KeyTable table = {
-      {"horizon_s", positive(c.horizonS)},
+      {"horizon_s",
+       [&](const json& v, const std::string& p) {
+         return readRanged(v, p, c.horizonS, 0.0, Bound::Open, kMaxHorizonS, Bound::Closed);
+       }},
       {"steps", [&](const json& v, const std::string& p) { return readInt(v, p, 1, kMaxSteps, c.steps); }},
       {"tracks", [&](const json& v, const std::string& p) { return readInt(v, p, 1, kMaxTracks, c.tracks); }},
-      {"tangent_radius", positive(c.tangentRadius)},
+      {"tangent_radius", length(c.tangentRadius, Bound::Open)},
       {"seed", [&](const json& v, const std::string& p) { return readSeed(v, p, c.seed); }},
-      {"target_radius", positive(c.targetRadius)},
+      {"target_radius", length(c.targetRadius, Bound::Open)},
       {"target_offset",
        [&](const json& v, const std::string& p) {
-         return readNumberArray(v, p, 3, c.targetOffset.data());
+         Vec3 offset;
+         if (Status s = readNumberArray(v, p, 3, offset.data()); !s) return s;
+         for (int i = 0; i < 3; ++i)
+           if (Status s = checkRange(p + "[" + std::to_string(i) + "]", offset[i],
+                                     -kMaxCameraDistance, Bound::Closed, kMaxCameraDistance,
+                                     Bound::Closed);
+               !s)
+             return s;
+         c.targetOffset = offset;
+         return Status::ok();
        }},
       {"target_samples",
        [&](const json& v, const std::string& p) {
@@ -337,13 +355,13 @@ Status applyConfig(const json& root, PlannerConfig& c) {
          return readRanged(v, p, c.movingMarginM, 0.0, Bound::Closed, kMaxMovingMarginM,
                            Bound::Closed);
        }},
-      {"teleport_distance_m", nonNegative(c.teleportDistanceM)},
+      {"teleport_distance_m", length(c.teleportDistanceM, Bound::Closed)},
       {"view_guard_release_s",
        [&](const json& v, const std::string& p) {
          return readRanged(v, p, c.viewGuardReleaseS, 0.0, Bound::Closed, kMaxViewGuardReleaseS,
                            Bound::Closed);
        }},
-      {"view_guard_min_distance_m", nonNegative(c.viewGuardMinDistanceM)},
+      {"view_guard_min_distance_m", length(c.viewGuardMinDistanceM, Bound::Closed)},
       {"weights", [&](const json& v, const std::string& p) { return readWeights(v, p, c.weights); }},
       {"distance_change_lambda", positive(c.distanceChangeLambda)},
       {"decay_sigma_ratio", positive(c.decaySigmaRatio)},
@@ -353,6 +371,10 @@ Status applyConfig(const json& root, PlannerConfig& c) {
          double range[2] = {0, 0};
          if (Status s = readNumberArray(v, p, 2, range); !s) return s;
          if (range[0] < 0) return keyError(p + "[0]", "must be >= 0, got " + formatNumber(range[0]));
+         if (Status s = checkRange(p + "[1]", range[1], 0.0, Bound::None, kMaxCameraDistance,
+                                   Bound::Closed);
+             !s)
+           return s;
          if (!(range[0] < range[1]))
            return keyError(p, "min (" + formatNumber(range[0]) + ") must be below max (" +
                                   formatNumber(range[1]) + ")");
@@ -406,14 +428,20 @@ Status applyConfig(const json& root, PlannerConfig& c) {
 }
 
 // nlohmann's messages start with "[json.exception.parse_error.101] "; the position that
-// follows is what a user needs.
+// follows is what a user needs, and of the input they quote between single quotes ("last
+// read: '...'", "number overflow parsing '...'") only the start.
 std::string withoutExceptionTag(const char* what) {
   std::string message(what);
   if (!message.empty() && message[0] == '[') {
     const size_t end = message.find("] ");
     if (end != std::string::npos) message.erase(0, end + 2);
   }
-  return message;
+  const size_t open = message.find('\'');
+  const size_t close = message.rfind('\'');
+  if (open != std::string::npos && close > open)
+    message = message.substr(0, open + 1) + abbreviated(message.substr(open + 1, close - open - 1)) +
+              message.substr(close);
+  return abbreviated(message, 4 * kQuotedValueLimit);
 }
 
 }  // namespace

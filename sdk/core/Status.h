@@ -3,6 +3,7 @@
 // Result<T>), never throw on expected bad input. The C ABI maps StatusCode one to one
 // onto ct_status, so the numbering here is part of the contract.
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <variant>
@@ -41,6 +42,17 @@ inline Status invalidArgument(std::string message) {
   return {StatusCode::InvalidArgument, std::move(message)};
 }
 inline Status notFound(std::string message) { return {StatusCode::NotFound, std::move(message)}; }
+
+// How much of an offending value a message quotes: enough to recognise it, never the
+// megabytes a host may have passed.
+constexpr size_t kQuotedValueLimit = 100;
+
+// text itself when it is at most limit bytes long, else its first limit bytes followed by
+// "..." and the whole length.
+inline std::string abbreviated(const std::string& text, size_t limit = kQuotedValueLimit) {
+  if (text.size() <= limit) return text;
+  return text.substr(0, limit) + "... (" + std::to_string(text.size()) + " bytes)";
+}
 
 // A value or the Status that explains why there is none.
 template <typename T>

@@ -23,6 +23,20 @@ inline const Vec3 kWorldUp{0.0, 1.0, 0.0};
 // beyond float's range would turn into infinities.
 constexpr double kMaxCoordinateMagnitude = 1e7;
 
+// The largest length that places the camera relative to the target (viewpoint distances,
+// the target offset and radius, the distance range, the tangent radius, the teleport and
+// view-guard distances), in metres. A camera placed from such lengths stays five orders of
+// magnitude inside the coordinate bound, so its rays keep float precision.
+constexpr double kMaxCameraDistance = 1e3;
+// The longest plan horizon and host-prediction step, in seconds.
+constexpr double kMaxHorizonS = 60.0;
+// The largest target yaw rate, in rad/s (about 16 turns a second).
+constexpr double kMaxYawRate = 100.0;
+// The shortest column of an instance transform's 3x3 part: its inverse then magnifies by
+// at most 1e6, so a ray within the coordinate bound maps into the instance's own space as
+// finite floats.
+constexpr double kMinAxisScale = 1e-6;
+
 inline bool withinWorldBounds(double v) { return std::abs(v) <= kMaxCoordinateMagnitude; }
 inline bool withinWorldBounds(const Eigen::Vector3d& v) { return v.cwiseAbs().maxCoeff() <= kMaxCoordinateMagnitude; }
 

@@ -14,8 +14,8 @@ Status HostPathPredictor::store(PointAt pointAt, bool pointerIsNull, size_t coun
   if (count == 0 || count > kMaxPoints)
     return invalidArgument("count: must be in [1, " + std::to_string(kMaxPoints) + "], got " +
                            std::to_string(count));
-  if (!(stepS > 0.0) || !std::isfinite(stepS))
-    return invalidArgument("step_s: must be positive and finite, got " + std::to_string(stepS));
+  if (!(stepS > 0.0) || !(stepS <= kMaxHorizonS))
+    return invalidArgument("step_s: must be in (0, 60] seconds, got " + std::to_string(stepS));
   if (startTime && !std::isfinite(*startTime)) return invalidArgument("start_time: not finite");
   // Checked in full before anything is stored, so a refused path leaves the old one.
   for (size_t i = 0; i < count; ++i)

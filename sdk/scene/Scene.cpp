@@ -5,6 +5,8 @@
 #include <new>
 #include <string>
 
+#include "sdk/ray/CheckedRaySnapshot.h"
+
 namespace cinetrack {
 namespace {
 
@@ -76,7 +78,7 @@ Mat4 grownBy(const Mat4& transform, const MeshBounds& bounds, double marginM) {
 Scene::Scene(std::unique_ptr<RayBackend> backend) : backend_(std::move(backend)) {
   auto empty = std::make_shared<SceneSnapshot>();
   auto rays = backend_->commit();
-  if (rays) empty->rays = rays.value();
+  if (rays) empty->rays = withRayChecks(rays.value());
   snapshot_ = std::move(empty);
 }
 
@@ -89,15 +91,21 @@ Status Scene::checkTransform(const Mat4& t) const {
   }
   if (t(3, 0) != 0.0 || t(3, 1) != 0.0 || t(3, 2) != 0.0 || t(3, 3) != 1.0)
     return invalidArgument("transform16: last row must be (0, 0, 0, 1) (affine, column-major)");
-  // Singular means the columns (nearly) span less than a volume; measured on unit
-  // columns so that a large but invertible scale such as diag(1e6, 1, 1) is accepted.
+  // One rule for static and dynamic instances (backends trace the first baked into world
+  // space and the second through their inverse): every axis of the 3x3 part is at least
+  // kMinAxisScale long, so the inverse magnifies by at most 1 / kMinAxisScale, and the
+  // axes span a volume, measured on unit columns so that a large but invertible scale
+  // such as diag(1e6, 1, 1) is accepted.
   Mat3 unit = t.topLeftCorner<3, 3>();
   for (int c = 0; c < 3; ++c) {
     const double n = unit.col(c).norm();
-    if (!(n > 0)) return invalidArgument("transform16: the 3x3 part is singular (a zero column)");
+    if (!(n >= kMinAxisScale))
+      return invalidArgument("transform16: column " + std::to_string(c) +
+                             " of the 3x3 part is shorter than 1e-6 (near-singular scale)");
     unit.col(c) /= n;
   }
-  if (!(std::abs(unit.determinant()) > 1e-9)) return invalidArgument("transform16: the 3x3 part is singular");
+  if (!(std::abs(unit.determinant()) > 1e-9))
+    return invalidArgument("transform16: the 3x3 part is singular (its axes span no volume)");
   return Status::ok();
 }
 
@@ -233,7 +241,7 @@ Result<std::vector<RaySnapshotPtr>> Scene::commitMotionSlices(double marginM) co
     }
     auto rays = backend_->commit();
     if (rays)
-      slices.push_back(std::move(rays).value());
+      slices.push_back(withRayChecks(std::move(rays).value()));
     else
       status = rays.status();
   }
@@ -264,7 +272,7 @@ Status Scene::commit() {
   if (!rays) return rays.status();
   auto snap = std::make_shared<SceneSnapshot>();
   snap->version = ++version_;
-  snap->rays = std::move(rays).value();
+  snap->rays = withRayChecks(std::move(rays).value());
   snap->meshes = meshes_;
   snap->instances = instances_;
   {

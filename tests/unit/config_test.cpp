@@ -255,6 +255,45 @@ TEST(PlannerConfig, OutOfRangeValuesAreNamed) {
   EXPECT_TRUE(parsePlannerConfig(R"({"tracks": 100000, "steps": 1000})").isOk());
 }
 
+// Every length that places the camera relative to the target is bounded, so that no
+// accepted config puts a ray out of float's reach.
+TEST(PlannerConfig, LengthsThatPlaceTheCameraAreBounded) {
+  EXPECT_ERROR_NAMES(R"({"target_offset": [0, 1e300, 0]})", "target_offset[1]");
+  EXPECT_ERROR_NAMES(R"({"target_offset": [-1000.5, 0, 0]})", "target_offset[0]");
+  EXPECT_ERROR_NAMES(
+      R"({"viewpoints": [{"distance": 1e19, "elevation_deg": 10, "azimuth_deg": 0}]})",
+      "viewpoints[0].distance");
+  EXPECT_ERROR_NAMES(R"({"distance_range": [2, 1000.5]})", "distance_range[1]");
+  EXPECT_ERROR_NAMES(R"({"target_radius": 1001})", "target_radius");
+  EXPECT_ERROR_NAMES(R"({"tangent_radius": 1001})", "tangent_radius");
+  EXPECT_ERROR_NAMES(R"({"teleport_distance_m": 1001})", "teleport_distance_m");
+  EXPECT_ERROR_NAMES(R"({"view_guard_min_distance_m": 1001})", "view_guard_min_distance_m");
+  EXPECT_ERROR_NAMES(R"({"horizon_s": 60.5})", "horizon_s");
+  // The bounds themselves are accepted.
+  const Result<PlannerConfig> edge = parsePlannerConfig(
+      R"({"target_offset": [1000, -1000, 0], "distance_range": [0, 1000],
+          "viewpoints": [{"distance": 1000, "elevation_deg": 10, "azimuth_deg": 0}],
+          "target_radius": 1000, "tangent_radius": 1000, "teleport_distance_m": 1000,
+          "view_guard_min_distance_m": 1000, "horizon_s": 60})");
+  ASSERT_TRUE(edge.isOk()) << edge.status().message();
+  EXPECT_EQ(edge.value().targetOffset.x(), 1000.0);
+  EXPECT_EQ(edge.value().horizonS, 60.0);
+}
+
+// A message quotes at most kQuotedValueLimit bytes of an offending value, whatever its size.
+TEST(PlannerConfig, MessagesQuoteOnlyTheStartOfAHugeValue) {
+  const std::string huge(1 << 20, 'x');
+  const std::string digits(1 << 20, '9');
+  for (const std::string& text :
+       {R"({")" + huge + R"(": 1})", R"({"predictor": ")" + huge + R"("})",
+        R"({"async": )" + huge + "}", R"({"steps": 1)" + digits + "}", huge}) {
+    const std::string message = errorOf(text.c_str());
+    EXPECT_LT(message.size(), 4 * kQuotedValueLimit + 40) << message.substr(0, 200);
+  }
+  EXPECT_EQ(abbreviated("short"), "short");
+  EXPECT_EQ(abbreviated("abcdef", 3), "abc... (6 bytes)");
+}
+
 TEST(PlannerConfig, SixtyFiveViewpointsAreTooMany) {
   std::string text = R"({"viewpoints": [)";
   for (int i = 0; i < 65; ++i)
@@ -353,7 +392,7 @@ TEST(PlannerConfig, RoundTripsExactly) {
   c.tracks = 33;
   c.tangentRadius = 1.0 / 3.0;
   c.seed = 0xfedcba9876543210ull;
-  c.targetOffset = Vec3(-0.1, 1e-300, 12345.678);
+  c.targetOffset = Vec3(-0.1, 1e-300, 345.678);
   c.targetSamples = 255;
   c.rayEpsilon = 0.0;
   c.weights = {0.1, 0.0, 3.0, 1e-9, 0.5, 2.0};

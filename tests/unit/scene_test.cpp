@@ -256,13 +256,37 @@ std::vector<Mat4> badTransforms() {
   Mat4 scaledW = Mat4::Identity();
   scaledW(3, 3) = 2.0;
   bad.push_back(scaledW);
+  // Near-singular scales: an axis shorter than kMinAxisScale, uniform or on one axis.
+  for (double scale : {1e-20, 1e-30, 0.99e-6}) {
+    Mat4 tiny = Mat4::Identity();
+    tiny.topLeftCorner<3, 3>() *= scale;
+    bad.push_back(tiny);
+    Mat4 oneAxis = Mat4::Identity();
+    oneAxis(2, 2) = scale;
+    bad.push_back(oneAxis);
+  }
   return bad;
 }
 
 TEST_P(SceneValidation, AddInstanceRefusesBadTransforms) {
   for (const Mat4& m : badTransforms())
-    expectRefused(scene_->addInstance(mesh_, m, 0), StatusCode::InvalidArgument, "transform");
+    for (uint32_t flags : {0u, uint32_t{kInstanceDynamic}})
+      expectRefused(scene_->addInstance(mesh_, m, flags), StatusCode::InvalidArgument,
+                    "transform");
   expectUnchanged();
+}
+
+// The same rule for static and dynamic instances, at its edges: an axis of exactly
+// kMinAxisScale, and a large scale on one axis only.
+TEST_P(SceneValidation, AddInstanceAcceptsScalesAtTheBound) {
+  for (uint32_t flags : {0u, uint32_t{kInstanceDynamic}}) {
+    Mat4 small = Mat4::Identity();
+    small.topLeftCorner<3, 3>() *= kMinAxisScale;
+    EXPECT_TRUE(scene_->addInstance(mesh_, small, flags).isOk());
+    Mat4 stretched = Mat4::Identity();
+    stretched(0, 0) = 1e6;
+    EXPECT_TRUE(scene_->addInstance(mesh_, stretched, flags).isOk());
+  }
 }
 
 TEST_P(SceneValidation, SetTransformRefusesUnknownInstances) {
