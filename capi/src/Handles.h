@@ -57,6 +57,9 @@ struct ct_scene_t {
 struct ct_tracker_t {
   ct_scene_t* scene = nullptr;
   std::unique_ptr<cinetrack::Tracker> tracker;
+  // The tracker's clock at the last warning about async waits: the first wait after a
+  // reset is reported, then at most one every kAsyncWaitReportIntervalS.
+  double lastAsyncWaitReport = -1e300;
 };
 
 namespace cinetrack::capi {

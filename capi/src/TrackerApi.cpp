@@ -1,6 +1,8 @@
 // The ct_tracker_* entry points: C structs in, cinetrack::Tracker calls, C structs out.
 #include <cstddef>
+#include <cstdio>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "capi/src/ApiBoundary.h"
@@ -13,7 +15,8 @@ using namespace cinetrack::capi;
 
 static_assert(sizeof(ct_target_state) == kTargetStateSizeV0_1 && sizeof(ct_camera_pose) == kCameraPoseSizeV0_1 &&
                   offsetof(ct_tracker_stats, teleport_cuts) == kTrackerStatsSizeV0_1 &&
-                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 8 && sizeof(ct_plan_info) == kPlanInfoSizeV0_1,
+                  offsetof(ct_tracker_stats, async_waits) == kTrackerStatsSizeV0_1 + 24 &&
+                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 32 && sizeof(ct_plan_info) == kPlanInfoSizeV0_1,
               "an ABI struct changed size: append fields and keep the first-version sizes");
 
 namespace {
@@ -38,6 +41,41 @@ ct_status readTarget(const ct_target_state* given, TargetState& out) {
 }
 
 ct_status requireTracker(ct_tracker tracker) { return requireNotNull(tracker, "tracker"); }
+
+// Async waits are reported through the log at most once per this many seconds of the
+// tracker's clock (and at the first wait after a reset).
+constexpr double kAsyncWaitReportIntervalS = 10.0;
+
+std::string seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g s", s);
+  return text;
+}
+
+// Tells the host, through the context's log, what an update decided on its own.
+void reportUpdate(ct_tracker_t& handle, double dt, const TrackerStats& before, const TrackerStats& after) {
+  const ct_context_t& context = *handle.scene->context;
+  const PlannerConfig& config = handle.tracker->config();
+  if (after.longFrameCuts > before.longFrameCuts)
+    context.log(CT_LOG_WARNING, "ct_tracker_update: dt of " + seconds(dt) + " is at least horizon_s (" +
+                                    seconds(config.horizonS) + "): cut to the best viewpoint");
+  if (after.lostCameraCuts > before.lostCameraCuts)
+    context.log(CT_LOG_WARNING,
+                "ct_tracker_update: the camera was more than twice its reach from the target: cut to the "
+                "best viewpoint");
+  if (after.asyncWaits > before.asyncWaits) {
+    const bool first = before.asyncWaits == 0 || after.time < handle.lastAsyncWaitReport;
+    if (first || after.time - handle.lastAsyncWaitReport >= kAsyncWaitReportIntervalS) {
+      handle.lastAsyncWaitReport = after.time;
+      context.log(CT_LOG_WARNING,
+                  "ct_tracker_update: the tracker's clock reached the start of the async plan in flight, so "
+                  "the update waits for it (" +
+                      std::to_string(after.asyncWaits) +
+                      " waits since the last reset): the host's clock runs faster than the wall clock; "
+                      "\"async\": false plans inline and never waits");
+    }
+  }
+}
 
 ct_predictor_kind toC(PredictorKind k) {
   switch (k) {
@@ -106,7 +144,9 @@ ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_target_state
     TargetState state;
     if (ct_status s = readTarget(target, state); s != CT_OK) return s;
     CameraPose pose;
+    const TrackerStats before = tracker->tracker->stats();
     if (ct_status s = fromStatus(tracker->tracker->update(dt, state, pose)); s != CT_OK) return s;
+    reportUpdate(*tracker, dt, before, tracker->tracker->stats());
     ct_camera_pose o;
     std::memset(&o, 0, sizeof o);
     store(pose.position, o.position);
@@ -158,11 +198,13 @@ ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats) 
   return guarded("ct_tracker_get_stats", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
     if (ct_status s = checkOutput(out_stats, kTrackerStatsSizeV0_1, "out_stats"); s != CT_OK) return s;
-    // Sizes come from some version of the header: one that cuts a field in two is a bug.
-    const size_t cutsField = offsetof(ct_tracker_stats, teleport_cuts);
-    if (out_stats->struct_size > cutsField && out_stats->struct_size < cutsField + sizeof(uint64_t))
-      return fail(CT_ERROR_INVALID_ARGUMENT, "out_stats.struct_size: " + std::to_string(out_stats->struct_size) +
-                                                 " ends inside teleport_cuts");
+    // Sizes come from some version of the header, and every field appended after the first
+    // version is 8 bytes: a size that cuts one in two is a bug.
+    const uint32_t size = out_stats->struct_size;
+    if (size > kTrackerStatsSizeV0_1 && size < sizeof(ct_tracker_stats) &&
+        (size - kTrackerStatsSizeV0_1) % sizeof(uint64_t) != 0)
+      return fail(CT_ERROR_INVALID_ARGUMENT,
+                  "out_stats.struct_size: " + std::to_string(size) + " ends inside an appended field");
     const TrackerStats st = tracker->tracker->stats();
     ct_tracker_stats o;
     std::memset(&o, 0, sizeof o);
@@ -191,6 +233,9 @@ ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats) 
     o.plan_in_flight = st.planInFlight ? 1u : 0u;
     o.predictor_fallback = st.predictorFallback ? 1u : 0u;
     o.teleport_cuts = st.teleportCuts;
+    o.long_frame_cuts = st.longFrameCuts;
+    o.lost_camera_cuts = st.lostCameraCuts;
+    o.async_waits = st.asyncWaits;
     writeVersioned(o, out_stats);
     return CT_OK;
   });
@@ -221,6 +266,23 @@ ct_status ct_tracker_get_plan(ct_tracker tracker, ct_plan_info* out_plan, double
         store(plan->track.position(static_cast<double>(k) / steps), positions_out + 3 * k);
     }
     writeVersioned(o, out_plan);
+    return CT_OK;
+  });
+}
+
+ct_status ct_tracker_get_config(ct_tracker tracker, char* buffer, size_t capacity, size_t* length) {
+  return guarded("ct_tracker_get_config", [&]() -> ct_status {
+    if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(length, "length"); s != CT_OK) return s;
+    if (capacity > 0 && !buffer) return fail(CT_ERROR_INVALID_ARGUMENT, "buffer: NULL with capacity > 0");
+    const std::string text = plannerConfigToJson(tracker->tracker->effectiveConfig());
+    const size_t needed = text.size() + 1;
+    *length = needed;
+    if (!buffer) return CT_OK;
+    if (capacity < needed)
+      return fail(CT_ERROR_INVALID_ARGUMENT, "capacity: " + std::to_string(capacity) + " bytes, the configuration needs " +
+                                                 std::to_string(needed));
+    std::memcpy(buffer, text.c_str(), needed);
     return CT_OK;
   });
 }

@@ -48,6 +48,14 @@ bool AsyncPlanWorker::busy() const {
   return running_ || pending_.has_value() || finished_.has_value();
 }
 
+bool AsyncPlanWorker::waitUntilFinished() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const auto done = [this] { return !running_ && !pending_.has_value(); };
+  if (done()) return false;
+  finishedWake_.wait(lock, done);
+  return true;
+}
+
 void AsyncPlanWorker::run(PlanThreadPriority priority) {
   const bool applied = priority == PlanThreadPriority::Normal || setCurrentThreadPriority(priority);
   std::unique_lock<std::mutex> lock(mutex_);
@@ -77,6 +85,7 @@ void AsyncPlanWorker::run(PlanThreadPriority priority) {
     lock.lock();
     running_ = false;
     finished_ = Finished{tag, std::move(*result)};
+    finishedWake_.notify_all();
   }
 }
 

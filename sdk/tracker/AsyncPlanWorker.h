@@ -1,7 +1,7 @@
 #pragma once
 // The worker thread a tracker runs its plans on when async is on. At most one job is in
-// flight; the host thread hands one in and later picks the result up without ever
-// waiting for it (SPEC decision 8).
+// flight; the host thread hands one in and later picks the result up, waiting for it only
+// when asked to (waitUntilFinished).
 
 #include <condition_variable>
 #include <functional>
@@ -41,6 +41,10 @@ class AsyncPlanWorker {
   std::optional<Finished> poll();
 
   bool busy() const;
+  // Blocks until the submitted job, if any, has finished; poll() then returns its result.
+  // Returns whether it had to wait. The one call that blocks on a job: the tracker makes
+  // it only when the host's clock has reached the start time of the plan in flight.
+  bool waitUntilFinished();
   // Whether the requested priority is in force on the worker thread (a Low that the
   // platform cannot apply reads false; Normal always reads true). Waits for the thread
   // to have started.
@@ -51,6 +55,7 @@ class AsyncPlanWorker {
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;
+  std::condition_variable finishedWake_;
   bool stopping_ = false;
   std::optional<Job> pending_;
   uint64_t pendingTag_ = 0;

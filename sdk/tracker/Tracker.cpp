@@ -34,7 +34,8 @@ Status checkTarget(const TargetState& t) {
   if (Status s = checkVector(t.velocity, "target_state.velocity", "m/s"); !s) return s;
   if (Status s = checkVector(t.desiredVelocity, "target_state.desired_velocity", "m/s"); !s)
     return s;
-  if (!std::isfinite(t.yawRate)) return invalidArgument("target_state.yaw_rate: NaN or infinite");
+  if (!(std::abs(t.yawRate) <= kMaxYawRate))
+    return invalidArgument("target_state.yaw_rate: must be finite and at most 100 rad/s in magnitude");
   return Status::ok();
 }
 
@@ -49,6 +50,10 @@ Vec3 currentHeading(const TargetState& t, const Vec3& previous) {
 // than lagging: in normal tracking it stays within about 1.1 times (the soak's farthest,
 // docs/RELIABILITY.md), so plans there keep their continuity.
 constexpr double kLostCameraDistanceRatio = 1.5;
+
+// Past this many times its reach from the target sphere's centre, one horizon after a
+// reset or cut, the camera is cut back: the bound every pose keeps whatever a host feeds.
+constexpr double kLostCameraReachRatio = 2.0;
 
 // How fast the latency estimate follows: up at once, down slowly, so that a plan is
 // rarely launched too late to be used.
@@ -125,8 +130,8 @@ Status Tracker::setViewpoints(std::vector<Viewpoint> viewpoints) {
   for (size_t i = 0; i < viewpoints.size(); ++i) {
     const Viewpoint& v = viewpoints[i];
     const std::string name = "viewpoints[" + std::to_string(i) + "]";
-    if (!std::isfinite(v.distance) || v.distance <= 0)
-      return invalidArgument(name + ".distance: must be finite and > 0");
+    if (!(v.distance > 0 && v.distance <= kMaxCameraDistance))
+      return invalidArgument(name + ".distance: must be in (0, 1000] metres");
     if (!std::isfinite(v.elevationDeg) || v.elevationDeg <= -90 || v.elevationDeg >= 90)
       return invalidArgument(name + ".elevation_deg: must be in (-90, 90)");
     if (!std::isfinite(v.azimuthDeg))
@@ -151,6 +156,8 @@ Status Tracker::reset(const TargetState& target, const Vec3* cameraPosition) {
 
   restartAt(target, heading, camera);
   time_ = 0;
+  previousTime_ = 0;
+  restartedAt_ = 0;
   const double latency = expectedLatencyS_;
   stats_ = TrackerStats{};
   stats_.scales = adaptive_.scales();
@@ -187,6 +194,8 @@ void Tracker::restartAt(const TargetState& target, const Vec3& heading, const Ve
   cameraDistanceArmed_ = false;
   behaviorAtLastLaunch_ = target.behavior;
   lastLaunchStart_ = -1e300;
+  inFlightStart_ = 1e300;  // a plan still in flight is an older generation's: never waited for
+  restartedAt_ = time_;
   havePose_ = false;
   lastHeading_ = heading;
 }
@@ -212,35 +221,68 @@ bool Tracker::cameraLeftBehind() {
   return cameraDistanceArmed_;
 }
 
-Status Tracker::cutTo(const TargetState& target) {
+Status Tracker::cutTo(const TargetState& target, CutReason reason) {
   // What a host's reset would have done, but the clock goes on (a host path set before
   // is timed by it) and so do the statistics (the cut is one of them).
   const Vec3 heading = currentHeading(target, lastHeading_);
   Vec3 camera;
   if (Status s = bestViewpoint(target, heading, camera); !s) return s;
   restartAt(target, heading, camera);
-  ++stats_.teleportCuts;
+  switch (reason) {
+    case CutReason::TargetJumped:
+      ++stats_.teleportCuts;
+      break;
+    case CutReason::LongFrame:
+      ++stats_.longFrameCuts;
+      break;
+    case CutReason::CameraLost:
+      ++stats_.lostCameraCuts;
+      break;
+  }
   stats_.scales = adaptive_.scales();
   return Status::ok();
 }
 
+double Tracker::reach() const {
+  double farthest = config_.distanceMax;
+  for (const Viewpoint& v : viewpoints_) farthest = std::max(farthest, v.distance);
+  return farthest;
+}
+
+bool Tracker::cameraLost(const Vec3& shown) const {
+  if (time_ - restartedAt_ < config_.horizonS) return false;
+  const Vec3 centre = target_.position + config_.targetOffset;
+  return (shown - centre).norm() > kLostCameraReachRatio * reach();
+}
+
+double Tracker::trackParameter(const PlanResult& plan, double t) {
+  return std::min((t - plan.startTime) / plan.horizon, 1.0);
+}
+
+// Past its horizon a track holds its end point: a polynomial extrapolated beyond the
+// samples the planner scored would leave every checked place.
 Vec3 Tracker::cameraPositionAt(double t) const {
   const PlanResult* plan = current_.get();
   if (!plan) return initialCamera_;
-  return plan->track.position((t - plan->startTime) / plan->horizon) + blend_.at(t).position;
+  return plan->track.position(trackParameter(*plan, t)) + blend_.at(t).position;
 }
 
 Vec3 Tracker::cameraVelocityAt(double t) const {
   const PlanResult* plan = current_.get();
   if (!plan) return Vec3::Zero();
-  return plan->track.velocity((t - plan->startTime) / plan->horizon) + blend_.at(t).velocity;
+  const Vec3 track = trackParameter(*plan, t) < 1.0
+                         ? plan->track.velocity((t - plan->startTime) / plan->horizon)
+                         : Vec3::Zero();
+  return track + blend_.at(t).velocity;
 }
 
 Vec3 Tracker::cameraAccelerationAt(double t) const {
   const PlanResult* plan = current_.get();
   if (!plan) return Vec3::Zero();
-  return plan->track.acceleration((t - plan->startTime) / plan->horizon) +
-         blend_.at(t).acceleration;
+  const Vec3 track = trackParameter(*plan, t) < 1.0
+                         ? plan->track.acceleration((t - plan->startTime) / plan->horizon)
+                         : Vec3::Zero();
+  return track + blend_.at(t).acceleration;
 }
 
 namespace {
@@ -402,6 +444,7 @@ void Tracker::launchPlan(double startTime) {
   cameraInside_ = false;
 
   if (worker_) {
+    inFlightStart_ = startTime;
     // Capturing only `this` keeps the std::function's target in its own small buffer.
     worker_->submit(generation_, [this]() -> Result<std::shared_ptr<PlanResult>> {
       auto result = runJob(*asyncJob_);
@@ -466,16 +509,28 @@ void Tracker::collectAsyncResult() {
   expectedLatencyS_ = nextLatencyEstimate(expectedLatencyS_, plan->elapsedMs / 1000.0);
   if (plan->startTime < time_) {
     if (current_ || next_) {
-      // Too late to start where it was meant to: playing it now would jump.
-      ++stats_.droppedPlans;
-      replanRequested_ = true;
-      return;
+      // A start after the last frame shown is still ahead of everything played: the plan
+      // continues the played curve there, and this frame shows it. A start at or before
+      // that frame is too late: playing it now would jump.
+      if (plan->startTime <= previousTime_) {
+        ++stats_.droppedPlans;
+        replanRequested_ = true;
+        return;
+      }
+    } else {
+      // Nothing plays yet and the camera has waited at q_start: the first plan may start
+      // late without a jump; only its timing against the prediction shifts by the delay.
+      plan->startTime = time_;
     }
-    // Nothing plays yet and the camera has waited at q_start: the first plan may start
-    // late without a jump; only its timing against the prediction shifts by the delay.
-    plan->startTime = time_;
   }
   acceptPlan(std::move(plan));
+}
+
+void Tracker::waitForDuePlan() {
+  // A first plan is taken whenever it comes (collectAsyncResult), so only a plan that
+  // would continue a played one is waited for.
+  if (time_ < inFlightStart_ || (!current_ && !next_)) return;
+  if (worker_->waitUntilFinished()) ++stats_.asyncWaits;
 }
 
 Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
@@ -484,16 +539,23 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   if (Status s = checkTarget(target); !s) return s;
   if (!haveTarget_) {
     if (Status s = reset(target, nullptr); !s) return s;
+  } else if (dt >= config_.horizonS) {
+    // Every played track ends within the horizon: nothing continues across such a frame.
+    if (Status s = cutTo(target, CutReason::LongFrame); !s) return s;
   } else if (targetJumped(dt, target)) {
-    if (Status s = cutTo(target); !s) return s;
+    if (Status s = cutTo(target, CutReason::TargetJumped); !s) return s;
   }
 
+  previousTime_ = time_;
   time_ += dt;
   if (dt > 0) lastDt_ = dt;
   target_ = target;
   lastHeading_ = currentHeading(target, lastHeading_);
 
-  if (worker_) collectAsyncResult();
+  if (worker_) {
+    waitForDuePlan();
+    collectAsyncResult();
+  }
   if (next_ && time_ >= next_->startTime) {
     makeCurrent(std::move(next_));
     next_.reset();
@@ -501,7 +563,7 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   // After the clock moved, so that a long frame compares the camera and the target at
   // the same time. The update has changed things by now, so a cut that cannot find its
   // viewpoint (the scene's rays failed) is left for the next update instead of failing it.
-  if (cameraLeftBehind()) static_cast<void>(cutTo(target));
+  if (cameraLeftBehind()) static_cast<void>(cutTo(target, CutReason::TargetJumped));
 
   // A plan launched while an accepted one waits for its start would continue from the
   // waiting plan's track; the waiting plan must be played first, so the next launch waits
@@ -532,6 +594,10 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   pose.position = viewGuard_.apply(*snapshot->rays, pose.position, centre, dt,
                                    sceneChangedSincePlan(*snapshot));
   stats_.viewGuardMoves += viewGuard_.moves() - movesBefore;
+  // Last, on what is shown, so that no pose leaves the bound; a cut that cannot find its
+  // viewpoint is left for the next update, as above.
+  if (cameraLost(pose.position) && cutTo(target, CutReason::CameraLost))
+    pose.position = cameraPositionAt(time_);
   orientation_ = lookAtOrientation(pose.position, lookAt_, orientation_);
   havePose_ = true;
   pose.orientation = orientation_;
@@ -594,6 +660,13 @@ void Tracker::checkSphereRays(const SceneSnapshot& snapshot, const Vec3& camera,
 
 bool Tracker::sceneChangedSincePlan(const SceneSnapshot& snapshot) const {
   return !current_ || snapshot.version != current_->sceneVersion;
+}
+
+PlannerConfig Tracker::effectiveConfig() const {
+  PlannerConfig effective = config_;
+  effective.viewpoints = viewpoints_;
+  effective.predictor = predictorKind_;
+  return effective;
 }
 
 TrackerStats Tracker::stats() const {

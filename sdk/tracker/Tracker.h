@@ -58,6 +58,15 @@ struct TrackerStats {
   // Jumps of the target that the host did not announce with a reset, answered with a cut
   // (teleport_distance_m).
   uint64_t teleportCuts = 0;
+  // Frames whose dt was at least horizon_s, answered with a cut: no played track reaches
+  // that far.
+  uint64_t longFrameCuts = 0;
+  // Cuts made because the camera was more than twice its reach (kLostCameraReachRatio)
+  // from the target sphere's centre, one horizon or more after the last reset or cut.
+  uint64_t lostCameraCuts = 0;
+  // Updates that waited for the async plan in flight because the host's clock had reached
+  // that plan's start time (a host running faster than the wall clock).
+  uint64_t asyncWaits = 0;
   double lastPlanMs = 0;
   double expectedLatencyMs = 0;
   CostBreakdown bestCost;  // of the played track
@@ -104,6 +113,9 @@ class Tracker {
   // The played plan, or null before the first. Shared: stays valid while held.
   std::shared_ptr<const PlanResult> currentPlan() const { return current_; }
   const PlannerConfig& config() const { return config_; }
+  // The configuration in force: the creation's, with the viewpoints and predictor set
+  // since.
+  PlannerConfig effectiveConfig() const;
   const std::vector<Viewpoint>& viewpoints() const { return viewpoints_; }
 
  private:
@@ -123,9 +135,23 @@ class Tracker {
   // has been within that distance since the last reset (so a host may start the camera
   // further out and let it fly in).
   bool cameraLeftBehind();
+  // Why the tracker cut on its own, each counted apart in the statistics.
+  enum class CutReason { TargetJumped, LongFrame, CameraLost };
   // A reset that the host did not ask for: to the best viewpoint, planning at once,
   // counted in the statistics.
-  Status cutTo(const TargetState& target);
+  Status cutTo(const TargetState& target, CutReason reason);
+  // Whether the shown camera is further than kLostCameraReachRatio times its reach from
+  // the target sphere's centre, one horizon or more after the last reset or cut: the
+  // bound every pose keeps, whatever the host feeds.
+  bool cameraLost(const Vec3& shown) const;
+  // The farthest the planner aims to put the camera: distance_range's max or the farthest
+  // viewpoint.
+  double reach() const;
+  // With async on, waits for the plan in flight once the clock has reached its start time
+  // (the host runs faster than the wall clock), so that it is played rather than dropped.
+  void waitForDuePlan();
+  // The played track's parameter at time t, held at the track's end past its horizon.
+  static double trackParameter(const PlanResult& plan, double t);
   Result<PlanResult> runJob(const PlanJob& job);
   void launchPlan(double startTime);
   void acceptPlan(std::shared_ptr<PlanResult> plan);
@@ -173,6 +199,9 @@ class Tracker {
   bool cameraDistanceArmed_ = false;   // the camera came within teleport_distance_m
   int32_t behaviorAtLastLaunch_ = 0;
   double lastLaunchStart_ = -1e300;
+  double inFlightStart_ = 1e300;   // the start time of the async plan in flight
+  double previousTime_ = 0;        // the clock before this update advanced it
+  double restartedAt_ = 0;         // the clock at the last reset or cut
 
   std::shared_ptr<const PlanResult> current_;
   std::shared_ptr<const PlanResult> next_;  // accepted, starts later (async)

@@ -12,6 +12,20 @@ set_target_properties(cinetrack_c_tracker_host PROPERTIES C_STANDARD 99 C_EXTENS
 target_compile_options(cinetrack_c_tracker_host PRIVATE -Wall -Wextra -pedantic -Werror)
 add_test(NAME client.c_tracker_host COMMAND cinetrack_c_tracker_host)
 
+# The reliability contract: one ctest per case, each named after the failure it guards.
+add_executable(cinetrack_c_reliability_host c_reliability_host.c)
+target_link_libraries(cinetrack_c_reliability_host PRIVATE cinetrack m)
+set_target_properties(cinetrack_c_reliability_host PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+target_compile_options(cinetrack_c_reliability_host PRIVATE -Wall -Wextra -pedantic -Werror)
+foreach(reliability_case huge_viewpoint_distances long_frames_sync_10 long_frames_sync_30
+        long_frames_sync_60 long_frames_async_30 long_frames_async_60 frames_just_below_the_horizon
+        near_singular_scales huge_config_lengths short_messages async_faster_than_real_time
+        effective_config)
+  add_test(NAME client.reliability.${reliability_case}
+           COMMAND cinetrack_c_reliability_host ${reliability_case})
+  set_tests_properties(client.reliability.${reliability_case} PROPERTIES LABELS client)
+endforeach()
+
 add_executable(cinetrack_c_vulkan_backend_host c_vulkan_backend_host.c)
 target_link_libraries(cinetrack_c_vulkan_backend_host PRIVATE cinetrack)
 set_target_properties(cinetrack_c_vulkan_backend_host PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)

@@ -206,6 +206,9 @@ namespace Cinetrack
         public uint PlanInFlight;
         public uint PredictorFallback;
         public ulong TeleportCuts;
+        public ulong LongFrameCuts;
+        public ulong LostCameraCuts;
+        public ulong AsyncWaits;
 
         public static readonly uint Size = (uint)Marshal.SizeOf(typeof(TrackerStats));
         public static TrackerStats Create() { var s = new TrackerStats(); s.StructSize = Size; return s; }
@@ -375,6 +378,10 @@ namespace Cinetrack
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
         public static extern Status ct_tracker_get_plan(TrackerHandle tracker, ref PlanInfo outPlan,
                                                         Double3[] positionsOut, uint capacity);
+
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
+        public static extern Status ct_tracker_get_config(TrackerHandle tracker, byte[] buffer, UIntPtr capacity,
+                                                          out UIntPtr length);
 
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
         public static extern void ct_tracker_destroy(IntPtr tracker);
@@ -757,6 +764,17 @@ namespace Cinetrack
             var stats = TrackerStats.Create();
             Native.Check(Native.ct_tracker_get_stats(Handle, ref stats), "ct_tracker_get_stats");
             return stats;
+        }
+
+        /// <summary>The effective configuration, defaults included, as JSON text
+        /// (ct_tracker_get_config; allocates).</summary>
+        public string GetConfig()
+        {
+            UIntPtr length;
+            Native.Check(Native.ct_tracker_get_config(Handle, null, UIntPtr.Zero, out length), "ct_tracker_get_config");
+            var buffer = new byte[(int)length.ToUInt64()];
+            Native.Check(Native.ct_tracker_get_config(Handle, buffer, length, out length), "ct_tracker_get_config");
+            return Encoding.UTF8.GetString(buffer, 0, buffer.Length - 1);
         }
 
         /// <summary>Describes the played plan and writes up to positions.Length points of its

@@ -54,6 +54,10 @@ MAX_MESH_VERTICES = 1 << 26
 MAX_MESH_TRIANGLES = 1 << 26
 MAX_RAYS_PER_CALL = 1 << 26
 MAX_COORDINATE = 1e7
+MAX_DISTANCE = 1e3
+MAX_TIME_STEP = 60.0
+MAX_YAW_RATE = 100.0
+MIN_AXIS_SCALE = 1e-6
 MAX_WORKER_THREADS = 1024
 MAX_VIEWPOINTS = 64
 MAX_PREDICTION_POINTS = 1 << 20
@@ -236,6 +240,9 @@ class TrackerStats(_SizedStructure):
         ("plan_in_flight", ctypes.c_uint32),
         ("predictor_fallback", ctypes.c_uint32),
         ("teleport_cuts", ctypes.c_uint64),
+        ("long_frame_cuts", ctypes.c_uint64),
+        ("lost_camera_cuts", ctypes.c_uint64),
+        ("async_waits", ctypes.c_uint64),
     ]
 
 
@@ -315,6 +322,8 @@ PROTOTYPES = [
     ("ct_tracker_set_predictor", _STATUS, [TrackerHandle, ctypes.c_int32]),
     ("ct_tracker_get_stats", _STATUS, [TrackerHandle, _P(TrackerStats)]),
     ("ct_tracker_get_plan", _STATUS, [TrackerHandle, _P(PlanInfo), _P(ctypes.c_double), ctypes.c_uint32]),
+    ("ct_tracker_get_config", _STATUS, [TrackerHandle, ctypes.c_char_p, ctypes.c_size_t,
+                                        _P(ctypes.c_size_t)]),
     ("ct_tracker_destroy", None, [TrackerHandle]),
 ]
 
@@ -745,6 +754,14 @@ class Tracker(_Handle):
         _lib.ct_tracker_get_plan(self.handle, ctypes.byref(info), points, capacity)
         n = min(capacity, info.point_count)
         return info, [tuple(points[3 * i:3 * i + 3]) for i in range(n)]
+
+    def config(self):
+        """The effective configuration, defaults included, as a dict (ct_tracker_get_config)."""
+        length = ctypes.c_size_t(0)
+        _lib.ct_tracker_get_config(self.handle, None, 0, ctypes.byref(length))
+        text = ctypes.create_string_buffer(length.value)
+        _lib.ct_tracker_get_config(self.handle, text, length.value, ctypes.byref(length))
+        return json.loads(text.value.decode("utf-8"))
 
     def set_viewpoints(self, viewpoints):
         """viewpoints: (distance m, elevation deg, azimuth deg) triples in priority order."""

@@ -88,6 +88,16 @@ typedef enum ct_ray_class {
 #define CT_MAX_MESH_TRIANGLES (1u << 26)
 #define CT_MAX_RAYS_PER_CALL (1u << 26)
 #define CT_MAX_COORDINATE 1e7
+/* Lengths that place the camera relative to the target (viewpoint distances, the config's
+ * target_offset components, target_radius, tangent_radius, distance_range,
+ * teleport_distance_m, view_guard_min_distance_m) are at most CT_MAX_DISTANCE metres. */
+#define CT_MAX_DISTANCE 1e3
+/* horizon_s and the step_s of ct_tracker_set_prediction are at most CT_MAX_TIME_STEP s. */
+#define CT_MAX_TIME_STEP 60.0
+/* |ct_target_state.yaw_rate| is at most CT_MAX_YAW_RATE rad/s. */
+#define CT_MAX_YAW_RATE 100.0
+/* Every column of an instance transform's 3x3 part is at least CT_MIN_AXIS_SCALE long. */
+#define CT_MIN_AXIS_SCALE 1e-6
 #define CT_MAX_WORKER_THREADS 1024u
 
 typedef enum ct_predictor_kind {
@@ -154,6 +164,16 @@ typedef struct ct_tracker_stats {
   /* Appended after 0.1.0: jumps of the target that no ct_tracker_reset announced, answered
    * with a cut to the best viewpoint (config key teleport_distance_m), since the last reset. */
   uint64_t teleport_cuts;
+  /* Appended after 0.1.0, since the last reset: frames whose dt was at least the config's
+   * horizon_s, each answered with a cut (no played track reaches across such a frame); */
+  uint64_t long_frame_cuts;
+  /* cuts made because the camera was more than twice its reach (the larger of
+   * distance_range's max and the farthest viewpoint) from the target sphere's centre, one
+   * horizon or more after the last reset or cut; */
+  uint64_t lost_camera_cuts;
+  /* updates that waited for the async plan in flight because the tracker's clock had
+   * reached that plan's start time (the host's clock runs faster than the wall clock). */
+  uint64_t async_waits;
 } ct_tracker_stats;
 
 /* The played plan, for debug drawing. */
@@ -249,8 +269,11 @@ CT_API ct_status ct_scene_add_mesh(ct_scene scene, const float* xyz, uint32_t ve
 CT_API ct_status ct_scene_remove_mesh(ct_scene scene, uint32_t mesh_id);
 
 /* Places a mesh in the world.
- *   transform16   column-major 4x4, affine (last row 0 0 0 1), invertible, finite. Mirroring
- *                 is allowed: facing stays physical.
+ *   transform16   column-major 4x4, affine (last row 0 0 0 1), finite, invertible: every
+ *                 column of its 3x3 part at least CT_MIN_AXIS_SCALE long, and those columns,
+ *                 normalised, with |determinant| > 1e-9 (the same rule for static and
+ *                 dynamic instances, and for ct_scene_set_transform). Mirroring is
+ *                 allowed: facing stays physical.
  *   flags         CT_INSTANCE_* bits.
  * Static instances (no DYNAMIC flag) go into a structure rebuilt only when a static
  * instance changes; flag anything that moves as DYNAMIC. OUT_OF_MEMORY when the instance
@@ -321,7 +344,7 @@ CT_API void ct_scene_destroy(ct_scene scene);
 CT_API ct_status ct_tracker_create(ct_scene scene, const char* config_json, ct_tracker* out_tracker);
 
 /* Replaces the goal viewpoints, in priority order.
- *   viewpoints    count * 3 doubles: distance (m, > 0), elevation (degrees in (-90, 90)
+ *   viewpoints    count * 3 doubles: distance (m, in (0, CT_MAX_DISTANCE]), elevation (degrees in (-90, 90)
  *                 above the target's horizontal plane), azimuth (degrees about +Y, 0 =
  *                 straight behind the target, positive = to its right). Copied.
  *   count         1..CT_MAX_VIEWPOINTS.
@@ -336,11 +359,20 @@ CT_API ct_status ct_tracker_reset(ct_tracker tracker, const ct_target_state* tar
 
 /* Advances the tracker's clock by dt seconds (0..60) and writes the camera pose for the new
  * time into out_pose (whose struct_size the caller sets). With "async" on, plans run on
- * the tracker's worker and this call never waits for one; with it off, a plan that falls
- * due runs inside this call (deterministic: same inputs, same poses). The first update
- * after creation resets at the given target state. A target that jumped further than the
- * config's teleport_distance_m without a ct_tracker_reset gets one (a cut to the best
- * viewpoint, counted in ct_tracker_stats.teleport_cuts) but the clock keeps running.
+ * the tracker's worker, launched ahead of their start by the measured plan latency in
+ * wall-clock time, which assumes dt close to the wall time that passed; a call waits for
+ * the plan in flight only once the tracker's clock has reached its start time (a host
+ * running faster than real time), counted in ct_tracker_stats.async_waits and logged at
+ * CT_LOG_WARNING. With "async" off, a plan that falls due runs inside this call
+ * (deterministic: same inputs, same poses). One call runs at most one plan. The first
+ * update after creation resets at the given target state, then advances the clock by dt.
+ * A target that jumped further than the config's teleport_distance_m without a
+ * ct_tracker_reset gets one (a cut to the best viewpoint, counted in
+ * ct_tracker_stats.teleport_cuts) but the clock keeps running. So does a frame whose dt
+ * is at least the config's horizon_s (long_frame_cuts; a paused host may resume with one
+ * long frame), and a camera found more than twice its reach from the target one horizon
+ * or more after the last reset or cut (lost_camera_cuts); both are logged at
+ * CT_LOG_WARNING. Every pose is finite.
  * The pose is the played track's point, except while the config's view guard
  * (view_guard_release_s) holds the camera off it because something committed since the
  * plan blocks the view; ct_tracker_get_plan always gives the track itself. */
@@ -349,7 +381,7 @@ CT_API ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_targe
 
 /* Gives the host's own prediction B(t) of the target (used with CT_PREDICTOR_HOST):
  *   positions   count * 3 doubles, the target's base at now + i * step_s. Copied.
- *   count       1..CT_MAX_PREDICTION_POINTS; step_s > 0.
+ *   count       1..CT_MAX_PREDICTION_POINTS; step_s in (0, CT_MAX_TIME_STEP].
  * Beyond its end the path holds its last point. */
 CT_API ct_status ct_tracker_set_prediction(ct_tracker tracker, const double* positions, uint32_t count,
                                            double step_s);
@@ -367,6 +399,17 @@ CT_API ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_
  *                   (ask for point_count first). At most capacity points are written. */
 CT_API ct_status ct_tracker_get_plan(ct_tracker tracker, ct_plan_info* out_plan, double* positions_out,
                                      uint32_t capacity);
+
+/* Writes the tracker's effective configuration as a JSON object: every key
+ * ct_tracker_create takes, defaults included, with the viewpoints and predictor in force
+ * now, so the text can be edited and passed to ct_tracker_create again.
+ *   buffer     capacity bytes, caller-owned; may be NULL when capacity is 0.
+ *   length     not NULL; always receives the size needed in bytes, terminating NUL included.
+ * buffer NULL with capacity 0 asks for the size (CT_OK, nothing written). A capacity below
+ * the size needed gives INVALID_ARGUMENT and leaves buffer untouched; otherwise the text
+ * and its NUL are written. */
+CT_API ct_status ct_tracker_get_config(ct_tracker tracker, char* buffer, size_t capacity,
+                                       size_t* length);
 
 /* Destroys the tracker, waiting for its plan in flight if any. NULL is a no-op. */
 CT_API void ct_tracker_destroy(ct_tracker tracker);

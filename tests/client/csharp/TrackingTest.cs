@@ -213,6 +213,11 @@ namespace Cinetrack.Tests
                     run.Check(stats.Backend == (int)BackendKind.Embree, "backend " + stats.Backend);
                     run.Check(stats.Predictor == (int)PredictorKind.ConstantVelocity, "predictor " + stats.Predictor);
                     run.Near(stats.Time, 600 * Scenario.Dt, 1e-6, "tracker clock");
+                    run.Check(stats.LongFrameCuts == 0 && stats.LostCameraCuts == 0 && stats.AsyncWaits == 0,
+                              "no long-frame or lost-camera cut, no async wait");
+                    string config = tracker.GetConfig();
+                    run.Check(config.StartsWith("{") && config.Contains("\"horizon_s\": 5.0"),
+                              "effective config " + (config.Length > 80 ? config.Substring(0, 80) : config));
                     run.Check(info.HasPlan == 1, "has a plan");
                     run.Check(polyline.Length == info.PointCount && polyline.All(p => p.IsFinite), "polyline of " + polyline.Length);
                     run.Check(mean >= 0.9, "mean visibility " + mean + " < 0.9: the camera did not keep the target in view");

@@ -53,6 +53,9 @@ int main(void) {
   FIELD(ct_tracker_stats, plan_in_flight);
   FIELD(ct_tracker_stats, predictor_fallback);
   FIELD(ct_tracker_stats, teleport_cuts);
+  FIELD(ct_tracker_stats, long_frame_cuts);
+  FIELD(ct_tracker_stats, lost_camera_cuts);
+  FIELD(ct_tracker_stats, async_waits);
 
   STRUCT(ct_plan_info);
   FIELD(ct_plan_info, struct_size);

@@ -146,6 +146,15 @@ class TrackingTest(unittest.TestCase):
         info, _ = self.tracker.plan()
         self.assertTrue(info.has_plan)
 
+    def test_config_reads_back_the_effective_settings(self):
+        config = self.tracker.config()
+        self.assertEqual(config["horizon_s"], 5.0)
+        self.tracker.set_viewpoints([(6.5, 15.0, 30.0)])
+        self.assertEqual(self.tracker.config()["viewpoints"],
+                         [{"distance": 6.5, "elevation_deg": 15.0, "azimuth_deg": 30.0}])
+        copy = cinetrack.Tracker(self.scene, self.tracker.config())
+        self.assertEqual(copy.config(), self.tracker.config())
+
     def test_plan_before_any_update(self):
         info, points = self.tracker.plan()
         self.assertFalse(info.has_plan)
