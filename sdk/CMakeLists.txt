@@ -11,4 +11,7 @@ find_package(Bullet REQUIRED)
 target_include_directories(cinetrack_sdk SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(cinetrack_sdk PRIVATE ${BULLET_DYNAMICS_LIBRARY} ${BULLET_COLLISION_LIBRARY}
                                             ${BULLET_MATH_LIBRARY})
+if(CINETRACK_RAY_CHECKS)
+  target_compile_definitions(cinetrack_sdk PRIVATE CINETRACK_RAY_CHECKS=1)
+endif()
 cinetrack_target_defaults(cinetrack_sdk)

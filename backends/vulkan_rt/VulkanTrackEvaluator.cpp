@@ -647,7 +647,7 @@ uint64_t VulkanTrackEvaluator::preparationCount() const {
 Result<EvaluationResult> VulkanTrackEvaluator::evaluate(const RaySnapshot& scene,
                                                         const EvaluationRequest& request) {
   if (Status s = request.validate(); !s) return s;
-  const auto* snapshot = dynamic_cast<const VulkanRaySnapshot*>(&scene);
+  const auto* snapshot = dynamic_cast<const VulkanRaySnapshot*>(&scene.traced());
   if (!snapshot)
     return invalidArgument(
         "vulkan track evaluator: the scene snapshot is not a VulkanRaySnapshot; the GPU "
@@ -660,7 +660,7 @@ Result<EvaluationResult> VulkanTrackEvaluator::evaluate(const RaySnapshot& scene
   std::array<VkAccelerationStructureKHR, kMaxSceneSets> tlases{};
   tlases[0] = snapshot->tlas();
   for (size_t i = 0; i < request.motionSlices.size(); ++i) {
-    const auto* slice = dynamic_cast<const VulkanRaySnapshot*>(request.motionSlices[i].get());
+    const auto* slice = dynamic_cast<const VulkanRaySnapshot*>(&request.motionSlices[i]->traced());
     if (!slice || slice->context() != context)
       return invalidArgument("motionSlices: slice " + std::to_string(i + 1) +
                              " is not a VulkanRaySnapshot of the scene's device");
