@@ -8,7 +8,13 @@
 // shorter than the count given unless the count is above its documented maximum, which
 // the library must refuse before reading). Everything else must give a documented status:
 // CT_ERROR_INTERNAL, an unknown status, an error without a message, a non-finite pose, a
-// ray class outside 0..2 or a crash is a finding.
+// ray class outside 0..2 or a crash is a finding. So is a break of the tracker's bound:
+// after every update, one horizon or more after the last reset or cut, the camera is at
+// most twice its reach (the larger of distance_range's max and the farthest viewpoint)
+// from the target sphere's centre. The values that once broke it are drawn on purpose:
+// frames as long as the horizon and longer, viewpoints 1e19 and 1e30 m away, scales of
+// 1e-20 and 1e6, offsets at and past the bound; and in the fuzz build the ray-check layer
+// aborts on any ray that could not be traced.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -16,7 +22,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "cinetrack/cinetrack.h"
@@ -43,6 +51,16 @@ class Bytes {
     return v;
   }
   bool chance(int outOf) { return u8() % outOf == 0; }
+  // A frame as long as the default horizon (5 s) or longer, or just short of it.
+  double longFrame() {
+    static const double kLong[] = {4.99, 5.0, 10.0, 30.0, 59.9, 60.0};
+    return kLong[u8() % 6];
+  }
+  // A uniform scale at or past the edges of what a transform may carry.
+  double extremeScale() {
+    static const double kScales[] = {1e-30, 1e-20, 0.99e-6, 1e-6, 1e6, 1e7};
+    return kScales[u8() % 6];
+  }
 
   // Mostly ordinary values in [-20, 20], sometimes the edges the ABI must refuse or accept.
   double number() {
@@ -64,6 +82,14 @@ class Bytes {
         return std::numeric_limits<double>::denorm_min();
       case 7:
         return -std::numeric_limits<double>::max();
+      case 8:
+        return 1e19;
+      case 9:
+        return 1e30;
+      case 10:
+        return 1e-20;
+      case 11:
+        return 1e300;
       default:
         return fraction();
     }
@@ -115,13 +141,44 @@ void onLog(void* userData, ct_log_level level, const char* message) {
 }
 
 // Small configurations, so that a plan costs microseconds and an input thousands of calls.
+// The last three place the camera with lengths at the bound (teleport cuts off, so that
+// only the bound catches a lost camera), plan over the longest horizon, and pass a
+// target offset far past the bound, which must be refused.
 const char* const kConfigs[] = {
     R"({"tracks": 16, "steps": 8, "async": false})",
     R"({"tracks": 8, "steps": 4, "target_samples": 4, "async": false, "predictor": "constant_velocity"})",
     R"({"tracks": 12, "steps": 6, "target_samples": 6, "async": true})",
     R"({"tracks": 8, "steps": 5, "async": false, "continuity": "c1", "look_damping_s": 0.2, "predictor": "host"})",
     R"({"tracks": 10, "steps": 6, "async": false, "adaptive_scale": {"enabled": false}, "continuity": "penalty"})",
+    R"({"tracks": 8, "steps": 4, "async": false, "teleport_distance_m": 0, "target_offset": [0, 1000, 0], "viewpoints": [{"distance": 1000, "elevation_deg": 30, "azimuth_deg": 0}]})",
+    R"({"tracks": 10, "steps": 5, "async": true, "horizon_s": 60, "distance_range": [0, 1000], "teleport_distance_m": 0})",
+    R"({"tracks": 8, "steps": 4, "async": false, "target_offset": [0, 1e300, 0]})",
 };
+
+// What the invariant needs of a tracker: its reach and offset, read back through
+// ct_tracker_get_config, and the tracker clock's time of its last reset or cut.
+struct TrackerBound {
+  double reach = 0;
+  double offset[3] = {0, 0, 0};
+  double horizon = 5;
+  double restartTime = 0;
+  uint64_t cuts = 0;
+  bool started = false;
+};
+
+void readBound(ct_tracker tracker, TrackerBound& bound) {
+  size_t length = 0;
+  if (ct_tracker_get_config(tracker, nullptr, 0, &length) != CT_OK) broken("ct_tracker_get_config: size");
+  std::string text(length, '\0');
+  size_t written = 0;
+  if (ct_tracker_get_config(tracker, text.data(), text.size(), &written) != CT_OK || written != length)
+    broken("ct_tracker_get_config: text");
+  const nlohmann::json config = nlohmann::json::parse(text.c_str());
+  bound.reach = config["distance_range"][1].get<double>();
+  for (const auto& v : config["viewpoints"]) bound.reach = std::max(bound.reach, v["distance"].get<double>());
+  for (int i = 0; i < 3; ++i) bound.offset[i] = config["target_offset"][i].get<double>();
+  bound.horizon = config["horizon_s"].get<double>();
+}
 
 struct Harness {
   explicit Harness(Bytes& bytes) : in(bytes) {}
@@ -131,6 +188,7 @@ struct Harness {
   std::vector<ct_context> contexts;
   std::vector<ct_scene> scenes;
   std::vector<ct_tracker> trackers;
+  std::unordered_map<ct_tracker, TrackerBound> bounds;
   std::vector<uint32_t> meshIds;  // every id handed out, by any scene
   std::vector<uint32_t> instanceIds;
 
@@ -194,8 +252,13 @@ struct Harness {
       const size_t i = in.u8() % 16;
       m[i] = in.number();
     }
-    if (in.chance(12))
+    const uint8_t degenerate = in.u8();
+    if (degenerate % 12 == 0)
       for (int i = 0; i < 12; ++i) m[i] = 0;  // singular
+    if (degenerate % 12 == 6) {  // a tiny or huge uniform scale
+      const double scale = in.extremeScale();
+      for (int i = 0; i < 12; ++i) m[i] *= scale;
+    }
   }
 
   void target(ct_target_state& t) {
@@ -223,6 +286,31 @@ struct Harness {
       broken(std::string(call) + ": orientation is not a unit quaternion");
     if (!(pose.visibility >= 0 && pose.visibility <= 1))
       broken(std::string(call) + ": visibility outside 0..1");
+  }
+
+  // The bound every pose keeps (see the top of this file).
+  void checkBound(ct_tracker tracker, const ct_target_state& state, const ct_camera_pose& pose) {
+    TrackerBound& bound = bounds[tracker];
+    ct_tracker_stats stats;
+    std::memset(&stats, 0, sizeof stats);
+    stats.struct_size = sizeof stats;
+    if (ct_tracker_get_stats(tracker, &stats) != CT_OK) broken("ct_tracker_get_stats after an update");
+    const uint64_t cuts = stats.teleport_cuts + stats.long_frame_cuts + stats.lost_camera_cuts;
+    // The first update resets; a cut restarts too. Both leave the camera a horizon to come in.
+    if (!bound.started || cuts != bound.cuts) bound.restartTime = stats.time;
+    bound.started = true;
+    bound.cuts = cuts;
+    if (stats.time - bound.restartTime < bound.horizon) return;
+    double squared = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double d = pose.position[i] - (state.position[i] + bound.offset[i]);
+      squared += d * d;
+    }
+    const double limit = 2 * bound.reach;
+    if (std::sqrt(squared) > limit * (1 + 1e-9) + 1e-6)
+      broken("ct_tracker_update: the camera is " + std::to_string(std::sqrt(squared)) +
+             " m from the target sphere's centre, beyond twice its reach (" + std::to_string(limit) +
+             " m), " + std::to_string(stats.time - bound.restartTime) + " s after the last reset or cut");
   }
 
   void step(uint8_t op) {
@@ -372,22 +460,30 @@ struct Harness {
         const ct_status s = ct_tracker_create(scene, config, out);
         checkStatus(s, "ct_tracker_create");
         if (s != CT_OK) return;
-        if (throwaway)
+        if (throwaway) {
           ct_tracker_destroy(tracker);
-        else
+        } else {
           trackers.push_back(tracker);
+          readBound(tracker, bounds[tracker]);
+        }
         return;
       }
-      case 12:
-        ct_tracker_destroy(takeOut(trackers));
+      case 12: {
+        ct_tracker tracker = takeOut(trackers);
+        bounds.erase(tracker);
+        ct_tracker_destroy(tracker);
         return;
+      }
       case 13: {  // ct_tracker_update, a few frames
         ct_tracker tracker = pick(trackers);
         const int frames = 1 + in.u8() % 8;
         ct_target_state state;
         target(state);
         for (int f = 0; f < frames; ++f) {
-          const double dt = in.chance(12) ? in.number() : 1.0 / 60.0;
+          const uint8_t frameKind = in.u8();
+          const double dt = frameKind % 12 == 0   ? in.number()
+                            : frameKind % 12 == 6 ? in.longFrame()
+                                                  : 1.0 / 60.0;
           ct_camera_pose pose;
           std::memset(&pose, 0, sizeof pose);
           pose.struct_size = structSize(sizeof pose, 96);
@@ -395,7 +491,10 @@ struct Harness {
           ct_camera_pose* poseArg = in.orNull(&pose, 24);
           const ct_status s = ct_tracker_update(tracker, dt, stateArg, poseArg);
           checkStatus(s, "ct_tracker_update");
-          if (s == CT_OK && pose.struct_size >= 96) checkPose(pose, "ct_tracker_update");
+          if (s == CT_OK && pose.struct_size >= 96) {
+            checkPose(pose, "ct_tracker_update");
+            checkBound(tracker, state, pose);
+          }
           for (int a = 0; a < 3; ++a) state.position[a] += state.velocity[a] / 60.0;
         }
         return;
@@ -411,7 +510,13 @@ struct Harness {
         ct_tracker tracker = pick(trackers);
         const ct_target_state* stateArg = in.orNull(&state);
         const double* cameraArg = in.orNull(camera, 2);
-        checkStatus(ct_tracker_reset(tracker, stateArg, cameraArg), "ct_tracker_reset");
+        const ct_status s = ct_tracker_reset(tracker, stateArg, cameraArg);
+        checkStatus(s, "ct_tracker_reset");
+        if (s == CT_OK) {  // the clock starts again at 0, the camera may fly in
+          TrackerBound& bound = bounds[tracker];
+          bound.started = true;
+          bound.restartTime = 0;
+        }
         return;
       }
       case 15: {
@@ -429,8 +534,9 @@ struct Harness {
         if (in.chance(16)) count = in.chance(2) ? 0 : CT_MAX_VIEWPOINTS + 1;
         ct_tracker tracker = pick(trackers);
         const double* viewpointsArg = in.orNull(viewpoints.data());
-        checkStatus(ct_tracker_set_viewpoints(tracker, viewpointsArg, count),
-                    "ct_tracker_set_viewpoints");
+        const ct_status s = ct_tracker_set_viewpoints(tracker, viewpointsArg, count);
+        checkStatus(s, "ct_tracker_set_viewpoints");
+        if (s == CT_OK) readBound(tracker, bounds[tracker]);
         return;
       }
       case 16: {
@@ -520,6 +626,7 @@ struct Harness {
     const bool trackersFirst = in.chance(2);
     if (trackersFirst)
       while (!trackers.empty()) ct_tracker_destroy(takeOut(trackers));
+    bounds.clear();
     while (!contexts.empty()) ct_context_destroy(takeOut(contexts));
     while (!scenes.empty()) ct_scene_destroy(takeOut(scenes));
     while (!trackers.empty()) ct_tracker_destroy(takeOut(trackers));

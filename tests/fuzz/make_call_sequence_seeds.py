@@ -50,12 +50,19 @@ def add_cube_mesh(scene=0):
     return program + pick(scene) + [NO, NO, NO]
 
 
-def transform(scale=(1, 1, 1), translation=(0, 0, 0), angle=0.0):
+# Indices into the fuzz target's extremeScale() and longFrame() tables.
+SCALE_1E_30, SCALE_1E_20 = 0, 1
+FRAME_5, FRAME_10, FRAME_30, FRAME_60 = 1, 2, 3, 5
+
+
+def transform(scale=(1, 1, 1), translation=(0, 0, 0), angle=0.0, extreme_scale=None):
     program = fraction(angle) + fraction(0) + fraction(1) + fraction(0)
     program += fraction(scale[0] - 0.1) + fraction(scale[1] - 0.1) + [NO] + fraction(scale[2] - 0.1)
     for t in translation:
         program += fraction(t)
-    return program + [NO, NO]
+    if extreme_scale is None:
+        return program + [NO, NO]
+    return program + [NO, 6, extreme_scale]  # the degenerate byte picks a uniform scale
 
 
 def add_instance(flags=0, mesh=0, **placement):
@@ -74,15 +81,25 @@ def tracker_create(config=0):
     return [11, config] + pick() + [NO]
 
 
-def update(frames=8, z=0.0, speed=1.5):
-    program = [13] + pick() + [frames - 1, 4, 0]
+def update(frames=8, z=0.0, speed=1.5, long_frame=None, tracker=0):
+    program = [13] + pick(tracker) + [frames - 1, 4, 0]
     # Per axis: position, velocity / 0.2, desired velocity / 0.2 (the target reader's order).
     for value in (0, 0, 0, 0, 0, 0, z, -speed / 0.2, -speed / 0.2):
         program += fraction(value)
     program += fraction(0)  # yaw rate
     for _ in range(frames):
-        program += [NO, 4, NO, NO]
+        # The frame-kind byte: 6 picks a long frame from the table, NO a 1/60 s one.
+        program += ([6, long_frame] if long_frame is not None else [NO]) + [4, NO, NO]
     return program
+
+
+NUMBER_1E19, NUMBER_1E30 = 8, 9  # number()'s kinds
+
+
+def set_viewpoints(distance_kind, tracker=0):
+    """One viewpoint (4 m, 10 degrees up, behind) whose distance becomes number(kind)."""
+    program = [15, 0] + fraction(3) + fraction(10 / 4) + fraction(0)
+    return program + [0, 0, distance_kind] + [NO] + pick(tracker) + [NO]
 
 
 def classify(rays):
@@ -125,6 +142,21 @@ SEEDS = {
     "async_tracker_destroy_scene_first": world() + tracker_create(2) + update(8) + [3, 0] + update(8, z=-0.2) + [1, 0]
     + update(4, z=-0.3) + [12, 0],
     "context_destroyed_first": world() + tracker_create(3) + [1, 0] + update(8) + stats(),
+    # Values that once aborted the library or carried the camera off (issue: inputs the
+    # library accepts must never abort it): huge viewpoint distances, frames as long as
+    # the horizon and longer, sync and async, near-singular scales on static and dynamic
+    # instances, and camera lengths at and past their bound.
+    "huge_viewpoint_distances": world() + tracker_create(0) + update(4) + set_viewpoints(NUMBER_1E19)
+    + set_viewpoints(NUMBER_1E30) + update(8, z=-0.1),
+    "long_frames": world() + tracker_create(0) + update(1) + update(4, long_frame=FRAME_30)
+    + update(4, long_frame=FRAME_60) + update(3, long_frame=FRAME_10) + update(2, long_frame=FRAME_5)
+    + tracker_create(2) + update(4, long_frame=FRAME_30, tracker=1) + update(8, tracker=1),
+    "near_singular_scales": world() + add_instance(flags=1, translation=(0, 1, -3), extreme_scale=SCALE_1E_20)
+    + add_instance(flags=0, translation=(0, 1, -3), extreme_scale=SCALE_1E_30)
+    + add_instance(flags=1, translation=(1, 1, -3), extreme_scale=SCALE_1E_30) + commit()
+    + tracker_create(0) + update(8) + classify([((0, 5, 0), (0, -5, -3))]),
+    "camera_lengths_at_the_bound": world() + tracker_create(5) + update(8) + update(2, long_frame=FRAME_10)
+    + update(8) + tracker_create(7) + tracker_create(6) + update(8, tracker=1),
     "two_trackers_one_scene": world() + tracker_create(0) + tracker_create(4) + update(6) + [13, NO, 1, 5, 4, 0]
     + fraction(0) * 9 + fraction(0) + [NO, 4, NO, NO] * 6,
 }
