@@ -353,6 +353,8 @@ void UpdateWhilePlanning(benchmark::State& state) {
   state.counters["max_allocs_in_a_frame"] = static_cast<double>(maxAllocations);
   state.counters["plans"] = static_cast<double>(stats.plans);
   state.counters["dropped"] = static_cast<double>(stats.droppedPlans);
+  // At real time a plan is ready before its start: an update that waited would show here.
+  state.counters["async_waits"] = static_cast<double>(stats.asyncWaits);
   state.counters["last_plan_ms"] = stats.lastPlanMs;
   state.counters["threads"] = static_cast<double>(std::thread::hardware_concurrency());
   state.counters["nice"] =

@@ -3,8 +3,10 @@
  *
  * Conventions (see docs/API.md for the long form):
  *   - Right-handed, +Y up, metres, seconds. 4x4 matrices are column-major, 16 doubles.
- *   - Coordinates, transform elements and velocities are bounded by CT_MAX_COORDINATE
- *     (1e7): rays are traced in float, whose step there is already a metre.
+ *   - Coordinates, transform elements and target velocities are bounded by
+ *     CT_MAX_COORDINATE (1e7): rays are traced in float, whose step there is already a
+ *     metre. Instance velocities are bounded by 1e4, and the lengths that place the camera
+ *     by CT_MAX_DISTANCE (see the limits below).
  *   - Every function returns a ct_status: CT_OK (0) or a negative error. After an error,
  *     ct_last_error_message() gives a human-readable reason naming the argument, kept
  *     per thread. A call that fails leaves its handle exactly as it was.
