@@ -77,11 +77,12 @@ function(cinetrack_target_defaults target)
 endfunction()
 option(CINETRACK_WERROR "Treat warnings as errors" OFF)
 
-# The ray-check layer (sdk/ray/CheckedRaySnapshot.h): every ray is validated before it
-# reaches a backend. On by default where bugs are hunted: debug, sanitizer and fuzz builds.
+# Ray checks (sdk/ray/GuardedRaySnapshot.h): a non-finite ray, a bug in cinetrack, aborts
+# with a report instead of reading Collided. On by default where bugs are hunted: debug,
+# sanitizer and fuzz builds.
 if(CMAKE_BUILD_TYPE STREQUAL "Debug" OR CINETRACK_SANITIZE OR CINETRACK_FUZZ OR CINETRACK_TSAN)
   set(_ray_checks_default ON)
 else()
   set(_ray_checks_default OFF)
 endif()
-option(CINETRACK_RAY_CHECKS "Validate every ray before it reaches a backend" ${_ray_checks_default})
+option(CINETRACK_RAY_CHECKS "Abort on a non-finite ray before it reaches a backend" ${_ray_checks_default})

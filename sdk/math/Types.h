@@ -23,6 +23,11 @@ inline const Vec3 kWorldUp{0.0, 1.0, 0.0};
 // beyond float's range would turn into infinities.
 constexpr double kMaxCoordinateMagnitude = 1e7;
 
+// The farthest a ray may reach: past the coordinate bound by what the camera adds to the
+// target (offsets, viewpoints, the tracks' reach). Float keeps an 8 m step there, which
+// every backend traces; a ray beyond it is not traced (sdk/ray/GuardedRaySnapshot.h).
+constexpr double kMaxRayCoordinate = 10 * kMaxCoordinateMagnitude;
+
 // The largest length that places the camera relative to the target (viewpoint distances,
 // the target offset and radius, the distance range, the tangent radius, the teleport and
 // view-guard distances), in metres. A camera placed from such lengths stays five orders of

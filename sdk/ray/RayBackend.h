@@ -57,8 +57,8 @@ class RaySnapshot : public std::enable_shared_from_this<RaySnapshot> {
     return Status::ok();
   }
 
-  // The backend's own snapshot behind any layer that wraps it (the ray-check layer,
-  // CheckedRaySnapshot.h): what an evaluator that traces on the backend's structures
+  // The backend's own snapshot behind any layer that wraps it (the ray guard,
+  // GuardedRaySnapshot.h): what an evaluator that traces on the backend's structures
   // itself (the Vulkan evaluator) looks up.
   virtual const RaySnapshot& traced() const { return *this; }
 };

@@ -5,7 +5,7 @@
 #include <new>
 #include <string>
 
-#include "sdk/ray/CheckedRaySnapshot.h"
+#include "sdk/ray/GuardedRaySnapshot.h"
 
 namespace cinetrack {
 namespace {
@@ -78,7 +78,7 @@ Mat4 grownBy(const Mat4& transform, const MeshBounds& bounds, double marginM) {
 Scene::Scene(std::unique_ptr<RayBackend> backend) : backend_(std::move(backend)) {
   auto empty = std::make_shared<SceneSnapshot>();
   auto rays = backend_->commit();
-  if (rays) empty->rays = withRayChecks(rays.value());
+  if (rays) empty->rays = guarded(rays.value());
   snapshot_ = std::move(empty);
 }
 
@@ -241,7 +241,7 @@ Result<std::vector<RaySnapshotPtr>> Scene::commitMotionSlices(double marginM) co
     }
     auto rays = backend_->commit();
     if (rays)
-      slices.push_back(withRayChecks(std::move(rays).value()));
+      slices.push_back(guarded(std::move(rays).value()));
     else
       status = rays.status();
   }
@@ -272,7 +272,7 @@ Status Scene::commit() {
   if (!rays) return rays.status();
   auto snap = std::make_shared<SceneSnapshot>();
   snap->version = ++version_;
-  snap->rays = withRayChecks(std::move(rays).value());
+  snap->rays = guarded(std::move(rays).value());
   snap->meshes = meshes_;
   snap->instances = instances_;
   {
