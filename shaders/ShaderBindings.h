@@ -6,6 +6,7 @@
 #define CINETRACK_SHADER_BINDINGS_H
 
 #ifdef __cplusplus
+#include <cstddef>
 #include <cstdint>
 #define CT_SHADER_UINT uint32_t
 #define CT_SHADER_FLOAT float
@@ -70,8 +71,13 @@ namespace cinetrack::shader {
 #define CT_EVAL_BINDING_HISTOGRAMS 9  // uint[CT_EVAL_HISTOGRAM_WORDS], zeroed per plan
 #define CT_EVAL_BINDING_COUNT 10
 
-// The texel bit set when the step's sweep ray (camera point k - 1 to k) hit a surface.
+// The texel bit set when the step's sweep ray (camera point k - 1 to k) hit a surface,
+// or when its inside probe (camera point k straight up, sdk/ray/InsideProbe.h) read
+// Collided: the camera is inside a closed mesh.
 #define CT_EVAL_TEXEL_CROSSED (1u << 16)
+// How far above the camera point an inside probe ends at least, metres: the value of
+// cinetrack::kInsideProbeClearanceM (checked by the evaluator's host code).
+#define CT_EVAL_PROBE_CLEARANCE 1.0
 
 // Per track in the costs buffer: the unweighted time integrals of occlusion, collision,
 // distance range, view angle and distance change, then 1 when some camera point came
@@ -112,8 +118,9 @@ struct TrackPlanParameters {
   CT_SHADER_FLOAT extentPlusX, extentMinusX, extentPlusY, extentMinusY;
   // h * v_played (C1 and blend), and 1 / N.
   CT_SHADER_FLOAT playedTangentX, playedTangentY, playedTangentZ, inverseSamples;
-  // h^2 * a_played (blend).
-  CT_SHADER_FLOAT playedCurvatureX, playedCurvatureY, playedCurvatureZ, reserved3;
+  // h^2 * a_played (blend), and the world Y where the inside probes end: above the
+  // scene and every motion slice of the plan (insideProbeTopY).
+  CT_SHADER_FLOAT playedCurvatureX, playedCurvatureY, playedCurvatureZ, probeTopY;
   CT_SHADER_UINT trackCount, steps, samples, flags;  // flags: CT_EVAL_FLAG_*
 };
 
@@ -122,7 +129,9 @@ struct TrackPlanParameters {
 // the run; without slices the run is every step. Within a run the target rays come
 // first, numbered track-major: ray = (track * stepCount + k - stepFirst) * N + sample,
 // below tracks * stepCount * N. With CT_EVAL_FLAG_SWEPT_COLLISION the run's sweep rays
-// follow: ray = tracks * stepCount * N + track * stepCount + k - stepFirst. A launch is a
+// follow: ray = tracks * stepCount * N + track * stepCount + k - stepFirst. The run's
+// inside probes come last, one per (track, step) in the same order, after the sweeps
+// where there are any. A launch is a
 // 2D grid (each dimension within the device's limits) over the run's rays firstRay ..
 // firstRay + rayCount - 1: ray = firstRay + y * launchWidth + x.
 struct TrackEvaluationPushConstants {
@@ -137,6 +146,8 @@ struct TrackEvaluationPushConstants {
 #ifdef __cplusplus
 static_assert(sizeof(TrackEvaluationStep) == 32, "TrackEvaluationStep must match std430");
 static_assert(sizeof(TrackPlanParameters) == 32 * 4, "TrackPlanParameters must match std430");
+static_assert(offsetof(TrackPlanParameters, probeTopY) == 27 * 4,
+              "TrackPlanParameters::probeTopY must match std430");
 static_assert(sizeof(TrackEvaluationPushConstants) == 32,
               "push constants must match the GLSL layout");
 }  // namespace cinetrack::shader

@@ -14,6 +14,7 @@
 #include "sdk/costs/CostTerms.h"
 #include "sdk/costs/TimeWeight.h"
 #include "sdk/evaluator/WorldTrack.h"
+#include "sdk/ray/InsideProbe.h"
 #include "shaders/ShaderBindings.h"
 
 namespace cinetrack {
@@ -25,6 +26,8 @@ using shader::TrackEvaluationStep;
 using shader::TrackPlanParameters;
 
 constexpr uint32_t kBindingCount = CT_EVAL_BINDING_COUNT;
+static_assert(CT_EVAL_PROBE_CLEARANCE == kInsideProbeClearanceM,
+              "the shader's inside probes must end where the CPU evaluator's do");
 // Descriptor sets: one for the scene and one per motion slice a request may carry, each
 // binding its own TLAS with the same buffers.
 constexpr uint32_t kMaxSceneSets = 1 + kMaxMotionSlices;
@@ -99,7 +102,8 @@ struct VulkanTrackEvaluator::DeviceState {
   Status createBindingTable();
   bool matches(const EvaluationRequest& r) const;
   Status prepare(const EvaluationRequest& r);
-  Status uploadPlan(const EvaluationRequest& r);
+  // probeTopY: where the plan's inside probes end (above the scene and every slice).
+  Status uploadPlan(const EvaluationRequest& r, float probeTopY);
   void writeDescriptors(VkDescriptorSet set, VkAccelerationStructureKHR tlas);
   // Each run's steps are traced with descriptorSets[run.slice].
   void record(VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples, bool swept,
@@ -356,7 +360,7 @@ Status VulkanTrackEvaluator::DeviceState::prepare(const EvaluationRequest& r) {
   return Status::ok();
 }
 
-Status VulkanTrackEvaluator::DeviceState::uploadPlan(const EvaluationRequest& r) {
+Status VulkanTrackEvaluator::DeviceState::uploadPlan(const EvaluationRequest& r, float probeTopY) {
   const int samples = r.targetSamples();
   const AnimationTransform& m = r.transform;
   const Vec3& origin = m.origin();
@@ -392,6 +396,7 @@ Status VulkanTrackEvaluator::DeviceState::uploadPlan(const EvaluationRequest& r)
   plan.playedCurvatureX = static_cast<float>(playedCurvature.x());
   plan.playedCurvatureY = static_cast<float>(playedCurvature.y());
   plan.playedCurvatureZ = static_cast<float>(playedCurvature.z());
+  plan.probeTopY = probeTopY;
   plan.inverseSamples = static_cast<float>(1.0 / samples);
   plan.trackCount = static_cast<uint32_t>(r.tracks->size());
   plan.steps = static_cast<uint32_t>(r.steps);
@@ -500,10 +505,10 @@ void VulkanTrackEvaluator::DeviceState::record(
       &barrier, 0, nullptr, 0, nullptr);
 
   // The texture: one invocation per ray, a run of steps at a time against the run's
-  // scene or motion slice (the run's target rays, then its sweep rays), in launches of
-  // at most the device's limits (and 65535 per dimension), each a 2D grid over a range of
-  // the run's rays; a launch may hold target and sweep rays alike. Runs write disjoint
-  // texels, so their launches need no barrier between them.
+  // scene or motion slice (the run's target rays, then its sweep rays, then its inside
+  // probes), in launches of at most the device's limits (and 65535 per dimension), each a
+  // 2D grid over a range of the run's rays; a launch may hold rays of every kind. Runs
+  // write disjoint texels, so their launches need no barrier between them.
   fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, rayPipeline);
   const uint64_t maxWidth = std::min<uint64_t>(
       65535u, uint64_t(limits.maxComputeWorkGroupCount[0]) * limits.maxComputeWorkGroupSize[0]);
@@ -519,7 +524,7 @@ void VulkanTrackEvaluator::DeviceState::record(
     const uint32_t runFirst = static_cast<uint32_t>(run.first);
     const uint32_t runSteps = static_cast<uint32_t>(run.last - run.first + 1);
     const uint64_t runTexels = uint64_t(trackCount) * runSteps;
-    const uint64_t totalRays = runTexels * samples + (swept ? runTexels : 0);
+    const uint64_t totalRays = runTexels * samples + (swept ? runTexels : 0) + runTexels;
     const uint32_t width = static_cast<uint32_t>(std::min(totalRays, maxWidth));
     for (uint64_t first = 0; first < totalRays;) {
       const uint64_t count = std::min(totalRays - first, maxInvocations / width * width);
@@ -667,6 +672,10 @@ Result<EvaluationResult> VulkanTrackEvaluator::evaluate(const RaySnapshot& scene
     tlases[i + 1] = slice->tlas();
   }
   const std::vector<EvaluationRequest::SliceRun> runs = request.motionSliceRuns();
+  // One end for every probe of the plan, as the CPU evaluator takes it.
+  float probeTopY = insideProbeTopY(scene);
+  for (const RaySnapshotPtr& slice : request.motionSlices)
+    probeTopY = std::max(probeTopY, insideProbeTopY(*slice));
 
   std::lock_guard<std::mutex> lock(mutex_);
   try {
@@ -683,7 +692,7 @@ Result<EvaluationResult> VulkanTrackEvaluator::evaluate(const RaySnapshot& scene
       if (Status s = d.prepare(request); !s) return errorIn(s, "track set upload");
       ++preparationCount_;
     }
-    if (Status s = d.uploadPlan(request); !s) return errorIn(s, "plan upload");
+    if (Status s = d.uploadPlan(request, probeTopY); !s) return errorIn(s, "plan upload");
     for (size_t set = 0; set <= request.motionSlices.size(); ++set)
       d.writeDescriptors(d.descriptorSets[set], tlases[set]);
     const uint32_t trackCount = static_cast<uint32_t>(request.tracks->size());

@@ -393,15 +393,17 @@ Status applyConfig(const json& root, PlannerConfig& c) {
     return keyError("continuity_blend_s", "must be at most horizon_s (" + formatNumber(c.horizonS) +
                                               "), got " + formatNumber(c.continuityBlendS));
   // Histogram bins and ray counters are 32-bit on every backend; the ray counter also
-  // counts the sweep rays, one per track and step.
-  const uint64_t raysPerStep = static_cast<uint64_t>(c.targetSamples) + (c.sweptCollision ? 1 : 0);
+  // counts the sweep rays and the inside probes, one of each per track and step.
+  const uint64_t raysPerStep =
+      static_cast<uint64_t>(c.targetSamples) + (c.sweptCollision ? 1 : 0) + 1;
   const uint64_t rays =
       static_cast<uint64_t>(c.tracks) * static_cast<uint64_t>(c.steps) * raysPerStep;
   if (rays > std::numeric_limits<uint32_t>::max())
     return invalidArgument(
         std::string("config: tracks * steps * target_samples rays") +
         (c.sweptCollision ? ", plus tracks * steps sweep rays (swept_collision)," : "") +
-        " must be at most 4294967295 per plan, got " + std::to_string(rays));
+        " plus tracks * steps inside probes must be at most 4294967295 per plan, got " +
+        std::to_string(rays));
   return Status::ok();
 }
 

@@ -28,8 +28,9 @@ class TrackCostAccumulator {
   }
 
   // The collision criterion's count at a step: max(collided / N, crossed ? 1 : 0) as a
-  // number of rays out of N. A step whose segment passes through a surface (its sweep
-  // ray hit, EvaluationRequest::sweptCollision) counts as if every target ray collided:
+  // number of rays out of N. A crossed step, whose segment passes through a surface (its
+  // sweep ray hit, EvaluationRequest::sweptCollision) or whose camera point is inside a
+  // closed mesh (its inside probe read Collided), counts as if every target ray collided:
   // the camera is inside geometry for part of the step whatever the samples say. Shared
   // with the pruned evaluation, which must sum exactly the same terms.
   static int collisionCount(int collided, bool crossed, int targetSamples) {
@@ -37,7 +38,7 @@ class TrackCostAccumulator {
   }
 
   // One step k >= 1: D(t_k), the number of occluded and collided rays out of the
-  // target samples, whether the step's sweep ray hit, and weight(t_k) * dt.
+  // target samples, whether the step is crossed (see collisionCount), and weight(t_k) * dt.
   void addStep(const Vec3& viewVector, int occluded, int collided, bool crossed, double weightDt) {
     const double distance = viewVector.norm();
     occlusion_ += occluded * inverseSamples_ * weightDt;

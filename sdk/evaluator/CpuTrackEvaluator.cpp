@@ -20,6 +20,7 @@
 #include "sdk/costs/TimeWeight.h"
 #include "sdk/costs/TrackCostAccumulator.h"
 #include "sdk/evaluator/WorldTrack.h"
+#include "sdk/ray/InsideProbe.h"
 
 namespace cinetrack {
 namespace detail {
@@ -57,14 +58,16 @@ struct CpuPreparedTracks {
 // One worker's buffers for one track, grown to the largest plan seen and then reused:
 // the hot loop allocates nothing. Every track of a plan casts to the same targets, so
 // they are written into the ray buffer once per plan and each track only rewrites the
-// origins (and both ends of its sweep rays).
+// origins (and both ends of its sweep rays and inside probes).
 //
 // Layout of a batch: the target rays of its steps, step-major, then with swept collision
-// one sweep ray per step in the same order. Kept apart because a 16-ray packet of
-// target rays shares one origin and a narrow cone of directions, which Embree traverses
-// far faster than a packet that mixes in a sweep (interleaved, the sweeps cost 23 % of
-// plan time for 5 % of the rays; docs/BENCHMARKS.md). `rays` holds a whole track so laid
-// out; the pruned path packs the steps it traces into `gathered` the same way.
+// one sweep ray per step in the same order, then one inside probe per step in the same
+// order. Kept apart because a 16-ray packet of target rays shares one origin and a
+// narrow cone of directions, which Embree traverses far faster than a packet that mixes
+// in a sweep (interleaved, the sweeps cost 23 % of plan time for 5 % of the rays;
+// docs/BENCHMARKS.md); the probes, all parallel, make coherent packets of their own.
+// `rays` holds a whole track so laid out; the pruned path packs the steps it traces into
+// `gathered` the same way.
 struct CpuScratch {
   std::vector<Vec3> positions;     // k = 0..steps
   std::vector<RayQuery> rays;      // steps * raysPerStep
@@ -141,7 +144,7 @@ struct Tally {
   std::vector<uint64_t> success;
   uint64_t occluded = 0;
   uint64_t collided = 0;
-  uint64_t crossed = 0;  // steps whose sweep ray hit
+  uint64_t crossed = 0;  // steps whose sweep ray hit or whose probe read inside
   uint64_t rays = 0;     // cast (pruned plans; the exhaustive count is known in advance)
 };
 
@@ -154,7 +157,10 @@ struct PlanContext {
   int steps = 0;
   int samples = 0;
   bool swept = false;   // one sweep ray per step, after its target rays
-  int raysPerStep = 0;  // samples, plus 1 when swept
+  int raysPerStep = 0;  // samples, plus 1 when swept, plus the inside probe
+  // Where every inside probe ends: above the scene and every motion slice the plan
+  // traces, so a step's probe is the same ray whichever of them it is cast against.
+  float probeTopY = 0;
   double horizon = 0;
   StartContinuity continuity;
   bool scoreTransition = false;
@@ -198,9 +204,9 @@ void roundToFloat(const Vec3& p, float* out) {
 }
 
 // What changes from track to track in step k's rays: the origins of its N target rays
-// (their targets are in place, CpuScratch::prepareFor), and its sweep ray, from the
-// camera point before the step to the step's own, rounded to float exactly as the target
-// rays' origins are.
+// (their targets are in place, CpuScratch::prepareFor), its sweep ray, from the camera
+// point before the step to the step's own, and its inside probe, up from the step's
+// camera point; all rounded to float exactly as the target rays' origins are.
 void writeTargetOrigins(const PlanContext& plan, const Vec3* positions, int k, RayQuery* rays) {
   float camera[3];
   roundToFloat(positions[k], camera);
@@ -210,8 +216,14 @@ void writeSweep(const Vec3* positions, int k, RayQuery& ray) {
   roundToFloat(positions[k - 1], ray.origin);
   roundToFloat(positions[k], ray.target);
 }
+void writeProbe(const PlanContext& plan, const Vec3* positions, int k, RayQuery& ray) {
+  float camera[3];
+  roundToFloat(positions[k], camera);
+  ray = insideProbe(camera, plan.probeTopY);
+}
 
-// One step's classes: its target rays and its sweep ray, if there is one.
+// One step's classes: its target rays, its sweep ray if there is one, and its probe.
+// Crossed: the sweep hit anything, or the probe left through a back face.
 struct StepClasses {
   int occluded = 0;
   int collided = 0;
@@ -219,10 +231,10 @@ struct StepClasses {
 };
 
 StepClasses countStep(const PlanContext& plan, const RayClass* targetClasses,
-                      const RayClass* sweepClass) {
+                      const RayClass* sweepClass, RayClass probeClass) {
   StepClasses c;
   countClasses(targetClasses, plan.samples, c.occluded, c.collided);
-  c.crossed = sweepClass && *sweepClass != RayClass::Visible;
+  c.crossed = (sweepClass && *sweepClass != RayClass::Visible) || probeSaysInside(probeClass);
   return c;
 }
 
@@ -274,18 +286,23 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
 
   RayQuery* rays = scratch.rays.data();
   RayQuery* sweeps = rays + static_cast<size_t>(steps) * plan.samples;
+  RayQuery* probes = sweeps + (plan.swept ? steps : 0);
   for (int k = 1; k <= steps; ++k) {
     writeTargetOrigins(plan, positions, k, rays + static_cast<size_t>(k - 1) * plan.samples);
     if (plan.swept) writeSweep(positions, k, sweeps[k - 1]);
+    writeProbe(plan, positions, k, probes[k - 1]);
   }
+  const size_t probeOffset = static_cast<size_t>(probes - rays);
   if (plan.sliceRuns.size() == 1) {
-    plan.scene.classifyOnCallingThread(rays, static_cast<size_t>(steps) * plan.raysPerStep,
-                                       r.rayEpsilon, scratch.classes.data());
+    // One run, which is the scene itself unless every step traces one motion slice.
+    plan.sliceRuns.front().scene->classifyOnCallingThread(
+        rays, static_cast<size_t>(steps) * plan.raysPerStep, r.rayEpsilon, scratch.classes.data());
   } else {
     // The same rays and classes as above, a run of steps at a time: target rays, then
-    // the run's sweep rays, each against the run's slice.
+    // the run's sweep rays, then its probes, each against the run's slice.
     RayClass* allClasses = scratch.classes.data();
     RayClass* sweepOut = allClasses + static_cast<size_t>(steps) * plan.samples;
+    RayClass* probeOut = allClasses + probeOffset;
     for (const PlanContext::SliceRun& run : plan.sliceRuns) {
       const size_t first = static_cast<size_t>(run.first - 1);
       const size_t count = static_cast<size_t>(run.last - run.first + 1);
@@ -293,10 +310,12 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
                                          r.rayEpsilon, allClasses + first * plan.samples);
       if (plan.swept)
         run.scene->classifyOnCallingThread(sweeps + first, count, r.rayEpsilon, sweepOut + first);
+      run.scene->classifyOnCallingThread(probes + first, count, r.rayEpsilon, probeOut + first);
     }
   }
   const RayClass* classes = scratch.classes.data();
   const RayClass* sweepClasses = classes + static_cast<size_t>(steps) * plan.samples;
+  const RayClass* probeClasses = scratch.classes.data() + probeOffset;
 
   VisibilityTexture& texture = plan.result.visibilityTexture;
   const bool writeTexture = r.wantVisibilityTexture;
@@ -304,7 +323,8 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
   costs.start(r.sphereCentres[0] - positions[0]);
   uint64_t trackOccluded = 0, trackCollided = 0, trackCrossed = 0;
   for (int k = 1; k <= steps; ++k, classes += plan.samples) {
-    const StepClasses c = countStep(plan, classes, plan.swept ? &sweepClasses[k - 1] : nullptr);
+    const StepClasses c =
+        countStep(plan, classes, plan.swept ? &sweepClasses[k - 1] : nullptr, probeClasses[k - 1]);
     if (writeTexture) {
       const size_t texel = texture.index(track, k);
       texture.occluded[texel] = static_cast<uint8_t>(c.occluded);
@@ -329,8 +349,9 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
 //
 // A track's total is the sum of its ray costs (occlusion, collision: non-negative) and
 // its other costs (distance range, view angle, distance change, transition), which need
-// no ray. A crossed step (its sweep ray hit) raises the step's collision count, a ray
-// cost traced with the step's target rays, so it is non-negative too. So the other
+// no ray. A crossed step (its sweep ray hit, or its inside probe read Collided) raises
+// the step's collision count, a ray cost traced with the step's target rays, so it is
+// non-negative too. So the other
 // costs alone bound the total from below, and so does the sum over any set of traced
 // steps taken in step order: rounded addition is monotonic in each operand, so putting
 // the missing non-negative terms back into the running sum never lowers it, and the
@@ -400,11 +421,13 @@ void traceSteps(const PlanContext& plan, const Vec3* positions, const int* steps
   const int samples = plan.samples;
   RayQuery* packed = scratch.gathered.data();
   RayQuery* sweeps = packed + static_cast<size_t>(n) * samples;
+  RayQuery* probes = sweeps + (plan.swept ? n : 0);
   for (int i = 0; i < n; ++i) {
     RayQuery* slot = scratch.rays.data() + static_cast<size_t>(steps[i] - 1) * samples;
     writeTargetOrigins(plan, positions, steps[i], slot);
     std::memcpy(packed + static_cast<size_t>(i) * samples, slot, samples * sizeof(RayQuery));
     if (plan.swept) writeSweep(positions, steps[i], sweeps[i]);
+    writeProbe(plan, positions, steps[i], probes[i]);
   }
   const size_t count = static_cast<size_t>(n) * plan.raysPerStep;
   plan.scene.classifyOnCallingThread(packed, count, plan.request.rayEpsilon,
@@ -412,8 +435,10 @@ void traceSteps(const PlanContext& plan, const Vec3* positions, const int* steps
   tally.rays += count;
   const RayClass* classes = scratch.classes.data();
   const RayClass* sweepClasses = classes + static_cast<size_t>(n) * samples;
+  const RayClass* probeClasses = scratch.classes.data() + (probes - packed);
   for (int i = 0; i < n; ++i, classes += samples) {
-    const StepClasses c = countStep(plan, classes, plan.swept ? &sweepClasses[i] : nullptr);
+    const StepClasses c =
+        countStep(plan, classes, plan.swept ? &sweepClasses[i] : nullptr, probeClasses[i]);
     tally.occluded += c.occluded;
     tally.collided += c.collided;
     tally.crossed += c.crossed;
@@ -606,6 +631,7 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
                      samples,
                      request.sweptCollision,
                      request.raysPerStep(),
+                     insideProbeTopY(scene),
                      request.horizon(),
                      request.startContinuity(),
                      request.scoresTransition(),
@@ -644,6 +670,8 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
       plan.sliceRuns.push_back(
           {run.first, run.last,
            run.slice == 0 ? &scene : request.motionSlices[run.slice - 1].get()});
+    for (const RaySnapshotPtr& slice : request.motionSlices)
+      plan.probeTopY = std::max(plan.probeTopY, insideProbeTopY(*slice));
     // The pruned order of tracing packs rays of many steps into one call; with slices
     // the exhaustive answer, always a valid one, is given instead.
     const bool pruned = request.mode == EvaluationMode::Pruned && !request.wantVisibilityTexture &&

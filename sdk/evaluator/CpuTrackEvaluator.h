@@ -2,9 +2,10 @@
 // The track evaluator on the CPU, over any ray backend: the reference that a GPU
 // evaluator is checked against, and the fallback when there is none.
 //
-// Work is split by track across TBB workers; each track's steps * N rays, and with swept
+// Work is split by track across TBB workers; each track's steps * N rays, with swept
 // collision its steps sweep rays (camera point k - 1 to k, after each step's target
-// rays), go to the snapshot in one classify call, so a packet backend can fill whole
+// rays), and its steps inside probes (after those), go to the snapshot in one classify
+// call, so a packet backend can fill whole
 // packets from several camera points. What depends only on the track set (canonical
 // positions at every step and their histogram bins) is prepared once per set and reused
 // while the set's content, steps, resolution and extents stay the same. Results do not

@@ -88,9 +88,9 @@ Status EvaluationRequest::validate() const {
   if (raysPerTrack > kMaxRaysPerCall)
     return fieldError("steps * samples", "exceeds the rays one classify call may take");
   if (raysPerTrack * tracks->size() > std::numeric_limits<uint32_t>::max())
-    return fieldError("tracks * steps * samples", sweptCollision
-                                                      ? "plus the sweep rays exceeds 2^32 - 1 rays"
-                                                      : "exceeds 2^32 - 1 rays");
+    return fieldError("tracks * steps * samples",
+                      sweptCollision ? "plus the sweep rays and inside probes exceeds 2^32 - 1 rays"
+                                     : "plus the inside probes exceeds 2^32 - 1 rays");
 
   if (Status s = validateTransform(transform); !s) return s;
   if (Status s = validateCosts(costs); !s) return s;

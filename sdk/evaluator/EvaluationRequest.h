@@ -120,8 +120,13 @@ struct EvaluationRequest {
 
   double horizon() const { return steps * dt; }
   int targetSamples() const { return static_cast<int>(sampleOffsets.size()); }
-  // Rays cast per track and step: the N target rays and, with sweptCollision, the sweep.
-  int raysPerStep() const { return targetSamples() + (sweptCollision ? 1 : 0); }
+  // Rays cast per track and step: the N target rays, with sweptCollision the sweep, and
+  // the inside probe. The probe (sdk/ray/InsideProbe.h, always cast) runs from the step's
+  // camera point straight up past the top of the step's scene or motion slice; when it
+  // reads Collided the camera point is inside a closed mesh, whether or not the target
+  // is too, and the step counts as crossed. Like the sweep, it is counted in
+  // EvaluationResult::rayCount and nowhere else.
+  int raysPerStep() const { return targetSamples() + (sweptCollision ? 1 : 0) + 1; }
   // The continuity rule in force: penalty on the first plan, whatever the config says.
   StartContinuity startContinuity() const {
     return StartContinuity{firstPlan ? Continuity::Penalty : continuity, horizon(),
@@ -138,8 +143,8 @@ struct EvaluationRequest {
 
   // InvalidArgument naming the first field that no backend can evaluate: missing or
   // empty tracks, sizes that do not match steps, non-finite numbers, counts over the
-  // documented maxima (including more than 2^32 - 1 rays in total, sweep rays included,
-  // the histograms' and ray counters' range).
+  // documented maxima (including more than 2^32 - 1 rays in total, sweep rays and inside
+  // probes included, the histograms' and ray counters' range).
   Status validate() const;
 };
 

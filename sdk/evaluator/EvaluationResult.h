@@ -13,7 +13,8 @@ namespace cinetrack {
 // The paper's figure 5: per track and step, how many of the N rays were occluded and
 // how many collided. Track-major: index = track * steps + (k - 1), k = 1..steps.
 // crossed: 1 where the step's sweep ray (EvaluationRequest::sweptCollision) hit a
-// surface between the camera points k - 1 and k, else 0 (all 0 without sweep rays).
+// surface between the camera points k - 1 and k, or where its inside probe read Collided
+// (the camera point at k is inside a closed mesh), else 0.
 struct VisibilityTexture {
   int tracks = 0;
   int steps = 0;
@@ -32,9 +33,10 @@ struct EvaluationResult {
   // Empty (tracks = steps = 0) unless the request asked for it.
   VisibilityTexture visibilityTexture;
   HalfAxisHistograms histograms;
-  // Every ray cast, the sweep rays included (tracks * steps * (N + 1) for an exhaustive
-  // evaluation with swept collision). occludedRays and collidedRays count target rays
-  // only, as the histograms do; crossedSteps counts the steps whose sweep ray hit.
+  // Every ray cast, the sweep rays and inside probes included (tracks * steps * (N + 2)
+  // for an exhaustive evaluation with swept collision). occludedRays and collidedRays
+  // count target rays only, as the histograms do; crossedSteps counts the steps marked
+  // crossed (sweep hit or probe inside).
   uint64_t rayCount = 0;
   uint64_t occludedRays = 0;
   uint64_t collidedRays = 0;

@@ -8,6 +8,7 @@
 // until commit(), which returns an immutable snapshot: plans in flight keep tracing the
 // snapshot they started with while the host edits and commits again.
 
+#include <atomic>
 #include <memory>
 
 #include "sdk/core/Status.h"
@@ -56,6 +57,19 @@ class RaySnapshot : public std::enable_shared_from_this<RaySnapshot> {
     classify(rays, count, epsilon, classes);
     return Status::ok();
   }
+
+  // A world Y (metres) that no surface of this snapshot rises above: where the inside
+  // probe ends (sdk/ray/InsideProbe.h). Scene, which knows the instances' bounds, sets it
+  // before it hands the snapshot out, and the value then never changes; a snapshot
+  // committed straight from a backend keeps the world bound, which is above every
+  // surface too, at the price of longer probes.
+  double surfaceTopY() const { return surfaceTopY_.load(std::memory_order_relaxed); }
+
+ private:
+  friend class Scene;
+  // Atomic because a backend may hand Scene the snapshot it already published (a commit
+  // without backend edits): Scene then stores the value it holds again.
+  mutable std::atomic<double> surfaceTopY_{kMaxCoordinateMagnitude};
 };
 using RaySnapshotPtr = std::shared_ptr<const RaySnapshot>;
 

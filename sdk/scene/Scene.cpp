@@ -1,5 +1,6 @@
 #include "sdk/scene/Scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <new>
@@ -71,12 +72,27 @@ Mat4 grownBy(const Mat4& transform, const MeshBounds& bounds, double marginM) {
   return transform * grow;
 }
 
+// The highest world Y of a mesh's bounds under an affine transform: the centre's image
+// plus the half extents through the magnitudes of the transform's Y row. The mesh's
+// vertices lie within the bounds, so no surface of the instance rises above it.
+double topOf(const Mat4& transform, const MeshBounds& bounds) {
+  const Vec3 centre = 0.5 * (bounds.lower + bounds.upper);
+  const Vec3 halfExtent = 0.5 * (bounds.upper - bounds.lower);
+  const Vec3 row = transform.block<1, 3>(1, 0).transpose();
+  return row.dot(centre) + transform(1, 3) + row.cwiseAbs().dot(halfExtent);
+}
+
+constexpr double kNoSurface = -std::numeric_limits<double>::infinity();
+
 }  // namespace
 
 Scene::Scene(std::unique_ptr<RayBackend> backend) : backend_(std::move(backend)) {
   auto empty = std::make_shared<SceneSnapshot>();
   auto rays = backend_->commit();
-  if (rays) empty->rays = rays.value();
+  if (rays) {
+    empty->rays = rays.value();
+    empty->rays->surfaceTopY_.store(kNoSurface, std::memory_order_relaxed);
+  }
   snapshot_ = std::move(empty);
 }
 
@@ -221,21 +237,35 @@ Result<std::vector<RaySnapshotPtr>> Scene::commitMotionSlices(double marginM) co
     if (entry.second.moves()) moving.push_back(&entry);
   std::vector<RaySnapshotPtr> slices;
   if (moving.empty()) return slices;
+  // Each slice's surface top: that of the instances that stay, then each moving one's
+  // where the slice has carried and grown it.
+  double stayingTop = kNoSurface;
+  for (const auto& entry : instances_) {
+    const InstanceRecord& instance = entry.second;
+    if (!instance.moves() && !(instance.flags & kInstanceNotOccluder))
+      stayingTop = std::max(stayingTop, topOf(instance.transform, meshBounds_.at(instance.mesh)));
+  }
   slices.reserve(kMotionSlices);
   Status status = Status::ok();
   for (int slice = 1; slice <= kMotionSlices && status; ++slice) {
+    double top = stayingTop;
     for (const auto* entry : moving) {
+      const MeshBounds& bounds = meshBounds_.at(entry->second.mesh);
       Mat4 transform = entry->second.transformAfter(slice * kMotionSliceS);
       if (marginM > 0) {
-        transform = grownBy(transform, meshBounds_.at(entry->second.mesh), marginM);
+        transform = grownBy(transform, bounds, marginM);
       }
       backend_->setTransform(entry->first, transform);
+      if (!(entry->second.flags & kInstanceNotOccluder))
+        top = std::max(top, topOf(transform, bounds));
     }
     auto rays = backend_->commit();
-    if (rays)
+    if (rays) {
+      rays.value()->surfaceTopY_.store(top, std::memory_order_relaxed);
       slices.push_back(std::move(rays).value());
-    else
+    } else {
       status = rays.status();
+    }
   }
   // The backend's pending state is the scene's again; the next commit rebuilds the
   // dynamic structure anyway.
@@ -262,9 +292,16 @@ Status Scene::commit() {
   if (!dirty_) return Status::ok();
   auto rays = backend_->commit();
   if (!rays) return rays.status();
+  double top = kNoSurface;
+  for (const auto& entry : instances_) {
+    const InstanceRecord& instance = entry.second;
+    if (!(instance.flags & kInstanceNotOccluder))
+      top = std::max(top, topOf(instance.transform, meshBounds_.at(instance.mesh)));
+  }
   auto snap = std::make_shared<SceneSnapshot>();
   snap->version = ++version_;
   snap->rays = std::move(rays).value();
+  snap->rays->surfaceTopY_.store(top, std::memory_order_relaxed);
   snap->meshes = meshes_;
   snap->instances = instances_;
   {

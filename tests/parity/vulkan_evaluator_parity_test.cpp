@@ -368,8 +368,9 @@ TEST_F(VulkanEvaluatorParity, TextureOnRequestAndPrunedRequestsAnsweredExhaustiv
   EXPECT_EQ(without.value().rayCount, withTexture.value().rayCount);
 }
 
-// swept_collision off: neither evaluator casts a sweep ray, nothing is crossed, and the
-// collision costs are those of the target rays alone (never more than with sweeps).
+// swept_collision off: neither evaluator casts a sweep ray, only the inside probes mark
+// steps crossed (each of them crossed with sweeps too), and the collision costs are never
+// more than with sweeps.
 TEST_F(VulkanEvaluatorParity, WithoutSweptCollisionNoSweepRayIsCast) {
   auto loaded = loadMirroredScene("toy_maze.json", context_);
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
@@ -390,14 +391,18 @@ TEST_F(VulkanEvaluatorParity, WithoutSweptCollisionNoSweepRayIsCast) {
   ASSERT_TRUE(gpuOff.isOk()) << gpuOff.status().message();
   ASSERT_TRUE(cpuOff.isOk()) << cpuOff.status().message();
   const uint64_t targetRays = uint64_t(config.tracks) * config.steps * config.targetSamples;
-  EXPECT_EQ(gpuOff.value().rayCount, targetRays);
-  EXPECT_EQ(cpuOff.value().rayCount, targetRays);
-  EXPECT_EQ(swept.value().rayCount, targetRays + uint64_t(config.tracks) * config.steps);
-  EXPECT_EQ(gpuOff.value().crossedSteps, 0u);
-  EXPECT_EQ(std::count(gpuOff.value().visibilityTexture.crossed.begin(),
-                       gpuOff.value().visibilityTexture.crossed.end(), uint8_t{1}),
-            0);
-  EXPECT_GT(swept.value().crossedSteps, 0u);
+  const uint64_t probes = uint64_t(config.tracks) * config.steps;
+  EXPECT_EQ(gpuOff.value().rayCount, targetRays + probes);
+  EXPECT_EQ(cpuOff.value().rayCount, targetRays + probes);
+  EXPECT_EQ(swept.value().rayCount, targetRays + 2 * probes);
+  const std::vector<uint8_t>& offCrossed = gpuOff.value().visibilityTexture.crossed;
+  const std::vector<uint8_t>& sweptCrossed = swept.value().visibilityTexture.crossed;
+  ASSERT_EQ(offCrossed.size(), sweptCrossed.size());
+  for (size_t i = 0; i < offCrossed.size(); ++i)
+    if (offCrossed[i]) EXPECT_EQ(sweptCrossed[i], 1) << "texel " << i;
+  EXPECT_EQ(gpuOff.value().crossedSteps,
+            static_cast<uint64_t>(std::count(offCrossed.begin(), offCrossed.end(), uint8_t{1})));
+  EXPECT_LT(gpuOff.value().crossedSteps, swept.value().crossedSteps);
   // The target rays are cast alike either way: the same texture and histograms.
   EXPECT_EQ(gpuOff.value().visibilityTexture.occluded, swept.value().visibilityTexture.occluded);
   EXPECT_EQ(gpuOff.value().visibilityTexture.collided, swept.value().visibilityTexture.collided);

@@ -394,12 +394,17 @@ TEST(PlannerConfig, SweptCollisionIsABooleanOnByDefault) {
   EXPECT_ERROR_NAMES(R"({"swept_collision": null})", "swept_collision");
   EXPECT_ERROR_NAMES(R"({"swept_colision": true})", "swept_colision: unknown key");
 
-  // The sweep rays count against the 2^32 - 1 rays of a plan: 100000 * 1000 * 42 target
-  // rays fit, but not with one sweep ray per step (43 rays per step).
-  EXPECT_ERROR_NAMES(R"({"tracks": 100000, "steps": 1000, "target_samples": 42})", "sweep rays");
-  EXPECT_TRUE(parsePlannerConfig(R"({"tracks": 100000, "steps": 1000, "target_samples": 42,
+  // The sweep rays and the inside probes count against the 2^32 - 1 rays of a plan:
+  // 100000 * 1000 * 41 target rays and one probe per step (42 rays per step) fit, but not
+  // with one sweep ray per step too (43 rays per step).
+  EXPECT_ERROR_NAMES(R"({"tracks": 100000, "steps": 1000, "target_samples": 41})", "sweep rays");
+  EXPECT_TRUE(parsePlannerConfig(R"({"tracks": 100000, "steps": 1000, "target_samples": 41,
                                      "swept_collision": false})")
                   .isOk());
+  // 42 target rays and the probe (43 per step) do not fit, sweep or no sweep.
+  EXPECT_ERROR_NAMES(R"({"tracks": 100000, "steps": 1000, "target_samples": 42,
+                         "swept_collision": false})",
+                     "inside probes");
 }
 
 }  // namespace

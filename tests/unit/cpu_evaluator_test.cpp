@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -24,6 +25,7 @@
 #include "sdk/costs/TrackCostAccumulator.h"
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 #include "sdk/evaluator/WorldTrack.h"
+#include "sdk/ray/InsideProbe.h"
 #include "sdk/scene/Scene.h"
 #include "tests/support/Shapes.h"
 
@@ -94,7 +96,9 @@ class HashSnapshot final : public RaySnapshot {
 };
 
 // Step k of a track classified the simple way against the scene hashedClass(., salt)
-// stands for: the N target rays from the camera point, and the sweep from the point before.
+// stands for: the N target rays from the camera point, the sweep from the point before,
+// and the inside probe up from the camera point (to the world bound: these snapshots
+// never went through a Scene).
 struct ReferenceStep {
   int occluded = 0, collided = 0;
   bool crossed = false;
@@ -121,7 +125,9 @@ ReferenceStep referenceStep(const EvaluationRequest& request, const WorldTrack& 
     sweep.origin[c] = static_cast<float>(previous[c]);
     sweep.target[c] = static_cast<float>(camera[c]);
   }
-  step.crossed = hashedClass(sweep, salt) != RayClass::Visible;
+  const RayQuery probe = insideProbe(camera, insideProbeTopY(kMaxCoordinateMagnitude));
+  step.crossed = hashedClass(sweep, salt) != RayClass::Visible ||
+                 hashedClass(probe, salt) == RayClass::Collided;
   return step;
 }
 
@@ -236,7 +242,8 @@ TEST(CpuTrackEvaluator, WallInFrontOccludesExactlyTheCameraPointsOnItsFarSide) {
   ASSERT_GT(occludedPoints, 50u);
   ASSERT_LT(occludedPoints, 350u);
   ASSERT_GT(crossedSteps, 10u);
-  EXPECT_EQ(result.rayCount, 40u * steps * (n + 1));  // the sweep rays are cast too
+  // The sweep rays and the inside probes (parallel to the wall, Visible) are cast too.
+  EXPECT_EQ(result.rayCount, 40u * steps * (n + 2));
   EXPECT_EQ(result.occludedRays, occludedPoints * n);
   EXPECT_EQ(result.collidedRays, 0u);
   EXPECT_EQ(result.crossedSteps, crossedSteps);
@@ -318,7 +325,7 @@ TEST(CpuTrackEvaluator, CameraInsideTheWallSideCollides) {
   }
   EXPECT_EQ(targetsOnly.crossedSteps, 0u);
   EXPECT_EQ(targetsOnly.collidedRays, inside * n);
-  EXPECT_EQ(targetsOnly.rayCount, 30u * steps * n);
+  EXPECT_EQ(targetsOnly.rayCount, 30u * steps * (n + 1));  // and the probes
 }
 
 TEST(CpuTrackEvaluator, CameraPointsUseTheHalfAxisScales) {
@@ -375,11 +382,13 @@ TEST(CpuTrackEvaluator, CastsOneBatchPerTrackFromTheWorldTrackToTheSphereSamples
       const EvaluationResult result = evaluateOk(evaluator, recorder, request);
       ASSERT_EQ(recorder.batches.size(), set.size());
       for (float e : recorder.epsilons) EXPECT_EQ(e, 2.5e-4f);
-      EXPECT_EQ(result.rayCount, set.size() * steps * (n + (swept ? 1 : 0)));
+      const size_t perStep = n + (swept ? 1 : 0) + 1;
+      EXPECT_EQ(result.rayCount, set.size() * steps * perStep);
 
       // The rays each track must cast, in order: step-major, each step's samples; then
       // with swept collision one segment per step, from the previous camera point to
-      // the step's own.
+      // the step's own; then one inside probe per step, straight up from the camera point
+      // to the world bound (the recorder never went through a Scene).
       std::map<std::vector<char>, size_t> trackOfFirstOrigin;
       std::vector<std::vector<RayQuery>> expected(set.size());
       auto asFloats = [](const Vec3& from, const Vec3& to) {
@@ -401,13 +410,17 @@ TEST(CpuTrackEvaluator, CastsOneBatchPerTrackFromTheWorldTrackToTheSphereSamples
         for (int k = 1; swept && k <= steps; ++k)
           expected[j].push_back(asFloats(track.position(static_cast<double>(k - 1) / steps),
                                          track.position(static_cast<double>(k) / steps)));
+        for (int k = 1; k <= steps; ++k) {
+          const Vec3 camera = track.position(static_cast<double>(k) / steps);
+          expected[j].push_back(asFloats(camera, Vec3(camera.x(), 1e7, camera.z())));
+        }
         const char* first = reinterpret_cast<const char*>(expected[j][0].origin);
         trackOfFirstOrigin[std::vector<char>(first, first + 12)] = j;
       }
       ASSERT_EQ(trackOfFirstOrigin.size(), set.size());
       std::vector<int> seen(set.size(), 0);
       for (const std::vector<RayQuery>& batch : recorder.batches) {
-        ASSERT_EQ(batch.size(), static_cast<size_t>(steps) * (n + (swept ? 1 : 0)));
+        ASSERT_EQ(batch.size(), static_cast<size_t>(steps) * perStep);
         const char* first = reinterpret_cast<const char*>(batch[0].origin);
         const auto it = trackOfFirstOrigin.find(std::vector<char>(first, first + 12));
         ASSERT_NE(it, trackOfFirstOrigin.end());
@@ -827,7 +840,7 @@ TEST(CpuTrackEvaluatorSweptCollision, AThinSlabBetweenTwoSamplesCrossesExactlyTh
   }
   EXPECT_EQ(swept.crossedSteps, 2 * set.size());
   EXPECT_EQ(swept.collidedRays, 0u);
-  EXPECT_EQ(swept.rayCount, set.size() * kSweptSteps * (n + 1));
+  EXPECT_EQ(swept.rayCount, set.size() * kSweptSteps * (n + 2));
   // Off: no sweep ray, so nothing is crossed and the track goes through for free.
   request.sweptCollision = false;
   const EvaluationResult unswept = evaluateOk(evaluator, rays, request);
@@ -840,7 +853,7 @@ TEST(CpuTrackEvaluatorSweptCollision, AThinSlabBetweenTwoSamplesCrossesExactlyTh
                        unswept.visibilityTexture.crossed.end(), uint8_t{1}),
             0);
   EXPECT_EQ(unswept.crossedSteps, 0u);
-  EXPECT_EQ(unswept.rayCount, set.size() * kSweptSteps * n);
+  EXPECT_EQ(unswept.rayCount, set.size() * kSweptSteps * (n + 1));
 
   // The pruned path traces the same sweeps in its chunks: bit for bit the same costs.
   request.sweptCollision = true;
@@ -857,10 +870,11 @@ TEST(CpuTrackEvaluatorSweptCollision, AThinSlabBetweenTwoSamplesCrossesExactlyTh
   EXPECT_EQ(pruned.rayCount, swept.rayCount);
 }
 
-TEST(CpuTrackEvaluatorSweptCollision, ACameraThatStaysInsideABoxDoesNotCross) {
-  // A box over z 0.7..2.8 holds camera points 3 to 6: step 3 enters it (crossed, and its
-  // target rays collide), steps 4 to 6 stay inside (collided rays, no crossing), step 7
-  // leaves it (crossed, its camera point outside again).
+TEST(CpuTrackEvaluatorSweptCollision, ACameraInsideABoxCountsEachStepOnce) {
+  // A box over z 0.7..2.8 holds camera points 3 to 6: step 3 enters it (its sweep hits,
+  // its target rays collide), steps 4 to 6 stay inside (collided rays, no sweep hit),
+  // step 7 leaves it (its sweep hits, its camera point outside again). The inside probes
+  // of steps 3 to 6 read Collided too, so steps 3 to 7 are crossed.
   const auto scene = boxScene({{Vec3(0, 0, 1.75), Vec3(0.5, 0.5, 1.05)}});
   const RaySnapshot& rays = *scene->snapshot()->rays;
   const TrackSet set = TrackSet::sample(2, 1e-9, 1);
@@ -876,13 +890,112 @@ TEST(CpuTrackEvaluatorSweptCollision, ACameraThatStaysInsideABoxDoesNotCross) {
       const size_t texel = result.visibilityTexture.index(j, k);
       const bool inside = k >= 3 && k <= 6;
       EXPECT_EQ(result.visibilityTexture.collided[texel], inside ? n : 0) << "step " << k;
-      EXPECT_EQ(result.visibilityTexture.crossed[texel], k == 3 || k == 7 ? 1 : 0) << "step " << k;
+      EXPECT_EQ(result.visibilityTexture.crossed[texel], k >= 3 && k <= 7 ? 1 : 0) << "step " << k;
     }
-    // Step 3 is collided and crossed: it counts once, as max(N / N, 1).
+    // Steps 3 to 6 are collided and crossed: each counts once, as max(N / N, 1).
     EXPECT_NEAR(result.costs[j].collision, expectedCollision, 1e-12) << j;
   }
-  EXPECT_EQ(result.crossedSteps, 2 * set.size());
+  EXPECT_EQ(result.crossedSteps, 5 * set.size());
   EXPECT_EQ(result.collidedRays, 4 * n * set.size());
+}
+// The inside probe: a box over x -0.5..3.5, y -0.5..0.5, z 0.7..2.8 holds camera points
+// 3 to 6 and the whole target sphere (radius 0.4 about (3, 0, 1.75)). From inside, the
+// rays to the target cross no face and read Visible, as from a free camera; only the
+// probes of steps 3 to 6, which leave through the box's top from within, say the camera
+// is inside. The camera points outside see the target behind the box's front faces
+// (occluded), and their probes miss the box.
+EvaluationRequest targetInBoxRequest(const TrackSet& set) {
+  EvaluationRequest r = makeRequest(set, kSweptSteps, Vec3::Zero(), Vec3(0, 0, 4),
+                                    scales(1, 1, 1, 1), [](int) { return Vec3(3, 0, 1.75); });
+  r.wantVisibilityTexture = true;
+  return r;
+}
+const std::vector<std::pair<Vec3, Vec3>> kBoxAroundTarget = {
+    {Vec3(1.5, 0, 1.75), Vec3(2.0, 0.5, 1.05)}};
+
+void expectStepsInsideTheTargetsBoxCollide(const EvaluationResult& result,
+                                           const EvaluationRequest& request, size_t tracks,
+                                           const std::string& what) {
+  SCOPED_TRACE(what);
+  const int n = request.targetSamples();
+  const CostWeights& w = request.costs.weights;
+  const int lastCrossed = request.sweptCollision ? 7 : 6;  // step 7's sweep leaves the box
+  double collision = 0, occlusion = 0;
+  for (int k = 1; k <= kSweptSteps; ++k) {
+    if (k >= 3 && k <= lastCrossed) collision += w.collision * handWeightDt(request, k);
+    if (k < 3 || k > 6) occlusion += w.occlusion * handWeightDt(request, k);
+  }
+  for (size_t j = 0; j < tracks; ++j) {
+    for (int k = 1; k <= kSweptSteps; ++k) {
+      const size_t texel = result.visibilityTexture.index(j, k);
+      const bool inside = k >= 3 && k <= 6;
+      EXPECT_EQ(result.visibilityTexture.occluded[texel], inside ? 0 : n) << "step " << k;
+      EXPECT_EQ(result.visibilityTexture.collided[texel], 0) << "step " << k;
+      EXPECT_EQ(result.visibilityTexture.crossed[texel], k >= 3 && k <= lastCrossed ? 1 : 0)
+          << "step " << k;
+    }
+    // Every step inside counts as fully collided, though no ray to the target collides.
+    EXPECT_NEAR(result.costs[j].collision, collision, 1e-12) << j;
+    EXPECT_NEAR(result.costs[j].occlusion, occlusion, 1e-12) << j;
+  }
+  EXPECT_EQ(result.collidedRays, 0u);
+  EXPECT_EQ(result.crossedSteps, static_cast<uint64_t>(lastCrossed - 2) * tracks);
+  EXPECT_EQ(result.rayCount, tracks * kSweptSteps * request.raysPerStep());
+}
+
+TEST(CpuTrackEvaluatorInsideProbe, StepsInsideTheBoxTheTargetStandsInCountAsCollided) {
+  const auto scene = boxScene(kBoxAroundTarget);
+  const RaySnapshot& rays = *scene->snapshot()->rays;
+  EXPECT_EQ(rays.surfaceTopY(), 0.5);
+  const TrackSet set = TrackSet::sample(3, 1e-9, 1);
+  EvaluationRequest request = targetInBoxRequest(set);
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult swept = evaluateOk(evaluator, rays, request);
+  expectStepsInsideTheTargetsBoxCollide(swept, request, set.size(), "swept");
+
+  // The probe needs no sweep: steps 3 to 6 still count, step 7 (only its sweep hit) not.
+  request.sweptCollision = false;
+  const EvaluationResult unswept = evaluateOk(evaluator, rays, request);
+  expectStepsInsideTheTargetsBoxCollide(unswept, request, set.size(), "not swept");
+
+  // Pruned, at stride 1 and at the default stride: the same probes in its chunks, bit for
+  // bit the same costs.
+  for (bool sweep : {true, false})
+    for (int stride : {1, 4}) {
+      SCOPED_TRACE("pruned, stride " + std::to_string(stride) + (sweep ? ", swept" : ""));
+      EvaluationRequest exhaustive = targetInBoxRequest(set);
+      exhaustive.sweptCollision = sweep;
+      exhaustive.wantVisibilityTexture = false;
+      const EvaluationResult e = evaluateOk(evaluator, rays, exhaustive);
+      EvaluationRequest pruned = exhaustive;
+      pruned.mode = EvaluationMode::Pruned;
+      pruned.histogramStride = stride;
+      const EvaluationResult p = evaluateOk(evaluator, rays, pruned);
+      for (size_t j = 0; j < set.size(); ++j) {
+        ASSERT_TRUE(p.costIsExact(j));
+        EXPECT_EQ(p.costs[j].collision, e.costs[j].collision) << j;
+        EXPECT_EQ(p.costs[j].total, e.costs[j].total) << j;
+      }
+      EXPECT_EQ(p.crossedSteps, e.crossedSteps);
+      EXPECT_EQ(p.rayCount, e.rayCount);
+    }
+}
+
+// A box like it, 4 m tall, as the one motion slice of an empty scene (every 0.5 s step
+// traces it): each step's probe is traced against the slice with its target rays, and
+// ends above the slice's top (y = 2, higher than the 1 m of clearance above the camera
+// point that the empty scene's top would leave), so steps 3 to 6 still read inside.
+TEST(CpuTrackEvaluatorInsideProbe, AStepTracesItsProbeAgainstItsMotionSlice) {
+  const auto empty = boxScene({});
+  const auto slice = boxScene({{Vec3(1.5, 0, 1.75), Vec3(2.0, 2.0, 1.05)}});
+  EXPECT_EQ(empty->snapshot()->rays->surfaceTopY(), -std::numeric_limits<double>::infinity());
+  const TrackSet set = TrackSet::sample(3, 1e-9, 1);
+  EvaluationRequest request = targetInBoxRequest(set);
+  request.motionSlices = {slice->snapshot()->rays};
+  for (int k = 1; k <= kSweptSteps; ++k) ASSERT_EQ(request.motionSliceOfStep(k), 1);
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult result = evaluateOk(evaluator, *empty->snapshot()->rays, request);
+  expectStepsInsideTheTargetsBoxCollide(result, request, set.size(), "slice");
 }
 #else
 TEST(CpuTrackEvaluatorSweptCollision, NeedsEmbree) {
@@ -997,7 +1110,7 @@ TEST(EvaluationRequest, FromConfigTakesEveryScoringSetting) {
   EXPECT_DOUBLE_EQ(r.costs.decaySigma, 1.0);
   EXPECT_TRUE(r.firstPlan);
   EXPECT_FALSE(r.sweptCollision);
-  EXPECT_EQ(r.raysPerStep(), 12);
+  EXPECT_EQ(r.raysPerStep(), 13);  // the 12 target rays and the inside probe
   EXPECT_TRUE(EvaluationRequest::fromConfig(PlannerConfig{}).sweptCollision);
 }
 

@@ -136,8 +136,9 @@ TEST_F(PrunedEvaluation, ChoosesTheExhaustiveTrackWithFewerRaysOnManyPlans) {
   EXPECT_LT(prunedRays, exhaustiveRays / 2);
 }
 
-// swept_collision off: the evaluation before the sweep rays, pruned and exhaustive still
-// agreeing, with no sweep ray cast or counted.
+// swept_collision off: no sweep rays, pruned and exhaustive still agreeing, with no sweep
+// ray cast or counted; the inside probes still are, and still mark the camera points
+// that stand inside the maze's walls.
 TEST_F(PrunedEvaluation, WithoutSweptCollisionTheAnswerStillMatches) {
   const TrackSet set = TrackSet::sample(300, 5.0, 6);
   CpuTrackEvaluator evaluator;
@@ -153,9 +154,9 @@ TEST_F(PrunedEvaluation, WithoutSweptCollisionTheAnswerStillMatches) {
     const auto p = evaluateOk(evaluator, rays(), pruned);
     SCOPED_TRACE("plan " + std::to_string(plan));
     expectSameAnswer(e, p);
-    EXPECT_EQ(e.rayCount, 300u * kSteps * exhaustive.targetSamples());
-    EXPECT_EQ(e.crossedSteps, 0u);
-    EXPECT_EQ(p.crossedSteps, 0u);
+    EXPECT_EQ(e.rayCount, 300u * kSteps * (exhaustive.targetSamples() + 1));
+    EXPECT_GT(e.crossedSteps, 0u);
+    EXPECT_LE(p.crossedSteps, e.crossedSteps);
   }
 }
 
@@ -248,9 +249,10 @@ TEST_F(PrunedEvaluation, AVisibilityTextureRequestIsAnsweredExhaustively) {
   const auto r = evaluateOk(evaluator, rays(), request);
   EXPECT_TRUE(r.exactCost.empty());
   EXPECT_EQ(r.histogramStride, 1u);
-  // Every target ray and, with the default swept collision, one sweep ray per step.
+  // Every target ray and, with the default swept collision, one sweep ray and one inside
+  // probe per step.
   ASSERT_TRUE(request.sweptCollision);
-  EXPECT_EQ(r.rayCount, 100u * kSteps * (request.targetSamples() + 1));
+  EXPECT_EQ(r.rayCount, 100u * kSteps * (request.targetSamples() + 2));
   EXPECT_EQ(r.visibilityTexture.tracks, 100);
 }
 #else

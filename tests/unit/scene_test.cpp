@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -454,6 +455,38 @@ TEST_P(SceneValidation, AMarginGrowsMovingInstancesInTheSlicesOnly) {
   std::vector<RayClass> classes(beside.size());
   slices[0]->classify(beside.data(), beside.size(), kEpsilon, classes.data());
   EXPECT_EQ(classes, (std::vector<RayClass>{kOccluded, kVisible, kVisible}));
+}
+
+// The inside probe's end (RaySnapshot::surfaceTopY): the highest Y of every occluding
+// instance's bounds, in the committed scene and in each motion slice.
+TEST_P(SceneValidation, EverySnapshotKnowsTheTopOfItsSurfaces) {
+  EXPECT_EQ(scene_->snapshot()->rays->surfaceTopY(), 1.0);  // both unit boxes reach y = 1
+  Scene empty(GetParam().make());
+  EXPECT_EQ(empty.snapshot()->rays->surfaceTopY(), -kInf);
+
+  // An instance no ray hits raises nothing; a quarter of a right angle about +z lifts the
+  // box's corner (1, 1) to y = sqrt(2), here 2 m up.
+  ASSERT_TRUE(scene_->addInstance(mesh_, translation(Vec3(0, 10, 0)), kInstanceNotOccluder).isOk());
+  Mat4 turned = translation(Vec3(0, 2, 0));
+  turned.topLeftCorner<3, 3>() = Eigen::AngleAxisd(M_PI / 4, Vec3::UnitZ()).toRotationMatrix();
+  ASSERT_TRUE(scene_->setTransform(fixed_, turned).isOk());
+  ASSERT_TRUE(scene_->commit().isOk());
+  const double turnedTop = 2 + std::sqrt(2.0);
+  EXPECT_NEAR(scene_->snapshot()->rays->surfaceTopY(), turnedTop, 1e-12);
+
+  // Rising at 2 m/s and grown by 0.5 m, the moving box's top is 1 + 0.25 s + 0.5 in slice
+  // s; the slices below the turned box keep its top. The committed scene does not move.
+  ASSERT_TRUE(scene_->setVelocity(moving_, Vec3(0, 2, 0), Vec3::Zero()).isOk());
+  ASSERT_TRUE(scene_->commit().isOk());
+  EXPECT_NEAR(scene_->snapshot()->rays->surfaceTopY(), turnedTop, 1e-12);
+  auto slices = scene_->motionSlices(*scene_->snapshot(), 0.5);
+  ASSERT_TRUE(slices.isOk()) << slices.status().message();
+  ASSERT_EQ(slices.value().size(), static_cast<size_t>(kMotionSlices));
+  for (int slice = 1; slice <= kMotionSlices; ++slice)
+    EXPECT_NEAR(slices.value()[slice - 1]->surfaceTopY(), std::max(turnedTop, 1.5 + 0.25 * slice),
+                1e-12)
+        << "slice " << slice;
+  EXPECT_NEAR(scene_->snapshot()->rays->surfaceTopY(), turnedTop, 1e-12);
 }
 
 INSTANTIATE_TEST_SUITE_P(
