@@ -8,6 +8,7 @@
 
 #include "sdk/prediction/BulletPredictor.h"
 #include "sdk/prediction/PathHeading.h"
+#include "sdk/ray/InsideProbe.h"
 #include "sdk/tracker/CameraOrientation.h"
 #include "sdk/viewpoints/TargetFrame.h"
 
@@ -547,11 +548,13 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
 void Tracker::checkSphereRays(const SceneSnapshot& snapshot, const Vec3& camera,
                               const Vec3& sphereCentre) {
   // Six points on the target sphere; four back-face exits out of six say "inside", so
-  // one ray grazing an edge, or the target itself touching a wall, does not.
+  // one ray grazing an edge, or the target itself touching a wall, does not. The inside
+  // probe, cast with them, says it without the target: inside the mesh the target
+  // stands in, every ray to the target reads Visible.
   static const Vec3 kDirections[kTrackerSphereRays] = {
       Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
-  std::array<RayQuery, kTrackerSphereRays> queries;
-  std::array<RayClass, kTrackerSphereRays> classes;
+  std::array<RayQuery, kTrackerSphereRays + 1> queries;
+  std::array<RayClass, kTrackerSphereRays + 1> classes;
   for (int r = 0; r < kTrackerSphereRays; ++r) {
     const Vec3 target = sphereCentre + config_.targetRadius * kDirections[r];
     for (int i = 0; i < 3; ++i) {
@@ -559,14 +562,16 @@ void Tracker::checkSphereRays(const SceneSnapshot& snapshot, const Vec3& camera,
       queries[r].target[i] = static_cast<float>(target[i]);
     }
   }
+  queries[kTrackerSphereRays] = insideProbe(camera, insideProbeTopY(*snapshot.rays));
   snapshot.rays->classify(queries.data(), queries.size(), static_cast<float>(config_.rayEpsilon),
                           classes.data());
+  const auto sphereEnd = classes.begin() + kTrackerSphereRays;
 
   // The plan scored the scene as it was committed when it started; a box flying into the
   // line of sight since then is news to it. Re-planning at the onset, not at the next 4 Hz
   // tick, lets the next plan look for a way around it up to 0.25 s sooner.
   if (config_.replanOccludedRays > 0) {
-    const auto occluded = std::count(classes.begin(), classes.end(), RayClass::Occluded);
+    const auto occluded = std::count(classes.begin(), sphereEnd, RayClass::Occluded);
     // Only what changed since the plan looked is news: a static wall that blocks part of
     // the view was scored by the plan, and re-planning at its edge would only trade the
     // chosen way past it for another (in the toy maze, one that cut a wall).
@@ -580,8 +585,8 @@ void Tracker::checkSphereRays(const SceneSnapshot& snapshot, const Vec3& camera,
     }
   }
 
-  const auto collided = std::count(classes.begin(), classes.end(), RayClass::Collided);
-  if (collided < 4) {
+  const auto collided = std::count(classes.begin(), sphereEnd, RayClass::Collided);
+  if (collided < 4 && !probeSaysInside(classes[kTrackerSphereRays])) {
     insideTriggerArmed_ = true;
     return;
   }

@@ -137,9 +137,11 @@ class Tracker {
   // Makes plan the played one from its start time on, fading in from the curve played
   // until then (switch_smoothing_s).
   void makeCurrent(std::shared_ptr<const PlanResult> plan);
-  // Looks from the camera at the target sphere with kTrackerSphereRays rays. When most
-  // leave through a back face, the camera is inside a closed mesh (a wall moved onto it, a
-  // thin wall crossed between the planner's samples) and the next update plans at once.
+  // Looks from the camera at the target sphere with kTrackerSphereRays rays, and casts the
+  // inside probe (sdk/ray/InsideProbe.h). When the probe reads Collided or most sphere
+  // rays leave through a back face, the camera is inside a closed mesh (a wall moved onto
+  // it, a thin wall crossed between the planner's samples, a mesh the target stands in
+  // too) and the next update plans at once.
   // When replan_occluded_rays of them start to hit front faces and the scene has been
   // committed since the played plan traced it, something has come into the view that the
   // plan never saw (a moving object), and the next update plans as soon as

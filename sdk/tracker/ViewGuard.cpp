@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sdk/math/FibonacciSphere.h"
+#include "sdk/ray/InsideProbe.h"
 
 namespace cinetrack {
 
@@ -19,7 +20,12 @@ ViewGuard::ViewGuard(const ViewGuardSettings& settings)
 
 void ViewGuard::classifySpots(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre,
                               const std::vector<Spot>& spots, std::vector<char>& clear) {
-  constexpr int kPerSpot = kSphereRays + 1;  // the sphere points, then the path
+  // The sphere points, then the path, then the inside probe: a spot inside a closed mesh
+  // that the target stands in too sees the whole sphere, and only the probe tells.
+  constexpr int kPerSpot = kSphereRays + 2;
+  constexpr int kPath = kSphereRays;
+  constexpr int kProbe = kSphereRays + 1;
+  const float probeTopY = insideProbeTopY(rays);
   queries_.resize(spots.size() * kPerSpot);
   classes_.resize(queries_.size());
   auto put = [](RayQuery& q, const Vec3& from, const Vec3& to) {
@@ -35,10 +41,11 @@ void ViewGuard::classifySpots(const RaySnapshot& rays, const Vec3& planned, cons
       put(q[r], camera, centre + settings_.targetRadius * spherePoints_[r]);
     const double length = spots[s].offset.norm();
     if (spots[s].needsClearPath && length > 0) {
-      put(q[kSphereRays], planned, camera + (kPathClearanceM / length) * spots[s].offset);
+      put(q[kPath], planned, camera + (kPathClearanceM / length) * spots[s].offset);
     } else {
-      put(q[kSphereRays], camera, camera);  // zero length: always Visible, never read
+      put(q[kPath], camera, camera);  // zero length: always Visible, never read
     }
+    q[kProbe] = insideProbe(camera, probeTopY);
   }
   rays.classify(queries_.data(), queries_.size(), settings_.rayEpsilon, classes_.data());
   clear.assign(spots.size(), 1);
@@ -46,7 +53,8 @@ void ViewGuard::classifySpots(const RaySnapshot& rays, const Vec3& planned, cons
     const RayClass* c = &classes_[s * kPerSpot];
     for (int r = 0; r < kSphereRays; ++r)
       if (c[r] != RayClass::Visible) clear[s] = 0;
-    if (spots[s].needsClearPath && c[kSphereRays] != RayClass::Visible) clear[s] = 0;
+    if (spots[s].needsClearPath && c[kPath] != RayClass::Visible) clear[s] = 0;
+    if (probeSaysInside(c[kProbe])) clear[s] = 0;
   }
 }
 
@@ -64,7 +72,7 @@ Vec3 ViewGuard::apply(const RaySnapshot& rays, const Vec3& planned, const Vec3& 
   }
   if ((planned + start - centre).norm() < settings_.minDistanceM) start = Vec3::Zero();
 
-  // Most frames the view from where the camera would be shown is clear: 16 rays.
+  // Most frames the view from where the camera would be shown is clear: one spot.
   spots_.assign(1, Spot{start, false});
   classifySpots(rays, planned, centre, spots_, clear_);
   if (clear_[0]) {
@@ -77,7 +85,8 @@ Vec3 ViewGuard::apply(const RaySnapshot& rays, const Vec3& planned, const Vec3& 
   const double length = toCentre.norm();
   spots_.assign(1, Spot{Vec3::Zero(), false});
   // Along the line of sight the camera jumps across whatever blocks it, as a deoccluder
-  // does: every spot there sees the target, so none is inside a closed mesh.
+  // does. A spot there that sees the target may still be inside a closed mesh the target
+  // stands in; its probe rules it out.
   if (length > settings_.minDistanceM) {
     const double maxFraction = 1.0 - settings_.minDistanceM / length;
     for (int k = 1; k <= kPullSpots; ++k)

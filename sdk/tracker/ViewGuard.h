@@ -31,8 +31,9 @@ struct ViewGuardSettings {
 
 class ViewGuard {
  public:
-  // Rays per spot: points on the target sphere, more than the tracker's six so that a box
-  // edge covering part of the sphere between those six is seen.
+  // Sphere rays per spot (each spot also casts its path and its inside probe): points on
+  // the target sphere, more than the tracker's six so that a box edge covering part of
+  // the sphere between those six is seen.
   static constexpr int kSphereRays = 16;
   // Spots along the line of sight, from the track's point towards the target.
   static constexpr int kPullSpots = 16;
@@ -63,8 +64,9 @@ class ViewGuard {
     Vec3 offset;
     bool needsClearPath;  // the camera may not jump through a surface to get there
   };
-  // Whether each spot sees every sphere point and, where asked, has a clear path from
-  // the track's point.
+  // Whether each spot sees every sphere point, is not inside a closed mesh (its inside
+  // probe, sdk/ray/InsideProbe.h) and, where asked, has a clear path from the track's
+  // point.
   void classifySpots(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre,
                      const std::vector<Spot>& spots, std::vector<char>& clear);
 

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "sdk/math/FibonacciSphere.h"
+#include "sdk/ray/InsideProbe.h"
 
 namespace cinetrack {
 namespace {
@@ -50,11 +51,14 @@ Status GoalSelector::select(const std::vector<Viewpoint>& viewpoints, const RayS
                             const TargetFrame& frame, GoalSelection& out) {
   if (viewpoints.empty()) return invalidArgument("viewpoints: empty (at least one is needed)");
   const size_t samples = sampleOffsets_.size();
-  const size_t rayCount = viewpoints.size() * samples;
+  const size_t sightRays = viewpoints.size() * samples;
+  // The sight rays, viewpoint-major, then one inside probe per viewpoint.
+  const size_t rayCount = sightRays + viewpoints.size();
   rayScratch_.resize(rayCount);
   classScratch_.resize(rayCount);
 
   // The targets are the same for every viewpoint; only the origins change.
+  const float probeTopY = insideProbeTopY(rays);
   for (size_t v = 0; v < viewpoints.size(); ++v) {
     const Vec3 camera = frame.cameraPosition(viewpoints[v]);
     for (size_t s = 0; s < samples; ++s) {
@@ -62,6 +66,7 @@ Status GoalSelector::select(const std::vector<Viewpoint>& viewpoints, const RayS
       setPoint(ray.origin, camera);
       setPoint(ray.target, frame.centre() + sampleOffsets_[s]);
     }
+    rayScratch_[sightRays + v] = insideProbe(camera, probeTopY);
   }
   rays.classify(rayScratch_.data(), rayCount, rayEpsilon_, classScratch_.data());
 
@@ -72,7 +77,7 @@ Status GoalSelector::select(const std::vector<Viewpoint>& viewpoints, const RayS
   out.index = -1;
   out.qualified = false;
   size_t leastBlocked = 0;
-  size_t leastBlockedCount = samples + 1;
+  size_t leastBlockedCount = samples + 2;
   for (size_t v = 0; v < viewpoints.size(); ++v) {
     size_t occluded = 0;
     size_t collided = 0;
@@ -84,13 +89,18 @@ Status GoalSelector::select(const std::vector<Viewpoint>& viewpoints, const RayS
     ViewpointVisibility& visibility = out.viewpoints[v];
     visibility.occludedFraction = static_cast<double>(occluded) / static_cast<double>(samples);
     visibility.collidedFraction = static_cast<double>(collided) / static_cast<double>(samples);
-    visibility.qualifies = collided == 0 && static_cast<double>(occluded) <= maxOccludedCount;
+    visibility.inside = probeSaysInside(classScratch_[sightRays + v]);
+    visibility.qualifies =
+        !visibility.inside && collided == 0 && static_cast<double>(occluded) <= maxOccludedCount;
     if (visibility.qualifies && !out.qualified) {
       out.qualified = true;
       out.index = static_cast<int>(v);
     }
-    if (occluded + collided < leastBlockedCount) {  // strict: ties stay with the earlier one
-      leastBlockedCount = occluded + collided;
+    // An inside viewpoint ranks after every viewpoint that is not, whatever its sight rays
+    // read: a camera inside geometry is worse than one that sees nothing of the target.
+    const size_t blocked = visibility.inside ? samples + 1 : occluded + collided;
+    if (blocked < leastBlockedCount) {  // strict: ties stay with the earlier one
+      leastBlockedCount = blocked;
       leastBlocked = v;
     }
   }

@@ -2,12 +2,15 @@
 // Picks the goal viewpoint q_goal of a plan (paper section 4.2, SPEC decision 6). Each
 // viewpoint, in priority order, is placed in the target frame at the end of the
 // horizon and tested with N rays from that camera position to the fixed samples on the
-// target sphere. The first with no collided ray and an occluded fraction of at most
+// target sphere, and with the inside probe (sdk/ray/InsideProbe.h), which tells a camera
+// position inside a closed mesh even where the target stands inside it too. The first
+// that is not inside, has no collided ray and an occluded fraction of at most
 // maxOccludedFraction wins; when none qualifies, the one with the lowest
-// (occluded + collided) fraction does, ties going to the earlier viewpoint.
+// (occluded + collided) fraction does, ties going to the earlier viewpoint, and an inside
+// one only where every viewpoint is inside.
 //
-// All viewpoints are classified in one batch call (viewpoints x N rays, 160 with the
-// defaults): one round trip to the backend matters more on a GPU than the few rays a
+// All viewpoints are classified in one batch call (viewpoints x (N + 1) rays, 168 with
+// the defaults): one round trip to the backend matters more on a GPU than the few rays a
 // stop-at-the-first-clear loop would save, and every viewpoint's fractions are then
 // available for debug drawing and stats. The result depends only on the inputs.
 
@@ -24,7 +27,8 @@ namespace cinetrack {
 struct ViewpointVisibility {
   double occludedFraction = 0.0;  // of the N rays from this viewpoint's camera position
   double collidedFraction = 0.0;
-  bool qualifies = false;  // no collided ray, occluded fraction within the limit
+  bool inside = false;     // the inside probe read Collided: inside a closed mesh
+  bool qualifies = false;  // not inside, no collided ray, occluded fraction within the limit
 };
 
 struct GoalSelection {

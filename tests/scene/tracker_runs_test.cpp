@@ -268,6 +268,31 @@ TEST(TrackerRuns, CameraInsideGeometryTriggersAnImmediatePlan) {
   EXPECT_EQ(tracker.stats().insideTriggers, 1u);
 }
 
+// A box closes around the camera and the target alike: every ray from the camera to the
+// target sphere stays inside it and reads Visible, so only the inside probe tells the
+// tracker that its camera is inside geometry; it plans at once all the same.
+TEST(TrackerRuns, ACameraInTheMeshTheTargetStandsInTriggersAnImmediatePlan) {
+  TriggerOnlyRun run(PlannerConfig{}.replanOccludedRays);
+  ASSERT_TRUE(run.tracker);
+  Tracker& tracker = *run.tracker;
+  const Vec3 centre = run.target.position + run.config.targetOffset;
+  const uint64_t plansBefore = tracker.stats().plans;
+  EXPECT_EQ(tracker.stats().insideTriggers, 0u);
+
+  const Vec3 low = run.pose.position.cwiseMin(centre) - Vec3::Constant(1.0);
+  const Vec3 high = run.pose.position.cwiseMax(centre) + Vec3::Constant(1.0);
+  run.world.addBox(low, high, true);
+  run.world.commit();
+  ASSERT_EQ(probeVisibility(*run.world.scene().snapshot()->rays, run.pose.position, centre,
+                            run.config.targetRadius),
+            1.0)
+      << "the sight rays must not see the box";
+  ASSERT_TRUE(tracker.update(TriggerOnlyRun::kDt, run.target, run.pose).isOk());
+  EXPECT_EQ(tracker.stats().insideTriggers, 1u);
+  ASSERT_TRUE(tracker.update(TriggerOnlyRun::kDt, run.target, run.pose).isOk());
+  EXPECT_EQ(tracker.stats().plans, plansBefore + 1);
+}
+
 // A wall slides into the line of sight: the tracker sees its own rays to the target
 // blocked and plans as soon as replan_min_interval_s allows, not at the next regular
 // re-plan (pushed far away here); with the trigger off, nothing plans.

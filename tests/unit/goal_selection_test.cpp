@@ -93,14 +93,25 @@ class BoxSnapshot final : public RecordingSnapshot {
 };
 
 // Classes set per (camera, sample): the ray's origin and target are matched to the
-// nearest expected camera position and sample point.
+// nearest expected camera position and sample point. A camera's inside probe (straight
+// up, to the world bound: these snapshots never went through a Scene) reads what
+// `probe` says for that camera, Visible unless set.
 class ScriptedSnapshot final : public RecordingSnapshot {
  public:
   ScriptedSnapshot(std::vector<Vec3> cameras, std::vector<Vec3> targets,
-                   std::function<RayClass(size_t camera, size_t sample)> script)
-      : cameras_(std::move(cameras)), targets_(std::move(targets)), script_(std::move(script)) {}
+                   std::function<RayClass(size_t camera, size_t sample)> script,
+                   std::function<RayClass(size_t camera)> probe = nullptr)
+      : cameras_(std::move(cameras)),
+        targets_(std::move(targets)),
+        script_(std::move(script)),
+        probe_(std::move(probe)) {}
 
   RayClass classifyOne(const Vec3& origin, const Vec3& target, float) const override {
+    if (target.y() == kMaxCoordinateMagnitude && target.x() == origin.x() &&
+        target.z() == origin.z()) {
+      const size_t camera = nearest(cameras_, origin);
+      return probe_ ? probe_(camera) : RayClass::Visible;
+    }
     return script_(nearest(cameras_, origin), nearest(targets_, target));
   }
 
@@ -116,6 +127,7 @@ class ScriptedSnapshot final : public RecordingSnapshot {
   std::vector<Vec3> cameras_;
   std::vector<Vec3> targets_;
   std::function<RayClass(size_t, size_t)> script_;
+  std::function<RayClass(size_t)> probe_;
 };
 
 class GoalSelectionTest : public ::testing::Test {
@@ -158,10 +170,11 @@ TEST_F(GoalSelectionTest, EmptySceneTakesTheFirstViewpointInOneBatch) {
   for (const ViewpointVisibility& v : goal.viewpoints) {
     EXPECT_EQ(v.occludedFraction, 0.0);
     EXPECT_EQ(v.collidedFraction, 0.0);
+    EXPECT_FALSE(v.inside);
     EXPECT_TRUE(v.qualifies);
   }
   EXPECT_EQ(rays.calls, 1);
-  EXPECT_EQ(rays.lastRays.size(), viewpoints_.size() * 20);
+  EXPECT_EQ(rays.lastRays.size(), viewpoints_.size() * (20 + 1));  // and one probe each
   EXPECT_FLOAT_EQ(rays.lastEpsilon, 1e-4f);
 }
 
@@ -178,6 +191,12 @@ TEST_F(GoalSelectionTest, RaysRunFromEachCameraToEverySampleOnTheSphere) {
       EXPECT_LT((toVec3(ray.target) - tgts[s]).norm(), 1e-6);
       EXPECT_NEAR((tgts[s] - frame_.centre()).norm(), 0.4, 1e-12);
     }
+    // After every sight ray, one inside probe per camera, straight up to the world bound.
+    const RayQuery& probe = rays.lastRays[cams.size() * tgts.size() + v];
+    EXPECT_LT((toVec3(probe.origin) - cams[v]).norm(), 1e-6);
+    EXPECT_EQ(probe.target[0], probe.origin[0]);
+    EXPECT_EQ(probe.target[1], 1e7f);
+    EXPECT_EQ(probe.target[2], probe.origin[2]);
   }
 }
 
@@ -216,7 +235,59 @@ TEST_F(GoalSelectionTest, CameraInsideGeometryIsDisqualified) {
   const auto goal = select(rays);
   EXPECT_DOUBLE_EQ(goal.viewpoints[0].collidedFraction, 1.0);
   EXPECT_DOUBLE_EQ(goal.viewpoints[0].occludedFraction, 0.0);
+  EXPECT_TRUE(goal.viewpoints[0].inside);
   EXPECT_EQ(goal.index, 1);
+}
+
+TEST_F(GoalSelectionTest, ACameraInsideTheBoxTheTargetStandsInIsDisqualified) {
+  // A closed box around the target sphere and viewpoint 0's camera (x = +1.88, z =
+  // +3.26, y = 1.2 + 4 sin 20 = 2.57) but no other viewpoint's: from viewpoint 0 every
+  // sight ray stays inside and reads Visible; only its probe, leaving through the top,
+  // says it is inside. The others see the target behind the box's faces.
+  const Vec3 camera = frame_.cameraPosition(viewpoints_[0]);
+  ASSERT_NEAR(camera.x(), 1.88, 0.01);
+  BoxSnapshot rays({{Vec3(-0.5, 0, -0.5), Vec3(2.5, 3, 3.5)}});
+  const auto goal = select(rays);
+  EXPECT_DOUBLE_EQ(goal.viewpoints[0].occludedFraction, 0.0);
+  EXPECT_DOUBLE_EQ(goal.viewpoints[0].collidedFraction, 0.0);
+  EXPECT_TRUE(goal.viewpoints[0].inside);
+  EXPECT_FALSE(goal.viewpoints[0].qualifies);
+  for (size_t v = 1; v < viewpoints_.size(); ++v) {
+    EXPECT_FALSE(goal.viewpoints[v].inside) << v;
+    EXPECT_DOUBLE_EQ(goal.viewpoints[v].occludedFraction, 1.0) << v;
+  }
+  // No viewpoint qualifies; the inside one, clear as its sight rays are, ranks after every
+  // outside one, so the tie of the others at N blocked goes to the earliest of them.
+  EXPECT_FALSE(goal.qualified);
+  EXPECT_EQ(goal.index, 1);
+}
+
+TEST_F(GoalSelectionTest, AnInsideViewpointRanksAfterEveryOutsideOne) {
+  // Scripted: viewpoint 0 inside (probe Collided) with every sight ray Visible; viewpoint 1
+  // outside with 19 of 20 occluded; the rest outside and fully occluded. The least blocked
+  // is viewpoint 1; viewpoint 0 ranks after all the outside ones.
+  ScriptedSnapshot rays(
+      cameras(), targets(),
+      [](size_t camera, size_t sample) {
+        if (camera == 0) return RayClass::Visible;
+        if (camera == 1) return sample < 19 ? RayClass::Occluded : RayClass::Visible;
+        return RayClass::Occluded;
+      },
+      [](size_t camera) { return camera == 0 ? RayClass::Collided : RayClass::Visible; });
+  const auto goal = select(rays);
+  EXPECT_TRUE(goal.viewpoints[0].inside);
+  EXPECT_FALSE(goal.viewpoints[0].qualifies);
+  EXPECT_FALSE(goal.qualified);
+  EXPECT_EQ(goal.index, 1);
+
+  // A probe that reads Occluded (a roof above the camera, seen from below) is no inside.
+  ScriptedSnapshot roofed(
+      cameras(), targets(), [](size_t, size_t) { return RayClass::Visible; },
+      [](size_t) { return RayClass::Occluded; });
+  const auto clear = select(roofed);
+  EXPECT_FALSE(clear.viewpoints[0].inside);
+  EXPECT_TRUE(clear.qualified);
+  EXPECT_EQ(clear.index, 0);
 }
 
 TEST_F(GoalSelectionTest, OneCollidedRayDisqualifiesEvenWithNothingOccluded) {

@@ -87,6 +87,22 @@ TEST(ViewGuard, AWideWallIsPassedAlongTheLineOfSight) {
   EXPECT_EQ(visibilityFrom(world, shown), 1.0);
 }
 
+TEST(ViewGuard, NeverTakesASpotInsideTheMeshTheTargetStandsIn) {
+  BoxWorld world;
+  // A closed box around the target, its near face at z = 3: from the track's point the
+  // view is blocked, and the only spots that see the sphere are those along the line of
+  // sight inside the box (k = 12..16, z = 2.75 and nearer), where every ray to the
+  // target stays inside and reads Visible. Their inside probes leave through the box's
+  // top: none is clear, and the camera stays on the track.
+  world.addBox(Vec3(-1, 0, -1), Vec3(1, 3, 3), true);
+  world.commit();
+  ASSERT_EQ(visibilityFrom(world, Vec3(0, 1.2, 8 - 12 * 7.0 / 16.0)), 1.0);
+  ViewGuard guard(settings());
+  const Vec3 shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, true);
+  EXPECT_EQ(shown, kPlanned);
+  EXPECT_EQ(guard.moves(), 1u);
+}
+
 TEST(ViewGuard, FadesBackOnceTheViewIsClear) {
   BoxWorld world;
   const InstanceId box = world.addBox(Vec3(-10, -8, 5.9), Vec3(10, 12, 6.1), true);
