@@ -22,6 +22,8 @@ class BoxWorld {
   InstanceId addBox(const Vec3& min, const Vec3& max, bool dynamic = false);
   void commit();
   Scene& scene() { return *scene_; }
+  // The shared unit box mesh (half extents 0.5 about the origin) the boxes instance.
+  MeshId boxMesh() const { return box_; }
 
  private:
   std::unique_ptr<Scene> scene_;
