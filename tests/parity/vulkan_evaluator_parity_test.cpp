@@ -26,7 +26,9 @@
 #include "sdk/costs/TimeWeight.h"
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 #include "sdk/evaluator/WorldTrack.h"
+#include "sdk/ray/InsideProbe.h"
 #include "tests/parity/VulkanEvaluatorFixtures.h"
+#include "tests/support/LockstepScenes.h"
 #include "tests/support/MirroredRayBackend.h"
 #include "tests/support/RayCaseHelpers.h"
 #include "tests/support/Shapes.h"
@@ -109,6 +111,19 @@ RayQuery sweepOf(const EvaluationRequest& r, size_t track, int k) {
   return ray;
 }
 
+// Where both evaluators end a plan's inside probes: above the scene and every slice.
+float probeTopOf(const RaySnapshot& scene, const EvaluationRequest& r) {
+  float top = insideProbeTopY(scene);
+  for (const RaySnapshotPtr& slice : r.motionSlices) top = std::max(top, insideProbeTopY(*slice));
+  return top;
+}
+
+// The inside probe of one (track, step) as the CPU evaluator casts it.
+RayQuery probeOf(const EvaluationRequest& r, size_t track, int k, float probeTopY) {
+  const WorldTrack world = WorldTrack::fromRequest(r, track);
+  return insideProbe(world.position(static_cast<double>(k) / r.steps), probeTopY);
+}
+
 // How many of the rays the brute-force reference calls degenerate (SPEC section 6: a hit
 // near an edge, a front/back tie, an end point near a surface).
 int degenerateRays(const BruteForceRaySnapshot& reference, const std::vector<RayQuery>& rays,
@@ -134,9 +149,18 @@ struct ParityTally {
   size_t plans = 0, identicalChoices = 0;
 };
 
+// probeTopY: where the plan's probes end (probeTopOf the CPU's scene). sliceReferences:
+// the reference's own motion slices, one per slice of the request, so that each step's
+// rays are judged against the scene they were traced in.
 void compareEvaluations(const EvaluationRequest& r, const EvaluationResult& cpu,
-                        const EvaluationResult& gpu, const BruteForceRaySnapshot& reference,
-                        ParityTally& tally) {
+                        const EvaluationResult& gpu, const BruteForceRaySnapshot& sceneReference,
+                        ParityTally& tally, float probeTopY,
+                        const std::vector<const BruteForceRaySnapshot*>& sliceReferences = {}) {
+  ASSERT_EQ(sliceReferences.size(), r.motionSlices.size());
+  auto referenceOf = [&](int k) -> const BruteForceRaySnapshot& {
+    const int slice = r.motionSliceOfStep(k);
+    return slice == 0 ? sceneReference : *sliceReferences[static_cast<size_t>(slice - 1)];
+  };
   const size_t tracks = r.tracks->size();
   const int steps = r.steps;
   const double samples = r.targetSamples();
@@ -156,6 +180,7 @@ void compareEvaluations(const EvaluationRequest& r, const EvaluationResult& cpu,
   for (size_t j = 0; j < tracks; ++j) {
     double allowance = 1e-5;
     for (int k = 1; k <= steps; ++k) {
+      const BruteForceRaySnapshot& reference = referenceOf(k);
       const size_t t = cpu.visibilityTexture.index(j, k);
       const int dOccluded =
           std::abs(int(gpu.visibilityTexture.occluded[t]) - int(cpu.visibilityTexture.occluded[t]));
@@ -163,16 +188,18 @@ void compareEvaluations(const EvaluationRequest& r, const EvaluationResult& cpu,
           std::abs(int(gpu.visibilityTexture.collided[t]) - int(cpu.visibilityTexture.collided[t]));
       const bool dCrossed = gpu.visibilityTexture.crossed[t] != cpu.visibilityTexture.crossed[t];
       if (dCrossed) {
-        // A step crossed on one side only: its whole collision term may differ.
+        // A step crossed on one side only: its whole collision term may differ. Either
+        // its sweep or its inside probe must be degenerate.
         ++differingSweeps;
         allowance += w.collision * weight(r.startTime + k * r.dt) * r.dt;
-        const RayQuery sweep = sweepOf(r, j, k);
-        if (degenerateRays(reference, {sweep}, r.rayEpsilon) == 0) {
+        std::vector<RayQuery> markers = {probeOf(r, j, k, probeTopY)};
+        if (r.sweptCollision) markers.push_back(sweepOf(r, j, k));
+        if (degenerateRays(reference, markers, r.rayEpsilon) == 0) {
           ++tally.unexplainedTexels;
           ADD_FAILURE() << "track " << j << " step " << k << ": crossed on the cpu "
                         << int(cpu.visibilityTexture.crossed[t]) << ", on the gpu "
                         << int(gpu.visibilityTexture.crossed[t])
-                        << ", and the sweep ray is not degenerate";
+                        << ", and neither its sweep ray nor its inside probe is degenerate";
         }
       }
       if (dOccluded == 0 && dCollided == 0) continue;
@@ -262,7 +289,8 @@ class VulkanEvaluatorParity : public ::testing::Test {
       ASSERT_TRUE(expected.isOk()) << expected.status().message();
       auto actual = gpu.evaluate(mirrored.secondary(), r);
       ASSERT_TRUE(actual.isOk()) << actual.status().message();
-      compareEvaluations(r, expected.value(), actual.value(), *loaded.value().reference, tally);
+      compareEvaluations(r, expected.value(), actual.value(), *loaded.value().reference, tally,
+                         probeTopOf(mirrored.primary(), r));
     }
     EXPECT_EQ(gpu.preparationCount(), 1u);
 
@@ -399,7 +427,9 @@ TEST_F(VulkanEvaluatorParity, WithoutSweptCollisionNoSweepRayIsCast) {
   const std::vector<uint8_t>& sweptCrossed = swept.value().visibilityTexture.crossed;
   ASSERT_EQ(offCrossed.size(), sweptCrossed.size());
   for (size_t i = 0; i < offCrossed.size(); ++i)
-    if (offCrossed[i]) EXPECT_EQ(sweptCrossed[i], 1) << "texel " << i;
+    if (offCrossed[i]) {
+      EXPECT_EQ(sweptCrossed[i], 1) << "texel " << i;
+    }
   EXPECT_EQ(gpuOff.value().crossedSteps,
             static_cast<uint64_t>(std::count(offCrossed.begin(), offCrossed.end(), uint8_t{1})));
   EXPECT_LT(gpuOff.value().crossedSteps, swept.value().crossedSteps);
@@ -410,7 +440,8 @@ TEST_F(VulkanEvaluatorParity, WithoutSweptCollisionNoSweepRayIsCast) {
   for (size_t j = 0; j < tracks.size(); ++j)
     EXPECT_LE(gpuOff.value().costs[j].collision, swept.value().costs[j].collision + 1e-6) << j;
   ParityTally tally;
-  compareEvaluations(r, cpuOff.value(), gpuOff.value(), *loaded.value().reference, tally);
+  compareEvaluations(r, cpuOff.value(), gpuOff.value(), *loaded.value().reference, tally,
+                     probeTopOf(mirrored.primary(), r));
   EXPECT_EQ(tally.unexplainedTexels, 0u);
 }
 
@@ -547,6 +578,174 @@ TEST_F(VulkanEvaluatorParity, MotionSlicesMatchTheCpuEvaluator) {
   EXPECT_EQ(actual.value().bestTrack, expected.value().bestTrack);
   for (size_t j = 0; j < tracks.size(); ++j)
     EXPECT_NEAR(actual.value().costs[j].total, expected.value().costs[j].total, 2e-3) << j;
+}
+
+// The inside probe on both evaluators: a 3 m box on a floor holds the target sphere, and
+// the candidates run from outside into it, so many camera points are inside the mesh the
+// target stands in, where every ray to the target reads Visible and only the probe tells.
+// Three Scenes in lockstep (Embree for the CPU, Vulkan for the GPU, the brute-force
+// reference), so each evaluator's probes end at its own scene's surface top. Every
+// camera point well inside the box must be crossed on both; all else as in
+// compareEvaluations.
+class VulkanEvaluatorInsideProbe : public VulkanEvaluatorParity {
+ protected:
+  static constexpr int kCpu = 0, kGpu = 1, kReference = 2;
+  // The box: centre and half extent (a cube), lifted off the floor's top face.
+  static constexpr double kHalf = 1.5;
+  const Vec3 boxCentre_{0.1, 1.5137, -0.2};
+  const Shape unitBox_ = Shape::box(Vec3(0.5, 0.5, 0.5));
+
+  std::unique_ptr<LockstepScenes> makeScenes() {
+    std::vector<std::unique_ptr<RayBackend>> backends;
+    auto embree = EmbreeRayBackend::create(0);
+    auto vulkan = VulkanRayBackend::create(context_);
+    EXPECT_TRUE(embree.isOk() && vulkan.isOk());
+    if (!embree.isOk() || !vulkan.isOk()) return nullptr;
+    backends.push_back(std::move(embree).value());
+    backends.push_back(std::move(vulkan).value());
+    backends.push_back(std::make_unique<BruteForceRayBackend>());
+    auto scenes = std::make_unique<LockstepScenes>(std::move(backends));
+    mesh_ = scenes->addMesh(unitBox_);
+    Mat4 floor = translation(Vec3(0, -0.5013, 0));
+    floor.topLeftCorner<3, 3>() = Vec3(40, 1, 40).asDiagonal();
+    scenes->addInstance(mesh_, floor, 0);
+    return scenes;
+  }
+  static Mat4 cube(const Vec3& centre, double half) {
+    Mat4 t = translation(centre);
+    t.topLeftCorner<3, 3>() = Vec3::Constant(2 * half).asDiagonal();
+    return t;
+  }
+  EvaluationRequest request(const TrackSet& tracks, bool swept, double horizonS) const {
+    PlannerConfig config = paritySizeConfig();
+    config.horizonS = horizonS;
+    config.continuityBlendS = std::min(config.continuityBlendS, horizonS);
+    config.sweptCollision = swept;
+    EvaluationRequest r = makeRequest(config, tracks, Vec3(0.3, 1.6, 5.5), Vec3(0.4, 1.5, 0.9),
+                                      Vec3(0, 1.2, 0), Vec3::Zero());
+    r.wantVisibilityTexture = true;
+    return r;
+  }
+  // Camera points more than 1 mm inside the cube that step k traces (boxAt(k)) and above
+  // the floor (a grown slice's cube reaches into it), and
+  // whether every one of them is crossed in both textures though its rays to the target,
+  // which stay inside the cube, all read Visible.
+  template <typename BoxAt>
+  size_t expectInsidePointsCrossed(const EvaluationRequest& r, const EvaluationResult& cpu,
+                                   const EvaluationResult& gpu, BoxAt boxAt) const {
+    size_t inside = 0;
+    for (size_t j = 0; j < r.tracks->size(); ++j) {
+      const WorldTrack world = WorldTrack::fromRequest(r, j);
+      for (int k = 1; k <= r.steps; ++k) {
+        const auto [centre, half] = boxAt(k);
+        const Vec3 p = world.position(static_cast<double>(k) / r.steps);
+        if ((p - centre).cwiseAbs().maxCoeff() > half - 1e-3 || p.y() < 1e-3) continue;
+        ++inside;
+        const size_t t = cpu.visibilityTexture.index(j, k);
+        EXPECT_EQ(cpu.visibilityTexture.occluded[t] + cpu.visibilityTexture.collided[t], 0)
+            << "track " << j << " step " << k;
+        EXPECT_EQ(cpu.visibilityTexture.crossed[t], 1) << "cpu, track " << j << " step " << k;
+        EXPECT_EQ(gpu.visibilityTexture.crossed[t], 1) << "gpu, track " << j << " step " << k;
+      }
+    }
+    return inside;
+  }
+
+  MeshId mesh_ = kInvalidId;
+};
+
+TEST_F(VulkanEvaluatorInsideProbe, ACameraInTheStaticBoxTheTargetStandsInIsCrossed) {
+  std::unique_ptr<LockstepScenes> scenes = makeScenes();
+  ASSERT_TRUE(scenes);
+  scenes->addInstance(mesh_, cube(boxCentre_, kHalf), 0);
+  scenes->commit();
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_NEAR(scenes->rays(kGpu)->surfaceTopY(), boxCentre_.y() + kHalf, 1e-12);
+  const auto reference = scenes->raysAs<BruteForceRaySnapshot>(kReference);
+  ASSERT_TRUE(reference);
+  const TrackSet tracks = TrackSet::sample(paritySizeConfig().tracks, 5.0, 11);
+  CpuTrackEvaluator cpu;
+  VulkanTrackEvaluator gpu;
+  for (bool swept : {true, false}) {
+    SCOPED_TRACE(swept ? "swept" : "not swept");
+    const EvaluationRequest r = request(tracks, swept, 2.5);
+    auto expected = cpu.evaluate(*scenes->rays(kCpu), r);
+    auto actual = gpu.evaluate(*scenes->rays(kGpu), r);
+    ASSERT_TRUE(expected.isOk()) << expected.status().message();
+    ASSERT_TRUE(actual.isOk()) << actual.status().message();
+    ParityTally tally;
+    compareEvaluations(r, expected.value(), actual.value(), *reference, tally,
+                       probeTopOf(*scenes->rays(kCpu), r));
+    EXPECT_EQ(tally.unexplainedTexels, 0u);
+    const size_t inside = expectInsidePointsCrossed(r, expected.value(), actual.value(), [&](int) {
+      return std::make_pair(boxCentre_, kHalf);
+    });
+    std::printf("static box, %s: %zu of %zu camera points inside, %llu crossed steps\n",
+                swept ? "swept" : "not swept", inside, tracks.size() * r.steps,
+                static_cast<unsigned long long>(expected.value().crossedSteps));
+    EXPECT_GE(inside, tracks.size() * r.steps / 10) << "the candidates must enter the box";
+  }
+}
+
+// The same box, DYNAMIC, sliding along +x at 1 m/s with the target inside it all the
+// way, traced in the motion slices (0.15 s steps over 1.5 s: ten different slices, each
+// box grown by the default moving margin): each step's probes are cast against its own
+// slice, where the box then is, on both evaluators.
+TEST_F(VulkanEvaluatorInsideProbe, ACameraInTheSlicedBoxTheTargetStandsInIsCrossed) {
+  std::unique_ptr<LockstepScenes> scenes = makeScenes();
+  ASSERT_TRUE(scenes);
+  const Vec3 start = boxCentre_ - Vec3(1.1, 0, 0);
+  const Vec3 velocity(1.0, 0, 0);
+  const InstanceId box = scenes->addInstance(mesh_, cube(start, kHalf), kInstanceDynamic);
+  for (size_t i = 0; i < scenes->size(); ++i)
+    ASSERT_TRUE(scenes->scene(i).setVelocity(box, velocity, Vec3::Zero()).isOk());
+  scenes->commit();
+  ASSERT_FALSE(HasFatalFailure());
+  const double margin = PlannerConfig{}.movingMarginM;
+  std::vector<std::vector<RaySnapshotPtr>> slices;
+  for (size_t i = 0; i < scenes->size(); ++i) {
+    auto built = scenes->scene(i).motionSlices(*scenes->scene(i).snapshot(), margin);
+    ASSERT_TRUE(built.isOk()) << built.status().message();
+    ASSERT_EQ(built.value().size(), static_cast<size_t>(kMotionSlices));
+    slices.push_back(std::move(built).value());
+  }
+  std::vector<const BruteForceRaySnapshot*> sliceReferences;
+  for (const RaySnapshotPtr& slice : slices[kReference]) {
+    sliceReferences.push_back(dynamic_cast<const BruteForceRaySnapshot*>(slice.get()));
+    ASSERT_TRUE(sliceReferences.back());
+  }
+  const auto reference = scenes->raysAs<BruteForceRaySnapshot>(kReference);
+  ASSERT_TRUE(reference);
+
+  const TrackSet tracks = TrackSet::sample(paritySizeConfig().tracks, 5.0, 12);
+  EvaluationRequest cpuRequest = request(tracks, true, 1.5);
+  EvaluationRequest gpuRequest = cpuRequest;
+  cpuRequest.motionSlices = slices[kCpu];
+  gpuRequest.motionSlices = slices[kGpu];
+  std::set<int> slicesTraced;
+  for (int k = 1; k <= cpuRequest.steps; ++k) slicesTraced.insert(cpuRequest.motionSliceOfStep(k));
+  EXPECT_EQ(slicesTraced.size(), 10u);
+  EXPECT_NEAR(slices[kGpu].back()->surfaceTopY(), start.y() + kHalf + margin, 1e-9);
+
+  CpuTrackEvaluator cpu;
+  VulkanTrackEvaluator gpu;
+  auto expected = cpu.evaluate(*scenes->rays(kCpu), cpuRequest);
+  auto actual = gpu.evaluate(*scenes->rays(kGpu), gpuRequest);
+  ASSERT_TRUE(expected.isOk()) << expected.status().message();
+  ASSERT_TRUE(actual.isOk()) << actual.status().message();
+  ParityTally tally;
+  compareEvaluations(cpuRequest, expected.value(), actual.value(), *reference, tally,
+                     probeTopOf(*scenes->rays(kCpu), cpuRequest), sliceReferences);
+  EXPECT_EQ(tally.unexplainedTexels, 0u);
+  const size_t inside =
+      expectInsidePointsCrossed(cpuRequest, expected.value(), actual.value(), [&](int k) {
+        const double t = cpuRequest.motionSliceOfStep(k) * kMotionSliceS;
+        return std::make_pair(Vec3(start + t * velocity), kHalf + margin);
+      });
+  std::printf("sliced box: %zu of %zu camera points inside, %llu crossed steps\n", inside,
+              tracks.size() * cpuRequest.steps,
+              static_cast<unsigned long long>(expected.value().crossedSteps));
+  EXPECT_GE(inside, tracks.size() * cpuRequest.steps / 10) << "the candidates must enter the box";
 }
 
 // Needs no device: the evaluator refuses what it cannot trace before touching one.
