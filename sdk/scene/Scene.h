@@ -84,7 +84,9 @@ class Scene {
   Status removeInstance(InstanceId instance);
 
   // Publishes every edit since the last commit. The new snapshot replaces the current
-  // one; snapshots already handed out stay valid. Without edits since the last commit
+  // one; snapshots already handed out stay valid. Its rays carry the top of their
+  // surfaces (RaySnapshot::surfaceTopY: the highest Y of every occluding instance's mesh
+  // bounds; -infinity without one), where inside probes end. Without edits since the last commit
   // (a transform set to the one the instance has is none), the current snapshot stays,
   // version and all.
   Status commit();
@@ -101,7 +103,8 @@ class Scene {
   // has a velocity, when snapshot is not the current one, or while edits are pending (the backend
   // holds them, and slices must show the committed scene). marginM must be finite and >= 0 (the
   // config checks it). Only on the thread that edits and commits (the one that updates the
-  // trackers), like every edit.
+  // trackers), like every edit. Each slice carries its own surface top, its moving
+  // instances carried on and grown.
   Result<std::vector<RaySnapshotPtr>> motionSlices(const SceneSnapshot& snapshot,
                                                    double marginM) const;
 
