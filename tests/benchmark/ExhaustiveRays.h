@@ -1,12 +1,15 @@
 #pragma once
 // The rays the exhaustive CPU evaluation casts for a request, in its order (per track,
-// every step's N target rays, then with swept collision one sweep ray per step):
-// the floor a plan is timed against is one Embree call on exactly these.
+// every step's N target rays, then with swept collision one sweep ray per step, then one
+// inside probe per step): the floor a plan is timed against is one Embree call on exactly
+// these.
 
+#include <algorithm>
 #include <vector>
 
 #include "sdk/evaluator/EvaluationRequest.h"
 #include "sdk/evaluator/WorldTrack.h"
+#include "sdk/ray/InsideProbe.h"
 #include "sdk/ray/RayTypes.h"
 
 namespace cinetrack::bench {
@@ -18,7 +21,13 @@ inline void setRayEnds(const Vec3& from, const Vec3& to, RayQuery& q) {
   }
 }
 
-inline std::vector<RayQuery> exhaustiveRays(const EvaluationRequest& request) {
+// scene: the snapshot the request is evaluated against, whose top (and its slices') ends
+// the probes.
+inline std::vector<RayQuery> exhaustiveRays(const EvaluationRequest& request,
+                                            const RaySnapshot& scene) {
+  float probeTopY = insideProbeTopY(scene);
+  for (const RaySnapshotPtr& slice : request.motionSlices)
+    probeTopY = std::max(probeTopY, insideProbeTopY(*slice));
   std::vector<RayQuery> rays;
   rays.reserve(request.tracks->size() * request.steps * request.raysPerStep());
   for (size_t j = 0; j < request.tracks->size(); ++j) {
@@ -35,6 +44,9 @@ inline std::vector<RayQuery> exhaustiveRays(const EvaluationRequest& request) {
       setRayEnds(track.position(static_cast<double>(k - 1) / request.steps),
                  track.position(static_cast<double>(k) / request.steps), rays.back());
     }
+    for (int k = 1; k <= request.steps; ++k)
+      rays.push_back(
+          insideProbe(track.position(static_cast<double>(k) / request.steps), probeTopY));
   }
   return rays;
 }

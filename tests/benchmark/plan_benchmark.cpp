@@ -124,7 +124,8 @@ PlanRequest mazeRequest(const Scene& scene, const PlannerConfig& config) {
 
 // The exact rays the exhaustive evaluator casts for a plan whose transform and centres
 // are known.
-std::vector<RayQuery> planRays(const Planner& planner, const PlanResult& plan) {
+std::vector<RayQuery> planRays(const Planner& planner, const PlanResult& plan,
+                               const RaySnapshot& scene) {
   EvaluationRequest request = EvaluationRequest::fromConfig(planner.config());
   request.tracks = &planner.tracks();
   request.transform = plan.transform;
@@ -132,7 +133,7 @@ std::vector<RayQuery> planRays(const Planner& planner, const PlanResult& plan) {
   request.sphereCentres.clear();
   for (const Vec3& b : plan.predictedPath)
     request.sphereCentres.push_back(b + planner.config().targetOffset);
-  return bench::exhaustiveRays(request);
+  return bench::exhaustiveRays(request, scene);
 }
 
 EvaluationMode modeOf(int64_t arg) {
@@ -153,7 +154,7 @@ void planAgainstFloor(benchmark::State& state, const MazeScene& maze, PlannerCon
   exhaustiveConfig.evaluation = EvaluationMode::Exhaustive;
   auto reference = Planner::create(exhaustiveConfig, std::make_shared<CpuTrackEvaluator>()).value();
   const PlanResult exhaustive = arena.execute([&] { return reference->plan(request); }).value();
-  const std::vector<RayQuery> rays = planRays(*planner, first);
+  const std::vector<RayQuery> rays = planRays(*planner, first, *request.scene->rays);
   std::vector<RayClass> classes(rays.size());
   const RaySnapshot& snapshot = *request.scene->rays;
   const float epsilon = static_cast<float>(config.rayEpsilon);

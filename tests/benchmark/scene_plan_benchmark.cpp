@@ -126,7 +126,7 @@ void ToyMazeEvaluationVsFloor(benchmark::State& state) {
     timed.push_back(&run.plans[i]);
     requests.push_back(run.plans[i].request);
     requests.back().mode = pruned ? EvaluationMode::Pruned : EvaluationMode::Exhaustive;
-    rays.push_back(exhaustiveRays(run.plans[i].request));
+    rays.push_back(exhaustiveRays(run.plans[i].request, *run.plans[i].snapshot));
   }
   std::vector<RayClass> classes(rays.front().size());
   double bestEvaluation = 1e300, bestFloor = 1e300;
