@@ -351,11 +351,11 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
 // its other costs (distance range, view angle, distance change, transition), which need
 // no ray. A crossed step (its sweep ray hit, or its inside probe read Collided) raises
 // the step's collision count, a ray cost traced with the step's target rays, so it is
-// non-negative too. So the other
-// costs alone bound the total from below, and so does the sum over any set of traced
-// steps taken in step order: rounded addition is monotonic in each operand, so putting
-// the missing non-negative terms back into the running sum never lowers it, and the
-// final total is computed by exactly the expression the exhaustive path uses
+// non-negative too. So the other costs alone bound the total from below, and so does
+// the sum over any set of traced steps taken in step order: rounded addition is
+// monotonic in each operand, so putting the missing non-negative terms back into the
+// running sum never lowers it, and the final total is computed by exactly the
+// expression the exhaustive path uses
 // (TrackCostAccumulator's order of operations, split into its ray and non-ray
 // accumulators, which never mix before finish()). A track whose bound exceeds the
 // fifth-cheapest exact total found so far cannot be among the five cheapest, and tracing
