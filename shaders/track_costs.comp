@@ -5,8 +5,8 @@
 // CPU evaluator step by step, in float with compensated sums (so 100 steps add no more
 // than a rounding or two). The distance-range cost is a step: a track with a camera point
 // within CT_EVAL_DISTANCE_RANGE_MARGIN of a bound is flagged, and the host recomputes
-// that one term in double. A crossed step (its sweep ray hit, CT_EVAL_TEXEL_CROSSED)
-// counts as N collided rays in the collision cost, as TrackCostAccumulator::collisionCount
+// that one term in double. A crossed step (CT_EVAL_TEXEL_CROSSED: its sweep ray hit, or
+// its inside probe read Collided) counts as N collided rays in the collision cost, as TrackCostAccumulator::collisionCount
 // does; the histograms and ray counts stay those of the target rays. Histograms and ray
 // counts are summed per workgroup in shared memory, then added to the plan's totals with
 // atomics.
