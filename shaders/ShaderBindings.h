@@ -22,6 +22,9 @@ namespace cinetrack::shader {
 #define CT_RAY_CLASS_VISIBLE 0
 #define CT_RAY_CLASS_OCCLUDED 1
 #define CT_RAY_CLASS_COLLIDED 2
+// The ray guard's bound (sdk/ray/GuardedRaySnapshot.h, kMaxRayCoordinate): a ray with an
+// end beyond it, or not a number, is not traced and reads collided.
+#define CT_MAX_RAY_COORDINATE 1.0e8
 
 // Descriptor set 0 of the classification pipeline.
 #define CT_CLASSIFY_BINDING_TLAS 0     // accelerationStructureEXT

@@ -17,6 +17,9 @@
 #include "sdk/ray/InsideProbe.h"
 #include "shaders/ShaderBindings.h"
 
+static_assert(CT_MAX_RAY_COORDINATE == cinetrack::kMaxRayCoordinate,
+              "the shaders' ray bound is the ray guard's");
+
 namespace cinetrack {
 
 namespace {

@@ -40,7 +40,13 @@ Vec3 CanonicalTrack::curvature(double u) const {
 namespace {
 Vec3 sampleBall(Pcg32& rng, double radius) {
   for (;;) {
-    const Vec3 p(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    // One draw per statement: the order in which a call's arguments are evaluated is
+    // unspecified, and the same seed must give the same tracks under every compiler. z is
+    // drawn first, as GCC evaluated the three arguments, so the frozen sets stay.
+    const double z = rng.uniform(-1, 1);
+    const double y = rng.uniform(-1, 1);
+    const double x = rng.uniform(-1, 1);
+    const Vec3 p(x, y, z);
     if (p.squaredNorm() <= 1.0) return radius * p;
   }
 }
