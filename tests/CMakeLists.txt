@@ -1,6 +1,11 @@
 # Test groups: each folder is one ctest label (unit, parity, client, scene, fuzz, soak)
 # so `ctest -L <label>` runs a group alone. Every .cpp in a group folder (recursively)
 # joins that group's GoogleTest executable; every TEST becomes one ctest test.
+# Every project source names its license (SPDX-License-Identifier: MIT); the fix is
+# scripts/add-spdx.sh, which inserts the missing lines.
+add_test(NAME spdx_headers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/add-spdx.sh --check ${PROJECT_SOURCE_DIR})
+set_tests_properties(spdx_headers PROPERTIES LABELS unit TIMEOUT 120)
+
 if(NOT CINETRACK_WITH_EMBREE)
   # Embree is the reference every test checks against or runs on.
   message(WARNING "cinetrack: the tests need the Embree backend (CINETRACK_WITH_EMBREE=ON); not building them")
