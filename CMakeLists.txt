@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(cinetrack VERSION 0.1.0 DESCRIPTION "Motion-predictive cinematic camera tracking"
+project(cinetrack VERSION 0.2.0 DESCRIPTION "Motion-predictive cinematic camera tracking"
         LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)

@@ -76,7 +76,7 @@ namespace Cinetrack
     public static class Limits
     {
         public const int VersionMajor = 0;
-        public const int VersionMinor = 1;
+        public const int VersionMinor = 2;
         public const int VersionPatch = 0;
         public const uint Version = (VersionMajor << 22) | (VersionMinor << 12) | VersionPatch;
         public const uint MaxMeshVertices = 1u << 26;

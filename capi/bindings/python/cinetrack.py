@@ -36,7 +36,7 @@ __all__ = [
 # ---- Constants mirrored from the header ---------------------------------------------------
 
 VERSION_MAJOR = 0
-VERSION_MINOR = 1
+VERSION_MINOR = 2
 VERSION_PATCH = 0
 
 

@@ -40,7 +40,7 @@ extern "C" {
 
 /* Compile-time version of this header; ct_version() gives the library's. */
 #define CT_VERSION_MAJOR 0
-#define CT_VERSION_MINOR 1
+#define CT_VERSION_MINOR 2
 #define CT_VERSION_PATCH 0
 #define CT_MAKE_VERSION(major, minor, patch) (((major) << 22) | ((minor) << 12) | (patch))
 #define CT_VERSION CT_MAKE_VERSION(CT_VERSION_MAJOR, CT_VERSION_MINOR, CT_VERSION_PATCH)
