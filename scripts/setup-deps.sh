@@ -14,6 +14,7 @@ packages=(
   libeigen3-dev libembree-dev libbullet-dev nlohmann-json3-dev libtbb-dev
   libvulkan-dev glslc vulkan-validationlayers
   mono-mcs mono-runtime python3 python3-numpy python3-matplotlib ffmpeg libpng-dev
+  patchelf abigail-tools
 )
 backport_packages=(mesa-vulkan-drivers)
 min_mesa=24.1

@@ -28,3 +28,4 @@ set_tests_properties(client.c_scene_host client.c_tracker_host client.c_vulkan_b
 include(${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bindings.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/package.cmake)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Packs what run_on_gpu_machine.sh needs on a machine with an NVIDIA GPU that has none of
 # our Debian dependencies and no network: the parity, unit and benchmark programs of a
 # build with the Vulkan backend, every non-glibc shared library they load (Embree, TBB,
@@ -38,18 +39,9 @@ cp "$root/tests/gpu/run_on_gpu_machine.sh" "$bundle/"
 for p in "${programs[@]}"; do cp "$build/$p" "$bundle/bin/"; done
 
 # glibc's own libraries must come from the machine that runs them; everything else
-# travels, under its soname (cp -L follows the version symlinks).
-is_glibc() {
-  case "$(basename "$1")" in
-    libc.so.* | libm.so.* | libdl.so.* | libpthread.so.* | librt.so.* | libresolv.so.* | ld-linux*) return 0 ;;
-  esac
-  return 1
-}
-for p in "${programs[@]}"; do
-  ldd "$build/$p" | awk '$2 == "=>" && $3 ~ /^\// { print $1, $3 }'
-done | sort -u | while read -r soname path; do
-  is_glibc "$soname" || cp -L "$path" "$bundle/lib/$soname"
-done
+# travels, the C++ runtime included, under its soname (scripts/gather-libs.sh, which the
+# release tarball uses too).
+"$root/scripts/gather-libs.sh" --with-cxx-runtime "$bundle/lib" "${programs[@]/#/$build/}" >/dev/null
 loader=$(ldconfig -p | awk '$1 == "libvulkan.so.1" && /x86-64/ { print $NF; exit }')
 [ -n "$loader" ] || { echo "pack: no libvulkan.so.1 on this machine (install libvulkan1)" >&2; exit 1; }
 cp -L "$loader" "$bundle/lib/libvulkan.so.1"

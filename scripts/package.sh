@@ -1,0 +1,137 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Builds the release tarball: dist/cinetrack-<version>-linux-x86_64.tar.gz and
+# dist/SHA256SUMS. The tarball stands alone on any x86-64 Linux with glibc 2.34 and
+# libstdc++ from GCC 12 or newer (docs/INTEGRATION.md, "What you ship"):
+#
+#   cinetrack-<version>-linux-x86_64/
+#     lib/            libcinetrack.so.<version> and its links, every library it needs that
+#                     is not glibc, the C++ runtime or the Vulkan loader (Embree, oneTBB,
+#                     Bullet), each with RUNPATH $ORIGIN; cmake/cinetrack/ and
+#                     pkgconfig/cinetrack.pc, both relocatable
+#     include/        cinetrack/cinetrack.h and the header-only helpers
+#     bindings/       python/cinetrack.py, csharp/Cinetrack.cs and CinetrackUnity.cs
+#     unity/          com.cinetrack.camera, the Unity package with the library inside
+#     licenses/       the license texts of the libraries in lib/
+#     LICENSE, THIRD_PARTY_NOTICES.md, CHANGELOG.md, README.md
+#
+#   scripts/package.sh [build-dir (build/release)] [output-dir (dist)]
+#
+# The build folder must be a configured build; the library target is (re)built first.
+# The tarball is reproducible: sorted names, owner 0, and every file's time set to the
+# last commit's.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${1:-$root/build/release}
+out=${2:-$root/dist}
+[ -f "$build/CMakeCache.txt" ] || { echo "package: $build is not a configured build folder" >&2; exit 1; }
+build=$(cd "$build" && pwd)
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+
+version=$(sed -n 's/^CMAKE_PROJECT_VERSION:STATIC=//p' "$build/CMakeCache.txt")
+[ -n "$version" ] || { echo "package: no CMAKE_PROJECT_VERSION in $build/CMakeCache.txt" >&2; exit 1; }
+name=cinetrack-$version-linux-x86_64
+log() { printf 'package: %s\n' "$*" >&2; }
+
+cmake --build "$build" --target cinetrack >/dev/null
+
+stage=$(mktemp -d)
+trap 'rm -rf "$stage"' EXIT
+pkg=$stage/$name
+cmake --install "$build" --prefix "$pkg" --component cinetrack >/dev/null
+# GNUInstallDirs may have chosen lib64 or a multiarch folder: the tarball has lib/.
+libdir=$(sed -n 's/^CMAKE_INSTALL_LIBDIR:PATH=//p' "$build/CMakeCache.txt")
+if [ -n "$libdir" ] && [ "$libdir" != lib ]; then
+  log "CMAKE_INSTALL_LIBDIR is '$libdir': configure with -DCMAKE_INSTALL_LIBDIR=lib for the tarball"
+  exit 1
+fi
+library=$(readlink -f "$pkg/lib/libcinetrack.so")
+# The debug information describes the ABI for the ABI check; the tarball needs none of it.
+strip --strip-debug "$library"
+
+"$root/scripts/gather-libs.sh" --runpath "$pkg/lib" "$library" | sed 's/^/package: bundled /' >&2
+
+# Every library in lib/ must find the others there with no LD_LIBRARY_PATH, and nothing
+# outside but glibc, the C++ runtime and the Vulkan loader.
+for lib in "$pkg"/lib/*.so*; do
+  [ -L "$lib" ] && continue
+  if ! readelf -d "$lib" | grep -q 'RUNPATH.*\[\$ORIGIN\]'; then
+    log "$lib has no RUNPATH \$ORIGIN"
+    exit 1
+  fi
+  env -u LD_LIBRARY_PATH ldd "$lib" | awk -v lib="$pkg/lib/" '$2 == "=>" { print $1, $3 }' |
+    while read -r soname path; do
+      case "$soname" in
+        libc.so.* | libm.so.* | libdl.so.* | libpthread.so.* | librt.so.* | libstdc++.so.* | libgcc_s.so.*) ;;
+        *) case "$path" in "$pkg"/lib/*) ;; *) log "$lib loads $soname from $path, outside the package"; exit 1 ;; esac ;;
+      esac
+    done
+done
+
+# Licenses of what lib/ carries: Debian's copyright file of each package a bundled library
+# comes from, plus the common license texts those files refer to.
+mkdir -p "$pkg/licenses"
+for lib in "$pkg"/lib/*.so*; do
+  [ -L "$lib" ] && continue
+  case "$(basename "$lib")" in libcinetrack.so*) continue ;; esac
+  # dpkg knows the file under the path it installed (/usr/lib or /lib, merged /usr).
+  soname=$(basename "$lib")
+  package=$(dpkg -S "*/$soname" 2>/dev/null | grep -v -- '-dev' | head -n 1 | cut -d: -f1)
+  [ -n "$package" ] || { log "no Debian package owns $soname: cannot ship its license"; exit 1; }
+  cp "/usr/share/doc/$package/copyright" "$pkg/licenses/$package.copyright"
+done
+for package in nlohmann-json3-dev libeigen3-dev; do
+  [ -f "/usr/share/doc/$package/copyright" ] && cp "/usr/share/doc/$package/copyright" "$pkg/licenses/$package.copyright"
+done
+for text in Apache-2.0 MPL-2.0; do
+  [ -f "/usr/share/common-licenses/$text" ] && cp "/usr/share/common-licenses/$text" "$pkg/licenses/$text.txt"
+done
+
+mkdir -p "$pkg/bindings/python" "$pkg/bindings/csharp"
+cp "$root/capi/bindings/python/cinetrack.py" "$root/capi/bindings/python/README.md" "$pkg/bindings/python/"
+cp "$root/capi/bindings/csharp/Cinetrack.cs" "$root/capi/bindings/csharp/CinetrackUnity.cs" \
+  "$root/capi/bindings/csharp/README.md" "$pkg/bindings/csharp/"
+cp "$root/LICENSE" "$root/THIRD_PARTY_NOTICES.md" "$root/CHANGELOG.md" "$pkg/"
+cat >"$pkg/README.md" <<EOF
+# cinetrack $version for Linux x86-64
+
+The camera SDK's C ABI as one self-contained folder: \`lib/libcinetrack.so.0\` finds every
+library it needs in \`lib/\` (RUNPATH \$ORIGIN), so copy \`lib/\` wherever your program or
+engine loads native plugins from. Needs glibc 2.34 and libstdc++ of GCC 12 (GLIBCXX_3.4.30)
+or newer; the Vulkan backend also needs the machine's Vulkan loader (libvulkan.so.1).
+
+- C/C++: \`include/\`, and \`lib/cmake/cinetrack\` (find_package) or \`lib/pkgconfig\`.
+- Python: \`bindings/python/cinetrack.py\`, with CINETRACK_LIBRARY=<here>/lib/libcinetrack.so.0.
+- C#: \`bindings/csharp/\`; Unity: \`unity/com.cinetrack.camera\` (Package Manager, "Add
+  package from disk").
+
+The API is described in the project's docs/API.md and docs/INTEGRATION.md; what changed
+is in CHANGELOG.md.
+EOF
+
+# The Unity package, with the binding and the library copied in (engines/unity/).
+unity_src=$root/engines/unity/com.cinetrack.camera
+if [ -d "$unity_src" ]; then
+  unity=$pkg/unity/com.cinetrack.camera
+  mkdir -p "$pkg/unity"
+  cp -R "$unity_src" "$unity"
+  cp "$root/capi/bindings/csharp/Cinetrack.cs" "$root/capi/bindings/csharp/CinetrackUnity.cs" "$unity/Runtime/"
+  for lib in "$pkg"/lib/*.so*; do
+    [ -L "$lib" ] && continue
+    cp "$lib" "$unity/Plugins/x86_64/"
+  done
+  # Unity loads [DllImport("cinetrack")] as libcinetrack.so: the plugin is the real file
+  # under that name (Unity's importer does not follow symlinks).
+  mv "$unity/Plugins/x86_64/$(basename "$library")" "$unity/Plugins/x86_64/libcinetrack.so"
+fi
+
+mtime=$(git -C "$root" log -1 --format=%ct 2>/dev/null || date +%s)
+tarball=$out/$name.tar.gz
+tar -C "$stage" --sort=name --owner=0 --group=0 --numeric-owner --mtime="@$mtime" -cf - "$name" |
+  gzip -9 -n >"$tarball"
+(cd "$out" && sha256sum "$name.tar.gz" >SHA256SUMS)
+printf 'package: %s: %d files, %.1f MiB unpacked, %.1f MiB packed\n' "$tarball" \
+  "$(find "$pkg" -type f | wc -l)" "$(du -sb "$pkg" | awk '{ print $1 / 1048576 }')" \
+  "$(stat -c %s "$tarball" | awk '{ print $1 / 1048576 }')" >&2
+echo "$tarball"
