@@ -10,6 +10,15 @@ cinetrack_target_defaults(cinetrack_fault_tests)
 gtest_discover_tests(cinetrack_fault_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS client TIMEOUT 300)
 
+# An unusable Vulkan, on every machine: a process of its own whose main() points the
+# Vulkan loader at a driver manifest that does not exist before anything loads Vulkan.
+add_executable(cinetrack_no_vulkan_driver_tests no_vulkan_driver_test.cpp)
+target_link_libraries(cinetrack_no_vulkan_driver_tests PRIVATE cinetrack GTest::gtest)
+target_include_directories(cinetrack_no_vulkan_driver_tests PRIVATE ${PROJECT_SOURCE_DIR})
+cinetrack_target_defaults(cinetrack_no_vulkan_driver_tests)
+gtest_discover_tests(cinetrack_no_vulkan_driver_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS client TIMEOUT 120)
+
 # Device loss and device sharing need the Vulkan context behind a scene, which the
 # shared library hides: this program links the C ABI as static objects (cinetrack_static_copy, defined in
 # tests/fuzz) to reach VulkanContext's fault-injection hook.

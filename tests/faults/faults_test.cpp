@@ -3,8 +3,8 @@
 //   - the scene memory limit of ct_context_desc: a mesh or a scene beyond it is
 //     CT_ERROR_OUT_OF_MEMORY, never a crash, and the refused add changes nothing;
 //   - a context destroyed while it still owns scenes and trackers reports them;
-//   - backend choice: AUTO says what it chose and why; a backend that cannot run here is
-//     CT_ERROR_BACKEND_UNAVAILABLE with a message.
+//   - backend choice: AUTO says what it chose and why (an unusable Vulkan is in
+//     no_vulkan_driver_test.cpp, a process of its own).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -184,19 +184,6 @@ TEST(BackendChoice, AutoSaysWhatItChoseAndWhy) {
       log.has(CT_LOG_INFO, kind == CT_BACKEND_EMBREE ? "AUTO chose Embree" : "AUTO chose Vulkan"))
       << "AUTO must say which backend it chose";
   ct_context_destroy(context);
-}
-
-TEST(BackendChoice, AnUnusableVulkanIsBackendUnavailableWithAMessage) {
-  ct_context context = nullptr;
-  const ct_status status = createContext(CT_BACKEND_VULKAN_RT, &context);
-  if (status == CT_OK) {
-    ct_context_destroy(context);
-    GTEST_SKIP() << "a Vulkan ray-tracing device is usable here; the unusable case needs a machine "
-                    "without one";
-  }
-  EXPECT_EQ(status, CT_ERROR_BACKEND_UNAVAILABLE);
-  EXPECT_GT(std::strlen(ct_last_error_message()), 0u);
-  EXPECT_EQ(context, nullptr);
 }
 
 }  // namespace
