@@ -19,13 +19,21 @@ target_compile_options(cinetrack_c_vulkan_backend_host PRIVATE -Wall -Wextra -pe
 add_test(NAME client.c_vulkan_backend_host COMMAND cinetrack_c_vulkan_backend_host)
 set_tests_properties(client.c_vulkan_backend_host PROPERTIES SKIP_RETURN_CODE 77)
 
+add_executable(cinetrack_version_test version_test.c)
+target_link_libraries(cinetrack_version_test PRIVATE cinetrack)
+set_target_properties(cinetrack_version_test PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+target_compile_options(cinetrack_version_test PRIVATE -Wall -Wextra -pedantic -Werror)
+target_compile_definitions(cinetrack_version_test PRIVATE "CINETRACK_PROJECT_VERSION=\"${PROJECT_VERSION}\"")
+add_test(NAME client.version_agrees COMMAND cinetrack_version_test)
+
 add_test(NAME client.exported_symbols
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:cinetrack>
                  ${PROJECT_SOURCE_DIR}/capi/include/cinetrack/cinetrack.h)
 
 set_tests_properties(client.c_scene_host client.c_tracker_host client.c_vulkan_backend_host
-                     client.exported_symbols PROPERTIES LABELS client)
+                     client.version_agrees client.exported_symbols PROPERTIES LABELS client)
 include(${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bindings.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/package.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/abi.cmake)
