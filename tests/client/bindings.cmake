@@ -10,6 +10,8 @@
 #   client.python.track_demo     samples/python/track_demo.py runs
 #   client.csharp.tracking       the same scenario, bad input and ABI checks in C# on Mono
 #   client.csharp.unity_conversion   CinetrackUnity.cs math, and a mirrored mesh through the library
+#   client.csharp.no_per_frame_allocation   10,000 frames of a Unity camera's calls allocate
+#                                nothing on the managed heap
 #   client.library_stays_loaded  the library is linked NODELETE (managed hosts unload it)
 #
 # Python and C# load the release library only: their runtimes do not mix with ASan, so in
@@ -28,9 +30,8 @@ endfunction()
 
 # ---- C: the Unreal conversion header --------------------------------------------------
 add_executable(cinetrack_c_unreal_conversion_test ${_bindings_dir}/c_unreal_conversion_test.c)
-target_link_libraries(cinetrack_c_unreal_conversion_test PRIVATE cinetrack m)
-set_target_properties(cinetrack_c_unreal_conversion_test PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(cinetrack_c_unreal_conversion_test PRIVATE -Wall -Wextra -pedantic -Werror)
+target_link_libraries(cinetrack_c_unreal_conversion_test PRIVATE cinetrack)
+cinetrack_c_host_defaults(cinetrack_c_unreal_conversion_test)
 add_test(NAME client.c_unreal_conversion COMMAND cinetrack_c_unreal_conversion_test)
 set_tests_properties(client.c_unreal_conversion PROPERTIES LABELS client TIMEOUT 60)
 
@@ -38,8 +39,7 @@ set_tests_properties(client.c_unreal_conversion PROPERTIES LABELS client TIMEOUT
 # mirrors against.
 add_executable(cinetrack_abi_layout ${_bindings_dir}/python/abi_layout.c)
 target_link_libraries(cinetrack_abi_layout PRIVATE cinetrack)
-set_target_properties(cinetrack_abi_layout PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(cinetrack_abi_layout PRIVATE -Wall -Wextra -pedantic -Werror)
+cinetrack_c_host_defaults(cinetrack_abi_layout)
 
 # Managed hosts unload native libraries: Mono dlcloses every P/Invoke library at shutdown
 # (Unity's editor and player too). libcinetrack leaves TBB worker threads running after its
@@ -113,9 +113,11 @@ list(JOIN _csharp_missing " and " _csharp_missing)
 if(_bindings_sanitized)
   cinetrack_skipped_test(client.csharp.tracking "${_bindings_sanitized}")
   cinetrack_skipped_test(client.csharp.unity_conversion "${_bindings_sanitized}")
+  cinetrack_skipped_test(client.csharp.no_per_frame_allocation "${_bindings_sanitized}")
 elseif(_csharp_missing)
   cinetrack_skipped_test(client.csharp.tracking "${_csharp_missing} not found; install it to run the C# tests")
   cinetrack_skipped_test(client.csharp.unity_conversion "${_csharp_missing} not found; install it to run the C# tests")
+  cinetrack_skipped_test(client.csharp.no_per_frame_allocation "${_csharp_missing} not found; install it to run the C# tests")
 else()
   set(_cs_binding ${PROJECT_SOURCE_DIR}/capi/bindings/csharp)
   set(_cs_tests ${_bindings_dir}/csharp)
@@ -132,8 +134,13 @@ else()
   add_custom_command(OUTPUT ${_cs_out}/UnityConversionTest.exe
     COMMAND ${CINETRACK_MCS} -nologo -warnaserror+ -out:${_cs_out}/UnityConversionTest.exe ${_cs_unity_sources}
     DEPENDS ${_cs_unity_sources} VERBATIM COMMENT "mcs UnityConversionTest.exe")
+  # What a Unity camera does every frame, 10,000 times: no managed allocation.
+  set(_cs_allocation_sources ${_cs_common} ${_cs_binding}/CinetrackUnity.cs ${_cs_tests}/AllocationTest.cs)
+  add_custom_command(OUTPUT ${_cs_out}/AllocationTest.exe
+    COMMAND ${CINETRACK_MCS} -nologo -warnaserror+ -out:${_cs_out}/AllocationTest.exe ${_cs_allocation_sources}
+    DEPENDS ${_cs_allocation_sources} VERBATIM COMMENT "mcs AllocationTest.exe")
   add_custom_target(cinetrack_csharp_tests ALL
-    DEPENDS ${_cs_out}/TrackingTest.exe ${_cs_out}/UnityConversionTest.exe)
+    DEPENDS ${_cs_out}/TrackingTest.exe ${_cs_out}/UnityConversionTest.exe ${_cs_out}/AllocationTest.exe)
 
   # Mono resolves [DllImport("cinetrack")] to libcinetrack.so through LD_LIBRARY_PATH.
   set(_cs_env "LD_LIBRARY_PATH=$<TARGET_FILE_DIR:cinetrack>")
@@ -142,6 +149,9 @@ else()
                    --header ${_bindings_header} --layout $<TARGET_FILE:cinetrack_abi_layout>)
   add_test(NAME client.csharp.unity_conversion
            COMMAND ${CINETRACK_MONO} --debug ${_cs_out}/UnityConversionTest.exe)
-  set_tests_properties(client.csharp.tracking client.csharp.unity_conversion PROPERTIES
+  add_test(NAME client.csharp.no_per_frame_allocation
+           COMMAND ${CINETRACK_MONO} --debug ${_cs_out}/AllocationTest.exe)
+  set_tests_properties(client.csharp.tracking client.csharp.unity_conversion
+                       client.csharp.no_per_frame_allocation PROPERTIES
     LABELS client TIMEOUT 300 ENVIRONMENT "${_cs_env}")
 endif()

@@ -769,15 +769,21 @@ namespace Cinetrack
             return info;
         }
 
-        /// <summary>The played plan and its whole polyline (allocates; for debug drawing).</summary>
-        public Double3[] GetPlanPolyline(out PlanInfo info)
+        /// <summary>The played plan and its whole polyline, for debug drawing every frame:
+        /// writes the track's points into points and returns how many it wrote (0 without a
+        /// plan). points is replaced by a larger array only when the plan has more points
+        /// than it holds (pass null the first time); once it is large enough, no call
+        /// allocates.</summary>
+        public int GetPlanPolyline(ref Double3[] points, out PlanInfo info)
         {
-            info = GetPlan(null);
-            if (info.HasPlan == 0 || info.PointCount == 0) return new Double3[0];
-            var points = new Double3[info.PointCount];
             info = GetPlan(points);
-            if (info.PointCount < points.Length) Array.Resize(ref points, (int)info.PointCount);
-            return points;
+            if (info.HasPlan == 0) return 0;
+            if (points == null || info.PointCount > points.Length)
+            {
+                points = new Double3[info.PointCount];
+                info = GetPlan(points);
+            }
+            return (int)Math.Min(info.PointCount, (uint)points.Length);
         }
 
         public void SetViewpoints(Viewpoint[] viewpoints)

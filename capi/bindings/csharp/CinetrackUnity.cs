@@ -91,19 +91,17 @@ namespace Cinetrack
         }
 
         /// <summary>A Unity local-to-world matrix (column-major) to a cinetrack transform16,
-        /// for meshes whose vertices went through VerticesToCinetrack.</summary>
-        public static double[] MatrixToCinetrack(double[] unityColumnMajor16)
+        /// for meshes whose vertices went through VerticesToCinetrack, into output16 (which
+        /// may be the input). No allocation: keep one output array per moving object.</summary>
+        public static void MatrixToCinetrack(double[] unityColumnMajor16, double[] output16)
         {
-            var output = new double[16];
-            MirrorMatrix(unityColumnMajor16, output);
-            return output;
+            MirrorMatrix(unityColumnMajor16, output16);
         }
 
-        public static double[] MatrixToUnity(double[] cinetrackColumnMajor16)
+        /// <summary>A cinetrack transform16 to a Unity column-major matrix, into output16.</summary>
+        public static void MatrixToUnity(double[] cinetrackColumnMajor16, double[] output16)
         {
-            var output = new double[16];
-            MirrorMatrix(cinetrackColumnMajor16, output);
-            return output;
+            MirrorMatrix(cinetrackColumnMajor16, output16);
         }
 
         // ---- Meshes -------------------------------------------------------------------
@@ -196,13 +194,13 @@ namespace Cinetrack
             return new UnityEngine.Quaternion((float)-q.X, (float)-q.Y, (float)q.Z, (float)q.W);
         }
 
-        /// <summary>A Unity Matrix4x4 (e.g. Transform.localToWorldMatrix) to a cinetrack transform16.</summary>
-        public static double[] ToCinetrack(UnityEngine.Matrix4x4 m)
+        /// <summary>A Unity Matrix4x4 (e.g. Transform.localToWorldMatrix) to a cinetrack
+        /// transform16, into output16 (16 doubles). No allocation.</summary>
+        public static void ToCinetrack(UnityEngine.Matrix4x4 m, double[] output16)
         {
-            var columnMajor = new double[16];
-            for (int i = 0; i < 16; ++i) columnMajor[i] = m[i]; // Matrix4x4[i] is column-major
-            MirrorMatrix(columnMajor, columnMajor);
-            return columnMajor;
+            if (output16 == null || output16.Length != 16) throw new ArgumentException("expected 16 doubles", "output16");
+            for (int i = 0; i < 16; ++i) output16[i] = m[i]; // Matrix4x4[i] is column-major
+            MirrorMatrix(output16, output16);
         }
 
         /// <summary>A Unity mesh (every submesh's triangles) as cinetrack vertices and indices.</summary>

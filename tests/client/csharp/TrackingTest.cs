@@ -205,7 +205,9 @@ namespace Cinetrack.Tests
                     }
                     TrackerStats stats = tracker.GetStats();
                     PlanInfo info;
-                    Double3[] polyline = tracker.GetPlanPolyline(out info);
+                    Double3[] points = null;
+                    int count = tracker.GetPlanPolyline(ref points, out info);
+                    Double3[] polyline = (points ?? new Double3[0]).Take(count).ToArray();
                     double mean = sum / frames;
                     Console.WriteLine("  plans {0}, last plan {1:F1} ms, mean visibility from 2 s on {2:F3}, plan polyline {3} points",
                                       stats.Plans, stats.LastPlanMs, mean, info.PointCount);

@@ -59,6 +59,21 @@ namespace Cinetrack.Tests
                                r[2] * v.X + r[5] * v.Y + r[8] * v.Z);
         }
 
+        // The conversions write into caller-owned arrays; these wrap them for the checks.
+        static double[] MatrixToCinetrack(double[] unity16)
+        {
+            var output = new double[16];
+            UnityConversion.MatrixToCinetrack(unity16, output);
+            return output;
+        }
+
+        static double[] MatrixToUnity(double[] cinetrack16)
+        {
+            var output = new double[16];
+            UnityConversion.MatrixToUnity(cinetrack16, output);
+            return output;
+        }
+
         static double[] Trs(Double4 q, Double3 scale, Double3 t)
         {
             double[] r = Matrix3(q);
@@ -114,10 +129,10 @@ namespace Cinetrack.Tests
             run.Check(back.X == q.X && back.Y == q.Y && back.Z == q.Z && back.W == q.W, "quaternion round trip");
 
             double[] m = Trs(q, new Double3(2, 0.5, 3), new Double3(10, -2, 7));
-            NearN(run, UnityConversion.MatrixToUnity(UnityConversion.MatrixToCinetrack(m)), m, 0, "matrix round trip");
+            NearN(run, MatrixToUnity(MatrixToCinetrack(m)), m, 0, "matrix round trip");
             var inPlace = (double[])m.Clone();
             UnityConversion.MirrorMatrix(inPlace, inPlace);
-            NearN(run, inPlace, UnityConversion.MatrixToCinetrack(m), 0, "matrix in place");
+            NearN(run, inPlace, MatrixToCinetrack(m), 0, "matrix in place");
 
             float[] xyz = { 1, 2, 3, -4, 5, -6 };
             float[] converted = UnityConversion.VerticesToCinetrack(xyz);
@@ -147,7 +162,7 @@ namespace Cinetrack.Tests
                 NearN(run, Matrix3(UnityConversion.RotationToCinetrack(q)), mirrored, 1e-12, "S R S");
                 NearN(run, Matrix3(new Double4(q.X, q.Y, -q.Z, -q.W)), mirrored, 1e-12, "(x, y, -z, -w)");
                 // The 4x4 conversion of the rotation's matrix agrees with the quaternion's.
-                double[] m4 = UnityConversion.MatrixToCinetrack(Trs(q, new Double3(1, 1, 1), new Double3(0, 0, 0)));
+                double[] m4 = MatrixToCinetrack(Trs(q, new Double3(1, 1, 1), new Double3(0, 0, 0)));
                 double[] r4 = Matrix3(UnityConversion.RotationToCinetrack(q));
                 for (int c = 0; c < 3; ++c)
                     NearN(run, new[] { m4[c * 4], m4[c * 4 + 1], m4[c * 4 + 2] }, new[] { r4[c * 3], r4[c * 3 + 1], r4[c * 3 + 2] },
@@ -160,7 +175,7 @@ namespace Cinetrack.Tests
         static void TransformsAgree(TestRun run)
         {
             double[] m = Trs(AxisAngle(-0.2, 0.9, 0.4, 2.3), new Double3(1.5, -2, 0.7), new Double3(-3, 8.2, 0.15));
-            double[] mc = UnityConversion.MatrixToCinetrack(m);
+            double[] mc = MatrixToCinetrack(m);
             var p = new Double3(0.4, -0.75, 2.1);
             Near3(run, UnityConversion.PositionToCinetrack(Apply(m, p)), Apply(mc, UnityConversion.PositionToCinetrack(p)), 1e-12,
                   "S M p == M' S p");
@@ -292,7 +307,7 @@ namespace Cinetrack.Tests
                 uint mesh = scene.AddMesh(xyz, indices);
                 // Placed by a Unity transform: 2 m cube, yawed 30 degrees, 5 m ahead (+Z), 1 m up.
                 double[] unityMatrix = Trs(AxisAngle(0, 1, 0, 30 * Math.PI / 180), new Double3(2, 2, 2), new Double3(0, 1, 5));
-                uint instance = scene.AddInstance(mesh, UnityConversion.MatrixToCinetrack(unityMatrix));
+                uint instance = scene.AddInstance(mesh, MatrixToCinetrack(unityMatrix));
                 scene.Commit();
                 run.Check(Classify(scene, new Double3(0, 1, 0), new Double3(0, 1, 10)) == (byte)RayClass.Occluded, "outside -> occluded");
                 run.Check(Classify(scene, new Double3(0.1, 1.2, 5.1), new Double3(0, 1, 10)) == (byte)RayClass.Collided, "inside -> collided");
@@ -301,7 +316,7 @@ namespace Cinetrack.Tests
 
                 // Negative control: the mirrored mesh without the reversal reads inside out.
                 uint wrong = scene.AddMesh(xyz, Scenario.BoxTriangles);
-                scene.AddInstance(wrong, UnityConversion.MatrixToCinetrack(unityMatrix));
+                scene.AddInstance(wrong, MatrixToCinetrack(unityMatrix));
                 scene.Commit();
                 run.Check(Classify(scene, new Double3(0, 1, 0), new Double3(0, 1, 10)) == (byte)RayClass.Collided,
                           "without the reversal, outside reads as a collision");
