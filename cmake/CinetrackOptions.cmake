@@ -36,9 +36,15 @@ endif()
 if(CINETRACK_SANITIZE)
   # Applied to everything, third-party headers included, so that ODR and container
   # overflow checks see one consistent build.
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  if(MSVC)
+    # MSVC has AddressSanitizer only (no UndefinedBehaviorSanitizer); it links its runtime
+    # itself.
+    add_compile_options(/fsanitize=address)
+  else()
+    add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                        -fno-sanitize-recover=undefined)
+    add_link_options(-fsanitize=address,undefined)
+  endif()
 endif()
 
 # Fuzzing (clang only): every target gets libFuzzer's coverage instrumentation plus ASan
@@ -64,15 +70,40 @@ if(CINETRACK_TSAN)
   if(CINETRACK_SANITIZE OR CINETRACK_FUZZ)
     message(FATAL_ERROR "cinetrack: CINETRACK_TSAN cannot be combined with ASan (CINETRACK_SANITIZE, CINETRACK_FUZZ)")
   endif()
+  if(MSVC)
+    message(FATAL_ERROR "cinetrack: CINETRACK_TSAN needs GCC or clang (MSVC has no ThreadSanitizer)")
+  endif()
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
 endif()
 
 # Warnings every target of ours compiles with; third-party code is included as SYSTEM.
+# GCC and clang share the GNU spelling; MSVC gets its equivalents (/W4 is its -Wall
+# -Wextra, /permissive- its -Wpedantic, /WX its -Werror).
+option(CINETRACK_WERROR "Treat warnings as errors" OFF)
 function(cinetrack_target_defaults target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
-  if(CINETRACK_WERROR)
-    target_compile_options(${target} PRIVATE -Werror)
+  if(MSVC)
+    target_compile_options(${target} PRIVATE /W4 /permissive-)
+    if(CINETRACK_WERROR)
+      target_compile_options(${target} PRIVATE /WX)
+    endif()
+  else()
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+    if(CINETRACK_WERROR)
+      target_compile_options(${target} PRIVATE -Werror)
+    endif()
   endif()
 endfunction()
-option(CINETRACK_WERROR "Treat warnings as errors" OFF)
+
+# The C99 hosts of the ABI (tests/client, samples): strict C99, every warning an error
+# whatever CINETRACK_WERROR says, since they prove the public header is clean C.
+function(cinetrack_c_host_defaults target)
+  set_target_properties(${target} PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+  if(MSVC)
+    target_compile_options(${target} PRIVATE /W4 /WX)
+  else()
+    target_compile_options(${target} PRIVATE -Wall -Wextra -pedantic -Werror)
+    # libm is a library of its own on ELF platforms only.
+    target_link_libraries(${target} PRIVATE m)
+  endif()
+endfunction()

@@ -1,8 +1,7 @@
 # Samples use the product only through its C ABI.
 add_executable(cinetrack_ray_demo demo/ray_demo.c)
-target_link_libraries(cinetrack_ray_demo PRIVATE cinetrack m)
-target_compile_options(cinetrack_ray_demo PRIVATE -Wall -Wextra -Wpedantic)
-set_target_properties(cinetrack_ray_demo PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+target_link_libraries(cinetrack_ray_demo PRIVATE cinetrack)
+cinetrack_c_host_defaults(cinetrack_ray_demo)
 
 # What the sample programs and the evaluation share: the scene loader, primitive meshes,
 # the target driver, the dynamic-scene simulation and an independent point-in-mesh test.

@@ -2,11 +2,13 @@
 # Runs the whole test suite: installs what is missing, configures, builds and runs ctest.
 #
 #   scripts/test.sh                    release build, every test group
-#   scripts/test.sh --with-sanitizers  also the ASan+UBSan, fuzz and ThreadSanitizer tiers
+#   scripts/test.sh --with-sanitizers  also the clang, ASan+UBSan, fuzz and ThreadSanitizer tiers
 #   scripts/test.sh --with-asan        also an ASan+UBSan build running every C/C++ test
 #   scripts/test.sh --with-fuzz        also a clang build of the libFuzzer targets, each run
 #                                      CINETRACK_FUZZ_SECONDS (default 20) from its corpus
 #   scripts/test.sh --with-tsan        also a ThreadSanitizer build of the concurrency test
+#   scripts/test.sh --with-clang       also a clang build (-Werror, no benchmarks or samples)
+#                                      running the unit and client labels
 #   scripts/test.sh --skip-release     leave out the release tier (run the chosen ones alone)
 #   scripts/test.sh --label unit       only one ctest label (unit, parity, client, ...)
 set -euo pipefail
@@ -16,17 +18,19 @@ cd "$root"
 sanitizers=0
 fuzz=0
 tsan=0
+clang=0
 release=1
 label=
 while [ $# -gt 0 ]; do
   case "$1" in
-    --with-sanitizers) sanitizers=1; fuzz=1; tsan=1 ;;
+    --with-sanitizers) sanitizers=1; fuzz=1; tsan=1; clang=1 ;;
     --with-asan) sanitizers=1 ;;
     --with-fuzz) fuzz=1 ;;
     --with-tsan) tsan=1 ;;
+    --with-clang) clang=1 ;;
     --skip-release) release=0 ;;
     --label) label=${2:?--label needs a value}; shift ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "test.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -48,6 +52,18 @@ if [ $release = 1 ]; then
 
   step "release tests"
   ctest --test-dir build/release "${ctest_args[@]}"
+fi
+
+if [ $clang = 1 ]; then
+  # The second compiler: its warnings and its order of evaluation differ from GCC's, and
+  # -Werror holds for both. About 3.5 minutes on 2 cores (build and tests, no ccache).
+  clang_dir=${CINETRACK_CLANG_BUILD_DIR:-build/clang}
+  step "clang build ($clang_dir)"
+  CC=clang CXX=clang++ cmake -S . -B "$clang_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCINETRACK_WERROR=ON \
+    -DCINETRACK_BUILD_BENCHMARKS=OFF -DCINETRACK_BUILD_SAMPLES=OFF >/dev/null
+  cmake --build "$clang_dir" -j "$jobs"
+  step "clang tests (unit, client)"
+  ctest --test-dir "$clang_dir" "${ctest_args[@]}" -L '^(unit|client)$'
 fi
 
 if [ $sanitizers = 1 ]; then

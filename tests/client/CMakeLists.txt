@@ -1,28 +1,24 @@
 # Hosts that drive the built shared library exactly as an engine would (label client).
 
 add_executable(cinetrack_c_scene_host c_scene_host.c)
-target_link_libraries(cinetrack_c_scene_host PRIVATE cinetrack m)
-set_target_properties(cinetrack_c_scene_host PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(cinetrack_c_scene_host PRIVATE -Wall -Wextra -pedantic -Werror)
+target_link_libraries(cinetrack_c_scene_host PRIVATE cinetrack)
+cinetrack_c_host_defaults(cinetrack_c_scene_host)
 add_test(NAME client.c_scene_host COMMAND cinetrack_c_scene_host)
 
 add_executable(cinetrack_c_tracker_host c_tracker_host.c)
-target_link_libraries(cinetrack_c_tracker_host PRIVATE cinetrack m)
-set_target_properties(cinetrack_c_tracker_host PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(cinetrack_c_tracker_host PRIVATE -Wall -Wextra -pedantic -Werror)
+target_link_libraries(cinetrack_c_tracker_host PRIVATE cinetrack)
+cinetrack_c_host_defaults(cinetrack_c_tracker_host)
 add_test(NAME client.c_tracker_host COMMAND cinetrack_c_tracker_host)
 
 add_executable(cinetrack_c_vulkan_backend_host c_vulkan_backend_host.c)
 target_link_libraries(cinetrack_c_vulkan_backend_host PRIVATE cinetrack)
-set_target_properties(cinetrack_c_vulkan_backend_host PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(cinetrack_c_vulkan_backend_host PRIVATE -Wall -Wextra -pedantic -Werror)
+cinetrack_c_host_defaults(cinetrack_c_vulkan_backend_host)
 add_test(NAME client.c_vulkan_backend_host COMMAND cinetrack_c_vulkan_backend_host)
 set_tests_properties(client.c_vulkan_backend_host PROPERTIES SKIP_RETURN_CODE 77)
 
 add_executable(cinetrack_version_test version_test.c)
 target_link_libraries(cinetrack_version_test PRIVATE cinetrack)
-set_target_properties(cinetrack_version_test PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(cinetrack_version_test PRIVATE -Wall -Wextra -pedantic -Werror)
+cinetrack_c_host_defaults(cinetrack_version_test)
 target_compile_definitions(cinetrack_version_test PRIVATE "CINETRACK_PROJECT_VERSION=\"${PROJECT_VERSION}\"")
 add_test(NAME client.version_agrees COMMAND cinetrack_version_test)
 

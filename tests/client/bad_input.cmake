@@ -3,8 +3,8 @@
 # library. Included from tests/client/CMakeLists.txt.
 find_package(Threads REQUIRED)
 add_executable(cinetrack_c_bad_input_test c_bad_input_test.c)
-target_link_libraries(cinetrack_c_bad_input_test PRIVATE cinetrack m Threads::Threads)
-set_target_properties(cinetrack_c_bad_input_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-target_compile_options(cinetrack_c_bad_input_test PRIVATE -Wall -Wextra -pedantic -Werror)
+target_link_libraries(cinetrack_c_bad_input_test PRIVATE cinetrack Threads::Threads)
+cinetrack_c_host_defaults(cinetrack_c_bad_input_test)
+set_target_properties(cinetrack_c_bad_input_test PROPERTIES C_STANDARD_REQUIRED ON)
 add_test(NAME client.c_bad_input COMMAND cinetrack_c_bad_input_test)
 set_tests_properties(client.c_bad_input PROPERTIES LABELS client TIMEOUT 300)

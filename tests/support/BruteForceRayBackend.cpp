@@ -201,7 +201,9 @@ void BruteForceRayBackend::removeInstance(InstanceId id) {
 
 std::shared_ptr<const BruteForceRaySnapshot> BruteForceRayBackend::commitReference() {
   auto snapshot = std::make_shared<BruteForceRaySnapshot>();
-  for (const auto& [id, entry] : instances_) {
+  for (const auto& item : instances_) {
+    // A plain reference, not a structured binding: C++17 lambdas cannot capture those.
+    const auto& entry = item.second;
     if (entry.flags & kInstanceNotOccluder) continue;
     const MeshData& mesh = *meshes_.at(entry.mesh);
     // A mirror reverses the world-space winding; the outside stays outside, so the
