@@ -12,6 +12,7 @@
 #     include/        cinetrack/cinetrack.h and the header-only helpers
 #     bindings/       python/cinetrack.py, csharp/Cinetrack.cs and CinetrackUnity.cs
 #     unity/          com.cinetrack.camera, the Unity package with the library inside
+#                     (engines/unity/, completed here)
 #     licenses/       the license texts of the libraries in lib/
 #     LICENSE, THIRD_PARTY_NOTICES.md, CHANGELOG.md, README.md
 #
@@ -110,21 +111,46 @@ The API is described in the project's docs/API.md and docs/INTEGRATION.md; what 
 is in CHANGELOG.md.
 EOF
 
-# The Unity package, with the binding and the library copied in (engines/unity/).
+# The Unity package (engines/unity/): the binding, the library and the texts copied in.
+# Unity imports only files ending in .so as Linux plugins, so each library is renamed to
+# <name>.so and every DT_NEEDED and SONAME naming it is changed to match; oneTBB's
+# optional allocator, which libtbb opens by its versioned name, stays out.
 unity_src=$root/engines/unity/com.cinetrack.camera
-if [ -d "$unity_src" ]; then
-  unity=$pkg/unity/com.cinetrack.camera
-  mkdir -p "$pkg/unity"
-  cp -R "$unity_src" "$unity"
-  cp "$root/capi/bindings/csharp/Cinetrack.cs" "$root/capi/bindings/csharp/CinetrackUnity.cs" "$unity/Runtime/"
-  for lib in "$pkg"/lib/*.so*; do
-    [ -L "$lib" ] && continue
-    cp "$lib" "$unity/Plugins/x86_64/"
+unity=$pkg/unity/com.cinetrack.camera
+mkdir -p "$pkg/unity"
+cp -R "$unity_src" "$unity"
+cp "$root/capi/bindings/csharp/Cinetrack.cs" "$root/capi/bindings/csharp/CinetrackUnity.cs" "$unity/Runtime/"
+cp "$root/LICENSE" "$unity/LICENSE.md"
+cp "$root/THIRD_PARTY_NOTICES.md" "$root/CHANGELOG.md" "$unity/"
+plugins=$unity/Plugins/x86_64
+renames=()
+for lib in "$pkg"/lib/*.so.*; do
+  [ -L "$lib" ] && continue
+  soname=$(readelf -d "$lib" | sed -n 's/.*(SONAME).*\[\(.*\)\]/\1/p')
+  case "$soname" in libtbbmalloc.so.*) continue ;; esac
+  renamed=${soname%%.so*}.so
+  cp "$lib" "$plugins/$renamed"
+  renames+=("$soname:$renamed")
+done
+for plugin in "$plugins"/*.so; do
+  for pair in "${renames[@]}"; do
+    old=${pair%%:*} new=${pair#*:}
+    if [ "$(basename "$plugin")" = "$new" ]; then
+      patchelf --set-soname "$new" "$plugin"
+    elif readelf -d "$plugin" | grep -q "(NEEDED).*\[$old\]"; then
+      patchelf --replace-needed "$old" "$new" "$plugin"
+    fi
   done
-  # Unity loads [DllImport("cinetrack")] as libcinetrack.so: the plugin is the real file
-  # under that name (Unity's importer does not follow symlinks).
-  mv "$unity/Plugins/x86_64/$(basename "$library")" "$unity/Plugins/x86_64/libcinetrack.so"
-fi
+done
+for plugin in "$plugins"/*.so; do
+  [ -f "$plugin.meta" ] || { log "$plugin has no .meta in $unity_src/Plugins/x86_64 (give it one with a new GUID)"; exit 1; }
+  if readelf -d "$plugin" | grep '(NEEDED)' | grep -q '\.so\.[0-9]'; then
+    case "$(readelf -d "$plugin" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p' | grep '\.so\.[0-9]' | grep -v -E '^(libc|libm|libstdc\+\+|libgcc_s|ld-linux|libdl|libpthread|librt)[.-]')" in
+      "") ;;
+      *) log "$plugin still needs a versioned library the Unity package renamed"; exit 1 ;;
+    esac
+  fi
+done
 
 mtime=$(git -C "$root" log -1 --format=%ct 2>/dev/null || date +%s)
 tarball=$out/$name.tar.gz

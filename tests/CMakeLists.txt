@@ -6,6 +6,20 @@
 add_test(NAME spdx_headers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/add-spdx.sh --check ${PROJECT_SOURCE_DIR})
 set_tests_properties(spdx_headers PROPERTIES LABELS unit TIMEOUT 120)
 
+# The Unity package's layout in git: package.json, the assembly definition, a .meta with a
+# unique GUID for every file and folder (engines/unity/check_package_layout.py).
+find_program(CINETRACK_LAYOUT_PYTHON3 NAMES python3)
+mark_as_advanced(CINETRACK_LAYOUT_PYTHON3)
+if(CINETRACK_LAYOUT_PYTHON3)
+  add_test(NAME unity_package_layout
+           COMMAND ${CINETRACK_LAYOUT_PYTHON3} ${PROJECT_SOURCE_DIR}/engines/unity/check_package_layout.py --source
+                   ${PROJECT_SOURCE_DIR}/engines/unity/com.cinetrack.camera ${PROJECT_VERSION})
+  set_tests_properties(unity_package_layout PROPERTIES LABELS unit TIMEOUT 60)
+else()
+  add_test(NAME unity_package_layout COMMAND sh -c "echo 'SKIPPED: python3 not found'; exit 77")
+  set_tests_properties(unity_package_layout PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+endif()
+
 if(NOT CINETRACK_WITH_EMBREE)
   # Embree is the reference every test checks against or runs on.
   message(WARNING "cinetrack: the tests need the Embree backend (CINETRACK_WITH_EMBREE=ON); not building them")

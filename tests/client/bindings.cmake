@@ -126,7 +126,7 @@ else()
   set(_cs_common ${_cs_binding}/Cinetrack.cs ${_cs_tests}/TestSupport.cs ${_cs_tests}/Scenario.cs)
   set(_cs_tracking_sources ${_cs_common} ${_cs_tests}/TrackingTest.cs)
   # CinetrackUnity.cs without UnityEngine (the Unity overloads sit behind UNITY_5_3_OR_NEWER);
-  # unity/CinetrackCamera.cs needs UnityEngine and is not compiled here.
+  # The Unity sample (engines/unity/) needs UnityEngine and is not compiled here.
   set(_cs_unity_sources ${_cs_common} ${_cs_binding}/CinetrackUnity.cs ${_cs_tests}/UnityConversionTest.cs)
   add_custom_command(OUTPUT ${_cs_out}/TrackingTest.exe
     COMMAND ${CINETRACK_MCS} -nologo -warnaserror+ -out:${_cs_out}/TrackingTest.exe ${_cs_tracking_sources}

@@ -4,9 +4,11 @@
 # fresh temporary folder each and run the C, Python and C# hosts against it with no
 # LD_LIBRARY_PATH, on Embree and on Vulkan (lavapipe, asked for explicitly), checking from
 # the loader's log that Embree, oneTBB and Bullet came from the tarball
-# (tests/client/package/run_package_test.sh). Included from tests/client/CMakeLists.txt.
+# (tests/client/package/run_package_test.sh); unity is the C# host of the Unity package's
+# Runtime/ and Plugins/x86_64/. client.unity.package_layout checks that package's layout
+# (engines/unity/check_package_layout.py). Included from tests/client/CMakeLists.txt.
 
-set(_package_hosts c python csharp)
+set(_package_hosts c python csharp unity)
 set(_package_backends embree vulkan_rt)
 set(_package_tests "")
 foreach(host IN LISTS _package_hosts)
@@ -29,7 +31,7 @@ elseif(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux")
 endif()
 
 if(_package_skip)
-  foreach(t IN LISTS _package_tests ITEMS client.package.build)
+  foreach(t IN LISTS _package_tests ITEMS client.package.build client.unity.package_layout)
     cinetrack_skipped_test(${t} "${_package_skip}")
   endforeach()
   return()
@@ -41,6 +43,16 @@ add_test(NAME client.package.build
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/package.sh ${PROJECT_BINARY_DIR} ${_package_dir})
 set_tests_properties(client.package.build PROPERTIES
   LABELS client FIXTURES_SETUP cinetrack_package TIMEOUT 300)
+
+if(CINETRACK_PYTHON3)
+  add_test(NAME client.unity.package_layout
+           COMMAND ${CINETRACK_PYTHON3} ${PROJECT_SOURCE_DIR}/engines/unity/check_package_layout.py --tarball
+                   ${_package_tarball} ${PROJECT_VERSION} ${PROJECT_SOURCE_DIR}/capi/bindings/csharp)
+  set_tests_properties(client.unity.package_layout PROPERTIES
+    LABELS client FIXTURES_REQUIRED cinetrack_package TIMEOUT 120)
+else()
+  cinetrack_skipped_test(client.unity.package_layout "python3 not found")
+endif()
 
 foreach(host IN LISTS _package_hosts)
   set(_tools "")

@@ -180,6 +180,22 @@ namespace Cinetrack
             lookAt = PositionToUnity(pose.LookAt);
         }
 
+        // ---- Colliders ----------------------------------------------------------------
+
+        /// <summary>The unit cube ([-0.5, 0.5] on every axis) in cinetrack's frame, its
+        /// triangles counter-clockwise seen from outside: the mesh every box-shaped collider
+        /// is an instance of (the cube is its own mirror, so the instance's transform is
+        /// the collider's Unity matrix through MatrixToCinetrack). New arrays: call it once.</summary>
+        public static void UnitCube(out float[] xyz, out uint[] indices)
+        {
+            xyz = new float[] {
+                -0.5f, -0.5f, -0.5f, 0.5f, -0.5f, -0.5f, 0.5f, 0.5f, -0.5f, -0.5f, 0.5f, -0.5f,
+                -0.5f, -0.5f, 0.5f,  0.5f, -0.5f, 0.5f,  0.5f, 0.5f, 0.5f,  -0.5f, 0.5f, 0.5f };
+            indices = new uint[] {
+                0, 3, 2, 0, 2, 1, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5 };
+        }
+
 #if UNITY_5_3_OR_NEWER
         // ---- UnityEngine types (compiled inside Unity only) ---------------------------
 
@@ -225,6 +241,34 @@ namespace Cinetrack
                                      new Double3(velocity.x, velocity.y, velocity.z),
                                      new Double3(desiredVelocity.x, desiredVelocity.y, desiredVelocity.z),
                                      yawRateRadiansPerSecond, behavior);
+        }
+
+        /// <summary>Whether a collider can be fed as an obstacle, and how: a BoxCollider is
+        /// the unit cube under its exact oriented box; a MeshCollider is its sharedMesh (which
+        /// must be readable: Read/Write enabled in its import settings, or a player build has
+        /// only the cooked physics copy and no vertices to read); a SphereCollider,
+        /// CapsuleCollider or any other is the unit cube under its world bounds, a
+        /// conservative box. Writes the instance transform (cinetrack frame) into output16
+        /// and returns the mesh to use, or null for "the unit cube". No allocation.</summary>
+        public static UnityEngine.Mesh ColliderToCinetrack(UnityEngine.Collider collider, double[] output16)
+        {
+            var box = collider as UnityEngine.BoxCollider;
+            if (box != null)
+            {
+                ToCinetrack(box.transform.localToWorldMatrix *
+                                UnityEngine.Matrix4x4.TRS(box.center, UnityEngine.Quaternion.identity, box.size),
+                            output16);
+                return null;
+            }
+            var meshCollider = collider as UnityEngine.MeshCollider;
+            if (meshCollider != null && meshCollider.sharedMesh != null)
+            {
+                ToCinetrack(meshCollider.transform.localToWorldMatrix, output16);
+                return meshCollider.sharedMesh;
+            }
+            UnityEngine.Bounds bounds = collider.bounds;
+            ToCinetrack(UnityEngine.Matrix4x4.TRS(bounds.center, UnityEngine.Quaternion.identity, bounds.size), output16);
+            return null;
         }
 
         /// <summary>Applies a pose to a Unity camera's transform.</summary>

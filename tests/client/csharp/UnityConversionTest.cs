@@ -21,7 +21,36 @@ namespace Cinetrack.Tests
             run.Add("camera_looks_at_the_look_at_point", () => CameraLooksAt(run));
             run.Add("camera_from_a_real_tracker", () => CameraFromTracker(run));
             run.Add("mesh_stays_outside_in", () => MeshThroughLibrary(run));
+            run.Add("unit_cube_of_box_colliders", () => UnitCube(run));
             return run.Run();
+        }
+
+        // The collider cube is the box every C# and C host test builds its scene from (whose
+        // outward winding they check), and a ray into it from outside is occluded, not a
+        // collision, under a mirrored rotated Unity matrix.
+        static void UnitCube(TestRun run)
+        {
+            float[] xyz;
+            uint[] indices;
+            UnityConversion.UnitCube(out xyz, out indices);
+            run.Check(xyz.SequenceEqual(Scenario.BoxVertices), "unit cube vertices");
+            run.Check(indices.SequenceEqual(Scenario.BoxTriangles), "unit cube triangles");
+            using (var context = new Context(BackendKind.Embree, 1))
+            using (var scene = context.CreateScene())
+            {
+                uint cube = scene.AddMesh(xyz, indices);
+                var transform = new double[16];
+                UnityConversion.MatrixToCinetrack(Trs(AxisAngle(0, 1, 0, 0.4), new Double3(2, 1, 3), new Double3(0, 0, 5)), transform);
+                scene.AddInstance(cube, transform);
+                scene.Commit();
+                // Unity (0, 0, 5) is cinetrack (0, 0, -5).
+                var origins = new float[] { 0, 0, 0, 0, 0, -5 };
+                var targets = new float[] { 0, 0, -5, 0, 0, 0 };
+                var classes = new byte[2];
+                scene.ClassifyRays(origins, targets, classes);
+                run.Check(classes[0] == (byte)RayClass.Occluded, "ray from outside: class " + classes[0]);
+                run.Check(classes[1] == (byte)RayClass.Collided, "ray from inside: class " + classes[1]);
+            }
         }
 
         // ---- small math of the test's own (Unity's, on plain doubles) ---------------------

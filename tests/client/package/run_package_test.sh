@@ -6,9 +6,11 @@
 # log (LD_DEBUG=libs), that libcinetrack, Embree, oneTBB and Bullet were loaded from the
 # tarball's lib/ and from nowhere else.
 #
-#   run_package_test.sh c|python|csharp embree|vulkan_rt TARBALL SOURCE_ROOT [TOOL...]
+#   run_package_test.sh c|python|csharp|unity embree|vulkan_rt TARBALL SOURCE_ROOT [TOOL...]
 #
-# TOOL: c: the C compiler; python: the interpreter; csharp: mcs and mono. The Vulkan runs
+# TOOL: c: the C compiler; python: the interpreter; csharp, unity: mcs and mono. unity is
+# the C# host built from the Unity package's Runtime/ and loading its Plugins/x86_64/
+# (where the libraries are renamed to end in .so), as Unity's editor would on Linux. The Vulkan runs
 # ask for lavapipe explicitly (VK_ICD_FILENAMES); without its manifest the test exits 77
 # (skipped) and says so.
 set -euo pipefail
@@ -40,6 +42,9 @@ if [ "$backend" = vulkan_rt ]; then
 fi
 
 mkdir -p "$work/host" "$work/ld"
+libdir=$pkg/lib
+libs=(libcinetrack.so.0 libembree3.so.3 libtbb.so.12 libBulletDynamics.so.3.24 libBulletCollision.so.3.24
+  libLinearMath.so.3.24)
 run=()
 case "$host" in
   c)
@@ -58,15 +63,23 @@ case "$host" in
     export PYTHONPATH=$pkg/bindings/python CINETRACK_LIBRARY=$pkg/lib/libcinetrack.so.0
     run=("$python" -B "$source/tests/client/package/package_host.py" "$backend" "$version")
     ;;
-  csharp)
+  csharp | unity)
     mcs=${1:-mcs}
     mono=${2:-mono}
-    "$mcs" -nologo -warnaserror+ -out:"$work/host/PackageHost.exe" \
-      "$pkg/bindings/csharp/Cinetrack.cs" "$source/tests/client/package/PackageHost.cs"
-    # Where a Unity project puts the library beside the plugin, a Mono host names it in
-    # the assembly's config.
+    binding=$pkg/bindings/csharp/Cinetrack.cs
+    library=$pkg/lib/libcinetrack.so.0
+    if [ "$host" = unity ]; then
+      binding=$pkg/unity/com.cinetrack.camera/Runtime/Cinetrack.cs
+      libdir=$pkg/unity/com.cinetrack.camera/Plugins/x86_64
+      library=$libdir/libcinetrack.so
+      libs=(libcinetrack.so libembree3.so libtbb.so libBulletDynamics.so libBulletCollision.so libLinearMath.so)
+    fi
+    "$mcs" -nologo -warnaserror+ -out:"$work/host/PackageHost.exe" "$binding" \
+      "$source/tests/client/package/PackageHost.cs"
+    # Unity resolves [DllImport("cinetrack")] to its plugin; a plain Mono host names the
+    # file in the assembly's config.
     printf '<configuration>\n  <dllmap dll="cinetrack" target="%s"/>\n</configuration>\n' \
-      "$pkg/lib/libcinetrack.so.0" >"$work/host/PackageHost.exe.config"
+      "$library" >"$work/host/PackageHost.exe.config"
     run=("$mono" --debug "$work/host/PackageHost.exe" "$backend" "$version")
     ;;
   *)
@@ -85,10 +98,9 @@ fi
 # "calling init: /path/lib.so" is written once for every object the loader initialises,
 # whether linked or opened with dlopen, in every process of the host.
 cat "$work"/ld/log.* | sed -n 's/.*calling init: //p' | sort -u >"$work/loaded"
-libdir=$(cd "$pkg/lib" && pwd -P)
+libdir=$(cd "$libdir" && pwd -P)
 failures=0
-for lib in libcinetrack.so.0 libembree3.so.3 libtbb.so.12 libBulletDynamics.so.3.24 \
-  libBulletCollision.so.3.24 libLinearMath.so.3.24; do
+for lib in "${libs[@]}"; do
   paths=$(grep "/$lib\$" "$work/loaded" || true)
   if [ -z "$paths" ]; then
     echo "package: $lib was never loaded by the $host host" >&2
@@ -100,7 +112,7 @@ for lib in libcinetrack.so.0 libembree3.so.3 libtbb.so.12 libBulletDynamics.so.3
     if [ "$dir" = "$libdir" ]; then
       echo "package: $lib from the tarball ($path)"
     else
-      echo "package: $lib loaded from $path, not from the tarball's lib/" >&2
+      echo "package: $lib loaded from $path, not from the tarball's $libdir" >&2
       failures=$((failures + 1))
     fi
   done <<<"$paths"

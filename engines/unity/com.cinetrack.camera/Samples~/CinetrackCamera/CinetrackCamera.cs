@@ -1,13 +1,17 @@
+// SPDX-License-Identifier: MIT
 // A Unity example: a camera that cinetrack flies around a character. Put it on the Camera,
-// drag the character's Transform into Target, list the level's MeshFilters (or let it
-// collect every static one), and press Play.
+// drag the character's Transform into Target, choose the obstacle layers (colliders) and/or
+// list MeshFilters, and press Play.
 //
-// Needs Cinetrack.cs and CinetrackUnity.cs in the project and the native plugin in
-// Assets/Plugins/x86_64/ (see ../README.md). Meshes fed to cinetrack must be readable
-// (Read/Write enabled in the import settings) in a player build.
+// The package's Runtime assembly (Cinetrack.cs, CinetrackUnity.cs) and its native plugin
+// (Plugins/x86_64) are all it needs. Meshes fed to cinetrack, a MeshCollider's included,
+// must be readable: Read/Write enabled in their import settings, or a player build keeps
+// only the GPU copy (and the cooked physics copy) and has no vertices to read.
 //
 // This file needs UnityEngine; it is not compiled by the repository's tests. Everything it
-// does with numbers goes through UnityConversion, which the tests do check.
+// does with numbers goes through UnityConversion, which the tests do check, and its
+// per-frame path allocates nothing (the same calls are measured by
+// client.csharp.no_per_frame_allocation).
 #if UNITY_5_3_OR_NEWER
 using System;
 using System.Collections.Generic;
@@ -25,7 +29,11 @@ namespace Cinetrack
         [Tooltip("Optional: the character's CharacterController, the best source of its velocity.")]
         public CharacterController targetController;
 
-        [Tooltip("Level geometry that never moves. Leave empty to collect every MeshFilter marked static.")]
+        [Tooltip("Colliders on these layers are obstacles (triggers excluded). Colliders with a Rigidbody move: " +
+                 "their transforms are sent every frame.")]
+        public LayerMask obstacleLayers = 0;
+
+        [Tooltip("Level geometry that never moves. Leave empty (and no obstacle layers) to collect every MeshFilter marked static.")]
         public MeshFilter[] staticGeometry = new MeshFilter[0];
 
         [Tooltip("Geometry that moves (doors, platforms): its transform is sent every frame.")]
@@ -48,15 +56,28 @@ namespace Cinetrack
         /// new Input System; with the legacy Input Manager it is read from Horizontal/Vertical.</summary>
         [NonSerialized] public Vector2 moveInput;
 
+        // A moving obstacle: its Transform, its cinetrack instance and the matrix buffer it
+        // reuses every frame.
+        sealed class Moving
+        {
+            public Transform transform;
+            public Collider collider;  // null for a MeshFilter
+            public uint instance;
+            public readonly double[] matrix = new double[16];
+        }
+
         Context context;
         Scene scene;
         Tracker tracker;
         readonly Dictionary<Mesh, uint> meshIds = new Dictionary<Mesh, uint>();
-        readonly List<KeyValuePair<MeshFilter, uint>> dynamicInstances = new List<KeyValuePair<MeshFilter, uint>>();
+        readonly List<Moving> moving = new List<Moving>();
+        readonly double[] matrix = new double[16];
+        uint unitCube;
         Vector3 lastTargetPosition;
         float lastTargetYaw;
         bool hasLast;
-        Double3[] plan = new Double3[0];
+        Double3[] plan;
+        int planPoints;
 
         void OnEnable()
         {
@@ -72,19 +93,23 @@ namespace Cinetrack
                     if (level >= LogLevel.Warning) Debug.LogWarning(message, this); else Debug.Log(message, this);
                 });
                 scene = context.CreateScene();
+                AddColliders();
                 foreach (MeshFilter filter in StaticFilters())
                 {
                     uint mesh = MeshId(filter.sharedMesh);
-                    if (mesh != 0) scene.AddInstance(mesh, UnityConversion.ToCinetrack(filter.transform.localToWorldMatrix));
+                    if (mesh == 0) continue;
+                    UnityConversion.ToCinetrack(filter.transform.localToWorldMatrix, matrix);
+                    scene.AddInstance(mesh, matrix);
                 }
                 foreach (MeshFilter filter in dynamicGeometry)
                 {
-                    if (filter == null || IsPartOfTarget(filter)) continue;
+                    if (filter == null || IsPartOfTarget(filter.transform)) continue;
                     uint mesh = MeshId(filter.sharedMesh);
                     if (mesh == 0) continue;
-                    uint instance = scene.AddInstance(mesh, UnityConversion.ToCinetrack(filter.transform.localToWorldMatrix),
-                                                      InstanceFlags.Dynamic);
-                    dynamicInstances.Add(new KeyValuePair<MeshFilter, uint>(filter, instance));
+                    var m = new Moving { transform = filter.transform };
+                    UnityConversion.ToCinetrack(filter.transform.localToWorldMatrix, m.matrix);
+                    m.instance = scene.AddInstance(mesh, m.matrix, InstanceFlags.Dynamic);
+                    moving.Add(m);
                 }
                 scene.Commit();
                 tracker = scene.CreateTracker(string.IsNullOrEmpty(configJson) ? null : configJson);
@@ -110,7 +135,31 @@ namespace Cinetrack
             scene = null;
             context = null;
             meshIds.Clear();
-            dynamicInstances.Clear();
+            moving.Clear();
+            unitCube = 0;
+        }
+
+        // Every enabled, non-trigger collider on the obstacle layers, outside the target.
+        void AddColliders()
+        {
+            if (obstacleLayers.value == 0) return;
+            foreach (Collider collider in FindObjectsOfType<Collider>())
+            {
+                if (!collider.enabled || collider.isTrigger || IsPartOfTarget(collider.transform)) continue;
+                if ((obstacleLayers.value & (1 << collider.gameObject.layer)) == 0) continue;
+                bool dynamic = collider.attachedRigidbody != null;
+                var m = dynamic ? new Moving { transform = collider.transform, collider = collider } : null;
+                double[] transform16 = dynamic ? m.matrix : matrix;
+                Mesh shape = UnityConversion.ColliderToCinetrack(collider, transform16);
+                uint mesh = shape != null ? MeshId(shape) : UnitCubeId();
+                if (mesh == 0) continue;
+                uint instance = scene.AddInstance(mesh, transform16, dynamic ? InstanceFlags.Dynamic : InstanceFlags.None);
+                if (dynamic)
+                {
+                    m.instance = instance;
+                    moving.Add(m);
+                }
+            }
         }
 
         IEnumerable<MeshFilter> StaticFilters()
@@ -118,16 +167,27 @@ namespace Cinetrack
             if (staticGeometry != null && staticGeometry.Length > 0)
             {
                 foreach (MeshFilter filter in staticGeometry)
-                    if (filter != null && !IsPartOfTarget(filter)) yield return filter;
+                    if (filter != null && !IsPartOfTarget(filter.transform)) yield return filter;
                 yield break;
             }
+            if (obstacleLayers.value != 0) yield break;  // the colliders describe the level
             foreach (MeshFilter filter in FindObjectsOfType<MeshFilter>())
-                if (filter.gameObject.isStatic && !IsPartOfTarget(filter)) yield return filter;
+                if (filter.gameObject.isStatic && !IsPartOfTarget(filter.transform)) yield return filter;
         }
 
-        // The target's own geometry must not occlude the target (SPEC: do not feed it, or flag
-        // it NOT_OCCLUDER): everything under the target's Transform is left out.
-        bool IsPartOfTarget(MeshFilter filter) { return filter.transform.IsChildOf(target); }
+        // The target's own geometry must not occlude the target (do not feed it, or flag it
+        // NOT_OCCLUDER): everything under the target's Transform is left out.
+        bool IsPartOfTarget(Transform t) { return t.IsChildOf(target); }
+
+        uint UnitCubeId()
+        {
+            if (unitCube != 0) return unitCube;
+            float[] xyz;
+            uint[] indices;
+            UnityConversion.UnitCube(out xyz, out indices);
+            unitCube = scene.AddMesh(xyz, indices);
+            return unitCube;
+        }
 
         uint MeshId(Mesh mesh)
         {
@@ -136,7 +196,7 @@ namespace Cinetrack
             if (meshIds.TryGetValue(mesh, out id)) return id;
             if (!mesh.isReadable)
             {
-                Debug.LogWarning("CinetrackCamera: mesh " + mesh.name + " is not readable (enable Read/Write); skipped", this);
+                Debug.LogWarning("CinetrackCamera: mesh " + mesh.name + " is not readable (enable Read/Write in its import settings); skipped", this);
                 return 0;
             }
             float[] xyz;
@@ -154,15 +214,21 @@ namespace Cinetrack
             float dt = Time.deltaTime;
             try
             {
-                // Moving geometry first, so this frame's plans see it.
-                if (dynamicInstances.Count > 0)
+                // Moving geometry first, so this frame's plans see it. A for loop over the
+                // list and the per-obstacle matrix buffers: nothing here allocates.
+                if (moving.Count > 0)
                 {
-                    foreach (var pair in dynamicInstances)
-                        if (pair.Key != null && pair.Key.transform.hasChanged)
-                        {
-                            scene.SetTransform(pair.Value, UnityConversion.ToCinetrack(pair.Key.transform.localToWorldMatrix));
-                            pair.Key.transform.hasChanged = false;
-                        }
+                    for (int i = 0; i < moving.Count; ++i)
+                    {
+                        Moving m = moving[i];
+                        if (m.transform == null || !m.transform.hasChanged) continue;
+                        if (m.collider != null)
+                            UnityConversion.ColliderToCinetrack(m.collider, m.matrix);
+                        else
+                            UnityConversion.ToCinetrack(m.transform.localToWorldMatrix, m.matrix);
+                        scene.SetTransform(m.instance, m.matrix);
+                        m.transform.hasChanged = false;
+                    }
                     scene.Commit();
                 }
 
@@ -171,7 +237,7 @@ namespace Cinetrack
                 if (drawPlan)
                 {
                     PlanInfo info;
-                    plan = tracker.GetPlanPolyline(out info);
+                    planPoints = tracker.GetPlanPolyline(ref plan, out info);
                 }
             }
             catch (CinetrackException e)
@@ -210,9 +276,9 @@ namespace Cinetrack
 
         void OnDrawGizmos()
         {
-            if (!drawPlan || plan == null || plan.Length < 2) return;
+            if (!drawPlan || plan == null || planPoints < 2) return;
             Gizmos.color = Color.cyan;
-            for (int i = 1; i < plan.Length; ++i)
+            for (int i = 1; i < planPoints; ++i)
                 Gizmos.DrawLine(UnityConversion.ToUnityVector(plan[i - 1]), UnityConversion.ToUnityVector(plan[i]));
         }
     }
