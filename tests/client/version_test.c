@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The three places a version lives agree: the header's CT_VERSION_* macros, the loaded
  * library's ct_version() and the CMake project version (passed in as
  * CINETRACK_PROJECT_VERSION, which also names the library file, the CMake package and

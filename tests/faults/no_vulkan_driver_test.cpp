@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // An explicitly requested Vulkan backend that cannot run is CT_ERROR_BACKEND_UNAVAILABLE
 // with a message, and AUTO then falls back to Embree. To make that true on every machine,
 // GPU or not, this program points the Vulkan loader at a driver manifest that does not
