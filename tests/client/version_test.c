@@ -14,7 +14,8 @@ int main(void) {
   int failures = 0;
   snprintf(header, sizeof header, "%d.%d.%d", CT_VERSION_MAJOR, CT_VERSION_MINOR, CT_VERSION_PATCH);
   if (strcmp(header, CINETRACK_PROJECT_VERSION) != 0) {
-    fprintf(stderr, "the header says %s, the CMake project %s\n", header, CINETRACK_PROJECT_VERSION);
+    fprintf(stderr, "the header says %s, the CMake project %s\n", header,
+            CINETRACK_PROJECT_VERSION);
     ++failures;
   }
   if (library != CT_VERSION) {
