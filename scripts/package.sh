@@ -121,7 +121,17 @@ mkdir -p "$pkg/unity"
 cp -R "$unity_src" "$unity"
 cp "$root/capi/bindings/csharp/Cinetrack.cs" "$root/capi/bindings/csharp/CinetrackUnity.cs" "$unity/Runtime/"
 cp "$root/LICENSE" "$unity/LICENSE.md"
-cp "$root/THIRD_PARTY_NOTICES.md" "$root/CHANGELOG.md" "$unity/"
+cp "$root/CHANGELOG.md" "$unity/"
+# The package travels alone, so its notices carry the license texts of licenses/ too.
+{
+  cat "$root/THIRD_PARTY_NOTICES.md"
+  printf '\n## The license texts\n\nIn the release tarball these are the files of `licenses/`.\n'
+  for text in "$pkg"/licenses/*; do
+    printf '\n### %s\n\n```\n' "$(basename "$text")"
+    cat "$text"
+    printf '```\n'
+  done
+} >"$unity/THIRD_PARTY_NOTICES.md"
 plugins=$unity/Plugins/x86_64
 renames=()
 for lib in "$pkg"/lib/*.so.*; do
