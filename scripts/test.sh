@@ -76,9 +76,10 @@ if [ $sanitizers = 1 ]; then
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   export LSAN_OPTIONS=suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0
   # Every C and C++ test runs here, the C hosts of the ABI included. The Python and C#
-  # hosts load the library into runtimes that do not mix with ASan, and the install test
-  # builds an uninstrumented host against it: those run against the release build only.
-  ctest --test-dir build/asan "${ctest_args[@]}" -E '^client\.(python|csharp|install)'
+  # hosts load the library into runtimes that do not mix with ASan, and the install and
+  # package tests build uninstrumented hosts against it: those run against the release
+  # build only.
+  ctest --test-dir build/asan "${ctest_args[@]}" -E '^client\.(python|csharp|install|package|unity)\.'
 fi
 
 if [ $fuzz = 1 ]; then
