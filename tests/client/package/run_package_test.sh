@@ -6,9 +6,11 @@
 # log (LD_DEBUG=libs), that libcinetrack, Embree, oneTBB and Bullet were loaded from the
 # tarball's lib/ and from nowhere else.
 #
-#   run_package_test.sh c|python|csharp|unity embree|vulkan_rt TARBALL SOURCE_ROOT [TOOL...]
+#   run_package_test.sh c|cmake|python|csharp|unity embree|vulkan_rt|auto TARBALL SOURCE_ROOT [TOOL...]
 #
-# TOOL: c: the C compiler; python: the interpreter; csharp, unity: mcs and mono. unity is
+# TOOL: c: the C compiler; cmake: cmake, the C compiler and ninja (the host project of
+# tests/client/install, through the tarball's find_package files, which runs on AUTO:
+# give it backend auto); python: the interpreter; csharp, unity: mcs and mono. unity is
 # the C# host built from the Unity package's Runtime/ and loading its Plugins/x86_64/
 # (where the libraries are renamed to end in .so), as Unity's editor would on Linux. The Vulkan runs
 # ask for lavapipe explicitly (VK_ICD_FILENAMES); without its manifest the test exits 77
@@ -57,6 +59,21 @@ case "$host" in
     "$cc" -std=c99 -Wall -Wextra -pedantic -Werror -I "$source/tests/client" "$src" $flags \
       "-Wl,-rpath,$pkg/lib" -lm -o "$work/host/c_host"
     run=("$work/host/c_host")
+    ;;
+  cmake)
+    cmake=${1:-cmake}
+    cc=${2:-cc}
+    ninja=${3:-ninja}
+    "$cmake" -S "$source/tests/client/install" -B "$work/host/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      "-DCMAKE_C_COMPILER=$cc" "-DCMAKE_MAKE_PROGRAM=$ninja" "-DCMAKE_PREFIX_PATH=$pkg" \
+      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF >"$work/host/configure.log"
+    found=$(sed -n 's/^cinetrack_DIR:PATH=//p' "$work/host/build/CMakeCache.txt")
+    if [ "$(cd "$found" && pwd -P)" != "$(cd "$pkg/lib/cmake/cinetrack" && pwd -P)" ]; then
+      echo "package: find_package(cinetrack) found $found, not the tarball's" >&2
+      exit 1
+    fi
+    "$cmake" --build "$work/host/build" >/dev/null
+    run=("$work/host/build/app")
     ;;
   python)
     python=${1:-python3}
