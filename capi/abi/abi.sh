@@ -12,8 +12,10 @@
 # layouts (member offsets, sizes) are compared, which needs the library's DWARF. The
 # baseline names files without their folders (--short-locs), so it does not depend on the
 # checkout it was made in; it must name them, or no type in it counts as one of the
-# header's and every change to it would be filtered out. Exit status of check: 0 compatible, 1 an incompatible change (the
-# report says which), 2 the check could not run.
+# header's and every change to it would be filtered out.
+#
+# Exit status of check: 0 compatible, 1 an incompatible change (the report says which),
+# 2 the check could not run.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 command -v abidw >/dev/null && command -v abidiff >/dev/null ||
