@@ -14,6 +14,7 @@
 #     unity/          com.cinetrack.camera, the Unity package with the library inside
 #                     (engines/unity/, completed here)
 #     licenses/       the license texts of the libraries in lib/
+#     docs/           API.md, CONFIG.md, INTEGRATION.md
 #     LICENSE, THIRD_PARTY_NOTICES.md, CHANGELOG.md, README.md
 #
 #   scripts/package.sh [build-dir (build/release)] [output-dir (dist)]
@@ -94,6 +95,8 @@ cp "$root/capi/bindings/python/cinetrack.py" "$root/capi/bindings/python/README.
 cp "$root/capi/bindings/csharp/Cinetrack.cs" "$root/capi/bindings/csharp/CinetrackUnity.cs" \
   "$root/capi/bindings/csharp/README.md" "$pkg/bindings/csharp/"
 cp "$root/LICENSE" "$root/THIRD_PARTY_NOTICES.md" "$root/CHANGELOG.md" "$pkg/"
+mkdir -p "$pkg/docs"
+cp "$root/docs/API.md" "$root/docs/CONFIG.md" "$root/docs/INTEGRATION.md" "$pkg/docs/"
 cat >"$pkg/README.md" <<EOF
 # cinetrack $version for Linux x86-64
 
@@ -107,7 +110,8 @@ or newer; the Vulkan backend also needs the machine's Vulkan loader (libvulkan.s
 - C#: \`bindings/csharp/\`; Unity: \`unity/com.cinetrack.camera\` (Package Manager, "Add
   package from disk").
 
-The API is described in the project's docs/API.md and docs/INTEGRATION.md; what changed
+The API is described in docs/API.md (every function), docs/CONFIG.md (the tracker's
+settings) and docs/INTEGRATION.md (what to call each frame, Unity, Unreal); what changed
 is in CHANGELOG.md.
 EOF
 
