@@ -37,7 +37,7 @@ namespace Cinetrack.Tests
                 scene.Commit();
                 using (var tracker = scene.CreateTracker("{\"async\": false, \"tracks\": 200, \"predictor\": \"constant_velocity\"}"))
                 {
-                    // Buffers a host keeps for the whole session.
+                    // Buffers a host keeps for as long as the tracker lives.
                     var unityMatrix = Scenario.Box(-1, 0, -20, 1, 2, -19.8);
                     var transform = new double[16];
                     Double3[] polyline = null;
