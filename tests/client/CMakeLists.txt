@@ -1,22 +1,19 @@
 # Hosts that drive the built shared library exactly as an engine would (label client).
 
 add_executable(cinetrack_c_scene_host c_scene_host.c)
-target_link_libraries(cinetrack_c_scene_host PRIVATE cinetrack m)
-set_target_properties(cinetrack_c_scene_host PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(cinetrack_c_scene_host PRIVATE -Wall -Wextra -pedantic -Werror)
+target_link_libraries(cinetrack_c_scene_host PRIVATE cinetrack)
+cinetrack_c_host_defaults(cinetrack_c_scene_host)
 add_test(NAME client.c_scene_host COMMAND cinetrack_c_scene_host)
 
 add_executable(cinetrack_c_tracker_host c_tracker_host.c)
-target_link_libraries(cinetrack_c_tracker_host PRIVATE cinetrack m)
-set_target_properties(cinetrack_c_tracker_host PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(cinetrack_c_tracker_host PRIVATE -Wall -Wextra -pedantic -Werror)
+target_link_libraries(cinetrack_c_tracker_host PRIVATE cinetrack)
+cinetrack_c_host_defaults(cinetrack_c_tracker_host)
 add_test(NAME client.c_tracker_host COMMAND cinetrack_c_tracker_host)
 
 # The reliability contract: one ctest per case, each named after the failure it guards.
 add_executable(cinetrack_c_reliability_host c_reliability_host.c)
-target_link_libraries(cinetrack_c_reliability_host PRIVATE cinetrack m)
-set_target_properties(cinetrack_c_reliability_host PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(cinetrack_c_reliability_host PRIVATE -Wall -Wextra -pedantic -Werror)
+target_link_libraries(cinetrack_c_reliability_host PRIVATE cinetrack)
+cinetrack_c_host_defaults(cinetrack_c_reliability_host)
 foreach(reliability_case huge_viewpoint_distances long_frames_sync_10 long_frames_sync_30
         long_frames_sync_60 long_frames_async_30 long_frames_async_60 frames_just_below_the_horizon
         near_singular_scales huge_config_lengths short_messages async_faster_than_real_time
@@ -28,17 +25,24 @@ endforeach()
 
 add_executable(cinetrack_c_vulkan_backend_host c_vulkan_backend_host.c)
 target_link_libraries(cinetrack_c_vulkan_backend_host PRIVATE cinetrack)
-set_target_properties(cinetrack_c_vulkan_backend_host PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(cinetrack_c_vulkan_backend_host PRIVATE -Wall -Wextra -pedantic -Werror)
+cinetrack_c_host_defaults(cinetrack_c_vulkan_backend_host)
 add_test(NAME client.c_vulkan_backend_host COMMAND cinetrack_c_vulkan_backend_host)
 set_tests_properties(client.c_vulkan_backend_host PROPERTIES SKIP_RETURN_CODE 77)
+
+add_executable(cinetrack_version_test version_test.c)
+target_link_libraries(cinetrack_version_test PRIVATE cinetrack)
+cinetrack_c_host_defaults(cinetrack_version_test)
+target_compile_definitions(cinetrack_version_test PRIVATE "CINETRACK_PROJECT_VERSION=\"${PROJECT_VERSION}\"")
+add_test(NAME client.version_agrees COMMAND cinetrack_version_test)
 
 add_test(NAME client.exported_symbols
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:cinetrack>
                  ${PROJECT_SOURCE_DIR}/capi/include/cinetrack/cinetrack.h)
 
 set_tests_properties(client.c_scene_host client.c_tracker_host client.c_vulkan_backend_host
-                     client.exported_symbols PROPERTIES LABELS client)
+                     client.version_agrees client.exported_symbols PROPERTIES LABELS client)
 include(${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bindings.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/package.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/abi.cmake)

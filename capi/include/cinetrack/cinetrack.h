@@ -42,7 +42,7 @@ extern "C" {
 
 /* Compile-time version of this header; ct_version() gives the library's. */
 #define CT_VERSION_MAJOR 0
-#define CT_VERSION_MINOR 1
+#define CT_VERSION_MINOR 2
 #define CT_VERSION_PATCH 0
 #define CT_MAKE_VERSION(major, minor, patch) (((major) << 22) | ((minor) << 12) | (patch))
 #define CT_VERSION CT_MAKE_VERSION(CT_VERSION_MAJOR, CT_VERSION_MINOR, CT_VERSION_PATCH)
@@ -77,7 +77,12 @@ typedef enum ct_log_level {
 typedef enum ct_ray_class {
   CT_RAY_VISIBLE = 0,  /* nothing between camera and target */
   CT_RAY_OCCLUDED = 1, /* a front face stands between them */
-  CT_RAY_COLLIDED = 2, /* the first face hit is a back face: the camera is inside a mesh */
+  CT_RAY_COLLIDED = 2, /* the first face hit is a back face: the ray starts inside a closed
+                        * mesh. A ray with both ends inside the same mesh crosses no face
+                        * and reads VISIBLE; the planner and tracker tell a camera inside
+                        * geometry by a separate probe straight up (+Y) from the camera,
+                        * which reads COLLIDED there. A ray with an end beyond ten times
+                        * CT_MAX_COORDINATE is not traced and reads COLLIDED too. */
   CT_RAY_CLASS_FORCE_32BIT = 0x7FFFFFFF
 } ct_ray_class;
 
