@@ -210,7 +210,7 @@ void EvaluatorPlanTime(benchmark::State& state) {
     return;
   }
   const SceneSnapshotPtr snapshot = scene.snapshot();
-  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
 
   PlannerConfig config;
   config.tracks = static_cast<int>(state.range(0));

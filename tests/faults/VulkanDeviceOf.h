@@ -12,7 +12,7 @@ namespace cinetrack::faults {
 // Null when the scene's rays are not Vulkan's.
 inline std::shared_ptr<VulkanContext> deviceOf(ct_scene scene) {
   const auto snapshot = scene->scene->snapshot();
-  const auto* vulkan = dynamic_cast<const VulkanRaySnapshot*>(snapshot->rays.get());
+  const auto* vulkan = dynamic_cast<const VulkanRaySnapshot*>(&snapshot->rays->traced());
   return vulkan ? vulkan->context() : nullptr;
 }
 

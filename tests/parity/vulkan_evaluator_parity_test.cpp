@@ -273,7 +273,7 @@ class VulkanEvaluatorParity : public ::testing::Test {
     auto loaded = loadMirroredScene(file, context_);
     ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
     const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
-    const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+    const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
 
     const PlannerConfig config = paritySizeConfig();
     const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
@@ -333,7 +333,7 @@ TEST_F(VulkanEvaluatorParity, UploadsTheTrackSetOnlyWhenItChanges) {
   auto loaded = loadMirroredScene("dynamic.json", context_);
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
   const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
-  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
   PlannerConfig config = paritySizeConfig();
   config.tracks = 64;
   const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
@@ -375,7 +375,7 @@ TEST_F(VulkanEvaluatorParity, TextureOnRequestAndPrunedRequestsAnsweredExhaustiv
   auto loaded = loadMirroredScene("toy_maze.json", context_);
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
   const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
-  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
   const PlannerConfig config = paritySizeConfig();
   const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
   EvaluationRequest r = requestsAlong(loaded.value().waypoints, config, tracks, 1).front();
@@ -403,7 +403,7 @@ TEST_F(VulkanEvaluatorParity, WithoutSweptCollisionNoSweepRayIsCast) {
   auto loaded = loadMirroredScene("toy_maze.json", context_);
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
   const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
-  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
   PlannerConfig config = paritySizeConfig();
   config.tracks = 128;
   const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
@@ -451,7 +451,7 @@ TEST_F(VulkanEvaluatorParity, ALostDeviceIsAStatusNotACrash) {
   auto loaded = loadMirroredScene("dynamic.json", own.value());
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
   const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
-  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
   PlannerConfig config = paritySizeConfig();
   config.tracks = 32;
   const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
@@ -474,7 +474,7 @@ TEST_F(VulkanEvaluatorParity, ValidationLayerReportsNoError) {
   auto loaded = loadMirroredScene("toy_maze.json", validated.context);
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
   const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
-  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
   PlannerConfig config = paritySizeConfig();
   config.tracks = 96;
   const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
@@ -534,7 +534,7 @@ TEST_F(VulkanEvaluatorParity, MotionSlicesMatchTheCpuEvaluator) {
                   Vec3(0.2, 0, -1.1));
   EvaluationRequest gpuRequest = cpuRequest;
   for (const RaySnapshotPtr& slice : slices.value()) {
-    const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*slice);
+    const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(slice->traced());
     cpuRequest.motionSlices.push_back(mirrored.primary().shared_from_this());
     gpuRequest.motionSlices.push_back(mirrored.secondary().shared_from_this());
   }
@@ -542,7 +542,7 @@ TEST_F(VulkanEvaluatorParity, MotionSlicesMatchTheCpuEvaluator) {
   for (int k = 1; k <= config.steps; ++k) slicesTraced.push_back(cpuRequest.motionSliceOfStep(k));
   EXPECT_EQ(std::set<int>(slicesTraced.begin(), slicesTraced.end()).size(), 12u);
 
-  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(*snapshot->rays);
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
   CpuTrackEvaluator cpu;
   VulkanTrackEvaluator gpu;
   ASSERT_TRUE(gpu.tracesMotionSlices());
@@ -711,7 +711,7 @@ TEST_F(VulkanEvaluatorInsideProbe, ACameraInTheSlicedBoxTheTargetStandsInIsCross
   }
   std::vector<const BruteForceRaySnapshot*> sliceReferences;
   for (const RaySnapshotPtr& slice : slices[kReference]) {
-    sliceReferences.push_back(dynamic_cast<const BruteForceRaySnapshot*>(slice.get()));
+    sliceReferences.push_back(dynamic_cast<const BruteForceRaySnapshot*>(&slice->traced()));
     ASSERT_TRUE(sliceReferences.back());
   }
   const auto reference = scenes->raysAs<BruteForceRaySnapshot>(kReference);

@@ -75,7 +75,7 @@ struct ParityReport {
 ParityReport compare(const TripleScenes& scenes, const std::vector<RayQuery>& rays,
                      const char* phase) {
   std::vector<RayClass> vulkan(rays.size()), embree(rays.size());
-  const auto& vulkanSnapshot = dynamic_cast<const VulkanRaySnapshot&>(*scenes.vulkanRays());
+  const auto& vulkanSnapshot = dynamic_cast<const VulkanRaySnapshot&>(scenes.vulkanRays()->traced());
   const Status s =
       vulkanSnapshot.classifyChecked(rays.data(), rays.size(), kEpsilon, vulkan.data());
   EXPECT_TRUE(s.isOk()) << s.message();

@@ -36,9 +36,12 @@ class LockstepScenes {
   }
   // Scene i's committed rays; null before the first commit.
   RaySnapshotPtr rays(size_t i) const { return scenes_.at(i)->snapshot()->rays; }
+  // The backend's own snapshot behind the scene's ray guard, as its concrete type.
   template <typename Snapshot>
   std::shared_ptr<const Snapshot> raysAs(size_t i) const {
-    return std::dynamic_pointer_cast<const Snapshot>(rays(i));
+    const RaySnapshotPtr published = rays(i);
+    if (!published) return nullptr;
+    return std::dynamic_pointer_cast<const Snapshot>(published->traced().shared_from_this());
   }
 
   // Each edit goes to every scene. A scene refusing it, or scenes answering different

@@ -5,7 +5,7 @@
 namespace cinetrack::test {
 
 const RaySnapshot& MirroredRaySnapshot::selectSecondary(const RaySnapshot& snapshot) {
-  const auto* mirrored = dynamic_cast<const MirroredRaySnapshot*>(&snapshot);
+  const auto* mirrored = dynamic_cast<const MirroredRaySnapshot*>(&snapshot.traced());
   if (!mirrored)
     throw std::invalid_argument("selectSecondary: the snapshot is not a MirroredRaySnapshot");
   return mirrored->secondary();

@@ -86,7 +86,7 @@ TEST(VulkanRayBackend, OnlyNotOccludingInstancesLeaveTheTopLevelEmpty) {
   s.commit();
   EXPECT_EQ(classifyOne(s.rays(), kThroughFace + Vec3(0, 0, -5), kThroughFace + Vec3(0, 0, 5)),
             RayClass::Visible);
-  EXPECT_EQ(dynamic_cast<const VulkanRaySnapshot&>(s.rays()).instanceCount(), 0u);
+  EXPECT_EQ(dynamic_cast<const VulkanRaySnapshot&>(s.rays().traced()).instanceCount(), 0u);
 }
 
 TEST(VulkanRayBackend, MovesAndRemovalsShowAfterCommitAndOldSnapshotsStay) {
@@ -174,7 +174,7 @@ TEST(VulkanRayBackend, DeviceLossIsAStatusNotACrash) {
     s.add(Mat4::Identity());
     s.commit();
     const RaySnapshotPtr snapshot = s.scene->snapshot()->rays;
-    const auto& vulkanSnapshot = dynamic_cast<const VulkanRaySnapshot&>(*snapshot);
+    const auto& vulkanSnapshot = dynamic_cast<const VulkanRaySnapshot&>(snapshot->traced());
 
     context.value()->injectDeviceLossForTesting();
     EXPECT_TRUE(context.value()->isDeviceLost());

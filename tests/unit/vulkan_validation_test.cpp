@@ -70,7 +70,7 @@ void runTheBackend(const std::shared_ptr<VulkanContext>& context) {
   backend->setMaxRaysPerLaunchForTesting(1000);
   ASSERT_TRUE(scene.removeInstance(instances[1]).isOk());
   ASSERT_TRUE(scene.commit().isOk());
-  const auto& snapshot = dynamic_cast<const VulkanRaySnapshot&>(*scene.snapshot()->rays);
+  const auto& snapshot = dynamic_cast<const VulkanRaySnapshot&>(scene.snapshot()->rays->traced());
   EXPECT_TRUE(snapshot.classifyChecked(rays.data(), rays.size(), 1e-4f, classes.data()).isOk());
 }
 
