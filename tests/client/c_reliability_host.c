@@ -62,6 +62,35 @@ static int pose_finite(const ct_camera_pose* p) {
   return 1;
 }
 
+/* Walks the target at 1.5 m/s for frames updates: the first of dt 0, the rest of dt.
+ * Checks every pose is finite; returns the camera's farthest distance from the target
+ * sphere's centre from frame skip on, or a negative number when an update failed. */
+static double walk(ct_tracker tracker, int frames, double dt, int skip) {
+  ct_target_state target;
+  ct_camera_pose pose;
+  pose.struct_size = sizeof pose;
+  double time = 0, farthest = 0;
+  for (int f = 0; f < frames; ++f) {
+    walking_target(&target, time, 1.5);
+    const ct_status s = ct_tracker_update(tracker, f == 0 ? 0.0 : dt, &target, &pose);
+    if (s != CT_OK) {
+      fprintf(stderr, "update %d failed: %s (%s)\n", f, ct_status_name(s), ct_last_error_message());
+      return -1;
+    }
+    time += f == 0 ? 0.0 : dt;
+    EXPECT(pose_finite(&pose));
+    const double d = distance_to_centre(&pose, &target, 1.2);
+    if (f >= skip && d > farthest) farthest = d;
+  }
+  return farthest;
+}
+
+static void close_world(ct_tracker tracker, ct_scene scene, ct_context context) {
+  ct_tracker_destroy(tracker);
+  ct_scene_destroy(scene);
+  ct_context_destroy(context);
+}
+
 /* 1: viewpoint distances of 1e19 and 1e30 were accepted, and the next update aborted. */
 static int huge_viewpoint_distances(void) {
   ct_context context;
@@ -77,18 +106,8 @@ static int huge_viewpoint_distances(void) {
   }
   const double largest[3] = {1000.0, 20, 0};
   EXPECT(ct_tracker_set_viewpoints(tracker, largest, 1) == CT_OK);
-  ct_target_state target;
-  walking_target(&target, 0, 1.5);
-  ct_camera_pose pose;
-  pose.struct_size = sizeof pose;
-  for (int f = 0; f < 30; ++f) {
-    walking_target(&target, f / 60.0, 1.5);
-    CHECK(ct_tracker_update(tracker, 1.0 / 60.0, &target, &pose));
-    EXPECT(pose_finite(&pose));
-  }
-  ct_tracker_destroy(tracker);
-  ct_scene_destroy(scene);
-  ct_context_destroy(context);
+  EXPECT(walk(tracker, 30, 1.0 / 60.0, 0) >= 0);
+  close_world(tracker, scene, context);
   return 0;
 }
 
@@ -103,30 +122,16 @@ static int long_frames(int async, double dt) {
   CHECK(ct_tracker_create(
       scene, async ? "{\"tracks\": 300, \"async\": true}" : "{\"tracks\": 300, \"async\": false}",
       &tracker));
-  ct_target_state target;
-  ct_camera_pose pose;
-  pose.struct_size = sizeof pose;
-  double time = 0;
-  double worst = 0;
-  for (int f = 0; f < 16; ++f) {
-    walking_target(&target, time, 1.5);
-    CHECK(ct_tracker_update(tracker, f == 0 ? 0.0 : dt, &target, &pose));
-    time += f == 0 ? 0.0 : dt;
-    EXPECT(pose_finite(&pose));
-    const double d = distance_to_centre(&pose, &target, 1.2);
-    if (d > worst) worst = d;
-  }
+  const double worst = walk(tracker, 16, dt, 0);
   ct_tracker_stats stats;
   memset(&stats, 0, sizeof stats);
   stats.struct_size = sizeof stats;
   CHECK(ct_tracker_get_stats(tracker, &stats));
   printf("long frames (%s, dt %.0f s): farthest %.3g m, long-frame cuts %llu\n",
          async ? "async" : "sync", dt, worst, (unsigned long long)stats.long_frame_cuts);
-  EXPECT(worst <= reach_limit(8, 8));
+  EXPECT(worst >= 0 && worst <= reach_limit(8, 8));
   EXPECT(stats.long_frame_cuts == 15);
-  ct_tracker_destroy(tracker);
-  ct_scene_destroy(scene);
-  ct_context_destroy(context);
+  close_world(tracker, scene, context);
   return 0;
 }
 
@@ -137,23 +142,10 @@ static int frames_just_below_the_horizon(void) {
   if (make_world(&context, &scene)) return 1;
   ct_tracker tracker;
   CHECK(ct_tracker_create(scene, "{\"tracks\": 300, \"async\": false}", &tracker));
-  ct_target_state target;
-  ct_camera_pose pose;
-  pose.struct_size = sizeof pose;
-  double time = 0, worst = 0;
-  for (int f = 0; f < 16; ++f) {
-    walking_target(&target, time, 1.5);
-    CHECK(ct_tracker_update(tracker, f == 0 ? 0.0 : 4.9, &target, &pose));
-    time += f == 0 ? 0.0 : 4.9;
-    EXPECT(pose_finite(&pose));
-    const double d = distance_to_centre(&pose, &target, 1.2);
-    if (f > 2 && d > worst) worst = d;
-  }
+  const double worst = walk(tracker, 16, 4.9, 3);
   printf("frames of 4.9 s: farthest %.3g m\n", worst);
-  EXPECT(worst <= reach_limit(8, 8));
-  ct_tracker_destroy(tracker);
-  ct_scene_destroy(scene);
-  ct_context_destroy(context);
+  EXPECT(worst >= 0 && worst <= reach_limit(8, 8));
+  close_world(tracker, scene, context);
   return 0;
 }
 
@@ -185,17 +177,8 @@ static int near_singular_scales(void) {
   CHECK(ct_scene_commit(scene));
   ct_tracker tracker;
   CHECK(ct_tracker_create(scene, "{\"tracks\": 200, \"async\": false}", &tracker));
-  ct_target_state target;
-  ct_camera_pose pose;
-  pose.struct_size = sizeof pose;
-  for (int f = 0; f < 20; ++f) {
-    walking_target(&target, f / 60.0, 1.5);
-    CHECK(ct_tracker_update(tracker, 1.0 / 60.0, &target, &pose));
-    EXPECT(pose_finite(&pose));
-  }
-  ct_tracker_destroy(tracker);
-  ct_scene_destroy(scene);
-  ct_context_destroy(context);
+  EXPECT(walk(tracker, 20, 1.0 / 60.0, 0) >= 0);
+  close_world(tracker, scene, context);
   return 0;
 }
 
@@ -238,9 +221,7 @@ static int huge_config_lengths(void) {
   const double path[6] = {0, 0, 0, 0, 0, -1};
   EXPECT(ct_tracker_set_prediction(tracker, path, 2, 1e6) == CT_ERROR_INVALID_ARGUMENT);
   EXPECT(strstr(ct_last_error_message(), "step_s") != NULL);
-  ct_tracker_destroy(tracker);
-  ct_scene_destroy(scene);
-  ct_context_destroy(context);
+  close_world(tracker, scene, context);
   return 0;
 }
 
@@ -353,9 +334,7 @@ static int async_faster_than_real_time(void) {
   EXPECT(share >= 0.95);
   EXPECT(stats.teleport_cuts == 0 && stats.long_frame_cuts == 0 && stats.lost_camera_cuts == 0);
   EXPECT(stats.async_waits == 0 || g_warnings > 0);
-  ct_tracker_destroy(tracker);
-  ct_scene_destroy(scene);
-  ct_context_destroy(context);
+  close_world(tracker, scene, context);
   return 0;
 }
 
@@ -394,9 +373,7 @@ static int effective_config(void) {
   EXPECT(strstr(text, "6.5") != NULL);
   free(text);
   ct_tracker_destroy(copy);
-  ct_tracker_destroy(tracker);
-  ct_scene_destroy(scene);
-  ct_context_destroy(context);
+  close_world(tracker, scene, context);
   return 0;
 }
 
