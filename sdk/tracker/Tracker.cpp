@@ -56,6 +56,10 @@ constexpr double kLostCameraDistanceRatio = 1.5;
 // reset or cut, the camera is cut back: the bound every pose keeps whatever a host feeds.
 constexpr double kLostCameraReachRatio = 2.0;
 
+// A host whose clock runs more than this many times as fast as the wall clock is not a
+// real-time one: its due async plans are waited for (waitForDuePlan).
+constexpr double kFasterThanRealTime = 2.0;
+
 // How fast the latency estimate follows: up at once, down slowly, so that a plan is
 // rarely launched too late to be used.
 double nextLatencyEstimate(double estimate, double measured) {
@@ -446,6 +450,8 @@ void Tracker::launchPlan(double startTime) {
 
   if (worker_) {
     inFlightStart_ = startTime;
+    inFlightLaunchTime_ = time_;
+    inFlightLaunchWall_ = std::chrono::steady_clock::now();
     // Capturing only `this` keeps the std::function's target in its own small buffer.
     worker_->submit(generation_, [this]() -> Result<std::shared_ptr<PlanResult>> {
       auto result = runJob(*asyncJob_);
@@ -531,6 +537,10 @@ void Tracker::waitForDuePlan() {
   // A first plan is taken whenever it comes (collectAsyncResult), so only a plan that
   // would continue a played one is waited for.
   if (time_ < inFlightStart_ || (!current_ && !next_)) return;
+  const double wallS = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                     inFlightLaunchWall_)
+                           .count();
+  if (time_ - inFlightLaunchTime_ <= kFasterThanRealTime * wallS) return;
   if (worker_->waitUntilFinished()) ++stats_.asyncWaits;
 }
 

@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -148,7 +149,9 @@ class Tracker {
   // viewpoint.
   double reach() const;
   // With async on, waits for the plan in flight once the clock has reached its start time
-  // (the host runs faster than the wall clock), so that it is played rather than dropped.
+  // and has run more than kFasterThanRealTime times as fast as the wall clock since the
+  // launch (a replay, a test, a headless server), so that the plan is played rather than
+  // dropped. A host at real time whose plan is merely late is never stalled.
   void waitForDuePlan();
   // The played track's parameter at time t, held at the track's end past its horizon.
   static double trackParameter(const PlanResult& plan, double t);
@@ -202,6 +205,8 @@ class Tracker {
   int32_t behaviorAtLastLaunch_ = 0;
   double lastLaunchStart_ = -1e300;
   double inFlightStart_ = 1e300;   // the start time of the async plan in flight
+  double inFlightLaunchTime_ = 0;  // the clock when it was launched
+  std::chrono::steady_clock::time_point inFlightLaunchWall_;  // and the wall clock
   double previousTime_ = 0;        // the clock before this update advanced it
   double restartedAt_ = 0;         // the clock at the last reset or cut
 

@@ -179,7 +179,7 @@ typedef struct ct_tracker_stats {
    * horizon or more after the last reset or cut; */
   uint64_t lost_camera_cuts;
   /* updates that waited for the async plan in flight because the tracker's clock had
-   * reached that plan's start time (the host's clock runs faster than the wall clock). */
+   * reached that plan's start time, running more than twice as fast as the wall clock. */
   uint64_t async_waits;
 } ct_tracker_stats;
 
@@ -368,9 +368,10 @@ CT_API ct_status ct_tracker_reset(ct_tracker tracker, const ct_target_state* tar
  * time into out_pose (whose struct_size the caller sets). With "async" on, plans run on
  * the tracker's worker, launched ahead of their start by the measured plan latency in
  * wall-clock time, which assumes dt close to the wall time that passed; a call waits for
- * the plan in flight only once the tracker's clock has reached its start time (a host
- * running faster than real time), counted in ct_tracker_stats.async_waits and logged at
- * CT_LOG_WARNING. With "async" off, a plan that falls due runs inside this call
+ * the plan in flight only once the tracker's clock has reached its start time and has run
+ * more than twice as fast as the wall clock since the plan was launched (a host running
+ * faster than real time), counted in ct_tracker_stats.async_waits and logged at
+ * CT_LOG_WARNING; a host at real time is never stalled by a late plan. With "async" off, a plan that falls due runs inside this call
  * (deterministic: same inputs, same poses). One call runs at most one plan. The first
  * update after creation resets at the given target state, then advances the clock by dt.
  * A target that jumped further than the config's teleport_distance_m without a
