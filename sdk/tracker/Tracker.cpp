@@ -160,6 +160,7 @@ Status Tracker::reset(const TargetState& target, const Vec3* cameraPosition) {
   }
 
   restartAt(target, heading, camera);
+  inFlightLaunchTime_ -= time_;  // the clock restarts: keep a plan in flight's age on it
   time_ = 0;
   previousTime_ = 0;
   restartedAt_ = 0;
@@ -199,7 +200,9 @@ void Tracker::restartAt(const TargetState& target, const Vec3& heading, const Ve
   cameraDistanceArmed_ = false;
   behaviorAtLastLaunch_ = target.behavior;
   lastLaunchStart_ = -1e300;
-  inFlightStart_ = 1e300;  // a plan still in flight is an older generation's: never waited for
+  // A plan still in flight is an older generation's and will be dropped; the next plan
+  // waits for it to finish, so it is due at once.
+  inFlightStart_ = -1e300;
   restartedAt_ = time_;
   havePose_ = false;
   lastHeading_ = heading;
@@ -534,9 +537,7 @@ void Tracker::collectAsyncResult() {
 }
 
 void Tracker::waitForDuePlan() {
-  // A first plan is taken whenever it comes (collectAsyncResult), so only a plan that
-  // would continue a played one is waited for.
-  if (time_ < inFlightStart_ || (!current_ && !next_)) return;
+  if (time_ < inFlightStart_) return;
   const double wallS = std::chrono::duration<double>(std::chrono::steady_clock::now() -
                                                      inFlightLaunchWall_)
                            .count();

@@ -149,9 +149,10 @@ class Tracker {
   // viewpoint.
   double reach() const;
   // With async on, waits for the plan in flight once the clock has reached its start time
-  // and has run more than kFasterThanRealTime times as fast as the wall clock since the
-  // launch (a replay, a test, a headless server), so that the plan is played rather than
-  // dropped. A host at real time whose plan is merely late is never stalled.
+  // (or at once for an outdated plan, which the next launch waits for) and has run more
+  // than kFasterThanRealTime times as fast as the wall clock since the launch (a replay, a
+  // test, a headless server), so that the plan is played rather than dropped. A host at
+  // real time whose plan is merely late is never stalled.
   void waitForDuePlan();
   // The played track's parameter at time t, held at the track's end past its horizon.
   static double trackParameter(const PlanResult& plan, double t);

@@ -277,9 +277,10 @@ static void count_warnings(void* user_data, ct_log_level level, const char* mess
 }
 
 /* 6: with async plans and a host clock faster than the wall clock, no plan ever came, and
- * nothing said so. The host here runs its clock at 10x real time (faster where the
- * library lets it), walking the target past a wall for 20 simulated seconds. */
-static int async_faster_than_real_time(void) {
+ * nothing said so. The host here runs its clock at speedup times real time (as fast as it
+ * can when 0), walking the target past a wall for 20 simulated seconds. */
+static int async_ahead_of_the_wall_clock(double speedup) {
+  g_warnings = 0;
   ct_context_desc desc;
   memset(&desc, 0, sizeof desc);
   desc.struct_size = sizeof desc;
@@ -301,12 +302,13 @@ static int async_faster_than_real_time(void) {
   ct_tracker tracker;
   CHECK(ct_tracker_create(scene, "{\"tracks\": 600, \"async\": true}", &tracker));
 
-  const double dt = 1.0 / 60.0, speedup = 10.0, duration = 20.0;
+  const double dt = 1.0 / 60.0, duration = 20.0;
   const int frames = (int)(duration / dt);
   ct_target_state target;
   ct_camera_pose pose;
   pose.struct_size = sizeof pose;
   int in_range = 0;
+  double largest_step = 0, previous[3] = {0, 0, 0};
   const double started = wall_seconds();
   for (int f = 0; f < frames; ++f) {
     const double time = f * dt;
@@ -315,7 +317,12 @@ static int async_faster_than_real_time(void) {
     EXPECT(pose_finite(&pose));
     const double d = distance_to_centre(&pose, &target, 1.2);
     if (d >= 2.0 - 1e-6 && d <= 8.0 + 1e-6) ++in_range;
-    sleep_seconds(started + time / speedup - wall_seconds());
+    double step = 0;
+    for (int i = 0; i < 3; ++i)
+      step += (pose.position[i] - previous[i]) * (pose.position[i] - previous[i]);
+    if (f > 0 && sqrt(step) > largest_step) largest_step = sqrt(step);
+    memcpy(previous, pose.position, sizeof previous);
+    if (speedup > 0) sleep_seconds(started + time / speedup - wall_seconds());
   }
   const double wall = wall_seconds() - started;
   ct_tracker_stats stats;
@@ -326,16 +333,26 @@ static int async_faster_than_real_time(void) {
   const double share = (double)in_range / frames;
   printf(
       "async at %.1fx real time: %llu plans in %.1f s (%.2f per s), in range %.3f, "
-      "%llu waits, %d warnings, %llu cuts\n",
+      "%llu waits, %d warnings, %llu cuts, largest step %.3f m\n",
       simulated / wall, (unsigned long long)stats.plans, simulated, stats.plans / simulated, share,
       (unsigned long long)stats.async_waits, g_warnings,
-      (unsigned long long)(stats.teleport_cuts + stats.long_frame_cuts + stats.lost_camera_cuts));
+      (unsigned long long)(stats.teleport_cuts + stats.long_frame_cuts + stats.lost_camera_cuts),
+      largest_step);
   EXPECT(stats.plans >= 3 * simulated);
   EXPECT(share >= 0.95);
   EXPECT(stats.teleport_cuts == 0 && stats.long_frame_cuts == 0 && stats.lost_camera_cuts == 0);
   EXPECT(stats.async_waits == 0 || g_warnings > 0);
+  /* The camera keeps to its curve: a 1.5 m/s walk never moves it 0.2 m in a 60 Hz frame. */
+  EXPECT(largest_step < 0.2);
   close_world(tracker, scene, context);
   return 0;
+}
+
+static int async_faster_than_real_time(void) {
+  return async_ahead_of_the_wall_clock(10.0);
+}
+static int async_as_fast_as_the_host_runs(void) {
+  return async_ahead_of_the_wall_clock(0.0);
 }
 
 /* 7: the effective settings, defaults included, read back as JSON. */
@@ -411,6 +428,7 @@ int main(int argc, char** argv) {
       {"huge_config_lengths", huge_config_lengths},
       {"short_messages", short_messages},
       {"async_faster_than_real_time", async_faster_than_real_time},
+      {"async_as_fast_as_the_host_runs", async_as_fast_as_the_host_runs},
       {"effective_config", effective_config},
   };
   int ran = 0;
