@@ -18,6 +18,12 @@ packages=(
 backport_packages=(mesa-vulkan-drivers)
 min_mesa=24.1
 
+# --- Godot engine tests (engines/godot) ---
+# godot3-server runs the engine tests headless. Godot's C headers are in no binary
+# package: scripts/godot-headers.sh takes them from Debian's source package, below.
+packages+=(godot3-server)
+# --- end Godot ---
+
 log() { printf 'setup-deps: %s\n' "$*" >&2; }
 
 missing=()
@@ -30,6 +36,10 @@ mesa_version=$(dpkg-query -W -f='${Version}' mesa-vulkan-drivers 2>/dev/null || 
 if [ -n "$mesa_version" ] && dpkg --compare-versions "$mesa_version" ge "$min_mesa"; then
   mesa_ok=1
 fi
+
+# --- Godot engine tests: GDNative headers into an ignored cache (no-op once there) ---
+bash "$(dirname "${BASH_SOURCE[0]}")/godot-headers.sh"
+# --- end Godot ---
 
 if [ ${#missing[@]} -eq 0 ] && [ $mesa_ok = 1 ]; then
   log "all dependencies present"
