@@ -1,0 +1,130 @@
+# One engine test run: a level, one camera, the target's scripted walk, the probe.
+#
+#   godot3-server --path PROJECT -s res://tests/run.gd -- --level NAME --camera KIND
+#                 --csv FILE [--seconds S] [--triangles FILE] [--config JSON]
+#
+# KIND: cinetrack (CinetrackCamera with its defaults and "async": false, unless --config
+# gives other JSON), spring_arm (SpringArm, 4 m, with a Camera child) or clipped
+# (ClippedCamera 4 m behind the pivot); both engine cameras hang from a pivot at the
+# target sphere's centre turned with the target, every other property at the engine's
+# default. --triangles writes the scene as CinetrackCamera's reader sees it (one triangle
+# a line, 9 numbers, Godot's winding). Exits 0 when the run played through with finite
+# poses, else prints why and exits 1.
+extends SceneTree
+
+const OFFSET = Vector3(0, 1.2, 0)
+const RADIUS = 0.4
+
+var _opts = {"seconds": "30", "config": "{\"async\": false}"}
+var _frames = 0
+var _probe = null
+var _camera = null
+
+
+func _init():
+	var args = OS.get_cmdline_args()
+	for i in range(args.size() - 1):
+		if args[i].begins_with("--") and args[i] != "--":
+			_opts[args[i].substr(2)] = args[i + 1]
+	for key in ["level", "camera", "csv"]:
+		if not _opts.has(key):
+			_fail("--%s is required" % key)
+			return
+	if _opts.has("triangles") and _opts["camera"] != "cinetrack":
+		_fail("--triangles reads the scene through a CinetrackCamera: use --camera cinetrack")
+		return
+	var packed = load("res://tests/levels/%s.tscn" % _opts["level"])
+	if packed == null:
+		_fail("no level '%s'" % _opts["level"])
+		return
+	var level = packed.instance()
+	root.add_child(level)
+	var target = level.get_node("Target")
+	_frames = int(round(float(_opts["seconds"]) * Engine.iterations_per_second))
+	match _opts["camera"]:
+		"cinetrack":
+			_camera = Camera.new()
+			_camera.set_script(load("res://addons/cinetrack/cinetrack_camera.gdns"))
+			level.add_child(_camera)
+			_camera.target = _camera.get_path_to(target)
+			_camera.config_json = _opts["config"]
+		"spring_arm":
+			var pivot = _pivot(level, target)
+			var arm = SpringArm.new()
+			arm.spring_length = 4.0
+			arm.add_excluded_object(target.get_rid())
+			pivot.add_child(arm)
+			_camera = Camera.new()
+			arm.add_child(_camera)
+		"clipped":
+			var pivot = _pivot(level, target)
+			_camera = ClippedCamera.new()
+			_camera.transform = Transform(Basis(), Vector3(0, 0, 4))
+			_camera.add_exception(target)
+			pivot.add_child(_camera)
+		_:
+			_fail("unknown camera '%s'" % _opts["camera"])
+			return
+	_camera.current = true
+	_probe = Node.new()
+	_probe.set_script(load("res://tests/probe.gd"))
+	_probe.camera = _camera
+	_probe.target = target
+	_probe.offset = OFFSET
+	_probe.radius = RADIUS
+	level.add_child(_probe)
+
+
+func _pivot(level, target):
+	var pivot = Spatial.new()
+	pivot.set_script(load("res://tests/pivot.gd"))
+	pivot.target = target
+	pivot.offset = OFFSET
+	level.add_child(pivot)
+	return pivot
+
+
+func _fail(message):
+	printerr("run.gd: " + message)
+	quit(1)
+
+
+# Called at the start of each physics frame, before the nodes: the run ends the frame
+# after the probe wrote its last row.
+func _iteration(_delta):
+	if _probe == null or _probe.rows.size() < _frames:
+		return false
+	var err = _probe.error
+	if err == "":
+		err = _probe.write_csv(_opts["csv"])
+	if err == "" and _opts.has("triangles"):
+		err = _write_triangles(_opts["triangles"])
+	if err != "":
+		_fail(err)
+		return true
+	var mode = ""
+	if _camera.has_method("get_stats"):
+		var s = _camera.get_stats()
+		mode = " plans=%d async_waits=%d mean_update_ms=%.3f" % [s["plans"], s["async_waits"], s["mean_update_ms"]]
+	var vis = 0.0
+	for r in _probe.rows:
+		vis += float(r.split(",")[8])
+	print("run.gd: %s/%s %d frames, mean visibility %.3f%s" % [_opts["level"], _opts["camera"],
+			_probe.rows.size(), vis / _probe.rows.size(), mode])
+	quit(0)
+	return true
+
+
+func _write_triangles(path):
+	var reader = load("res://addons/cinetrack/scene_reader.gd").new()
+	var tris = reader.read_static(_camera)
+	var f = File.new()
+	if f.open(path, File.WRITE) != OK:
+		return "cannot write " + path
+	for i in range(0, tris.size(), 3):
+		var a = tris[i]
+		var b = tris[i + 1]
+		var c = tris[i + 2]
+		f.store_line("%.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f" % [a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z])
+	f.close()
+	return ""

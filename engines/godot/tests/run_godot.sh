@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Runs a script of the staged Godot project in the headless engine, for the engine tests
+# and the evaluation. The engine steps at a fixed 60 frames per second of simulated time,
+# as fast as it can, with its own HOME and a UTF-8 locale.
+#
+#   run_godot.sh PROJECT SCRIPT [ARGS...]    SCRIPT relative to PROJECT/tests
+#
+# Without godot3-server (or $CINETRACK_GODOT) it exits 77, which the engine tests report
+# as skipped; with CI=true a missing engine is a failure (exit 1) instead.
+set -euo pipefail
+project=${1:?project folder}
+script=${2:?script}
+shift 2
+godot=${CINETRACK_GODOT:-godot3-server}
+if ! command -v "$godot" >/dev/null 2>&1; then
+  if [ "${CI:-}" = true ]; then
+    echo "run_godot: $godot is not installed and CI=true: failing (scripts/setup-deps.sh installs it)" >&2
+    exit 1
+  fi
+  echo "run_godot: $godot is not installed (scripts/setup-deps.sh installs it); skipping" >&2
+  exit 77
+fi
+home=$(mktemp -d)
+trap 'rm -rf "$home"' EXIT
+HOME=$home LANG=C.UTF-8 "$godot" --fixed-fps 60 --path "$project" -s "res://tests/$script" -- "$@"

@@ -1,0 +1,68 @@
+# The winding test: Godot's front faces are clockwise seen from outside, cinetrack's
+# counter-clockwise, and the glue reverses every triangle it reads. Through a
+# CinetrackCamera's own scene, a ray from outside through a Godot box must read OCCLUDED
+# (a front face first) and a ray from inside it COLLIDED (a back face first); unreversed
+# triangles read the other way round. Both routes in are checked: a StaticBody's
+# BoxShape and a MeshInstance's CubeMesh. Exits 0 when all four rays read as they
+# should.
+#
+#   godot3-server --path PROJECT -s res://tests/winding.gd
+extends SceneTree
+
+const OCCLUDED = 1
+const COLLIDED = 2
+
+var _camera = null
+var _frames = 0
+
+
+func _init():
+	var level = Spatial.new()
+	root.add_child(level)
+	var body = StaticBody.new()
+	var shape = CollisionShape.new()
+	shape.shape = BoxShape.new()  # extents 1: the box from -1 to 1, at the origin
+	body.add_child(shape)
+	level.add_child(body)
+	var mesh = MeshInstance.new()
+	mesh.mesh = CubeMesh.new()  # size 2, at x = 10
+	mesh.transform = Transform(Basis(), Vector3(10, 0, 0))
+	level.add_child(mesh)
+	var target = Spatial.new()
+	target.transform = Transform(Basis(), Vector3(0, 0, 20))
+	level.add_child(target)
+	_camera = Camera.new()
+	_camera.set_script(load("res://addons/cinetrack/cinetrack_camera.gdns"))
+	level.add_child(_camera)
+	_camera.target = _camera.get_path_to(target)
+	_camera.config_json = "{\"async\": false}"
+
+
+func _iteration(_delta):
+	_frames += 1
+	if _frames < 3:  # the camera's first physics frame has read and committed the scene
+		return false
+	var names = ["VISIBLE", "OCCLUDED", "COLLIDED"]
+	var cases = [
+		["BoxShape, from outside", Vector3(0, 0, 5), Vector3(0, 0, -5), OCCLUDED],
+		["BoxShape, from inside", Vector3(0, 0.2, 0.1), Vector3(0, 0.2, 5), COLLIDED],
+		["CubeMesh, from outside", Vector3(10, 5, 0), Vector3(10, -5, 0), OCCLUDED],
+		["CubeMesh, from inside", Vector3(10.1, 0, 0.2), Vector3(15, 0, 0.2), COLLIDED]]
+	var origins = PoolVector3Array()
+	var targets = PoolVector3Array()
+	for c in cases:
+		origins.append(c[1])
+		targets.append(c[2])
+	var got = _camera.classify_rays(origins, targets)
+	var stats = _camera.get_stats()
+	if got.size() != cases.size():
+		printerr("winding.gd: classify_rays gave %d classes for %d rays (%s)" % [got.size(), cases.size(), stats["error"]])
+		quit(1)
+		return true
+	var failed = 0
+	for i in range(cases.size()):
+		var ok = got[i] == cases[i][3]
+		failed += 0 if ok else 1
+		print("winding.gd: %s reads %s (%s)" % [cases[i][0], names[got[i]], "ok" if ok else "expected " + names[cases[i][3]]])
+	quit(1 if failed > 0 else 0)
+	return true
