@@ -62,7 +62,9 @@ if [ $sanitizers = 1 ]; then
   # Every C and C++ test runs here, the C hosts of the ABI included. The Python and C#
   # hosts load the library into runtimes that do not mix with ASan, and the install test
   # builds an uninstrumented host against it: those run against the release build only.
-  ctest --test-dir build/asan "${ctest_args[@]}" -E '^client\.(python|csharp|install)'
+  # The engine tests (label engine) load the glue into Godot, which is not built with
+  # ASan: they run against the release build only.
+  ctest --test-dir build/asan "${ctest_args[@]}" -E '^client\.(python|csharp|install)' -LE engine
 fi
 
 if [ $fuzz = 1 ]; then
