@@ -10,6 +10,7 @@
 #   scripts/evaluate.sh --resume         skip every step whose output is already there
 #   scripts/evaluate.sh --out DIR        results root (default results/evaluation)
 #   scripts/evaluate.sh --build-dir DIR  build tree (default build/release, as test.sh)
+#   scripts/evaluate.sh --godot          only the in-Godot step below (about 3 minutes)
 #
 # What runs (cinetrack's settings from docs/CONFIG.md; every sweep is cinetrack on the toy
 # maze, the paper's scene for figures 8 to 12, at the scene's full 70 s, seeds 1,2,3
@@ -49,6 +50,9 @@
 #                         each new track, what blend replaced)
 #   frames                rendered runs (toy maze: cinetrack and deoccluder; dynamic:
 #                         cinetrack), every 30th frame at 640x360, and their videos
+#   godot                 the three Godot levels x CinetrackCamera, SpringArm and
+#                         ClippedCamera, 60 s each, headless in godot3-server, the probe
+#                         cross-check, and RESULTS.md's "In Godot" section
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -58,6 +62,7 @@ build=build/release
 quick=0
 docs=1
 resume=0
+godot_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=1 ;;
@@ -65,7 +70,8 @@ while [ $# -gt 0 ]; do
     --resume) resume=1 ;;
     --out) out=${2:?--out needs a directory}; shift ;;
     --build-dir) build=${2:?--build-dir needs a directory}; shift ;;
-    -h|--help) sed -n '2,48p' "$0"; exit 0 ;;
+    --godot) godot_only=1 ;;
+    -h|--help) sed -n '2,52p' "$0"; exit 0 ;;
     *) echo "evaluate.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -86,6 +92,38 @@ bash scripts/setup-deps.sh
 
 step "build ($build)"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCINETRACK_WERROR=ON >/dev/null
+
+# --- Godot: the in-Godot step, alone with --godot or last in the whole evaluation ---
+godot_step() {
+  local gdir=$out/godot project=$build/engines/godot/project seconds=60
+  [ $quick = 1 ] && seconds=15
+  step "godot: 3 levels x 3 cameras, $seconds s each ($gdir)"
+  cmake --build "$build" -j "$jobs" --target cinetrack_godot cinetrack_godot_project \
+    cinetrack_godot_probe_crosscheck
+  rm -rf "$gdir"
+  mkdir -p "$gdir"
+  gdir=$(cd "$gdir" && pwd)  # the engine runs in the project's folder
+  local level camera extra
+  for level in corridor pillars bridge; do
+    for camera in cinetrack spring_arm clipped; do
+      extra=()
+      [ "$level.$camera" = corridor.cinetrack ] && extra=(--triangles "$gdir/corridor.triangles.txt")
+      CI=true bash engines/godot/tests/run_godot.sh "$project" run.gd --level $level --camera $camera \
+        --seconds $seconds --csv "$gdir/$level.$camera.csv" "${extra[@]}" 2>&1 | grep '^run.gd'
+    done
+  done
+  "$build/engines/godot/cinetrack_godot_probe_crosscheck" --triangles "$gdir/corridor.triangles.txt" \
+    --csv "$gdir/corridor.cinetrack.csv" | tee "$gdir/crosscheck.txt"
+  local md=()
+  [ $docs = 1 ] && md=(--markdown docs/RESULTS.md)
+  "$python" engines/godot/tests/summarize.py --results "$gdir" "${md[@]}" --crosscheck "$gdir/crosscheck.txt" \
+    --commit "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)" --seconds $seconds
+}
+if [ $godot_only = 1 ]; then
+  godot_step
+  exit 0
+fi
+# --- end Godot ---
 cmake --build "$build" -j "$jobs" --target cinetrack_evaluate
 evaluate=$build/samples/evaluation/cinetrack_evaluate
 
@@ -204,6 +242,8 @@ if [ $docs = 1 ]; then
   cp "$out"/plots/*.png docs/results/
   "$python" "$plots/make_results.py" "$out" docs/results docs/RESULTS.md
 fi
+
+godot_step  # after make_results.py, which writes RESULTS.md anew
 
 step "summary"
 "$python" "$plots/print_table.py" "$out/matrix"

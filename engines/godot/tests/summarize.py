@@ -12,7 +12,10 @@ CSVs, with the evaluation runner's definitions (samples/evaluation/RunMetrics.cp
                    differences at the 60 Hz physics step, m/s^3
   update           CinetrackCamera's ct_tracker_update, mean and p95 wall ms
 
-  summarize.py --results DIR [--markdown FILE]   DIR holds <level>.<camera>.csv
+  summarize.py --results DIR                 prints the table; DIR holds <level>.<camera>.csv
+  summarize.py --results DIR --markdown FILE [--crosscheck FILE] [--commit C] [--seconds S]
+      writes the "In Godot" section into FILE (docs/RESULTS.md): replaces the section
+      between its markers, or appends it at the end
 """
 import argparse
 import csv
@@ -82,8 +85,74 @@ def table(results):
     return "\n".join(lines)
 
 
+BEGIN = "<!-- in-godot:begin (engines/godot/tests/summarize.py writes this section) -->"
+END = "<!-- in-godot:end -->"
+
+
+def verdicts(results):
+    out = []
+    for level in LEVELS:
+        try:
+            m = {key: metrics(os.path.join(results, "%s.%s.csv" % (level, key))) for key, _ in CAMERAS}
+        except OSError:
+            continue
+        c = m["cinetrack"]
+        vis = all(c["visibility"] >= m[k]["visibility"] for k in ("spring_arm", "clipped"))
+        jerk = all(c["jerk_p95"] < m[k]["jerk_p95"] for k in ("spring_arm", "clipped"))
+        out.append("- %s: visibility at or above both engine cameras: %s (%.3f vs %.3f and %.3f); "
+                   "p95 jerk below both: %s (%.0f vs %.0f and %.0f); frames inside geometry: %d" % (
+                       level, "yes" if vis else "no", c["visibility"], m["spring_arm"]["visibility"],
+                       m["clipped"]["visibility"], "yes" if jerk else "no", c["jerk_p95"],
+                       m["spring_arm"]["jerk_p95"], m["clipped"]["jerk_p95"], c["inside"]))
+    return out
+
+
+def section(results, crosscheck, commit, seconds):
+    lines = [BEGIN, "## In Godot", "",
+             "Godot 3.2.3 (Debian 12's godot3-server), headless at a fixed 60 physics frames per "
+             "second of simulated time, %s s per run, commit %s. Each of the three levels of "
+             "engines/godot/tests/levels is played with each camera on the same scripted target "
+             "path: CinetrackCamera with its defaults and `\"async\": false` (plans run inside "
+             "the update that falls due, so runs are reproducible; the update figures below are "
+             "therefore the synchronous cost, a plan's frames included), SpringArm and "
+             "ClippedCamera as third-person rigs at their engine defaults "
+             "(engines/godot/README.md). The probe is Godot's own physics "
+             "(engines/godot/tests/probe.gd); the definitions are the runner's "
+             "(engines/godot/tests/summarize.py). Command: `scripts/evaluate.sh --godot`." % (seconds, commit),
+             "", table(results), ""]
+    lines += verdicts(results)
+    if crosscheck and os.path.exists(crosscheck):
+        with open(crosscheck) as f:
+            text = f.read().strip()
+        lines += ["", "The probe cross-check (the corridor's CinetrackCamera run replayed through the "
+                  "evaluation runner's probe on the triangles the glue read, "
+                  "engines/godot/tests/probe_crosscheck.cpp):", "", "```", text, "```"]
+    lines.append(END)
+    return "\n".join(lines) + "\n"
+
+
+def write_markdown(path, text):
+    old = open(path).read() if os.path.exists(path) else ""
+    if BEGIN in old and END in old:
+        head, rest = old.split(BEGIN, 1)
+        tail = rest.split(END, 1)[1].lstrip("\n")
+        new = head + text + ("\n" + tail if tail else "")
+    else:
+        new = old.rstrip("\n") + ("\n\n" if old else "") + text
+    with open(path, "w") as f:
+        f.write(new)
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--results", required=True)
-    results = ap.parse_args().results
-    print(table(results))
+    ap.add_argument("--markdown")
+    ap.add_argument("--crosscheck")
+    ap.add_argument("--commit", default="(unknown)")
+    ap.add_argument("--seconds", default="?")
+    a = ap.parse_args()
+    if a.markdown:
+        write_markdown(a.markdown, section(a.results, a.crosscheck, a.commit, a.seconds))
+    print(table(a.results))
+    for v in verdicts(a.results):
+        print(v)
