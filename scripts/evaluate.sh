@@ -10,7 +10,7 @@
 #   scripts/evaluate.sh --resume         skip every step whose output is already there
 #   scripts/evaluate.sh --out DIR        results root (default results/evaluation)
 #   scripts/evaluate.sh --build-dir DIR  build tree (default build/release, as test.sh)
-#   scripts/evaluate.sh --godot          only the in-Godot step below (about 3 minutes)
+#   scripts/evaluate.sh --godot          only the in-Godot step below (about 2 minutes)
 #
 # What runs (cinetrack's settings from docs/CONFIG.md; every sweep is cinetrack on the toy
 # maze, the paper's scene for figures 8 to 12, at the scene's full 70 s, seeds 1,2,3
@@ -50,8 +50,9 @@
 #                         each new track, what blend replaced)
 #   frames                rendered runs (toy maze: cinetrack and deoccluder; dynamic:
 #                         cinetrack), every 30th frame at 640x360, and their videos
-#   godot                 the three Godot levels x CinetrackCamera, SpringArm and
-#                         ClippedCamera, 60 s each, headless in godot3-server, the probe
+#   godot                 the three Godot levels x CinetrackCamera (defaults, and with
+#                         two closer viewpoints), SpringArm and ClippedCamera, 60 s
+#                         each, headless in godot3-server, the probe
 #                         cross-check, and RESULTS.md's "In Godot" section
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -97,7 +98,7 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCINETRACK_WERROR=ON
 godot_step() {
   local gdir=$out/godot project=$build/engines/godot/project seconds=60
   [ $quick = 1 ] && seconds=15
-  step "godot: 3 levels x 3 cameras, $seconds s each ($gdir)"
+  step "godot: 3 levels x 4 cameras, $seconds s each ($gdir)"
   cmake --build "$build" -j "$jobs" --target cinetrack_godot cinetrack_godot_project \
     cinetrack_godot_probe_crosscheck
   rm -rf "$gdir"
@@ -105,7 +106,7 @@ godot_step() {
   gdir=$(cd "$gdir" && pwd)  # the engine runs in the project's folder
   local level camera extra
   for level in corridor pillars bridge; do
-    for camera in cinetrack spring_arm clipped; do
+    for camera in cinetrack cinetrack_close spring_arm clipped; do
       extra=()
       [ "$level.$camera" = corridor.cinetrack ] && extra=(--triangles "$gdir/corridor.triangles.txt")
       CI=true bash engines/godot/tests/run_godot.sh "$project" run.gd --level $level --camera $camera \

@@ -11,6 +11,7 @@
 // Prints the agreement, the disagreements by kind and the frames they fall on; exits 0
 // when the agreement is reached, 1 when not, 2 on bad input.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -44,6 +45,38 @@ std::vector<Eigen::Vector3d> unitPoints() {
     points.emplace_back(ring * std::cos(golden * i), y, ring * std::sin(golden * i));
   }
   return points;
+}
+
+// The distance between segments p0-p1 and q0-q1 (clamped closest points).
+double segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                       const Eigen::Vector3d& q0, const Eigen::Vector3d& q1) {
+  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.dot(d1), e = d2.dot(d2), f = d2.dot(r), c = d1.dot(r), b = d1.dot(d2);
+  const double denom = a * e - b * b;
+  double s = denom > 1e-12 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+  double t = (b * s + f) / e;
+  if (t < 0) {
+    t = 0;
+    s = std::clamp(-c / a, 0.0, 1.0);
+  } else if (t > 1) {
+    t = 1;
+    s = std::clamp((b - c) / a, 0.0, 1.0);
+  }
+  return ((p0 + s * d1) - (q0 + t * d2)).norm();
+}
+
+// How close a ray passes to the nearest edge of the scene's triangles: a ray that grazes
+// an edge is where two ray casters may honestly disagree.
+double nearestEdge(const std::vector<float>& xyz, const Eigen::Vector3d& a,
+                   const Eigen::Vector3d& b) {
+  double best = 1e300;
+  for (size_t t = 0; t + 9 <= xyz.size(); t += 9) {
+    Eigen::Vector3d v[3];
+    for (int k = 0; k < 3; ++k)
+      v[k] = Eigen::Vector3d(xyz[t + 3 * k], xyz[t + 3 * k + 1], xyz[t + 3 * k + 2]);
+    for (int k = 0; k < 3; ++k) best = std::min(best, segmentDistance(a, b, v[k], v[(k + 1) % 3]));
+  }
+  return best;
 }
 
 }  // namespace
@@ -105,6 +138,7 @@ int main(int argc, char** argv) {
   size_t rays = 0, agree = 0, frames = 0, shareMismatch = 0;
   std::map<std::string, size_t> kinds;
   std::vector<int> badFrames;
+  std::vector<double> edgeDistances;  // of each disagreeing ray
   std::vector<Eigen::Vector3d> origins, targets;
   std::vector<uint8_t> classes;
   while (std::getline(cf, line)) {
@@ -132,6 +166,7 @@ int main(int argc, char** argv) {
         continue;
       }
       ++frameBad;
+      edgeDistances.push_back(nearestEdge(xyz, cam, targets[i]));
       kinds[godotSees
                 ? (classes[i] == CT_RAY_COLLIDED ? "Godot clear, runner COLLIDED (camera inside)"
                                                  : "Godot clear, runner OCCLUDED")
@@ -150,6 +185,12 @@ int main(int argc, char** argv) {
   std::printf("probe_crosscheck: %zu frames, %zu rays, agreement %.5f (need %.3f); %zu triangles\n",
               frames, rays, agreement, minAgreement, indices.size() / 3);
   for (const auto& [kind, n] : kinds) std::printf("  %zu rays: %s\n", n, kind.c_str());
+  if (!edgeDistances.empty()) {
+    std::sort(edgeDistances.begin(), edgeDistances.end());
+    std::printf(
+        "  distance of those rays from the nearest triangle edge: median %.4f m, max %.4f m\n",
+        edgeDistances[edgeDistances.size() / 2], edgeDistances.back());
+  }
   if (!badFrames.empty()) {
     std::printf("  on %zu frames:", badFrames.size());
     for (size_t i = 0; i < badFrames.size() && i < 40; ++i) std::printf(" %d", badFrames[i]);

@@ -4,7 +4,9 @@
 #                 --csv FILE [--seconds S] [--triangles FILE] [--config JSON]
 #
 # KIND: cinetrack (CinetrackCamera with its defaults and "async": false, unless --config
-# gives other JSON), spring_arm (SpringArm, 4 m, with a Camera child) or clipped
+# gives other JSON), cinetrack_close (the same with tests/close_viewpoints.json: the
+# default viewpoints and two closer ones, 2.5 m behind and 3 m ahead, for levels whose
+# walls stand nearer than 4 m), spring_arm (SpringArm, 4 m, with a Camera child) or clipped
 # (ClippedCamera 4 m behind the pivot); both engine cameras hang from a pivot at the
 # target sphere's centre turned with the target, every other property at the engine's
 # default. --triangles writes the scene as CinetrackCamera's reader sees it (one triangle
@@ -30,7 +32,7 @@ func _init():
 		if not _opts.has(key):
 			_fail("--%s is required" % key)
 			return
-	if _opts.has("triangles") and _opts["camera"] != "cinetrack":
+	if _opts.has("triangles") and not _opts["camera"].begins_with("cinetrack"):
 		_fail("--triangles reads the scene through a CinetrackCamera: use --camera cinetrack")
 		return
 	var packed = load("res://tests/levels/%s.tscn" % _opts["level"])
@@ -41,8 +43,15 @@ func _init():
 	root.add_child(level)
 	var target = level.get_node("Target")
 	_frames = int(round(float(_opts["seconds"]) * Engine.iterations_per_second))
+	if _opts["camera"] == "cinetrack_close":
+		var f = File.new()
+		if f.open("res://tests/close_viewpoints.json", File.READ) != OK:
+			_fail("cannot read tests/close_viewpoints.json")
+			return
+		_opts["config"] = f.get_as_text()
+		f.close()
 	match _opts["camera"]:
-		"cinetrack":
+		"cinetrack", "cinetrack_close":
 			_camera = Camera.new()
 			_camera.set_script(load("res://addons/cinetrack/cinetrack_camera.gdns"))
 			level.add_child(_camera)
