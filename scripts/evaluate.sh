@@ -115,10 +115,37 @@ godot_step() {
   done
   "$build/engines/godot/cinetrack_godot_probe_crosscheck" --triangles "$gdir/corridor.triangles.txt" \
     --csv "$gdir/corridor.cinetrack.csv" | tee "$gdir/crosscheck.txt"
+  godot_render "$gdir" "$project"
   local md=()
-  [ $docs = 1 ] && md=(--markdown docs/RESULTS.md)
+  [ $docs = 1 ] && md=(--markdown docs/RESULTS.md --strips docs/results)
   "$python" engines/godot/tests/summarize.py --results "$gdir" "${md[@]}" --crosscheck "$gdir/crosscheck.txt" \
     --commit "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)" --seconds $seconds
+}
+# Rendered frames: godot3 (not the server) under Xvfb on Mesa's software GL, 20 s of the
+# corridor and the pillars per camera, every 30th frame, then an MP4 and a strip each.
+# godot3 and xvfb are installed here, for the evaluation only (the tests need neither).
+godot_render() {
+  local gdir=$1 project=$2 level camera dir
+  if ! command -v godot3 >/dev/null 2>&1 || ! command -v xvfb-run >/dev/null 2>&1; then
+    step "godot: installing godot3 and xvfb for the rendered frames"
+    if [ "$(id -u)" = 0 ]; then apt-get install -y -q --no-install-recommends godot3 xvfb >/dev/null
+    else sudo apt-get install -y -q --no-install-recommends godot3 xvfb >/dev/null; fi
+  fi
+  for level in corridor pillars; do
+    for camera in cinetrack spring_arm clipped; do
+      step "godot frames: $level, $camera"
+      dir=$gdir/frames/$level/$camera
+      mkdir -p "$dir/frames"
+      CI=true CINETRACK_GODOT=godot3 CINETRACK_GODOT_ARGS="--resolution 640x360" \
+        xvfb-run -a -s "-screen 0 1280x720x24" bash engines/godot/tests/run_godot.sh "$project" run.gd \
+        --level $level --camera $camera --seconds 20 --csv "$dir/run.csv" --frames "$dir/frames" \
+        --every 30 2>&1 | grep '^run.gd'
+      "$python" "$plots/make_video.py" "$dir" --video "$gdir/video_godot_${level}_${camera}.mp4" \
+        --strip "$gdir/strip_godot_${level}_${camera}.png" --strip-frames 6 --dpi 80 \
+        --title "Godot: $level, $camera"
+      [ $docs = 1 ] && mkdir -p docs/results && cp "$gdir/strip_godot_${level}_${camera}.png" docs/results/
+    done
+  done
 }
 if [ $godot_only = 1 ]; then
   godot_step

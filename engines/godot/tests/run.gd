@@ -9,7 +9,9 @@
 # walls stand nearer than 4 m), spring_arm (SpringArm, 4 m, with a Camera child) or clipped
 # (ClippedCamera 4 m behind the pivot); both engine cameras hang from a pivot at the
 # target sphere's centre turned with the target, every other property at the engine's
-# default. --triangles writes the scene as CinetrackCamera's reader sees it (one triangle
+# default. --frames DIR writes every --every N-th (default 30) physics frame the engine drew
+# to DIR/frame_<frame>.png (godot3 with a display, not the server), with a light, an
+# environment and a red capsule for the target added to the level. --triangles writes the scene as CinetrackCamera's reader sees it (one triangle
 # a line, 9 numbers, Godot's winding). Exits 0 when the run played through with finite
 # poses, else prints why and exits 1.
 extends SceneTree
@@ -75,6 +77,8 @@ func _init():
 			_fail("unknown camera '%s'" % _opts["camera"])
 			return
 	_camera.current = true
+	if _opts.has("frames"):
+		_dress_for_rendering(level, target)
 	_probe = Node.new()
 	_probe.set_script(load("res://tests/probe.gd"))
 	_probe.camera = _camera
@@ -82,6 +86,43 @@ func _init():
 	_probe.offset = OFFSET
 	_probe.radius = RADIUS
 	level.add_child(_probe)
+
+
+# What a rendered frame needs and a headless run does not: light, ambient, a visible target.
+func _dress_for_rendering(level, target):
+	var sun = DirectionalLight.new()
+	sun.transform = Transform(Basis(Vector3(1, 0, 0), -1.0).rotated(Vector3.UP, 0.6), Vector3(0, 10, 0))
+	sun.light_energy = 0.55
+	level.add_child(sun)
+	var env = Environment.new()
+	env.background_mode = Environment.BG_COLOR
+	env.background_color = Color(0.55, 0.65, 0.8)
+	env.ambient_light_color = Color(0.6, 0.6, 0.65)
+	env.ambient_light_energy = 0.6
+	var world_env = WorldEnvironment.new()
+	world_env.environment = env
+	level.add_child(world_env)
+	var body = MeshInstance.new()
+	var capsule = CapsuleMesh.new()
+	capsule.radius = 0.35
+	capsule.mid_height = 1.1
+	body.mesh = capsule
+	var red = SpatialMaterial.new()
+	red.albedo_color = Color(0.85, 0.15, 0.1)
+	body.material_override = red
+	body.transform = Transform(Basis(Vector3(1, 0, 0), PI / 2), Vector3(0, 0.9, 0))
+	target.add_child(body)
+
+
+func _capture():
+	var every = int(_opts.get("every", "30"))
+	var frame = _probe.rows.size() - 1
+	if frame < 0 or frame % every != 0:
+		return ""
+	var image = root.get_texture().get_data()
+	image.flip_y()
+	var path = "%s/frame_%05d.png" % [_opts["frames"], frame]
+	return "" if image.save_png(path) == OK else "cannot write " + path
 
 
 func _pivot(level, target):
@@ -101,6 +142,11 @@ func _fail(message):
 # Called at the start of each physics frame, before the nodes: the run ends the frame
 # after the probe wrote its last row.
 func _iteration(_delta):
+	if _probe != null and _opts.has("frames"):
+		var cerr = _capture()
+		if cerr != "":
+			_fail(cerr)
+			return true
 	if _probe == null or _probe.rows.size() < _frames:
 		return false
 	var err = _probe.error

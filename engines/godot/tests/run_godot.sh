@@ -5,6 +5,8 @@
 #
 #   run_godot.sh PROJECT SCRIPT [ARGS...]    SCRIPT relative to PROJECT/tests
 #
+# $CINETRACK_GODOT names another engine binary (godot3 for rendered frames, under a
+# display), $CINETRACK_GODOT_ARGS adds options (--resolution 640x360).
 # Without godot3-server (or $CINETRACK_GODOT) it exits 77, which the engine tests report
 # as skipped; with CI=true a missing engine is a failure (exit 1) instead.
 set -euo pipefail
@@ -22,4 +24,5 @@ if ! command -v "$godot" >/dev/null 2>&1; then
 fi
 home=$(mktemp -d)
 trap 'rm -rf "$home"' EXIT
-HOME=$home LANG=C.UTF-8 "$godot" --fixed-fps 60 --path "$project" -s "res://tests/$script" -- "$@"
+# shellcheck disable=SC2086 # the extra options are words
+HOME=$home LANG=C.UTF-8 "$godot" --fixed-fps 60 ${CINETRACK_GODOT_ARGS:-} --path "$project" -s "res://tests/$script" -- "$@"

@@ -14,6 +14,7 @@ CSVs, with the evaluation runner's definitions (samples/evaluation/RunMetrics.cp
 
   summarize.py --results DIR                 prints the table; DIR holds <level>.<camera>.csv
   summarize.py --results DIR --markdown FILE [--crosscheck FILE] [--commit C] [--seconds S]
+               [--strips DIR]
       writes the "In Godot" section into FILE (docs/RESULTS.md): replaces the section
       between its markers, or appends it at the end
 """
@@ -113,7 +114,7 @@ def verdicts(results):
     return out
 
 
-def section(results, crosscheck, commit, seconds):
+def section(results, crosscheck, commit, seconds, strips=None):
     lines = [BEGIN, "## In Godot", "",
              "Godot 3.2.3 (Debian 12's godot3-server), headless at a fixed 60 physics frames per "
              "second of simulated time, %s s per run, commit %s. Each of the three levels of "
@@ -140,6 +141,17 @@ def section(results, crosscheck, commit, seconds):
                   "Bullet shapes carry a collision margin (Shape.margin, 0.04 m by default) that "
                   "rounds a box's edges, while the glue gives cinetrack the sharp boxes, and the "
                   "two casters round differently at a ray that touches an edge."]
+    if strips:
+        shots = []
+        for level in LEVELS:
+            for key, name in CAMERAS:
+                png = "strip_godot_%s_%s.png" % (level, key)
+                if os.path.exists(os.path.join(strips, png)):
+                    shots.append("![%s, %s](results/%s)" % (level, name, png))
+        if shots:
+            lines += ["", "What each camera saw: frames rendered by godot3 under Xvfb on Mesa's software "
+                      "GL, 20 s of each run from its start, every 30th frame (the MP4s are under "
+                      "results/evaluation/godot/).", ""] + shots
     lines.append(END)
     return "\n".join(lines) + "\n"
 
@@ -163,9 +175,10 @@ if __name__ == "__main__":
     ap.add_argument("--crosscheck")
     ap.add_argument("--commit", default="(unknown)")
     ap.add_argument("--seconds", default="?")
+    ap.add_argument("--strips", help="folder of the rendered strips (docs/results)")
     a = ap.parse_args()
     if a.markdown:
-        write_markdown(a.markdown, section(a.results, a.crosscheck, a.commit, a.seconds))
+        write_markdown(a.markdown, section(a.results, a.crosscheck, a.commit, a.seconds, a.strips))
     print(table(a.results))
     for v in verdicts(a.results):
         print(v)
