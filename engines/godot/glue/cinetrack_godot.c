@@ -80,13 +80,17 @@ static godot_variant variant_string(const char* s) {
   return v;
 }
 
-/* Copies a variant's text into buf (always terminated). */
-static void variant_text(const godot_variant* v, char* buf, size_t capacity) {
+/* A variant's text as a malloc'd UTF-8 string (NULL when out of memory). */
+static char* variant_text(const godot_variant* v) {
   godot_string gs = api->godot_variant_as_string(v);
   godot_char_string cs = api->godot_string_utf8(&gs);
-  snprintf(buf, capacity, "%s", api->godot_char_string_get_data(&cs));
+  const char* text = api->godot_char_string_get_data(&cs);
+  const size_t n = strlen(text);
+  char* copy = malloc(n + 1);
+  if (copy) memcpy(copy, text, n + 1);
   api->godot_char_string_destroy(&cs);
   api->godot_string_destroy(&gs);
+  return copy;
 }
 
 static void fail(camera_data* d, const char* what) {
@@ -251,19 +255,36 @@ static int setup(camera_data* d, godot_object* owner) {
 
   /* The config: the node's JSON with the target sphere's properties put first (so the
    * properties are what counts unless the JSON names them itself). */
-  char user[4096];
-  variant_text(&d->props[PROP_CONFIG_JSON], user, sizeof user);
+  char* user = variant_text(&d->props[PROP_CONFIG_JSON]);
+  if (!user) {
+    fail(d, "out of memory reading config_json");
+    return 0;
+  }
+  const char* body = user;
+  while (*body == ' ' || *body == '\n' || *body == '\t' || *body == '\r') ++body;
+  if (*body != '\0' && *body != '{') {
+    free(user);
+    fail(d, "config_json must be empty or a JSON object");
+    return 0;
+  }
+  const char* rest = *body == '{' ? body + 1 : "}";
+  while (*rest == ' ' || *rest == '\n' || *rest == '\t' || *rest == '\r') ++rest;
   double offset[3];
   vec3(&d->props[PROP_TARGET_OFFSET], offset);
   const double radius = api->godot_variant_as_real(&d->props[PROP_TARGET_RADIUS]);
-  const char* body_start = strchr(user, '{');
-  const char* rest = body_start ? body_start + 1 : "}";
-  while (*rest == ' ' || *rest == '\n' || *rest == '\t' || *rest == '\r') ++rest;
-  char config[4400];
-  snprintf(config, sizeof config,
-           "{\"target_offset\": [%.9g, %.9g, %.9g], \"target_radius\": %.9g%s%s", offset[0],
-           offset[1], offset[2], radius, *rest == '}' ? "" : ", ", rest);
-  return check(d, ct_tracker_create(d->scene, config, &d->tracker), "ct_tracker_create");
+  const size_t capacity = strlen(rest) + 160;
+  char* config = malloc(capacity);
+  if (!config) {
+    free(user);
+    fail(d, "out of memory composing the config");
+    return 0;
+  }
+  snprintf(config, capacity, "{\"target_offset\": [%.9g, %.9g, %.9g], \"target_radius\": %.9g%s%s",
+           offset[0], offset[1], offset[2], radius, *rest == '}' ? "" : ", ", rest);
+  free(user);
+  ok = check(d, ct_tracker_create(d->scene, config, &d->tracker), "ct_tracker_create");
+  free(config);
+  return ok;
 }
 
 static body* find_body(camera_data* d, int64_t key) {
