@@ -66,6 +66,8 @@ typedef struct camera_data {
   double last_update_ms, total_update_ms;
   uint64_t updates;
   uint32_t static_triangles;
+  uint32_t static_mesh, static_instance; /* 0 while there is none */
+  int refresh_static;                    /* read the static geometry again next frame */
   int failed;
   char error[512];
 } camera_data;
@@ -224,6 +226,35 @@ static double now_ms(void) {
 
 /* ---- the frame's steps -------------------------------------------------------------- */
 
+/* Reads the static geometry into one static instance, replacing what an earlier read
+ * added (refresh_static). */
+static int read_static(camera_data* d, godot_object* owner) {
+  if (d->static_instance) {
+    if (!check(d, ct_scene_remove_instance(d->scene, d->static_instance),
+               "ct_scene_remove_instance"))
+      return 0;
+    d->static_instance = 0;
+  }
+  if (d->static_mesh) {
+    if (!check(d, ct_scene_remove_mesh(d->scene, d->static_mesh), "ct_scene_remove_mesh")) return 0;
+    d->static_mesh = 0;
+  }
+  godot_variant vs = call_reader(d, owner, "read_static");
+  if (d->failed) {
+    api->godot_variant_destroy(&vs);
+    return 0;
+  }
+  godot_pool_vector3_array tris = api->godot_variant_as_pool_vector3_array(&vs);
+  api->godot_variant_destroy(&vs);
+  const int ok = add_mesh(d, &tris, &d->static_mesh, &d->static_triangles);
+  api->godot_pool_vector3_array_destroy(&tris);
+  if (!ok) return 0;
+  if (d->static_triangles == 0) return 1;
+  const double identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  return check(d, ct_scene_add_instance(d->scene, d->static_mesh, identity, 0, &d->static_instance),
+               "ct_scene_add_instance");
+}
+
 /* Context, scene with the static geometry, tracker. */
 static int setup(camera_data* d, godot_object* owner) {
   if (!load_reader(d)) return 0;
@@ -234,24 +265,7 @@ static int setup(camera_data* d, godot_object* owner) {
   if (!check(d, ct_context_create(&desc, &d->context), "ct_context_create")) return 0;
   if (!check(d, ct_scene_create(d->context, &d->scene), "ct_scene_create")) return 0;
 
-  godot_variant vs = call_reader(d, owner, "read_static");
-  if (d->failed) {
-    api->godot_variant_destroy(&vs);
-    return 0;
-  }
-  godot_pool_vector3_array tris = api->godot_variant_as_pool_vector3_array(&vs);
-  api->godot_variant_destroy(&vs);
-  uint32_t mesh = 0;
-  int ok = add_mesh(d, &tris, &mesh, &d->static_triangles);
-  api->godot_pool_vector3_array_destroy(&tris);
-  if (!ok) return 0;
-  if (d->static_triangles > 0) {
-    const double identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-    uint32_t instance = 0;
-    if (!check(d, ct_scene_add_instance(d->scene, mesh, identity, 0, &instance),
-               "ct_scene_add_instance"))
-      return 0;
-  }
+  if (!read_static(d, owner)) return 0;
 
   /* The config: the node's JSON with the target sphere's properties put first (so the
    * properties are what counts unless the JSON names them itself). */
@@ -282,7 +296,7 @@ static int setup(camera_data* d, godot_object* owner) {
   snprintf(config, capacity, "{\"target_offset\": [%.9g, %.9g, %.9g], \"target_radius\": %.9g%s%s",
            offset[0], offset[1], offset[2], radius, *rest == '}' ? "" : ", ", rest);
   free(user);
-  ok = check(d, ct_tracker_create(d->scene, config, &d->tracker), "ct_tracker_create");
+  const int ok = check(d, ct_tracker_create(d->scene, config, &d->tracker), "ct_tracker_create");
   free(config);
   return ok;
 }
@@ -408,6 +422,10 @@ static void apply_pose(godot_object* owner, const ct_camera_pose* pose) {
 static void physics_frame(camera_data* d, godot_object* owner, double dt) {
   if (d->failed) return;
   if (!d->tracker && !setup(d, owner)) return;
+  if (d->refresh_static) {
+    d->refresh_static = 0;
+    if (!read_static(d, owner)) return;
+  }
   if (!update_bodies(d, owner, dt)) return;
   if (!check(d, ct_scene_commit(d->scene), "ct_scene_commit")) return;
 
@@ -501,6 +519,20 @@ static void dict_real(godot_dictionary* dict, const char* key, double x) {
   godot_variant v;
   api->godot_variant_new_real(&v, x);
   dict_set(dict, key, &v);
+}
+
+/* refresh_static(): the static geometry is read again at the next physics frame, for a
+ * level whose static bodies changed. */
+static godot_variant m_refresh_static(godot_object* owner, void* md, void* ud, int argc,
+                                      godot_variant** argv) {
+  (void)owner;
+  (void)md;
+  (void)argc;
+  (void)argv;
+  ((camera_data*)ud)->refresh_static = 1;
+  godot_variant nil;
+  api->godot_variant_new_nil(&nil);
+  return nil;
 }
 
 /* get_stats() -> Dictionary: the tracker's counters and the glue's own figures. */
@@ -690,6 +722,7 @@ void GDN_EXPORT godot_nativescript_init(void* handle) {
   register_method(handle, "get_stats", m_get_stats);
   register_method(handle, "get_plan", m_get_plan);
   register_method(handle, "classify_rays", m_classify_rays);
+  register_method(handle, "refresh_static", m_refresh_static);
   register_property(handle, "target", PROP_TARGET, GODOT_VARIANT_TYPE_NODE_PATH,
                     GODOT_PROPERTY_HINT_NONE, "");
   register_property(handle, "target_offset", PROP_TARGET_OFFSET, GODOT_VARIANT_TYPE_VECTOR3,

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs a script of the staged Godot project in the headless engine, for the engine tests
 # and the evaluation. The engine steps at a fixed 60 frames per second of simulated time,
-# as fast as it can, with its own HOME and a UTF-8 locale.
+# as fast as it can, with its own HOME and a locale it knows (Godot 3.2 takes the language
+# from LANG and calls "C" invalid, whatever the encoding).
 #
 #   run_godot.sh PROJECT SCRIPT [ARGS...]    SCRIPT relative to PROJECT/tests
 #
@@ -25,4 +26,4 @@ fi
 home=$(mktemp -d)
 trap 'rm -rf "$home"' EXIT
 # shellcheck disable=SC2086 # the extra options are words
-HOME=$home LANG=C.UTF-8 "$godot" --fixed-fps 60 ${CINETRACK_GODOT_ARGS:-} --path "$project" -s "res://tests/$script" -- "$@"
+HOME=$home LANG=en_US.UTF-8 "$godot" --fixed-fps 60 ${CINETRACK_GODOT_ARGS:-} --path "$project" -s "res://tests/$script" -- "$@"

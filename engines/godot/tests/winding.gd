@@ -3,8 +3,9 @@
 # CinetrackCamera's own scene, a ray from outside through a Godot box must read OCCLUDED
 # (a front face first) and a ray from inside it COLLIDED (a back face first); unreversed
 # triangles read the other way round. Both routes in are checked: a StaticBody's
-# BoxShape and a MeshInstance's CubeMesh. Exits 0 when all four rays read as they
-# should.
+# BoxShape and a MeshInstance's CubeMesh. Then a box added to the level is seen only
+# after refresh_static() (VISIBLE before, OCCLUDED after). Exits 0 when every ray reads
+# as it should.
 #
 #   godot3-server --path PROJECT -s res://tests/winding.gd
 extends SceneTree
@@ -14,10 +15,13 @@ const COLLIDED = 2
 
 var _camera = null
 var _frames = 0
+var _level = null
+var _failed = 0
 
 
 func _init():
 	var level = Spatial.new()
+	_level = level
 	root.add_child(level)
 	var body = StaticBody.new()
 	var shape = CollisionShape.new()
@@ -40,14 +44,34 @@ func _init():
 
 func _iteration(_delta):
 	_frames += 1
-	if _frames < 3:  # the camera's first physics frame has read and committed the scene
-		return false
-	var names = ["VISIBLE", "OCCLUDED", "COLLIDED"]
-	var cases = [
+	if _frames == 3:  # the camera's first physics frame has read and committed the scene
+		_check_winding()
+		var late = StaticBody.new()
+		var shape = CollisionShape.new()
+		shape.shape = BoxShape.new()
+		late.add_child(shape)
+		late.transform = Transform(Basis(), Vector3(20, 0, 0))
+		_level.add_child(late)
+		_failed += _check([["a box added later, before refresh_static", Vector3(20, 0, 5), Vector3(20, 0, -5), 0]])
+		_camera.refresh_static()
+	if _frames == 6:
+		_failed += _check([["a box added later, after refresh_static", Vector3(20, 0, 5), Vector3(20, 0, -5), OCCLUDED]])
+		quit(1 if _failed > 0 else 0)
+		return true
+	return false
+
+
+func _check_winding():
+	_failed += _check([
 		["BoxShape, from outside", Vector3(0, 0, 5), Vector3(0, 0, -5), OCCLUDED],
 		["BoxShape, from inside", Vector3(0, 0.2, 0.1), Vector3(0, 0.2, 5), COLLIDED],
 		["CubeMesh, from outside", Vector3(10, 5, 0), Vector3(10, -5, 0), OCCLUDED],
-		["CubeMesh, from inside", Vector3(10.1, 0, 0.2), Vector3(15, 0, 0.2), COLLIDED]]
+		["CubeMesh, from inside", Vector3(10.1, 0, 0.2), Vector3(15, 0, 0.2), COLLIDED]])
+
+
+# Classifies each case's ray through the camera's scene; the number that read wrong.
+func _check(cases):
+	var names = ["VISIBLE", "OCCLUDED", "COLLIDED"]
 	var origins = PoolVector3Array()
 	var targets = PoolVector3Array()
 	for c in cases:
@@ -57,12 +81,10 @@ func _iteration(_delta):
 	var stats = _camera.get_stats()
 	if got.size() != cases.size():
 		printerr("winding.gd: classify_rays gave %d classes for %d rays (%s)" % [got.size(), cases.size(), stats["error"]])
-		quit(1)
-		return true
+		return cases.size()
 	var failed = 0
 	for i in range(cases.size()):
 		var ok = got[i] == cases[i][3]
 		failed += 0 if ok else 1
 		print("winding.gd: %s reads %s (%s)" % [cases[i][0], names[got[i]], "ok" if ok else "expected " + names[cases[i][3]]])
-	quit(1 if failed > 0 else 0)
-	return true
+	return failed
