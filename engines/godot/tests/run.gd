@@ -160,9 +160,10 @@ func _iteration(_delta):
 	var mode = ""
 	if _camera.has_method("get_stats"):
 		var s = _camera.get_stats()
-		mode = " plans=%d dropped=%d async_waits=%d cuts=%d mean_update_ms=%.3f" % [s["plans"],
-				s["dropped_plans"], s["async_waits"],
-				s["teleport_cuts"] + s["long_frame_cuts"] + s["lost_camera_cuts"], s["mean_update_ms"]]
+		mode = " plans=%d dropped=%d async_waits=%d cuts=%d mean_update_ms=%.3f static_triangles=%d bodies=%d" % [
+				s["plans"], s["dropped_plans"], s["async_waits"],
+				s["teleport_cuts"] + s["long_frame_cuts"] + s["lost_camera_cuts"], s["mean_update_ms"],
+				s["static_triangles"], s["bodies"]]
 	var vis = 0.0
 	for r in _probe.rows:
 		vis += float(r.split(",")[8])
