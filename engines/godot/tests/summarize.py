@@ -128,7 +128,10 @@ def section(results, crosscheck, commit, seconds, strips=None):
              "ClippedCamera as third-person rigs at their engine defaults "
              "(engines/godot/README.md). The probe is Godot's own physics "
              "(engines/godot/tests/probe.gd); the definitions are the runner's "
-             "(engines/godot/tests/summarize.py). Command: `scripts/evaluate.sh --godot`." % (seconds, commit),
+             "(engines/godot/tests/summarize.py). Command: `scripts/evaluate.sh --godot`. Everything "
+             "but the update times is reproducible run to run; those are wall times on a machine "
+             "shared with other work, and two runs of this step on the same 2 cores gave means a "
+             "factor of 2 apart: read them as an order of magnitude." % (seconds, commit),
              "", table(results), ""]
     lines += verdicts(results)
     if crosscheck and os.path.exists(crosscheck):
