@@ -3,9 +3,9 @@
 # CinetrackCamera's own scene, a ray from outside through a Godot box must read OCCLUDED
 # (a front face first) and a ray from inside it COLLIDED (a back face first); unreversed
 # triangles read the other way round. Both routes in are checked: a StaticBody's
-# BoxShape and a MeshInstance's CubeMesh. Then a box added to the level is seen only
-# after refresh_static() (VISIBLE before, OCCLUDED after). Exits 0 when every ray reads
-# as it should.
+# BoxShape and a MeshInstance's CubeMesh, and a CubeMesh whose transform mirrors. Then a
+# box added to the level is seen only after refresh_static() (VISIBLE before, OCCLUDED
+# after). Exits 0 when every ray reads as it should.
 #
 #   godot3-server --path PROJECT -s res://tests/winding.gd
 extends SceneTree
@@ -32,6 +32,10 @@ func _init():
 	mesh.mesh = CubeMesh.new()  # size 2, at x = 10
 	mesh.transform = Transform(Basis(), Vector3(10, 0, 0))
 	level.add_child(mesh)
+	var mirrored = MeshInstance.new()
+	mirrored.mesh = CubeMesh.new()  # size 2, at x = 30, mirrored in x
+	mirrored.transform = Transform(Basis().scaled(Vector3(-1, 1, 1)), Vector3(30, 0, 0))
+	level.add_child(mirrored)
 	var target = Spatial.new()
 	target.transform = Transform(Basis(), Vector3(0, 0, 20))
 	level.add_child(target)
@@ -66,7 +70,9 @@ func _check_winding():
 		["BoxShape, from outside", Vector3(0, 0, 5), Vector3(0, 0, -5), OCCLUDED],
 		["BoxShape, from inside", Vector3(0, 0.2, 0.1), Vector3(0, 0.2, 5), COLLIDED],
 		["CubeMesh, from outside", Vector3(10, 5, 0), Vector3(10, -5, 0), OCCLUDED],
-		["CubeMesh, from inside", Vector3(10.1, 0, 0.2), Vector3(15, 0, 0.2), COLLIDED]])
+		["CubeMesh, from inside", Vector3(10.1, 0, 0.2), Vector3(15, 0, 0.2), COLLIDED],
+		["mirrored CubeMesh, from outside", Vector3(30, 5, 0), Vector3(30, -5, 0), OCCLUDED],
+		["mirrored CubeMesh, from inside", Vector3(30.1, 0, 0.2), Vector3(35, 0, 0.2), COLLIDED]])
 
 
 # Classifies each case's ray through the camera's scene; the number that read wrong.

@@ -141,17 +141,22 @@ func _mesh_faces(mesh, xf):
 		var arrays = mesh.get_mesh_arrays()
 		var verts = arrays[Mesh.ARRAY_VERTEX]
 		var index = arrays[Mesh.ARRAY_INDEX]
-		var out = PoolVector3Array()
-		out.resize(index.size())
+		var faces = PoolVector3Array()
+		faces.resize(index.size())
 		for i in range(index.size()):
-			out[i] = xf.xform(verts[index[i]])
-		return out
+			faces[i] = verts[index[i]]
+		return _transformed(faces, xf)
 	return _transformed(mesh.get_faces(), xf)
 
 
+# Faces through xf. A mirroring xf turns clockwise into counter-clockwise: such triangles
+# are put back into Godot's winding, so that the glue's one reversal holds for all.
 func _transformed(faces, xf):
 	var out = PoolVector3Array()
 	out.resize(faces.size())
-	for i in range(faces.size()):
+	var swap = xf.basis.determinant() < 0.0
+	for i in range(0, faces.size() - 2, 3):
 		out[i] = xf.xform(faces[i])
+		out[i + 1] = xf.xform(faces[i + 2] if swap else faces[i + 1])
+		out[i + 2] = xf.xform(faces[i + 1] if swap else faces[i + 2])
 	return out
