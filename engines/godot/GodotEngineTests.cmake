@@ -2,6 +2,7 @@
 #   engine.<level>.<camera>  each of the three levels with each of the three cameras, 30 s
 #                            of simulated time; the CSVs land in ${godot_results}
 #   engine.winding           a ray from outside a Godot box reads OCCLUDED, from inside COLLIDED
+#   engine.bodies            a RigidBody and a KinematicBody followed as DYNAMIC instances
 #   engine.probe_crosscheck  the corridor's cinetrack run replayed through the evaluation
 #                            runner's probe on the level's triangles: >= 99 % of rays agree
 # Without godot3-server they are skipped (exit 77) unless CI=true, when they fail.
@@ -31,8 +32,10 @@ foreach(level corridor pillars bridge)
 endforeach()
 set_tests_properties(engine.corridor.cinetrack PROPERTIES FIXTURES_SETUP godot_corridor_run)
 
-add_test(NAME engine.winding COMMAND ${godot_run} ${godot_project} winding.gd)
-set_tests_properties(engine.winding PROPERTIES LABELS engine SKIP_RETURN_CODE 77 TIMEOUT 120)
+foreach(check winding bodies)
+  add_test(NAME engine.${check} COMMAND ${godot_run} ${godot_project} ${check}.gd)
+  set_tests_properties(engine.${check} PROPERTIES LABELS engine SKIP_RETURN_CODE 77 TIMEOUT 120)
+endforeach()
 
 # Skipped with the run it replays: the fixture's failure or skip carries over.
 add_test(NAME engine.probe_crosscheck
