@@ -37,8 +37,11 @@ if [ -n "$mesa_version" ] && dpkg --compare-versions "$mesa_version" ge "$min_me
   mesa_ok=1
 fi
 
-# --- Godot engine tests: GDNative headers into an ignored cache (no-op once there) ---
-bash "$(dirname "${BASH_SOURCE[0]}")/godot-headers.sh"
+# --- Godot engine tests: GDNative headers into an ignored cache (no-op once there), here
+# when every package is present (the script exits below), else after the installs, which
+# bring the python3 the header generator needs ---
+godot_headers() { bash "$(dirname "${BASH_SOURCE[0]}")/godot-headers.sh"; }
+if [ ${#missing[@]} -eq 0 ] && [ $mesa_ok = 1 ]; then godot_headers; fi
 # --- end Godot ---
 
 if [ ${#missing[@]} -eq 0 ] && [ $mesa_ok = 1 ]; then
@@ -106,4 +109,7 @@ if [ $mesa_ok = 0 ]; then
   log "installing ${backport_packages[*]} from $backports (lavapipe with ray tracing)"
   $SUDO apt-get install -y -q --no-install-recommends -t "$backports" "${backport_packages[@]}"
 fi
+# --- Godot engine tests: the headers, now that python3 is installed ---
+godot_headers
+# --- end Godot ---
 log "done"
