@@ -19,6 +19,12 @@ packages=(
 backport_packages=(mesa-vulkan-drivers)
 min_mesa=24.1
 
+# --- Godot engine tests (engines/godot) ---
+# godot3-server runs the engine tests headless. Godot's C headers are in no binary
+# package: scripts/godot-headers.sh takes them from Debian's source package, below.
+packages+=(godot3-server)
+# --- end Godot ---
+
 log() { printf 'setup-deps: %s\n' "$*" >&2; }
 
 missing=()
@@ -31,6 +37,13 @@ mesa_version=$(dpkg-query -W -f='${Version}' mesa-vulkan-drivers 2>/dev/null || 
 if [ -n "$mesa_version" ] && dpkg --compare-versions "$mesa_version" ge "$min_mesa"; then
   mesa_ok=1
 fi
+
+# --- Godot engine tests: GDNative headers into an ignored cache (no-op once there), here
+# when every package is present (the script exits below), else after the installs, which
+# bring the python3 the header generator needs ---
+godot_headers() { bash "$(dirname "${BASH_SOURCE[0]}")/godot-headers.sh"; }
+if [ ${#missing[@]} -eq 0 ] && [ $mesa_ok = 1 ]; then godot_headers; fi
+# --- end Godot ---
 
 if [ ${#missing[@]} -eq 0 ] && [ $mesa_ok = 1 ]; then
   log "all dependencies present"
@@ -97,4 +110,7 @@ if [ $mesa_ok = 0 ]; then
   log "installing ${backport_packages[*]} from $backports (lavapipe with ray tracing)"
   $SUDO apt-get install -y -q --no-install-recommends -t "$backports" "${backport_packages[@]}"
 fi
+# --- Godot engine tests: the headers, now that python3 is installed ---
+godot_headers
+# --- end Godot ---
 log "done"

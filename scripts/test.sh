@@ -77,9 +77,10 @@ if [ $sanitizers = 1 ]; then
   export LSAN_OPTIONS=suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0
   # Every C and C++ test runs here, the C hosts of the ABI included. The Python and C#
   # hosts load the library into runtimes that do not mix with ASan, and the install and
-  # package tests build uninstrumented hosts against it: those run against the release
+  # package tests build uninstrumented hosts against it; the engine tests (label engine)
+  # load the glue into Godot, which is not built with ASan: those run against the release
   # build only.
-  ctest --test-dir build/asan "${ctest_args[@]}" -E '^client\.(python|csharp|install|package|unity)\.'
+  ctest --test-dir build/asan "${ctest_args[@]}" -E '^client\.(python|csharp|install|package|unity)\.' -LE engine
 fi
 
 if [ $fuzz = 1 ]; then
