@@ -3,16 +3,19 @@ add_executable(cinetrack_ray_demo demo/ray_demo.c)
 target_link_libraries(cinetrack_ray_demo PRIVATE cinetrack)
 cinetrack_c_host_defaults(cinetrack_ray_demo)
 
-# What the sample programs and the evaluation share: the scene loader, primitive meshes,
+# What the sample programs and the evaluation share: the scene loader, primitive and file meshes,
 # the target driver, the dynamic-scene simulation and an independent point-in-mesh test.
 # Like every sample it reaches the product through the C ABI only (the cinetrack shared
 # library, never cinetrack_sdk); Bullet here is the sample's own, for the dynamic scene.
 find_package(Bullet REQUIRED)
+# Scene meshes in the formats levels are exported in (glTF, FBX, OBJ).
+find_package(assimp REQUIRED)
 add_library(cinetrack_samples_common STATIC
   common/DynamicSimulation.cpp
   common/FallingBoxSpawner.cpp
   common/MeshData.cpp
-  common/ObjMesh.cpp
+  common/MeshFile.cpp
+  common/PathMover.cpp
   common/PointInMesh.cpp
   common/PrimitiveMeshes.cpp
   common/SceneGeometry.cpp
@@ -22,7 +25,7 @@ target_include_directories(cinetrack_samples_common PUBLIC ${PROJECT_SOURCE_DIR}
 target_include_directories(cinetrack_samples_common SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(cinetrack_samples_common
   PUBLIC cinetrack Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json ${BULLET_DYNAMICS_LIBRARY} ${BULLET_COLLISION_LIBRARY}
+  PRIVATE nlohmann_json::nlohmann_json assimp::assimp ${BULLET_DYNAMICS_LIBRARY} ${BULLET_COLLISION_LIBRARY}
           ${BULLET_MATH_LIBRARY})
 # The scene files, for programs and tests that want the shipped ones.
 target_compile_definitions(cinetrack_samples_common PUBLIC

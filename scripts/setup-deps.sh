@@ -11,7 +11,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config clang libclang-rt-14-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libeigen3-dev libembree-dev libbullet-dev nlohmann-json3-dev libtbb-dev
+  libeigen3-dev libembree-dev libbullet-dev nlohmann-json3-dev libtbb-dev libassimp-dev
   libvulkan-dev glslc vulkan-validationlayers
   mono-mcs mono-runtime python3 python3-numpy python3-matplotlib ffmpeg libpng-dev
   patchelf abigail-tools

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "samples/common/FallingBoxSpawner.h"
+#include "samples/common/PathMover.h"
 #include "samples/common/SampleRandom.h"
 
 namespace ctsamples {
@@ -56,6 +57,14 @@ struct DynamicSimulation::World {
     double speed;
     double pauseLeft;
   };
+  struct Mover {
+    size_t instance;
+    const SceneObject* object;
+    Eigen::Matrix3d rotation;
+    btDefaultMotionState* motion;
+    PathRoute route;
+    double startS;  // route time at time 0
+  };
 
   // Declared in the order Bullet needs them built; ~World takes the bodies out first.
   btDefaultCollisionConfiguration configuration;
@@ -72,6 +81,7 @@ struct DynamicSimulation::World {
   std::vector<SceneObject> objects;
   std::vector<FallingBox> boxes;
   std::vector<Slider> sliders;
+  std::vector<Mover> movers;
   // The avatar's kinematic capsule, if any: its motion state, the centre offset from the
   // feet, and where the feet were and will be at the end of the frame being advanced.
   btDefaultMotionState* avatarMotion = nullptr;
@@ -135,9 +145,9 @@ struct DynamicSimulation::World {
     addBody(shapes.back().get(), btTransform::getIdentity(), 0, false);
   }
 
-  void addSlider(const SceneGeometry& geometry, size_t i) {
-    const GeometryInstance& instance = geometry.instances[i];
-    const SceneObject& object = objects[static_cast<size_t>(instance.object)];
+  // A kinematic object's collision shape: a box for boxes, else its mesh's convex hull.
+  void addKinematicShape(const SceneGeometry& geometry, const GeometryInstance& instance,
+                         const SceneObject& object) {
     if (object.shape == ShapeKind::Box) {
       shapes.push_back(std::make_unique<btBoxShape>(toBullet(object.size * 0.5)));
     } else {
@@ -147,6 +157,32 @@ struct DynamicSimulation::World {
       hull->recalcLocalAabb();
       shapes.push_back(std::move(hull));
     }
+  }
+
+  Status addMover(const SceneGeometry& geometry, size_t i) {
+    const GeometryInstance& instance = geometry.instances[i];
+    const SceneObject& object = objects[static_cast<size_t>(instance.object)];
+    Result<PathRoute> route = PathRoute::build(*object.path);
+    if (!route) return Status::failure(instance.name + ": " + route.error());
+    addKinematicShape(geometry, instance, object);
+    const Eigen::Matrix3d rotation = rotationFromDegrees(object.rotationDeg);
+    const double startS =
+        pathStartSeconds(*object.path, dynamic.seed, static_cast<size_t>(instance.object));
+    btDefaultMotionState* motion = nullptr;
+    addBody(shapes.back().get(), toBullet(object.position + route->offsetAt(startS), rotation), 0,
+            true, &motion);
+    movers.push_back(Mover{i, &object, rotation, motion, std::move(route).value(), startS});
+    return Status();
+  }
+
+  Vec3 moverPosition(const Mover& mover, double t) const {
+    return mover.object->position + mover.route.offsetAt(mover.startS + t);
+  }
+
+  void addSlider(const SceneGeometry& geometry, size_t i) {
+    const GeometryInstance& instance = geometry.instances[i];
+    const SceneObject& object = objects[static_cast<size_t>(instance.object)];
+    addKinematicShape(geometry, instance, object);
     const Eigen::Matrix3d rotation = rotationFromDegrees(object.rotationDeg);
     btDefaultMotionState* motion = nullptr;
     btRigidBody* body =
@@ -259,6 +295,10 @@ struct DynamicSimulation::World {
       advanceSlider(slider, stepSeconds);
       slider.motion->setWorldTransform(toBullet(sliderPosition(slider), slider.rotation));
     }
+    // Where the step ends: a mover's route is a function of time, never integrated.
+    const double stepEnd = static_cast<double>(steps + 1) * stepSeconds;
+    for (const Mover& mover : movers)
+      mover.motion->setWorldTransform(toBullet(moverPosition(mover, stepEnd), mover.rotation));
     // maxSubSteps 0: exactly one step of stepSeconds, no interpolation or accumulator.
     world.stepSimulation(static_cast<btScalar>(stepSeconds), 0);
     ++steps;
@@ -285,6 +325,11 @@ struct DynamicSimulation::World {
     if (slider.pauseLeft > 0 || slider.offset == slider.goal) return Vec3::Zero();
     return slider.object->slide->axis *
            (slider.goal > slider.offset ? slider.speed : -slider.speed);
+  }
+
+  Eigen::Matrix4d transformOf(const Mover& mover) const {
+    return objectTransform(moverPosition(mover, time()), mover.object->rotationDeg,
+                           mover.object->size);
   }
 
   Eigen::Matrix4d transformOf(const Slider& slider) const {
@@ -314,6 +359,10 @@ Result<std::unique_ptr<DynamicSimulation>> DynamicSimulation::create(
           break;
         case InstanceRole::Sliding:
           world->addSlider(geometry, i);
+          break;
+        case InstanceRole::PathMover:
+          if (Status added = world->addMover(geometry, i); !added)
+            return Out::failure(scene.description.source + ": " + added.message());
           break;
         case InstanceRole::FallingBox:
           if (!scene.description.dynamic || instance.boxGroup < 0 ||
@@ -394,7 +443,7 @@ void DynamicSimulation::moveAvatarTo(const Eigen::Vector3d& feet) {
 }
 
 bool DynamicSimulation::hasMotion() const {
-  return !world_->boxes.empty() || !world_->sliders.empty();
+  return !world_->boxes.empty() || !world_->sliders.empty() || !world_->movers.empty();
 }
 uint64_t DynamicSimulation::throwCount() const {
   return world_->throwCount;
@@ -402,7 +451,10 @@ uint64_t DynamicSimulation::throwCount() const {
 
 std::vector<DynamicSimulation::Pose> DynamicSimulation::poses() const {
   std::vector<Pose> out;
-  out.reserve(world_->sliders.size() + world_->boxes.size());
+  out.reserve(world_->sliders.size() + world_->movers.size() + world_->boxes.size());
+  for (const World::Mover& mover : world_->movers)
+    out.push_back({mover.instance, world_->transformOf(mover),
+                   mover.route.velocityAt(mover.startS + world_->time()), Vec3::Zero()});
   for (const World::Slider& slider : world_->sliders)
     out.push_back(
         {slider.instance, world_->transformOf(slider), world_->velocityOf(slider), Vec3::Zero()});

@@ -13,8 +13,8 @@
 // inside a box, and no camera anywhere can see that part (in the evaluation's dynamic
 // scene this made up most of every system's partial-occlusion time).
 //
-// A sliding object is kinematic: it pushes boxes, nothing pushes it. Its collision shape
-// is a box for boxes and the convex hull of its mesh otherwise.
+// A sliding object or a path mover is kinematic: it pushes boxes, nothing pushes it. Its
+// collision shape is a box for boxes and the convex hull of its mesh otherwise.
 //
 // Single-threaded and stepped only by advance(), so two simulations of the same scene
 // give bit-identical transforms after the same frames (and at any frame rate whose step

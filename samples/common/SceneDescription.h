@@ -31,6 +31,30 @@ struct SlideMotion {
   double pauseMaxS = 0;
 };
 
+// A kinematic object that follows a route of waypoints (people in a crowd, a bus): the
+// straight legs between them at their speeds, standing at a waypoint for its wait, and
+// then, by mode, standing at the end (Once), going on from the last waypoint back to the
+// first (Loop) or walking the route backwards (PingPong), forever. Its position at time t
+// is a pure function of t and startS, so every run sees the same motion for a seed.
+enum class PathMode { Once, Loop, PingPong };
+
+struct PathLeg {
+  Vec3 offset = Vec3::Zero();   // from the object's position, m
+  std::optional<double> speed;  // m/s from this waypoint on; else the path's speed
+  double waitS = 0;             // stands here this long before going on
+};
+
+struct PathMotion {
+  std::vector<PathLeg> waypoints;  // at least 2
+  double speed = 1.4;              // m/s, > 0
+  PathMode mode = PathMode::Loop;
+  // How far along its route (in seconds of its own motion) the object is at time 0:
+  // startMinS when startMinS == startMaxS, else drawn in [startMinS, startMaxS] from the
+  // scene's seed (one stream per object), so another seed gives another crowd.
+  double startMinS = 0;
+  double startMaxS = 0;
+};
+
 struct SceneObject {
   std::string name;  // unique in the scene; generated ("objects[3]") when the file has none
   ShapeKind shape = ShapeKind::Box;
@@ -45,6 +69,7 @@ struct SceneObject {
   int rings = 12;        // latitude bands of a sphere
   std::string meshFile;  // shape Mesh: the OBJ's path, resolved against the scene file's folder
   std::optional<SlideMotion> slide;  // set: a dynamic, kinematic object
+  std::optional<PathMotion> path;    // set: a dynamic, kinematic object (never with slide)
 };
 
 struct Waypoint {
@@ -60,6 +85,10 @@ struct TargetPath {
   double speed = 1.4;               // m/s
   double turnRadius = 0.5;          // m; 0 = sharp corners
   std::vector<Waypoint> waypoints;  // at least 2
+  // The scene means the target's body to meet geometry somewhere (a door the collision
+  // shuts, a mover that overruns it), so the test that the path stays clear of geometry
+  // skips this scene. False for every scene whose path is meant to be clear.
+  bool passesThroughGeometry = false;
 };
 
 // Boxes thrown into the scene: each appears at a random place and pose in the spawn
@@ -101,7 +130,7 @@ struct SceneDescription {
   TargetPath target;
   std::optional<DynamicSection> dynamic;
 
-  bool isDynamic() const;  // anything moves: falling boxes or a sliding object
+  bool isDynamic() const;  // anything moves: falling boxes, a sliding object or a path mover
 };
 
 }  // namespace ctsamples

@@ -31,6 +31,7 @@ enum class InstanceRole {
   Static,      // never moves: the static structure of the ct_scene
   Sliding,     // an object with a "slide" motion, moved by DynamicSimulation
   FallingBox,  // one of the "falling_boxes", moved by DynamicSimulation
+  PathMover,   // an object with a "path" motion, moved by DynamicSimulation
 };
 
 struct GeometryInstance {

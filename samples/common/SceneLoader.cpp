@@ -17,7 +17,8 @@
 #include <vector>
 
 #include "samples/common/FallingBoxSpawner.h"
-#include "samples/common/ObjMesh.h"
+#include "samples/common/MeshFile.h"
+#include "samples/common/PathMover.h"
 #include "samples/common/PrimitiveMeshes.h"
 #include "samples/common/TargetDriver.h"
 
@@ -41,8 +42,9 @@ const char* shapeName(ShapeKind shape) {
 
 bool SceneDescription::isDynamic() const {
   if (dynamic && !dynamic->boxes.empty()) return true;
-  return std::any_of(objects.begin(), objects.end(),
-                     [](const SceneObject& o) { return o.slide.has_value(); });
+  return std::any_of(objects.begin(), objects.end(), [](const SceneObject& o) {
+    return o.slide.has_value() || o.path.has_value();
+  });
 }
 
 namespace {
@@ -358,6 +360,63 @@ SlideMotion readSlide(const json& value, const std::string& path) {
   return slide;
 }
 
+// A mover's route: waypoints as offsets from the object's position, like the target's
+// ("[x, y, z]" or {"position", "speed", "wait_s"}), a default speed, a mode and where along
+// the route it starts.
+PathMotion readPath(const json& value, const std::string& path) {
+  const ObjectReader r(value, path, {"waypoints", "speed", "mode", "start_s"});
+  PathMotion motion;
+  motion.speed = readPositive(r.require("speed"), r.pathOf("speed"), kMaxSpeed);
+  if (const json* v = r.find("mode")) {
+    const std::string mode = readString(*v, r.pathOf("mode"));
+    if (mode == "loop")
+      motion.mode = PathMode::Loop;
+    else if (mode == "ping_pong")
+      motion.mode = PathMode::PingPong;
+    else if (mode == "once")
+      motion.mode = PathMode::Once;
+    else
+      fail(r.pathOf("mode"), "must be one of loop, ping_pong, once; got \"" + mode + "\"");
+  }
+  if (const json* v = r.find("start_s")) {
+    if (v->is_array()) {
+      std::tie(motion.startMinS, motion.startMaxS) = readInterval(*v, r.pathOf("start_s"));
+      if (motion.startMinS < 0 || motion.startMaxS > kMaxDurationS)
+        fail(r.pathOf("start_s"), "must lie in [0, " + numberText(kMaxDurationS) + "] s");
+    } else {
+      motion.startMinS = motion.startMaxS = readInRange(*v, r.pathOf("start_s"), 0, kMaxDurationS);
+    }
+  }
+  const json& waypoints = r.require("waypoints");
+  const std::string waypointsPath = r.pathOf("waypoints");
+  if (!waypoints.is_array()) fail(waypointsPath, "must be an array, got " + describe(waypoints));
+  if (waypoints.size() < 2)
+    fail(waypointsPath, "needs at least 2 waypoints, got " + std::to_string(waypoints.size()));
+  for (size_t i = 0; i < waypoints.size(); ++i) {
+    const std::string at = element(waypointsPath, i);
+    PathLeg leg;
+    if (waypoints[i].is_array()) {
+      leg.offset = readPoint(waypoints[i], at);
+    } else {
+      const ObjectReader w(waypoints[i], at, {"position", "speed", "wait_s"});
+      leg.offset = readPoint(w.require("position"), w.pathOf("position"));
+      if (const json* v = w.find("speed"))
+        leg.speed = readPositive(*v, w.pathOf("speed"), kMaxSpeed);
+      if (const json* v = w.find("wait_s"))
+        leg.waitS = readInRange(*v, w.pathOf("wait_s"), 0, kMaxDurationS);
+    }
+    // Standing still is a wait, never a zero-length leg (which has no direction).
+    if (i > 0 && (leg.offset - motion.waypoints.back().offset).norm() < 1e-3)
+      fail(at, "must be at least 1 mm from waypoints[" + std::to_string(i - 1) +
+                   "] (to stand still, give that waypoint a wait_s)");
+    motion.waypoints.push_back(leg);
+  }
+  if (motion.mode == PathMode::Loop &&
+      (motion.waypoints.back().offset - motion.waypoints.front().offset).norm() < 1e-3)
+    fail(waypointsPath, "a loop closes itself: the last waypoint must not repeat the first");
+  return motion;
+}
+
 std::string joinDirectory(const std::string& directory, const std::string& file) {
   if (directory.empty() || (!file.empty() && file[0] == '/')) return file;
   return directory.back() == '/' ? directory + file : directory + "/" + file;
@@ -367,7 +426,7 @@ SceneObject readObject(const json& value, const std::string& path,
                        const std::string& baseDirectory) {
   const ObjectReader r(value, path,
                        {"name", "shape", "position", "size", "radius", "height", "rotation_deg",
-                        "color", "segments", "rings", "file", "scale", "slide"});
+                        "color", "segments", "rings", "file", "scale", "slide", "path"});
   SceneObject object;
   if (const json* v = r.find("name")) {
     object.name = readString(*v, r.pathOf("name"));
@@ -452,6 +511,10 @@ SceneObject readObject(const json& value, const std::string& path,
       break;
   }
   if (const json* v = r.find("slide")) object.slide = readSlide(*v, r.pathOf("slide"));
+  if (const json* v = r.find("path")) {
+    if (object.slide) fail(r.pathOf("path"), "an object either slides or follows a path, not both");
+    object.path = readPath(*v, r.pathOf("path"));
+  }
   return object;
 }
 
@@ -471,8 +534,14 @@ Waypoint readWaypoint(const json& value, const std::string& path) {
 }
 
 TargetPath readTarget(const json& value, const std::string& path) {
-  const ObjectReader r(value, path, {"speed", "turn_radius", "waypoints"});
+  const ObjectReader r(value, path,
+                       {"speed", "turn_radius", "waypoints", "passes_through_geometry"});
   TargetPath target;
+  if (const json* v = r.find("passes_through_geometry")) {
+    if (!v->is_boolean())
+      fail(r.pathOf("passes_through_geometry"), "must be true or false, got " + describe(*v));
+    target.passesThroughGeometry = v->get<bool>();
+  }
   target.speed = readPositive(r.require("speed"), r.pathOf("speed"), kMaxSpeed);
   if (const json* v = r.find("turn_radius"))
     target.turnRadius = readInRange(*v, r.pathOf("turn_radius"), 0, 100);
@@ -597,10 +666,14 @@ SceneDescription readScene(const json& root, const std::string& baseDirectory) {
   scene.target = readTarget(r.require("target"), "target");
   if (const json* v = r.find("dynamic")) scene.dynamic = readDynamic(*v, "dynamic");
 
-  for (size_t i = 0; i < scene.objects.size(); ++i)
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
     if (scene.objects[i].slide && !scene.dynamic)
       fail(child(element("objects", i), "slide"),
            "needs the scene's \"dynamic\" section (its seed drives the motion)");
+    if (scene.objects[i].path && !scene.dynamic)
+      fail(child(element("objects", i), "path"),
+           "needs the scene's \"dynamic\" section (its seed draws the start and steps the motion)");
+  }
 
   // The run must see the whole path.
   const Result<TargetPathTimeline> timeline = TargetPathTimeline::build(scene.target);
@@ -687,7 +760,7 @@ Result<SceneGeometry> buildSceneGeometry(const SceneDescription& scene) {
       } else if (object->shape == ShapeKind::Cylinder) {
         mesh.data = makeUnitCylinder(object->segments);
       } else {
-        Result<MeshData> obj = readObjFile(object->meshFile);
+        Result<MeshData> obj = readMeshFile(object->meshFile);
         if (!obj)
           return Result<size_t>::failure(scene.source + ": " + objectPath +
                                          ".file: " + obj.error());
@@ -711,11 +784,24 @@ Result<SceneGeometry> buildSceneGeometry(const SceneDescription& scene) {
       instance.name = object.name;
       instance.mesh = mesh.value();
       instance.color = object.color;
-      instance.role = object.slide ? InstanceRole::Sliding : InstanceRole::Static;
+      instance.role = object.slide  ? InstanceRole::Sliding
+                      : object.path ? InstanceRole::PathMover
+                                    : InstanceRole::Static;
       instance.object = static_cast<int>(i);
+      // A mover starts where its route has it at time 0, so the first frame's scene is
+      // already the moving one.
+      Vec3 position = object.position;
+      if (object.path) {
+        Result<PathRoute> route = PathRoute::build(*object.path);
+        if (!route)
+          return Result<SceneGeometry>::failure(scene.source + ": " + path +
+                                                ".path: " + route.error());
+        const uint64_t seed = scene.dynamic ? scene.dynamic->seed : 0;
+        position += route->offsetAt(pathStartSeconds(*object.path, seed, i));
+      }
       geometry.instances.push_back(instance);
       geometry.setTransform(geometry.instances.size() - 1,
-                            objectTransform(object.position, object.rotationDeg, object.size));
+                            objectTransform(position, object.rotationDeg, object.size));
     }
     if (scene.dynamic) {
       const DynamicSection& dynamic = *scene.dynamic;

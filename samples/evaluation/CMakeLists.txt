@@ -7,6 +7,7 @@ add_library(cinetrack_evaluation STATIC
   CinetrackCamera.cpp
   DeoccluderCamera.cpp
   EvaluationRun.cpp
+  FollowCamera.cpp
   Framing.cpp
   LocalSamplerCamera.cpp
   MatrixReport.cpp

@@ -2,6 +2,7 @@
 
 #include "samples/evaluation/CinetrackCamera.h"
 #include "samples/evaluation/DeoccluderCamera.h"
+#include "samples/evaluation/FollowCamera.h"
 #include "samples/evaluation/LocalSamplerCamera.h"
 #include "samples/evaluation/SpringArmCamera.h"
 
@@ -30,9 +31,10 @@ Result<std::unique_ptr<CameraSystem>> makeCameraSystem(const std::string& name,
     return SpringArmCamera::create<SpringArmCamera>(parameters, ctScene, framing);
   if (name == "local_sampler")
     return LocalSamplerCamera::create<LocalSamplerCamera>(parameters, ctScene, framing);
+  if (name == "follow") return FollowCamera::create<FollowCamera>(parameters, ctScene, framing);
   return Result<std::unique_ptr<CameraSystem>>::failure(
       "unknown camera system \"" + name +
-      "\" (known: cinetrack, deoccluder, spring_arm, local_sampler)");
+      "\" (known: cinetrack, deoccluder, spring_arm, local_sampler, follow)");
 }
 
 }  // namespace ctsamples

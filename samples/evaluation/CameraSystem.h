@@ -59,8 +59,12 @@ class CameraSystem {
   virtual std::optional<PlannerStats> plannerStats() const { return std::nullopt; }
 };
 
-// The systems the runner knows, by name, in the order the matrix runs them.
+// The systems the matrix runs by default, in its order: the paper's comparison.
 const char* const kCameraSystemNames[] = {"cinetrack", "deoccluder", "spring_arm", "local_sampler"};
+// Every system the runner knows: the paper's comparison and the geometry-blind follow
+// camera, the floor of the hard scenes (named with --systems).
+const char* const kAllCameraSystemNames[] = {"cinetrack", "deoccluder", "spring_arm",
+                                             "local_sampler", "follow"};
 
 // Makes a system on ctScene. parameters: cinetrack's config overrides (docs/CONFIG.md),
 // or a baseline's own parameters (unknown keys are errors); seed is cinetrack's track

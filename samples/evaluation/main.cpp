@@ -33,8 +33,9 @@ Plays a scene at a fixed 60 Hz (simulated time) with one camera system and write
 DIR/<scene>/<system>/seed<S>/timeseries.csv and summary.json; --matrix runs every scene x
 system x seed, writes DIR/matrix.json and prints a table.
 
-  --scene         a scene file, or a shipped scene: toy_maze, columns_gate, spheres, dynamic
-  --system        cinetrack (default), deoccluder, spring_arm, local_sampler
+  --scene         a scene file, or a shipped scene: toy_maze, columns_gate, spheres, dynamic,
+                  or a hard one as hard/<name> (hard/forest, hard/interiors, ...)
+  --system        cinetrack (default), deoccluder, spring_arm, local_sampler, follow
   --seed          cinetrack's track seed, and the dynamic scene's seed (file seed + S - 1);
                   default 1
   --out           output root (required)
@@ -50,7 +51,8 @@ system x seed, writes DIR/matrix.json and prints a table.
   --threads       cinetrack's worker threads (0 = all cores, the default)
   --no-target-body  the dynamic scene as it ran before the target had a body: boxes pass
                   through the target (and sit inside its sphere), for comparison
-  --matrix        run scenes x systems x seeds (default: 4 scenes, 4 systems, seeds 1,2,3)
+  --matrix        run scenes x systems x seeds (default: 4 scenes, the 4 systems but
+                  follow, seeds 1,2,3)
   --seeds, --systems, --scenes   comma-separated subsets for --matrix
 cinetrack runs with "async": false and "seed": S unless the config sets them.
 )";

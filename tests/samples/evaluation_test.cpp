@@ -23,6 +23,7 @@
 #include "samples/evaluation/CameraSystem.h"
 #include "samples/evaluation/DeoccluderCamera.h"
 #include "samples/evaluation/EvaluationRun.h"
+#include "samples/evaluation/FollowCamera.h"
 #include "samples/evaluation/RunMetrics.h"
 #include "samples/evaluation/SceneQueries.h"
 #include "samples/evaluation/SpringArmCamera.h"
@@ -280,6 +281,36 @@ TEST(Baselines, SpringArmShortensAtOnceAndLagsItsPivot) {
   EXPECT_LT((pose->position - expected).norm(), 1e-9);
 }
 
+TEST(Baselines, FollowHoldsTheOffsetWhateverTheGeometry) {
+  CtWorld world;
+  addWall(world, 2.0);  // right where the preferred camera would be behind the target
+  const Framing framing;
+  FollowCamera camera(world.scene(), framing, FollowParameters());
+  const Vector3d centre(0, 1.2, 0), heading(0, 0, -1);
+  ASSERT_TRUE(camera.reset(frameAt(centre, heading, 0), std::nullopt));
+  Result<CameraPose> pose = camera.update(frameAt(centre, heading, 1.0 / 60));
+  ASSERT_TRUE(pose) << pose.error();
+  EXPECT_LT((pose->position - framing.preferredCamera(centre, heading)).norm(), 1e-12);
+  EXPECT_EQ(pose->lookAt, centre);
+  // Rigid by default: the camera turns with the heading in the same frame.
+  const Vector3d east(1, 0, 0);
+  pose = camera.update(frameAt(centre, east, 2.0 / 60));
+  ASSERT_TRUE(pose);
+  EXPECT_LT((pose->position - framing.preferredCamera(centre, east)).norm(), 1e-12);
+  // With damping it closes only part of the gap in a frame.
+  FollowParameters damped;
+  damped.followDampingS = 1.0;
+  FollowCamera lagging(world.scene(), framing, damped);
+  ASSERT_TRUE(lagging.reset(frameAt(centre, heading, 0), std::nullopt));
+  pose = lagging.update(frameAt(centre, east, 1.0 / 60));
+  ASSERT_TRUE(pose);
+  const double gap =
+      (framing.preferredCamera(centre, east) - framing.preferredCamera(centre, heading)).norm();
+  const double left = (pose->position - framing.preferredCamera(centre, east)).norm();
+  EXPECT_NEAR(left / gap, std::exp(-std::log(100.0) / 60.0), 1e-9);
+  EXPECT_EQ(camera.config()["follow_damping_s"], 0.0);
+}
+
 TEST(Baselines, UnknownParametersAreRefused) {
   CtWorld world;
   Result<std::unique_ptr<CameraSystem>> made =
@@ -289,6 +320,10 @@ TEST(Baselines, UnknownParametersAreRefused) {
   made = makeCameraSystem("deoccluder", Json{{"camera_radius", -1}}, world.scene(), Framing(), 1);
   ASSERT_FALSE(made);
   EXPECT_NE(made.error().find("camera_radius"), std::string::npos) << made.error();
+  made = makeCameraSystem("follow", Json{{"follow_damping", 1}}, world.scene(), Framing(), 1);
+  ASSERT_FALSE(made);
+  EXPECT_NE(made.error().find("follow_damping: unknown parameter"), std::string::npos)
+      << made.error();
   made = makeCameraSystem("dolly", Json::object(), world.scene(), Framing(), 1);
   EXPECT_FALSE(made);
 }
@@ -445,6 +480,64 @@ TEST(EvaluationRun, SpringArm) {
 }
 TEST(EvaluationRun, LocalSampler) {
   checkShortRun("local_sampler");
+}
+
+TEST(EvaluationRun, Follow) {
+  checkShortRun("follow");
+}
+
+// ---- The hard scenes: every system through a short stretch --------------------------------
+
+// Two seconds of a hard scene with each of the five systems (cinetrack with 200 tracks, to
+// keep it to seconds): the run finishes and every camera position is finite.
+void checkHardSceneRuns(const std::string& scene) {
+  SCOPED_TRACE(scene);
+  const std::filesystem::path out = freshDirectory("hard_" + scene);
+  for (const char* system : kAllCameraSystemNames) {
+    SCOPED_TRACE(system);
+    RunRequest request;
+    request.scenePath = resolveScenePath("hard/" + scene);
+    request.system = system;
+    request.durationS = 2.0;
+    request.outRoot = out.string();
+    if (std::string(system) == "cinetrack") request.parameters = Json{{"tracks", 200}};
+    Result<Json> summary = runEvaluation(request);
+    ASSERT_TRUE(summary) << summary.error();
+    EXPECT_EQ(summary.value()["frames"], 120);
+    std::ifstream csv(out / scene / system / "seed1" / "timeseries.csv");
+    std::string line;
+    ASSERT_TRUE(std::getline(csv, line));
+    const std::vector<std::string> header = splitCsvLine(line);
+    int rows = 0;
+    while (std::getline(csv, line)) {
+      const std::vector<std::string> fields = splitCsvLine(line);
+      ASSERT_EQ(fields.size(), header.size());
+      for (size_t c = 0; c < header.size(); ++c)
+        if (header[c].rfind("cam_", 0) == 0 || header[c].rfind("look_", 0) == 0) {
+          ASSERT_FALSE(fields[c].empty()) << header[c] << " at row " << rows;
+          EXPECT_TRUE(std::isfinite(std::stod(fields[c]))) << header[c] << " at row " << rows;
+        }
+      ++rows;
+    }
+    EXPECT_EQ(rows, 120);
+  }
+  std::filesystem::remove_all(out);
+}
+
+TEST(HardScenes, ForestEverySystemRuns) {
+  checkHardSceneRuns("forest");
+}
+TEST(HardScenes, InteriorsEverySystemRuns) {
+  checkHardSceneRuns("interiors");
+}
+TEST(HardScenes, CrowdEverySystemRuns) {
+  checkHardSceneRuns("crowd");
+}
+TEST(HardScenes, ChaseEverySystemRuns) {
+  checkHardSceneRuns("chase");
+}
+TEST(HardScenes, VerticalEverySystemRuns) {
+  checkHardSceneRuns("vertical");
 }
 
 TEST(EvaluationRun, RendersEveryNthFrame) {

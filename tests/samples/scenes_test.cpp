@@ -18,7 +18,8 @@
 
 #include "cinetrack/cinetrack.h"
 #include "samples/common/DynamicSimulation.h"
-#include "samples/common/ObjMesh.h"
+#include "samples/common/MeshFile.h"
+#include "samples/common/PathMover.h"
 #include "samples/common/PointInMesh.h"
 #include "samples/common/PrimitiveMeshes.h"
 #include "samples/common/SceneLoader.h"
@@ -29,6 +30,9 @@ namespace ctsamples {
 namespace {
 
 const char* const kSceneNames[] = {"toy_maze", "columns_gate", "spheres", "dynamic"};
+// The scenes where today's cameras fail (samples/scenes/hard/README.md).
+const char* const kHardSceneNames[] = {"hard/forest", "hard/interiors", "hard/crowd", "hard/chase",
+                                       "hard/vertical"};
 
 std::string scenePath(const std::string& name) {
   return std::string(CINETRACK_SAMPLE_SCENES_DIR) + "/" + name + ".json";
@@ -96,6 +100,39 @@ TEST(SceneFiles, EveryShippedSceneLoadsAndValidates) {
         name, scene.geometry.instances.size(), scene.geometry.triangleCount(),
         scene.geometry.meshes.size(), timeline->length(), timeline->duration(), duration);
   }
+}
+
+TEST(SceneFiles, EveryHardSceneLoadsAndValidates) {
+  int exempt = 0;
+  for (const char* name : kHardSceneNames) {
+    SCOPED_TRACE(name);
+    CtWorld world;
+    const LoadedScene scene = loadOrFail(name, world);
+    EXPECT_FALSE(scene.geometry.instances.empty());
+    Result<TargetPathTimeline> timeline = TargetPathTimeline::build(scene.description.target);
+    ASSERT_TRUE(timeline) << timeline.error();
+    EXPECT_LE(timeline->duration(), scene.description.durationS);
+    EXPECT_GT(timeline->duration(), 0.8 * scene.description.durationS);
+    if (scene.description.target.passesThroughGeometry) ++exempt;
+    std::printf("%-15s %4zu instances, %7zu triangles, path %.1f m in %.1f s%s\n", name,
+                scene.geometry.instances.size(), scene.geometry.triangleCount(), timeline->length(),
+                timeline->duration(),
+                scene.description.target.passesThroughGeometry ? " (passes through geometry)" : "");
+  }
+  // Only the crowd walks into the target on purpose.
+  EXPECT_EQ(exempt, 1);
+  // The crowd: at least 30 people-sized path movers; the chase: 10 to 15 m/s.
+  Result<SceneDescription> crowd = readSceneFile(scenePath("hard/crowd"));
+  ASSERT_TRUE(crowd) << crowd.error();
+  EXPECT_TRUE(crowd->target.passesThroughGeometry);
+  int people = 0;
+  for (const SceneObject& o : crowd->objects)
+    if (o.path && o.size.y() >= 1.6 && o.size.y() <= 2.0 && o.size.x() <= 0.8) ++people;
+  EXPECT_GE(people, 30);
+  Result<SceneDescription> chase = readSceneFile(scenePath("hard/chase"));
+  ASSERT_TRUE(chase) << chase.error();
+  EXPECT_GE(chase->target.speed, 10);
+  EXPECT_LE(chase->target.speed, 15);
 }
 
 TEST(SceneFiles, ToyMazeHasItsCorridorsRoomAndRamp) {
@@ -423,27 +460,59 @@ TEST(SceneLoader, ObjMeshesLoadRelativeToTheSceneFile) {
   EXPECT_EQ(findInstanceContaining(scene->geometry, Vec3(4.1, 0.1, 4.1)), -1);
 }
 
-TEST(SceneLoader, BadObjFilesNameTheLine) {
-  Result<MeshData> badIndex = parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "bad.obj");
-  ASSERT_FALSE(badIndex);
-  EXPECT_NE(badIndex.error().find("bad.obj:4: face corner '4' names vertex 4, but 3 vertices"),
-            std::string::npos)
-      << badIndex.error();
-  Result<MeshData> badNumber = parseObj("v 0 0 0\nv 1 zero 0\n", "bad.obj");
-  ASSERT_FALSE(badNumber);
-  EXPECT_NE(badNumber.error().find("bad.obj:2: a vertex needs three finite coordinates"),
-            std::string::npos)
-      << badNumber.error();
-  Result<MeshData> unknown = parseObj("v 0 0 0\ncurv 0 1\n", "bad.obj");
-  ASSERT_FALSE(unknown);
-  EXPECT_NE(unknown.error().find("bad.obj:2: unsupported statement 'curv'"), std::string::npos)
-      << unknown.error();
-  Result<MeshData> negative = parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n", "ok.obj");
-  ASSERT_TRUE(negative) << negative.error();
-  EXPECT_EQ(negative->indices, (std::vector<uint32_t>{0, 1, 2}));
+// The OBJ corners and polygons the hand-written reader took, read through assimp: a cube
+// of quads with "v//vn" and "v/vt/vn" corners and negative indices gives the 12 triangles
+// and the bounds that reader gave (each polygon fanned into n - 2 triangles).
+const char* const kQuadCubeObj =
+    "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+    "vt 0 0\nvn 0 0 1\n"
+    "f 1//1 4//1 3//1 2//1\nf 5/1/1 6/1/1 7/1/1 8/1/1\n"
+    "f -8 -7 -3 -4\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
 
-  // An open mesh in a scene is refused, naming the scene, the key and the OBJ.
+TEST(MeshFile, ObjFilesReadAsTheOldReaderReadThem) {
   ScratchFolder folder;
+  Result<MeshData> tetra = readMeshFile(folder.write("tetra.obj", kTetrahedronObj));
+  ASSERT_TRUE(tetra) << tetra.error();
+  EXPECT_EQ(tetra->triangleCount(), 4u);
+  EXPECT_EQ(tetra->bounds().min, Vec3(0, 0, 0));
+  EXPECT_EQ(tetra->bounds().max, Vec3(1, 1, 1));
+  EXPECT_TRUE(checkClosedAndOutward(tetra.value()));
+  Result<MeshData> cube = readMeshFile(folder.write("cube.obj", kQuadCubeObj));
+  ASSERT_TRUE(cube) << cube.error();
+  EXPECT_EQ(cube->triangleCount(), 12u);
+  EXPECT_EQ(cube->bounds().min, Vec3(-1, -1, -1));
+  EXPECT_EQ(cube->bounds().max, Vec3(1, 1, 1));
+  EXPECT_NEAR(cube->signedVolume6(), 48.0, 1e-12);
+  EXPECT_TRUE(checkClosedAndOutward(cube.value()));
+}
+
+TEST(MeshFile, GltfFromTheHardScenesReads) {
+  // The chase scene's bus, written by samples/scenes/hard/generate.py: 16 triangles, 2.5 m
+  // wide, 3.2 m high, 11 m long, closed and wound outward.
+  Result<MeshData> bus = readMeshFile(std::string(CINETRACK_SAMPLE_SCENES_DIR) + "/hard/bus.gltf");
+  ASSERT_TRUE(bus) << bus.error();
+  EXPECT_EQ(bus->triangleCount(), 16u);
+  EXPECT_NEAR((bus->bounds().min - Vec3(-1.25, 0, -5.5)).norm(), 0, 1e-6);
+  EXPECT_NEAR((bus->bounds().max - Vec3(1.25, 3.2, 5.5)).norm(), 0, 1e-6);
+  EXPECT_TRUE(checkClosedAndOutward(bus.value()));
+}
+
+TEST(MeshFile, BadMeshFilesAreNamed) {
+  ScratchFolder folder;
+  Result<MeshData> missing = readMeshFile(folder.write("dir_only", "") + ".nothing");
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.error().find("cannot open"), std::string::npos) << missing.error();
+  // An index past the vertices, and a file of lines only: refused, naming the file.
+  const std::string badIndex = folder.write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
+  Result<MeshData> bad = readMeshFile(badIndex);
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().rfind(badIndex + ": ", 0), 0u) << bad.error();
+  const std::string linesOnly = folder.write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2 3\n");
+  Result<MeshData> lines = readMeshFile(linesOnly);
+  ASSERT_FALSE(lines);
+  EXPECT_EQ(lines.error().rfind(linesOnly + ": ", 0), 0u) << lines.error();
+
+  // An open mesh in a scene is refused, naming the scene, the key and the file.
   folder.write("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   const std::string scenePath = folder.write(
       "open.json",
@@ -455,6 +524,188 @@ TEST(SceneLoader, BadObjFilesNameTheLine) {
   ASSERT_FALSE(scene);
   EXPECT_NE(scene.error().find("open.json: objects[1].file: "), std::string::npos) << scene.error();
   EXPECT_NE(scene.error().find("not closed"), std::string::npos) << scene.error();
+}
+
+// The shipped scenes' triangles, pinned: instances, triangles, distinct meshes and the
+// bounds of everything, as the loader gave them before meshes were read through assimp
+// (the shipped scenes are built from primitives; nothing may change them).
+TEST(SceneFiles, ShippedScenesLoadAsBefore) {
+  struct Expected {
+    const char* name;
+    size_t instances, triangles, meshes;
+    Vec3 min, max;
+  };
+  const Expected expected[] = {
+      {"toy_maze", 24, 368, 3, Vec3(-15, -0.5, -70), Vec3(25, 4.3, 10)},
+      {"columns_gate", 86, 7920, 2, Vec3(-20, -0.5, -45), Vec3(20, 5, 20)},
+      {"spheres", 99, 35212, 3, Vec3(-20, -0.692, -45), Vec3(20, 5.474, 20)},
+      {"dynamic", 42, 504, 1, Vec3(-20, -0.5, -45), Vec3(20, 11.651542, 15)},
+  };
+  for (const Expected& e : expected) {
+    SCOPED_TRACE(e.name);
+    CtWorld world;
+    const LoadedScene scene = loadOrFail(e.name, world);
+    Aabb all;
+    for (size_t i = 0; i < scene.geometry.instances.size(); ++i) {
+      const Aabb b = scene.geometry.worldBounds(i);
+      all.extend(b.min);
+      all.extend(b.max);
+    }
+    EXPECT_EQ(scene.geometry.instances.size(), e.instances);
+    EXPECT_EQ(scene.geometry.triangleCount(), e.triangles);
+    EXPECT_EQ(scene.geometry.meshes.size(), e.meshes);
+    EXPECT_LT((all.min - e.min).norm(), 1e-6) << all.min.transpose();
+    EXPECT_LT((all.max - e.max).norm(), 1e-6) << all.max.transpose();
+  }
+}
+
+// ---- Path movers ----------------------------------------------------------------------
+
+TEST(PathMover, FollowsItsLegsWaitsAndModes) {
+  PathMotion motion;
+  motion.speed = 2.0;
+  PathLeg a, b, c;
+  b.offset = Vec3(4, 0, 0);
+  b.waitS = 1.0;
+  b.speed = 1.0;
+  c.offset = Vec3(4, 0, 3);
+  motion.waypoints = {a, b, c};
+  // Once: 2 s to b at 2 m/s, 1 s there, 3 s to c at b's 1 m/s, then stands at c.
+  motion.mode = PathMode::Once;
+  Result<PathRoute> once = PathRoute::build(motion);
+  ASSERT_TRUE(once) << once.error();
+  EXPECT_DOUBLE_EQ(once->cycleSeconds(), 6.0);
+  EXPECT_LT((once->offsetAt(1.0) - Vec3(2, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((once->velocityAt(1.0) - Vec3(2, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((once->offsetAt(2.5) - Vec3(4, 0, 0)).norm(), 1e-12);
+  EXPECT_EQ(once->velocityAt(2.5), Vec3::Zero());
+  EXPECT_LT((once->offsetAt(4.0) - Vec3(4, 0, 1)).norm(), 1e-12);
+  EXPECT_LT((once->velocityAt(4.0) - Vec3(0, 0, 1)).norm(), 1e-12);
+  EXPECT_LT((once->offsetAt(60.0) - Vec3(4, 0, 3)).norm(), 1e-12);
+  EXPECT_EQ(once->velocityAt(60.0), Vec3::Zero());
+  // Loop: back from c to a at c's speed (inherited 1 m/s, 5 m), then again.
+  motion.mode = PathMode::Loop;
+  Result<PathRoute> loop = PathRoute::build(motion);
+  ASSERT_TRUE(loop);
+  EXPECT_DOUBLE_EQ(loop->cycleSeconds(), 11.0);
+  EXPECT_LT((loop->offsetAt(8.5) - Vec3(2, 0, 1.5)).norm(), 1e-12);
+  EXPECT_LT((loop->offsetAt(12.0) - Vec3(2, 0, 0)).norm(), 1e-12);
+  // Ping-pong: c to b at 1 m/s, 1 s at b, b to a at 2 m/s: 12 s a cycle.
+  motion.mode = PathMode::PingPong;
+  Result<PathRoute> pingPong = PathRoute::build(motion);
+  ASSERT_TRUE(pingPong);
+  EXPECT_DOUBLE_EQ(pingPong->cycleSeconds(), 12.0);
+  EXPECT_LT((pingPong->offsetAt(7.0) - Vec3(4, 0, 2)).norm(), 1e-12);
+  EXPECT_LT((pingPong->velocityAt(7.0) - Vec3(0, 0, -1)).norm(), 1e-12);
+  EXPECT_LT((pingPong->offsetAt(11.0) - Vec3(2, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((pingPong->offsetAt(12.0 + 1.0) - Vec3(2, 0, 0)).norm(), 1e-12);
+  // A start interval is drawn from the seed, the same for the same seed and object.
+  motion.startMinS = 0;
+  motion.startMaxS = 10;
+  const double first = pathStartSeconds(motion, 7, 3);
+  EXPECT_EQ(first, pathStartSeconds(motion, 7, 3));
+  EXPECT_NE(first, pathStartSeconds(motion, 8, 3));
+  EXPECT_NE(first, pathStartSeconds(motion, 7, 4));
+  EXPECT_GE(first, 0);
+  EXPECT_LT(first, 10);
+}
+
+const char* const kMoverScene = R"({
+  "format": "cinetrack-scene", "version": 1, "name": "mover", "duration_s": 10,
+  "objects": [
+    {"name": "floor", "shape": "box", "position": [0, -0.5, 0], "size": [40, 1, 40]},
+    {"name": "walker", "shape": "box", "position": [0, 0.9, 5], "size": [0.5, 1.8, 0.5],
+     "path": {"speed": 1.5, "mode": "ping_pong",
+              "waypoints": [[-3, 0, 0], {"position": [3, 0, 0], "wait_s": 0.5}]}}
+  ],
+  "target": {"speed": 1.0, "waypoints": [[0, 0, 0], [0, 0, -5]]},
+  "dynamic": {"seed": 3}
+})";
+
+TEST(SceneLoader, PathMoversParseAndNameTheirErrors) {
+  Result<SceneDescription> scene = parseScene(kMoverScene, "mover.json");
+  ASSERT_TRUE(scene) << scene.error();
+  ASSERT_TRUE(scene->objects[1].path);
+  EXPECT_TRUE(scene->isDynamic());
+  EXPECT_EQ(scene->objects[1].path->mode, PathMode::PingPong);
+  EXPECT_EQ(scene->objects[1].path->waypoints[1].waitS, 0.5);
+  EXPECT_FALSE(scene->target.passesThroughGeometry);
+
+  const std::string path = R"("path": {"speed": 1.5, "mode": "ping_pong",)";
+  EXPECT_NE(parseError(replaced(kMoverScene, path, R"("path": {"speed": 1.5, "mode": "zigzag",)"))
+                .find("objects[1].path.mode: must be one of loop, ping_pong, once"),
+            std::string::npos);
+  EXPECT_NE(parseError(replaced(kMoverScene, path, R"("path": {"speed": 0, "mode": "loop",)"))
+                .find("objects[1].path.speed: must be > 0"),
+            std::string::npos);
+  EXPECT_NE(parseError(replaced(kMoverScene, path, R"("path": {"sped": 1, "mode": "loop",)"))
+                .find("objects[1].path.sped: unknown key (did you mean \"speed\"?)"),
+            std::string::npos);
+  EXPECT_NE(parseError(replaced(kMoverScene, R"({"position": [3, 0, 0], "wait_s": 0.5})",
+                                R"({"position": [-3, 0, 0], "wait_s": 0.5})"))
+                .find("objects[1].path.waypoints[1]: must be at least 1 mm from waypoints[0]"),
+            std::string::npos);
+  EXPECT_NE(parseError(replaced(kMoverScene, path,
+                                R"("path": {"speed": 1, "start_s": [4, 2], "mode": "loop",)"))
+                .find("objects[1].path.start_s[1]: must be >= the minimum 4"),
+            std::string::npos);
+  EXPECT_NE(
+      parseError(
+          replaced(kMoverScene, path,
+                   R"("slide": {"axis": [1, 0, 0], "range": [-1, 1], "speed": [1, 1]},)" + path))
+          .find("objects[1].path: an object either slides or follows a path"),
+      std::string::npos);
+  EXPECT_NE(parseError(replaced(kMoverScene, R"(,
+  "dynamic": {"seed": 3})",
+                                ""))
+                .find("objects[1].path: needs the scene's \"dynamic\" section"),
+            std::string::npos);
+  EXPECT_NE(parseError(replaced(kMoverScene, R"("speed": 1.0, "waypoints")",
+                                R"("speed": 1.0, "passes_through_geometry": 1, "waypoints")"))
+                .find("target.passes_through_geometry: must be true or false"),
+            std::string::npos);
+  Result<SceneDescription> marked =
+      parseScene(replaced(kMoverScene, R"("speed": 1.0, "waypoints")",
+                          R"("speed": 1.0, "passes_through_geometry": true, "waypoints")"),
+                 "marked.json");
+  ASSERT_TRUE(marked) << marked.error();
+  EXPECT_TRUE(marked->target.passesThroughGeometry);
+}
+
+TEST(DynamicScene, PathMoversMoveAndPublishTheirVelocities) {
+  CtWorld world;
+  Result<SceneDescription> description = parseScene(kMoverScene, "mover.json");
+  ASSERT_TRUE(description) << description.error();
+  Result<SceneGeometry> geometry = buildSceneGeometry(description.value());
+  ASSERT_TRUE(geometry) << geometry.error();
+  ASSERT_TRUE(uploadSceneGeometry(geometry.value(), world.scene()));
+  LoadedScene scene{description.value(), geometry.value()};
+  ASSERT_EQ(scene.geometry.instances[1].role, InstanceRole::PathMover);
+  // Placed at its route's start before any step.
+  EXPECT_LT(
+      (scene.geometry.instances[1].transform.topRightCorner<3, 1>() - Vec3(-3, 0.9, 5)).norm(),
+      1e-12);
+  Result<std::unique_ptr<DynamicSimulation>> simulation = DynamicSimulation::create(scene);
+  ASSERT_TRUE(simulation) << simulation.error();
+  ASSERT_TRUE(simulation.value()->hasMotion());
+  for (int f = 0; f < 60; ++f) ASSERT_TRUE(simulation.value()->advance(1.0 / 60.0));
+  ASSERT_TRUE(simulation.value()->publish(scene.geometry, world.scene()));
+  // One second at 1.5 m/s along +x from x = -3.
+  const std::vector<DynamicSimulation::Pose> poses = simulation.value()->poses();
+  ASSERT_EQ(poses.size(), 1u);
+  EXPECT_LT((poses[0].transform.topRightCorner<3, 1>() - Vec3(-1.5, 0.9, 5)).norm(), 1e-9);
+  EXPECT_LT((poses[0].linearVelocity - Vec3(1.5, 0, 0)).norm(), 1e-12);
+  // The rays see it where it went: a ray across z = 5 at x = -1.5 is blocked, at x = -3 not.
+  const std::vector<uint8_t> classes = classify(
+      world.scene(), {{Vec3(-1.5, 1, 0), Vec3(-1.5, 1, 10)}, {Vec3(-3, 1, 0), Vec3(-3, 1, 10)}});
+  EXPECT_NE(classes[0], CT_RAY_VISIBLE);
+  EXPECT_EQ(classes[1], CT_RAY_VISIBLE);
+  // Its wait at x = 3: from 4 s to 4.5 s it stands, with no velocity.
+  for (int f = 0; f < 195; ++f) ASSERT_TRUE(simulation.value()->advance(1.0 / 60.0));
+  EXPECT_LT(
+      (simulation.value()->poses()[0].transform.topRightCorner<3, 1>() - Vec3(3, 0.9, 5)).norm(),
+      1e-9);
+  EXPECT_EQ(simulation.value()->poses()[0].linearVelocity, Vec3::Zero());
 }
 
 // ---- The dynamic scene ----------------------------------------------------------------
@@ -743,10 +994,14 @@ Aabb sweptBounds(const SceneDescription& description, const SceneGeometry& geome
 TEST(ScenePaths, TargetNeverPassesThroughGeometry) {
   constexpr double kBodyHeight = 1.8;  // the Bullet predictor's capsule
   constexpr double kBodyRadius = 0.3;
-  for (const char* name : kSceneNames) {
+  std::vector<std::string> names(std::begin(kSceneNames), std::end(kSceneNames));
+  names.insert(names.end(), std::begin(kHardSceneNames), std::end(kHardSceneNames));
+  for (const std::string& name : names) {
     SCOPED_TRACE(name);
     Result<SceneDescription> description = readSceneFile(scenePath(name));
     ASSERT_TRUE(description) << description.error();
+    // A scene that means its path to meet geometry says so, and only it is let off.
+    if (description->target.passesThroughGeometry) continue;
     Result<SceneGeometry> all = buildSceneGeometry(description.value());
     ASSERT_TRUE(all) << all.error();
     // Static geometry only: falling boxes may fall on the target, that is the point; where
@@ -763,6 +1018,23 @@ TEST(ScenePaths, TargetNeverPassesThroughGeometry) {
     const Status uploaded = uploadSceneGeometry(geometry, world.scene());
     ASSERT_TRUE(uploaded) << uploaded.message();
 
+    // Path movers are checked where they are at each frame (their motion is a function of
+    // time and the scene's seed), in a world of their own.
+    Result<LoadedScene> moving = Status::failure("no movers");
+    std::unique_ptr<DynamicSimulation> movers;
+    CtWorld moverWorld;
+    bool hasMovers = false;
+    for (const GeometryInstance& instance : all->instances)
+      hasMovers = hasMovers || instance.role == InstanceRole::PathMover;
+    if (hasMovers) {
+      moving = loadSceneFile(scenePath(name), moverWorld.scene());
+      ASSERT_TRUE(moving) << moving.error();
+      Result<std::unique_ptr<DynamicSimulation>> made = DynamicSimulation::create(moving.value());
+      ASSERT_TRUE(made) << made.error();
+      movers = std::move(made).value();
+    }
+    int insideMover = 0;
+
     Result<TargetDriver> driver = TargetDriver::create(description->target, 1.0 / 60.0);
     ASSERT_TRUE(driver);
     std::vector<std::pair<Vec3, Vec3>> rays;
@@ -772,6 +1044,25 @@ TEST(ScenePaths, TargetNeverPassesThroughGeometry) {
     for (bool first = true; first || !driver->arrived(); first = false) {
       const Vec3 feet = toVec3((first ? driver->state() : driver->step()).position);
       const double t = driver->time();
+      if (movers && !first) {
+        ASSERT_TRUE(movers->advance(1.0 / 60.0));
+        ASSERT_TRUE(movers->publish(moving->geometry, moverWorld.scene()));
+      }
+      if (movers)
+        for (double height : {0.05, 0.9, 1.75})
+          for (int k = 0; k < 9; ++k) {
+            // The body's axis and 8 points on its skin.
+            const double angle = k * 3.14159265358979323846 / 4;
+            const Vec3 skin = k == 8
+                                  ? Vec3(Vec3::Zero())
+                                  : Vec3(kBodyRadius * Vec3(std::cos(angle), 0, std::sin(angle)));
+            const int inside =
+                findInstanceContaining(moving->geometry, feet + Vec3(0, height, 0) + skin);
+            if (inside >= 0 && moving->geometry.instances[inside].role == InstanceRole::PathMover &&
+                ++insideMover <= 5)
+              ADD_FAILURE() << "at t = " << t << " s the target's body meets "
+                            << moving->geometry.instances[inside].name;
+          }
       // Nothing in the body's column, and the start of the column is not inside anything.
       rays.emplace_back(feet + Vec3(0, 0.05, 0), feet + Vec3(0, kBodyHeight, 0));
       // A capsule's width of room all around at knee, waist and head height.
@@ -797,6 +1088,7 @@ TEST(ScenePaths, TargetNeverPassesThroughGeometry) {
     }
     EXPECT_EQ(insideMesh, 0);
     EXPECT_EQ(insideSweep, 0);
+    EXPECT_EQ(insideMover, 0);
     const std::vector<uint8_t> classes = classify(world.scene(), rays);
     int blocked = 0;
     for (size_t i = 0; i < classes.size(); ++i)

@@ -24,12 +24,14 @@ SYSTEM_COLORS = {
     "deoccluder": "#d62728",
     "spring_arm": "#2ca02c",
     "local_sampler": "#ff7f0e",
+    "follow": "#7f7f7f",
 }
 SYSTEM_LABELS = {
     "cinetrack": "cinetrack",
     "deoccluder": "deoccluder (Cinemachine)",
     "spring_arm": "spring arm (Unreal)",
     "local_sampler": "local sampler",
+    "follow": "follow (fixed offset, no geometry)",
 }
 
 _SEED_DIR = re.compile(r"^seed(\d+)$")
