@@ -10,6 +10,11 @@
 #   scripts/evaluate.sh --resume         skip every step whose output is already there
 #   scripts/evaluate.sh --out DIR        results root (default results/evaluation)
 #   scripts/evaluate.sh --build-dir DIR  build tree (default build/release, as test.sh)
+#   scripts/evaluate.sh --hard-only      only the hard scenes' step (below) and its
+#                                        sections of docs/RESULTS.md (about 15 minutes)
+#   scripts/evaluate.sh --hard-baselines-only
+#                                        only the hard scenes' baselines (minutes): what is
+#                                        committed before anyone tunes cinetrack on them
 #
 # What runs (cinetrack's settings from docs/CONFIG.md; every sweep is cinetrack on the toy
 # maze, the paper's scene for figures 8 to 12, at the scene's full 70 s, seeds 1,2,3
@@ -49,6 +54,14 @@
 #                         each new track, what blend replaced)
 #   frames                rendered runs (toy maze: cinetrack and deoccluder; dynamic:
 #                         cinetrack), every 30th frame at 640x360, and their videos
+#   hard/baselines        the hard scenes (samples/scenes/hard) x deoccluder, spring_arm,
+#                         local_sampler and follow: seed 1 on the static ones (the
+#                         baselines do not depend on it), seeds 1..10 on the crowd (its
+#                         seed draws the movers' starts)
+#   hard/cinetrack        cinetrack on the hard scenes as it is (untuned): seeds 1,2,3 on
+#                         the static ones (its track draws), 1..10 on the crowd
+#   hard/frames           the spring arm on each hard scene, every 120th frame at 480x270,
+#                         for the frame strips
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -56,6 +69,8 @@ cd "$root"
 out=results/evaluation
 build=build/release
 quick=0
+hard_only=0
+hard_cinetrack=1
 docs=1
 resume=0
 while [ $# -gt 0 ]; do
@@ -63,9 +78,11 @@ while [ $# -gt 0 ]; do
     --quick) quick=1 ;;
     --no-docs) docs=0 ;;
     --resume) resume=1 ;;
+    --hard-only) hard_only=1 ;;
+    --hard-baselines-only) hard_only=1; hard_cinetrack=0 ;;
     --out) out=${2:?--out needs a directory}; shift ;;
     --build-dir) build=${2:?--build-dir needs a directory}; shift ;;
-    -h|--help) sed -n '2,48p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,62p' "$0"; exit 0 ;;
     *) echo "evaluate.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -118,6 +135,57 @@ sweep() {
   local name=$1; shift
   matrix "sweeps/$name" --scenes toy_maze --systems cinetrack "$@"
 }
+
+# The hard scenes: where today's cameras fail (samples/scenes/hard/README.md). Their
+# sections of docs/RESULTS.md are written by make_hard_results.py alone, so this step runs
+# without the rest (--hard-only).
+hard_static=hard/forest,hard/interiors,hard/chase,hard/vertical
+if [ $quick = 1 ]; then hard_seeds=1; hard_crowd_seeds=1; hard_track_seeds=1; else
+  hard_seeds=1; hard_crowd_seeds=1,2,3,4,5,6,7,8,9,10; hard_track_seeds=1,2,3
+fi
+hard_step() {
+  local baselines=deoccluder,spring_arm,local_sampler,follow
+  matrix hard/baselines/static --scenes "$hard_static" --systems "$baselines" --seeds "$hard_seeds"
+  matrix hard/baselines/dynamic --scenes hard/crowd --systems "$baselines" \
+    --seeds "$hard_crowd_seeds"
+  if [ $hard_cinetrack = 1 ]; then
+    matrix hard/cinetrack/static --scenes "$hard_static" --systems cinetrack \
+      --seeds "$hard_track_seeds"
+    matrix hard/cinetrack/dynamic --scenes hard/crowd --systems cinetrack \
+      --seeds "$hard_crowd_seeds"
+  fi
+  local scene dir
+  for scene in forest interiors crowd chase vertical; do
+    dir=$out/hard/frames/$scene/spring_arm/seed1
+    if [ $resume = 1 ] && [ -f "$dir/summary.json" ]; then continue; fi
+    step "hard/frames: $scene, spring_arm"
+    rm -rf "$dir"
+    "$evaluate" --scene "hard/$scene" --system spring_arm --seed 1 --out "$out/hard/frames" \
+      "${duration[@]}" --render-every 120 --render-size 480x270
+  done
+  rm -rf "$out/hard/plots"
+  mkdir -p "$out/hard/plots"
+  for dir in "$out"/hard/frames/*/spring_arm/seed1; do
+    [ -d "$dir/frames" ] || continue
+    scene=$(basename "$(dirname "$(dirname "$dir")")")
+    "$python" "$plots/make_video.py" "$dir" --strip "$out/hard/plots/frames_hard_${scene}.png" \
+      --strip-frames 6 --dpi 80 --title "$scene, spring_arm, seed 1" || true
+  done
+  if [ $docs = 1 ]; then
+    step "docs/RESULTS.md: the hard scenes"
+    mkdir -p docs/results
+    "$python" "$plots/make_hard_results.py" "$out/hard" "$out/hard/plots" docs/RESULTS.md
+    cp "$out"/hard/plots/*.png docs/results/
+  else
+    "$python" "$plots/make_hard_results.py" "$out/hard" "$out/hard/plots" "$out/hard/RESULTS.md"
+  fi
+}
+if [ $hard_only = 1 ]; then
+  hard_step
+  printf '\nevaluate.sh: hard scenes done in %d min; results under %s/hard\n' \
+    $((($(date +%s) - started) / 60)) "$out"
+  exit 0
+fi
 
 matrix matrix --seeds "$seeds"
 sweep adaptive_off --seeds "$sweep_seeds" --set adaptive_scale.enabled=false
@@ -204,6 +272,7 @@ if [ $docs = 1 ]; then
   cp "$out"/plots/*.png docs/results/
   "$python" "$plots/make_results.py" "$out" docs/results docs/RESULTS.md
 fi
+hard_step
 
 step "summary"
 "$python" "$plots/print_table.py" "$out/matrix"

@@ -500,6 +500,21 @@ class Report:
             return None
         return body.strip()
 
+    def hard_scenes(self):
+        """The hard scenes' sections, kept as make_hard_results.py wrote them (its own step
+        of scripts/evaluate.sh writes them, from runs this report does not read)."""
+        try:
+            with open(self.out) as f:
+                text = f.read()
+        except OSError:
+            return
+        begin, end = "<!-- hard-scenes:begin -->", "<!-- hard-scenes:end -->"
+        start, stop = text.find(begin), text.find(end)
+        if start < 0 or stop < start:
+            return
+        self.w(text[start:stop + len(end)])
+        self.w()
+
     def discussion(self):
         self.w("## Discussion")
         self.w()
@@ -528,6 +543,7 @@ class Report:
         self.more_seeds()
         self.static_seeds()
         self.track_draws()
+        self.hard_scenes()
         self.discussion()
         self.figures_section()
         with open(self.out, "w") as f:
