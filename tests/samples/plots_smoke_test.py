@@ -183,6 +183,36 @@ def main():
               "track-draws summary:\n" + draws[:1500])
         check("Met: 3 of 7 checks." in text, "the other draws changed the criteria table")
 
+        # The hard scenes' block: interiors makes two baselines fail (spring arm on
+        # visibility, follow inside geometry), forest only one; the block goes before the
+        # Discussion, and make_results.py keeps it when it rewrites the file.
+        hard = os.path.join(work, "hard")
+        for scene, spring in (("interiors", 0.0), ("forest", 1.0)):
+            base = os.path.join(hard, "baselines", "static")
+            write_run(base, scene, "deoccluder", 1, 0.95, 50, 0.2)
+            write_run(base, scene, "spring_arm", 1, spring, 50, 0.2)
+            write_run(base, scene, "local_sampler", 1, 1.0, 50, 0.0)
+            write_run(base, scene, "follow", 1, 1.0, 50, 0.0, inside=40)
+        write_run(os.path.join(hard, "cinetrack", "static"), "interiors", "cinetrack", 1, 1.0, 50, 0.0)
+        hard_figures = os.path.join(work, "hard_figures")
+        make_hard = os.path.join(PLOTS, "make_hard_results.py")
+        checked = subprocess.run([sys.executable, make_hard, hard, hard_figures, out, "--check"],
+                                 capture_output=True, text=True)
+        check(checked.returncode == 1, "--check passed with forest failing one baseline only")
+        text = open(out).read()
+        block = text[text.find("<!-- hard-scenes:begin -->"):text.find("<!-- hard-scenes:end -->")]
+        check(block and text.find("<!-- hard-scenes:end -->") < text.find("## Discussion"),
+              "the hard block is missing or after the Discussion")
+        check("| spring_arm | 1 | 0.833 |" in block and "visibility <= 0.9" in block, "spring arm row")
+        check("| follow | 1 | 1.000 | 0.000 | 1.0 | 0.00 | 40.0 |" in block and
+              "inside >= 30 frames" in block, "follow row:\n" + block)
+        check("Baselines failing: 2 of 4 (the scene is hard enough)." in block, "interiors verdict")
+        check("Baselines failing: 1 of 4 (NOT hard enough" in block, "forest verdict")
+        check("## Hard scenes: cinetrack as it is (untuned starting point)" in block, "cinetrack part")
+        check(os.path.isfile(os.path.join(hard_figures, "map_interiors.png")), "no hard map")
+        run(os.path.join(PLOTS, "make_results.py"), results, figures, out)
+        check(block in open(out).read(), "make_results.py dropped the hard block")
+
         table = run(os.path.join(PLOTS, "print_table.py"), results)
         check("columns_gate  cinetrack" in table and "0.917" in table, "print_table.py output:\n" + table)
     finally:
