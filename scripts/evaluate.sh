@@ -11,7 +11,7 @@
 #   scripts/evaluate.sh --out DIR        results root (default results/evaluation)
 #   scripts/evaluate.sh --build-dir DIR  build tree (default build/release, as test.sh)
 #   scripts/evaluate.sh --hard-only      only the hard scenes' step (below) and its
-#                                        sections of docs/RESULTS.md (about 15 minutes)
+#                                        sections of docs/RESULTS.md (about 20 minutes)
 #   scripts/evaluate.sh --hard-baselines-only
 #                                        only the hard scenes' baselines (minutes): what is
 #                                        committed before anyone tunes cinetrack on them
