@@ -5,7 +5,10 @@ if(NOT TARGET cinetrack_samples_common)
   return()  # samples not built (CINETRACK_BUILD_SAMPLES=OFF)
 endif()
 add_executable(cinetrack_samples_tests scenes_test.cpp)
-target_link_libraries(cinetrack_samples_tests PRIVATE cinetrack_samples_common cinetrack GTest::gtest_main)
+# assimp's exporter writes the FBX and GLB files the mesh reader is tested on.
+find_package(assimp REQUIRED)
+target_link_libraries(cinetrack_samples_tests PRIVATE cinetrack_samples_common cinetrack assimp::assimp
+                      GTest::gtest_main)
 cinetrack_target_defaults(cinetrack_samples_tests)
 gtest_discover_tests(cinetrack_samples_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS scene TIMEOUT 300)

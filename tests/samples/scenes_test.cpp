@@ -1,10 +1,15 @@
-// The paper's four evaluation scenes as shipped data, the loader's validation, the
-// dynamic scene's determinism, the target driver, and the tracker run through every
-// scene from start to end. Everything reaches cinetrack through its C ABI, as a sample.
+// The paper's four evaluation scenes and the hard scenes as shipped data, the loader's
+// validation, mesh files through assimp, path movers, the dynamic scene's determinism,
+// the target driver, the target's path clear of geometry, and the tracker run through
+// every paper scene from start to end. Everything reaches cinetrack through its C ABI,
+// as a sample.
+#include <assimp/scene.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -484,6 +489,32 @@ TEST(MeshFile, ObjFilesReadAsTheOldReaderReadThem) {
   EXPECT_EQ(cube->bounds().max, Vec3(1, 1, 1));
   EXPECT_NEAR(cube->signedVolume6(), 48.0, 1e-12);
   EXPECT_TRUE(checkClosedAndOutward(cube.value()));
+}
+
+// FBX (ASCII) and binary glTF as assimp's own exporter writes them from the cube: the same
+// 12 triangles, bounds and enclosed volume. (Binary FBX written by assimp 5.2's exporter is
+// not read back by its importer, a known fault of that exporter; files from modelling
+// tools are.)
+TEST(MeshFile, FbxAndGlbReadLikeTheObj) {
+  ScratchFolder folder;
+  const std::string obj = folder.write("cube.obj", kQuadCubeObj);
+  Assimp::Importer importer;
+  const aiScene* cube = importer.ReadFile(obj, 0);
+  ASSERT_NE(cube, nullptr) << importer.GetErrorString();
+  Assimp::Exporter exporter;
+  for (const auto& [format, extension] :
+       {std::pair<const char*, const char*>{"fbxa", ".fbx"}, {"glb2", ".glb"}}) {
+    SCOPED_TRACE(format);
+    const std::string file = folder.write(std::string("cube") + extension, "");
+    ASSERT_EQ(exporter.Export(cube, format, file), AI_SUCCESS) << exporter.GetErrorString();
+    Result<MeshData> read = readMeshFile(file);
+    ASSERT_TRUE(read) << read.error();
+    EXPECT_EQ(read->triangleCount(), 12u);
+    EXPECT_LT((read->bounds().min - Vec3(-1, -1, -1)).norm(), 1e-6);
+    EXPECT_LT((read->bounds().max - Vec3(1, 1, 1)).norm(), 1e-6);
+    EXPECT_NEAR(read->signedVolume6(), 48.0, 1e-5);
+    EXPECT_TRUE(checkClosedAndOutward(read.value()));
+  }
 }
 
 TEST(MeshFile, GltfFromTheHardScenesReads) {
