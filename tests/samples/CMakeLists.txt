@@ -10,6 +10,16 @@ cinetrack_target_defaults(cinetrack_samples_tests)
 gtest_discover_tests(cinetrack_samples_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS scene TIMEOUT 300)
 
+# Every shipped scene's poses, frame by frame, against the hashes recorded in
+# recordings/: a refactoring of the tracker keeps them bit-identical. Label `scene`.
+add_executable(cinetrack_recordings_tests recordings_test.cpp)
+target_link_libraries(cinetrack_recordings_tests PRIVATE cinetrack_samples_common cinetrack GTest::gtest_main)
+target_compile_definitions(cinetrack_recordings_tests PRIVATE
+  CINETRACK_RECORDINGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/recordings")
+cinetrack_target_defaults(cinetrack_recordings_tests)
+gtest_discover_tests(cinetrack_recordings_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS scene TIMEOUT 300)
+
 # The samples' renderer (samples/render), label `scene` too.
 if(TARGET cinetrack_samples_render)
   find_package(PNG REQUIRED)
