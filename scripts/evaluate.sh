@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The whole evaluation of SPEC section 8: builds the runner, plays the comparison matrix
+# The whole evaluation of docs/DESIGN.md#evaluation: builds the runner, plays the comparison matrix
 # and the sweeps the paper's figures need, draws the plots, renders a few frames and writes
 # docs/RESULTS.md with its figures under docs/results/.
 #
@@ -21,7 +21,7 @@
 #   sweeps/c1             continuity=c1
 #   sweeps/blend<T>       continuity_blend_s=0.25 and 0.6 (default 0.4)
 #   sweeps/paper_defaults continuity=penalty, weights.occlusion=0.4, weights.collision=0.2,
-#                         adaptive_scale.min=0.1 (SPEC's defaults, which these four replace)
+#                         adaptive_scale.min=0.1 (the paper's defaults, which these four replace)
 #   sweeps/occlusion0.4   weights.occlusion=0.4 (default 0.8)
 #   sweeps/collision0.2   weights.collision=0.2 (default 1.0)
 #   sweeps/scale_min0.1   adaptive_scale.min=0.1 (default 0.3)

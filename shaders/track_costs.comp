@@ -1,6 +1,6 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Every track's costs (SPEC decision 5) and the plan's half-axis histograms (decision 7)
+// Every track's costs (docs/DESIGN.md#costs) and the plan's half-axis histograms (docs/DESIGN.md#adaptive-scale)
 // from the visibility texture, one invocation per track: the TrackCostAccumulator of the
 // CPU evaluator step by step, in float with compensated sums (so 100 steps add no more
 // than a rounding or two). The distance-range cost is a step: a track with a camera point

@@ -26,7 +26,7 @@ static_assert(static_cast<int>(RayClass::Visible) == CT_RAY_CLASS_VISIBLE &&
 
 // Rays per launch even where the device would allow more: 2 M rays are 48 MB of rays
 // and 8 MB of classes held by each idle workspace, and one launch of them is long enough
-// that the per-launch cost (about 0.2 ms) does not show.
+// that the fixed per-launch cost (docs/BENCHMARKS.md) does not show.
 constexpr size_t kDefaultMaxRaysPerLaunch = size_t(1) << 21;
 // Per launch dimension; the notes in docs measured 65535 as the safe common limit.
 constexpr uint32_t kMaxLaunchDimension = 65535;

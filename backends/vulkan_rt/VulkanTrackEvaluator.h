@@ -1,5 +1,5 @@
 #pragma once
-// The track evaluator on the GPU (SPEC section 6, paper section 5.3): one plan's whole
+// The track evaluator on the GPU (docs/DESIGN.md#backends, paper section 5.3): one plan's whole
 // evaluation on the device that holds the scene. A ray-tracing pipeline fills the
 // visibility texture (occluded and collided counts per track and step, the paper's
 // figure 5, and with swept collision a crossed bit from one more ray per step, camera

@@ -21,8 +21,8 @@ namespace {
 // holds it (BackendChoice::device), and so do its scenes, snapshots and evaluators. It
 // is shared by weak reference only, so the device goes when the last of them does and
 // a host that destroys everything gets its GPU back; the price is that a context
-// created after every earlier one was destroyed creates the device again (about 130 ms
-// on lavapipe, backends/vulkan_rt/README.md). A lost device is replaced by a fresh one
+// created after every earlier one was destroyed creates the device again (its cost is in
+// backends/vulkan_rt/README.md). A lost device is replaced by a fresh one
 // for whoever asks next. The mutex makes look-up and creation one step: two threads
 // creating contexts at once get one device, never two.
 std::mutex vulkanMutex;

@@ -3,7 +3,7 @@
 // parameters, read strictly from JSON and reported back with the shared framing; the
 // framing itself; and the scene queries they steer with. Each baseline adds only its
 // own state and its reset and update. Their parameters have nothing in common but this
-// shape: each struct keeps its own defaults, documented in its header (SPEC section 8).
+// shape: each struct keeps its own defaults, documented in its header (docs/DESIGN.md#evaluation).
 //
 // Parameters needs: a default constructor giving the defaults,
 //   static Result<Parameters> fromJson(const nlohmann::ordered_json& overrides);

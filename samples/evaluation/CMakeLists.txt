@@ -1,4 +1,4 @@
-# The evaluation runner (SPEC section 8): cinetrack and the baseline camera systems played
+# The evaluation runner (docs/DESIGN.md#evaluation): cinetrack and the baseline camera systems played
 # through the scenes, measured by probes of the runner's own. Like every sample it reaches
 # cinetrack through the C ABI only: the cinetrack shared library and
 # cinetrack_samples_common, never cinetrack_sdk.

@@ -16,7 +16,7 @@
 // ray bundle of SceneQueries). The correction moves in with "damping when occluded" and
 // relaxes back with "damping"; Cinemachine's defaults make both instantaneous.
 //
-// SPEC section 8's defaults: pull camera forward, camera radius 0.1 m, no damping,
+// docs/DESIGN.md#evaluation's defaults: pull camera forward, camera radius 0.1 m, no damping,
 // minimum occlusion time 0. Follow damping 1 s per axis is Cinemachine's default for its
 // follow body (Transposer / CinemachineFollow). Differences from the engine: the camera
 // looks straight at the sphere's centre (no composer damping), and the camera radius is

@@ -1,7 +1,6 @@
 #pragma once
 // What every compared system is asked to frame, so the comparison is fair: the target
-// sphere and the preferred camera offset, taken from cinetrack's own defaults (SPEC
-// section 4): the sphere of radius 0.4 m centred 1.2 m above the feet, the first default
+// sphere and the preferred camera offset, taken from cinetrack's own defaults (docs/CONFIG.md): the sphere of radius 0.4 m centred 1.2 m above the feet, the first default
 // viewpoint (4 m away, 20 degrees up, 30 degrees to the target's right from straight
 // behind: over the right shoulder) and the distance range [2, 8] m.
 

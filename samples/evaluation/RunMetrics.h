@@ -1,5 +1,5 @@
 #pragma once
-// The per-frame record of a run and the per-run metrics of SPEC section 8, computed from
+// The per-frame record of a run and the per-run metrics of docs/DESIGN.md#evaluation, computed from
 // what the runner measured itself: the visibility probe, the point-in-mesh test, the
 // camera's positions (finite differences at the fixed frame step) and wall times.
 

@@ -12,7 +12,7 @@
 // sweep stops: collisions shorten the arm at once, without lag, and it springs back as
 // soon as the way is clear.
 //
-// SPEC section 8's defaults: probe size 0.12 m (Unreal's 12 cm), lag speed 10, collision
+// docs/DESIGN.md#evaluation's defaults: probe size 0.12 m (Unreal's 12 cm), lag speed 10, collision
 // test on. The camera looks at the sphere's centre.
 
 #include "samples/evaluation/BaselineCamera.h"

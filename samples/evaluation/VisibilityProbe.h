@@ -1,5 +1,5 @@
 #pragma once
-// The runner's own measure of how much of the target a camera sees (SPEC section 8),
+// The runner's own measure of how much of the target a camera sees (docs/DESIGN.md#evaluation),
 // independent of every planner's samples: 64 rays from the camera to a fixed Fibonacci
 // set of points on the target sphere, cast with ct_scene_classify_rays against the scene
 // as it is this frame. A camera closer than the sphere's radius plus 0.3 m to its centre

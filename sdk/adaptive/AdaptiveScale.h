@@ -1,6 +1,6 @@
 #pragma once
 // The four half-axis scales of the animation space and their update after each plan
-// (paper section 6.2, SPEC decision 7). Where the fails of a half-axis lie further out
+// (paper section 6.2, docs/DESIGN.md#adaptive-scale). Where the fails of a half-axis lie further out
 // than its successes, the space shrinks on that side to where the fails begin to
 // dominate; otherwise it inflates passively, so it grows back once the geometry allows.
 //

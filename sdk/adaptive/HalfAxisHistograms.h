@@ -1,5 +1,5 @@
 #pragma once
-// The fail/success histograms of the adaptive scale (paper section 6.2, SPEC decision 7)
+// The fail/success histograms of the adaptive scale (paper section 6.2, docs/DESIGN.md#adaptive-scale)
 // and the one binning rule every evaluator backend must share, so that the CPU and GPU
 // evaluators fill the same bins from the same camera points.
 //

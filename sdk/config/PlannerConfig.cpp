@@ -470,7 +470,7 @@ Result<PlannerConfig> parsePlannerConfig(const char* text) {
 }
 
 std::string plannerConfigToJson(const PlannerConfig& c) {
-  // Ordered as in SPEC section 4, so a dump reads like the documentation.
+  // Ordered as in docs/CONFIG.md, so a dump reads like the documentation.
   using ordered = nlohmann::ordered_json;
   ordered j;
   j["horizon_s"] = c.horizonS;

@@ -1,5 +1,5 @@
 #pragma once
-// Every tunable of the planner (SPEC section 4), with its default. The JSON keys are the
+// Every tunable of the planner (docs/CONFIG.md), with its default. The JSON keys are the
 // snake_case forms of these names; parsePlannerConfig validates them.
 
 #include <array>
@@ -19,7 +19,7 @@ struct Viewpoint {
 };
 
 struct CostWeights {
-  // 0.8 and 1.0 where SPEC has 0.4 and 0.2: with blend continuity the smoothness is in
+  // 0.8 and 1.0 where the paper has 0.4 and 0.2: with blend continuity the smoothness is in
   // the curves themselves, and the rays' criteria may outweigh the motion terms more.
   // Evidence for each in docs/RESULTS.md (sweeps occlusion0.4, collision0.2).
   double occlusion = 0.8;
@@ -36,7 +36,7 @@ struct CostWeights {
 struct AdaptiveScaleConfig {
   bool enabled = true;
   int resolution = 8;
-  // 0.3, not SPEC's 0.1: inside a room every side fails, the scales shrink to their
+  // 0.3, not the paper's 0.1: inside a room every side fails, the scales shrink to their
   // floor and at 0.1 no candidate reaches the door the target walks through.
   double min = 0.3;
   double max = 1.0;

@@ -1,6 +1,5 @@
 #pragma once
-// The numbers that turn ray classes and view vectors into a track's cost (SPEC decision
-// 5), gathered from the config once per plan so that every evaluator backend scores
+// The numbers that turn ray classes and view vectors into a track's cost (docs/DESIGN.md#costs), gathered from the config once per plan so that every evaluator backend scores
 // with exactly the same parameters.
 
 #include "sdk/config/PlannerConfig.h"

@@ -1,5 +1,5 @@
 #pragma once
-// The single-criterion costs of SPEC decision 5, each in [0, 1], as plain functions so
+// The single-criterion costs of docs/DESIGN.md#costs, each in [0, 1], as plain functions so
 // that the CPU evaluator, the tests and any reference scorer share one definition.
 
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// The time weight of the cost integral (paper equation 7, SPEC decision 5): a Gaussian
+// The time weight of the cost integral (paper equation 7, docs/DESIGN.md#costs): a Gaussian
 // centred on the plan's start that decays towards a floor instead of zero, so the part
 // of a track the camera will actually play dominates while its far end still counts.
 //   weight(t) = floor + (1 - floor) * exp(-(t - t_i)^2 / (2 sigma^2))

@@ -1,5 +1,5 @@
 #pragma once
-// Sums one track's time-weighted costs step by step (SPEC decision 5):
+// Sums one track's time-weighted costs step by step (docs/DESIGN.md#costs):
 //   cost = sum over k = 1..steps of C(t_k) * weight(t_k) * dt,
 // where the per-step criteria (occlusion, collision, distance range) are taken at t_k
 // (collision also on the segment (t_{k-1}, t_k) with swept collision, see addStep) and

@@ -238,7 +238,7 @@ StepClasses countStep(const PlanContext& plan, const RayClass* targetClasses,
   return c;
 }
 
-// Target rays only (SPEC decision 7, the paper's rule): a crossing is not a ray to the
+// Target rays only (docs/DESIGN.md#adaptive-scale, the paper's rule): a crossing is not a ray to the
 // target, and says nothing about how far out along a half-axis the target stays visible.
 void addToHistograms(const PlanContext& plan, const StepBins& bins, const StepClasses& c,
                      Tally& tally) {

@@ -39,7 +39,7 @@ struct EvaluationRequest {
   // steps + 1 entries.
   std::vector<Vec3> sphereCentres;
   // The target samples relative to the centre: the unit Fibonacci points times the
-  // target radius (SPEC decision 4); N = size(), 1..kMaxTargetSamples.
+  // target radius (docs/DESIGN.md#rays); N = size(), 1..kMaxTargetSamples.
   std::vector<Vec3> sampleOffsets;
 
   CostParameters costs;
@@ -53,7 +53,7 @@ struct EvaluationRequest {
   // plan): every candidate starts with playedVelocity, see StartContinuity.h; under C1
   // the transition cost is then 0, under blend it scores the sampled track's own start.
   Continuity continuity = Continuity::Penalty;
-  // Appended with blend continuity: the played acceleration (m/s^2) at startTime, which
+  // The played acceleration (m/s^2) at startTime, which
   // blend candidates also start with, and the fade's length in seconds (0 < T_b <= h).
   Vec3 playedAcceleration = Vec3::Zero();
   double continuityBlendS = kDefaultContinuityBlendS;
@@ -67,7 +67,7 @@ struct EvaluationRequest {
   // parity tests); the plan itself needs only costs and histograms.
   bool wantVisibilityTexture = false;
 
-  // Appended after the first evaluators. Exhaustive (the default) traces every ray.
+  // Exhaustive (the default) traces every ray.
   // Pruned allows an evaluator that knows how to stop tracing a track once it cannot be
   // among the five cheapest: costs[j] is then exact only where EvaluationResult says so,
   // and the histograms count every histogramStride-th step (k % stride == 0) of every
@@ -77,19 +77,19 @@ struct EvaluationRequest {
   EvaluationMode mode = EvaluationMode::Exhaustive;
   int histogramStride = 4;  // 1..1024
 
-  // Appended with swept collision (config swept_collision). Per track and step k, one
+  // Swept collision (config swept_collision). Per track and step k, one
   // more ray from the camera point at k - 1 to the one at k, cast like the target rays
   // (float end points, tfar = length - rayEpsilon): any hit means the camera passes
   // through a surface during the step, and the step's collision criterion becomes 1
   // (as if all N rays collided). The histograms and the occluded/collided ray counts
   // stay those of the target rays; EvaluationResult::rayCount counts the sweep rays too.
-  // False: no sweep ray, the costs of the evaluators before it.
+  // False: no sweep ray, the paper's costs.
   bool sweptCollision = true;
 
-  // Appended with motion prediction. The scene as it will be, motionSliceS apart after
+  // Motion prediction: the scene as it will be, motionSliceS apart after
   // the scene the request is evaluated against (slice 0): step k traces the slice
   // nearest its time since the start, k * dt, and every step past the last slice that
-  // one. Empty: every step traces the scene passed to evaluate(), as before. An
+  // one. Empty: every step traces the scene passed to evaluate(). An
   // evaluator that cannot trace slices says so (TrackEvaluator::tracesMotionSlices) and
   // is never given any.
   std::vector<RaySnapshotPtr> motionSlices;

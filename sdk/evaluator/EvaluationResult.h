@@ -42,7 +42,7 @@ struct EvaluationResult {
   uint64_t collidedRays = 0;
   uint64_t crossedSteps = 0;
 
-  // Appended for pruned evaluations (EvaluationRequest::mode). Per track, 1 where
+  // Pruned evaluations only (EvaluationRequest::mode). Per track, 1 where
   // costs[j] is the track's exact cost; 0 where tracing stopped early, and costs[j] holds
   // a lower bound of it (total and parts as summed so far), never to be used as a cost.
   // Empty: every cost is exact. rayCount, occludedRays, collidedRays and crossedSteps

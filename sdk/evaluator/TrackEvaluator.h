@@ -1,9 +1,9 @@
 #pragma once
-// The backend contract for one plan's evaluation (SPEC section 6): trace every candidate
+// The backend contract for one plan's evaluation (docs/DESIGN.md#backends): trace every candidate
 // track's rays against a scene snapshot and return every track's cost, the argmin, the
 // adaptive-scale histograms and, on request, the visibility texture. The CPU evaluator
 // works over any RaySnapshot; a GPU evaluator does it all on the device. Both must
-// agree within SPEC section 6's parity bounds on the same request.
+// agree within docs/DESIGN.md#parity's parity bounds on the same request.
 
 #include "sdk/core/Status.h"
 #include "sdk/evaluator/EvaluationRequest.h"

@@ -1,5 +1,5 @@
 #pragma once
-// The fixed set of sample points on the target sphere (SPEC decision 4): a Fibonacci
+// The fixed set of sample points on the target sphere (docs/DESIGN.md#rays): a Fibonacci
 // spiral of n points on the unit sphere, the same on every backend. Callers scale by the
 // target radius and add the sphere's centre at each time step.
 

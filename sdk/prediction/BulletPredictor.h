@@ -1,5 +1,5 @@
 #pragma once
-// The built-in physics predictor (SPEC section 5, paper section 4.1): the target is a
+// The built-in physics predictor (docs/DESIGN.md#prediction, paper section 4.1): the target is a
 // capsule rigid body in a Bullet world that mirrors the snapshot's geometry, steered by
 // the player's input and stepped over the horizon, so B(t) slides along walls, climbs
 // ramps and falls off ledges the way the character would.

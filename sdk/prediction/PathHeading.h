@@ -1,6 +1,6 @@
 #pragma once
 // The target's heading read off a predicted path: the horizontal direction it moves in.
-// Viewpoints (SPEC decision 6) are placed in the target frame at the end of the horizon,
+// Viewpoints (docs/DESIGN.md#goal-viewpoints) are placed in the target frame at the end of the horizon,
 // so the heading there decides what "behind" and "to its right" mean.
 
 #include <optional>

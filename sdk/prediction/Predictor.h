@@ -1,5 +1,5 @@
 #pragma once
-// Target anticipation (SPEC section 5, paper section 4.1): every predictor turns the
+// Target anticipation (docs/DESIGN.md#prediction, paper section 4.1): every predictor turns the
 // target's current state into B(t), the positions it is expected to pass over the
 // planning horizon, sampled at the plan's own dt. The planner only ever sees that curve,
 // so a physics predictor, a path the host supplies and the constant-velocity fallback

@@ -37,9 +37,8 @@ class RaySnapshot : public std::enable_shared_from_this<RaySnapshot> {
   // classify(), traced on the calling thread alone. For callers that already keep every
   // worker busy with calls of their own (the CPU evaluator casts one call per track): a
   // backend that splits each such call over its pool pays a hand-off per call, and its
-  // pool's slots are held by the caller's own workers, so they wait for each other. On
-  // Embree, 2,000-ray calls from 2 workers planned at 1.45x the floor this way against
-  // 1.12x on the calling thread (docs/BENCHMARKS.md). A backend whose calls run
+  // pool's slots are held by the caller's own workers, so they wait for each other
+  // (docs/BENCHMARKS.md compares the two). A backend whose calls run
   // elsewhere anyway (a GPU) need not override it.
   virtual void classifyOnCallingThread(const RayQuery* rays, size_t count, float epsilon,
                                        RayClass* classes) const {

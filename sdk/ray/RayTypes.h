@@ -1,6 +1,6 @@
 #pragma once
 // The vocabulary shared by every ray backend: a ray runs from a camera point to a point
-// on the target, and its class says what stood in between (SPEC decision 3).
+// on the target, and its class says what stood in between (docs/DESIGN.md#rays).
 
 #include <cstddef>
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Look-at orientation with zero roll (SPEC decision 9): the camera looks along its local
+// Look-at orientation with zero roll (docs/DESIGN.md#orientation): the camera looks along its local
 // -Z with +Y up, as in OpenGL.
 
 #include "sdk/math/Types.h"

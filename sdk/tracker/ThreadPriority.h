@@ -1,5 +1,5 @@
 #pragma once
-// The priority of the tracker's plan worker thread (SPEC section 9: the priority of plan
+// The priority of the tracker's plan worker thread (docs/DESIGN.md#performance: the priority of plan
 // threads is configurable). On Linux a thread has its own nice value: Low sets the
 // worker's to kLowPlanThreadNice. TBB's worker threads that help a plan keep theirs: they
 // are shared by the whole process, and an unprivileged process cannot raise a thread's

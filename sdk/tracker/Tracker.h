@@ -1,6 +1,6 @@
 #pragma once
 // The camera tracker: what a host calls every frame. It plays the chosen track, decides
-// when to re-plan (SPEC decision 8), runs the plans inline or on a worker thread, keeps
+// when to re-plan (docs/DESIGN.md#scheduling), runs the plans inline or on a worker thread, keeps
 // the adaptive scales between plans and turns the played position into a look-at pose.
 
 #include <tbb/task_arena.h>

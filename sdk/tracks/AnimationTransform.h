@@ -1,5 +1,5 @@
 #pragma once
-// The transform M of one plan (SPEC decision 2): places the canonical tracks between
+// The transform M of one plan (docs/DESIGN.md#tracks): places the canonical tracks between
 // q_start and q_goal. Canonical z runs along q_goal - q_start at its full length; x is
 // horizontal (world up cross z, or the target's heading when z is vertical) and y = z
 // cross x, so +-y are above/below and +-x left/right. Along x and y the extent is

@@ -1,5 +1,5 @@
 #pragma once
-// Picks the goal viewpoint q_goal of a plan (paper section 4.2, SPEC decision 6). Each
+// Picks the goal viewpoint q_goal of a plan (paper section 4.2, docs/DESIGN.md#goal-viewpoints). Each
 // viewpoint, in priority order, is placed in the target frame at the end of the
 // horizon and tested with N rays from that camera position to the fixed samples on the
 // target sphere, and with the inside probe (sdk/ray/InsideProbe.h), which tells a camera

@@ -1,5 +1,5 @@
 #pragma once
-// The target's local frame at one time (paper section 4.2, SPEC decision 6): the centre
+// The target's local frame at one time (paper section 4.2, docs/DESIGN.md#goal-viewpoints): the centre
 // of the sphere that stands for the target, and its horizontal heading. Viewpoints are
 // spherical coordinates in this frame.
 //

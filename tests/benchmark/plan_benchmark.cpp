@@ -1,4 +1,4 @@
-// One full plan (SPEC section 9) on Embree against its floor, its sweeps, the host-thread
+// One full plan (docs/DESIGN.md#performance) on Embree against its floor, its sweeps, the host-thread
 // update call while plans run asynchronously, and the peak memory of the defaults.
 //
 // FullPlanVsFloor times, in the same process and on the same snapshot, the planner's

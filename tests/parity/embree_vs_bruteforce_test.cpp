@@ -1,6 +1,6 @@
 // Embree against the brute-force reference on random scenes of closed meshes under
 // random affine transforms (rotation, non-uniform scale, mirrors), static and dynamic,
-// before and after moves and removals. The rule is SPEC section 6's: every ray the
+// before and after moves and removals. The rule is docs/DESIGN.md#backends's: every ray the
 // reference does not call degenerate agrees, and at least 99.9 % of all rays agree.
 
 #include <gtest/gtest.h>
@@ -97,7 +97,7 @@ ParityReport compare(const RaySnapshot& embree, const BruteForceRaySnapshot& ref
 void expectParity(const ParityReport& report, const char* phase) {
   EXPECT_EQ(report.disagreeClean, 0u) << phase;
   EXPECT_GE(report.share(report.agree), 0.999) << phase;
-  // The scene must exercise every class (SPEC section 6), and the degenerate escape hatch
+  // The scene must exercise every class (docs/DESIGN.md#parity), and the degenerate escape hatch
   // must stay small or the check would prove little.
   EXPECT_GE(report.share(report.referenceClasses[static_cast<int>(RayClass::Occluded)]), 0.20)
       << phase;

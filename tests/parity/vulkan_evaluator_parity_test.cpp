@@ -1,5 +1,5 @@
 // The GPU track evaluator against the CPU reference on the same requests over the same
-// scene (SPEC section 6): the toy maze and the dynamic scene, each in a Scene mirrored on
+// scene (docs/DESIGN.md#backends): the toy maze and the dynamic scene, each in a Scene mirrored on
 // Embree and Vulkan. Per plan: the visibility texture (every differing ray degenerate,
 // at least 99.9 % of rays agreeing), the histograms and ray counts, every track's cost
 // within 1e-5 plus the weight of its differing rays, and the GPU's choice within 2e-3 of
@@ -124,7 +124,7 @@ RayQuery probeOf(const EvaluationRequest& r, size_t track, int k, float probeTop
   return insideProbe(world.position(static_cast<double>(k) / r.steps), probeTopY);
 }
 
-// How many of the rays the brute-force reference calls degenerate (SPEC section 6: a hit
+// How many of the rays the brute-force reference calls degenerate (docs/DESIGN.md#parity: a hit
 // near an edge, a front/back tie, an end point near a surface).
 int degenerateRays(const BruteForceRaySnapshot& reference, const std::vector<RayQuery>& rays,
                    float epsilon) {

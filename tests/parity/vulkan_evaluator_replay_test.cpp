@@ -1,4 +1,4 @@
-// A whole tracker run compared the way SPEC section 6 asks: recorded on the CPU
+// A whole tracker run compared the way docs/DESIGN.md#parity asks: recorded on the CPU
 // evaluator (async off, exhaustive) through the toy maze mirrored on Embree and Vulkan,
 // then replayed plan by plan through the GPU evaluator on the same requests and the
 // Vulkan side of the same snapshots. In every plan the GPU's choice, scored by the

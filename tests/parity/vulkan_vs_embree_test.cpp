@@ -1,7 +1,7 @@
 // The Vulkan ray backend against Embree, the reference, on random scenes of closed
 // meshes under random affine transforms (rotation, non-uniform scale, mirrors), static,
 // dynamic and not occluding, through moves (a top-level refit), removals and additions
-// (rebuilds) and a mesh removal. SPEC section 6's rule: at least 99.9 % of rays agree and
+// (rebuilds) and a mesh removal. docs/DESIGN.md#parity's rule: at least 99.9 % of rays agree and
 // every disagreement is degenerate, which the brute-force reference decides for the rays
 // in question. Sizes keep the test to a few seconds on lavapipe.
 
@@ -135,7 +135,7 @@ ParityReport compare(const TripleScenes& scenes, const std::vector<RayQuery>& ra
 void expectParity(const ParityReport& report, const char* phase) {
   EXPECT_EQ(report.disagreeClean, 0u) << phase;
   EXPECT_GE(report.share(report.agree), 0.999) << phase;
-  // The scene must exercise every class (SPEC section 6).
+  // The scene must exercise every class (docs/DESIGN.md#parity).
   EXPECT_GE(report.share(report.embreeClasses[static_cast<int>(RayClass::Occluded)]), 0.20)
       << phase;
   EXPECT_GE(report.share(report.embreeClasses[static_cast<int>(RayClass::Collided)]), 0.05)

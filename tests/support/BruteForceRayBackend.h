@@ -14,7 +14,7 @@
 
 namespace cinetrack::test {
 
-// Tolerances of the parity rule (SPEC section 6).
+// Tolerances of the parity rule (docs/DESIGN.md#parity).
 struct DegeneracyTolerances {
   double edge = 1e-4;      // hit this close to a triangle edge (metres)
   double tie = 1e-5;       // front and back hits this close in distance

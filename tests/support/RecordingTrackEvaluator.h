@@ -1,7 +1,7 @@
 #pragma once
 // Records every plan a tracker evaluates, so that a run made on one evaluator (the CPU
 // reference, async off) can be replayed plan by plan through another and the two
-// compared on exactly the same inputs (SPEC section 6: whole runs are compared by
+// compared on exactly the same inputs (docs/DESIGN.md#parity: whole runs are compared by
 // replay, never by free-running two trackers side by side).
 //
 //   auto recorder =
@@ -63,7 +63,7 @@ Result<std::vector<EvaluationResult>> replay(const std::vector<RecordedPlan>& pl
                                              TrackEvaluator& evaluator,
                                              const SnapshotSelector& selectSnapshot = nullptr);
 
-// SPEC section 6's bounds on the choice: the candidate's chosen track, scored by the
+// docs/DESIGN.md#parity's bounds on the choice: the candidate's chosen track, scored by the
 // reference's own costs, within kChoiceCostTolerance of the reference minimum in every
 // plan, and the same track in at least kMinIdenticalChoiceShare of the plans.
 constexpr double kChoiceCostTolerance = 2e-3;

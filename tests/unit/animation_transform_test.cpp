@@ -1,4 +1,4 @@
-// The transform M (SPEC decision 2) on points worked out by hand: end points, the
+// The transform M (docs/DESIGN.md#tracks) on points worked out by hand: end points, the
 // half-axis scale picked by the sign of each canonical coordinate, and the degenerate
 // frames (vertical z, goal at the start) that fall back to the target's heading.
 

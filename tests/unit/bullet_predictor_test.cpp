@@ -1,4 +1,4 @@
-// The Bullet predictor (SPEC section 5) against the geometry it moves through: walls it
+// The Bullet predictor (docs/DESIGN.md#prediction) against the geometry it moves through: walls it
 // slides along or stops at, ramps it climbs, ledges it falls off, and the determinism a
 // prediction owes its inputs. Scenes are SceneSnapshots built by hand; boxes come from
 // the test support's closed, outward-wound meshes.

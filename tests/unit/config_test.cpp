@@ -1,4 +1,4 @@
-// parsePlannerConfig and plannerConfigToJson (SPEC section 4): defaults, overrides, the
+// parsePlannerConfig and plannerConfigToJson (docs/CONFIG.md): defaults, overrides, the
 // errors a tuning user meets (each naming its key), and the round trip.
 
 #include <gtest/gtest.h>
@@ -87,7 +87,7 @@ TEST(PlannerConfig, NullEmptyAndEmptyObjectGiveTheDefaults) {
     ASSERT_TRUE(r.isOk()) << r.status().message();
     expectSameConfig(r.value(), defaults);
   }
-  // The SPEC's table.
+  // The documented defaults (docs/CONFIG.md).
   EXPECT_EQ(defaults.horizonS, 5.0);
   EXPECT_EQ(defaults.steps, 100);
   EXPECT_EQ(defaults.tracks, 2400);

@@ -1,4 +1,4 @@
-// The cost terms of SPEC decision 5 against values worked out by hand: the time weight,
+// The cost terms of docs/DESIGN.md#costs against values worked out by hand: the time weight,
 // each criterion, the transition penalty and the accumulated integral on constructed
 // camera paths (radial and circular motion about a fixed target).
 
@@ -33,7 +33,7 @@ TEST(TimeWeight, TotalOverTheDefaultHorizon) {
   // The integral of the weight over [0, h]: floor * h + (1 - floor) * sigma *
   // sqrt(pi / 2) * erf(h / (sigma sqrt 2)) = 1.25 + 0.75 * 1.25 * 1.2533 * 0.99994 =
   // 2.4249. The sum over k = 1..steps is its right Riemann sum, below it by about
-  // (w(0) - w(h)) * dt / 2 = 0.0187: 2.4062. (SPEC's "about 2.44" is the left sum,
+  // (w(0) - w(h)) * dt / 2 = 0.0187: 2.4062. (The often quoted "about 2.44" is the left sum,
   // k = 0..steps-1, which the cost does not use.)
   const double integral = 1.25 + 0.75 * 1.25 * std::sqrt(M_PI / 2) * std::erf(5.0 / (1.25 * std::sqrt(2.0)));
   EXPECT_NEAR(integral, 2.4249, 1e-4);

@@ -804,7 +804,7 @@ EvaluationRequest straightTrackRequest(const TrackSet& set) {
   return r;
 }
 
-// weight(t_k) * dt by the formula of SPEC decision 5, written out.
+// weight(t_k) * dt by the formula of docs/DESIGN.md#costs, written out.
 double handWeightDt(const EvaluationRequest& r, int k) {
   const double t = k * r.dt;  // t_k - t_i
   const double sigma = r.costs.decaySigma;

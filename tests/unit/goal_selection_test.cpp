@@ -1,4 +1,4 @@
-// Goal viewpoint selection (paper 4.2, SPEC decision 6) against small fake ray
+// Goal viewpoint selection (paper 4.2, docs/DESIGN.md#goal-viewpoints) against small fake ray
 // snapshots written here: analytic axis-aligned boxes (closed, outward normals, so a
 // camera inside one sees back faces) and a scripted snapshot whose classes are set per
 // (viewpoint, sample). No ray backend is needed.

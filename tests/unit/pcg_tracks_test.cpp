@@ -1,4 +1,4 @@
-// The track generator (SPEC decision 1): PCG32 against the published reference stream,
+// The track generator (docs/DESIGN.md#tracks): PCG32 against the published reference stream,
 // and the canonical tracks of seed 1 against values committed here. If either changes,
 // every recorded run, benchmark and GPU parity figure changes with it, so these tests
 // exist to fail loudly.

@@ -1,4 +1,4 @@
-// Predictors (SPEC section 5): constant velocity and the host-supplied path, with
+// Predictors (docs/DESIGN.md#prediction): constant velocity and the host-supplied path, with
 // hand-computed samples of B(t).
 
 #include <gtest/gtest.h>

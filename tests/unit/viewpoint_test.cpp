@@ -1,4 +1,4 @@
-// The target frame and viewpoint placement (SPEC decisions 6 and section 3): behind is
+// The target frame and viewpoint placement (docs/DESIGN.md#goal-viewpoints and docs/DESIGN.md#coordinates): behind is
 // -heading, right is heading x up, elevation above the horizontal plane. Expected
 // positions are worked out by hand from d, phi and theta.
 

@@ -13,7 +13,7 @@ Standard library only. Two layers:
 The library is found, in this order, at ``$CINETRACK_LIBRARY`` (a file path), next to this
 module, in the repository's ``build*/capi/`` folders, and last through the system loader
 (``LD_LIBRARY_PATH``, ``PATH`` on Windows). Conventions are the library's: right-handed,
-+Y up, metres, seconds, 4x4 matrices column-major (16 numbers); see SPEC section 3.
++Y up, metres, seconds, 4x4 matrices column-major (16 numbers); see docs/DESIGN.md#coordinates.
 
 Thread rules are the library's too: one handle is used by one thread at a time.
 """

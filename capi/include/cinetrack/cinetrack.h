@@ -168,10 +168,10 @@ typedef struct ct_tracker_stats {
   int32_t predictor;            /* ct_predictor_kind in use */
   uint32_t plan_in_flight;      /* 1 while an async plan runs */
   uint32_t predictor_fallback;  /* 1 when the last plan's predictor fell back to constant velocity */
-  /* Appended after 0.1.0: jumps of the target that no ct_tracker_reset announced, answered
-   * with a cut to the best viewpoint (config key teleport_distance_m), since the last reset. */
+  /* Jumps of the target that no ct_tracker_reset announced, answered with a cut to the
+   * best viewpoint (config key teleport_distance_m), since the last reset. */
   uint64_t teleport_cuts;
-  /* Appended after 0.1.0, since the last reset: frames whose dt was at least the config's
+  /* Since the last reset: frames whose dt was at least the config's
    * horizon_s, each answered with a cut (no played track reaches across such a frame); */
   uint64_t long_frame_cuts;
   /* cuts made because the camera was more than twice its reach (the larger of
@@ -304,8 +304,8 @@ CT_API ct_status ct_scene_set_transform(ct_scene scene, uint32_t instance_id,
  *                       when the mesh is centred on it). NULL for none.
  * Kept until set again; zero for both ends the prediction of the instance. Cost: while
  * any instance has a velocity, the first tracker update after a commit that launches a
- * plan rebuilds the dynamic structure 12 more times (1.4 ms for 100 instances on 2 CPU
- * cores); other frames pay nothing more.
+ * plan rebuilds the dynamic structure once per motion slice (docs/BENCHMARKS.md gives
+ * the cost); other frames pay nothing more.
  * Errors: INVALID_ARGUMENT (NULL scene or linear_velocity3, a non-finite number, a speed
  * above 1e4), NOT_FOUND (instance_id), INVALID_STATE (a static instance). */
 CT_API ct_status ct_scene_set_instance_velocity(ct_scene scene, uint32_t instance_id,

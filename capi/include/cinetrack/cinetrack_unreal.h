@@ -24,7 +24,7 @@
  * e_y -> a e_X, so the mirror (det -1, which a left-handed -> right-handed change must
  * be) forces e_y -> +e_X. A plain axis cycle such as (x, y, z) -> (y, z, x) has det +1:
  * it is a rotation, not a change of handedness, and would turn every mesh inside out
- * (see SPEC section 3: both engine conversions are mirrors). A bonus of this choice: an
+ * (see docs/DESIGN.md#coordinates: both engine conversions are mirrors). A bonus of this choice: an
  * Unreal camera frame (forward X, right Y, up Z) maps exactly onto cinetrack's camera
  * frame (forward -Z, right X, up Y), so a camera's orientation converts like any other.
  *
