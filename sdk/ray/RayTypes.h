@@ -7,6 +7,8 @@
 #include <memory>
 #include <vector>
 
+#include "sdk/math/Types.h"
+
 namespace cinetrack {
 
 enum class RayClass : uint8_t {
@@ -20,6 +22,16 @@ enum class RayClass : uint8_t {
 struct RayQuery {
   float origin[3];
   float target[3];
+
+  // The ray from a to b, each coordinate rounded to float once, here.
+  static RayQuery between(const Vec3& a, const Vec3& b) {
+    RayQuery q;
+    for (int i = 0; i < 3; ++i) {
+      q.origin[i] = static_cast<float>(a[i]);
+      q.target[i] = static_cast<float>(b[i]);
+    }
+    return q;
+  }
 };
 static_assert(sizeof(RayQuery) == 24, "RayQuery must stay a packed array of six floats");
 

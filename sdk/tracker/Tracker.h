@@ -1,9 +1,11 @@
 #pragma once
-// The camera tracker: what a host calls every frame. It plays the chosen track, decides
-// when to re-plan (docs/DESIGN.md#scheduling), runs the plans inline or on a worker thread, keeps
-// the adaptive scales between plans and turns the played position into a look-at pose.
-
-#include <tbb/task_arena.h>
+// The camera tracker: what a host calls every frame. An update is a short sequence of
+// stages, each in its own file: cut detection (CutDetection.h), the plan runner
+// (PlanRunner.h), the played curve (PlayedCurve.h), the re-plan schedule
+// (ReplanSchedule.h), the sight probe (SightProbe.h), the view guard on the shown pose
+// (ViewGuard.h) and the aim (Aim.h). The tracker owns the clock, the adaptive scales
+// between plans and the statistics, and hands each stage's decision to the next as a
+// value (docs/DESIGN.md#scheduling).
 
 #include <atomic>
 #include <cstdint>
@@ -19,20 +21,17 @@
 #include "sdk/prediction/HostPathPredictor.h"
 #include "sdk/prediction/Predictor.h"
 #include "sdk/scene/Scene.h"
-#include "sdk/tracker/AsyncPlanWorker.h"
-#include "sdk/tracker/SwitchBlend.h"
+#include "sdk/tracker/Aim.h"
+#include "sdk/tracker/CutDetection.h"
+#include "sdk/tracker/PlanRunner.h"
+#include "sdk/tracker/PlayedCurve.h"
+#include "sdk/tracker/ReplanSchedule.h"
+#include "sdk/tracker/SightProbe.h"
+#include "sdk/tracker/TargetState.h"
 #include "sdk/tracker/ViewGuard.h"
 #include "sdk/viewpoints/GoalSelector.h"
 
 namespace cinetrack {
-
-struct TargetState {
-  Vec3 position = Vec3::Zero();         // the target's base (feet), metres
-  Vec3 velocity = Vec3::Zero();         // m/s
-  Vec3 desiredVelocity = Vec3::Zero();  // the player's input, m/s
-  double yawRate = 0;                   // rad/s about +Y, positive turns left
-  int32_t behavior = 0;                 // host-defined; a change triggers a plan
-};
 
 struct CameraPose {
   Vec3 position = Vec3::Zero();
@@ -96,7 +95,7 @@ class Tracker {
 
   // Advances the clock by dt (seconds, >= 0) and returns the camera pose for the new
   // time. With async on this never waits for a plan. A target that jumped, or that left
-  // the camera far behind (teleport_distance_m: targetJumped, cameraLeftBehind), is
+  // the camera far behind (teleport_distance_m, CutDetection.h), is
   // answered as reset() would answer it, with the camera cut to the best viewpoint, but
   // the clock and the statistics go on.
   Status update(double dt, const TargetState& target, CameraPose& pose);
@@ -111,7 +110,7 @@ class Tracker {
   // Why the last plan failed (Ok when none did).
   const Status& lastPlanError() const { return lastError_; }
   // The played plan, or null before the first. Shared: stays valid while held.
-  std::shared_ptr<const PlanResult> currentPlan() const { return current_; }
+  std::shared_ptr<const PlanResult> currentPlan() const { return curve_.current(); }
   const PlannerConfig& config() const { return config_; }
   // The configuration in force: the creation's, with the viewpoints and predictor set
   // since.
@@ -122,64 +121,49 @@ class Tracker {
   Tracker(const Scene& scene, const PlannerConfig& config, std::unique_ptr<Planner> planner,
           GoalSelector resetGoalSelector, uint32_t workerThreads);
 
-  struct PlanJob;
+  // The steps of an update, in order.
+  Status cutIfDiscontinuous(double dt, const TargetState& target, const SceneSnapshot& snapshot);
+  void advanceClock(double dt, const TargetState& target);
+  void receivePlans(const SceneSnapshot& snapshot);
+  void cutIfLeftBehind(const TargetState& target, const SceneSnapshot& snapshot);
+  void launchPlanIfDue(const SceneSnapshotPtr& snapshot);
+  void showPose(double dt, const TargetState& target, const SceneSnapshot& snapshot,
+                CameraPose& pose);
+
+  // reset() against one snapshot.
+  Status resetAgainst(const TargetState& target, const Vec3* cameraPosition,
+                      const SceneSnapshot& snapshot);
   // Forgets every plan and starts again from camera, planning at once; the clock and
   // the statistics are the callers' business.
   void restartAt(const TargetState& target, const Vec3& heading, const Vec3& camera);
-  // The best viewpoint around the target as it stands, against the last committed scene.
-  Status bestViewpoint(const TargetState& target, const Vec3& heading, Vec3& camera);
-  // Whether the target moved further than teleport_distance_m since the last update,
-  // beyond what its reported speed covers in dt.
-  bool targetJumped(double dt, const TargetState& target) const;
-  // Whether the camera is further than teleport_distance_m from the target now, once it
-  // has been within that distance since the last reset (so a host may start the camera
-  // further out and let it fly in).
-  bool cameraLeftBehind();
-  // Why the tracker cut on its own, each counted apart in the statistics.
-  enum class CutReason { TargetJumped, LongFrame, CameraLost };
+  // The best viewpoint around the target as it stands.
+  Status bestViewpoint(const TargetState& target, const Vec3& heading,
+                       const SceneSnapshot& snapshot, Vec3& camera);
   // A reset that the host did not ask for: to the best viewpoint, planning at once,
   // counted in the statistics.
-  Status cutTo(const TargetState& target, CutReason reason);
-  // Whether the shown camera is further than kLostCameraReachRatio times its reach from
-  // the target sphere's centre, one horizon or more after the last reset or cut: the
-  // bound every pose keeps, whatever the host feeds.
-  bool cameraLost(const Vec3& shown) const;
+  Status cutTo(const TargetState& target, CutReason reason, const SceneSnapshot& snapshot);
   // The farthest the planner aims to put the camera: distance_range's max or the farthest
   // viewpoint.
   double reach() const;
+  void launchPlan(double startTime, const SceneSnapshotPtr& snapshot);
+  void fillJob(PlanJob& job, double startTime, const SceneSnapshotPtr& snapshot);
+  void acceptPlan(std::shared_ptr<PlanResult> plan, const SceneSnapshot& snapshot);
+  void recordPlanStats(const PlanResult& plan);
+  void collectAsyncResult(const SceneSnapshot& snapshot);
   // With async on, waits for the plan in flight once the clock has reached its start time
   // (the host runs faster than the wall clock), so that it is played rather than dropped.
   void waitForDuePlan();
-  // The played track's parameter at time t, held at the track's end past its horizon.
-  static double trackParameter(const PlanResult& plan, double t);
-  Result<PlanResult> runJob(const PlanJob& job);
-  void launchPlan(double startTime);
-  void acceptPlan(std::shared_ptr<PlanResult> plan);
-  void collectAsyncResult();
-  bool replanDue(double startTime) const;
-  Vec3 cameraPositionAt(double t) const;
-  Vec3 cameraVelocityAt(double t) const;
-  Vec3 cameraAccelerationAt(double t) const;
-  // Makes plan the played one from its start time on, fading in from the curve played
-  // until then (switch_smoothing_s).
-  void makeCurrent(std::shared_ptr<const PlanResult> plan);
-  // Looks from the camera at the target sphere with kTrackerSphereRays rays, and casts the
-  // inside probe (sdk/ray/InsideProbe.h). When the probe reads Collided or most sphere
-  // rays leave through a back face, the camera is inside a closed mesh (a wall moved onto
-  // it, a thin wall crossed between the planner's samples, a mesh the target stands in
-  // too) and the next update plans at once.
-  // When replan_occluded_rays of them start to hit front faces and the scene has been
-  // committed since the played plan traced it, something has come into the view that the
-  // plan never saw (a moving object), and the next update plans as soon as
-  // replan_min_interval_s allows.
-  void checkSphereRays(const SceneSnapshot& snapshot, const Vec3& camera, const Vec3& sphereCentre);
+  void planFailed(const Status& status);
   // Whether the scene was committed since the played plan traced it.
   bool sceneChangedSincePlan(const SceneSnapshot& snapshot) const;
   std::shared_ptr<Predictor> predictorFor(PredictorKind kind) const;
+  CutSettings cutSettings() const { return CutSettings{config_.teleportDistanceM, config_.horizonS}; }
+  SwitchSettings switchSettings() const {
+    return SwitchSettings{config_.switchSmoothingS, static_cast<float>(config_.rayEpsilon)};
+  }
 
   const Scene& scene_;
   PlannerConfig config_;
-  std::unique_ptr<Planner> planner_;
   GoalSelector resetGoalSelector_;
   AdaptiveScale adaptive_;
   std::vector<Viewpoint> viewpoints_;
@@ -190,38 +174,29 @@ class Tracker {
   PredictorKind predictorKind_;
 
   double time_ = 0;
+  double previousTime_ = 0;  // the clock before this update advanced it
+  double restartedAt_ = 0;   // the clock at the last reset or cut
   TargetState target_;
   bool haveTarget_ = false;
-  Vec3 initialCamera_ = Vec3::Zero();
-  bool needsPlan_ = true;           // after reset: plan at once, no rate limit
-  bool replanRequested_ = false;    // a dropped or failed plan, or an occlusion, asks for another
-  bool cameraInside_ = false;       // found inside geometry: plan at once, no rate limit
-  bool insideTriggerArmed_ = true;  // one immediate plan per time the camera gets inside
-  bool occlusionTriggerArmed_ = true;  // one plan request per onset of an occlusion
-  bool cameraDistanceArmed_ = false;   // the camera came within teleport_distance_m
-  int32_t behaviorAtLastLaunch_ = 0;
-  double lastLaunchStart_ = -1e300;
-  double inFlightStart_ = 1e300;   // the start time of the async plan in flight
-  double previousTime_ = 0;        // the clock before this update advanced it
-  double restartedAt_ = 0;         // the clock at the last reset or cut
-
-  std::shared_ptr<const PlanResult> current_;
-  std::shared_ptr<const PlanResult> next_;  // accepted, starts later (async)
-  SwitchBlend blend_;  // the offset fading from the previous curve into current_
-  ViewGuard viewGuard_;  // where the shown camera leaves the played curve for a clear view
-  Vec3 lookAt_ = Vec3::Zero();
-  Quat orientation_ = Quat::Identity();
-  bool havePose_ = false;
   Vec3 lastHeading_{0, 0, -1};
-  Status lastError_;  // of the last failed plan, for stats and logs
 
-  uint64_t generation_ = 0;  // bumped by reset: results of older plans are dropped
+  // The stages.
+  PlayedCurve curve_;
+  ReplanSchedule schedule_;
+  SightProbe sightProbe_;
+  // The sight probe's verdicts since the last launch or restart, read by the schedule.
+  SightVerdict sightSinceLaunch_;
+  LeftBehindWatch leftBehind_;
+  ViewGuard viewGuard_;  // where the shown camera leaves the played curve for a clear view
+  Aim aim_;
+
+  Status lastError_;         // of the last failed plan, for stats and logs
+  uint64_t generation_ = 0;  // bumped by every restart: results of older plans are dropped
+  double inFlightStart_ = 1e300;  // the start time of the async plan in flight
   double expectedLatencyS_ = 0.0;
   double lastDt_ = 1.0 / 60.0;
   TrackerStats stats_;
-  std::unique_ptr<tbb::task_arena> arena_;   // plans run inside it when threads are limited
-  std::unique_ptr<PlanJob> asyncJob_;        // the job slot the worker runs (async only)
-  std::unique_ptr<AsyncPlanWorker> worker_;  // last: stopped before the slot goes
+  PlanRunner runner_;  // last: its worker stops before the state its jobs read goes
 };
 
 }  // namespace cinetrack

@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: MIT
+#include "sdk/tracker/SightProbe.h"
+
+#include <algorithm>
+#include <array>
+
+#include "sdk/config/PlannerConfig.h"
+#include "sdk/ray/InsideProbe.h"
+
+namespace cinetrack {
+
+namespace {
+
+// Six points on the target sphere; four back-face exits out of six say "inside", so one
+// ray grazing an edge, or the target itself touching a wall, does not.
+constexpr int kInsideCollidedRays = 4;
+
+}  // namespace
+
+void SightProbe::restart() {
+  insideArmed_ = true;
+  occlusionArmed_ = true;
+}
+
+SightVerdict SightProbe::look(const RaySnapshot& rays, const Vec3& camera, const Vec3& centre,
+                              bool sceneChangedSincePlan) {
+  static const Vec3 kDirections[kTrackerSphereRays] = {
+      Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  std::array<RayQuery, kTrackerSphereRays + 1> queries;
+  std::array<RayClass, kTrackerSphereRays + 1> classes;
+  for (int r = 0; r < kTrackerSphereRays; ++r)
+    queries[r] = RayQuery::between(camera, centre + settings_.targetRadius * kDirections[r]);
+  queries[kTrackerSphereRays] = insideProbe(camera, insideProbeTopY(rays));
+  rays.classify(queries.data(), queries.size(), settings_.rayEpsilon, classes.data());
+  const auto sphereEnd = classes.begin() + kTrackerSphereRays;
+
+  SightVerdict verdict;
+  if (settings_.replanOccludedRays > 0) {
+    const auto occluded = std::count(classes.begin(), sphereEnd, RayClass::Occluded);
+    if (occluded < settings_.replanOccludedRays) {
+      occlusionArmed_ = true;
+    } else if (occlusionArmed_ && sceneChangedSincePlan) {
+      verdict.occlusionOnset = true;
+      occlusionArmed_ = false;
+    }
+  }
+
+  const auto collided = std::count(classes.begin(), sphereEnd, RayClass::Collided);
+  if (collided < kInsideCollidedRays && !probeSaysInside(classes[kTrackerSphereRays])) {
+    insideArmed_ = true;
+  } else if (insideArmed_) {
+    verdict.cameraInside = true;
+    insideArmed_ = false;
+  }
+  return verdict;
+}
+
+}  // namespace cinetrack
