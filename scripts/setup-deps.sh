@@ -13,7 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libeigen3-dev libembree-dev libbullet-dev nlohmann-json3-dev libtbb-dev
   libvulkan-dev glslc vulkan-validationlayers
-  mono-mcs mono-runtime python3 python3-numpy python3-matplotlib ffmpeg libpng-dev
+  mono-mcs mono-runtime python3 python3-numpy python3-matplotlib python3-jsonschema ffmpeg libpng-dev
   patchelf abigail-tools
 )
 backport_packages=(mesa-vulkan-drivers)

@@ -56,6 +56,21 @@ function(cinetrack_test_group label)
 endfunction()
 
 cinetrack_test_group(unit)
+# The unit tests compare files of the source tree (docs/CONFIG.md's key table, the config
+# schema) with what the code makes.
+target_compile_definitions(cinetrack_unit_tests PRIVATE CINETRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The JSON Schema against the parser over the config fuzz corpus and the docs' examples.
+add_executable(cinetrack_config_check config/config_check.cpp)
+target_link_libraries(cinetrack_config_check PRIVATE cinetrack_sdk)
+cinetrack_target_defaults(cinetrack_config_check)
+if(EXISTS /usr/bin/python3)
+  add_test(NAME unit.config_schema
+           COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/config/config_schema_test.py
+                   $<TARGET_FILE:cinetrack_config_check>
+                   ${PROJECT_SOURCE_DIR}/docs/cinetrack-config.schema.json
+                   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/config ${PROJECT_SOURCE_DIR}/docs/CONFIG.md)
+  set_tests_properties(unit.config_schema PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
 # The Vulkan evaluator's parity tests load the shipped scenes with the samples' loader.
 set(cinetrack_parity_extra_libraries "")
 if(TARGET cinetrack_samples_common)

@@ -287,6 +287,14 @@ ct_status ct_tracker_get_config(ct_tracker tracker, char* buffer, size_t capacit
   });
 }
 
+ct_status ct_tracker_set_config(ct_tracker tracker, const char* json) {
+  return guarded("ct_tracker_set_config", [&]() -> ct_status {
+    if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
+    if (ct_status s = requireNotNull(json, "json"); s != CT_OK) return s;
+    return fromStatus(tracker->tracker->setConfig(json));
+  });
+}
+
 void ct_tracker_destroy(ct_tracker tracker) {
   if (!tracker) return;
   ct_scene_t* scene = tracker->scene;

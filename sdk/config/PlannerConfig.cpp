@@ -1,7 +1,9 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/config/PlannerConfig.h"
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -9,21 +11,14 @@
 #include <utility>
 #include <vector>
 
-#include "sdk/adaptive/HalfAxisHistograms.h"
-#include "sdk/evaluator/EvaluationRequest.h"
+#include "sdk/config/ConfigJson.h"
+#include "sdk/config/ConfigKeys.h"
 
 namespace cinetrack {
 
 namespace {
 
 using nlohmann::json;
-
-// Limits that keep one plan's ray count bounded. The sample count and histogram
-// resolution are the evaluators' own limits (8-bit visibility counts, fixed GPU arrays).
-constexpr int64_t kMaxSteps = 1000;
-constexpr int64_t kMaxTracks = 100000;
-constexpr size_t kMaxViewpoints = 64;
-constexpr int64_t kMaxHistogramStride = 1024;
 
 std::string formatNumber(double v) {
   char buffer[32];
@@ -58,8 +53,6 @@ Status readNumber(const json& v, const std::string& path, double& out) {
   out = d;
   return Status::ok();
 }
-
-enum class Bound { Open, Closed, None };
 
 // Checks lo (<|<=) value (<|<=) hi and names the interval in the message.
 Status checkRange(const std::string& path, double value, double lo, Bound loBound, double hi,
@@ -148,21 +141,6 @@ Status readBool(const json& v, const std::string& path, bool& out) {
   return Status::ok();
 }
 
-template <typename Enum>
-Status readEnum(const json& v, const std::string& path,
-                const std::vector<std::pair<const char*, Enum>>& names, Enum& out) {
-  std::string choices;
-  for (const auto& [name, value] : names) choices += (choices.empty() ? "\"" : ", \"") + std::string(name) + "\"";
-  if (!v.is_string()) return wrongType(path, ("one of " + choices).c_str(), v);
-  const std::string s = v.get<std::string>();
-  for (const auto& [name, value] : names)
-    if (s == name) {
-      out = value;
-      return Status::ok();
-    }
-  return keyError(path, "must be one of " + choices + ", got \"" + abbreviated(s) + "\"");
-}
-
 Status readNumberArray(const json& v, const std::string& path, size_t count, double* out) {
   if (!v.is_array() || v.size() != count)
     return keyError(path, "expected an array of " + std::to_string(count) + " numbers, got " +
@@ -173,100 +151,27 @@ Status readNumberArray(const json& v, const std::string& path, size_t count, dou
   return Status::ok();
 }
 
-const std::vector<std::pair<const char*, Continuity>> kContinuityNames = {
-    {"penalty", Continuity::Penalty}, {"c1", Continuity::C1}, {"blend", Continuity::Blend}};
-const std::vector<std::pair<const char*, PredictorKind>> kPredictorNames = {
-    {"bullet", PredictorKind::Bullet},
-    {"host", PredictorKind::Host},
-    {"constant_velocity", PredictorKind::ConstantVelocity}};
-const std::vector<std::pair<const char*, EvaluationMode>> kEvaluationNames = {
-    {"exhaustive", EvaluationMode::Exhaustive}, {"pruned", EvaluationMode::Pruned}};
-const std::vector<std::pair<const char*, PlanThreadPriority>> kPriorityNames = {
-    {"normal", PlanThreadPriority::Normal}, {"low", PlanThreadPriority::Low}};
-
-template <typename Enum>
-const char* enumName(const std::vector<std::pair<const char*, Enum>>& names, Enum value) {
-  for (const auto& [name, v] : names)
-    if (v == value) return name;
-  return "";
-}
-
-// One JSON object's keys, each with the code that applies it. Keys not in the table
-// are errors: a misspelt key silently ignored is a tuning session lost.
-using KeyHandler = std::function<Status(const json& value, const std::string& path)>;
-using KeyTable = std::vector<std::pair<const char*, KeyHandler>>;
-
-Status applyObject(const json& object, const std::string& path, const KeyTable& table) {
-  if (!object.is_object()) return wrongType(path.empty() ? "config" : path, "an object", object);
-  for (const auto& [key, value] : object.items()) {
-    const std::string keyPath = path.empty() ? key : path + "." + key;
-    const KeyHandler* handler = nullptr;
-    for (const auto& [name, h] : table)
-      if (key == name) handler = &h;
-    if (handler == nullptr) return keyError(keyPath, "unknown key");
-    if (Status s = (*handler)(value, keyPath); !s) return s;
-  }
-  return Status::ok();
-}
-
-Status readWeights(const json& v, const std::string& path, CostWeights& w) {
-  auto weight = [](double& field) {
-    return [&field](const json& value, const std::string& p) {
-      return readRanged(value, p, field, 0.0, Bound::Closed);
-    };
-  };
-  const KeyTable table = {{"occlusion", weight(w.occlusion)},
-                          {"collision", weight(w.collision)},
-                          {"distance_range", weight(w.distanceRange)},
-                          {"view_angle", weight(w.viewAngle)},
-                          {"distance_change", weight(w.distanceChange)},
-                          {"transition", weight(w.transition)}};
-  return applyObject(v, path, table);
-}
-
-Status readAdaptiveScale(const json& v, const std::string& path, AdaptiveScaleConfig& a) {
-  const KeyTable table = {
-      {"enabled", [&](const json& x, const std::string& p) { return readBool(x, p, a.enabled); }},
-      {"resolution",
-       [&](const json& x, const std::string& p) {
-         return readInt(x, p, 1, kMaxHistogramResolution, a.resolution);
-       }},
-      {"min", [&](const json& x, const std::string& p) {
-         return readRanged(x, p, a.min, 0.0, Bound::Open);
-       }},
-      {"max", [&](const json& x, const std::string& p) {
-         return readRanged(x, p, a.max, 0.0, Bound::Open);
-       }},
-      // Below 1 the "passive inflation" would shrink a space that has no fails.
-      {"inflation", [&](const json& x, const std::string& p) {
-         return readRanged(x, p, a.inflation, 1.0, Bound::Closed);
-       }}};
-  if (Status s = applyObject(v, path, table); !s) return s;
-  if (a.min > a.max)
-    return keyError(path, "min (" + formatNumber(a.min) + ") must not exceed max (" +
-                              formatNumber(a.max) + ")");
-  return Status::ok();
-}
-
 Status readViewpoint(const json& v, const std::string& path, Viewpoint& out) {
+  if (!v.is_object()) return wrongType(path, "an object", v);
   bool seen[3] = {false, false, false};
-  const KeyTable table = {
-      {"distance",
-       [&](const json& x, const std::string& p) {
-         seen[0] = true;
-         return readRanged(x, p, out.distance, 0.0, Bound::Open, kMaxCameraDistance, Bound::Closed);
-       }},
+  for (const auto& [key, value] : v.items()) {
+    const std::string p = path + "." + key;
+    Status s;
+    if (key == "distance") {
+      seen[0] = true;
+      s = readRanged(value, p, out.distance, 0.0, Bound::Open, kMaxCameraDistance, Bound::Closed);
+    } else if (key == "elevation_deg") {
       // Never straight up or down: a look-at with zero roll is undefined there.
-      {"elevation_deg",
-       [&](const json& x, const std::string& p) {
-         seen[1] = true;
-         return readRanged(x, p, out.elevationDeg, -90.0, Bound::Open, 90.0, Bound::Open);
-       }},
-      {"azimuth_deg", [&](const json& x, const std::string& p) {
-         seen[2] = true;
-         return readNumber(x, p, out.azimuthDeg);
-       }}};
-  if (Status s = applyObject(v, path, table); !s) return s;
+      seen[1] = true;
+      s = readRanged(value, p, out.elevationDeg, -90.0, Bound::Open, 90.0, Bound::Open);
+    } else if (key == "azimuth_deg") {
+      seen[2] = true;
+      s = readNumber(value, p, out.azimuthDeg);
+    } else {
+      s = keyError(p, "unknown key");
+    }
+    if (!s) return s;
+  }
   // A viewpoint is a whole: with no default to merge onto, a missing field is a mistake.
   const char* names[3] = {"distance", "elevation_deg", "azimuth_deg"};
   for (int i = 0; i < 3; ++i)
@@ -287,130 +192,103 @@ Status readViewpoints(const json& v, const std::string& path, std::vector<Viewpo
   return Status::ok();
 }
 
-Status applyConfig(const json& root, PlannerConfig& c) {
-  auto positive = [](double& field) {
-    return [&field](const json& v, const std::string& p) {
-      return readRanged(v, p, field, 0.0, Bound::Open);
-    };
-  };
-  auto nonNegative = [](double& field) {
-    return [&field](const json& v, const std::string& p) {
-      return readRanged(v, p, field, 0.0, Bound::Closed);
-    };
-  };
-  auto unitInterval = [](double& field) {
-    return [&field](const json& v, const std::string& p) {
-      return readRanged(v, p, field, 0.0, Bound::Closed, 1.0, Bound::Closed);
-    };
-  };
-  // A length that places the camera relative to the target: see kMaxCameraDistance.
-  auto length = [](double& field, Bound lo) {
-    return [&field, lo](const json& v, const std::string& p) {
-      return readRanged(v, p, field, 0.0, lo, kMaxCameraDistance, Bound::Closed);
-    };
-  };
-  const KeyTable table = {
-      {"horizon_s",
-       [&](const json& v, const std::string& p) {
-         return readRanged(v, p, c.horizonS, 0.0, Bound::Open, kMaxHorizonS, Bound::Closed);
-       }},
-      {"steps", [&](const json& v, const std::string& p) { return readInt(v, p, 1, kMaxSteps, c.steps); }},
-      {"tracks", [&](const json& v, const std::string& p) { return readInt(v, p, 1, kMaxTracks, c.tracks); }},
-      {"tangent_radius", length(c.tangentRadius, Bound::Open)},
-      {"seed", [&](const json& v, const std::string& p) { return readSeed(v, p, c.seed); }},
-      {"target_radius", length(c.targetRadius, Bound::Open)},
-      {"target_offset",
-       [&](const json& v, const std::string& p) {
-         Vec3 offset;
-         if (Status s = readNumberArray(v, p, 3, offset.data()); !s) return s;
-         for (int i = 0; i < 3; ++i)
-           if (Status s = checkRange(p + "[" + std::to_string(i) + "]", offset[i],
-                                     -kMaxCameraDistance, Bound::Closed, kMaxCameraDistance,
-                                     Bound::Closed);
-               !s)
-             return s;
-         c.targetOffset = offset;
-         return Status::ok();
-       }},
-      {"target_samples",
-       [&](const json& v, const std::string& p) {
-         return readInt(v, p, 1, kMaxTargetSamples, c.targetSamples);
-       }},
-      {"ray_epsilon", nonNegative(c.rayEpsilon)},
-      {"replan_interval_s", positive(c.replanIntervalS)},
-      {"replan_progress",
-       [&](const json& v, const std::string& p) {
-         return readRanged(v, p, c.replanProgress, 0.0, Bound::Open, 1.0, Bound::Closed);
-       }},
-      {"replan_deviation_m", positive(c.replanDeviationM)},
-      {"replan_min_interval_s", nonNegative(c.replanMinIntervalS)},
-      {"replan_occluded_rays",
-       [&](const json& v, const std::string& p) {
-         return readInt(v, p, 0, kTrackerSphereRays, c.replanOccludedRays);
-       }},
-      {"predict_instance_motion",
-       [&](const json& v, const std::string& p) { return readBool(v, p, c.predictInstanceMotion); }},
-      {"moving_margin_m",
-       [&](const json& v, const std::string& p) {
-         return readRanged(v, p, c.movingMarginM, 0.0, Bound::Closed, kMaxMovingMarginM,
-                           Bound::Closed);
-       }},
-      {"teleport_distance_m", length(c.teleportDistanceM, Bound::Closed)},
-      {"view_guard_release_s",
-       [&](const json& v, const std::string& p) {
-         return readRanged(v, p, c.viewGuardReleaseS, 0.0, Bound::Closed, kMaxViewGuardReleaseS,
-                           Bound::Closed);
-       }},
-      {"view_guard_min_distance_m", length(c.viewGuardMinDistanceM, Bound::Closed)},
-      {"weights", [&](const json& v, const std::string& p) { return readWeights(v, p, c.weights); }},
-      {"distance_change_lambda", positive(c.distanceChangeLambda)},
-      {"decay_sigma_ratio", positive(c.decaySigmaRatio)},
-      {"decay_floor", unitInterval(c.decayFloor)},
-      {"distance_range",
-       [&](const json& v, const std::string& p) {
-         double range[2] = {0, 0};
-         if (Status s = readNumberArray(v, p, 2, range); !s) return s;
-         if (range[0] < 0) return keyError(p + "[0]", "must be >= 0, got " + formatNumber(range[0]));
-         if (Status s = checkRange(p + "[1]", range[1], 0.0, Bound::None, kMaxCameraDistance,
-                                   Bound::Closed);
-             !s)
-           return s;
-         if (!(range[0] < range[1]))
-           return keyError(p, "min (" + formatNumber(range[0]) + ") must be below max (" +
-                                  formatNumber(range[1]) + ")");
-         c.distanceMin = range[0];
-         c.distanceMax = range[1];
-         return Status::ok();
-       }},
-      {"min_extent_m", positive(c.minExtentM)},
-      {"goal_max_occluded", unitInterval(c.goalMaxOccluded)},
-      {"viewpoints",
-       [&](const json& v, const std::string& p) { return readViewpoints(v, p, c.viewpoints); }},
-      {"adaptive_scale",
-       [&](const json& v, const std::string& p) { return readAdaptiveScale(v, p, c.adaptiveScale); }},
-      {"continuity",
-       [&](const json& v, const std::string& p) { return readEnum(v, p, kContinuityNames, c.continuity); }},
-      {"continuity_blend_s", positive(c.continuityBlendS)},
-      {"predictor",
-       [&](const json& v, const std::string& p) { return readEnum(v, p, kPredictorNames, c.predictor); }},
-      {"look_damping_s", nonNegative(c.lookDampingS)},
-      {"switch_smoothing_s", nonNegative(c.switchSmoothingS)},
-      {"swept_collision",
-       [&](const json& v, const std::string& p) { return readBool(v, p, c.sweptCollision); }},
-      {"async", [&](const json& v, const std::string& p) { return readBool(v, p, c.async); }},
-      {"evaluation",
-       [&](const json& v, const std::string& p) { return readEnum(v, p, kEvaluationNames, c.evaluation); }},
-      {"pruned_histogram_stride",
-       [&](const json& v, const std::string& p) {
-         return readInt(v, p, 1, kMaxHistogramStride, c.prunedHistogramStride);
-       }},
-      {"plan_thread_priority",
-       [&](const json& v, const std::string& p) {
-         return readEnum(v, p, kPriorityNames, c.planThreadPriority);
-       }},
-  };
-  if (Status s = applyObject(root, "", table); !s) return s;
+Status readChoice(const json& v, const std::string& path, const char* const* choices, int& out) {
+  std::string names;
+  for (const char* const* c = choices; *c; ++c)
+    names += (names.empty() ? "\"" : ", \"") + std::string(*c) + "\"";
+  if (!v.is_string()) return wrongType(path, ("one of " + names).c_str(), v);
+  const std::string s = v.get<std::string>();
+  for (int i = 0; choices[i]; ++i)
+    if (s == choices[i]) {
+      out = i;
+      return Status::ok();
+    }
+  return keyError(path, "must be one of " + names + ", got \"" + abbreviated(s) + "\"");
+}
 
+Status readVec3(const json& v, const std::string& path, const ConfigKey& key, Vec3& out) {
+  Vec3 value;
+  if (Status s = readNumberArray(v, path, 3, value.data()); !s) return s;
+  for (int i = 0; i < 3; ++i)
+    if (Status s = checkRange(path + "[" + std::to_string(i) + "]", value[i], key.lo,
+                              key.loBound, key.hi, key.hiBound);
+        !s)
+      return s;
+  out = value;
+  return Status::ok();
+}
+
+Status readRange(const json& v, const std::string& path, const ConfigKey& key, double& min,
+                 double& max) {
+  double range[2] = {0, 0};
+  if (Status s = readNumberArray(v, path, 2, range); !s) return s;
+  if (range[0] < key.lo)
+    return keyError(path + "[0]", "must be >= " + formatNumber(key.lo) + ", got " +
+                                      formatNumber(range[0]));
+  if (Status s = checkRange(path + "[1]", range[1], 0.0, Bound::None, key.hi, key.hiBound); !s)
+    return s;
+  if (!(range[0] < range[1]))
+    return keyError(path, "min (" + formatNumber(range[0]) + ") must be below max (" +
+                              formatNumber(range[1]) + ")");
+  min = range[0];
+  max = range[1];
+  return Status::ok();
+}
+
+Status readKey(const ConfigKey& key, const json& v, const std::string& path, PlannerConfig& c) {
+  void* field = key.field(c);
+  switch (key.type) {
+    case ConfigType::Number:
+      return readRanged(v, path, *static_cast<double*>(field), key.lo, key.loBound, key.hi,
+                        key.hiBound);
+    case ConfigType::Integer:
+      return readInt(v, path, static_cast<int64_t>(key.lo), static_cast<int64_t>(key.hi),
+                     *static_cast<int*>(field));
+    case ConfigType::Seed:
+      return readSeed(v, path, *static_cast<uint64_t*>(field));
+    case ConfigType::Boolean:
+      return readBool(v, path, *static_cast<bool*>(field));
+    case ConfigType::Choice: {
+      int index = 0;
+      if (Status s = readChoice(v, path, key.choices, index); !s) return s;
+      std::memcpy(field, &index, sizeof index);
+      return Status::ok();
+    }
+    case ConfigType::Vec3:
+      return readVec3(v, path, key, *static_cast<Vec3*>(field));
+    case ConfigType::Range:
+      return readRange(v, path, key, c.distanceMin, c.distanceMax);
+    case ConfigType::Viewpoints:
+      return readViewpoints(v, path, *static_cast<std::vector<Viewpoint>*>(field));
+  }
+  return keyError(path, "unknown key");
+}
+
+// One JSON object's keys: each either a key of the table or a group that holds some.
+// Keys not in the table are errors: a misspelt key silently ignored is a tuning session
+// lost.
+Status applyObject(const json& object, const std::string& path, PlannerConfig& c) {
+  if (!object.is_object()) return wrongType(path.empty() ? "config" : path, "an object", object);
+  for (const auto& [key, value] : object.items()) {
+    const std::string keyPath = path.empty() ? key : path + "." + key;
+    Status s;
+    if (const ConfigKey* k = findConfigKey(keyPath))
+      s = readKey(*k, value, keyPath, c);
+    else if (isConfigGroup(keyPath))
+      s = applyObject(value, keyPath, c);
+    else
+      s = keyError(keyPath, "unknown key");
+    if (!s) return s;
+  }
+  return Status::ok();
+}
+
+// The rules that tie keys together (crossKeyRules()), checked once every key is read.
+Status checkCrossKeyRules(const PlannerConfig& c) {
+  if (c.adaptiveScale.min > c.adaptiveScale.max)
+    return keyError("adaptive_scale", "min (" + formatNumber(c.adaptiveScale.min) +
+                                          ") must not exceed max (" +
+                                          formatNumber(c.adaptiveScale.max) + ")");
   if (c.continuity == Continuity::Blend && c.continuityBlendS > c.horizonS)
     return keyError("continuity_blend_s", "must be at most horizon_s (" + formatNumber(c.horizonS) +
                                               "), got " + formatNumber(c.continuityBlendS));
@@ -427,6 +305,11 @@ Status applyConfig(const json& root, PlannerConfig& c) {
         " plus tracks * steps inside probes must be at most 4294967295 per plan, got " +
         std::to_string(rays));
   return Status::ok();
+}
+
+Status applyConfig(const json& root, PlannerConfig& c) {
+  if (Status s = applyObject(root, "", c); !s) return s;
+  return checkCrossKeyRules(c);
 }
 
 // nlohmann's messages start with "[json.exception.parse_error.101] "; the position that
@@ -449,7 +332,11 @@ std::string withoutExceptionTag(const char* what) {
 }  // namespace
 
 Result<PlannerConfig> parsePlannerConfig(const char* text) {
-  PlannerConfig config;
+  return parsePlannerConfigOnto(text, PlannerConfig{});
+}
+
+Result<PlannerConfig> parsePlannerConfigOnto(const char* text, const PlannerConfig& base) {
+  PlannerConfig config = base;
   if (text == nullptr || *text == '\0') return config;
   try {
     json root;
@@ -469,69 +356,63 @@ Result<PlannerConfig> parsePlannerConfig(const char* text) {
   }
 }
 
-std::string plannerConfigToJson(const PlannerConfig& c) {
-  // Ordered as in docs/CONFIG.md, so a dump reads like the documentation.
+nlohmann::ordered_json configValueToJson(const ConfigKey& key, const PlannerConfig& config) {
   using ordered = nlohmann::ordered_json;
-  ordered j;
-  j["horizon_s"] = c.horizonS;
-  j["steps"] = c.steps;
-  j["tracks"] = c.tracks;
-  j["tangent_radius"] = c.tangentRadius;
-  j["seed"] = c.seed;
-  j["target_radius"] = c.targetRadius;
-  j["target_offset"] = {c.targetOffset.x(), c.targetOffset.y(), c.targetOffset.z()};
-  j["target_samples"] = c.targetSamples;
-  j["ray_epsilon"] = c.rayEpsilon;
-  j["replan_interval_s"] = c.replanIntervalS;
-  j["replan_progress"] = c.replanProgress;
-  j["replan_deviation_m"] = c.replanDeviationM;
-  j["replan_min_interval_s"] = c.replanMinIntervalS;
-  j["replan_occluded_rays"] = c.replanOccludedRays;
-  j["predict_instance_motion"] = c.predictInstanceMotion;
-  j["moving_margin_m"] = c.movingMarginM;
-  j["teleport_distance_m"] = c.teleportDistanceM;
-  j["view_guard_release_s"] = c.viewGuardReleaseS;
-  j["view_guard_min_distance_m"] = c.viewGuardMinDistanceM;
-  ordered weights;
-  weights["occlusion"] = c.weights.occlusion;
-  weights["collision"] = c.weights.collision;
-  weights["distance_range"] = c.weights.distanceRange;
-  weights["view_angle"] = c.weights.viewAngle;
-  weights["distance_change"] = c.weights.distanceChange;
-  weights["transition"] = c.weights.transition;
-  j["weights"] = weights;
-  j["distance_change_lambda"] = c.distanceChangeLambda;
-  j["decay_sigma_ratio"] = c.decaySigmaRatio;
-  j["decay_floor"] = c.decayFloor;
-  j["distance_range"] = {c.distanceMin, c.distanceMax};
-  j["min_extent_m"] = c.minExtentM;
-  j["goal_max_occluded"] = c.goalMaxOccluded;
-  ordered viewpoints = ordered::array();
-  for (const Viewpoint& v : c.viewpoints) {
-    ordered vp;
-    vp["distance"] = v.distance;
-    vp["elevation_deg"] = v.elevationDeg;
-    vp["azimuth_deg"] = v.azimuthDeg;
-    viewpoints.push_back(vp);
+  PlannerConfig& c = const_cast<PlannerConfig&>(config);  // read only: field() serves both
+  const void* field = key.field(c);
+  switch (key.type) {
+    case ConfigType::Number:
+      return *static_cast<const double*>(field);
+    case ConfigType::Integer:
+      return *static_cast<const int*>(field);
+    case ConfigType::Seed:
+      return *static_cast<const uint64_t*>(field);
+    case ConfigType::Boolean:
+      return *static_cast<const bool*>(field);
+    case ConfigType::Choice: {
+      int index = 0;
+      std::memcpy(&index, field, sizeof index);
+      return key.choices[index];
+    }
+    case ConfigType::Vec3: {
+      const Vec3& v = *static_cast<const Vec3*>(field);
+      return ordered::array({v.x(), v.y(), v.z()});
+    }
+    case ConfigType::Range:
+      return ordered::array({config.distanceMin, config.distanceMax});
+    case ConfigType::Viewpoints: {
+      ordered viewpoints = ordered::array();
+      for (const Viewpoint& v : *static_cast<const std::vector<Viewpoint>*>(field)) {
+        ordered vp;
+        vp["distance"] = v.distance;
+        vp["elevation_deg"] = v.elevationDeg;
+        vp["azimuth_deg"] = v.azimuthDeg;
+        viewpoints.push_back(vp);
+      }
+      return viewpoints;
+    }
   }
-  j["viewpoints"] = viewpoints;
-  ordered adaptive;
-  adaptive["enabled"] = c.adaptiveScale.enabled;
-  adaptive["resolution"] = c.adaptiveScale.resolution;
-  adaptive["min"] = c.adaptiveScale.min;
-  adaptive["max"] = c.adaptiveScale.max;
-  adaptive["inflation"] = c.adaptiveScale.inflation;
-  j["adaptive_scale"] = adaptive;
-  j["continuity"] = enumName(kContinuityNames, c.continuity);
-  j["continuity_blend_s"] = c.continuityBlendS;
-  j["predictor"] = enumName(kPredictorNames, c.predictor);
-  j["look_damping_s"] = c.lookDampingS;
-  j["switch_smoothing_s"] = c.switchSmoothingS;
-  j["swept_collision"] = c.sweptCollision;
-  j["async"] = c.async;
-  j["evaluation"] = enumName(kEvaluationNames, c.evaluation);
-  j["pruned_histogram_stride"] = c.prunedHistogramStride;
-  j["plan_thread_priority"] = enumName(kPriorityNames, c.planThreadPriority);
+  return nullptr;
+}
+
+const char* changedCreationKey(const PlannerConfig& from, const PlannerConfig& to) {
+  for (const ConfigKey& key : configKeys())
+    if (key.phase == ConfigPhase::Creation &&
+        configValueToJson(key, from) != configValueToJson(key, to))
+      return key.path;
+  return nullptr;
+}
+
+std::string plannerConfigToJson(const PlannerConfig& c) {
+  // In the table's order, so a dump reads like the documentation.
+  nlohmann::ordered_json j;
+  for (const ConfigKey& key : configKeys()) {
+    nlohmann::ordered_json* object = &j;
+    std::string path = key.path;
+    for (size_t dot; (dot = path.find('.')) != std::string::npos; path.erase(0, dot + 1))
+      object = &(*object)[path.substr(0, dot)];
+    (*object)[path] = configValueToJson(key, c);
+  }
   return j.dump(2);
 }
 

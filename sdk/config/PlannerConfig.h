@@ -1,6 +1,8 @@
 #pragma once
-// Every tunable of the planner (docs/CONFIG.md), with its default. The JSON keys are the
-// snake_case forms of these names; parsePlannerConfig validates them.
+// SPDX-License-Identifier: MIT
+// Every tunable of the planner, with its default. The JSON key of each field, its unit,
+// range and whether it may change while a tracker runs are in the key table
+// (sdk/config/ConfigKeys.cpp), which the parser, the dump and docs/CONFIG.md follow.
 
 #include <array>
 #include <cstdint>
@@ -139,10 +141,13 @@ struct PlannerConfig {
   }
 };
 
-// Parses a JSON object of overrides onto the defaults. Unknown keys, wrong types and
+// Parses a JSON object of overrides onto the defaults (every key is described in
+// sdk/config/ConfigKeys.cpp). Unknown keys, wrong types and
 // out-of-range values are errors whose message names the key (e.g. "weights.occlusion").
 // An empty string or nullptr means all defaults.
 Result<PlannerConfig> parsePlannerConfig(const char* json);
+// The same overrides applied onto base instead of the defaults.
+Result<PlannerConfig> parsePlannerConfigOnto(const char* json, const PlannerConfig& base);
 
 // The configuration as JSON, every key present (for stats dumps and round trips).
 std::string plannerConfigToJson(const PlannerConfig& config);

@@ -62,8 +62,61 @@ Planner::Planner(const PlannerConfig& config, std::shared_ptr<TrackEvaluator> ev
   request_.histogramStride = config.prunedHistogramStride;
 }
 
+void Planner::applyRuntimeConfig(const PlannerConfig& config) {
+  config_ = config;
+  request_.costs = CostParameters::fromConfig(config);
+}
+
 bool Planner::tracesMotionSlices() const {
   return config_.predictInstanceMotion && evaluator_->tracesMotionSlices();
+}
+
+void Planner::traceChosenTrack(const RaySnapshot& rays, const EvaluationRequest& request,
+                               PlanResult& out) {
+  const int steps = config_.steps;
+  const size_t samples = request.sampleOffsets.size();
+  chosenRays_.resize(static_cast<size_t>(steps) * samples);
+  chosenClasses_.resize(chosenRays_.size());
+  for (int k = 1; k <= steps; ++k) {
+    const Vec3 camera = out.track.position(static_cast<double>(k) / steps);
+    for (size_t s = 0; s < samples; ++s) {
+      const Vec3 target = request.sphereCentres[k] + request.sampleOffsets[s];
+      chosenRays_[(k - 1) * samples + s] = RayQuery::between(camera, target);
+    }
+  }
+  for (const EvaluationRequest::SliceRun& run : request.motionSliceRuns()) {
+    const RaySnapshot& runRays = run.slice == 0 ? rays : *request.motionSlices[run.slice - 1];
+    const size_t first = static_cast<size_t>(run.first - 1) * samples;
+    runRays.classify(chosenRays_.data() + first,
+                     static_cast<size_t>(run.last - run.first + 1) * samples, request.rayEpsilon,
+                     chosenClasses_.data() + first);
+  }
+  out.chosenTrackBlocked.assign(steps, 0);
+  for (size_t i = 0; i < chosenClasses_.size(); ++i)
+    if (chosenClasses_[i] != RayClass::Visible) ++out.chosenTrackBlocked[i / samples];
+}
+
+const EvaluationRequest& Planner::requestFor(const PlanRequest& in,
+                                             const AnimationTransform& transform) {
+  // Reused plan after plan (one plan at a time per planner): only the fields that change
+  // are written, and the centres' buffer keeps its capacity.
+  EvaluationRequest& request = request_;
+  request.transform = transform;
+  request.startTime = in.startTime;
+  request.sphereCentres.resize(in.predictedPath.size());
+  for (size_t k = 0; k < in.predictedPath.size(); ++k)
+    request.sphereCentres[k] = in.predictedPath[k] + config_.targetOffset;
+  request.firstPlan = in.firstPlan;
+  request.playedVelocity = in.playedVelocity;
+  request.playedAcceleration = in.playedAcceleration;
+  request.wantVisibilityTexture = in.wantVisibilityTexture;
+  // The host's velocities carry moving instances on over the first steps; an evaluator
+  // that cannot trace slices, or a config that turns this off, scores them frozen.
+  if (tracesMotionSlices())
+    request.motionSlices = in.motionSlices;
+  else
+    request.motionSlices.clear();
+  return request;
 }
 
 Result<PlanResult> Planner::plan(const PlanRequest& in) {
@@ -91,25 +144,7 @@ Result<PlanResult> Planner::plan(const PlanRequest& in) {
   out.transform = AnimationTransform::build(in.startPosition, out.goal.position,
                                             goalFrame.heading(), config_.minExtentM, in.scales);
 
-  // Reused plan after plan (one plan at a time per planner): only the fields that change
-  // are written, and the centres' buffer keeps its capacity.
-  EvaluationRequest& request = request_;
-  request.transform = out.transform;
-  request.startTime = in.startTime;
-  request.sphereCentres.resize(in.predictedPath.size());
-  for (size_t k = 0; k < in.predictedPath.size(); ++k)
-    request.sphereCentres[k] = in.predictedPath[k] + config_.targetOffset;
-  request.firstPlan = in.firstPlan;
-  request.playedVelocity = in.playedVelocity;
-  request.playedAcceleration = in.playedAcceleration;
-  request.wantVisibilityTexture = in.wantVisibilityTexture;
-  // The host's velocities carry moving instances on over the first steps; an evaluator
-  // that cannot trace slices, or a config that turns this off, scores them frozen.
-  if (tracesMotionSlices())
-    request.motionSlices = in.motionSlices;
-  else
-    request.motionSlices.clear();
-
+  const EvaluationRequest& request = requestFor(in, out.transform);
   auto evaluated = evaluator_->evaluate(rays, request);
   if (!evaluated) return evaluated.status();
   out.evaluation = std::move(evaluated).value();
@@ -118,32 +153,7 @@ Result<PlanResult> Planner::plan(const PlanRequest& in) {
 
   out.meanCostOfFiveBest = meanOfFiveCheapest(out.evaluation);
 
-  // The chosen track's own rays again (steps * N, about 0.05 % of the plan), so the
-  // tracker knows what the camera is expected to see without the whole texture.
-  const size_t samples = request.sampleOffsets.size();
-  chosenRays_.resize(static_cast<size_t>(steps) * samples);
-  chosenClasses_.resize(chosenRays_.size());
-  for (int k = 1; k <= steps; ++k) {
-    const Vec3 camera = out.track.position(static_cast<double>(k) / steps);
-    for (size_t s = 0; s < samples; ++s) {
-      const Vec3 target = request.sphereCentres[k] + request.sampleOffsets[s];
-      RayQuery& q = chosenRays_[(k - 1) * samples + s];
-      for (int a = 0; a < 3; ++a) {
-        q.origin[a] = static_cast<float>(camera[a]);
-        q.target[a] = static_cast<float>(target[a]);
-      }
-    }
-  }
-  for (const EvaluationRequest::SliceRun& run : request.motionSliceRuns()) {
-    const RaySnapshot& runRays = run.slice == 0 ? rays : *request.motionSlices[run.slice - 1];
-    const size_t first = static_cast<size_t>(run.first - 1) * samples;
-    runRays.classify(chosenRays_.data() + first,
-                     static_cast<size_t>(run.last - run.first + 1) * samples, request.rayEpsilon,
-                     chosenClasses_.data() + first);
-  }
-  out.chosenTrackBlocked.assign(steps, 0);
-  for (size_t i = 0; i < chosenClasses_.size(); ++i)
-    if (chosenClasses_[i] != RayClass::Visible) ++out.chosenTrackBlocked[i / samples];
+  traceChosenTrack(rays, request, out);
 
   out.elapsedMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();

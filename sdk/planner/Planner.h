@@ -74,6 +74,9 @@ class Planner {
   Result<PlanResult> plan(const PlanRequest& request);
 
   const PlannerConfig& config() const { return config_; }
+  // Takes the run-time keys of config (ConfigKeys.h) for the plans from now on; its
+  // creation keys must be the planner's own. Never while a plan runs.
+  void applyRuntimeConfig(const PlannerConfig& config);
   const TrackSet& tracks() const { return tracks_; }
   const TrackEvaluator& evaluator() const { return *evaluator_; }
   // Whether plans use PlanRequest::motionSlices: the config asks for them and the
@@ -81,6 +84,13 @@ class Planner {
   bool tracesMotionSlices() const;
 
  private:
+  // The evaluation request of one plan: the fields set from the config at creation, and
+  // this plan's transform, times, sphere centres and continuity.
+  const EvaluationRequest& requestFor(const PlanRequest& in, const AnimationTransform& transform);
+  // The chosen track's own rays again (steps * N, a small share of the plan), so the
+  // tracker knows what the camera is expected to see without the whole texture.
+  void traceChosenTrack(const RaySnapshot& rays, const EvaluationRequest& request,
+                        PlanResult& out);
   Planner(const PlannerConfig& config, std::shared_ptr<TrackEvaluator> evaluator,
           GoalSelector goalSelector);
 

@@ -40,6 +40,8 @@ class PlanRunner {
   // Whether an async job is running or its result waits to be collected.
   bool busy() const { return worker_ && worker_->busy(); }
   bool tracesMotionSlices() const { return planner_->tracesMotionSlices(); }
+  // Hands the run-time keys of config to the planner; only between plans (!busy()).
+  void applyRuntimeConfig(const PlannerConfig& config) { planner_->applyRuntimeConfig(config); }
 
   // The job to fill for the next launch. With async on it is the one slot the worker
   // reads while it runs, reused so that a launch allocates nothing once its vectors have

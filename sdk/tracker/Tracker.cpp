@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "sdk/config/ConfigKeys.h"
 #include "sdk/prediction/BulletPredictor.h"
 #include "sdk/prediction/PathHeading.h"
 #include "sdk/viewpoints/TargetFrame.h"
@@ -41,6 +42,20 @@ Vec3 currentHeading(const TargetState& t, const Vec3& previous) {
 // than lagging: in normal tracking it stays within about 1.1 times (the soak's farthest,
 // docs/RELIABILITY.md), so plans there keep their continuity.
 constexpr double kLostCameraDistanceRatio = 1.5;
+
+// The stages' settings, each read from the keys that describe it (ConfigKeys.cpp).
+ReplanSettings replanSettingsOf(const PlannerConfig& c) {
+  return ReplanSettings{c.replanMinIntervalS, c.replanIntervalS, c.replanProgress,
+                        c.replanDeviationM};
+}
+SightProbeSettings sightProbeSettingsOf(const PlannerConfig& c) {
+  return SightProbeSettings{c.targetRadius, static_cast<float>(c.rayEpsilon),
+                            c.replanOccludedRays};
+}
+ViewGuardSettings viewGuardSettingsOf(const PlannerConfig& c) {
+  return ViewGuardSettings{c.viewGuardReleaseS, c.viewGuardMinDistanceM, c.targetRadius,
+                           static_cast<float>(c.rayEpsilon)};
+}
 
 // How fast the latency estimate follows: up at once, down slowly, so that a plan is
 // rarely launched too late to be used.
@@ -84,7 +99,9 @@ Status Tracker::setHostPrediction(const Vec3* positions, size_t count, double st
 
 Status Tracker::setViewpoints(std::vector<Viewpoint> viewpoints) {
   if (viewpoints.empty()) return invalidArgument("viewpoints: count is 0");
-  if (viewpoints.size() > 64) return invalidArgument("viewpoints: count is above the maximum 64");
+  if (viewpoints.size() > kMaxViewpoints)
+    return invalidArgument("viewpoints: count is above the maximum " +
+                           std::to_string(kMaxViewpoints));
   for (size_t i = 0; i < viewpoints.size(); ++i) {
     const Viewpoint& v = viewpoints[i];
     const std::string name = "viewpoints[" + std::to_string(i) + "]";
@@ -110,12 +127,9 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
       hostPath_(std::make_shared<HostPathPredictor>()),
       bullet_(std::make_shared<BulletPredictor>()),
       predictorKind_(config.predictor),
-      schedule_(ReplanSettings{config.replanMinIntervalS, config.replanIntervalS,
-                               config.replanProgress, config.replanDeviationM}),
-      sightProbe_(SightProbeSettings{config.targetRadius, static_cast<float>(config.rayEpsilon),
-                                     config.replanOccludedRays}),
-      viewGuard_(ViewGuardSettings{config.viewGuardReleaseS, config.viewGuardMinDistanceM,
-                                   config.targetRadius, static_cast<float>(config.rayEpsilon)}),
+      schedule_(replanSettingsOf(config)),
+      sightProbe_(sightProbeSettingsOf(config)),
+      viewGuard_(viewGuardSettingsOf(config)),
       aim_(config.lookDampingS),
       runner_(std::move(planner),
               PlanRunnerSettings{config.async, config.planThreadPriority, workerThreads}) {
@@ -253,6 +267,10 @@ void Tracker::fillJob(PlanJob& job, double startTime, const SceneSnapshotPtr& sn
 }
 
 void Tracker::launchPlan(double startTime, const SceneSnapshotPtr& snapshot) {
+  if (plannerConfigPending_) {
+    runner_.applyRuntimeConfig(config_);  // no plan runs: launches wait for an idle runner
+    plannerConfigPending_ = false;
+  }
   fillJob(runner_.jobToFill(), startTime, snapshot);
   schedule_.launched(startTime, target_.behavior);
   sightSinceLaunch_ = SightVerdict{};
@@ -436,6 +454,29 @@ void Tracker::showPose(double dt, const TargetState& target, const SceneSnapshot
 bool Tracker::sceneChangedSincePlan(const SceneSnapshot& snapshot) const {
   const PlanResult* played = curve_.current().get();
   return !played || snapshot.version != played->sceneVersion;
+}
+
+Status Tracker::setConfig(const char* json) {
+  const PlannerConfig current = effectiveConfig();
+  auto parsed = parsePlannerConfigOnto(json, current);
+  if (!parsed) return parsed.status();
+  if (const char* key = changedCreationKey(current, parsed.value()))
+    return Status(StatusCode::InvalidState,
+                  std::string("config: ") + key +
+                      ": fixed when the tracker is created; create another tracker to change it");
+  config_ = std::move(parsed).value();
+  viewpoints_ = config_.viewpoints;
+  predictorKind_ = config_.predictor;
+  applyStageSettings();
+  plannerConfigPending_ = true;
+  return Status::ok();
+}
+
+void Tracker::applyStageSettings() {
+  schedule_.setSettings(replanSettingsOf(config_));
+  sightProbe_.setSettings(sightProbeSettingsOf(config_));
+  viewGuard_.setSettings(viewGuardSettingsOf(config_));
+  aim_.setDamping(config_.lookDampingS);
 }
 
 PlannerConfig Tracker::effectiveConfig() const {

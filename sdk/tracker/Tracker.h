@@ -100,6 +100,13 @@ class Tracker {
   // the clock and the statistics go on.
   Status update(double dt, const TargetState& target, CameraPose& pose);
 
+  // Applies the overrides in json onto the configuration in force (ct_tracker_set_config):
+  // the whole text is validated first and nothing changes on an error. Run-time keys
+  // apply from the next plan, and the per-frame stages' from the next update; a
+  // creation-only key whose value differs from the one in force is InvalidState, naming
+  // the key.
+  Status setConfig(const char* json);
+
   Status setViewpoints(std::vector<Viewpoint> viewpoints);
   // The host's prediction B(t): positions at step_s, starting now.
   Status setHostPrediction(const Vec3* positions, size_t count, double stepS);
@@ -157,6 +164,8 @@ class Tracker {
   // Whether the scene was committed since the played plan traced it.
   bool sceneChangedSincePlan(const SceneSnapshot& snapshot) const;
   std::shared_ptr<Predictor> predictorFor(PredictorKind kind) const;
+  // The stages' settings from config_, after a change of the run-time keys.
+  void applyStageSettings();
   CutSettings cutSettings() const { return CutSettings{config_.teleportDistanceM, config_.horizonS}; }
   SwitchSettings switchSettings() const {
     return SwitchSettings{config_.switchSmoothingS, static_cast<float>(config_.rayEpsilon)};
@@ -190,6 +199,8 @@ class Tracker {
   ViewGuard viewGuard_;  // where the shown camera leaves the played curve for a clear view
   Aim aim_;
 
+  // The planner has yet to take the run-time keys set since the last launch.
+  bool plannerConfigPending_ = false;
   Status lastError_;         // of the last failed plan, for stats and logs
   uint64_t generation_ = 0;  // bumped by every restart: results of older plans are dropped
   double inFlightStart_ = 1e300;  // the start time of the async plan in flight

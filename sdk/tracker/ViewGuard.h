@@ -51,6 +51,9 @@ class ViewGuard {
   Vec3 apply(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre, double dt,
              bool sceneChanged);
 
+  // Takes effect from the next apply(); the offset shown so far fades on under them.
+  void setSettings(const ViewGuardSettings& settings) { settings_ = settings; }
+
   // Drops the offset (after a reset or a cut, the camera starts on its new track).
   void reset() { offset_ = Vec3::Zero(); }
 

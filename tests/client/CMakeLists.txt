@@ -17,7 +17,7 @@ cinetrack_c_host_defaults(cinetrack_c_reliability_host)
 foreach(reliability_case huge_viewpoint_distances long_frames_sync_10 long_frames_sync_30
         long_frames_sync_60 long_frames_async_30 long_frames_async_60 frames_just_below_the_horizon
         near_singular_scales huge_config_lengths short_messages async_faster_than_real_time
-        effective_config)
+        effective_config set_config)
   add_test(NAME client.reliability.${reliability_case}
            COMMAND cinetrack_c_reliability_host ${reliability_case})
   set_tests_properties(client.reliability.${reliability_case} PROPERTIES LABELS client)

@@ -400,6 +400,59 @@ static int effective_config(void) {
   return 0;
 }
 
+/* 8: run-time settings changed through the ABI; bad text and creation keys change nothing
+ * and the message names the key. */
+static char* config_text(ct_tracker tracker) {
+  size_t length = 0;
+  if (ct_tracker_get_config(tracker, NULL, 0, &length) != CT_OK) return NULL;
+  char* text = malloc(length);
+  if (text && ct_tracker_get_config(tracker, text, length, &length) != CT_OK) {
+    free(text);
+    return NULL;
+  }
+  return text;
+}
+
+static int set_config(void) {
+  ct_context context;
+  ct_scene scene;
+  if (make_world(&context, &scene)) return 1;
+  ct_tracker tracker;
+  CHECK(ct_tracker_create(scene, "{\"tracks\": 200, \"async\": false}", &tracker));
+  CHECK(ct_tracker_set_config(tracker, "{\"replan_interval_s\": 0.5, \"weights\": {\"occlusion\": 0.3}}"));
+  char* before = config_text(tracker);
+  if (!before) return 1;
+  EXPECT(strstr(before, "\"replan_interval_s\": 0.5") != NULL);
+  EXPECT(strstr(before, "\"occlusion\": 0.3") != NULL);
+  struct {
+    const char* json;
+    ct_status status;
+    const char* named;
+  } bad[] = {
+      {"{\"replan_interval_s\": 1, \"tracks\": 300}", CT_ERROR_INVALID_STATE, "tracks"},
+      {"{\"replan_interval_s\": 1, \"async\": true}", CT_ERROR_INVALID_STATE, "async"},
+      {"{\"replan_interval_s\": -1}", CT_ERROR_INVALID_ARGUMENT, "replan_interval_s"},
+      {"{\"weights\": {\"occlusionn\": 1}}", CT_ERROR_INVALID_ARGUMENT, "weights.occlusionn"},
+      {"{\"replan_interval_s\": 1,", CT_ERROR_INVALID_ARGUMENT, "malformed JSON"},
+      {"[1]", CT_ERROR_INVALID_ARGUMENT, "object"},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+    EXPECT(ct_tracker_set_config(tracker, bad[i].json) == bad[i].status);
+    EXPECT(strstr(ct_last_error_message(), bad[i].named) != NULL);
+    char* after = config_text(tracker);
+    EXPECT(after && strcmp(after, before) == 0);
+    free(after);
+  }
+  EXPECT(ct_tracker_set_config(tracker, NULL) == CT_ERROR_INVALID_ARGUMENT);
+  EXPECT(ct_tracker_set_config(NULL, "{}") == CT_ERROR_INVALID_ARGUMENT);
+  CHECK(ct_tracker_set_config(tracker, before));  /* the dump, creation keys at their values */
+  free(before);
+  ct_tracker_destroy(tracker);
+  ct_scene_destroy(scene);
+  ct_context_destroy(context);
+  return 0;
+}
+
 typedef struct named_case {
   const char* name;
   int (*run)(void);
@@ -435,6 +488,7 @@ int main(int argc, char** argv) {
       {"short_messages", short_messages},
       {"async_faster_than_real_time", async_faster_than_real_time},
       {"effective_config", effective_config},
+      {"set_config", set_config},
   };
   int ran = 0;
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {

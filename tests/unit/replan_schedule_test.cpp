@@ -69,6 +69,7 @@ TEST(ReplanSchedule, ABehaviourChangeAndADeviationFireAfterTheRateLimit) {
   schedule.launched(0.0, 3);
   const auto played = playedFrom(0.0);
   ScheduleInputs in = inputsAt(0.15, played.get());
+  in.targetBehavior = 3;
   EXPECT_FALSE(schedule.due(in));
   in.targetBehavior = 4;
   EXPECT_TRUE(schedule.due(in));

@@ -384,6 +384,9 @@ namespace Cinetrack
                                                           out UIntPtr length);
 
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
+        public static extern Status ct_tracker_set_config(TrackerHandle tracker, byte[] json);
+
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
         public static extern void ct_tracker_destroy(IntPtr tracker);
 
         /// <summary>A const char* from the library (UTF-8, NUL-terminated) as a string.</summary>
@@ -775,6 +778,16 @@ namespace Cinetrack
             var buffer = new byte[(int)length.ToUInt64()];
             Native.Check(Native.ct_tracker_get_config(Handle, buffer, length, out length), "ct_tracker_get_config");
             return Encoding.UTF8.GetString(buffer, 0, buffer.Length - 1);
+        }
+
+        /// <summary>Changes run-time settings (ct_tracker_set_config): json holds keys as
+        /// the creation takes them. Nothing changes on an error; a creation-only key throws
+        /// with the key named.</summary>
+        public void SetConfig(string json)
+        {
+            if (json == null) throw new ArgumentNullException(nameof(json));
+            var bytes = Encoding.UTF8.GetBytes(json + "\0");
+            Native.Check(Native.ct_tracker_set_config(Handle, bytes), "ct_tracker_set_config");
         }
 
         /// <summary>Describes the played plan and writes up to positions.Length points of its

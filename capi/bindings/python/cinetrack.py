@@ -324,6 +324,7 @@ PROTOTYPES = [
     ("ct_tracker_get_plan", _STATUS, [TrackerHandle, _P(PlanInfo), _P(ctypes.c_double), ctypes.c_uint32]),
     ("ct_tracker_get_config", _STATUS, [TrackerHandle, ctypes.c_char_p, ctypes.c_size_t,
                                         _P(ctypes.c_size_t)]),
+    ("ct_tracker_set_config", _STATUS, [TrackerHandle, ctypes.c_char_p]),
     ("ct_tracker_destroy", None, [TrackerHandle]),
 ]
 
@@ -762,6 +763,12 @@ class Tracker(_Handle):
         text = ctypes.create_string_buffer(length.value)
         _lib.ct_tracker_get_config(self.handle, text, length.value, ctypes.byref(length))
         return json.loads(text.value.decode("utf-8"))
+
+    def set_config(self, config):
+        """Changes run-time settings (ct_tracker_set_config): config is a dict or JSON text.
+        Nothing changes on an error; a creation-only key raises with the key named."""
+        text = config if isinstance(config, str) else json.dumps(config)
+        _lib.ct_tracker_set_config(self.handle, text.encode("utf-8"))
 
     def set_viewpoints(self, viewpoints):
         """viewpoints: (distance m, elevation deg, azimuth deg) triples in priority order."""

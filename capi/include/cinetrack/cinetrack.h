@@ -418,6 +418,17 @@ CT_API ct_status ct_tracker_get_plan(ct_tracker tracker, ct_plan_info* out_plan,
 CT_API ct_status ct_tracker_get_config(ct_tracker tracker, char* buffer, size_t capacity,
                                        size_t* length);
 
+/* Changes the tracker's run-time settings: json is an object of keys as ct_tracker_create
+ * takes them (docs/CONFIG.md, whose key table marks each key "run time" or "creation"),
+ * applied onto the configuration in force. The whole text is validated first: on any
+ * error nothing changes. Run-time keys apply from the next plan (the tracker's per-frame
+ * checks from the next update). A creation-only key with a value other than the one in
+ * force gives INVALID_STATE, with a message naming the key; the same value is accepted,
+ * so the text of ct_tracker_get_config, edited, may be passed back.
+ * Errors: INVALID_ARGUMENT (NULL tracker or json, malformed JSON, an unknown key, a wrong
+ * type or range, a broken cross-key rule), INVALID_STATE (a creation-only key). */
+CT_API ct_status ct_tracker_set_config(ct_tracker tracker, const char* json);
+
 /* Destroys the tracker, waiting for its plan in flight if any. NULL is a no-op. */
 CT_API void ct_tracker_destroy(ct_tracker tracker);
 

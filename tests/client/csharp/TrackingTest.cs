@@ -220,6 +220,17 @@ namespace Cinetrack.Tests
                     string config = tracker.GetConfig();
                     run.Check(config.StartsWith("{") && config.Contains("\"horizon_s\": 5.0"),
                               "effective config " + (config.Length > 80 ? config.Substring(0, 80) : config));
+                    tracker.SetConfig("{\"replan_interval_s\": 0.5}");
+                    run.Check(tracker.GetConfig().Contains("\"replan_interval_s\": 0.5"), "set_config applied");
+                    try
+                    {
+                        tracker.SetConfig("{\"tracks\": 17}");
+                        run.Check(false, "set_config accepted a creation key");
+                    }
+                    catch (CinetrackException e)
+                    {
+                        run.Check(e.Message.Contains("tracks"), "set_config names the creation key: " + e.Message);
+                    }
                     run.Check(info.HasPlan == 1, "has a plan");
                     run.Check(polyline.Length == info.PointCount && polyline.All(p => p.IsFinite), "polyline of " + polyline.Length);
                     run.Check(mean >= 0.9, "mean visibility " + mean + " < 0.9: the camera did not keep the target in view");

@@ -155,6 +155,22 @@ class TrackingTest(unittest.TestCase):
         copy = cinetrack.Tracker(self.scene, self.tracker.config())
         self.assertEqual(copy.config(), self.tracker.config())
 
+    def test_set_config_changes_run_time_keys_and_refuses_creation_keys(self):
+        self.tracker.set_config({"replan_interval_s": 0.5, "weights": {"occlusion": 0.3}})
+        config = self.tracker.config()
+        self.assertEqual(config["replan_interval_s"], 0.5)
+        self.assertEqual(config["weights"]["occlusion"], 0.3)
+        with self.assertRaises(CinetrackError) as caught:
+            self.tracker.set_config({"replan_interval_s": 1.0, "tracks": 17})
+        self.assertEqual(caught.exception.status, Status.ERROR_INVALID_STATE)
+        self.assertIn("tracks", caught.exception.message)
+        with self.assertRaises(CinetrackError) as caught:
+            self.tracker.set_config('{"replan_progress": 7}')
+        self.assertEqual(caught.exception.status, Status.ERROR_INVALID_ARGUMENT)
+        self.assertIn("replan_progress", caught.exception.message)
+        self.assertEqual(self.tracker.config(), config)
+        self.tracker.set_config(config)  # creation keys at their values pass
+
     def test_plan_before_any_update(self):
         info, points = self.tracker.plan()
         self.assertFalse(info.has_plan)
