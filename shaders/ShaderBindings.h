@@ -87,6 +87,11 @@ namespace cinetrack::shader {
 // within CT_EVAL_DISTANCE_RANGE_MARGIN of a distance-range bound (the host then
 // recomputes that track's distance-range integral in double, as the CPU does).
 #define CT_EVAL_COSTS_PER_TRACK 6
+#define CT_EVAL_COST_OCCLUSION 0
+#define CT_EVAL_COST_COLLISION 1
+#define CT_EVAL_COST_DISTANCE_RANGE 2
+#define CT_EVAL_COST_VIEW_ANGLE 3
+#define CT_EVAL_COST_DISTANCE_CHANGE 4
 #define CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS 5
 #define CT_EVAL_DISTANCE_RANGE_MARGIN 1e-4
 // The histogram buffer: fail[4 * R], success[4 * R] at fixed offsets for the largest R,

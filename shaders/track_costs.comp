@@ -109,11 +109,11 @@ void scoreTrack(uint track) {
   }
 
   const uint base = track * CT_EVAL_COSTS_PER_TRACK;
-  costs[base + 0u] = occlusion.x;
-  costs[base + 1u] = collision.x;
-  costs[base + 2u] = distanceRange.x;
-  costs[base + 3u] = viewAngle.x;
-  costs[base + 4u] = distanceChange.x;
+  costs[base + CT_EVAL_COST_OCCLUSION] = occlusion.x;
+  costs[base + CT_EVAL_COST_COLLISION] = collision.x;
+  costs[base + CT_EVAL_COST_DISTANCE_RANGE] = distanceRange.x;
+  costs[base + CT_EVAL_COST_VIEW_ANGLE] = viewAngle.x;
+  costs[base + CT_EVAL_COST_DISTANCE_CHANGE] = distanceChange.x;
   costs[base + CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS] = ambiguous ? 1.0 : 0.0;
   if (trackOccluded != 0u) atomicAdd(localWords[CT_EVAL_OCCLUDED_COUNT_OFFSET], trackOccluded);
   if (trackCollided != 0u) atomicAdd(localWords[CT_EVAL_COLLIDED_COUNT_OFFSET], trackCollided);

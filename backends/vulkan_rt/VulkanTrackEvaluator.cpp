@@ -13,6 +13,7 @@
 #include "sdk/adaptive/HalfAxisHistograms.h"
 #include "sdk/costs/CostTerms.h"
 #include "sdk/costs/TimeWeight.h"
+#include "sdk/evaluator/PreparedTrackSetKey.h"
 #include "sdk/evaluator/WorldTrack.h"
 #include "sdk/ray/InsideProbe.h"
 #include "shaders/ShaderBindings.h"
@@ -31,6 +32,10 @@ using shader::TrackPlanParameters;
 constexpr uint32_t kBindingCount = CT_EVAL_BINDING_COUNT;
 static_assert(CT_EVAL_PROBE_CLEARANCE == kInsideProbeClearanceM,
               "the shader's inside probes must end where the CPU evaluator's do");
+static_assert(CT_EVAL_MAX_HISTOGRAM_BINS == 4 * kMaxHistogramResolution,
+              "the shader's histogram buffer holds four half-axes at the largest resolution");
+static_assert(CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS + 1 == CT_EVAL_COSTS_PER_TRACK,
+              "every cost slot of a track is named");
 // Descriptor sets: one for the scene and one per motion slice a request may carry, each
 // binding its own TLAS with the same buffers.
 constexpr uint32_t kMaxSceneSets = 1 + kMaxMotionSlices;
@@ -72,10 +77,7 @@ struct VulkanTrackEvaluator::DeviceState {
   // The prepared track set: what it is valid for, and the host's double-precision copy
   // of the canonical positions for the distance-range recomputation.
   bool prepared = false;
-  std::vector<CanonicalTrack> tracks;
-  int steps = 0;
-  int resolution = 0;
-  TrackSet::HalfAxisExtents extents;
+  PreparedTrackSetKey key;
   std::unique_ptr<VulkanBuffer> canonicalBuffer, startTangentBuffer, binBuffer;
   std::unique_ptr<VulkanBuffer> textureBuffer, costBuffer;
 
@@ -288,22 +290,16 @@ Status VulkanTrackEvaluator::DeviceState::createBindingTable() {
 }
 
 bool VulkanTrackEvaluator::DeviceState::matches(const EvaluationRequest& r) const {
-  const TrackSet::HalfAxisExtents& e = r.halfAxisExtents;
-  return prepared && steps == r.steps && resolution == r.histogramResolution &&
-         extents.plusX == e.plusX && extents.minusX == e.minusX && extents.plusY == e.plusY &&
-         extents.minusY == e.minusY && tracks.size() == r.tracks->size() &&
-         std::equal(tracks.begin(), tracks.end(), r.tracks->tracks().begin(),
-                    [](const CanonicalTrack& a, const CanonicalTrack& b) {
-                      return a.startTangent == b.startTangent && a.endTangent == b.endTangent;
-                    });
+  return prepared && key.matches(r);
 }
 
 Status VulkanTrackEvaluator::DeviceState::prepare(const EvaluationRequest& r) {
   prepared = false;
-  tracks = r.tracks->tracks();
-  steps = r.steps;
-  resolution = r.histogramResolution;
-  extents = r.halfAxisExtents;
+  key = PreparedTrackSetKey::of(r);
+  const std::vector<CanonicalTrack>& tracks = key.tracks;
+  const int steps = key.steps;
+  const int resolution = key.resolution;
+  const TrackSet::HalfAxisExtents& extents = key.extents;
   const size_t trackCount = tracks.size();
   const size_t points = static_cast<size_t>(steps) + 1;
 
@@ -408,12 +404,9 @@ Status VulkanTrackEvaluator::DeviceState::uploadPlan(const EvaluationRequest& r,
                (continuity.matchesAcceleration() ? CT_EVAL_FLAG_MATCH_START_ACCELERATION : 0u) |
                (r.sweptCollision ? CT_EVAL_FLAG_SWEPT_COLLISION : 0u);
 
-  // The time weights exactly as the CPU evaluator computes them.
-  const TimeWeight weight(r.startTime, r.costs.decaySigma, r.costs.decayFloor);
-  weightDt.assign(r.steps + 1, 0.0);
+  r.weightDtInto(weightDt);
   stepData.assign(r.steps + 1, TrackEvaluationStep{});
   for (int k = 0; k <= r.steps; ++k) {
-    if (k > 0) weightDt[k] = weight(r.startTime + k * r.dt) * r.dt;
     const Vec3 centre = r.sphereCentres[k] - origin;
     TrackEvaluationStep& s = stepData[k];
     s.centreX = static_cast<float>(centre.x());
@@ -424,16 +417,7 @@ Status VulkanTrackEvaluator::DeviceState::uploadPlan(const EvaluationRequest& r,
     s.velocityWeight = static_cast<float>(w.velocity);
     s.accelerationWeight = static_cast<float>(w.acceleration);
   }
-  // The ray targets as the CPU evaluator rounds them.
-  targets.resize(static_cast<size_t>(r.steps) * samples * 3);
-  float* out = targets.data();
-  for (int k = 1; k <= r.steps; ++k)
-    for (int s = 0; s < samples; ++s, out += 3) {
-      const Vec3 p = r.sphereCentres[k] + r.sampleOffsets[s];
-      out[0] = static_cast<float>(p.x());
-      out[1] = static_cast<float>(p.y());
-      out[2] = static_cast<float>(p.z());
-    }
+  r.floatTargetsInto(targets);
 
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   const VkDeviceSize stepBytes = stepData.size() * sizeof(TrackEvaluationStep);
@@ -494,7 +478,7 @@ void VulkanTrackEvaluator::DeviceState::record(
   const VulkanFunctions& fn = context->fn();
   const VkPhysicalDeviceLimits& limits = context->limits();
 
-  const uint32_t stepCount = static_cast<uint32_t>(steps);
+  const uint32_t stepCount = static_cast<uint32_t>(key.steps);
   fn.vkCmdFillBuffer(cmd, histogramBuffer->handle(), 0, VK_WHOLE_SIZE, 0);
   fn.vkCmdFillBuffer(cmd, textureBuffer->handle(), 0,
                      VkDeviceSize(trackCount) * stepCount * sizeof(uint32_t), 0);
@@ -615,8 +599,8 @@ Result<EvaluationResult> VulkanTrackEvaluator::DeviceState::collect(const Evalua
   result.costs.resize(trackCount);
   for (size_t j = 0; j < trackCount; ++j) {
     const float* raw = &costs[j * CT_EVAL_COSTS_PER_TRACK];
-    double distanceRange = raw[2];
-    const Vec3 sampledTangent = WorldTrack::sampledStartTangent(tracks[j], r.transform);
+    double distanceRange = raw[CT_EVAL_COST_DISTANCE_RANGE];
+    const Vec3 sampledTangent = WorldTrack::sampledStartTangent(key.tracks[j], r.transform);
     if (raw[CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS] != 0.0f) {
       // A camera point within the margin of a bound: the CPU evaluator's arithmetic.
       const WorldTrack track = WorldTrack::fromRequest(r, j);
@@ -629,16 +613,15 @@ Result<EvaluationResult> VulkanTrackEvaluator::DeviceState::collect(const Evalua
       }
     }
     CostBreakdown& c = result.costs[j];
-    c.occlusion = w.occlusion * raw[0];
-    c.collision = w.collision * raw[1];
+    c.occlusion = w.occlusion * raw[CT_EVAL_COST_OCCLUSION];
+    c.collision = w.collision * raw[CT_EVAL_COST_COLLISION];
     c.distanceRange = w.distanceRange * distanceRange;
-    c.viewAngle = w.viewAngle * raw[3];
-    c.distanceChange = w.distanceChange * raw[4];
+    c.viewAngle = w.viewAngle * raw[CT_EVAL_COST_VIEW_ANGLE];
+    c.distanceChange = w.distanceChange * raw[CT_EVAL_COST_DISTANCE_CHANGE];
     c.transition = scoreTransition
                        ? transitionCost(r.playedVelocity, sampledTangent / horizon, w.transition)
                        : 0.0;
-    c.total =
-        c.occlusion + c.collision + c.distanceRange + c.viewAngle + c.distanceChange + c.transition;
+    c.total = c.sum();
   }
   result.bestTrack = lowestCostTrack(result.costs);
   return result;

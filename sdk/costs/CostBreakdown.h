@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // One track's cost split by criterion. Each field is already multiplied by its weight
 // w_k (and, except for the transition, integrated with the time weight), so the fields
@@ -13,6 +14,12 @@ struct CostBreakdown {
   double distanceChange = 0;
   double transition = 0;
   double total = 0;
+
+  // The weighted terms added in one fixed order, the same on every evaluator, so totals
+  // compare bit for bit where the terms do.
+  double sum() const {
+    return occlusion + collision + distanceRange + viewAngle + distanceChange + transition;
+  }
 };
 
 }  // namespace cinetrack

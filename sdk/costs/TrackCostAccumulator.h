@@ -68,8 +68,7 @@ class TrackCostAccumulator {
     c.viewAngle = w.viewAngle * viewAngle_;
     c.distanceChange = w.distanceChange * distanceChange_;
     c.transition = transition;
-    c.total =
-        c.occlusion + c.collision + c.distanceRange + c.viewAngle + c.distanceChange + c.transition;
+    c.total = c.sum();
     return c;
   }
 

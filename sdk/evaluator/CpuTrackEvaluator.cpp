@@ -19,6 +19,7 @@
 #include "sdk/costs/CostTerms.h"
 #include "sdk/costs/TimeWeight.h"
 #include "sdk/costs/TrackCostAccumulator.h"
+#include "sdk/evaluator/PreparedTrackSetKey.h"
 #include "sdk/evaluator/WorldTrack.h"
 #include "sdk/ray/InsideProbe.h"
 
@@ -35,24 +36,9 @@ struct StepBins {
 // What depends only on the track set, the step count and the histogram binning:
 // canonical coordinates do not move with the transform, so neither do their bins.
 struct CpuPreparedTracks {
-  std::vector<CanonicalTrack> tracks;  // the content the preparation is valid for
-  int steps = 0;
-  int resolution = 0;
-  TrackSet::HalfAxisExtents extents;
-
+  PreparedTrackSetKey key;  // what the preparation is valid for
   std::vector<Vec3> canonicalPositions;  // track-major, k = 0..steps
   std::vector<StepBins> bins;            // track-major, k = 1..steps
-
-  bool matches(const EvaluationRequest& r) const {
-    const TrackSet::HalfAxisExtents& e = r.halfAxisExtents;
-    return steps == r.steps && resolution == r.histogramResolution && extents.plusX == e.plusX &&
-           extents.minusX == e.minusX && extents.plusY == e.plusY && extents.minusY == e.minusY &&
-           tracks.size() == r.tracks->size() &&
-           std::equal(tracks.begin(), tracks.end(), r.tracks->tracks().begin(),
-                      [](const CanonicalTrack& a, const CanonicalTrack& b) {
-                        return a.startTangent == b.startTangent && a.endTangent == b.endTangent;
-                      });
-  }
 };
 
 // One worker's buffers for one track, grown to the largest plan seen and then reused:
@@ -197,12 +183,6 @@ void countClasses(const RayClass* classes, int n, int& occluded, int& collided) 
   }
 }
 
-void roundToFloat(const Vec3& p, float* out) {
-  out[0] = static_cast<float>(p.x());
-  out[1] = static_cast<float>(p.y());
-  out[2] = static_cast<float>(p.z());
-}
-
 // What changes from track to track in step k's rays: the origins of its N target rays
 // (their targets are in place, CpuScratch::prepareFor), its sweep ray, from the camera
 // point before the step to the step's own, and its inside probe, up from the step's
@@ -261,7 +241,7 @@ Vec3 placeCameraPoints(const PlanContext& plan, size_t track, Vec3* positions) {
   const EvaluationRequest& r = plan.request;
   const CpuPreparedTracks& prepared = plan.prepared;
   const Vec3* canonical = &prepared.canonicalPositions[track * (plan.steps + 1)];
-  const CanonicalTrack& sampled = prepared.tracks[track];
+  const CanonicalTrack& sampled = prepared.key.tracks[track];
   const StartContinuity::Corrections c =
       plan.continuity.corrections(sampled, r.transform, r.playedVelocity, r.playedAcceleration);
   for (int k = 0; k <= plan.steps; ++k)
@@ -386,8 +366,7 @@ CostBreakdown withRaySums(const CostBreakdown& nonRay, const RaySums& sums, cons
   CostBreakdown c = nonRay;
   c.occlusion = w.occlusion * sums.occlusion;
   c.collision = w.collision * sums.collision;
-  c.total =
-      c.occlusion + c.collision + c.distanceRange + c.viewAngle + c.distanceChange + c.transition;
+  c.total = c.sum();
   return c;
 }
 
@@ -570,15 +549,13 @@ uint64_t CpuTrackEvaluator::preparationCount() const {
 std::shared_ptr<const CpuPreparedTracks> CpuTrackEvaluator::prepare(
     const EvaluationRequest& request) {
   std::lock_guard<std::mutex> lock(prepareMutex_);
-  if (prepared_ && prepared_->matches(request)) return prepared_;
+  if (prepared_ && prepared_->key.matches(request)) return prepared_;
 
   auto p = std::make_shared<CpuPreparedTracks>();
   const int steps = request.steps;
   const size_t trackCount = request.tracks->size();
-  p->tracks = request.tracks->tracks();
-  p->steps = steps;
-  p->resolution = request.histogramResolution;
-  p->extents = request.halfAxisExtents;
+  p->key = PreparedTrackSetKey::of(request);
+  const PreparedTrackSetKey& key = p->key;
   p->canonicalPositions.resize(trackCount * (steps + 1));
   p->bins.resize(trackCount * steps);
 
@@ -588,13 +565,13 @@ std::shared_ptr<const CpuPreparedTracks> CpuTrackEvaluator::prepare(
           Vec3* positions = &p->canonicalPositions[j * (steps + 1)];
           for (int k = 0; k <= steps; ++k) {
             // The same expression as WorldTrack::position(k / steps), bit for bit.
-            positions[k] = p->tracks[j].position(static_cast<double>(k) / steps);
+            positions[k] = key.tracks[j].position(static_cast<double>(k) / steps);
             if (k == 0) continue;
             StepBins& b = p->bins[j * steps + (k - 1)];
             b.x = static_cast<int16_t>(
-                HalfAxisHistograms::xBinIndex(positions[k], p->extents, p->resolution));
+                HalfAxisHistograms::xBinIndex(positions[k], key.extents, key.resolution));
             b.y = static_cast<int16_t>(
-                HalfAxisHistograms::yBinIndex(positions[k], p->extents, p->resolution));
+                HalfAxisHistograms::yBinIndex(positions[k], key.extents, key.resolution));
           }
         }
       });
@@ -641,22 +618,11 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
                      result,
                      {}};
     // The target samples are the same for every track: converted to float once.
-    plan.targets.resize(static_cast<size_t>(steps) * samples * 3);
-    float* out = plan.targets.data();
-    for (int k = 1; k <= steps; ++k)
-      for (int s = 0; s < samples; ++s, out += 3) {
-        const Vec3 p = request.sphereCentres[k] + request.sampleOffsets[s];
-        out[0] = static_cast<float>(p.x());
-        out[1] = static_cast<float>(p.y());
-        out[2] = static_cast<float>(p.z());
-      }
+    request.floatTargetsInto(plan.targets);
     plan.continuityWeights.resize(steps + 1);
     for (int k = 0; k <= steps; ++k)
       plan.continuityWeights[k] = plan.continuity.weights(static_cast<double>(k) / steps);
-    const TimeWeight weight(request.startTime, request.costs.decaySigma, request.costs.decayFloor);
-    plan.weightDt.assign(steps + 1, 0.0);
-    for (int k = 1; k <= steps; ++k)
-      plan.weightDt[k] = weight(request.startTime + k * request.dt) * request.dt;
+    request.weightDtInto(plan.weightDt);
 
     const size_t binCount = 4 * static_cast<size_t>(resolution);
     tbb::enumerable_thread_specific<Tally> tallies([binCount] {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sdk/adaptive/HalfAxisHistograms.h"
+#include "sdk/costs/TimeWeight.h"
 #include "sdk/math/FibonacciSphere.h"
 #include "sdk/scene/Scene.h"
 
@@ -24,6 +25,21 @@ EvaluationRequest EvaluationRequest::fromConfig(const PlannerConfig& config) {
   r.histogramResolution = config.adaptiveScale.resolution;
   r.sweptCollision = config.sweptCollision;
   return r;
+}
+
+void EvaluationRequest::weightDtInto(std::vector<double>& out) const {
+  const TimeWeight weight(startTime, costs.decaySigma, costs.decayFloor);
+  out.assign(steps + 1, 0.0);
+  for (int k = 1; k <= steps; ++k) out[k] = weight(startTime + k * dt) * dt;
+}
+
+void EvaluationRequest::floatTargetsInto(std::vector<float>& out) const {
+  const size_t samples = sampleOffsets.size();
+  out.resize(static_cast<size_t>(steps) * samples * 3);
+  float* point = out.data();
+  for (int k = 1; k <= steps; ++k)
+    for (size_t s = 0; s < samples; ++s, point += 3)
+      roundToFloat(sphereCentres[k] + sampleOffsets[s], point);
 }
 
 namespace {

@@ -95,6 +95,13 @@ struct EvaluationRequest {
   std::vector<RaySnapshotPtr> motionSlices;
   double motionSliceS = kMotionSliceS;
 
+  // weight(t_k) * dt for k = 0..steps (0 at k = 0, which no cost reads): the time weights
+  // every evaluator integrates its step costs with (docs/DESIGN.md#costs).
+  void weightDtInto(std::vector<double>& out) const;
+  // Every target ray's end, k = 1..steps, the samples of a step together, xyz each,
+  // rounded to float once (roundToFloat): the same bits on every evaluator.
+  void floatTargetsInto(std::vector<float>& out) const;
+
   // 0 for the scene passed to evaluate(), s for motionSlices[s - 1].
   int motionSliceOfStep(int k) const {
     if (motionSlices.empty()) return 0;

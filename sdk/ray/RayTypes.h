@@ -23,16 +23,24 @@ struct RayQuery {
   float origin[3];
   float target[3];
 
-  // The ray from a to b, each coordinate rounded to float once, here.
-  static RayQuery between(const Vec3& a, const Vec3& b) {
-    RayQuery q;
-    for (int i = 0; i < 3; ++i) {
-      q.origin[i] = static_cast<float>(a[i]);
-      q.target[i] = static_cast<float>(b[i]);
-    }
-    return q;
-  }
+  // The ray from a to b, each end rounded to float by roundToFloat.
+  static RayQuery between(const Vec3& a, const Vec3& b);
 };
+
+// A point rounded to float: the one conversion every ray end goes through, so that every
+// evaluator and check traces the same bits.
+inline void roundToFloat(const Vec3& p, float* out) {
+  out[0] = static_cast<float>(p.x());
+  out[1] = static_cast<float>(p.y());
+  out[2] = static_cast<float>(p.z());
+}
+
+inline RayQuery RayQuery::between(const Vec3& a, const Vec3& b) {
+  RayQuery q;
+  roundToFloat(a, q.origin);
+  roundToFloat(b, q.target);
+  return q;
+}
 static_assert(sizeof(RayQuery) == 24, "RayQuery must stay a packed array of six floats");
 
 using MeshId = uint32_t;

@@ -18,6 +18,17 @@ double trackParameter(const PlanResult& plan, double t) {
   return std::min((t - plan.startTime) / plan.horizon, 1.0);
 }
 
+// A time derivative of the played curve at t: the track's (zero once it is held at its
+// end), plus the blend's.
+Vec3 derivativeAt(const PlanResult* plan, const SwitchBlend& blend, double t,
+                  Vec3 (WorldTrack::*ofTrack)(double) const, Vec3 SwitchBlend::State::*ofBlend) {
+  if (!plan) return Vec3::Zero();
+  const Vec3 track = trackParameter(*plan, t) < 1.0
+                         ? (plan->track.*ofTrack)((t - plan->startTime) / plan->horizon)
+                         : Vec3::Zero();
+  return track + blend.at(t).*ofBlend;
+}
+
 // Whether the camera, played as plan's track plus blend, stays in the free space the
 // planner checked: no segment from a planned point to its offset point crosses a surface.
 // The planner scored the track alone, so an offset that reaches through a wall would put
@@ -58,21 +69,13 @@ Vec3 PlayedCurve::positionAt(double t) const {
 }
 
 Vec3 PlayedCurve::velocityAt(double t) const {
-  const PlanResult* plan = current_.get();
-  if (!plan) return Vec3::Zero();
-  const Vec3 track = trackParameter(*plan, t) < 1.0
-                         ? plan->track.velocity((t - plan->startTime) / plan->horizon)
-                         : Vec3::Zero();
-  return track + blend_.at(t).velocity;
+  return derivativeAt(current_.get(), blend_, t, &WorldTrack::velocity,
+                      &SwitchBlend::State::velocity);
 }
 
 Vec3 PlayedCurve::accelerationAt(double t) const {
-  const PlanResult* plan = current_.get();
-  if (!plan) return Vec3::Zero();
-  const Vec3 track = trackParameter(*plan, t) < 1.0
-                         ? plan->track.acceleration((t - plan->startTime) / plan->horizon)
-                         : Vec3::Zero();
-  return track + blend_.at(t).acceleration;
+  return derivativeAt(current_.get(), blend_, t, &WorldTrack::acceleration,
+                      &SwitchBlend::State::acceleration);
 }
 
 bool PlayedCurve::accept(std::shared_ptr<const PlanResult> plan, double now,

@@ -28,12 +28,7 @@ void ViewGuard::classifySpots(const RaySnapshot& rays, const Vec3& planned, cons
   const float probeTopY = insideProbeTopY(rays);
   queries_.resize(spots.size() * kPerSpot);
   classes_.resize(queries_.size());
-  auto put = [](RayQuery& q, const Vec3& from, const Vec3& to) {
-    for (int i = 0; i < 3; ++i) {
-      q.origin[i] = static_cast<float>(from[i]);
-      q.target[i] = static_cast<float>(to[i]);
-    }
-  };
+  auto put = [](RayQuery& q, const Vec3& from, const Vec3& to) { q = RayQuery::between(from, to); };
   for (size_t s = 0; s < spots.size(); ++s) {
     const Vec3 camera = planned + spots[s].offset;
     RayQuery* q = &queries_[s * kPerSpot];

@@ -11,9 +11,7 @@ namespace cinetrack {
 namespace {
 
 void setPoint(float* out, const Vec3& p) {
-  out[0] = static_cast<float>(p.x());
-  out[1] = static_cast<float>(p.y());
-  out[2] = static_cast<float>(p.z());
+  roundToFloat(p, out);
 }
 
 }  // namespace
