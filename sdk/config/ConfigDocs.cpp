@@ -91,8 +91,7 @@ ordered valueSchema(const ConfigKey& key) {
       break;
   }
   schema["description"] = std::string(key.summary) + " (unit: " + key.unit + "; " +
-                          (key.phase == ConfigPhase::Runtime ? "run time" : "creation only") +
-                          ")";
+                          (key.phase == ConfigPhase::Runtime ? "run time" : "creation only") + ")";
   schema["default"] = configValueToJson(key, PlannerConfig{});
   return schema;
 }
@@ -148,7 +147,8 @@ std::string defaultText(const ConfigKey& key) {
   if (value.is_number_float()) return formatLimit(value.get<double>());
   if (value.is_array()) {
     std::string text;
-    for (const ordered& v : value) text += (text.empty() ? "" : ", ") + formatLimit(v.get<double>());
+    for (const ordered& v : value)
+      text += (text.empty() ? "" : ", ") + formatLimit(v.get<double>());
     return "[" + text + "]";
   }
   return value.dump();

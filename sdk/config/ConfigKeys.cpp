@@ -22,7 +22,8 @@ const char* const kPredictorChoices[] = {"bullet", "host", "constant_velocity", 
 const char* const kEvaluationChoices[] = {"exhaustive", "pruned", nullptr};
 const char* const kPriorityChoices[] = {"normal", "low", nullptr};
 static_assert(sizeof(Continuity) == sizeof(int) && sizeof(PredictorKind) == sizeof(int) &&
-                  sizeof(EvaluationMode) == sizeof(int) && sizeof(PlanThreadPriority) == sizeof(int),
+                  sizeof(EvaluationMode) == sizeof(int) &&
+                  sizeof(PlanThreadPriority) == sizeof(int),
               "Choice keys store their enum as an int");
 
 constexpr ConfigPhase kCreation = ConfigPhase::Creation;
@@ -34,13 +35,17 @@ constexpr double kNoLimit = 0;
 ConfigKey number(const char* path, double lo, Bound loBound, double hi, Bound hiBound,
                  const char* unit, ConfigPhase phase, const char* summary,
                  void* (*field)(PlannerConfig&)) {
-  return ConfigKey{path, ConfigType::Number, lo, loBound, hi, hiBound, nullptr,
-                   unit, phase, summary, field};
+  return ConfigKey{
+      path, ConfigType::Number, lo, loBound, hi, hiBound, nullptr, unit, phase, summary, field};
 }
 ConfigKey integer(const char* path, double lo, double hi, const char* unit, ConfigPhase phase,
                   const char* summary, void* (*field)(PlannerConfig&)) {
-  return ConfigKey{path, ConfigType::Integer, lo, Bound::Closed, hi, Bound::Closed, nullptr,
-                   unit, phase, summary, field};
+  return ConfigKey{path,    ConfigType::Integer,
+                   lo,      Bound::Closed,
+                   hi,      Bound::Closed,
+                   nullptr, unit,
+                   phase,   summary,
+                   field};
 }
 ConfigKey typed(const char* path, ConfigType type, const char* unit, ConfigPhase phase,
                 const char* summary, void* (*field)(PlannerConfig&), double lo = kNoLimit,
@@ -49,8 +54,12 @@ ConfigKey typed(const char* path, ConfigType type, const char* unit, ConfigPhase
 }
 ConfigKey choice(const char* path, const char* const* choices, ConfigPhase phase,
                  const char* summary, void* (*field)(PlannerConfig&)) {
-  return ConfigKey{path, ConfigType::Choice, kNoLimit, Bound::None, kNoLimit, Bound::None,
-                   choices, "-", phase, summary, field};
+  return ConfigKey{path,     ConfigType::Choice,
+                   kNoLimit, Bound::None,
+                   kNoLimit, Bound::None,
+                   choices,  "-",
+                   phase,    summary,
+                   field};
 }
 
 std::vector<ConfigKey> makeKeys() {
@@ -72,8 +81,8 @@ std::vector<ConfigKey> makeKeys() {
       number("target_radius", 0, O, kD, C, "m", kCreation,
              "radius of the sphere that stands for the target", CT_FIELD(targetRadius)),
       typed("target_offset", ConfigType::Vec3, "m", kCreation,
-            "that sphere's centre relative to the target's position", CT_FIELD(targetOffset),
-            -kD, C, kD, C),
+            "that sphere's centre relative to the target's position", CT_FIELD(targetOffset), -kD,
+            C, kD, C),
       integer("target_samples", 1, kMaxTargetSamples, "rays", kCreation,
               "rays from each camera point to the sphere", CT_FIELD(targetSamples)),
       number("ray_epsilon", 0, C, kNoLimit, N, "m", kCreation,
@@ -84,8 +93,7 @@ std::vector<ConfigKey> makeKeys() {
       number("replan_progress", 0, O, 1, C, "-", kRuntime,
              "... or once this share of the played track has played", CT_FIELD(replanProgress)),
       number("replan_deviation_m", 0, O, kNoLimit, N, "m", kRuntime,
-             "... or once the target is this far from its prediction",
-             CT_FIELD(replanDeviationM)),
+             "... or once the target is this far from its prediction", CT_FIELD(replanDeviationM)),
       number("replan_min_interval_s", 0, C, kNoLimit, N, "s", kRuntime,
              "no two plans closer than this, except after a reset or with the camera inside",
              CT_FIELD(replanMinIntervalS)),
@@ -96,8 +104,7 @@ std::vector<ConfigKey> makeKeys() {
             "trace moving instances where their velocities carry them",
             CT_FIELD(predictInstanceMotion)),
       number("moving_margin_m", 0, C, kMaxMovingMarginM, C, "m", kCreation,
-             "how much larger moving instances are traced on every side",
-             CT_FIELD(movingMarginM)),
+             "how much larger moving instances are traced on every side", CT_FIELD(movingMarginM)),
       number("teleport_distance_m", 0, C, kD, C, "m", kRuntime,
              "a jump of the target this far is answered with a cut (0: never)",
              CT_FIELD(teleportDistanceM)),
@@ -108,8 +115,8 @@ std::vector<ConfigKey> makeKeys() {
              "the view guard never shows the camera closer to the sphere's centre",
              CT_FIELD(viewGuardMinDistanceM)),
       // Costs.
-      number("weights.occlusion", 0, C, kNoLimit, N, "-", kRuntime,
-             "weight of blocked sight rays", CT_FIELD(weights.occlusion)),
+      number("weights.occlusion", 0, C, kNoLimit, N, "-", kRuntime, "weight of blocked sight rays",
+             CT_FIELD(weights.occlusion)),
       number("weights.collision", 0, C, kNoLimit, N, "-", kRuntime,
              "weight of a camera inside or through geometry", CT_FIELD(weights.collision)),
       number("weights.distance_range", 0, C, kNoLimit, N, "-", kRuntime,
@@ -124,11 +131,11 @@ std::vector<ConfigKey> makeKeys() {
              "saturation of the distance-change cost", CT_FIELD(distanceChangeLambda)),
       number("decay_sigma_ratio", 0, O, kNoLimit, N, "-", kRuntime,
              "width of the time weight, as a share of the horizon", CT_FIELD(decaySigmaRatio)),
-      number("decay_floor", 0, C, 1, C, "-", kRuntime,
-             "the time weight falls from 1 towards this", CT_FIELD(decayFloor)),
+      number("decay_floor", 0, C, 1, C, "-", kRuntime, "the time weight falls from 1 towards this",
+             CT_FIELD(decayFloor)),
       typed("distance_range", ConfigType::Range, "m", kRuntime,
-            "[min, max] distance the camera keeps from the sphere's centre",
-            CT_FIELD(distanceMin), 0, C, kD, C),
+            "[min, max] distance the camera keeps from the sphere's centre", CT_FIELD(distanceMin),
+            0, C, kD, C),
       number("min_extent_m", 0, O, kNoLimit, N, "m", kCreation,
              "the transform's smallest base length", CT_FIELD(minExtentM)),
       // Goal viewpoints.
@@ -148,10 +155,10 @@ std::vector<ConfigKey> makeKeys() {
       number("adaptive_scale.inflation", 1, C, kNoLimit, N, "-", kCreation,
              "growth of a side without fails, per plan", CT_FIELD(adaptiveScale.inflation)),
       // Continuity, prediction, orientation, threads.
-      choice("continuity", kContinuityChoices, kCreation,
-             "how a new track joins the played one", CT_FIELD(continuity)),
-      number("continuity_blend_s", 0, O, kNoLimit, N, "s", kCreation,
-             "the blend's fade time", CT_FIELD(continuityBlendS)),
+      choice("continuity", kContinuityChoices, kCreation, "how a new track joins the played one",
+             CT_FIELD(continuity)),
+      number("continuity_blend_s", 0, O, kNoLimit, N, "s", kCreation, "the blend's fade time",
+             CT_FIELD(continuityBlendS)),
       choice("predictor", kPredictorChoices, kRuntime, "how the target's path is predicted",
              CT_FIELD(predictor)),
       number("look_damping_s", 0, C, kNoLimit, N, "s", kRuntime,
@@ -160,8 +167,7 @@ std::vector<ConfigKey> makeKeys() {
              "fade from the played curve into a new track (0: at once)",
              CT_FIELD(switchSmoothingS)),
       typed("swept_collision", ConfigType::Boolean, "-", kCreation,
-            "one more ray per track and step along the camera's path",
-            CT_FIELD(sweptCollision)),
+            "one more ray per track and step along the camera's path", CT_FIELD(sweptCollision)),
       typed("async", ConfigType::Boolean, "-", kCreation,
             "plans on a worker thread (false: inside the update)", CT_FIELD(async)),
       // Evaluation.

@@ -19,9 +19,9 @@ namespace cinetrack {
 enum class ConfigPhase { Creation, Runtime };
 
 enum class ConfigType {
-  Number,      // a finite number within [lo, hi] (bounds as given)
-  Integer,     // an integer within [lo, hi]; an integral float (100.0) is accepted
-  Seed,        // an unsigned 64-bit integer
+  Number,   // a finite number within [lo, hi] (bounds as given)
+  Integer,  // an integer within [lo, hi]; an integral float (100.0) is accepted
+  Seed,     // an unsigned 64-bit integer
   Boolean,
   Choice,      // one of choices
   Vec3,        // three numbers, each within [lo, hi]

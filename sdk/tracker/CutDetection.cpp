@@ -9,8 +9,7 @@ namespace {
 
 // The speeds the host reports excuse the distance they cover, so a long frame of a fast
 // vehicle is not taken for a jump.
-bool targetJumped(double dt, const TargetState& previous, const TargetState& now,
-                  double limitM) {
+bool targetJumped(double dt, const TargetState& previous, const TargetState& now, double limitM) {
   if (limitM <= 0) return false;
   const double covered = std::max(previous.velocity.norm(), now.velocity.norm()) * dt;
   return (now.position - previous.position).norm() > limitM + covered;

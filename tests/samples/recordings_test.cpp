@@ -85,7 +85,8 @@ std::vector<uint64_t> recordRun(const std::string& name) {
   const double* start =
       scene.description.cameraPosition ? scene.description.cameraPosition->data() : nullptr;
   EXPECT_EQ(ct_tracker_reset(tracker, &driver.state(), start), CT_OK) << ct_last_error_message();
-  const int frames = static_cast<int>(std::ceil(scene.description.durationS / kFrameSeconds - 1e-9));
+  const int frames =
+      static_cast<int>(std::ceil(scene.description.durationS / kFrameSeconds - 1e-9));
   for (int f = 0; f < frames; ++f) {
     const ct_target_state& target = driver.step();
     if (!sim.advance(kFrameSeconds) || !sim.publish(scene.geometry, world.scene())) {

@@ -2,11 +2,11 @@
 // The aim (sdk/tracker/Aim.h): the look-at point at the centre or smoothed towards it,
 // a zero-roll orientation looking along -Z at it, and the last orientation kept where
 // looking straight down leaves roll undefined.
+#include "sdk/tracker/Aim.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "sdk/tracker/Aim.h"
 
 namespace cinetrack {
 namespace {

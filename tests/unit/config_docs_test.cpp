@@ -15,7 +15,8 @@
 namespace cinetrack {
 namespace {
 
-const std::string kSchemaPath = std::string(CINETRACK_SOURCE_DIR) + "/docs/cinetrack-config.schema.json";
+const std::string kSchemaPath =
+    std::string(CINETRACK_SOURCE_DIR) + "/docs/cinetrack-config.schema.json";
 const std::string kConfigMdPath = std::string(CINETRACK_SOURCE_DIR) + "/docs/CONFIG.md";
 const char* const kTableBegin = "<!-- key-table:begin";
 const char* const kTableEnd = "<!-- key-table:end -->";

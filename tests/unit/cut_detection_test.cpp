@@ -33,8 +33,7 @@ TEST(CutDetection, AFrameOfOneHorizonIsALongFrame) {
 TEST(CutDetection, AJumpBeyondTheLimitIsCut) {
   const TargetState from = at(Vec3::Zero());
   EXPECT_EQ(cutBeforeAdvance(0.1, from, at(Vec3(9.9, 0, 0)), settings()), CutReason::None);
-  EXPECT_EQ(cutBeforeAdvance(0.1, from, at(Vec3(10.1, 0, 0)), settings()),
-            CutReason::TargetJumped);
+  EXPECT_EQ(cutBeforeAdvance(0.1, from, at(Vec3(10.1, 0, 0)), settings()), CutReason::TargetJumped);
   EXPECT_EQ(cutBeforeAdvance(0.1, from, at(Vec3(100, 0, 0)), settings(0.0)), CutReason::None);
 }
 
@@ -42,11 +41,9 @@ TEST(CutDetection, TheReportedSpeedExcusesTheDistanceItCovers) {
   // 20 m/s for 1 s covers 20 m: 25 m is within 10 m of that.
   const TargetState from = at(Vec3::Zero(), Vec3(20, 0, 0));
   EXPECT_EQ(cutBeforeAdvance(1.0, from, at(Vec3(25, 0, 0)), settings()), CutReason::None);
-  EXPECT_EQ(cutBeforeAdvance(1.0, from, at(Vec3(31, 0, 0)), settings()),
-            CutReason::TargetJumped);
+  EXPECT_EQ(cutBeforeAdvance(1.0, from, at(Vec3(31, 0, 0)), settings()), CutReason::TargetJumped);
   // The faster of the two frames' speeds counts.
-  EXPECT_EQ(cutBeforeAdvance(1.0, at(Vec3::Zero()), at(Vec3(25, 0, 0), Vec3(20, 0, 0)),
-                             settings()),
+  EXPECT_EQ(cutBeforeAdvance(1.0, at(Vec3::Zero()), at(Vec3(25, 0, 0), Vec3(20, 0, 0)), settings()),
             CutReason::None);
 }
 

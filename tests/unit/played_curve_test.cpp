@@ -63,8 +63,8 @@ TEST(PlayedCurve, APlanAcceptedAheadOfItsStartWaitsForIt) {
   const RaySnapshot& rays = *world.scene().snapshot()->rays;
   PlayedCurve curve;
   curve.restart(Vec3::Zero());
-  EXPECT_TRUE(curve.accept(straightPlan(Vec3::Zero(), Vec3(0, 0, -5), 0.0), 0.0, rays,
-                           smoothing(0)));
+  EXPECT_TRUE(
+      curve.accept(straightPlan(Vec3::Zero(), Vec3(0, 0, -5), 0.0), 0.0, rays, smoothing(0)));
   auto later = straightPlan(Vec3(0, 0, -1), Vec3(5, 0, -1), 1.0);
   EXPECT_TRUE(curve.accept(later, 0.5, rays, smoothing(0)));
   EXPECT_EQ(curve.next(), later);
@@ -81,8 +81,8 @@ TEST(PlayedCurve, ASwitchFadesFromThePlayedCurveInFreeSpace) {
   const RaySnapshot& rays = *world.scene().snapshot()->rays;
   PlayedCurve curve;
   curve.restart(Vec3::Zero());
-  EXPECT_TRUE(curve.accept(straightPlan(Vec3::Zero(), Vec3(0, 0, -5), 0.0), 0.0, rays,
-                           smoothing(1.0)));
+  EXPECT_TRUE(
+      curve.accept(straightPlan(Vec3::Zero(), Vec3(0, 0, -5), 0.0), 0.0, rays, smoothing(1.0)));
   const Vec3 before = curve.positionAt(1.0);
   // The new track starts 0.5 m aside from where the camera is: the fade starts there.
   auto next = straightPlan(before + Vec3(0.5, 0, 0), Vec3(5, 0, -5), 1.0);
@@ -99,8 +99,8 @@ TEST(PlayedCurve, AFadeThroughAWallIsDroppedForAnInstantSwitch) {
   const RaySnapshot& rays = *world.scene().snapshot()->rays;
   PlayedCurve curve;
   curve.restart(Vec3::Zero());
-  EXPECT_TRUE(curve.accept(straightPlan(Vec3::Zero(), Vec3(0, 0, -5), 0.0), 0.0, rays,
-                           smoothing(1.0)));
+  EXPECT_TRUE(
+      curve.accept(straightPlan(Vec3::Zero(), Vec3(0, 0, -5), 0.0), 0.0, rays, smoothing(1.0)));
   const Vec3 before = curve.positionAt(1.0);
   auto next = straightPlan(before + Vec3(0.5, 0, 0), Vec3(0.5, 0, -9), 1.0);
   EXPECT_FALSE(curve.accept(next, 1.0, rays, smoothing(1.0)));

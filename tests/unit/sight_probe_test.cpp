@@ -39,7 +39,7 @@ TEST(SightProbe, ACameraInsideABoxIsReportedOncePerOnset) {
   const RaySnapshot& rays = *world.scene().snapshot()->rays;
   SightProbe p = probe();
   EXPECT_TRUE(p.look(rays, kCamera, kCentre, false).cameraInside);
-  EXPECT_FALSE(p.look(rays, kCamera, kCentre, false).cameraInside);  // still inside
+  EXPECT_FALSE(p.look(rays, kCamera, kCentre, false).cameraInside);          // still inside
   EXPECT_FALSE(p.look(rays, Vec3(0, 1.2, 9), kCentre, false).cameraInside);  // out: re-armed
   EXPECT_TRUE(p.look(rays, kCamera, kCentre, false).cameraInside);
   p.restart();
@@ -62,7 +62,7 @@ TEST(SightProbe, AnOccluderIsNewsOnlyWhenTheSceneMovedSinceThePlan) {
   SightProbe p = probe();
   EXPECT_FALSE(p.look(rays, kCamera, kCentre, false).occlusionOnset);  // the plan saw it
   EXPECT_TRUE(p.look(rays, kCamera, kCentre, true).occlusionOnset);
-  EXPECT_FALSE(p.look(rays, kCamera, kCentre, true).occlusionOnset);  // once per onset
+  EXPECT_FALSE(p.look(rays, kCamera, kCentre, true).occlusionOnset);          // once per onset
   EXPECT_FALSE(p.look(rays, Vec3(6, 1.2, 0), kCentre, true).occlusionOnset);  // clear: re-armed
   EXPECT_TRUE(p.look(rays, kCamera, kCentre, true).occlusionOnset);
 }
