@@ -1,6 +1,8 @@
 #pragma once
-// Every tunable of the planner (SPEC section 4), with its default. The JSON keys are the
-// snake_case forms of these names; parsePlannerConfig validates them.
+// SPDX-License-Identifier: MIT
+// Every tunable of the planner, with its default. The JSON key of each field, its unit,
+// range and whether it may change while a tracker runs are in the key table
+// (sdk/config/ConfigKeys.cpp), which the parser, the dump and docs/CONFIG.md follow.
 
 #include <array>
 #include <cstdint>
@@ -19,7 +21,7 @@ struct Viewpoint {
 };
 
 struct CostWeights {
-  // 0.8 and 1.0 where SPEC has 0.4 and 0.2: with blend continuity the smoothness is in
+  // 0.8 and 1.0 where the paper has 0.4 and 0.2: with blend continuity the smoothness is in
   // the curves themselves, and the rays' criteria may outweigh the motion terms more.
   // Evidence for each in docs/RESULTS.md (sweeps occlusion0.4, collision0.2).
   double occlusion = 0.8;
@@ -36,7 +38,7 @@ struct CostWeights {
 struct AdaptiveScaleConfig {
   bool enabled = true;
   int resolution = 8;
-  // 0.3, not SPEC's 0.1: inside a room every side fails, the scales shrink to their
+  // 0.3, not the paper's 0.1: inside a room every side fails, the scales shrink to their
   // floor and at 0.1 no candidate reaches the door the target walks through.
   double min = 0.3;
   double max = 1.0;
@@ -139,10 +141,13 @@ struct PlannerConfig {
   }
 };
 
-// Parses a JSON object of overrides onto the defaults. Unknown keys, wrong types and
+// Parses a JSON object of overrides onto the defaults (every key is described in
+// sdk/config/ConfigKeys.cpp). Unknown keys, wrong types and
 // out-of-range values are errors whose message names the key (e.g. "weights.occlusion").
 // An empty string or nullptr means all defaults.
 Result<PlannerConfig> parsePlannerConfig(const char* json);
+// The same overrides applied onto base instead of the defaults.
+Result<PlannerConfig> parsePlannerConfigOnto(const char* json, const PlannerConfig& base);
 
 // The configuration as JSON, every key present (for stats dumps and round trips).
 std::string plannerConfigToJson(const PlannerConfig& config);

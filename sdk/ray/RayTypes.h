@@ -1,11 +1,13 @@
 #pragma once
 // The vocabulary shared by every ray backend: a ray runs from a camera point to a point
-// on the target, and its class says what stood in between (SPEC decision 3).
+// on the target, and its class says what stood in between (docs/DESIGN.md#rays).
 
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
+
+#include "sdk/math/Types.h"
 
 namespace cinetrack {
 
@@ -20,7 +22,25 @@ enum class RayClass : uint8_t {
 struct RayQuery {
   float origin[3];
   float target[3];
+
+  // The ray from a to b, each end rounded to float by roundToFloat.
+  static RayQuery between(const Vec3& a, const Vec3& b);
 };
+
+// A point rounded to float: the one conversion every ray end goes through, so that every
+// evaluator and check traces the same bits.
+inline void roundToFloat(const Vec3& p, float* out) {
+  out[0] = static_cast<float>(p.x());
+  out[1] = static_cast<float>(p.y());
+  out[2] = static_cast<float>(p.z());
+}
+
+inline RayQuery RayQuery::between(const Vec3& a, const Vec3& b) {
+  RayQuery q;
+  roundToFloat(a, q.origin);
+  roundToFloat(b, q.target);
+  return q;
+}
 static_assert(sizeof(RayQuery) == 24, "RayQuery must stay a packed array of six floats");
 
 using MeshId = uint32_t;
