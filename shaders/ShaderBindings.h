@@ -22,6 +22,10 @@ namespace cinetrack::shader {
 #define CT_RAY_CLASS_OCCLUDED 1
 #define CT_RAY_CLASS_COLLIDED 2
 
+// The tie rule's window, metres along the ray (surface_ties.glsl): kSurfaceTieEpsilon of
+// sdk/ray/SurfaceTies.h, which the host code checks it against.
+#define CT_SURFACE_TIE_EPSILON 1e-4
+
 // Descriptor set 0 of the classification pipeline.
 #define CT_CLASSIFY_BINDING_TLAS 0     // accelerationStructureEXT
 #define CT_CLASSIFY_BINDING_RAYS 1     // readonly float[6 * rayCount]: origin xyz, target xyz

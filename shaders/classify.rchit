@@ -7,9 +7,12 @@
 
 #include "ShaderBindings.h"
 
-layout(location = 0) rayPayloadInEXT uint rayClass;
+#include "ray_payload.glsl"
+
+layout(location = 0) rayPayloadInEXT CtRayHit rayHit;
 
 void main() {
-  rayClass = gl_HitKindEXT == gl_HitKindFrontFacingTriangleEXT ? CT_RAY_CLASS_OCCLUDED
-                                                               : CT_RAY_CLASS_COLLIDED;
+  rayHit.cls = gl_HitKindEXT == gl_HitKindFrontFacingTriangleEXT ? CT_RAY_CLASS_OCCLUDED
+                                                                 : CT_RAY_CLASS_COLLIDED;
+  rayHit.t = gl_HitTEXT;
 }

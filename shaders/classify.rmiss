@@ -4,8 +4,10 @@
 
 #include "ShaderBindings.h"
 
-layout(location = 0) rayPayloadInEXT uint rayClass;
+#include "ray_payload.glsl"
+
+layout(location = 0) rayPayloadInEXT CtRayHit rayHit;
 
 void main() {
-  rayClass = CT_RAY_CLASS_VISIBLE;
+  rayHit.cls = CT_RAY_CLASS_VISIBLE;
 }

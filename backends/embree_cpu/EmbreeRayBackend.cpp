@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "sdk/ray/SurfaceTies.h"
+
 namespace cinetrack {
 namespace {
 
@@ -167,8 +169,10 @@ inline RayClass classOfHit(const ObjectFromWorld& m, float ngX, float ngY, float
   return alongNormal < 0.0f ? RayClass::Occluded : RayClass::Collided;
 }
 
-// The segment a ray traces: unit direction and tfar = distance - epsilon. False when
-// nothing can be hit (target within epsilon, or numbers that are not finite).
+// The segment a ray traces: unit direction, from tnear = kSurfaceTieEpsilon (a camera
+// that close to a surface is on it, sdk/ray/SurfaceTies.h) to tfar = distance - epsilon.
+// False when nothing can be hit (target within epsilon + kSurfaceTieEpsilon, or numbers
+// that are not finite).
 struct Segment {
   float dir[3];
   float tfar;
@@ -179,12 +183,36 @@ inline bool segmentOf(const RayQuery& ray, float epsilon, Segment& s) {
   const float dz = ray.target[2] - ray.origin[2];
   const float length = std::sqrt(dx * dx + dy * dy + dz * dz);
   s.tfar = length - epsilon;
-  if (!(s.tfar > 0.0f) || !std::isfinite(s.tfar)) return false;
+  if (!(s.tfar > kSurfaceTieEpsilon) || !std::isfinite(s.tfar)) return false;
   const float inv = 1.0f / length;
   s.dir[0] = dx * inv;
   s.dir[1] = dy * inv;
   s.dir[2] = dz * inv;
   return true;
+}
+
+// The tie rule's query (sdk/ray/SurfaceTies.h): one ray over the window around its first
+// hit, in which only back faces count. Its filter decides facing as classOfHit does, so
+// it needs the world direction and the per-instance inverses; the context is the first
+// member, which is what Embree hands the filter.
+struct TieQueryContext {
+  RTCIntersectContext base;
+  const std::vector<ObjectFromWorld>* objectFromWorld;
+  float dir[3];
+};
+
+void keepBackFacesOnly(const RTCFilterFunctionNArguments* args) {
+  const auto* context = reinterpret_cast<const TieQueryContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned instance = RTCHitN_instID(args->hit, args->N, i, 0);
+    const ObjectFromWorld& m =
+        instance == RTC_INVALID_GEOMETRY_ID ? kIdentity : (*context->objectFromWorld)[instance];
+    if (classOfHit(m, RTCHitN_Ng_x(args->hit, args->N, i), RTCHitN_Ng_y(args->hit, args->N, i),
+                   RTCHitN_Ng_z(args->hit, args->N, i), context->dir[0], context->dir[1],
+                   context->dir[2]) == RayClass::Occluded)
+      args->valid[i] = 0;
+  }
 }
 
 class EmbreeRaySnapshot final : public RaySnapshot {
@@ -263,7 +291,7 @@ class EmbreeRaySnapshot final : public RaySnapshot {
       packet.dir_x[lane] = active ? s.dir[0] : 0.0f;
       packet.dir_y[lane] = active ? s.dir[1] : 0.0f;
       packet.dir_z[lane] = active ? s.dir[2] : 1.0f;
-      packet.tnear[lane] = 0.0f;
+      packet.tnear[lane] = kSurfaceTieEpsilon;
       packet.tfar[lane] = active ? s.tfar : -1.0f;
       packet.time[lane] = 0.0f;
       packet.mask[lane] = ~0u;
@@ -277,6 +305,8 @@ class EmbreeRaySnapshot final : public RaySnapshot {
     alignas(64) int valid[kPacketWidth];
     RTCRayHit16 packet;
     loadPacket(rays, count, first, epsilon, classes, packet.ray, valid);
+    float tfar[kPacketWidth];
+    std::copy(packet.ray.tfar, packet.ray.tfar + kPacketWidth, tfar);
     for (size_t lane = 0; lane < kPacketWidth; ++lane) {
       packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
       packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
@@ -295,6 +325,14 @@ class EmbreeRaySnapshot final : public RaySnapshot {
       out = classOfHit(objectFromWorldOfHit(packet.hit.instID[0][lane]), packet.hit.Ng_x[lane],
                        packet.hit.Ng_y[lane], packet.hit.Ng_z[lane], packet.ray.dir_x[lane],
                        packet.ray.dir_y[lane], packet.ray.dir_z[lane]);
+      if (out == RayClass::Occluded) {
+        const float org[3] = {packet.ray.org_x[lane], packet.ray.org_y[lane],
+                              packet.ray.org_z[lane]};
+        const float dir[3] = {packet.ray.dir_x[lane], packet.ray.dir_y[lane],
+                              packet.ray.dir_z[lane]};
+        if (backFaceWithinTie(org, dir, packet.ray.tfar[lane], tfar[lane]))
+          out = RayClass::Collided;
+      }
     }
   }
 
@@ -312,7 +350,7 @@ class EmbreeRaySnapshot final : public RaySnapshot {
     rayHit.ray.dir_x = s.dir[0];
     rayHit.ray.dir_y = s.dir[1];
     rayHit.ray.dir_z = s.dir[2];
-    rayHit.ray.tnear = 0.0f;
+    rayHit.ray.tnear = kSurfaceTieEpsilon;
     rayHit.ray.tfar = s.tfar;
     rayHit.ray.time = 0.0f;
     rayHit.ray.mask = ~0u;
@@ -327,6 +365,37 @@ class EmbreeRaySnapshot final : public RaySnapshot {
     }
     out = classOfHit(objectFromWorldOfHit(rayHit.hit.instID[0]), rayHit.hit.Ng_x, rayHit.hit.Ng_y,
                      rayHit.hit.Ng_z, s.dir[0], s.dir[1], s.dir[2]);
+    if (out == RayClass::Occluded && backFaceWithinTie(ray.origin, s.dir, rayHit.ray.tfar, s.tfar))
+      out = RayClass::Collided;
+  }
+
+  // The tie rule (sdk/ray/SurfaceTies.h) for a ray whose first hit, at hitT, is a front
+  // face: is a back face hit within kSurfaceTieEpsilon of it, and within tfar? A second,
+  // short query rather than a filter on every query: only these rays pay for it, and the
+  // first query stays Embree's plain closest hit.
+  bool backFaceWithinTie(const float origin[3], const float dir[3], float hitT, float tfar) const {
+    RTCRayHit rayHit;
+    rayHit.ray.org_x = origin[0];
+    rayHit.ray.org_y = origin[1];
+    rayHit.ray.org_z = origin[2];
+    rayHit.ray.dir_x = dir[0];
+    rayHit.ray.dir_y = dir[1];
+    rayHit.ray.dir_z = dir[2];
+    rayHit.ray.tnear = std::max(hitT - kSurfaceTieEpsilon, kSurfaceTieEpsilon);
+    rayHit.ray.tfar = std::min(hitT + kSurfaceTieEpsilon, tfar);
+    rayHit.ray.time = 0.0f;
+    rayHit.ray.mask = ~0u;
+    rayHit.ray.id = 0;
+    rayHit.ray.flags = 0;
+    rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    TieQueryContext context;
+    rtcInitIntersectContext(&context.base);
+    context.base.filter = &keepBackFacesOnly;
+    context.objectFromWorld = &objectFromWorld_;
+    std::copy(dir, dir + 3, context.dir);
+    for (const SharedScene& scene : passes_) rtcIntersect1(scene.get(), &context.base, &rayHit);
+    return rayHit.hit.geomID != RTC_INVALID_GEOMETRY_ID;
   }
 
   // Hits in the static scene (traced directly) carry no instance id and are in world
@@ -391,8 +460,10 @@ Result<SharedScene> EmbreeRayBackend::Impl::newScene(RTCBuildQuality quality, co
                     : s;
   }
   // ROBUST would cost 10-25 % of tracing speed; edge-exact answers are not needed, the
-  // parity rule already tolerates disagreements on edges.
-  rtcSetSceneFlags(scene.get(), RTC_SCENE_FLAG_NONE);
+  // parity rule already tolerates disagreements on edges. The context filter is the tie
+  // rule's (keepBackFacesOnly); Embree runs it in every scene a query passes through,
+  // instanced ones included, only where the scene allows it.
+  rtcSetSceneFlags(scene.get(), RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   rtcSetSceneBuildQuality(scene.get(), quality);
   return scene;
 }

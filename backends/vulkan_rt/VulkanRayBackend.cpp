@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "sdk/ray/SurfaceTies.h"
 #include "shaders/ShaderBindings.h"
 
 namespace cinetrack {
@@ -23,6 +24,8 @@ static_assert(static_cast<int>(RayClass::Visible) == CT_RAY_CLASS_VISIBLE &&
                   static_cast<int>(RayClass::Occluded) == CT_RAY_CLASS_OCCLUDED &&
                   static_cast<int>(RayClass::Collided) == CT_RAY_CLASS_COLLIDED,
               "shader class values must be RayClass's");
+static_assert(kSurfaceTieEpsilon == static_cast<float>(CT_SURFACE_TIE_EPSILON),
+              "the shaders' tie window must be the CPU backends'");
 
 // Rays per launch even where the device would allow more: 2 M rays are 48 MB of rays
 // and 8 MB of classes held by each idle workspace, and one launch of them is long enough
@@ -669,8 +672,9 @@ Result<RaySnapshotPtr> VulkanRayBackend::Impl::buildSnapshot() {
     record.mask = 0xFF;
     record.instanceShaderBindingTableRecordOffset = 0;
     // No facing flip for mirrors: the hit kind is decided in object space, which is the
-    // physical facing (README.md, "Facing").
-    record.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
+    // physical facing (README.md, "Facing"). Culling stays allowed: the tie rule's second
+    // ray culls front faces (shaders/surface_ties.glsl); the first never culls.
+    record.flags = 0;
     record.accelerationStructureReference = blas->address;
     records.push_back(record);
     blases.push_back(blas);

@@ -23,10 +23,12 @@ class RaySnapshot : public std::enable_shared_from_this<RaySnapshot> {
   virtual ~RaySnapshot() = default;
 
   // Classifies count rays. Each ray is traced from origin towards target with
-  // tfar = |target - origin| - epsilon, culling off; the first hit decides: none is
-  // Visible, a front face (the ray runs against the face's outward normal) is Occluded,
-  // a back face is Collided. Facing is physical: a mirrored instance of a closed mesh
-  // still has its outside outside.
+  // tnear = kSurfaceTieEpsilon and tfar = |target - origin| - epsilon, culling off; the
+  // first hit decides: none is Visible, a front face (the ray runs against the face's
+  // outward normal) is Occluded, a back face is Collided. Facing is physical: a mirrored
+  // instance of a closed mesh still has its outside outside. Where a back face is hit
+  // within kSurfaceTieEpsilon of a first front face, the back face wins: Collided
+  // (sdk/ray/SurfaceTies.h, docs/ARCHITECTURE.md "When surfaces meet").
   //
   // Thread-safe: any number of threads may classify on one snapshot at once. A backend
   // may parallelise one call internally.

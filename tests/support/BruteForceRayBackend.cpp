@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sdk/ray/SurfaceTies.h"
+
 namespace cinetrack::test {
 namespace {
 
@@ -78,13 +80,16 @@ BruteForceRaySnapshot::RayResult BruteForceRaySnapshot::trace(
   Vec3 dir = target - origin;
   const double length = dir.norm();
   const double tfar = length - static_cast<double>(epsilon);
-  if (!(tfar > 0.0) || !std::isfinite(tfar)) return result;  // nothing to trace: visible
+  // The ray starts kSurfaceTieEpsilon past its origin (sdk/ray/SurfaceTies.h).
+  const double tnear = static_cast<double>(kSurfaceTieEpsilon);
+  if (!(tfar > tnear) || !std::isfinite(tfar)) return result;  // nothing to trace: visible
   dir /= length;
+  const Vec3 startPoint = origin + tnear * dir;
   const Vec3 endPoint = origin + tfar * dir;
 
   double frontT = kInfinity, backT = kInfinity;
   double nearEdgeT = kInfinity;  // smallest t of a hit or near miss close to an edge
-  bool endPointOnSurface = false;
+  bool endPointOnSurface = false;  // the start point or the end point
   const double margin = wantDegeneracy ? std::max({tol.edge, tol.endPoint}) : 0.0;
 
   for (const Instance& instance : instances_) {
@@ -93,6 +98,7 @@ BruteForceRaySnapshot::RayResult BruteForceRaySnapshot::trace(
     bounds.max().array() += margin;
     if (!segmentTouchesBox(origin, dir, -margin, tfar + margin, bounds)) continue;
     const bool checkEndPoint = wantDegeneracy && bounds.contains(endPoint);
+    const bool checkStartPoint = wantDegeneracy && bounds.contains(startPoint);
 
     for (const Triangle& tri : instance.triangles) {
       const Vec3 p = dir.cross(tri.e2);
@@ -105,7 +111,7 @@ BruteForceRaySnapshot::RayResult BruteForceRaySnapshot::trace(
         const double v = dir.dot(q) * inv;
         const double t = tri.e2.dot(q) * inv;
         const double w = 1.0 - u - v;
-        if (u >= 0.0 && v >= 0.0 && w >= 0.0 && t >= 0.0 && t <= tfar) {
+        if (u >= 0.0 && v >= 0.0 && w >= 0.0 && t >= tnear && t <= tfar) {
           double& first = tri.outwardNormal.dot(dir) < 0.0 ? frontT : backT;
           first = std::min(first, t);
         }
@@ -128,23 +134,35 @@ BruteForceRaySnapshot::RayResult BruteForceRaySnapshot::trace(
           }
         }
       }
-      if (checkEndPoint && !endPointOnSurface &&
-          std::abs(tri.outwardNormal.dot(endPoint - tri.v0)) <= tol.endPoint) {
+      for (const Vec3* point :
+           {checkEndPoint ? &endPoint : nullptr, checkStartPoint ? &startPoint : nullptr}) {
+        if (!point || endPointOnSurface ||
+            std::abs(tri.outwardNormal.dot(*point - tri.v0)) > tol.endPoint)
+          continue;
         const Vec3 closest =
-            closestPointOnTriangle(endPoint, tri.v0, tri.v0 + tri.e1, tri.v0 + tri.e2);
-        endPointOnSurface = (closest - endPoint).norm() <= tol.endPoint;
+            closestPointOnTriangle(*point, tri.v0, tri.v0 + tri.e1, tri.v0 + tri.e2);
+        endPointOnSurface = (closest - *point).norm() <= tol.endPoint;
       }
     }
   }
 
   const double firstT = std::min(frontT, backT);
-  if (firstT < kInfinity) result.cls = frontT <= backT ? RayClass::Occluded : RayClass::Collided;
+  // The tie rule (docs/ARCHITECTURE.md, "When surfaces meet"): a back face within
+  // kSurfaceTieEpsilon behind the first front face wins, so the first hit is a front face
+  // only when no back face follows it that closely (both within tfar).
+  const double tieWindow = static_cast<double>(kSurfaceTieEpsilon);
+  if (firstT < kInfinity)
+    result.cls = frontT + tieWindow < backT ? RayClass::Occluded : RayClass::Collided;
   if (wantDegeneracy) {
-    const bool tie = frontT < kInfinity && backT < kInfinity && std::abs(frontT - backT) <= tol.tie;
-    // A near-edge event counts if it could be (or come before) the first hit; with no hit
-    // at all, every one up to tfar + tolerance counts.
+    // Under the rule a front/back pair is ambiguous only where the back face lies at the
+    // window's edge behind the front one: float backends may put it on either side.
+    const bool tie =
+        frontT < kInfinity && backT < kInfinity && std::abs(backT - frontT - tieWindow) <= tol.tie;
+    // A near-edge event counts if it could be (or come before) the first hit, or be the
+    // back face the tie window looks for; with no hit at all, every one up to tfar +
+    // tolerance counts.
     const bool nearEdge =
-        nearEdgeT < kInfinity && (firstT == kInfinity || nearEdgeT <= firstT + tol.tie);
+        nearEdgeT < kInfinity && (firstT == kInfinity || nearEdgeT <= firstT + tieWindow + tol.tie);
     result.degenerate = tie || nearEdge || endPointOnSurface;
   }
   return result;

@@ -17,8 +17,8 @@ namespace cinetrack::test {
 // Tolerances of the parity rule (SPEC section 6).
 struct DegeneracyTolerances {
   double edge = 1e-4;      // hit this close to a triangle edge (metres)
-  double tie = 1e-5;       // front and back hits this close in distance
-  double endPoint = 1e-4;  // ray end point this close to a surface
+  double tie = 1e-5;       // a back face this close to the tie window's far edge
+  double endPoint = 1e-4;  // either end of the traced segment this close to a surface
 };
 
 class BruteForceRaySnapshot final : public RaySnapshot {
@@ -27,9 +27,11 @@ class BruteForceRaySnapshot final : public RaySnapshot {
                 RayClass* classes) const override;
 
   // As classify, and per ray whether another correct backend could legitimately answer
-  // differently: the first hit (or a near miss in front of it, or any hit near tfar) is
-  // within tolerance of a triangle edge, front and back hits tie in distance, or the
-  // end point of the traced segment is within tolerance of a surface.
+  // differently: the first hit (or a near miss in front of it or within the tie window
+  // behind it, or any hit near tfar) is within tolerance of a triangle edge, a back face
+  // lies within tolerance of the tie window's far edge behind the first front face
+  // (sdk/ray/SurfaceTies.h), or either end of the traced segment is within tolerance of
+  // a surface.
   void classifyWithDegeneracy(const RayQuery* rays, size_t count, float epsilon, RayClass* classes,
                               uint8_t* degenerate,
                               const DegeneracyTolerances& tolerances = {}) const;
