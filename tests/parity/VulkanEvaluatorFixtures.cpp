@@ -48,8 +48,7 @@ Result<MirroredScene> loadMirroredScene(const std::string& file,
   }
   const auto& instances = geometry.value().instances;
   for (size_t i = 0; i < instances.size(); ++i) {
-    Mat4 transform = instances[i].transform;
-    transform(1, 3) += 0.5e-3 * static_cast<double>(i + 1);
+    const Mat4& transform = instances[i].transform;
     const uint32_t flags = instances[i].dynamic() ? kInstanceDynamic : 0u;
     auto id = scene->addInstance(meshIds[instances[i].mesh], transform, flags);
     if (!id) return id.status();

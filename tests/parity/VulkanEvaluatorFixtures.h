@@ -28,12 +28,9 @@ Result<std::shared_ptr<VulkanContext>> newVulkanContext();
 // brute-force reference, which names degenerate rays; and the target's recorded path
 // (its waypoints' feet positions).
 //
-// Instance i is lifted by 0.5 mm * (i + 1). The scene files stand walls on the floor and
-// ceilings on walls, face on face: every ray that leaves one object where it enters the
-// other is then an exact front/back tie, which two correct backends break differently
-// (Embree and Vulkan do, for about 6 % of the rays cast from inside the floor). Lifted,
-// no two objects share a horizontal face and the parity rule judges the evaluators, not
-// the tie-breaking.
+// The geometry is the file's as shipped: walls stand on the floor face on face, and a ray
+// that leaves one object where it enters the next is a front/back tie, which every
+// backend settles by the same rule (sdk/ray/SurfaceTies.h).
 struct MirroredScene {
   std::unique_ptr<Scene> scene;
   std::shared_ptr<const BruteForceRaySnapshot> reference;

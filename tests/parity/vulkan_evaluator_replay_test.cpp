@@ -42,13 +42,7 @@ TEST(VulkanEvaluatorReplay, RecordedCpuRunThroughTheToyMazeReplaysOnTheGpu) {
   // The first corridors, their two sharp turns and the start of the third.
   const std::vector<Vec3>& path = loaded.value().waypoints;
   ASSERT_GE(path.size(), 4u);
-  // The recorded path runs along wall faces (corridor_left_1's at z = -15.55), and a
-  // goal viewpoint straight to the side then lands exactly on the face, shared by every
-  // track's last step: the two evaluators' float camera points fall on either side of it,
-  // a tie no rule can settle. Shifted by about a centimetre, no point lies on a face.
-  const Vec3 shift(0.013, 0, 0.011);
-  const ScriptedTarget target({path[0] + shift, path[1] + shift, path[2] + shift, path[3] + shift},
-                              1.5);
+  const ScriptedTarget target({path[0], path[1], path[2], path[3]}, 1.5);
 
   auto recorder = std::make_shared<RecordingTrackEvaluator>(std::make_shared<CpuTrackEvaluator>());
   runTracker(*loaded.value().scene, config, target, 1.0 / 30.0, false, recorder);
