@@ -299,6 +299,12 @@ TEST_F(VulkanEvaluatorParity, DynamicSceneMatchesTheCpuEvaluator) {
   runScene("dynamic.json", 6, 0.3);
 }
 
+// Level geometry as games build it (samples/scenes/modular_kit.json): touching modules,
+// duplicated faces, seams under walls, stacked boxes, traced as shipped.
+TEST_F(VulkanEvaluatorParity, ModularKitMatchesTheCpuEvaluator) {
+  runScene("modular_kit.json", 6, 1.6);
+}
+
 // The track set goes to the GPU once: a new transform or target reuses it; a different
 // set (or step count) uploads again, and the results follow the new set.
 TEST_F(VulkanEvaluatorParity, UploadsTheTrackSetOnlyWhenItChanges) {

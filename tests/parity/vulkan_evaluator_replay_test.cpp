@@ -1,9 +1,9 @@
 // A whole tracker run compared the way SPEC section 6 asks: recorded on the CPU
 // evaluator (async off, exhaustive) through the toy maze mirrored on Embree and Vulkan,
 // then replayed plan by plan through the GPU evaluator on the same requests and the
-// Vulkan side of the same snapshots. In every plan the GPU's choice, scored by the
-// CPU's costs, is within 2e-3 of the CPU's minimum, and it is the same track in at least
-// 99 % of the plans.
+// Vulkan side of the same snapshots; the same on the modular kit. In every plan the GPU's
+// choice, scored by the CPU's costs, is within 2e-3 of the CPU's minimum, and it is the
+// same track in at least 99.5 % of the plans.
 
 #include <gtest/gtest.h>
 
@@ -27,11 +27,18 @@ namespace {
 
 #if CINETRACK_VULKAN_PARITY_TESTS
 
-TEST(VulkanEvaluatorReplay, RecordedCpuRunThroughTheToyMazeReplaysOnTheGpu) {
+// Level geometry replays must choose the same track in at least this share of plans,
+// stricter than SPEC section 6's bound: the scenes are traced as shipped, and the tie
+// rule leaves only degenerate rays to differ.
+constexpr double kMinIdenticalShareOnLevels = 0.995;
+
+// Records a run along the first `legs` + 1 waypoints of the scene's path on the CPU
+// evaluator and replays it on the GPU.
+void recordAndReplay(const char* file, size_t legs) {
   std::string whyNot;
   std::shared_ptr<VulkanContext> context = testVulkanContext(&whyNot);
   if (!context) GTEST_SKIP() << "no Vulkan ray-tracing device: " << whyNot;
-  auto loaded = loadMirroredScene("toy_maze.json", context);
+  auto loaded = loadMirroredScene(file, context);
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
 
   PlannerConfig config = fastTestConfig();  // async off, constant-velocity prediction
@@ -39,10 +46,9 @@ TEST(VulkanEvaluatorReplay, RecordedCpuRunThroughTheToyMazeReplaysOnTheGpu) {
   config.steps = 10;
   config.targetSamples = 8;
   config.evaluation = EvaluationMode::Exhaustive;
-  // The first corridors, their two sharp turns and the start of the third.
   const std::vector<Vec3>& path = loaded.value().waypoints;
-  ASSERT_GE(path.size(), 4u);
-  const ScriptedTarget target({path[0], path[1], path[2], path[3]}, 1.5);
+  ASSERT_GT(path.size(), legs);
+  const ScriptedTarget target(std::vector<Vec3>(path.begin(), path.begin() + legs + 1), 1.5);
 
   auto recorder = std::make_shared<RecordingTrackEvaluator>(std::make_shared<CpuTrackEvaluator>());
   runTracker(*loaded.value().scene, config, target, 1.0 / 30.0, false, recorder);
@@ -55,17 +61,35 @@ TEST(VulkanEvaluatorReplay, RecordedCpuRunThroughTheToyMazeReplaysOnTheGpu) {
   EXPECT_EQ(gpu.preparationCount(), 1u);
 
   const ChoiceComparison c = compareChoices(plans, replayed.value());
-  std::printf("replay: %zu plans, %zu identical choices (%.1f %%), worst excess %.2e at plan %zu\n",
-              c.plans, c.identicalChoices, 100 * c.identicalShare(), c.worstExcess, c.worstPlan);
+  std::printf(
+      "replay %s: %zu plans, %zu identical choices (%.1f %%), worst excess %.2e at plan %zu\n",
+      file, c.plans, c.identicalChoices, 100 * c.identicalShare(), c.worstExcess, c.worstPlan);
   EXPECT_TRUE(c.sizesMatch);
   EXPECT_EQ(c.unjudgedChoices, 0u);
   EXPECT_LE(c.worstExcess, kChoiceCostTolerance) << "plan " << c.worstPlan;
-  EXPECT_GE(c.identicalShare(), kMinIdenticalChoiceShare);
+  EXPECT_GE(c.identicalShare(), kMinIdenticalShareOnLevels);
+}
+
+// The first corridors, their two sharp turns and the start of the third. The path runs
+// along wall faces (corridor_left_1's at z = -15.55), so goal viewpoints land exactly on
+// a face: the tie rule's start offset makes both evaluators' roundings of such a point
+// one answer.
+TEST(VulkanEvaluatorReplay, RecordedCpuRunThroughTheToyMazeReplaysOnTheGpu) {
+  recordAndReplay("toy_maze.json", 3);
+}
+
+// Down the corridor of wall modules, into the room past the crates and along the stairs.
+TEST(VulkanEvaluatorReplay, RecordedCpuRunThroughTheModularKitReplaysOnTheGpu) {
+  recordAndReplay("modular_kit.json", 5);
 }
 
 #else
 
 TEST(VulkanEvaluatorReplay, RecordedCpuRunThroughTheToyMazeReplaysOnTheGpu) {
+  GTEST_SKIP() << "built without the Vulkan backend or the samples' scene loader";
+}
+
+TEST(VulkanEvaluatorReplay, RecordedCpuRunThroughTheModularKitReplaysOnTheGpu) {
   GTEST_SKIP() << "built without the Vulkan backend or the samples' scene loader";
 }
 
