@@ -4,10 +4,8 @@
 
 #include "ShaderBindings.h"
 
-#include "ray_payload.glsl"
-
-layout(location = 0) rayPayloadInEXT CtRayHit rayHit;
+layout(location = 0) rayPayloadInEXT uint rayClass;
 
 void main() {
-  rayHit.cls = CT_RAY_CLASS_VISIBLE;
+  rayClass = CT_RAY_CLASS_VISIBLE;
 }

@@ -7,12 +7,9 @@
 
 #include "ShaderBindings.h"
 
-#include "ray_payload.glsl"
-
-layout(location = 0) rayPayloadInEXT CtRayHit rayHit;
+layout(location = 0) rayPayloadInEXT uint rayClass;
 
 void main() {
-  rayHit.cls = gl_HitKindEXT == gl_HitKindFrontFacingTriangleEXT ? CT_RAY_CLASS_OCCLUDED
-                                                                 : CT_RAY_CLASS_COLLIDED;
-  rayHit.t = gl_HitTEXT;
+  rayClass = gl_HitKindEXT == gl_HitKindFrontFacingTriangleEXT ? CT_RAY_CLASS_OCCLUDED
+                                                               : CT_RAY_CLASS_COLLIDED;
 }

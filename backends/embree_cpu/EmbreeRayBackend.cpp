@@ -7,7 +7,6 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -144,31 +143,6 @@ class EmbreeDevice {
   std::atomic<int64_t> bytesInUse_{0};
 };
 
-// Row-major 3x3 taking a world-space direction into an instance's object space.
-using ObjectFromWorld = std::array<float, 9>;
-
-ObjectFromWorld objectFromWorldOf(const Mat4& transform) {
-  const Mat3 inverse = transform.topLeftCorner<3, 3>().inverse();
-  ObjectFromWorld m{};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m[r * 3 + c] = static_cast<float>(inverse(r, c));
-  return m;
-}
-
-constexpr ObjectFromWorld kIdentity{1, 0, 0, 0, 1, 0, 0, 0, 1};
-
-// What one ray's first hit means. Ng is in the object space of the hit instance, so the
-// direction is brought into that space too (no further sign correction: this is what
-// keeps mirrored instances' outside outside).
-inline RayClass classOfHit(const ObjectFromWorld& m, float ngX, float ngY, float ngZ, float dirX,
-                           float dirY, float dirZ) {
-  const float objX = m[0] * dirX + m[1] * dirY + m[2] * dirZ;
-  const float objY = m[3] * dirX + m[4] * dirY + m[5] * dirZ;
-  const float objZ = m[6] * dirX + m[7] * dirY + m[8] * dirZ;
-  const float alongNormal = kEmbreeNormalSign * (ngX * objX + ngY * objY + ngZ * objZ);
-  return alongNormal < 0.0f ? RayClass::Occluded : RayClass::Collided;
-}
-
 // The segment a ray traces: unit direction, from tnear = kSurfaceTieEpsilon (a camera
 // that close to a surface is on it, sdk/ray/SurfaceTies.h) to tfar = distance - epsilon.
 // False when nothing can be hit (target within epsilon + kSurfaceTieEpsilon, or numbers
@@ -191,39 +165,52 @@ inline bool segmentOf(const RayQuery& ray, float epsilon, Segment& s) {
   return true;
 }
 
-// The tie rule's query (sdk/ray/SurfaceTies.h): one ray over the window around its first
-// hit, in which only back faces count. Its filter decides facing as classOfHit does, so
-// it needs the world direction and the per-instance inverses; the context is the first
-// member, which is what Embree hands the filter.
-struct TieQueryContext {
+// Every query's context: per ray (by its id, the packet lane) the nearest front face the
+// query has met, which the filter lowers. The Embree context comes first: it is what
+// Embree hands the filter.
+struct TieRuleContext {
   RTCIntersectContext base;
-  const std::vector<ObjectFromWorld>* objectFromWorld;
-  float dir[3];
+  float nearestFront[kPacketWidth];
 };
 
-void keepBackFacesOnly(const RTCFilterFunctionNArguments* args) {
-  const auto* context = reinterpret_cast<const TieQueryContext*>(args->context);
+// The tie rule (sdk/ray/SurfaceTies.h) in one traversal: a back face is accepted, which
+// shortens the ray to it; a front face only lowers the ray's nearest front distance and
+// is rejected. The query thus ends at the first back face, having met every front face
+// before it. Embree hands the filter the ray in the space of the geometry it hit (an
+// instance's object space inside an instance, where Ng is too), so the facing test needs
+// no transform: it is the physical facing. The candidate's distance is the ray's tfar.
+void applyTieRule(const RTCFilterFunctionNArguments* args) {
+  auto* context = reinterpret_cast<TieRuleContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
-    const unsigned instance = RTCHitN_instID(args->hit, args->N, i, 0);
-    const ObjectFromWorld& m =
-        instance == RTC_INVALID_GEOMETRY_ID ? kIdentity : (*context->objectFromWorld)[instance];
-    if (classOfHit(m, RTCHitN_Ng_x(args->hit, args->N, i), RTCHitN_Ng_y(args->hit, args->N, i),
-                   RTCHitN_Ng_z(args->hit, args->N, i), context->dir[0], context->dir[1],
-                   context->dir[2]) == RayClass::Occluded)
-      args->valid[i] = 0;
+    const float alongNormal =
+        kEmbreeNormalSign *
+        (RTCHitN_Ng_x(args->hit, args->N, i) * RTCRayN_dir_x(args->ray, args->N, i) +
+         RTCHitN_Ng_y(args->hit, args->N, i) * RTCRayN_dir_y(args->ray, args->N, i) +
+         RTCHitN_Ng_z(args->hit, args->N, i) * RTCRayN_dir_z(args->ray, args->N, i));
+    if (alongNormal >= 0.0f) continue;  // a back face: accepted
+    float& nearest = context->nearestFront[RTCRayN_id(args->ray, args->N, i)];
+    nearest = std::min(nearest, RTCRayN_tfar(args->ray, args->N, i));
+    args->valid[i] = 0;
   }
+}
+
+// The class of a ray from its first back face (if the query kept one, at firstBack) and
+// its nearest front face (infinite if none).
+inline RayClass classByTieRule(bool backHit, float firstBack, float nearestFront) {
+  if (backHit)
+    return firstBack <= nearestFront + kSurfaceTieEpsilon ? RayClass::Collided : RayClass::Occluded;
+  return nearestFront < std::numeric_limits<float>::infinity() ? RayClass::Occluded
+                                                               : RayClass::Visible;
 }
 
 class EmbreeRaySnapshot final : public RaySnapshot {
  public:
   EmbreeRaySnapshot(std::shared_ptr<EmbreeDevice> device, std::vector<SharedScene> passes,
-                    std::vector<SharedScene> instancedScenes,
-                    std::vector<ObjectFromWorld> objectFromWorld, EmbreeTraceMode mode)
+                    std::vector<SharedScene> instancedScenes, EmbreeTraceMode mode)
       : device_(std::move(device)),
         instancedScenes_(std::move(instancedScenes)),
         passes_(std::move(passes)),
-        objectFromWorld_(std::move(objectFromWorld)),
         mode_(mode) {}
 
   void classify(const RayQuery* rays, size_t count, float epsilon,
@@ -305,34 +292,23 @@ class EmbreeRaySnapshot final : public RaySnapshot {
     alignas(64) int valid[kPacketWidth];
     RTCRayHit16 packet;
     loadPacket(rays, count, first, epsilon, classes, packet.ray, valid);
-    float tfar[kPacketWidth];
-    std::copy(packet.ray.tfar, packet.ray.tfar + kPacketWidth, tfar);
     for (size_t lane = 0; lane < kPacketWidth; ++lane) {
       packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
       packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
     }
-    // The passes continue the same rays: a hit in one shortens tfar for the next, so the
-    // packet ends up holding the first hit over all of them. Hit data of lanes that a
-    // pass does not hit stays as it was.
-    for (const SharedScene& scene : passes_) rtcIntersect16(valid, scene.get(), &context, &packet);
+    TieRuleContext tieContext;
+    tieContext.base = context;
+    tieContext.base.filter = &applyTieRule;
+    std::fill(tieContext.nearestFront, tieContext.nearestFront + kPacketWidth,
+              std::numeric_limits<float>::infinity());
+    // The passes continue the same rays: a hit in one shortens tfar for the next, and the
+    // nearest front faces accumulate over them.
+    for (const SharedScene& scene : passes_)
+      rtcIntersect16(valid, scene.get(), &tieContext.base, &packet);
     for (size_t lane = 0; lane < kPacketWidth; ++lane) {
       if (!valid[lane]) continue;
-      RayClass& out = classes[first + lane];
-      if (packet.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) {
-        out = RayClass::Visible;
-        continue;
-      }
-      out = classOfHit(objectFromWorldOfHit(packet.hit.instID[0][lane]), packet.hit.Ng_x[lane],
-                       packet.hit.Ng_y[lane], packet.hit.Ng_z[lane], packet.ray.dir_x[lane],
-                       packet.ray.dir_y[lane], packet.ray.dir_z[lane]);
-      if (out == RayClass::Occluded) {
-        const float org[3] = {packet.ray.org_x[lane], packet.ray.org_y[lane],
-                              packet.ray.org_z[lane]};
-        const float dir[3] = {packet.ray.dir_x[lane], packet.ray.dir_y[lane],
-                              packet.ray.dir_z[lane]};
-        if (backFaceWithinTie(org, dir, packet.ray.tfar[lane], tfar[lane]))
-          out = RayClass::Collided;
-      }
+      classes[first + lane] = classByTieRule(packet.hit.geomID[lane] != RTC_INVALID_GEOMETRY_ID,
+                                             packet.ray.tfar[lane], tieContext.nearestFront[lane]);
     }
   }
 
@@ -358,50 +334,13 @@ class EmbreeRaySnapshot final : public RaySnapshot {
     rayHit.ray.flags = 0;
     rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    for (const SharedScene& scene : passes_) rtcIntersect1(scene.get(), &context, &rayHit);
-    if (rayHit.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-      out = RayClass::Visible;
-      return;
-    }
-    out = classOfHit(objectFromWorldOfHit(rayHit.hit.instID[0]), rayHit.hit.Ng_x, rayHit.hit.Ng_y,
-                     rayHit.hit.Ng_z, s.dir[0], s.dir[1], s.dir[2]);
-    if (out == RayClass::Occluded && backFaceWithinTie(ray.origin, s.dir, rayHit.ray.tfar, s.tfar))
-      out = RayClass::Collided;
-  }
-
-  // The tie rule (sdk/ray/SurfaceTies.h) for a ray whose first hit, at hitT, is a front
-  // face: is a back face hit within kSurfaceTieEpsilon of it, and within tfar? A second,
-  // short query rather than a filter on every query: only these rays pay for it, and the
-  // first query stays Embree's plain closest hit.
-  bool backFaceWithinTie(const float origin[3], const float dir[3], float hitT, float tfar) const {
-    RTCRayHit rayHit;
-    rayHit.ray.org_x = origin[0];
-    rayHit.ray.org_y = origin[1];
-    rayHit.ray.org_z = origin[2];
-    rayHit.ray.dir_x = dir[0];
-    rayHit.ray.dir_y = dir[1];
-    rayHit.ray.dir_z = dir[2];
-    rayHit.ray.tnear = std::max(hitT - kSurfaceTieEpsilon, kSurfaceTieEpsilon);
-    rayHit.ray.tfar = std::min(hitT + kSurfaceTieEpsilon, tfar);
-    rayHit.ray.time = 0.0f;
-    rayHit.ray.mask = ~0u;
-    rayHit.ray.id = 0;
-    rayHit.ray.flags = 0;
-    rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    TieQueryContext context;
-    rtcInitIntersectContext(&context.base);
-    context.base.filter = &keepBackFacesOnly;
-    context.objectFromWorld = &objectFromWorld_;
-    std::copy(dir, dir + 3, context.dir);
-    for (const SharedScene& scene : passes_) rtcIntersect1(scene.get(), &context.base, &rayHit);
-    return rayHit.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-  }
-
-  // Hits in the static scene (traced directly) carry no instance id and are in world
-  // space already.
-  const ObjectFromWorld& objectFromWorldOfHit(unsigned instanceId) const {
-    return instanceId == RTC_INVALID_GEOMETRY_ID ? kIdentity : objectFromWorld_[instanceId];
+    TieRuleContext tieContext;
+    tieContext.base = context;
+    tieContext.base.filter = &applyTieRule;
+    tieContext.nearestFront[0] = std::numeric_limits<float>::infinity();
+    for (const SharedScene& scene : passes_) rtcIntersect1(scene.get(), &tieContext.base, &rayHit);
+    out = classByTieRule(rayHit.hit.geomID != RTC_INVALID_GEOMETRY_ID, rayHit.ray.tfar,
+                         tieContext.nearestFront[0]);
   }
 
   // Declaration order is release order in reverse: the traced scenes go first, then the
@@ -411,8 +350,6 @@ class EmbreeRaySnapshot final : public RaySnapshot {
   // Traced in order: the static scene, then the top scene of dynamic instances; either
   // may be missing, both missing means nothing occludes.
   std::vector<SharedScene> passes_;
-  // Per dynamic instance, indexed by the hit's instID[0] in the top scene.
-  std::vector<ObjectFromWorld> objectFromWorld_;
   EmbreeTraceMode mode_;
 };
 
@@ -583,7 +520,6 @@ Status EmbreeRayBackend::Impl::buildStaticScene(SharedScene& out) {
 Result<RaySnapshotPtr> EmbreeRayBackend::Impl::buildSnapshot() {
   std::vector<SharedScene> passes;
   std::vector<SharedScene> instanced;
-  std::vector<ObjectFromWorld> objectFromWorld;
   // The static scene is traced directly rather than instanced (with the identity) into
   // the top scene: one instancing level less makes tracing 11-13 % faster with dynamic
   // instances about, and 17 % when there are none. See README.md.
@@ -609,19 +545,17 @@ Result<RaySnapshotPtr> EmbreeRayBackend::Impl::buildSnapshot() {
         for (int r = 0; r < 3; ++r) xfm[c * 3 + r] = static_cast<float>(instance.transform(r, c));
       rtcSetGeometryTransform(geometry.get(), 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
       rtcCommitGeometry(geometry.get());
-      // Ids dense from 0, so a hit's instID indexes objectFromWorld directly.
       rtcAttachGeometryByID(top.value().get(), geometry.get(),
-                            static_cast<unsigned>(objectFromWorld.size()));
+                            static_cast<unsigned>(instanced.size()));
       instanced.push_back(child);
-      objectFromWorld.push_back(objectFromWorldOf(instance.transform));
     }
     if (Status s = device->takeError("commit: dynamic instances"); !s) return s;
     rtcCommitScene(top.value().get());
     if (Status s = device->takeError("commit: top-level build"); !s) return s;
     passes.push_back(std::move(top).value());
   }
-  return RaySnapshotPtr(std::make_shared<EmbreeRaySnapshot>(
-      device, std::move(passes), std::move(instanced), std::move(objectFromWorld), mode));
+  return RaySnapshotPtr(
+      std::make_shared<EmbreeRaySnapshot>(device, std::move(passes), std::move(instanced), mode));
 }
 
 EmbreeRayBackend::EmbreeRayBackend(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}

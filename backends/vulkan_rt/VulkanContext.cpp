@@ -16,6 +16,8 @@ constexpr const char* kRequiredDeviceExtensions[] = {
     VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME,
     VK_KHR_ACCELERATION_STRUCTURE_EXTENSION_NAME,
     VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME,
+    // The tie rule's one-traversal query (shaders/surface_ties.glsl).
+    VK_KHR_RAY_QUERY_EXTENSION_NAME,
 };
 
 // The loader's one exported entry point everything else is reached through. The library
@@ -146,11 +148,14 @@ struct FeatureChain {
   VkPhysicalDeviceRayTracingPipelineFeaturesKHR rayTracingPipeline =
       vulkanStruct<VkPhysicalDeviceRayTracingPipelineFeaturesKHR>(
           VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_PIPELINE_FEATURES_KHR);
+  VkPhysicalDeviceRayQueryFeaturesKHR rayQuery = vulkanStruct<VkPhysicalDeviceRayQueryFeaturesKHR>(
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_QUERY_FEATURES_KHR);
 
   FeatureChain() {
     features.pNext = &vulkan12;
     vulkan12.pNext = &accelerationStructure;
     accelerationStructure.pNext = &rayTracingPipeline;
+    rayTracingPipeline.pNext = &rayQuery;
   }
   FeatureChain(const FeatureChain&) = delete;
   FeatureChain& operator=(const FeatureChain&) = delete;
@@ -192,6 +197,7 @@ Candidate inspect(const InstanceFunctions& f, VkPhysicalDevice device) {
     if (!chain.accelerationStructure.accelerationStructure)
       missing.push_back("accelerationStructure");
     if (!chain.rayTracingPipeline.rayTracingPipeline) missing.push_back("rayTracingPipeline");
+    if (!chain.rayQuery.rayQuery) missing.push_back("rayQuery");
   }
   f.getQueueFamilies(device, &count, nullptr);
   std::vector<VkQueueFamilyProperties> families(count);
@@ -399,6 +405,7 @@ Status VulkanContext::initialise(const VulkanContextOptions& options) {
   enabled.vulkan12.bufferDeviceAddress = VK_TRUE;
   enabled.accelerationStructure.accelerationStructure = VK_TRUE;
   enabled.rayTracingPipeline.rayTracingPipeline = VK_TRUE;
+  enabled.rayQuery.rayQuery = VK_TRUE;
   scalarBlockLayout_ = supported.vulkan12.scalarBlockLayout == VK_TRUE;
   shaderInt64_ = supported.features.features.shaderInt64 == VK_TRUE;
   enabled.vulkan12.scalarBlockLayout = supported.vulkan12.scalarBlockLayout;

@@ -672,9 +672,8 @@ Result<RaySnapshotPtr> VulkanRayBackend::Impl::buildSnapshot() {
     record.mask = 0xFF;
     record.instanceShaderBindingTableRecordOffset = 0;
     // No facing flip for mirrors: the hit kind is decided in object space, which is the
-    // physical facing (README.md, "Facing"). Culling stays allowed: the tie rule's second
-    // ray culls front faces (shaders/surface_ties.glsl); the first never culls.
-    record.flags = 0;
+    // physical facing (README.md, "Facing").
+    record.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
     record.accelerationStructureReference = blas->address;
     records.push_back(record);
     blases.push_back(blas);
