@@ -1,6 +1,6 @@
 // The GPU track evaluator against the CPU reference on the same requests over the same
-// scene (SPEC section 6): the toy maze and the dynamic scene, each in a Scene mirrored on
-// Embree and Vulkan. Per plan: the visibility texture (every differing ray degenerate,
+// scene (SPEC section 6): the four shipped scenes and the modular kit, as shipped, each in
+// a Scene mirrored on Embree and Vulkan. Per plan: the visibility texture (every differing ray degenerate,
 // at least 99.9 % of rays agreeing), the histograms and ray counts, every track's cost
 // within 1e-5 plus the weight of its differing rays, and the GPU's choice within 2e-3 of
 // the CPU's minimum by the CPU's costs. The scenes must exercise every class: at least
@@ -300,9 +300,19 @@ TEST_F(VulkanEvaluatorParity, DynamicSceneMatchesTheCpuEvaluator) {
 }
 
 // Level geometry as games build it (samples/scenes/modular_kit.json): touching modules,
-// duplicated faces, seams under walls, stacked boxes, traced as shipped.
+// duplicated faces, seams under walls, stacked boxes; and the other two shipped scenes.
+// All traced as shipped.
 TEST_F(VulkanEvaluatorParity, ModularKitMatchesTheCpuEvaluator) {
   runScene("modular_kit.json", 6, 1.6);
+}
+
+TEST_F(VulkanEvaluatorParity, ColumnsGateMatchesTheCpuEvaluator) {
+  runScene("columns_gate.json", 6, 1.6);
+}
+
+TEST_F(VulkanEvaluatorParity, SpheresMatchTheCpuEvaluator) {
+  // Low among the spheres on the ground, so enough of them stand in the way.
+  runScene("spheres.json", 6, 0.8);
 }
 
 // The track set goes to the GPU once: a new transform or target reuses it; a different
