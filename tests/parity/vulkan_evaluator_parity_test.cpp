@@ -1,6 +1,6 @@
 // The GPU track evaluator against the CPU reference on the same requests over the same
-// scene (SPEC section 6): the four shipped scenes and the modular kit, as shipped, each in
-// a Scene mirrored on Embree and Vulkan. Per plan: the visibility texture (every differing ray degenerate,
+// scene (SPEC section 6): the shipped scenes and the modular kit, each in a Scene mirrored on
+// Embree and Vulkan. Per plan: the visibility texture (every differing ray degenerate,
 // at least 99.9 % of rays agreeing), the histograms and ray counts, every track's cost
 // within 1e-5 plus the weight of its differing rays, and the GPU's choice within 2e-3 of
 // the CPU's minimum by the CPU's costs. The scenes must exercise every class: at least
