@@ -171,14 +171,23 @@ inline bool segmentOf(const RayQuery& ray, float epsilon, Segment& s) {
 struct TieRuleContext {
   RTCIntersectContext base;
   float nearestFront[kPacketWidth];
+  float nearestBack[kPacketWidth];
+
+  void reset(size_t lanes) {
+    std::fill(nearestFront, nearestFront + lanes, std::numeric_limits<float>::infinity());
+    std::fill(nearestBack, nearestBack + lanes, std::numeric_limits<float>::infinity());
+  }
 };
 
-// The tie rule (sdk/ray/SurfaceTies.h) in one traversal: a back face is accepted, which
-// shortens the ray to it; a front face only lowers the ray's nearest front distance and
-// is rejected. The query thus ends at the first back face, having met every front face
-// before it. Embree hands the filter the ray in the space of the geometry it hit (an
-// instance's object space inside an instance, where Ng is too), so the facing test needs
-// no transform: it is the physical facing. The candidate's distance is the ray's tfar.
+// The tie rule (sdk/ray/SurfaceTies.h) in one traversal. The filter records each
+// candidate's distance as the ray's nearest front or back face so far and accepts it
+// with the ray cut to where nothing further can change the class: the nearest back face
+// (a front face behind it cannot come first) or the tie window behind the nearest front
+// face (a back face behind that cannot tie), whichever is nearer. The class then follows
+// from the two distances alone. Embree hands the filter the ray in the space of the
+// geometry it hit (an instance's object space inside an instance, where Ng is too), so
+// the facing test needs no transform: it is the physical facing. The candidate's distance
+// is the ray's tfar, and a filter may set tfar for the rest of the query.
 void applyTieRule(const RTCFilterFunctionNArguments* args) {
   auto* context = reinterpret_cast<TieRuleContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
@@ -188,20 +197,20 @@ void applyTieRule(const RTCFilterFunctionNArguments* args) {
         (RTCHitN_Ng_x(args->hit, args->N, i) * RTCRayN_dir_x(args->ray, args->N, i) +
          RTCHitN_Ng_y(args->hit, args->N, i) * RTCRayN_dir_y(args->ray, args->N, i) +
          RTCHitN_Ng_z(args->hit, args->N, i) * RTCRayN_dir_z(args->ray, args->N, i));
-    if (alongNormal >= 0.0f) continue;  // a back face: accepted
-    float& nearest = context->nearestFront[RTCRayN_id(args->ray, args->N, i)];
-    nearest = std::min(nearest, RTCRayN_tfar(args->ray, args->N, i));
-    args->valid[i] = 0;
+    const unsigned id = RTCRayN_id(args->ray, args->N, i);
+    float& tfar = RTCRayN_tfar(args->ray, args->N, i);
+    float& nearest = alongNormal < 0.0f ? context->nearestFront[id] : context->nearestBack[id];
+    nearest = std::min(nearest, tfar);
+    tfar = std::min(context->nearestBack[id], context->nearestFront[id] + kSurfaceTieEpsilon);
   }
 }
 
-// The class of a ray from its first back face (if the query kept one, at firstBack) and
-// its nearest front face (infinite if none).
-inline RayClass classByTieRule(bool backHit, float firstBack, float nearestFront) {
-  if (backHit)
-    return firstBack <= nearestFront + kSurfaceTieEpsilon ? RayClass::Collided : RayClass::Occluded;
-  return nearestFront < std::numeric_limits<float>::infinity() ? RayClass::Occluded
-                                                               : RayClass::Visible;
+// The class of a ray from its nearest front and back faces (infinite where none).
+inline RayClass classByTieRule(float nearestFront, float nearestBack) {
+  const float none = std::numeric_limits<float>::infinity();
+  if (nearestBack < none && nearestBack <= nearestFront + kSurfaceTieEpsilon)
+    return RayClass::Collided;
+  return nearestFront < none ? RayClass::Occluded : RayClass::Visible;
 }
 
 class EmbreeRaySnapshot final : public RaySnapshot {
@@ -299,16 +308,15 @@ class EmbreeRaySnapshot final : public RaySnapshot {
     TieRuleContext tieContext;
     tieContext.base = context;
     tieContext.base.filter = &applyTieRule;
-    std::fill(tieContext.nearestFront, tieContext.nearestFront + kPacketWidth,
-              std::numeric_limits<float>::infinity());
-    // The passes continue the same rays: a hit in one shortens tfar for the next, and the
-    // nearest front faces accumulate over them.
+    tieContext.reset(kPacketWidth);
+    // The passes continue the same rays: a cut in one shortens tfar for the next, and the
+    // nearest faces accumulate over them.
     for (const SharedScene& scene : passes_)
       rtcIntersect16(valid, scene.get(), &tieContext.base, &packet);
     for (size_t lane = 0; lane < kPacketWidth; ++lane) {
       if (!valid[lane]) continue;
-      classes[first + lane] = classByTieRule(packet.hit.geomID[lane] != RTC_INVALID_GEOMETRY_ID,
-                                             packet.ray.tfar[lane], tieContext.nearestFront[lane]);
+      classes[first + lane] =
+          classByTieRule(tieContext.nearestFront[lane], tieContext.nearestBack[lane]);
     }
   }
 
@@ -337,10 +345,9 @@ class EmbreeRaySnapshot final : public RaySnapshot {
     TieRuleContext tieContext;
     tieContext.base = context;
     tieContext.base.filter = &applyTieRule;
-    tieContext.nearestFront[0] = std::numeric_limits<float>::infinity();
+    tieContext.reset(1);
     for (const SharedScene& scene : passes_) rtcIntersect1(scene.get(), &tieContext.base, &rayHit);
-    out = classByTieRule(rayHit.hit.geomID != RTC_INVALID_GEOMETRY_ID, rayHit.ray.tfar,
-                         tieContext.nearestFront[0]);
+    out = classByTieRule(tieContext.nearestFront[0], tieContext.nearestBack[0]);
   }
 
   // Declaration order is release order in reverse: the traced scenes go first, then the
