@@ -26,6 +26,10 @@ namespace cinetrack::shader {
 // end beyond it, or not a number, is not traced and reads collided.
 #define CT_MAX_RAY_COORDINATE 1.0e8
 
+// The tie rule's window, metres along the ray (surface_ties.glsl): kSurfaceTieEpsilon of
+// sdk/ray/SurfaceTies.h, which the host code checks it against.
+#define CT_SURFACE_TIE_EPSILON 1e-4
+
 // Descriptor set 0 of the classification pipeline.
 #define CT_CLASSIFY_BINDING_TLAS 0     // accelerationStructureEXT
 #define CT_CLASSIFY_BINDING_RAYS 1     // readonly float[6 * rayCount]: origin xyz, target xyz

@@ -7,7 +7,6 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -16,6 +15,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "sdk/ray/SurfaceTies.h"
 
 namespace cinetrack {
 namespace {
@@ -142,33 +143,10 @@ class EmbreeDevice {
   std::atomic<int64_t> bytesInUse_{0};
 };
 
-// Row-major 3x3 taking a world-space direction into an instance's object space.
-using ObjectFromWorld = std::array<float, 9>;
-
-ObjectFromWorld objectFromWorldOf(const Mat4& transform) {
-  const Mat3 inverse = transform.topLeftCorner<3, 3>().inverse();
-  ObjectFromWorld m{};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m[r * 3 + c] = static_cast<float>(inverse(r, c));
-  return m;
-}
-
-constexpr ObjectFromWorld kIdentity{1, 0, 0, 0, 1, 0, 0, 0, 1};
-
-// What one ray's first hit means. Ng is in the object space of the hit instance, so the
-// direction is brought into that space too (no further sign correction: this is what
-// keeps mirrored instances' outside outside).
-inline RayClass classOfHit(const ObjectFromWorld& m, float ngX, float ngY, float ngZ, float dirX,
-                           float dirY, float dirZ) {
-  const float objX = m[0] * dirX + m[1] * dirY + m[2] * dirZ;
-  const float objY = m[3] * dirX + m[4] * dirY + m[5] * dirZ;
-  const float objZ = m[6] * dirX + m[7] * dirY + m[8] * dirZ;
-  const float alongNormal = kEmbreeNormalSign * (ngX * objX + ngY * objY + ngZ * objZ);
-  return alongNormal < 0.0f ? RayClass::Occluded : RayClass::Collided;
-}
-
-// The segment a ray traces: unit direction and tfar = distance - epsilon. False when
-// nothing can be hit (target within epsilon, or numbers that are not finite).
+// The segment a ray traces: unit direction, from tnear = kSurfaceTieEpsilon (a camera
+// that close to a surface is on it, sdk/ray/SurfaceTies.h) to tfar = distance - epsilon.
+// False when nothing can be hit (target within epsilon + kSurfaceTieEpsilon, or numbers
+// that are not finite).
 struct Segment {
   float dir[3];
   float tfar;
@@ -179,7 +157,7 @@ inline bool segmentOf(const RayQuery& ray, float epsilon, Segment& s) {
   const float dz = ray.target[2] - ray.origin[2];
   const float length = std::sqrt(dx * dx + dy * dy + dz * dz);
   s.tfar = length - epsilon;
-  if (!(s.tfar > 0.0f) || !std::isfinite(s.tfar)) return false;
+  if (!(s.tfar > kSurfaceTieEpsilon) || !std::isfinite(s.tfar)) return false;
   const float inv = 1.0f / length;
   s.dir[0] = dx * inv;
   s.dir[1] = dy * inv;
@@ -187,15 +165,61 @@ inline bool segmentOf(const RayQuery& ray, float epsilon, Segment& s) {
   return true;
 }
 
+// Every query's context: per ray (by its id, the packet lane) the nearest front face the
+// query has met, which the filter lowers. The Embree context comes first: it is what
+// Embree hands the filter.
+struct TieRuleContext {
+  RTCIntersectContext base;
+  float nearestFront[kPacketWidth];
+  float nearestBack[kPacketWidth];
+
+  void reset(size_t lanes) {
+    std::fill(nearestFront, nearestFront + lanes, std::numeric_limits<float>::infinity());
+    std::fill(nearestBack, nearestBack + lanes, std::numeric_limits<float>::infinity());
+  }
+};
+
+// The tie rule (sdk/ray/SurfaceTies.h) in one traversal. The filter records each
+// candidate's distance as the ray's nearest front or back face so far and accepts it
+// with the ray cut to where nothing further can change the class: the nearest back face
+// (a front face behind it cannot come first) or the tie window behind the nearest front
+// face (a back face behind that cannot tie), whichever is nearer. The class then follows
+// from the two distances alone. Embree hands the filter the ray in the space of the
+// geometry it hit (an instance's object space inside an instance, where Ng is too), so
+// the facing test needs no transform: it is the physical facing. The candidate's distance
+// is the ray's tfar, and a filter may set tfar for the rest of the query.
+void applyTieRule(const RTCFilterFunctionNArguments* args) {
+  auto* context = reinterpret_cast<TieRuleContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const float alongNormal =
+        kEmbreeNormalSign *
+        (RTCHitN_Ng_x(args->hit, args->N, i) * RTCRayN_dir_x(args->ray, args->N, i) +
+         RTCHitN_Ng_y(args->hit, args->N, i) * RTCRayN_dir_y(args->ray, args->N, i) +
+         RTCHitN_Ng_z(args->hit, args->N, i) * RTCRayN_dir_z(args->ray, args->N, i));
+    const unsigned id = RTCRayN_id(args->ray, args->N, i);
+    float& tfar = RTCRayN_tfar(args->ray, args->N, i);
+    float& nearest = alongNormal < 0.0f ? context->nearestFront[id] : context->nearestBack[id];
+    nearest = std::min(nearest, tfar);
+    tfar = std::min(context->nearestBack[id], context->nearestFront[id] + kSurfaceTieEpsilon);
+  }
+}
+
+// The class of a ray from its nearest front and back faces (infinite where none).
+inline RayClass classByTieRule(float nearestFront, float nearestBack) {
+  const float none = std::numeric_limits<float>::infinity();
+  if (nearestBack < none && nearestBack <= nearestFront + kSurfaceTieEpsilon)
+    return RayClass::Collided;
+  return nearestFront < none ? RayClass::Occluded : RayClass::Visible;
+}
+
 class EmbreeRaySnapshot final : public RaySnapshot {
  public:
   EmbreeRaySnapshot(std::shared_ptr<EmbreeDevice> device, std::vector<SharedScene> passes,
-                    std::vector<SharedScene> instancedScenes,
-                    std::vector<ObjectFromWorld> objectFromWorld, EmbreeTraceMode mode)
+                    std::vector<SharedScene> instancedScenes, EmbreeTraceMode mode)
       : device_(std::move(device)),
         instancedScenes_(std::move(instancedScenes)),
         passes_(std::move(passes)),
-        objectFromWorld_(std::move(objectFromWorld)),
         mode_(mode) {}
 
   void classify(const RayQuery* rays, size_t count, float epsilon,
@@ -263,7 +287,7 @@ class EmbreeRaySnapshot final : public RaySnapshot {
       packet.dir_x[lane] = active ? s.dir[0] : 0.0f;
       packet.dir_y[lane] = active ? s.dir[1] : 0.0f;
       packet.dir_z[lane] = active ? s.dir[2] : 1.0f;
-      packet.tnear[lane] = 0.0f;
+      packet.tnear[lane] = kSurfaceTieEpsilon;
       packet.tfar[lane] = active ? s.tfar : -1.0f;
       packet.time[lane] = 0.0f;
       packet.mask[lane] = ~0u;
@@ -281,20 +305,18 @@ class EmbreeRaySnapshot final : public RaySnapshot {
       packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
       packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
     }
-    // The passes continue the same rays: a hit in one shortens tfar for the next, so the
-    // packet ends up holding the first hit over all of them. Hit data of lanes that a
-    // pass does not hit stays as it was.
-    for (const SharedScene& scene : passes_) rtcIntersect16(valid, scene.get(), &context, &packet);
+    TieRuleContext tieContext;
+    tieContext.base = context;
+    tieContext.base.filter = &applyTieRule;
+    tieContext.reset(kPacketWidth);
+    // The passes continue the same rays: a cut in one shortens tfar for the next, and the
+    // nearest faces accumulate over them.
+    for (const SharedScene& scene : passes_)
+      rtcIntersect16(valid, scene.get(), &tieContext.base, &packet);
     for (size_t lane = 0; lane < kPacketWidth; ++lane) {
       if (!valid[lane]) continue;
-      RayClass& out = classes[first + lane];
-      if (packet.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) {
-        out = RayClass::Visible;
-        continue;
-      }
-      out = classOfHit(objectFromWorldOfHit(packet.hit.instID[0][lane]), packet.hit.Ng_x[lane],
-                       packet.hit.Ng_y[lane], packet.hit.Ng_z[lane], packet.ray.dir_x[lane],
-                       packet.ray.dir_y[lane], packet.ray.dir_z[lane]);
+      classes[first + lane] =
+          classByTieRule(tieContext.nearestFront[lane], tieContext.nearestBack[lane]);
     }
   }
 
@@ -312,7 +334,7 @@ class EmbreeRaySnapshot final : public RaySnapshot {
     rayHit.ray.dir_x = s.dir[0];
     rayHit.ray.dir_y = s.dir[1];
     rayHit.ray.dir_z = s.dir[2];
-    rayHit.ray.tnear = 0.0f;
+    rayHit.ray.tnear = kSurfaceTieEpsilon;
     rayHit.ray.tfar = s.tfar;
     rayHit.ray.time = 0.0f;
     rayHit.ray.mask = ~0u;
@@ -320,19 +342,12 @@ class EmbreeRaySnapshot final : public RaySnapshot {
     rayHit.ray.flags = 0;
     rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    for (const SharedScene& scene : passes_) rtcIntersect1(scene.get(), &context, &rayHit);
-    if (rayHit.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-      out = RayClass::Visible;
-      return;
-    }
-    out = classOfHit(objectFromWorldOfHit(rayHit.hit.instID[0]), rayHit.hit.Ng_x, rayHit.hit.Ng_y,
-                     rayHit.hit.Ng_z, s.dir[0], s.dir[1], s.dir[2]);
-  }
-
-  // Hits in the static scene (traced directly) carry no instance id and are in world
-  // space already.
-  const ObjectFromWorld& objectFromWorldOfHit(unsigned instanceId) const {
-    return instanceId == RTC_INVALID_GEOMETRY_ID ? kIdentity : objectFromWorld_[instanceId];
+    TieRuleContext tieContext;
+    tieContext.base = context;
+    tieContext.base.filter = &applyTieRule;
+    tieContext.reset(1);
+    for (const SharedScene& scene : passes_) rtcIntersect1(scene.get(), &tieContext.base, &rayHit);
+    out = classByTieRule(tieContext.nearestFront[0], tieContext.nearestBack[0]);
   }
 
   // Declaration order is release order in reverse: the traced scenes go first, then the
@@ -342,8 +357,6 @@ class EmbreeRaySnapshot final : public RaySnapshot {
   // Traced in order: the static scene, then the top scene of dynamic instances; either
   // may be missing, both missing means nothing occludes.
   std::vector<SharedScene> passes_;
-  // Per dynamic instance, indexed by the hit's instID[0] in the top scene.
-  std::vector<ObjectFromWorld> objectFromWorld_;
   EmbreeTraceMode mode_;
 };
 
@@ -391,8 +404,10 @@ Result<SharedScene> EmbreeRayBackend::Impl::newScene(RTCBuildQuality quality, co
                     : s;
   }
   // ROBUST would cost 10-25 % of tracing speed; edge-exact answers are not needed, the
-  // parity rule already tolerates disagreements on edges.
-  rtcSetSceneFlags(scene.get(), RTC_SCENE_FLAG_NONE);
+  // parity rule already tolerates disagreements on edges. The context filter is the tie
+  // rule's (keepBackFacesOnly); Embree runs it in every scene a query passes through,
+  // instanced ones included, only where the scene allows it.
+  rtcSetSceneFlags(scene.get(), RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   rtcSetSceneBuildQuality(scene.get(), quality);
   return scene;
 }
@@ -512,7 +527,6 @@ Status EmbreeRayBackend::Impl::buildStaticScene(SharedScene& out) {
 Result<RaySnapshotPtr> EmbreeRayBackend::Impl::buildSnapshot() {
   std::vector<SharedScene> passes;
   std::vector<SharedScene> instanced;
-  std::vector<ObjectFromWorld> objectFromWorld;
   // The static scene is traced directly rather than instanced (with the identity) into
   // the top scene: one instancing level less makes tracing 11-13 % faster with dynamic
   // instances about, and 17 % when there are none. See README.md.
@@ -538,19 +552,17 @@ Result<RaySnapshotPtr> EmbreeRayBackend::Impl::buildSnapshot() {
         for (int r = 0; r < 3; ++r) xfm[c * 3 + r] = static_cast<float>(instance.transform(r, c));
       rtcSetGeometryTransform(geometry.get(), 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
       rtcCommitGeometry(geometry.get());
-      // Ids dense from 0, so a hit's instID indexes objectFromWorld directly.
       rtcAttachGeometryByID(top.value().get(), geometry.get(),
-                            static_cast<unsigned>(objectFromWorld.size()));
+                            static_cast<unsigned>(instanced.size()));
       instanced.push_back(child);
-      objectFromWorld.push_back(objectFromWorldOf(instance.transform));
     }
     if (Status s = device->takeError("commit: dynamic instances"); !s) return s;
     rtcCommitScene(top.value().get());
     if (Status s = device->takeError("commit: top-level build"); !s) return s;
     passes.push_back(std::move(top).value());
   }
-  return RaySnapshotPtr(std::make_shared<EmbreeRaySnapshot>(
-      device, std::move(passes), std::move(instanced), std::move(objectFromWorld), mode));
+  return RaySnapshotPtr(
+      std::make_shared<EmbreeRaySnapshot>(device, std::move(passes), std::move(instanced), mode));
 }
 
 EmbreeRayBackend::EmbreeRayBackend(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "sdk/ray/SurfaceTies.h"
 #include "shaders/ShaderBindings.h"
 
 namespace cinetrack {
@@ -23,6 +24,8 @@ static_assert(static_cast<int>(RayClass::Visible) == CT_RAY_CLASS_VISIBLE &&
                   static_cast<int>(RayClass::Occluded) == CT_RAY_CLASS_OCCLUDED &&
                   static_cast<int>(RayClass::Collided) == CT_RAY_CLASS_COLLIDED,
               "shader class values must be RayClass's");
+static_assert(kSurfaceTieEpsilon == static_cast<float>(CT_SURFACE_TIE_EPSILON),
+              "the shaders' tie window must be the CPU backends'");
 
 // Rays per launch even where the device would allow more: 2 M rays are 48 MB of rays
 // and 8 MB of classes held by each idle workspace, and one launch of them is long enough

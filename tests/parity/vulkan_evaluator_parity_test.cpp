@@ -1,5 +1,5 @@
 // The GPU track evaluator against the CPU reference on the same requests over the same
-// scene (docs/DESIGN.md#backends): the toy maze and the dynamic scene, each in a Scene mirrored on
+// scene (docs/DESIGN.md#backends): the shipped scenes and the modular kit, each in a Scene mirrored on
 // Embree and Vulkan. Per plan: the visibility texture (every differing ray degenerate,
 // at least 99.9 % of rays agreeing), the histograms and ray counts, every track's cost
 // within 1e-5 plus the weight of its differing rays, and the GPU's choice within 2e-3 of
@@ -325,6 +325,22 @@ TEST_F(VulkanEvaluatorParity, ToyMazeMatchesTheCpuEvaluator) {
 TEST_F(VulkanEvaluatorParity, DynamicSceneMatchesTheCpuEvaluator) {
   // The camera starts low in the open: many of its candidates pass under the floor.
   runScene("dynamic.json", 6, 0.3);
+}
+
+// Level geometry as games build it (samples/scenes/modular_kit.json): touching modules,
+// duplicated faces, seams under walls, stacked boxes; and the other two shipped scenes.
+// All traced as shipped.
+TEST_F(VulkanEvaluatorParity, ModularKitMatchesTheCpuEvaluator) {
+  runScene("modular_kit.json", 6, 1.6);
+}
+
+TEST_F(VulkanEvaluatorParity, ColumnsGateMatchesTheCpuEvaluator) {
+  runScene("columns_gate.json", 6, 1.6);
+}
+
+TEST_F(VulkanEvaluatorParity, SpheresMatchTheCpuEvaluator) {
+  // Low among the spheres on the ground, so enough of them stand in the way.
+  runScene("spheres.json", 6, 0.8);
 }
 
 // The track set goes to the GPU once: a new transform or target reuses it; a different
