@@ -85,6 +85,9 @@ namespace cinetrack::shader {
 // How far above the camera point an inside probe ends at least, metres: the value of
 // cinetrack::kInsideProbeClearanceM (checked by the evaluator's host code).
 #define CT_EVAL_PROBE_CLEARANCE 1.0
+// Its lean off the vertical per metre of rise (sdk/ray/InsideProbe.h, kInsideProbeLean*).
+#define CT_EVAL_PROBE_LEAN_X 0.0137
+#define CT_EVAL_PROBE_LEAN_Z 0.0219
 
 // Per track in the costs buffer: the unweighted time integrals of occlusion, collision,
 // distance range, view angle and distance change, then 1 when some camera point came

@@ -32,6 +32,9 @@ using shader::TrackPlanParameters;
 constexpr uint32_t kBindingCount = CT_EVAL_BINDING_COUNT;
 static_assert(CT_EVAL_PROBE_CLEARANCE == kInsideProbeClearanceM,
               "the shader's inside probes must end where the CPU evaluator's do");
+static_assert(static_cast<float>(CT_EVAL_PROBE_LEAN_X) == kInsideProbeLeanX &&
+                  static_cast<float>(CT_EVAL_PROBE_LEAN_Z) == kInsideProbeLeanZ,
+              "the shader's probe leans as InsideProbe.h does");
 static_assert(CT_EVAL_MAX_HISTOGRAM_BINS == 4 * kMaxHistogramResolution,
               "the shader's histogram buffer holds four half-axes at the largest resolution");
 static_assert(CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS + 1 == CT_EVAL_COSTS_PER_TRACK,

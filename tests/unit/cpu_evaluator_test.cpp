@@ -42,7 +42,9 @@ Vec3 toVec3(const float* p) {
 
 // The plane normal . x = offset, normal pointing to its front side. A ray whose traced
 // segment (tfar = length - epsilon) crosses it strictly hits it: from the front side a
-// front face (Occluded), from behind a back face (Collided).
+// front face (Occluded), from behind a back face (Collided). The wall has a top: an
+// inside probe, which rises to the world bound here (these snapshots never went through
+// a Scene), passes over it.
 class WallSnapshot final : public RaySnapshot {
  public:
   WallSnapshot(const Vec3& normal, double offset) : normal_(normal), offset_(offset) {}
@@ -50,6 +52,10 @@ class WallSnapshot final : public RaySnapshot {
   void classify(const RayQuery* rays, size_t count, float epsilon,
                 RayClass* classes) const override {
     for (size_t i = 0; i < count; ++i) {
+      if (rays[i].target[1] >= static_cast<float>(kMaxCoordinateMagnitude)) {
+        classes[i] = RayClass::Visible;
+        continue;
+      }
       const Vec3 o = toVec3(rays[i].origin), t = toVec3(rays[i].target);
       const double length = (t - o).norm();
       const Vec3 end = o + (t - o) * ((length - epsilon) / length);
@@ -387,8 +393,8 @@ TEST(CpuTrackEvaluator, CastsOneBatchPerTrackFromTheWorldTrackToTheSphereSamples
 
       // The rays each track must cast, in order: step-major, each step's samples; then
       // with swept collision one segment per step, from the previous camera point to
-      // the step's own; then one inside probe per step, straight up from the camera point
-      // to the world bound (the recorder never went through a Scene).
+      // the step's own; then one inside probe per step, up from the camera point to the
+      // world bound (the recorder never went through a Scene).
       std::map<std::vector<char>, size_t> trackOfFirstOrigin;
       std::vector<std::vector<RayQuery>> expected(set.size());
       auto asFloats = [](const Vec3& from, const Vec3& to) {
@@ -412,7 +418,7 @@ TEST(CpuTrackEvaluator, CastsOneBatchPerTrackFromTheWorldTrackToTheSphereSamples
                                          track.position(static_cast<double>(k) / steps)));
         for (int k = 1; k <= steps; ++k) {
           const Vec3 camera = track.position(static_cast<double>(k) / steps);
-          expected[j].push_back(asFloats(camera, Vec3(camera.x(), 1e7, camera.z())));
+          expected[j].push_back(insideProbe(camera, 1e7f));
         }
         const char* first = reinterpret_cast<const char*>(expected[j][0].origin);
         trackOfFirstOrigin[std::vector<char>(first, first + 12)] = j;

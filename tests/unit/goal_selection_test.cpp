@@ -14,6 +14,7 @@
 
 #include "sdk/config/PlannerConfig.h"
 #include "sdk/math/FibonacciSphere.h"
+#include "sdk/ray/InsideProbe.h"
 #include "sdk/viewpoints/GoalSelector.h"
 
 namespace cinetrack {
@@ -107,8 +108,7 @@ class ScriptedSnapshot final : public RecordingSnapshot {
         probe_(std::move(probe)) {}
 
   RayClass classifyOne(const Vec3& origin, const Vec3& target, float) const override {
-    if (target.y() == kMaxCoordinateMagnitude && target.x() == origin.x() &&
-        target.z() == origin.z()) {
+    if (target.y() == kMaxCoordinateMagnitude) {
       const size_t camera = nearest(cameras_, origin);
       return probe_ ? probe_(camera) : RayClass::Visible;
     }
@@ -191,12 +191,13 @@ TEST_F(GoalSelectionTest, RaysRunFromEachCameraToEverySampleOnTheSphere) {
       EXPECT_LT((toVec3(ray.target) - tgts[s]).norm(), 1e-6);
       EXPECT_NEAR((tgts[s] - frame_.centre()).norm(), 0.4, 1e-12);
     }
-    // After every sight ray, one inside probe per camera, straight up to the world bound.
+    // After every sight ray, one inside probe per camera, up to the world bound.
     const RayQuery& probe = rays.lastRays[cams.size() * tgts.size() + v];
     EXPECT_LT((toVec3(probe.origin) - cams[v]).norm(), 1e-6);
-    EXPECT_EQ(probe.target[0], probe.origin[0]);
+    const RayQuery expected = insideProbe(probe.origin, 1e7f);
+    EXPECT_EQ(probe.target[0], expected.target[0]);
     EXPECT_EQ(probe.target[1], 1e7f);
-    EXPECT_EQ(probe.target[2], probe.origin[2]);
+    EXPECT_EQ(probe.target[2], expected.target[2]);
   }
 }
 

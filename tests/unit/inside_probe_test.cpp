@@ -19,14 +19,16 @@ TEST(InsideProbe, EndsClearAboveTheTopWithinTheWorldBound) {
   EXPECT_EQ(insideProbeTopY(std::numeric_limits<double>::quiet_NaN()), 1e7f);
 }
 
-TEST(InsideProbe, RunsStraightUpFromTheCameraPoint) {
+// Up from the camera point, leaning kInsideProbeLean* per metre of rise: never in the
+// plane of an upright wall.
+TEST(InsideProbe, RunsUpFromTheCameraPointLeaningOffTheVertical) {
   const RayQuery below = insideProbe(Vec3(1.25, -0.5, 7.0), 3.5f);
   EXPECT_EQ(below.origin[0], 1.25f);
   EXPECT_EQ(below.origin[1], -0.5f);
   EXPECT_EQ(below.origin[2], 7.0f);
-  EXPECT_EQ(below.target[0], 1.25f);
+  EXPECT_FLOAT_EQ(below.target[0], 1.25f + 4.0f * 0.0137f);
   EXPECT_EQ(below.target[1], 3.5f);
-  EXPECT_EQ(below.target[2], 7.0f);
+  EXPECT_FLOAT_EQ(below.target[2], 7.0f + 4.0f * 0.0219f);
   // A camera point above the top still probes upwards, kInsideProbeClearanceM of it.
   const RayQuery above = insideProbe(Vec3(0, 10, 0), 3.5f);
   EXPECT_EQ(above.target[1], 10.0f + kInsideProbeClearanceM);
