@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.25)
 project(cinetrack VERSION 0.2.0 DESCRIPTION "Motion-predictive cinematic camera tracking"
         LANGUAGES C CXX)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The product: one shared library exporting only the ct_* C ABI.
 add_library(cinetrack SHARED
   src/ApiBoundary.cpp

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Install rules of the product: the shared library (with its SONAME links), the public C
 # headers, a relocatable CMake package (cinetrack::cinetrack) and a pkg-config file.
 #

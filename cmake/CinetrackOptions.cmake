@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Build options. A backend is on by default when its dependency is found; asking for it
 # explicitly (ON) when the dependency is missing is an error rather than a silent skip.
 

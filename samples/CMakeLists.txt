@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Samples use the product only through its C ABI.
 add_executable(cinetrack_ray_demo demo/ray_demo.c)
 target_link_libraries(cinetrack_ray_demo PRIVATE cinetrack)

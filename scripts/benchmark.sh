@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Runs every benchmark of docs/BENCHMARKS.md in one go: builds what is missing, runs each
 # Google Benchmark program with JSON output into docs/benchmarks/, draws the plots and
 # prints the tables. About 6 to 10 minutes on 2 cores.

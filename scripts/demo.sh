@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The main command: installs what is missing, builds the release configuration, plays the
 # toy maze (the paper's first scene) with cinetrack and with a Cinemachine-style
 # deoccluder camera, and writes results/:

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Provides Godot 3's GDNative C headers for engines/godot, from Debian's own source
 # package; nothing of Godot is ever committed. Safe to run again: once the cache holds
 # the generated header it does nothing.

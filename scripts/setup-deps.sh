@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs every build and test dependency of cinetrack from Debian 12's packages.
 # Safe to run again: when everything is present it changes nothing and exits at once.
 #

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The soak's full form: a simulated two-hour run in the dynamic scene with the
 # default 2400 tracks per plan (ctest runs the short CI form of the same program).
 #

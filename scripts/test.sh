@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Runs the whole test suite: installs what is missing, configures, builds and runs ctest.
 #
 #   scripts/test.sh                    release build, every test group

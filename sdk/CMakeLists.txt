@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The core. Every subsystem folder's sources join one static library; its headers are
 # included by path from the project root ("sdk/scene/Scene.h").
 file(GLOB_RECURSE cinetrack_sdk_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

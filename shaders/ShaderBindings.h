@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 // Binding numbers, push-constant layouts and shared constants of every shader, included
 // by the GLSL sources (GL_GOOGLE_include_directive) and by the C++ host code, so the two
 // sides cannot drift apart. Only scalar 32-bit members in push-constant structs: their

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What the track-evaluation ray-generation and cost shaders share: the per-set and
 // per-plan inputs (ShaderBindings.h, "Track evaluation") and a track's camera point at a
 // step, the arithmetic of CpuTrackEvaluator / WorldTrack in float and relative to the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The tie rule (docs/ARCHITECTURE.md, "When surfaces meet"; sdk/ray/SurfaceTies.h),
 // shared by classify.rgen and evaluate_tracks.rgen, which include it after declaring
 // their acceleration structure as `scene` (and enable GL_EXT_ray_query).

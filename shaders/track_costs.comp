@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Every track's costs (docs/DESIGN.md#costs) and the plan's half-axis histograms (docs/DESIGN.md#adaptive-scale)

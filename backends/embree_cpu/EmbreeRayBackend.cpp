@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "backends/embree_cpu/EmbreeRayBackend.h"
 
 #include <embree3/rtcore.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The Embree 3 CPU ray backend: the reference the GPU backend is checked against and the
 // fallback where no GPU exists. Design notes live in backends/embree_cpu/README.md.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Vulkan ray-tracing backend: every .cpp here, plus every shader under shaders/
 # compiled with glslc (warnings are errors) and embedded as SPIR-V. New sources and
 # shaders join without editing this file (re-run CMake's configure step, which the

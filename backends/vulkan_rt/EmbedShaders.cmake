@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Writes a C++ source holding each SPIR-V file as a uint32_t array and a table of them by
 # file name, so the library carries its shaders and nothing has to be shipped beside it.
 #   cmake -DOUTPUT=<file.cpp> -DSPIRV_FILES="<a.spv;b.spv>" -P EmbedShaders.cmake

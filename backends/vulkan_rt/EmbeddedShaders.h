@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The SPIR-V of every shader under shaders/, compiled by glslc at build time and linked
 // into the library (EmbedShaders.cmake generates the table).

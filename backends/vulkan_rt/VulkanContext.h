@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // One headless Vulkan device with ray-tracing pipelines, shared (shared_ptr) by the ray
 // backend, its snapshots and the GPU track evaluator. Everything Vulkan that cinetrack

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The Vulkan ray-tracing ray backend: one bottom-level acceleration structure per mesh,
 // a top-level structure over the occluding instances rebuilt (or refitted, when only

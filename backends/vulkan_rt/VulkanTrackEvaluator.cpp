@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "backends/vulkan_rt/VulkanTrackEvaluator.h"
 
 #include <algorithm>

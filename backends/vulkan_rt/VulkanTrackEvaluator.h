@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The track evaluator on the GPU (docs/DESIGN.md#backends, paper section 5.3): one plan's whole
 // evaluation on the device that holds the scene. A ray-tracing pipeline fills the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "capi/src/ApiBoundary.h"
 
 namespace cinetrack::capi {

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // What every ct_* function does at the border: keep the thread's last error, turn a core
 // Status into a ct_status, and make sure no exception ever reaches the host.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The one place that knows which ray backends were built in and picks among them.
 

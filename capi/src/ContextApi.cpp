@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ct_version, ct_status_name and the ct_context_* entry points.
 #include <cstddef>
 #include <cstring>

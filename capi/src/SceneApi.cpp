@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The ct_scene_* entry points: validation lives in cinetrack::Scene, shared by every
 // backend; here only what the C types add (NULL pointers, handle checks).
 #include <cstring>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The ct_tracker_* entry points: C structs in, cinetrack::Tracker calls, C structs out.
 #include <cstddef>
 #include <cstdio>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Godot 3 addon: a GDNative glue library over the C ABI, staged with the addon's
 # GDScript into a Godot project under the build tree, and the engine tests (label engine)
 # that run that project headless.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The engine tests (ctest label engine): the staged project run headless in godot3-server.
 #   engine.<level>.<camera>  each of the three levels with each of the three cameras, 30 s
 #                            of simulated time; the CSVs land in ${godot_results}

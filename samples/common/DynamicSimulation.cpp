@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "samples/common/DynamicSimulation.h"
 
 #include <btBulletDynamicsCommon.h>

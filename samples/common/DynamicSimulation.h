@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The dynamic scene's motion: a Bullet world of the sample's own (not the SDK's predictor)
 // holding the static geometry, the falling boxes and the sliding objects, stepped at the

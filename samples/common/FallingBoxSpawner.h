@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Where and how each falling box of the dynamic scene is thrown in. A pure function of
 // (seed, group, box, throw number): the loader places the boxes at their first throw and

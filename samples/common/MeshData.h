@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Triangle meshes as the samples keep them: double-precision vertices and
 // counter-clockwise (seen from outside) index triples.

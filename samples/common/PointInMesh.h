@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // An independent "is this point inside the scene's geometry" test for the evaluation
 // harness and the tests: pure geometry over the triangles the loader kept, sharing no

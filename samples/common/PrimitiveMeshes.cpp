@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "samples/common/PrimitiveMeshes.h"
 
 #include <Eigen/Geometry>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The primitives of the scene files as unit meshes centred on the origin, inside
 // [-0.5, 0.5]^3; an instance's transform scales them to size. Every mesh is closed and

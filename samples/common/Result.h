@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Setup calls of the samples (loading a scene, creating a simulation) report failure as
 // a value: a message for a person to read, never an exception across the call.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Random numbers for the scenes, written here rather than taken from <random>: the
 // standard distributions are implemented differently by libstdc++, libc++ and MSVC, and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // A scene file as read and validated by the loader (samples/scenes/README.md describes
 // every key). Plain data: the loader fills it, the geometry builder, the target driver

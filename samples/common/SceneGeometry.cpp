@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "samples/common/SceneGeometry.h"
 
 #include <Eigen/Geometry>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The triangles of a loaded scene as the samples keep them beside the ct_scene: each
 // distinct mesh once, in its own coordinates, and every instance with its transform and

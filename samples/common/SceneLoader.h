@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Reads a scene file (samples/scenes/README.md), validates it, builds its meshes and
 // feeds them to a ct_scene through the C ABI.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Replays a scene's recorded target path as a player would drive it, one fixed step per
 // frame, and gives the ct_target_state the tracker is fed.

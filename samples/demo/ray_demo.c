@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A first look at cinetrack through its C ABI: builds a small walled courtyard, puts a
  * target in the middle and asks, for cameras on rings around it, which of their rays
  * reach the target, which are blocked, and which start inside a wall. */

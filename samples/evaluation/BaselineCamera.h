@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // What the three baseline cameras (deoccluder, spring arm, local sampler) share: their
 // parameters, read strictly from JSON and reported back with the shared framing; the

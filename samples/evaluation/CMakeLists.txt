@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The evaluation runner (docs/DESIGN.md#evaluation): cinetrack and the baseline camera systems played
 # through the scenes, measured by probes of the runner's own. Like every sample it reaches
 # cinetrack through the C ABI only: the cinetrack shared library and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "samples/evaluation/CameraSystem.h"
 
 #include "samples/evaluation/CinetrackCamera.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The one interface every compared camera system implements: the runner hands it the
 // target of the new frame, it answers with where the camera is and what it looks at.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // cinetrack behind the runner's CameraSystem interface, driven through the C ABI exactly
 // as a host drives it: one ct_tracker on the run's ct_scene, ct_tracker_reset at the

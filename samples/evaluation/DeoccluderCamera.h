@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // A follow camera with a deoccluder, after Unity Cinemachine's public description (a
 // follow body with position damping, plus the Deoccluder/Collider extension with its

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // One evaluation run: a scene played at a fixed 60 Hz in simulated time with one camera
 // system, measured every frame, written as <out>/<scene>/<system>/seed<S>/timeseries.csv

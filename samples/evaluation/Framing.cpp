@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "samples/evaluation/Framing.h"
 
 #include <Eigen/Geometry>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // What every compared system is asked to frame, so the comparison is fair: the target
 // sphere and the preferred camera offset, taken from cinetrack's own defaults (docs/CONFIG.md): the sphere of radius 0.4 m centred 1.2 m above the feet, the first default

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // A purely local camera planner, in the spirit of the paper's baseline (Burg et al.
 // 2020): no prediction and no horizon, only the neighbourhood of the current camera.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // What --matrix adds around the runs: where and when they ran (commit, date, machine) and
 // the tables printed at the end, with the acceptance criteria checked on them.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Reads a baseline's parameters from the overrides given on the command line, each with
 // its documented default and accepted range. As strict as cinetrack's own config: an

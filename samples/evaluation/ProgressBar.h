@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Progress of long runs on stderr. On a terminal, one line redrawn in place (a bar, the
 // share done, what runs now and the time left); otherwise, so logs stay readable, a plain

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The per-frame record of a run and the per-run metrics of docs/DESIGN.md#evaluation, computed from
 // what the runner measured itself: the visibility probe, the point-in-mesh test, the

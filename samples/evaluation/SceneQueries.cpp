@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "samples/evaluation/SceneQueries.h"
 
 #include <Eigen/Geometry>

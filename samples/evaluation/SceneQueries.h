@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The ray and sphere queries the baselines need, built on the one query a host has:
 // ct_scene_classify_rays (is the segment from a to b clear, blocked by a front face, or

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // A spring arm, after Unreal Engine's USpringArmComponent as its documentation describes
 // it: an arm from a pivot on the target back to the camera, with position lag, shortened

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The runner's own measure of how much of the target a camera sees (docs/DESIGN.md#evaluation),
 // independent of every planner's samples: 64 rays from the camera to a fixed Fibonacci

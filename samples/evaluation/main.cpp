@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // cinetrack_evaluate: plays the evaluation scenes with the compared camera systems and
 // writes their time series and summaries (samples/evaluation/README.md).
 #include <cmath>

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """A short tracking session through the Python binding: a floor, a wall and a pillar, a
 target that walks down a corridor and turns, the camera pose every half second, and the
 tracker's stats at the end.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "samples/render/SceneRenderer.h"
 
 #include <embree3/rtcore.h>

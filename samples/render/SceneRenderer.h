@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // A small CPU renderer of what a camera sees in a sample scene, for the evaluation's
 // frames and the demo: Embree primary rays over the scene's meshes (each mesh once, its

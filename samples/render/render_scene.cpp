@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Renders one still of a scene file from a given camera: a quick look at a scene, and the
 // renderer's check on the shipped scenes.
 //

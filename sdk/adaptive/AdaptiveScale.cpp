@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/adaptive/AdaptiveScale.h"
 
 #include <algorithm>

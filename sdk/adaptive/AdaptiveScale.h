@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The four half-axis scales of the animation space and their update after each plan
 // (paper section 6.2, docs/DESIGN.md#adaptive-scale). Where the fails of a half-axis lie further out

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The fail/success histograms of the adaptive scale (paper section 6.2, docs/DESIGN.md#adaptive-scale)
 // and the one binning rule every evaluator backend must share, so that the CPU and GPU

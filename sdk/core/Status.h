@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Error reporting for the C++ core: setup and scene edits return a Status (or a
 // Result<T>), never throw on expected bad input. The C ABI maps StatusCode one to one

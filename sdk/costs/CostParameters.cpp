@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/costs/CostParameters.h"
 
 namespace cinetrack {

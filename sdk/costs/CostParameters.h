@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The numbers that turn ray classes and view vectors into a track's cost (docs/DESIGN.md#costs), gathered from the config once per plan so that every evaluator backend scores
 // with exactly the same parameters.

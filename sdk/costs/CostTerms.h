@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The single-criterion costs of docs/DESIGN.md#costs, each in [0, 1], as plain functions so
 // that the CPU evaluator, the tests and any reference scorer share one definition.

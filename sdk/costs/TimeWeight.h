@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The time weight of the cost integral (paper equation 7, docs/DESIGN.md#costs): a Gaussian
 // centred on the plan's start that decays towards a floor instead of zero, so the part

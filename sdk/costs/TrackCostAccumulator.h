@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Sums one track's time-weighted costs step by step (docs/DESIGN.md#costs):
 //   cost = sum over k = 1..steps of C(t_k) * weight(t_k) * dt,

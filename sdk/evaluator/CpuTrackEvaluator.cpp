@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 
 #include <tbb/blocked_range.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The track evaluator on the CPU, over any ray backend: the reference that a GPU
 // evaluator is checked against, and the fallback when there is none.

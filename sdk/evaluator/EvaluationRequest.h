@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Everything one plan's evaluation needs, in plain data, the same for every evaluator
 // backend (CPU here, Vulkan on the GPU): the canonical tracks, where the plan places

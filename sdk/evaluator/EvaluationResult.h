@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // What one plan's evaluation returns, the same for every backend.
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // How a candidate's world curve continues the curve the camera plays (config
 // `continuity`), in one place for WorldTrack, the CPU evaluator and the Vulkan shaders.

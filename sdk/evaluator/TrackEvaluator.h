@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The backend contract for one plan's evaluation (docs/DESIGN.md#backends): trace every candidate
 // track's rays against a scene snapshot and return every track's cost, the argmin, the

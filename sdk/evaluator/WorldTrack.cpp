@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/evaluator/WorldTrack.h"
 
 #include "sdk/evaluator/EvaluationRequest.h"

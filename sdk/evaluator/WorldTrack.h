@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // One candidate track placed in the world: exactly the curve the evaluator scores and
 // the camera then plays, so the tracker and every backend agree on it.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The fixed set of sample points on the target sphere (docs/DESIGN.md#rays): a Fibonacci
 // spiral of n points on the unit sphere, the same on every backend. Callers scale by the

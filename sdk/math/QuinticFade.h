@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The quintic Hermite basis that fades an offset to nothing over s in [0, 1]: the three
 // functions that start with value, slope or curvature 1 (the others 0) and end with value,

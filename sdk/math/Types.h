@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Numeric conventions of the core: right-handed, +Y up, metres and seconds; positions and
 // times in double (worlds can be large), 4x4 column-major transforms (Eigen's default).

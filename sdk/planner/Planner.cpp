@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/planner/Planner.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // One plan, start to finish (paper sections 4 and 5): from the predicted target path and
 // the camera's start, pick the goal viewpoint, place the animation space between the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/prediction/BulletPredictor.h"
 
 #include <btBulletDynamicsCommon.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The built-in physics predictor (docs/DESIGN.md#prediction, paper section 4.1): the target is a
 // capsule rigid body in a Bullet world that mirrors the snapshot's geometry, steered by

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/prediction/ConstantVelocityPredictor.h"
 
 namespace cinetrack {

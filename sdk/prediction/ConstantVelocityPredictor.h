@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The fallback predictor: the target keeps its current velocity for the whole horizon,
 // B(t0 + k dt) = position + velocity * k dt. Ignores the scene.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // B(t) supplied by the host (ct_tracker_set_prediction): the host knows its game best,
 // e.g. a scripted path, a navmesh route or its own character controller run ahead.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The target's heading read off a predicted path: the horizontal direction it moves in.
 // Viewpoints (docs/DESIGN.md#goal-viewpoints) are placed in the target frame at the end of the horizon,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/prediction/Predictor.h"
 
 #include <cmath>

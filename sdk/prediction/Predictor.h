@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Target anticipation (docs/DESIGN.md#prediction, paper section 4.1): every predictor turns the
 // target's current state into B(t), the positions it is expected to pass over the

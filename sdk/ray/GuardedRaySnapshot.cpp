@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/ray/GuardedRaySnapshot.h"
 
 #include <cmath>

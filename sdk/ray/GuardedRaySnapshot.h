@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The ray guard: the layer between every caller and a backend's snapshot. Scene wraps each
 // snapshot it publishes in one, so that no ray a backend cannot trace ever reaches it.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The inside probe: whether a camera point is inside a closed mesh, asked of the scene
 // alone. A sight ray to the target cannot tell: when the target stands inside the same

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The interface every ray backend implements (Embree on the CPU, Vulkan ray tracing on
 // the GPU, the brute-force reference in the tests). The core never knows which one runs.

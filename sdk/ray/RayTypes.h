@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The vocabulary shared by every ray backend: a ray runs from a camera point to a point
 // on the target, and its class says what stood in between (docs/DESIGN.md#rays).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The tie rule every ray backend applies where surfaces meet (docs/ARCHITECTURE.md,
 // "When surfaces meet"): levels stand walls on floors face on face, stack boxes and

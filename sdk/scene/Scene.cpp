@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/scene/Scene.h"
 
 #include <algorithm>

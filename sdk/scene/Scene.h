@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The scene as the core sees it: meshes, instances of them with transforms, and the
 // committed snapshot that plans trace. Scene validates every edit once, for every

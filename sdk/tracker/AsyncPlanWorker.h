@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The worker thread a tracker runs its plans on when async is on. At most one job is in
 // flight; the host thread hands one in and later picks the result up, waiting for it only

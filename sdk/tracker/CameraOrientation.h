@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Look-at orientation with zero roll (docs/DESIGN.md#orientation): the camera looks along its local
 // -Z with +Y up, as in OpenGL.

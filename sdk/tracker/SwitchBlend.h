@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Smooths the switch from the track the camera plays to the next one. Each plan's track
 // starts where the camera is (C0), but with its own velocity and acceleration: played

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/tracker/ThreadPriority.h"
 
 #if defined(__linux__)

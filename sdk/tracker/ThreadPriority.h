@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The priority of the tracker's plan worker thread (docs/DESIGN.md#performance: the priority of plan
 // threads is configurable). On Linux a thread has its own nice value: Low sets the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The camera tracker: what a host calls every frame. An update is a short sequence of
 // stages, each in its own file: cut detection (CutDetection.h), the plan runner

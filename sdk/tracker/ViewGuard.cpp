@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/tracker/ViewGuard.h"
 
 #include <cmath>

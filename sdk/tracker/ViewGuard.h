@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The last line of defence against what a plan never saw. A box thrown across the line of
 // sight after the played plan traced the scene is news to the plan; the occlusion trigger

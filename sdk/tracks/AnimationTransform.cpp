@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/tracks/AnimationTransform.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The transform M of one plan (docs/DESIGN.md#tracks): places the canonical tracks between
 // q_start and q_goal. Canonical z runs along q_goal - q_start at its full length; x is

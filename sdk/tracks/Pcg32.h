@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // A portable random generator (PCG32, XSH-RR variant). The standard library's engines
 // are portable but its distributions are not: libstdc++, libc++ and MSVC turn the same

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/tracks/TrackSet.h"
 
 #include <algorithm>

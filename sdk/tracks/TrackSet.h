@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The camera animation space in its canonical frame (paper section 4.3): cubic Hermite
 // tracks from q_start = (0,0,0) at u = 0 to q_goal = (0,0,1) at u = 1, with start and end

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Picks the goal viewpoint q_goal of a plan (paper section 4.2, docs/DESIGN.md#goal-viewpoints). Each
 // viewpoint, in priority order, is placed in the target frame at the end of the

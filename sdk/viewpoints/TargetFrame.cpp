@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sdk/viewpoints/TargetFrame.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The target's local frame at one time (paper section 4.2, docs/DESIGN.md#goal-viewpoints): the centre
 // of the sphere that stands for the target, and its horizontal heading. Viewpoints are

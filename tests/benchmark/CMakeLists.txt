@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Google Benchmark programs. They are built with the tests but never run by ctest:
 # speed is measured, not asserted. scripts/benchmark.sh runs them all and
 # docs/BENCHMARKS.md gives the command for each figure.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The rays the exhaustive CPU evaluation casts for a request, in its order (per track,
 // every step's N target rays, then with swept collision one sweep ray per step, then one

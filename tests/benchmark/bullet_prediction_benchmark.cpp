@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Cost of one Bullet prediction (docs/DESIGN.md#prediction) over the paper's horizon: 5 s sampled
 // at dt 0.05 (100 samples, 600 substeps of 1/120 s), in a maze of a few hundred boxes on
 // a floor, with the target walking into and along its walls. docs/BENCHMARKS-bullet.md

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // One full plan (docs/DESIGN.md#performance) on Embree against its floor, its sweeps, the host-thread
 // update call while plans run asynchronously, and the peak memory of the defaults.
 //

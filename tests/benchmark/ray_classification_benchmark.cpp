@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Throughput of the Embree backend on the planner's ray pattern (docs/DESIGN.md#performance): one
 // plan is 2400 tracks x 100 steps x 20 rays = 4.8 M rays, each from a camera point 2 to
 // 8 m from the 0.4 m target sphere to one of the fixed Fibonacci points on it, in the

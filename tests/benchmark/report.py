@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Tables and plots from the benchmarks' JSON (scripts/benchmark.sh writes both).
 
     report.py DIR    reads DIR/*.json and DIR/machine.txt, prints Markdown tables,

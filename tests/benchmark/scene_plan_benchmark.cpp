@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Plans on the paper's toy maze (samples/scenes/toy_maze.json) at full size (2400 tracks x
 // 100 steps x 20 samples): the exhaustive and the pruned evaluation against the floor,
 // the fastest Embree call on exactly the rays the exhaustive evaluation casts, all timed

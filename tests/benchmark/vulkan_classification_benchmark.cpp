@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The Vulkan backend's speed against Embree's on the same work:
 //   - classify: throughput of the ray backend's classify() on a random scene of about
 //     10 k triangles (50 instances of five closed shapes under random affine transforms,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Hosts that drive the built shared library exactly as an engine would (label client).
 
 add_executable(cinetrack_c_scene_host c_scene_host.c)

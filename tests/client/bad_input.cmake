@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The bad-input test of the whole C ABI (label client): every ct_* function with NULL,
 # NaN/inf, bad ids, bad counts, bad JSON and bad struct_size, through the real shared
 # library. Included from tests/client/CMakeLists.txt.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Hosts in other languages and the engine conversion helpers (label client). Included from
 # tests/client/CMakeLists.txt:
 #

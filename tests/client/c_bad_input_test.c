@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Bad input, function by function, through the real shared library (C99, -Wall -Wextra
  * -pedantic -Werror).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The reliability contract driven through the C ABI as a host would: inputs the library
  * accepts never abort it, every pose stays finite and near the target, bad values are
  * refused with short messages, and async plans keep coming when the host's clock runs

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A C99 host of the scene part of the ABI, compiled with -Wall -Wextra -pedantic
  * -Werror: proves the header is C, and drives the real shared library as an engine
  * would, bad input included. Exits non-zero on the first failed check. */

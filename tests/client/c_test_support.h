@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* What the C hosts of the ABI share: a status check that ends the host, a check that
  * counts and goes on, and the unit cube
  * every one of them builds its scene from. Plain C99, header only: each host is one

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A C99 host that tracks a target through a small scene exactly as an engine would:
  * builds the scene through the ABI, feeds the target every frame at 60 Hz, and checks
  * with its own probe rays that the camera keeps the target in view. */

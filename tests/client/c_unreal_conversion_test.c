@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Checks cinetrack_unreal.h: the mapping is one mirror that keeps up up and sends Unreal's
  * forward to the OpenGL camera's -Z, every conversion round-trips, transforms, quaternions
  * and points agree with each other, and a closed Unreal mesh converted with reversed

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A C99 host choosing the backend: AUTO must never pick a CPU implementation of Vulkan
  * (lavapipe) and must say what it chose; an explicit VULKAN_RT must accept one and give
  * the same classes as Embree on a plain box. Exits 77 (skipped) when no Vulkan

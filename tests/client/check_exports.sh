@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The shared library must export exactly the functions the public header declares: no
 # C++ symbol leaks out, and nothing documented is missing.
 set -euo pipefail

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The install test (label client): installs the already built library into a prefix
 # under this build folder and builds two tiny hosts against it, one through
 # find_package(cinetrack) and one through pkg-config. Included from

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The C ABI's threading rules from a host's side: label client, because it is a host of
 # the shared library like the other client tests (it runs in seconds, in every build);
 # scripts/test.sh --with-tsan builds only this program and its libraries with

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The C ABI's threading rules, exercised exactly as the header allows them, for the
 // ThreadSanitizer build (scripts/test.sh --with-tsan) and every other build:
 //   - different handles on different threads at once: eight trackers, each with its own

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Faults a host can meet, through the C ABI (label client: a host of the shared library
 # like the other client tests): the scene memory limit, reports at context destroy, the
 # backend choice and its fallbacks.

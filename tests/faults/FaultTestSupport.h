@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // What the fault tests share: a unit cube mesh, contexts made through ct_context_desc,
 // a recorder of log messages, a committed floor (and a pillar) and a ray straight down

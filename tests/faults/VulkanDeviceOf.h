@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The Vulkan device behind a scene handle, reached the way only a test may: through the
 // handle's internals and the snapshot's Vulkan type. For the programs that link the C

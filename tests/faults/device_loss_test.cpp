@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A lost or missing Vulkan device, seen through the C ABI. The C ABI is linked as static
 // objects here (not the shared library) so that the test can reach the Vulkan context
 // behind a scene and make its device "lost" with VulkanContext's fault-injection hook;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Faults a host can meet, through the C ABI: every one gives a documented status or log
 // message and leaves the library usable.
 //   - the scene memory limit of ct_context_desc: a mesh or a scene beyond it is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The Vulkan device is shared by every VULKAN_RT context alive at the same time, held by
 // each context from its creation, and freed with the last of them (hosts expect destroy
 // to give the GPU back); contexts created from two threads at once still get one device.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Fuzz targets (label fuzz). Each <name>_fuzz.cpp defines LLVMFuzzerTestOneInput and is
 # built two ways:
 #   - always: cinetrack_fuzz_replay_<name>, the target with a small driver (replay_main.cpp)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Enum arguments as a C host passes them: any 32-bit value. In C++ even holding a value
  * outside an enum's range in an enum-typed variable is undefined, so the call-sequence
  * target passes its raw values through these C functions, exactly as a C caller would. */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Fuzz target: the C ABI driven like a careless host. The input is a program: each byte
 // picks a call (create, add, move, remove, commit, classify, update, destroy, ...) and
 // the following bytes its arguments, often invalid ones (NULL pointers, NaN and infinite

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Fuzz target: the tracker's JSON configuration (parsePlannerConfig, what
 // ct_tracker_create parses). Any text must come back as a config or as an
 // InvalidArgument whose message names the config; a config that was accepted must

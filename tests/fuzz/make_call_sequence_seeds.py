@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Writes the seed programs of the call-sequence fuzz target into corpus/call_sequence/.
 
 Each seed is a byte program in the encoding call_sequence_fuzz.cpp reads (one byte picks

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Replays kept inputs through a fuzz target outside libFuzzer, so that the normal builds
 // (release, ASan+UBSan) run every seed and every input that once crashed.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Fuzz target: the scene loader of samples/common (parseScene, buildSceneGeometry,
 // uploadSceneGeometry into a real ct_scene) and a few physics steps of the dynamic scene.
 // Any text must come back as a scene or as a failure whose message names the source;

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Runs inside an unpacked bundle made by tests/gpu/pack_gpu_bundle.sh, on a machine with
 # an NVIDIA GPU and its driver but none of our dependencies: the Vulkan unit and parity
 # tests, the classification benchmark (Vulkan against Embree) and the plan benchmark,

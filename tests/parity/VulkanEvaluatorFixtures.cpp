@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "tests/parity/VulkanEvaluatorFixtures.h"
 
 #if CINETRACK_VULKAN_PARITY_TESTS

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // What the Vulkan track-evaluator parity tests share: a private Vulkan context, a shipped scene file loaded into a Scene mirrored on Embree and Vulkan,
 // and evaluation requests built the way the planner builds them.

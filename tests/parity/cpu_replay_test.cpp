@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The plan recorder and its replay on the CPU alone: a recorded tracker run (async off)
 // replays plan by plan through a fresh CPU evaluator to the same results, and the
 // comparison helper applies docs/DESIGN.md#parity's choice bounds (and catches a bad choice).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Embree against the brute-force reference on random scenes of closed meshes under
 // random affine transforms (rotation, non-uniform scale, mirrors), static and dynamic,
 // before and after moves and removals. The rule is docs/DESIGN.md#backends's: every ray the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Classification parity on level geometry as games build it: the four shipped scene
 // files exactly as they are (walls standing on floors face on face, ceilings on walls)
 // and the modular kit (floor tiles side by side, wall modules end to end across the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The pruned evaluation against the exhaustive one on recorded runs of the paper's four
 // scenes (samples/scenes): each run is recorded with the exhaustive CPU evaluator (async
 // off), then every plan is replayed through the pruned one on the same request and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The GPU track evaluator against the CPU reference on the same requests over the same
 // scene (docs/DESIGN.md#backends): the shipped scenes and the modular kit, each in a Scene mirrored on
 // Embree and Vulkan. Per plan: the visibility texture (every differing ray degenerate,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A whole tracker run compared the way docs/DESIGN.md#parity asks: recorded on the CPU
 // evaluator (async off, exhaustive) through the toy maze mirrored on Embree and Vulkan,
 // then replayed plan by plan through the GPU evaluator on the same requests and the

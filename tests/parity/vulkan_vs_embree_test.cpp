@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The Vulkan ray backend against Embree, the reference, on random scenes of closed
 // meshes under random affine transforms (rotation, non-uniform scale, mirrors), static,
 // dynamic and not occluding, through moves (a top-level refit), removals and additions

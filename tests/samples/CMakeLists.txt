@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The shipped scenes, the scene loader, the dynamic-scene simulation and the target driver
 # (samples/common), and the tracker run through each scene from start to end: label
 # `scene`. Like the samples, the test reaches cinetrack through its C ABI only.

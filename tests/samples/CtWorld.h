@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // What the sample-program tests share: a context and a scene made through the C ABI,
 // destroyed in order. Embree, the reference backend, when built; else whatever AUTO picks.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The evaluation runner (samples/evaluation): the ray queries the baselines are built on,
 // the independent visibility probe, the metrics, each camera system on a wall it must
 // react to, a few seconds of a real scene with every system (files, columns, numbers),

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """The evaluation's plots and RESULTS.md generator on a small synthetic results tree:
 every script runs, writes what it should, and make_results.py judges the evaluation's
 criteria from the numbers it is given (a case built to pass some and fail others).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The samples' renderer: a box in front of the camera, the sky beside it, the target
 // sphere in front of the box and behind it, a moved box after updateTransforms, and a PNG
 // written and read back through libpng.

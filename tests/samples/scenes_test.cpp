@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The paper's four evaluation scenes and the hard scenes as shipped data, the loader's
 // validation, mesh files through assimp, path movers, the dynamic scene's determinism,
 // the target driver, the target's path clear of geometry, and the tracker run through

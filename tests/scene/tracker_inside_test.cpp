@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Whole tracker runs where the target stands inside a closed mesh: the shown camera must
 // stay out of it. Rays to the target cannot tell a camera inside the same mesh (they
 // cross no face), so without the inside probe (sdk/ray/InsideProbe.h) the inside of the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Whole tracker runs through small scenes built in the test: visibility kept behind a
 // wall, the adaptive scale in a corridor, continuity across re-plans, determinism.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Jumps of the target that the host does not announce with a reset (a respawn, a
 // networking correction, a cutscene): the tracker notices them by itself
 // (teleport_distance_m) and cuts as a reset would, while fast but continuous motion,

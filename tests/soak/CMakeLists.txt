@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The soak (label soak): a long run in the dynamic scene through the C ABI, in simulated
 # time. ctest runs the CI form (a few simulated minutes, fewer tracks per plan);
 # scripts/soak.sh runs the full two-hour form with the same program.

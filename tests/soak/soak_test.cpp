@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The soak: a long run in the dynamic scene, driven through the C ABI the way a host
 // drives it, in simulated time (fixed 60 Hz steps, no sleeping, plans inline with
 // "async": false so simulated time and plans stay in step).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "tests/support/BruteForceRayBackend.h"
 
 #include <tbb/blocked_range.h>

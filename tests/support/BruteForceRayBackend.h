@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // The reference ray backend for parity tests: every world-space triangle of every
 // occluding instance, tested one by one in double precision (Moller-Trumbore, no

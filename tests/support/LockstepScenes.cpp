@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "tests/support/LockstepScenes.h"
 
 #include <gtest/gtest.h>

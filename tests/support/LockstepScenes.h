@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // N Scenes, each over a ray backend of its own, that receive the same edits: what the
 // parity tests compare backends with. It also keeps what was placed (the shape of each

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // One scene in two ray backends at once, for tests that run a tracker on one backend
 // and replay its plans through an evaluator that needs the other (the Vulkan evaluator

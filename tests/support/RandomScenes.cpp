@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "tests/support/RandomScenes.h"
 
 #include <cmath>

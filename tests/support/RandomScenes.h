@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Seeded scene and ray generators shared by the parity tests and the benchmarks. All
 // randomness comes from Pcg32, so a seed gives the same scene on every platform.

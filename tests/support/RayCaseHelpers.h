@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Small helpers of the hand-checked ray tests: transforms, one ray classified alone, and
 // Scene edits that fail the test instead of returning a Status. Header-only.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Records every plan a tracker evaluates, so that a run made on one evaluator (the CPU
 // reference, async off) can be replayed plan by plan through another and the two

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // One of the shipped scenes (samples/scenes/*.json) inside an sdk Scene, for programs
 // that drive a Tracker or an evaluator directly rather than through the C ABI: the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Closed triangle meshes for tests and benchmarks, all counter-clockwise seen from outside
 // (outward normals), as the SDK asks of hosts. Each is centred on the origin.

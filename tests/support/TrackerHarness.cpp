@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "tests/support/TrackerHarness.h"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Whole tracker runs for the tests: a scene of boxes on Embree, a scripted target, and
 // an independent visibility probe (64 fixed rays to the target sphere through the ray

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "tests/support/VulkanTestContext.h"
 
 #if CINETRACK_HAS_VULKAN

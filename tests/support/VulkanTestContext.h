@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #pragma once
 // Vulkan devices for the tests: the shared one every Vulkan test runs on (lavapipe in
 // CI, accepted although it is a CPU implementation) and validated ones, with the

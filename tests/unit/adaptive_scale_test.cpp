@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The adaptive half-axis scales (paper 6.2, docs/DESIGN.md#adaptive-scale): the median rule, shrinking
 // when fails lie further out than successes, passive inflation otherwise, clamping, and
 // the shared binning rule of the histograms.

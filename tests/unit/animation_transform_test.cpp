@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The transform M (docs/DESIGN.md#tracks) on points worked out by hand: end points, the
 // half-axis scale picked by the sign of each canonical coordinate, and the degenerate
 // frames (vertical z, goal at the start) that fall back to the target's heading.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The Bullet predictor (docs/DESIGN.md#prediction) against the geometry it moves through: walls it
 // slides along or stops at, ramps it climbs, ledges it falls off, and the determinism a
 // prediction owes its inputs. Scenes are SceneSnapshots built by hand; boxes come from

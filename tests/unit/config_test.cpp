@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // parsePlannerConfig and plannerConfigToJson (docs/CONFIG.md): defaults, overrides, the
 // errors a tuning user meets (each naming its key), and the round trip.
 

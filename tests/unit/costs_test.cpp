@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The cost terms of docs/DESIGN.md#costs against values worked out by hand: the time weight,
 // each criterion, the transition penalty and the accumulated integral on constructed
 // camera paths (radial and circular motion about a fixed target).

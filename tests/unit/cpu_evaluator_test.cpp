@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The CPU track evaluator against fake ray snapshots defined here: an analytic infinite
 // wall (rays crossing it from its front side are occluded, from its back side collided),
 // a recorder of every ray cast, and a scripted snapshot whose class is a hash of the ray;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The Embree backend's own behaviour (thread counts, the static scene's rebuilds, packets
 // across devices, out of memory), the Embree facts its facing rule is built on, and the
 // closed-mesh generators. The plain cases every backend answers alike are in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Goal viewpoint selection (paper 4.2, docs/DESIGN.md#goal-viewpoints) against small fake ray
 // snapshots written here: analytic axis-aligned boxes (closed, outward normals, so a
 // camera inside one sees back faces) and a scripted snapshot whose classes are set per

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The inside probe's ray (sdk/ray/InsideProbe.h), by hand: straight up from the camera
 // point, ending above the scene's surfaces or above the point, always finite.
 #include <gtest/gtest.h>

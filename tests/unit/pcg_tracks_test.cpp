@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The track generator (docs/DESIGN.md#tracks): PCG32 against the published reference stream,
 // and the canonical tracks of seed 1 against values committed here. If either changes,
 // every recorded run, benchmark and GPU parity figure changes with it, so these tests

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Predictors (docs/DESIGN.md#prediction): constant velocity and the host-supplied path, with
 // hand-computed samples of B(t).
 

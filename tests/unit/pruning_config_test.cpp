@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The configuration keys of the evaluation mode and of the plan thread's priority, and
 // the priority taking effect on the tracker's plan worker.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The pruned CPU evaluation against the exhaustive one on the same requests: the same
 // chosen track, the same five cheapest totals, bit-identical costs wherever a track was
 // traced in full, lower bounds that are lower bounds, and fewer rays. The requests use

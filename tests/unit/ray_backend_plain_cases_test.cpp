@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Plain, hand-checkable ray cases, run on every ray backend the tests know: Embree in its
 // production and single-ray modes, the brute-force reference, and Vulkan ray tracing
 // (with and without the staging path real GPUs take). The Vulkan cases skip, with the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The ray guard: rays a backend can trace pass unchanged; a ray with an end beyond
 // kMaxRayCoordinate is not traced and reads Collided, the rest of its batch traced as
 // without it; a non-finite ray or epsilon (a bug) aborts with a report where ray checks

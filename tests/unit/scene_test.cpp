@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Scene validates every edit once, for every backend: each bad input is refused with the
 // right StatusCode and a message naming the argument, and leaves the scene exactly as it
 // was (same counts, same pending-edit state, and the next commit traces the same).

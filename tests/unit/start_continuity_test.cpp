@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The continuity rules of sdk/evaluator/StartContinuity.h: their weights against values
 // worked out by hand, and the blend candidate's start and end against the played curve
 // and the sampled track.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The tie rule where surfaces meet (docs/ARCHITECTURE.md, "When surfaces meet";
 // sdk/ray/SurfaceTies.h), hand-built the way levels are: walls touching walls, stacked
 // boxes, duplicated faces, floor modules meeting under a wall. Each case casts a fan of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The fade between played tracks (sdk/tracker/SwitchBlend.h) against values worked out
 // by hand from the quintic's basis.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The view guard (sdk/tracker/ViewGuard.h) on boxes whose answers are worked out by hand:
 // the track's camera at (0, 1.2, 8) looks at a sphere of radius 0.4 at (0, 1.2, 0), so
 // the line of sight runs along -z, the sideways axis is +x and the spots along the line

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The target frame and viewpoint placement (docs/DESIGN.md#goal-viewpoints and docs/DESIGN.md#coordinates): behind is
 // -heading, right is heading x up, elevation above the horizontal plane. Expected
 // positions are worked out by hand from d, phi and theta.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What only the Vulkan ray backend does: top-level refits and rebuilds, the splitting of
 // large batches, the staging path, device loss, and the device choice. The plain cases
 // every backend answers alike (Vulkan included, with and without staging) are in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The Vulkan backend's whole life under the Khronos validation layer: context, bottom-
 // and top-level builds, refit, classification (split and whole), the staging path and
 // destruction must raise no validation error. New GPU code adds its own test the same

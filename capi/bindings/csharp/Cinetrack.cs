@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // cinetrack for C#: P/Invoke declarations of the C ABI (capi/include/cinetrack/cinetrack.h)
 // and small IDisposable wrappers. This is how a Unity script (or any .NET / Mono host) calls
 // the native plugin: [DllImport("cinetrack")] resolves to libcinetrack.so, cinetrack.dll or

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Converting between Unity's frame and cinetrack's. The math is plain C# and compiles under
 // plain Mono/.NET; the overloads for UnityEngine types (Vector3, Quaternion, Matrix4x4, Mesh)
 // are compiled only inside Unity (UNITY_5_3_OR_NEWER is defined by every Unity since 5.3).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """cinetrack for Python: a ctypes binding of the C ABI (capi/include/cinetrack/cinetrack.h).
 
 Standard library only. Two layers:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * cinetrack: motion-predictive cinematic camera tracking. The whole C ABI.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * cinetrack_unreal.h: converting between Unreal Engine's coordinates and cinetrack's.
  * Header-only, C99 (static inline functions), usable from C++; no Unreal header needed.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * The Godot 3 glue of cinetrack: a NativeScript class CinetrackCamera, attached to a
  * Camera, that steers that camera with a cinetrack tracker. It reaches cinetrack through

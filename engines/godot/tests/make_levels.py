@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Writes the engine tests' levels (levels/*.tscn) as Godot 3 scene text.
 
 The levels are built from boxes: each wall, pillar, ramp and bridge is a StaticBody with a

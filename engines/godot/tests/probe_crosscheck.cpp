@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The probe cross-check: a CinetrackCamera run recorded in Godot (run.gd's CSV, each
 // frame's 64 rays as Godot's physics answered them) is replayed through the evaluation
 // runner's own probe (SceneQueries over ct_scene_classify_rays, the points of

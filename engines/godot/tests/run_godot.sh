@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Runs a script of the staged Godot project in the headless engine, for the engine tests
 # and the evaluation. The engine steps at a fixed 60 frames per second of simulated time,
 # as fast as it can, with its own HOME and a locale it knows (Godot 3.2 takes the language

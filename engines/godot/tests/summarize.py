@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """The in-Godot figures of the engine runs: one row per level and camera from run.gd's
 CSVs, with the evaluation runner's definitions (samples/evaluation/RunMetrics.cpp):
 

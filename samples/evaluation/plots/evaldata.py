@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Reading what cinetrack_evaluate writes, for the plots and docs/RESULTS.md.
 
 A run directory is <label>/<scene>/<system>/seed<S>/ holding timeseries.csv and

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """PNG plots of cinetrack_evaluate's runs, in the manner of the paper's figures 8 to 17.
 
     /usr/bin/python3 samples/evaluation/plots/make_plots.py RESULTS_DIR OUT_DIR [--dpi 90]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Writes docs/RESULTS.md from an evaluation's results (what scripts/evaluate.sh runs).
 
     /usr/bin/python3 samples/evaluation/plots/make_results.py RESULTS_DIR FIGURES_DIR OUT.md

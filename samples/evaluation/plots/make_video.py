@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """What the camera saw, from a run's rendered frames (cinetrack_evaluate --render-every N).
 
     /usr/bin/python3 samples/evaluation/plots/make_video.py RUN_DIR [--video OUT.mp4]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Prints a scene x system table of the runs under a directory (any layout evaldata reads).
 
     /usr/bin/python3 samples/evaluation/plots/print_table.py RESULTS_DIR

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The scene, target and probe of tests/client/c_tracker_host.c, shared by the C# tests.
 using System;
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A tiny test harness for the console tests (no NUnit on a bare Mono): named cases, checks
 // that record failures, an exit code that is non-zero when anything failed.
 using System;

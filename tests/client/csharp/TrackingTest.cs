@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The C# binding as a Unity script would use it: the scenario of tests/client/c_tracker_host.c
 // (floor, a wall on the right, a target walking -Z at 1.5 m/s, 60 Hz for 10 s, its own
 // 64-ray probe), bad input, lifetimes, and the binding's match with cinetrack.h.

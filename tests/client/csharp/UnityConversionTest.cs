@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Checks CinetrackUnity.cs (compiled without UnityEngine): the mirror round-trips, matrices,
 // quaternions and points agree with each other, a converted cinetrack camera rotation makes
 // a Unity camera (looking along +Z) look at the pose's look-at point, and a closed Unity

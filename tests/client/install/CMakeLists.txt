@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # A host project that knows cinetrack only as an installed package, exactly as an
 # engine's build would: configured by tests/client/install/run_install_test.cmake with
 # -DCMAKE_PREFIX_PATH=<the install prefix>.

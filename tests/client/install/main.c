@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The smallest useful host: creates a context and a scene with one box, classifies a ray
  * through it and one past it, and prints the library's version. Built twice by the
  * install test: through find_package(cinetrack) and through pkg-config. */

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The install test, run by ctest in three steps (tests/client/install.cmake):
 #   -DMODE=install       cmake --install the already built tree into PREFIX and check the
 #                        layout: SONAME links, headers, CMake package, pkg-config file, and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Prints the C compiler's layout of every struct in cinetrack.h, one line each:
  *   struct <name> <sizeof>
  *   field <struct> <field> <offsetof> <sizeof>

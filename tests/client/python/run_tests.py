@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Runs the Python binding tests: run_tests.py [test_module ...] (default: every test_*.py
 here). The binding is imported from capi/bindings/python of this repository; the library
 comes from $CINETRACK_LIBRARY (ctest sets it) or the binding's own search. Exit status 0

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The scene and probe of tests/client/c_tracker_host.c, for the Python binding tests."""
 import math
 

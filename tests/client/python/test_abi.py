@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The Python binding mirrors cinetrack.h exactly: every function, struct field, enum value
 and constant, checked against the header's text and the C compiler's struct layout."""
 import ctypes

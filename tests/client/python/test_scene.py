@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Context and Scene through the Python binding: edits, rays, errors, lifetimes, logging."""
 import array
 import unittest

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The scenario of tests/client/c_tracker_host.c through the Python binding, plus bad input."""
 import math
 import unittest
