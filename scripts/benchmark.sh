@@ -23,7 +23,7 @@ while [ $# -gt 0 ]; do
     --build-dir) build=${2:?--build-dir needs a value}; shift ;;
     --out) out=${2:?--out needs a value}; shift ;;
     --report-only) run=0 ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '3,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
     *) echo "benchmark.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift

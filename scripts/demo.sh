@@ -26,7 +26,7 @@ while [ $# -gt 0 ]; do
     --duration) duration=(--duration "${2:?--duration needs seconds}"); shift ;;
     --out) out=${2:?--out needs a directory}; shift ;;
     --build-dir) build=${2:?--build-dir needs a directory}; shift ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '3,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
     *) echo "demo.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift

@@ -25,7 +25,7 @@ while [ $# -gt 0 ]; do
     --tracks) tracks=${2:?--tracks needs a value}; shift ;;
     --build-dir) build_dir=${2:?--build-dir needs a value}; shift ;;
     --report) report=${2:?--report needs a value}; shift ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '3,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
     *) echo "soak.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift

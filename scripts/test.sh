@@ -31,7 +31,7 @@ while [ $# -gt 0 ]; do
     --with-clang) clang=1 ;;
     --skip-release) release=0 ;;
     --label) label=${2:?--label needs a value}; shift ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '3,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
     *) echo "test.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
