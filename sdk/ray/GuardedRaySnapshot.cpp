@@ -104,14 +104,17 @@ Status GuardedRaySnapshot::classifyChecked(const RayQuery* rays, size_t count, f
   return run(Call::Checked, rays, count, epsilon, classes);
 }
 
+bool rayChecksAbort() {
+#if defined(CINETRACK_RAY_CHECKS)
+  return true;
+#else
+  return false;
+#endif
+}
+
 RaySnapshotPtr guarded(RaySnapshotPtr snapshot) {
   if (!snapshot) return snapshot;
-#if defined(CINETRACK_RAY_CHECKS)
-  constexpr bool kAbortOnBug = true;
-#else
-  constexpr bool kAbortOnBug = false;
-#endif
-  return std::make_shared<GuardedRaySnapshot>(std::move(snapshot), kAbortOnBug);
+  return std::make_shared<GuardedRaySnapshot>(std::move(snapshot), rayChecksAbort());
 }
 
 }  // namespace cinetrack

@@ -48,5 +48,7 @@ class GuardedRaySnapshot final : public RaySnapshot {
 
 // snapshot wrapped in the guard, aborting on bugs where the build enables ray checks.
 RaySnapshotPtr guarded(RaySnapshotPtr snapshot);
+// Whether this build's guards abort on a non-finite ray (CINETRACK_RAY_CHECKS).
+bool rayChecksAbort();
 
 }  // namespace cinetrack

@@ -112,20 +112,21 @@ TEST(RayGuardDeathTest, WithRayChecksANonFiniteRayIsReportedAndAborts) {
 }
 
 // Scene publishes every snapshot through the guard, aborting on bugs where the build
-// enables ray checks.
-TEST(RayGuard, ScenesPublishTheirSnapshotsGuarded) {
+// enables ray checks (the option is the core library's own, so the test asks it).
+TEST(RayGuardDeathTest, ScenesPublishTheirSnapshotsGuarded) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
   const RaySnapshotPtr traced = unitBox();
   const RaySnapshotPtr published = guarded(traced);
   ASSERT_NE(published.get(), traced.get());
   EXPECT_EQ(&published->traced(), traced.get());
   std::vector<RayQuery> rays = {{{0, 0, 0}, {0, kNaN, 0}}};
   std::vector<RayClass> classes(1);
-#if defined(CINETRACK_RAY_CHECKS)
-  EXPECT_DEATH(published->classify(rays.data(), 1, 1e-4f, classes.data()), "cannot be traced");
-#else
-  published->classify(rays.data(), 1, 1e-4f, classes.data());
-  EXPECT_EQ(classes[0], RayClass::Collided);
-#endif
+  if (rayChecksAbort()) {
+    EXPECT_DEATH(published->classify(rays.data(), 1, 1e-4f, classes.data()), "cannot be traced");
+  } else {
+    published->classify(rays.data(), 1, 1e-4f, classes.data());
+    EXPECT_EQ(classes[0], RayClass::Collided);
+  }
 }
 
 }  // namespace
