@@ -61,6 +61,8 @@ endif()
 
 cinetrack_static_copy(cinetrack cinetrack_fuzz_capi ${PROJECT_SOURCE_DIR}/capi "" "")
 if(TARGET cinetrack_samples_common)
+  # The samples' imported targets are theirs alone: the copy finds them again.
+  find_package(assimp REQUIRED)
   cinetrack_static_copy(cinetrack_samples_common cinetrack_fuzz_samples_common
                         ${PROJECT_SOURCE_DIR}/samples cinetrack cinetrack_fuzz_capi)
   get_target_property(scene_dir_definitions cinetrack_samples_common INTERFACE_COMPILE_DEFINITIONS)
