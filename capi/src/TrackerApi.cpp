@@ -53,8 +53,18 @@ std::string seconds(double s) {
   return text;
 }
 
+// The counters of the decisions an update reports: read before it, compared after.
+struct ReportedCounts {
+  uint64_t longFrameCuts = 0;
+  uint64_t lostCameraCuts = 0;
+  uint64_t asyncWaits = 0;
+};
+ReportedCounts reportedCounts(const TrackerStats& stats) {
+  return {stats.longFrameCuts, stats.lostCameraCuts, stats.asyncWaits};
+}
+
 // Tells the host, through the context's log, what an update decided on its own.
-void reportUpdate(ct_tracker_t& handle, double dt, const TrackerStats& before, const TrackerStats& after) {
+void reportUpdate(ct_tracker_t& handle, double dt, const ReportedCounts& before, const TrackerStats& after) {
   const ct_context_t& context = *handle.scene->context;
   const PlannerConfig& config = handle.tracker->config();
   if (after.longFrameCuts > before.longFrameCuts)
@@ -145,7 +155,7 @@ ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_target_state
     TargetState state;
     if (ct_status s = readTarget(target, state); s != CT_OK) return s;
     CameraPose pose;
-    const TrackerStats before = tracker->tracker->stats();
+    const ReportedCounts before = reportedCounts(tracker->tracker->stats());
     if (ct_status s = fromStatus(tracker->tracker->update(dt, state, pose)); s != CT_OK) return s;
     reportUpdate(*tracker, dt, before, tracker->tracker->stats());
     ct_camera_pose o;

@@ -499,8 +499,4 @@ PlannerConfig Tracker::effectiveConfig() const {
   return effective;
 }
 
-TrackerStats Tracker::stats() const {
-  return stats_;
-}
-
 }  // namespace cinetrack

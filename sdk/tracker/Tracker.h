@@ -115,7 +115,7 @@ class Tracker {
   Status setPredictor(PredictorKind kind);
   PredictorKind predictorKind() const { return predictorKind_; }
 
-  TrackerStats stats() const;
+  const TrackerStats& stats() const { return stats_; }
   // Why the last plan failed (Ok when none did).
   const Status& lastPlanError() const { return lastError_; }
   // The played plan, or null before the first. Shared: stays valid while held.
