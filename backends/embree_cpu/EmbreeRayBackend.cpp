@@ -2,10 +2,6 @@
 #include "backends/embree_cpu/EmbreeRayBackend.h"
 
 #include <embree3/rtcore.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -18,6 +14,7 @@
 #include <vector>
 
 #include "sdk/ray/SurfaceTies.h"
+#include "sdk/threads/TbbWorkerPool.h"
 
 namespace cinetrack {
 namespace {
@@ -71,18 +68,18 @@ const char* embreeErrorName(RTCError code) {
   return "unrecognised error";
 }
 
-// Owns the RTCDevice and the task arena every build and trace runs in. Shared by the
+// Owns the RTCDevice and holds the worker pool every build and trace runs on. Shared by the
 // backend and all its snapshots, so it outlives the last scene anyone can still trace.
 class EmbreeDevice {
  public:
-  static Result<std::shared_ptr<EmbreeDevice>> create(int threads) {
+  static Result<std::shared_ptr<EmbreeDevice>> create(WorkerPoolPtr pool) {
     RTCDevice device = rtcNewDevice("verbose=0");
     if (!device) {
       const RTCError code = rtcGetDeviceError(nullptr);
       return Status(StatusCode::BackendUnavailable,
                     std::string("embree: rtcNewDevice failed: ") + embreeErrorName(code));
     }
-    return std::shared_ptr<EmbreeDevice>(new EmbreeDevice(device, threads));
+    return std::shared_ptr<EmbreeDevice>(new EmbreeDevice(device, std::move(pool)));
   }
 
   ~EmbreeDevice() { rtcReleaseDevice(device_); }
@@ -90,8 +87,8 @@ class EmbreeDevice {
   EmbreeDevice& operator=(const EmbreeDevice&) = delete;
 
   RTCDevice handle() const { return device_; }
-  tbb::task_arena& arena() { return arena_; }
-  int threadCount() { return arena_.max_concurrency(); }
+  WorkerPool& pool() { return *pool_; }
+  int threadCount() const { return pool_->concurrency(); }
 
   void setMemoryLimit(size_t bytes) { memoryLimit_.store(bytes); }
 
@@ -113,9 +110,7 @@ class EmbreeDevice {
   }
 
  private:
-  EmbreeDevice(RTCDevice device, int threads)
-      : device_(device), arena_(threads > 0 ? threads : tbb::task_arena::automatic) {
-    arena_.initialize();
+  EmbreeDevice(RTCDevice device, WorkerPoolPtr pool) : device_(device), pool_(std::move(pool)) {
     rtcSetDeviceErrorFunction(device_, &EmbreeDevice::onError, this);
     rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeDevice::onMemory, this);
   }
@@ -137,7 +132,7 @@ class EmbreeDevice {
   }
 
   RTCDevice device_;
-  tbb::task_arena arena_;
+  WorkerPoolPtr pool_;
   std::mutex messageMutex_;
   std::string lastMessage_;
   std::atomic<size_t> memoryLimit_{0};
@@ -263,11 +258,9 @@ class EmbreeRaySnapshot final : public RaySnapshot {
       traceUnits(0, units);
       return;
     }
-    device_->arena().execute([&] {
-      tbb::parallel_for(
-          tbb::blocked_range<size_t>(0, units, unitsPerTask),
-          [&](const tbb::blocked_range<size_t>& r) { traceUnits(r.begin(), r.end()); },
-          tbb::simple_partitioner());
+    const uint32_t tasks = static_cast<uint32_t>((units + unitsPerTask - 1) / unitsPerTask);
+    device_->pool().parallelFor(tasks, [&](uint32_t task) {
+      traceUnits(task * unitsPerTask, std::min(units, (task + 1) * unitsPerTask));
     });
   }
 
@@ -439,7 +432,7 @@ void attachTriangles(RTCDevice device, RTCScene scene, size_t vertexCount, size_
 
 Status EmbreeRayBackend::Impl::buildMeshScene(const MeshData& mesh, SharedScene& out) {
   Status status;
-  device->arena().execute([&] {
+  device->pool().runConfined([&] {
     auto scene = newScene(RTC_BUILD_QUALITY_HIGH, "add mesh");
     if (!scene) {
       status = scene.status();
@@ -476,7 +469,7 @@ Status EmbreeRayBackend::Impl::buildStaticScene(SharedScene& out) {
             "embree: static scene: more than 2^32 vertices in static instances; mark some dynamic"};
 
   Status status;
-  device->arena().execute([&] {
+  device->pool().runConfined([&] {
     auto scene = newScene(RTC_BUILD_QUALITY_HIGH, "commit: static scene");
     if (!scene) {
       status = scene.status();
@@ -537,9 +530,9 @@ Result<RaySnapshotPtr> EmbreeRayBackend::Impl::buildSnapshot() {
     return entry.second.occludes() && entry.second.isDynamic();
   });
   if (anyDynamic) {
-    // Built on the calling thread, outside the arena: the top scene holds one primitive
-    // per instance, which Embree builds sequentially anyway, and entering the arena
-    // could queue the commit behind a plan that is tracing in it.
+    // Built on the calling thread alone, outside the pool: the top scene holds one
+    // primitive per instance, which Embree builds sequentially anyway, and waiting for
+    // the pool could queue the commit behind a plan that is tracing there.
     auto top = newScene(RTC_BUILD_QUALITY_MEDIUM, "commit: top-level scene");
     if (!top) return top.status();
     for (const auto& [id, instance] : instances) {
@@ -558,7 +551,7 @@ Result<RaySnapshotPtr> EmbreeRayBackend::Impl::buildSnapshot() {
       instanced.push_back(child);
     }
     if (Status s = device->takeError("commit: dynamic instances"); !s) return s;
-    rtcCommitScene(top.value().get());
+    runOnCallingThreadAlone([&] { rtcCommitScene(top.value().get()); });
     if (Status s = device->takeError("commit: top-level build"); !s) return s;
     passes.push_back(std::move(top).value());
   }
@@ -570,7 +563,11 @@ EmbreeRayBackend::EmbreeRayBackend(std::unique_ptr<Impl> impl) : impl_(std::move
 EmbreeRayBackend::~EmbreeRayBackend() = default;
 
 Result<std::unique_ptr<EmbreeRayBackend>> EmbreeRayBackend::create(int threads) {
-  auto device = EmbreeDevice::create(threads);
+  return create(sharedTbbWorkerPool(threads));
+}
+
+Result<std::unique_ptr<EmbreeRayBackend>> EmbreeRayBackend::create(WorkerPoolPtr pool) {
+  auto device = EmbreeDevice::create(std::move(pool));
   if (!device) return device.status();
   auto impl = std::make_unique<Impl>();
   impl->device = std::move(device).value();

@@ -12,6 +12,7 @@
 
 #include "sdk/core/Status.h"
 #include "sdk/ray/RayBackend.h"
+#include "sdk/threads/WorkerPool.h"
 
 namespace cinetrack {
 
@@ -24,8 +25,12 @@ enum class EmbreeTraceMode : uint8_t {
 
 class EmbreeRayBackend final : public RayBackend {
  public:
-  // threads: worker count for tracing and BVH builds, 0 = every core. Fails with
-  // BackendUnavailable when Embree cannot create a device (e.g. an unsupported CPU).
+  // pool: where large batches of rays and the BVH builds of meshes and the static scene
+  // run (a context's pool; the top-level build of dynamic instances runs on the
+  // committing thread alone). Fails with BackendUnavailable when Embree cannot create a
+  // device (e.g. an unsupported CPU).
+  static Result<std::unique_ptr<EmbreeRayBackend>> create(WorkerPoolPtr pool);
+  // The process-wide pool of that many threads (sharedTbbWorkerPool; 0 = every core).
   static Result<std::unique_ptr<EmbreeRayBackend>> create(int threads);
   ~EmbreeRayBackend() override;
 
@@ -45,7 +50,7 @@ class EmbreeRayBackend final : public RayBackend {
   void setTraceMode(EmbreeTraceMode mode);
   EmbreeTraceMode traceMode() const;
 
-  // The worker count actually used (threads, or the core count for 0).
+  // The pool's concurrency.
   int threadCount() const;
 
   // How often the baked static scene has been built: moving dynamic instances must not

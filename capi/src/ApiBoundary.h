@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <exception>
 #include <new>
 #include <string>
@@ -44,8 +44,9 @@ inline ct_status requireNotNull(const void* p, const char* name) {
 
 inline ct_status requireStructSize(uint32_t given, size_t minimum, const char* name) {
   if (given >= minimum) return CT_OK;
-  return fail(CT_ERROR_INVALID_ARGUMENT, std::string(name) + ".struct_size: " + std::to_string(given) +
-                                             " is smaller than the minimum " + std::to_string(minimum));
+  return fail(CT_ERROR_INVALID_ARGUMENT,
+              std::string(name) + ".struct_size: " + std::to_string(given) +
+                  " is smaller than the minimum " + std::to_string(minimum));
 }
 
 // Structs of the ABI grow by appending fields. A caller built against an older header
@@ -55,7 +56,8 @@ inline ct_status requireStructSize(uint32_t given, size_t minimum, const char* n
 template <typename T>
 ct_status readVersioned(const T* in, size_t firstVersionSize, const char* name, T& out) {
   if (ct_status s = requireNotNull(in, name); s != CT_OK) return s;
-  if (ct_status s = requireStructSize(in->struct_size, firstVersionSize, name); s != CT_OK) return s;
+  if (ct_status s = requireStructSize(in->struct_size, firstVersionSize, name); s != CT_OK)
+    return s;
   std::memset(&out, 0, sizeof out);
   std::memcpy(&out, in, std::min<size_t>(in->struct_size, sizeof(T)));
   out.struct_size = sizeof(T);
@@ -88,6 +90,7 @@ int32_t enumValue(const Enum& value) {
 
 // Sizes of the structs in the first version of the ABI (0.1.0).
 constexpr size_t kContextDescSizeV0_1 = 32;
+constexpr size_t kJobSystemSizeV0_3 = sizeof(ct_job_system);
 constexpr size_t kTargetStateSizeV0_1 = 88;
 constexpr size_t kCameraPoseSizeV0_1 = 96;
 constexpr size_t kTrackerStatsSizeV0_1 = 208;

@@ -129,10 +129,11 @@ Result<BackendChoice> chooseBackend(int32_t requested) {
   return invalidArgument("backend: " + std::to_string(requested) + " is not a ct_backend_kind");
 }
 
-Result<std::unique_ptr<RayBackend>> createRayBackend(ct_backend_kind kind, uint32_t workerThreads) {
+Result<std::unique_ptr<RayBackend>> createRayBackend(ct_backend_kind kind,
+                                                     const WorkerPoolPtr& pool) {
 #if CINETRACK_HAS_EMBREE
   if (kind == CT_BACKEND_EMBREE) {
-    auto backend = EmbreeRayBackend::create(static_cast<int>(workerThreads));
+    auto backend = EmbreeRayBackend::create(pool);
     if (!backend) return backend.status();
     return std::unique_ptr<RayBackend>(std::move(backend).value());
   }
@@ -146,14 +147,15 @@ Result<std::unique_ptr<RayBackend>> createRayBackend(ct_backend_kind kind, uint3
     return std::unique_ptr<RayBackend>(std::move(backend).value());
   }
 #endif
-  (void)workerThreads;
+  (void)pool;
   return Status{StatusCode::BackendUnavailable,
                 "backend " + std::to_string(static_cast<int>(kind)) + " is not built in"};
 }
 
-Result<std::shared_ptr<TrackEvaluator>> createTrackEvaluator(ct_backend_kind kind) {
+Result<std::shared_ptr<TrackEvaluator>> createTrackEvaluator(ct_backend_kind kind,
+                                                             const WorkerPoolPtr& pool) {
   if (kind == CT_BACKEND_EMBREE)
-    return std::shared_ptr<TrackEvaluator>(std::make_shared<CpuTrackEvaluator>());
+    return std::shared_ptr<TrackEvaluator>(std::make_shared<CpuTrackEvaluator>(pool));
 #if CINETRACK_HAS_VULKAN
   if (kind == CT_BACKEND_VULKAN_RT) {
     // ---- GPU track evaluator: plugs in here -------------------------------------------

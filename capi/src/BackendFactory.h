@@ -9,6 +9,7 @@
 #include "sdk/core/Status.h"
 #include "sdk/evaluator/TrackEvaluator.h"
 #include "sdk/ray/RayBackend.h"
+#include "sdk/threads/WorkerPool.h"
 
 namespace cinetrack::capi {
 
@@ -24,10 +25,13 @@ struct BackendChoice {
 // Resolves AUTO and checks that an explicit choice can run here.
 Result<BackendChoice> chooseBackend(int32_t requested);
 
-Result<std::unique_ptr<RayBackend>> createRayBackend(ct_backend_kind kind, uint32_t workerThreads);
+// pool: the context's, which Embree's builds and large ray batches run on.
+Result<std::unique_ptr<RayBackend>> createRayBackend(ct_backend_kind kind,
+                                                     const WorkerPoolPtr& pool);
 
 // The evaluator that plans on this backend: the CPU evaluator over the backend's rays for
-// Embree; the GPU evaluator for Vulkan.
-Result<std::shared_ptr<TrackEvaluator>> createTrackEvaluator(ct_backend_kind kind);
+// Embree, on the context's pool; the GPU evaluator for Vulkan.
+Result<std::shared_ptr<TrackEvaluator>> createTrackEvaluator(ct_backend_kind kind,
+                                                             const WorkerPoolPtr& pool);
 
 }  // namespace cinetrack::capi

@@ -9,11 +9,13 @@
 
 #include "cinetrack/cinetrack.h"
 #include "sdk/scene/Scene.h"
+#include "sdk/threads/WorkerPool.h"
 #include "sdk/tracker/Tracker.h"
 
 struct ct_context_t {
   ct_backend_kind backend = CT_BACKEND_EMBREE;
-  uint32_t workerThreads = 0;
+  // Where every scene's builds and ray batches and every tracker's plans run.
+  cinetrack::WorkerPoolPtr workerPool;
   ct_log_callback logCallback = nullptr;
   void* logUserData = nullptr;
   uint64_t sceneMemoryLimitBytes = 0;  // 0 = none; see ct_context_desc

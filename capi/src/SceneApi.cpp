@@ -39,7 +39,7 @@ ct_status ct_scene_create(ct_context context, ct_scene* out_scene) {
   return guarded("ct_scene_create", [&]() -> ct_status {
     if (ct_status s = requireNotNull(context, "context"); s != CT_OK) return s;
     if (ct_status s = requireNotNull(out_scene, "out_scene"); s != CT_OK) return s;
-    auto backend = createRayBackend(context->backend, context->workerThreads);
+    auto backend = createRayBackend(context->backend, context->workerPool);
     if (!backend) return fromStatus(backend.status());
     auto handle = std::make_unique<ct_scene_t>();
     handle->scene = std::make_unique<Scene>(std::move(backend).value());

@@ -14,15 +14,19 @@
 using namespace cinetrack;
 using namespace cinetrack::capi;
 
-static_assert(sizeof(ct_target_state) == kTargetStateSizeV0_1 && sizeof(ct_camera_pose) == kCameraPoseSizeV0_1 &&
+static_assert(sizeof(ct_target_state) == kTargetStateSizeV0_1 &&
+                  sizeof(ct_camera_pose) == kCameraPoseSizeV0_1 &&
                   offsetof(ct_tracker_stats, teleport_cuts) == kTrackerStatsSizeV0_1 &&
                   offsetof(ct_tracker_stats, async_waits) == kTrackerStatsSizeV0_1 + 24 &&
-                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 32 && sizeof(ct_plan_info) == kPlanInfoSizeV0_1,
+                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 32 &&
+                  sizeof(ct_plan_info) == kPlanInfoSizeV0_1,
               "an ABI struct changed size: append fields and keep the first-version sizes");
 
 namespace {
 
-Vec3 vec3(const double v[3]) { return {v[0], v[1], v[2]}; }
+Vec3 vec3(const double v[3]) {
+  return {v[0], v[1], v[2]};
+}
 void store(const Vec3& v, double out[3]) {
   out[0] = v.x();
   out[1] = v.y();
@@ -41,7 +45,9 @@ ct_status readTarget(const ct_target_state* given, TargetState& out) {
   return CT_OK;
 }
 
-ct_status requireTracker(ct_tracker tracker) { return requireNotNull(tracker, "tracker"); }
+ct_status requireTracker(ct_tracker tracker) {
+  return requireNotNull(tracker, "tracker");
+}
 
 // Async waits are reported through the log at most once per this many seconds of the
 // tracker's clock (and at the first wait after a reset).
@@ -64,35 +70,43 @@ ReportedCounts reportedCounts(const TrackerStats& stats) {
 }
 
 // Tells the host, through the context's log, what an update decided on its own.
-void reportUpdate(ct_tracker_t& handle, double dt, const ReportedCounts& before, const TrackerStats& after) {
+void reportUpdate(ct_tracker_t& handle, double dt, const ReportedCounts& before,
+                  const TrackerStats& after) {
   const ct_context_t& context = *handle.scene->context;
   const PlannerConfig& config = handle.tracker->config();
   if (after.longFrameCuts > before.longFrameCuts)
-    context.log(CT_LOG_WARNING, "ct_tracker_update: dt of " + seconds(dt) + " is at least horizon_s (" +
-                                    seconds(config.horizonS) + "): cut to the best viewpoint");
+    context.log(CT_LOG_WARNING, "ct_tracker_update: dt of " + seconds(dt) +
+                                    " is at least horizon_s (" + seconds(config.horizonS) +
+                                    "): cut to the best viewpoint");
   if (after.lostCameraCuts > before.lostCameraCuts)
-    context.log(CT_LOG_WARNING,
-                "ct_tracker_update: the camera was more than twice its reach from the target: cut to the "
-                "best viewpoint");
+    context.log(
+        CT_LOG_WARNING,
+        "ct_tracker_update: the camera was more than twice its reach from the target: cut to the "
+        "best viewpoint");
   if (after.asyncWaits > before.asyncWaits) {
     const bool first = before.asyncWaits == 0 || after.time < handle.lastAsyncWaitReport;
     if (first || after.time - handle.lastAsyncWaitReport >= kAsyncWaitReportIntervalS) {
       handle.lastAsyncWaitReport = after.time;
-      context.log(CT_LOG_WARNING,
-                  "ct_tracker_update: the tracker's clock reached the start of the async plan in flight, so "
-                  "the update waits for it (" +
-                      std::to_string(after.asyncWaits) +
-                      " waits since the last reset): the host's clock runs faster than the wall clock; "
-                      "\"async\": false plans inline and never waits");
+      context.log(
+          CT_LOG_WARNING,
+          "ct_tracker_update: the tracker's clock reached the start of the async plan in flight, "
+          "so "
+          "the update waits for it (" +
+              std::to_string(after.asyncWaits) +
+              " waits since the last reset): the host's clock runs faster than the wall clock; "
+              "\"async\": false plans inline and never waits");
     }
   }
 }
 
 ct_predictor_kind toC(PredictorKind k) {
   switch (k) {
-    case PredictorKind::Bullet: return CT_PREDICTOR_BULLET;
-    case PredictorKind::Host: return CT_PREDICTOR_HOST;
-    case PredictorKind::ConstantVelocity: return CT_PREDICTOR_CONSTANT_VELOCITY;
+    case PredictorKind::Bullet:
+      return CT_PREDICTOR_BULLET;
+    case PredictorKind::Host:
+      return CT_PREDICTOR_HOST;
+    case PredictorKind::ConstantVelocity:
+      return CT_PREDICTOR_CONSTANT_VELOCITY;
   }
   return CT_PREDICTOR_CONSTANT_VELOCITY;
 }
@@ -107,10 +121,11 @@ ct_status ct_tracker_create(ct_scene scene, const char* config_json, ct_tracker*
     if (ct_status s = requireNotNull(out_tracker, "out_tracker"); s != CT_OK) return s;
     auto config = parsePlannerConfig(config_json);
     if (!config) return fromStatus(config.status());
-    auto evaluator = createTrackEvaluator(scene->context->backend);
+    const WorkerPoolPtr& pool = scene->context->workerPool;
+    auto evaluator = createTrackEvaluator(scene->context->backend, pool);
     if (!evaluator) return fromStatus(evaluator.status());
-    auto tracker = Tracker::create(*scene->scene, config.value(), std::move(evaluator).value(),
-                                   scene->context->workerThreads);
+    auto tracker =
+        Tracker::create(*scene->scene, config.value(), std::move(evaluator).value(), pool);
     if (!tracker) return fromStatus(tracker.status());
     auto handle = std::make_unique<ct_tracker_t>();
     handle->scene = scene;
@@ -136,7 +151,8 @@ ct_status ct_tracker_set_viewpoints(ct_tracker tracker, const double* viewpoints
   });
 }
 
-ct_status ct_tracker_reset(ct_tracker tracker, const ct_target_state* target, const double* camera_position) {
+ct_status ct_tracker_reset(ct_tracker tracker, const ct_target_state* target,
+                           const double* camera_position) {
   return guarded("ct_tracker_reset", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
     TargetState state;
@@ -172,7 +188,8 @@ ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_target_state
   });
 }
 
-ct_status ct_tracker_set_prediction(ct_tracker tracker, const double* positions, uint32_t count, double step_s) {
+ct_status ct_tracker_set_prediction(ct_tracker tracker, const double* positions, uint32_t count,
+                                    double step_s) {
   return guarded("ct_tracker_set_prediction", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
     if (ct_status s = requireNotNull(positions, "positions"); s != CT_OK) return s;
@@ -194,28 +211,32 @@ ct_status ct_tracker_set_predictor(ct_tracker tracker, ct_predictor_kind predict
   return guarded("ct_tracker_set_predictor", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
     switch (enumValue(predictor)) {
-      case CT_PREDICTOR_BULLET: return fromStatus(tracker->tracker->setPredictor(PredictorKind::Bullet));
-      case CT_PREDICTOR_HOST: return fromStatus(tracker->tracker->setPredictor(PredictorKind::Host));
+      case CT_PREDICTOR_BULLET:
+        return fromStatus(tracker->tracker->setPredictor(PredictorKind::Bullet));
+      case CT_PREDICTOR_HOST:
+        return fromStatus(tracker->tracker->setPredictor(PredictorKind::Host));
       case CT_PREDICTOR_CONSTANT_VELOCITY:
         return fromStatus(tracker->tracker->setPredictor(PredictorKind::ConstantVelocity));
-      default: break;
+      default:
+        break;
     }
-    return fail(CT_ERROR_INVALID_ARGUMENT,
-                "predictor: " + std::to_string(enumValue(predictor)) + " is not a ct_predictor_kind");
+    return fail(CT_ERROR_INVALID_ARGUMENT, "predictor: " + std::to_string(enumValue(predictor)) +
+                                               " is not a ct_predictor_kind");
   });
 }
 
 ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats) {
   return guarded("ct_tracker_get_stats", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
-    if (ct_status s = checkOutput(out_stats, kTrackerStatsSizeV0_1, "out_stats"); s != CT_OK) return s;
+    if (ct_status s = checkOutput(out_stats, kTrackerStatsSizeV0_1, "out_stats"); s != CT_OK)
+      return s;
     // Sizes come from some version of the header, and every field appended after the first
     // version is 8 bytes: a size that cuts one in two is a bug.
     const uint32_t size = out_stats->struct_size;
     if (size > kTrackerStatsSizeV0_1 && size < sizeof(ct_tracker_stats) &&
         (size - kTrackerStatsSizeV0_1) % sizeof(uint64_t) != 0)
-      return fail(CT_ERROR_INVALID_ARGUMENT,
-                  "out_stats.struct_size: " + std::to_string(size) + " ends inside an appended field");
+      return fail(CT_ERROR_INVALID_ARGUMENT, "out_stats.struct_size: " + std::to_string(size) +
+                                                 " ends inside an appended field");
     const TrackerStats st = tracker->tracker->stats();
     ct_tracker_stats o;
     std::memset(&o, 0, sizeof o);
@@ -257,7 +278,8 @@ ct_status ct_tracker_get_plan(ct_tracker tracker, ct_plan_info* out_plan, double
   return guarded("ct_tracker_get_plan", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
     if (ct_status s = checkOutput(out_plan, kPlanInfoSizeV0_1, "out_plan"); s != CT_OK) return s;
-    if (capacity > 0 && !positions_out) return fail(CT_ERROR_INVALID_ARGUMENT, "positions_out: NULL with capacity > 0");
+    if (capacity > 0 && !positions_out)
+      return fail(CT_ERROR_INVALID_ARGUMENT, "positions_out: NULL with capacity > 0");
     ct_plan_info o;
     std::memset(&o, 0, sizeof o);
     o.goal_viewpoint = -1;
@@ -285,13 +307,15 @@ ct_status ct_tracker_get_config(ct_tracker tracker, char* buffer, size_t capacit
   return guarded("ct_tracker_get_config", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
     if (ct_status s = requireNotNull(length, "length"); s != CT_OK) return s;
-    if (capacity > 0 && !buffer) return fail(CT_ERROR_INVALID_ARGUMENT, "buffer: NULL with capacity > 0");
+    if (capacity > 0 && !buffer)
+      return fail(CT_ERROR_INVALID_ARGUMENT, "buffer: NULL with capacity > 0");
     const std::string text = plannerConfigToJson(tracker->tracker->effectiveConfig());
     const size_t needed = text.size() + 1;
     *length = needed;
     if (!buffer) return CT_OK;
     if (capacity < needed)
-      return fail(CT_ERROR_INVALID_ARGUMENT, "capacity: " + std::to_string(capacity) + " bytes, the configuration needs " +
+      return fail(CT_ERROR_INVALID_ARGUMENT, "capacity: " + std::to_string(capacity) +
+                                                 " bytes, the configuration needs " +
                                                  std::to_string(needed));
     std::memcpy(buffer, text.c_str(), needed);
     return CT_OK;

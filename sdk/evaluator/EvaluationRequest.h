@@ -125,6 +125,10 @@ struct EvaluationRequest {
     }
     return runs;
   }
+  // What a run's steps trace: scene itself for slice 0, else that motion slice.
+  const RaySnapshot& sceneOfSlice(int slice, const RaySnapshot& scene) const {
+    return slice == 0 ? scene : *motionSlices[static_cast<size_t>(slice) - 1];
+  }
 
   double horizon() const { return steps * dt; }
   int targetSamples() const { return static_cast<int>(sampleOffsets.size()); }

@@ -52,8 +52,9 @@ struct PlanResult {
   // planner's own expectation of what the camera will see.
   std::vector<uint8_t> chosenTrackBlocked;
   int targetSamples = 0;
-  double meanCostOfFiveBest = 0;   // paper figure 8c
-  double elapsedMs = 0;            // the whole plan, prediction included when the tracker ran it
+  double meanCostOfFiveBest = 0;  // paper figure 8c
+  double elapsedMs =
+      0;  // launch to result when the tracker ran it: prediction and any wait for the pool included
   bool predictorFallback = false;  // the predictor answered with constant velocity
   uint64_t sceneVersion = 0;       // of the committed scene the plan traced
 
@@ -90,8 +91,7 @@ class Planner {
   const EvaluationRequest& requestFor(const PlanRequest& in, const AnimationTransform& transform);
   // The chosen track's own rays again (steps * N, a small share of the plan), so the
   // tracker knows what the camera is expected to see without the whole texture.
-  void traceChosenTrack(const RaySnapshot& rays, const EvaluationRequest& request,
-                        PlanResult& out);
+  void traceChosenTrack(const RaySnapshot& rays, const EvaluationRequest& request, PlanResult& out);
   Planner(const PlannerConfig& config, std::shared_ptr<TrackEvaluator> evaluator,
           GoalSelector goalSelector);
 

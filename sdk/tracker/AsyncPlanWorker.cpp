@@ -4,36 +4,26 @@
 #include <exception>
 #include <new>
 
-#include "sdk/tracker/ThreadPriority.h"
-
 namespace cinetrack {
 
-AsyncPlanWorker::AsyncPlanWorker(PlanThreadPriority priority)
-    : thread_([this, priority] { run(priority); }) {}
-
-bool AsyncPlanWorker::priorityApplied() const {
-  std::unique_lock<std::mutex> lock(mutex_);
-  startedWake_.wait(lock, [this] { return started_; });
-  return priorityApplied_;
-}
+AsyncPlanWorker::AsyncPlanWorker(WorkerPoolPtr pool, PlanThreadPriority priority)
+    : pool_(std::move(pool)), priority_(priority) {}
 
 AsyncPlanWorker::~AsyncPlanWorker() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
-  }
-  wake_.notify_all();
-  thread_.join();
+  std::unique_lock<std::mutex> lock(mutex_);
+  finishedWake_.wait(lock, [this] { return !running_; });
 }
 
 bool AsyncPlanWorker::submit(uint64_t tag, Job job) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (running_ || pending_ || finished_) return false;
+    if (running_ || finished_) return false;
+    running_ = true;
     pending_ = std::move(job);
     pendingTag_ = tag;
   }
-  wake_.notify_one();
+  // Capturing only `this` keeps the std::function's target in its own small buffer.
+  pool_->submit([this] { runSubmitted(); }, priority_);
   return true;
 }
 
@@ -46,48 +36,40 @@ std::optional<AsyncPlanWorker::Finished> AsyncPlanWorker::poll() {
 
 bool AsyncPlanWorker::busy() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return running_ || pending_.has_value() || finished_.has_value();
+  return running_ || finished_.has_value();
 }
 
 bool AsyncPlanWorker::waitUntilFinished() {
   std::unique_lock<std::mutex> lock(mutex_);
-  const auto done = [this] { return !running_ && !pending_.has_value(); };
-  if (done()) return false;
-  finishedWake_.wait(lock, done);
+  if (!running_) return false;
+  finishedWake_.wait(lock, [this] { return !running_; });
   return true;
 }
 
-void AsyncPlanWorker::run(PlanThreadPriority priority) {
-  const bool applied = priority == PlanThreadPriority::Normal || setCurrentThreadPriority(priority);
-  std::unique_lock<std::mutex> lock(mutex_);
-  started_ = true;
-  priorityApplied_ = applied;
-  startedWake_.notify_all();
-  for (;;) {
-    wake_.wait(lock, [this] { return stopping_ || pending_.has_value(); });
-    if (stopping_) return;
-    Job job = std::move(*pending_);
-    pending_.reset();
-    const uint64_t tag = pendingTag_;
-    running_ = true;
-    lock.unlock();
-
-    // The job's own errors come back as a Status; anything thrown is a bug or memory
-    // exhaustion, and must not end the thread (or the host process).
-    std::optional<Result<std::shared_ptr<PlanResult>>> result;
-    try {
-      result.emplace(job());
-    } catch (const std::bad_alloc&) {
-      result.emplace(Status{StatusCode::OutOfMemory, "plan: out of memory"});
-    } catch (const std::exception& e) {
-      result.emplace(Status{StatusCode::Internal, std::string("plan: ") + e.what()});
-    }
-
-    lock.lock();
-    running_ = false;
-    finished_ = Finished{tag, std::move(*result)};
-    finishedWake_.notify_all();
+void AsyncPlanWorker::runSubmitted() {
+  Job job;
+  uint64_t tag = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    job = std::move(pending_);
+    pending_ = nullptr;
+    tag = pendingTag_;
   }
+  // The job's own errors come back as a Status; anything thrown is a bug or memory
+  // exhaustion, and must not reach the pool's thread (or the host's).
+  std::optional<Result<std::shared_ptr<PlanResult>>> result;
+  try {
+    result.emplace(job());
+  } catch (const std::bad_alloc&) {
+    result.emplace(Status{StatusCode::OutOfMemory, "plan: out of memory"});
+  } catch (const std::exception& e) {
+    result.emplace(Status{StatusCode::Internal, std::string("plan: ") + e.what()});
+  }
+  job = nullptr;  // its captures go before the owner may be destroyed
+  std::lock_guard<std::mutex> lock(mutex_);
+  running_ = false;
+  finished_ = Finished{tag, std::move(*result)};
+  finishedWake_.notify_all();
 }
 
 }  // namespace cinetrack

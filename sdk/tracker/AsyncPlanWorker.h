@@ -1,19 +1,20 @@
 /* SPDX-License-Identifier: MIT */
 #pragma once
-// The worker thread a tracker runs its plans on when async is on. At most one job is in
-// flight; the host thread hands one in and later picks the result up, waiting for it only
-// when asked to (waitUntilFinished).
+// A tracker's plans when async is on: at most one job is in flight, run as a background
+// job of the context's worker pool (sdk/threads/WorkerPool.h); the host thread hands one
+// in and later picks the result up, waiting for it only when asked to
+// (waitUntilFinished).
 
 #include <condition_variable>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <thread>
 
 #include "sdk/config/PlannerConfig.h"
 #include "sdk/core/Status.h"
 #include "sdk/planner/Planner.h"
+#include "sdk/threads/WorkerPool.h"
 
 namespace cinetrack {
 
@@ -23,9 +24,9 @@ class AsyncPlanWorker {
   // it over without allocating.
   using Job = std::function<Result<std::shared_ptr<PlanResult>>()>;
 
-  // The thread starts at once with the given priority (see ThreadPriority.h).
-  explicit AsyncPlanWorker(PlanThreadPriority priority = PlanThreadPriority::Normal);
-  ~AsyncPlanWorker();  // waits for the job in flight, then stops the thread
+  // Jobs run on pool's background thread with the given priority (ThreadPriority.h).
+  AsyncPlanWorker(WorkerPoolPtr pool, PlanThreadPriority priority);
+  ~AsyncPlanWorker();  // waits for the job in flight
   AsyncPlanWorker(const AsyncPlanWorker&) = delete;
   AsyncPlanWorker& operator=(const AsyncPlanWorker&) = delete;
 
@@ -46,26 +47,18 @@ class AsyncPlanWorker {
   // Returns whether it had to wait. The one call that blocks on a job: the tracker makes
   // it only when the host's clock has reached the start time of the plan in flight.
   bool waitUntilFinished();
-  // Whether the requested priority is in force on the worker thread (a Low that the
-  // platform cannot apply reads false; Normal always reads true). Waits for the thread
-  // to have started.
-  bool priorityApplied() const;
 
  private:
-  void run(PlanThreadPriority priority);
+  void runSubmitted();
 
+  const WorkerPoolPtr pool_;
+  const PlanThreadPriority priority_;
   mutable std::mutex mutex_;
-  std::condition_variable wake_;
   std::condition_variable finishedWake_;
-  bool stopping_ = false;
-  std::optional<Job> pending_;
+  bool running_ = false;  // submitted and not finished (queued in the pool, or running)
+  Job pending_;           // the submitted job until the pool runs it
   uint64_t pendingTag_ = 0;
-  bool running_ = false;
   std::optional<Finished> finished_;
-  bool started_ = false;
-  bool priorityApplied_ = false;
-  mutable std::condition_variable startedWake_;
-  std::thread thread_;
 };
 
 }  // namespace cinetrack

@@ -9,11 +9,9 @@ namespace cinetrack {
 
 PlanRunner::PlanRunner(std::unique_ptr<Planner> planner, const PlanRunnerSettings& settings)
     : planner_(std::move(planner)) {
-  if (settings.workerThreads > 0)
-    arena_ = std::make_unique<tbb::task_arena>(static_cast<int>(settings.workerThreads));
   if (settings.async) {
     asyncJob_ = std::make_unique<PlanJob>();
-    worker_ = std::make_unique<AsyncPlanWorker>(settings.priority);
+    worker_ = std::make_unique<AsyncPlanWorker>(settings.pool, settings.priority);
   }
 }
 
@@ -28,7 +26,9 @@ PlanJob& PlanRunner::jobToFill() {
 }
 
 std::optional<Result<std::shared_ptr<PlanResult>>> PlanRunner::launch(uint64_t generation) {
+  const auto now = std::chrono::steady_clock::now();
   if (worker_) {
+    asyncJob_->launched = now;
     // Capturing only `this` keeps the std::function's target in its own small buffer.
     worker_->submit(generation, [this]() -> Result<std::shared_ptr<PlanResult>> {
       auto result = run(*asyncJob_);
@@ -37,6 +37,7 @@ std::optional<Result<std::shared_ptr<PlanResult>>> PlanRunner::launch(uint64_t g
     });
     return std::nullopt;
   }
+  inlineJob_.launched = now;
   auto result = run(inlineJob_);
   inlineJob_ = PlanJob{};  // the job's snapshot lives no longer than the plan
   if (!result) return Result<std::shared_ptr<PlanResult>>(result.status());
@@ -45,7 +46,6 @@ std::optional<Result<std::shared_ptr<PlanResult>>> PlanRunner::launch(uint64_t g
 }
 
 Result<PlanResult> PlanRunner::run(const PlanJob& job) {
-  const auto started = std::chrono::steady_clock::now();
   const PlannerConfig& config = planner_->config();
   const double dt = config.dt();
   const int steps = config.steps;
@@ -62,13 +62,13 @@ Result<PlanResult> PlanRunner::run(const PlanJob& job) {
   for (int k = 0; k <= steps; ++k)
     request.predictedPath[k] = prediction.at(request.startTime + k * dt);
 
-  auto result =
-      arena_ ? arena_->execute([&] { return planner_->plan(request); }) : planner_->plan(request);
+  auto result = planner_->plan(request);
   if (!result) return result;
   result.value().predictorFallback = prediction.usedFallback;
   result.value().sceneVersion = job.scene->version;
   result.value().elapsedMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - job.launched)
+          .count();
   return result;
 }
 

@@ -3,10 +3,11 @@
 // The plan runner: runs one plan job, inline inside the update (sync mode, a function of
 // its inputs alone) or on the worker thread (async). A job predicts the target from now
 // to the end of the plan's horizon, reads the path at the plan's steps and plans. At
-// most one job is in flight; the runner keeps no plan, only how to run one.
+// most one job is in flight; the runner keeps no plan, only how to run one. The plan's
+// parallel work runs on the context's worker pool (sdk/threads/WorkerPool.h), which the
+// evaluator and the backend were given too.
 
-#include <tbb/task_arena.h>
-
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -14,6 +15,7 @@
 #include "sdk/planner/Planner.h"
 #include "sdk/prediction/Predictor.h"
 #include "sdk/scene/Scene.h"
+#include "sdk/threads/WorkerPool.h"
 #include "sdk/tracker/AsyncPlanWorker.h"
 
 namespace cinetrack {
@@ -23,12 +25,15 @@ struct PlanJob {
   std::shared_ptr<Predictor> predictor;
   PredictionInput prediction;  // the target as it is now (t0 = now)
   PlanRequest plan;            // everything but the predicted path
+  // Set by launch(): the result's elapsedMs counts from here, so an async plan's wait
+  // for the pool's plan thread (behind other trackers' plans) is part of its latency.
+  std::chrono::steady_clock::time_point launched;
 };
 
 struct PlanRunnerSettings {
-  bool async = true;  // plans on the worker thread; false: inside the update
-  PlanThreadPriority priority = PlanThreadPriority::Normal;  // of the worker thread
-  uint32_t workerThreads = 0;  // threads a plan may use; 0: every core
+  bool async = true;  // plans as background jobs of the pool; false: inside the update
+  PlanThreadPriority priority = PlanThreadPriority::Normal;  // of the pool's plan thread
+  WorkerPoolPtr pool;  // where async plans run; must not be null when async
 };
 
 class PlanRunner {
@@ -58,7 +63,6 @@ class PlanRunner {
   Result<PlanResult> run(const PlanJob& job);
 
   std::unique_ptr<Planner> planner_;
-  std::unique_ptr<tbb::task_arena> arena_;  // plans run inside it when threads are limited
   PlanJob inlineJob_;
   std::unique_ptr<PlanJob> asyncJob_;        // the job slot the worker runs (async only)
   std::unique_ptr<AsyncPlanWorker> worker_;  // last: stopped before the slot goes

@@ -9,6 +9,7 @@
 #include "sdk/config/ConfigKeys.h"
 #include "sdk/prediction/BulletPredictor.h"
 #include "sdk/prediction/PathHeading.h"
+#include "sdk/threads/TbbWorkerPool.h"
 #include "sdk/viewpoints/TargetFrame.h"
 
 namespace cinetrack {
@@ -32,7 +33,8 @@ Status checkTarget(const TargetState& t) {
   if (Status s = checkVector(t.desiredVelocity, "target_state.desired_velocity", "m/s"); !s)
     return s;
   if (!(std::abs(t.yawRate) <= kMaxYawRate))
-    return invalidArgument("target_state.yaw_rate: must be finite and at most 100 rad/s in magnitude");
+    return invalidArgument(
+        "target_state.yaw_rate: must be finite and at most 100 rad/s in magnitude");
   return Status::ok();
 }
 
@@ -54,8 +56,7 @@ ReplanSettings replanSettingsOf(const PlannerConfig& c) {
                         c.replanDeviationM};
 }
 SightProbeSettings sightProbeSettingsOf(const PlannerConfig& c) {
-  return SightProbeSettings{c.targetRadius, static_cast<float>(c.rayEpsilon),
-                            c.replanOccludedRays};
+  return SightProbeSettings{c.targetRadius, static_cast<float>(c.rayEpsilon), c.replanOccludedRays};
 }
 ViewGuardSettings viewGuardSettingsOf(const PlannerConfig& c) {
   return ViewGuardSettings{c.viewGuardReleaseS, c.viewGuardMinDistanceM, c.targetRadius,
@@ -72,13 +73,14 @@ double nextLatencyEstimate(double estimate, double measured) {
 
 Result<std::unique_ptr<Tracker>> Tracker::create(const Scene& scene, const PlannerConfig& config,
                                                  std::shared_ptr<TrackEvaluator> evaluator,
-                                                 uint32_t workerThreads) {
+                                                 WorkerPoolPtr pool) {
   auto planner = Planner::create(config, std::move(evaluator));
   if (!planner) return planner.status();
   auto selector = GoalSelector::fromConfig(config);
   if (!selector) return selector.status();
   return std::unique_ptr<Tracker>(new Tracker(scene, config, std::move(planner).value(),
-                                              std::move(selector).value(), workerThreads));
+                                              std::move(selector).value(),
+                                              pool ? std::move(pool) : sharedTbbWorkerPool()));
 }
 
 std::shared_ptr<Predictor> Tracker::predictorFor(PredictorKind kind) const {
@@ -122,7 +124,7 @@ Status Tracker::setViewpoints(std::vector<Viewpoint> viewpoints) {
 }
 
 Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_ptr<Planner> planner,
-                 GoalSelector resetGoalSelector, uint32_t workerThreads)
+                 GoalSelector resetGoalSelector, WorkerPoolPtr pool)
     : scene_(scene),
       config_(config),
       resetGoalSelector_(std::move(resetGoalSelector)),
@@ -137,7 +139,7 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
       viewGuard_(viewGuardSettingsOf(config)),
       aim_(config.lookDampingS),
       runner_(std::move(planner),
-              PlanRunnerSettings{config.async, config.planThreadPriority, workerThreads}) {
+              PlanRunnerSettings{config.async, config.planThreadPriority, std::move(pool)}) {
   // A first guess of the plan latency, replaced by the measured one after the first plan.
   expectedLatencyS_ = 0.05;
   stats_.scales = adaptive_.scales();
@@ -424,8 +426,8 @@ void Tracker::launchPlanIfDue(const SceneSnapshotPtr& snapshot) {
   // until it has started.
   if (runner_.busy() || curve_.next()) return;
   // Async plans start ahead by the expected latency, so they are ready when due.
-  const double lead = runner_.async() ? std::clamp(1.5 * expectedLatencyS_ + 1.5 * lastDt_,
-                                                   lastDt_, 0.5 * config_.horizonS)
+  const double lead = runner_.async() ? std::clamp(1.5 * expectedLatencyS_ + 1.5 * lastDt_, lastDt_,
+                                                   0.5 * config_.horizonS)
                                       : 0.0;
   ScheduleInputs in;
   in.startTime = time_ + lead;

@@ -84,10 +84,11 @@ struct TrackerStats {
 class Tracker {
  public:
   // scene must outlive the tracker (the C ABI guarantees it by reference counting).
-  // workerThreads: threads a plan may use (0 = every core).
+  // pool: where async plans run (the context's, which the evaluator and the scene's
+  // backend share); null: the process-wide pool of every core (sharedTbbWorkerPool).
   static Result<std::unique_ptr<Tracker>> create(const Scene& scene, const PlannerConfig& config,
                                                  std::shared_ptr<TrackEvaluator> evaluator,
-                                                 uint32_t workerThreads = 0);
+                                                 WorkerPoolPtr pool = nullptr);
   ~Tracker();
 
   // Starts over at the target's state: clock 0, no track, adaptive scales back to their
@@ -128,7 +129,7 @@ class Tracker {
 
  private:
   Tracker(const Scene& scene, const PlannerConfig& config, std::unique_ptr<Planner> planner,
-          GoalSelector resetGoalSelector, uint32_t workerThreads);
+          GoalSelector resetGoalSelector, WorkerPoolPtr pool);
 
   // The steps of an update, in order.
   Status cutIfDiscontinuous(double dt, const TargetState& target, const SceneSnapshot& snapshot);
@@ -171,7 +172,9 @@ class Tracker {
   std::shared_ptr<Predictor> predictorFor(PredictorKind kind) const;
   // The stages' settings from config_, after a change of the run-time keys.
   void applyStageSettings();
-  CutSettings cutSettings() const { return CutSettings{config_.teleportDistanceM, config_.horizonS}; }
+  CutSettings cutSettings() const {
+    return CutSettings{config_.teleportDistanceM, config_.horizonS};
+  }
   SwitchSettings switchSettings() const {
     return SwitchSettings{config_.switchSmoothingS, static_cast<float>(config_.rayEpsilon)};
   }
@@ -206,9 +209,9 @@ class Tracker {
 
   // The planner has yet to take the run-time keys set since the last launch.
   bool plannerConfigPending_ = false;
-  Status lastError_;         // of the last failed plan, for stats and logs
-  uint64_t generation_ = 0;  // bumped by every restart: results of older plans are dropped
-  double inFlightStart_ = 1e300;  // the start time of the async plan in flight
+  Status lastError_;               // of the last failed plan, for stats and logs
+  uint64_t generation_ = 0;        // bumped by every restart: results of older plans are dropped
+  double inFlightStart_ = 1e300;   // the start time of the async plan in flight
   double inFlightLaunchTime_ = 0;  // the clock when it was launched
   std::chrono::steady_clock::time_point inFlightLaunchWall_;  // and the wall clock
   double expectedLatencyS_ = 0.0;

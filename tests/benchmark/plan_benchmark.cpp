@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// One full plan (docs/DESIGN.md#performance) on Embree against its floor, its sweeps, the host-thread
-// update call while plans run asynchronously, and the peak memory of the defaults.
+// One full plan (docs/DESIGN.md#performance) on Embree against its floor, its sweeps, the
+// host-thread update call while plans run asynchronously, and the peak memory of the defaults.
 //
 // FullPlanVsFloor times, in the same process and on the same snapshot, the planner's
 // whole plan (goal selection, 2400 x 100 x 20 rays through the CPU evaluator, costs,
@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <new>
 #include <string>
@@ -30,7 +31,8 @@
 #include "backends/embree_cpu/EmbreeRayBackend.h"
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 #include "sdk/planner/Planner.h"
-#include "sdk/tracker/ThreadPriority.h"
+#include "sdk/threads/TbbWorkerPool.h"
+#include "sdk/threads/ThreadPriority.h"
 #include "sdk/tracker/Tracker.h"
 #include "sdk/tracker/ViewGuard.h"
 #include "tests/benchmark/ExhaustiveRays.h"
@@ -470,6 +472,130 @@ void PeakMemory(benchmark::State& state) {
 BENCHMARK(PeakMemory)
     ->Arg(0)
     ->ArgName("pruned")
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+double residentMiB() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::atof(line.c_str() + 6) / 1024.0;
+  return 0.0;
+}
+
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// One camera of ManyTrackers: its tracker, its target and when its plan in flight left.
+struct Camera {
+  MazeWalk walk;
+  Vec3 start;
+  bool inFlight = false;
+  uint64_t finished = 0;  // plans + dropped plans seen so far
+  Clock::time_point launched;
+};
+
+// count cameras on one scene, every one at the default configuration (async plans, the
+// Bullet predictor), all of them on one pool of the default budget: two threads, one plan
+// thread that runs the plans one after another and one TBB worker, as one context gives
+// its trackers. The host updates them one after another every 1/60 s of real time for
+// `seconds`, their targets walking through different cells of the maze. Reported: the
+// host's frame (every camera's update) p50/p99/max, one update's p99, the latency from a
+// plan's launch to its result being taken (its queue included), re-plans per camera and
+// second (4 asked for), the CPU the process spent per plan and in cores, and the memory
+// each camera adds (resident, once created and after the run).
+void ManyTrackers(benchmark::State& state) {
+  const int count = static_cast<int>(state.range(0));
+  const double seconds = static_cast<double>(state.range(1));
+  const WorkerPoolPtr pool = sharedTbbWorkerPool(2);
+  const MazeScene maze = makeMazeScene(2);
+  const double withScene = residentMiB();
+  PlannerConfig config;
+  std::vector<Camera> cameras(count);
+  for (int i = 0; i < count; ++i) {
+    Camera& c = cameras[i];
+    c.walk.tracker =
+        Tracker::create(*maze.scene, config, std::make_shared<CpuTrackEvaluator>(pool), pool)
+            .value();
+    c.start = Vec3(6.0 + 8.0 * (i % 4), 0, 6.0 + 8.0 * ((i / 4) % 4) + 0.5 * (i / 16));
+    c.walk.target.position = c.start;
+    c.walk.target.velocity = c.walk.target.desiredVelocity = Vec3(1.4, 0, 0);
+    (void)c.walk.tracker->reset(c.walk.target, nullptr);
+  }
+  const double withCameras = residentMiB();
+
+  std::vector<double> frameUs, updateUs, latencyMs;
+  int maxLaunchesInAFrame = 0;
+  double cpuSeconds = 0, wallSeconds = 0;
+  for (auto _ : state) {
+    const double cpuBefore = processCpuSeconds();
+    const auto begin = Clock::now();
+    auto next = begin;
+    for (double time = 0; time < seconds; time += 1.0 / 60) {
+      next += std::chrono::microseconds(16667);
+      std::this_thread::sleep_until(next);
+      const auto frameStart = Clock::now();
+      int launches = 0;
+      for (Camera& c : cameras) {
+        c.walk.target.position = c.start + Vec3(1.4 * std::fmod(time, 8.0), 0, 0);
+        CameraPose pose;
+        const auto updateStart = Clock::now();
+        (void)c.walk.tracker->update(1.0 / 60, c.walk.target, pose);
+        const auto updateEnd = Clock::now();
+        updateUs.push_back(
+            std::chrono::duration<double, std::micro>(updateEnd - updateStart).count());
+        const TrackerStats& stats = c.walk.tracker->stats();
+        const uint64_t finished = stats.plans + stats.droppedPlans;
+        if (finished != c.finished && c.inFlight)
+          latencyMs.push_back(
+              std::chrono::duration<double, std::milli>(updateEnd - c.launched).count());
+        if (stats.planInFlight && (!c.inFlight || finished != c.finished)) {
+          c.launched = updateEnd;
+          ++launches;
+        }
+        c.finished = finished;
+        c.inFlight = stats.planInFlight;
+        benchmark::DoNotOptimize(pose);
+      }
+      frameUs.push_back(msSince(frameStart) * 1000.0);
+      maxLaunchesInAFrame = std::max(maxLaunchesInAFrame, launches);
+    }
+    wallSeconds = msSince(begin) / 1000.0;
+    cpuSeconds = processCpuSeconds() - cpuBefore;
+  }
+  uint64_t plans = 0, dropped = 0, waits = 0;
+  for (const Camera& c : cameras) {
+    plans += c.walk.tracker->stats().plans;
+    dropped += c.walk.tracker->stats().droppedPlans;
+    waits += c.walk.tracker->stats().asyncWaits;
+  }
+  state.counters["cameras"] = count;
+  state.counters["frame_p50_us"] = percentile(frameUs, 0.50);
+  state.counters["frame_p99_us"] = percentile(frameUs, 0.99);
+  state.counters["frame_max_us"] = percentile(frameUs, 1.0);
+  state.counters["update_p99_us"] = percentile(updateUs, 0.99);
+  state.counters["latency_p50_ms"] = percentile(latencyMs, 0.50);
+  state.counters["latency_p99_ms"] = percentile(latencyMs, 0.99);
+  state.counters["replans_per_camera_s"] =
+      static_cast<double>(plans + dropped) / count / wallSeconds;
+  state.counters["dropped"] = static_cast<double>(dropped);
+  state.counters["async_waits"] = static_cast<double>(waits);
+  state.counters["max_launches_in_a_frame"] = maxLaunchesInAFrame;
+  state.counters["cpu_ms_per_plan"] =
+      plans + dropped ? 1000.0 * cpuSeconds / static_cast<double>(plans + dropped) : 0.0;
+  state.counters["cpu_cores"] = cpuSeconds / wallSeconds;
+  state.counters["MiB_per_camera_created"] = (withCameras - withScene) / count;
+  state.counters["MiB_per_camera_after_run"] = (residentMiB() - withScene) / count;
+}
+BENCHMARK(ManyTrackers)
+    ->Args({1, 10})
+    ->Args({4, 10})
+    ->Args({16, 10})
+    ->ArgNames({"cameras", "seconds"})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

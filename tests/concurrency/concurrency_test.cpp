@@ -6,7 +6,10 @@
 //   - a scene shared by several trackers, edited and committed from the one thread that
 //     updates them while their async plans are in flight (plans trace their snapshot);
 //   - several threads classifying rays on one scene at once while nobody edits it;
-//   - handles created on one thread, used and destroyed on another (one at a time).
+//   - handles created on one thread, used and destroyed on another (one at a time);
+//   - a context on the host's job system (ct_job_system): every plan, ray batch and BVH
+//     build on the test's own threads, the choices bit-identical to cinetrack's own
+//     threads, and no thread started by the library.
 // Every result is checked too (finite poses, classes equal to a single-threaded run), so
 // the test means something without a sanitizer as well.
 //
@@ -16,12 +19,20 @@
 // threads (a host may configure TBB so; the context also asks for one worker), and their
 // tasks stay on the thread that started them. The concurrency under test is the
 // library's own: host threads, plan workers, snapshots shared between them.
+#include <dirent.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -313,6 +324,265 @@ TEST_F(Concurrency, HandlesHandedBetweenThreads) {
   user.join();
   std::thread destroyer([&] { ct_tracker_destroy(tracker); });
   destroyer.join();
+}
+
+// ---- A host's job system ------------------------------------------------------------
+
+// The threads of this process (Linux: the entries of /proc/self/task).
+int processThreadCount() {
+  DIR* dir = opendir("/proc/self/task");
+  if (!dir) return -1;
+  int count = 0;
+  while (const dirent* entry = readdir(dir))
+    if (entry->d_name[0] != '.') ++count;
+  closedir(dir);
+  return count;
+}
+
+// A minimal job system as an engine would give one: a fixed set of threads of the host's
+// own taking work from one queue. run_tasks shares a batch between the calling thread
+// and the queue's threads; start_job queues a job. It records which threads ran what.
+class HostThreads {
+ public:
+  explicit HostThreads(int threads) {
+    for (int i = 0; i < threads; ++i) threads_.emplace_back([this] { serve(); });
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const std::thread& t : threads_) own_.insert(t.get_id());
+  }
+  ~HostThreads() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+
+  ct_job_system jobSystem() {
+    ct_job_system jobs{};
+    jobs.struct_size = sizeof jobs;
+    jobs.concurrency = static_cast<uint32_t>(threads_.size()) + 1;
+    jobs.run_tasks = &HostThreads::runTasks;
+    jobs.start_job = &HostThreads::startJob;
+    jobs.user_data = this;
+    return jobs;
+  }
+
+  int tasksRun() const { return tasks_.load(); }
+  int jobsRun() const { return jobs_.load(); }
+  // Threads that ran a task or a job but are neither the queue's nor `caller`.
+  int foreignThreads(std::thread::id caller) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    int foreign = 0;
+    for (const std::thread::id& id : seen_) foreign += id != caller && !own_.count(id);
+    return foreign;
+  }
+
+ private:
+  struct Batch {
+    ct_task_fn task;
+    void* data;
+    uint32_t count;
+    std::atomic<uint32_t> next{0};
+    std::atomic<uint32_t> done{0};
+  };
+
+  static void runTasks(void* user, ct_task_fn task, void* data, uint32_t count) {
+    auto* self = static_cast<HostThreads*>(user);
+    auto batch = std::make_shared<Batch>();
+    batch->task = task;
+    batch->data = data;
+    batch->count = count;
+    for (size_t i = 0; i < self->threads_.size(); ++i)
+      self->push([self, batch] { self->work(*batch); });
+    self->work(*batch);  // the caller works too, so a batch never waits for a free thread
+    while (batch->done.load() < count) std::this_thread::yield();
+  }
+  static void startJob(void* user, ct_job_fn job, void* data) {
+    auto* self = static_cast<HostThreads*>(user);
+    self->push([self, job, data] {
+      self->note();
+      self->jobs_.fetch_add(1);
+      job(data);
+    });
+  }
+
+  void work(Batch& batch) {
+    for (uint32_t i = batch.next.fetch_add(1); i < batch.count; i = batch.next.fetch_add(1)) {
+      note();
+      tasks_.fetch_add(1);
+      batch.task(batch.data, i);
+      batch.done.fetch_add(1);
+    }
+  }
+  void note() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    seen_.insert(std::this_thread::get_id());
+  }
+  void push(std::function<void()> item) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.push_back(std::move(item));
+    }
+    wake_.notify_one();
+  }
+  void serve() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (queue_.empty()) return;
+      std::function<void()> item = std::move(queue_.front());
+      queue_.pop_front();
+      lock.unlock();
+      item();
+      lock.lock();
+    }
+  }
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::function<void()>> queue_;
+  bool stopping_ = false;
+  std::vector<std::thread> threads_;
+  std::set<std::thread::id> own_;
+  std::set<std::thread::id> seen_;
+  std::atomic<int> tasks_{0};
+  std::atomic<int> jobs_{0};
+};
+
+ct_context contextOn(const ct_job_system* jobs, uint32_t workerThreads) {
+  ct_context_desc desc{};
+  desc.struct_size = sizeof desc;
+  desc.backend = CT_BACKEND_EMBREE;
+  desc.worker_threads = workerThreads;
+  desc.job_system = jobs;
+  ct_context context = nullptr;
+  EXPECT_EQ(ct_context_create(&desc, &context), CT_OK) << ct_last_error_message();
+  return context;
+}
+
+// Sync plans (inside the updates, so every frame's inputs are the same in both runs) of
+// the default size, over moving boxes: every pose of the run, bit for bit.
+std::vector<ct_camera_pose> syncRun(ct_context context, int frames) {
+  TestScene s = makeScene(context, 0);
+  ct_tracker tracker = nullptr;
+  EXPECT_EQ(ct_tracker_create(s.scene, R"({"async": false, "tracks": 600, "steps": 50})", &tracker),
+            CT_OK)
+      << ct_last_error_message();
+  std::vector<ct_camera_pose> poses;
+  for (int frame = 1; frame <= frames && tracker; ++frame) {
+    moveAndCommit(s, frame);
+    const ct_target_state target = targetAt(frame);
+    ct_camera_pose pose{};
+    pose.struct_size = sizeof pose;
+    CT_EXPECT_OK(ct_tracker_update(tracker, kFrame, &target, &pose));
+    poses.push_back(pose);
+  }
+  ct_tracker_stats stats{};
+  stats.struct_size = sizeof stats;
+  CT_EXPECT_OK(ct_tracker_get_stats(tracker, &stats));
+  EXPECT_GE(stats.plans, 5u) << "the comparison needs plans";
+  ct_tracker_destroy(tracker);
+  ct_scene_destroy(s.scene);
+  return poses;
+}
+
+TEST(JobSystem, PlansOnTheHostsThreadsChooseWhatCinetracksOwnThreadsChoose) {
+  constexpr int kFrames = 90;  // six plans at the default 4 Hz, and the reset's
+  ct_context own = contextOn(nullptr, 2);
+  const std::vector<ct_camera_pose> reference = syncRun(own, kFrames);
+  ct_context_destroy(own);
+
+  HostThreads host(3);
+  const ct_job_system jobs = host.jobSystem();
+  ct_context hosted = contextOn(&jobs, 0);
+  const std::vector<ct_camera_pose> poses = syncRun(hosted, kFrames);
+  ct_context_destroy(hosted);
+
+  ASSERT_EQ(poses.size(), reference.size());
+  for (size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_EQ(std::memcmp(poses[i].position, reference[i].position, sizeof poses[i].position), 0)
+        << "frame " << i + 1;
+    EXPECT_EQ(
+        std::memcmp(poses[i].orientation, reference[i].orientation, sizeof poses[i].orientation), 0)
+        << "frame " << i + 1;
+  }
+  EXPECT_GT(host.tasksRun(), 0) << "the plans' tracks were scored through run_tasks";
+  EXPECT_EQ(host.foreignThreads(std::this_thread::get_id()), 0);
+}
+
+TEST(JobSystem, AsyncPlansRunAsHostJobsAndTheLibraryStartsNoThread) {
+  HostThreads host(3);
+  const int threadsBefore = processThreadCount();
+  ASSERT_GT(threadsBefore, 0) << "needs /proc/self/task";
+  const ct_job_system jobs = host.jobSystem();
+  ct_context context = contextOn(&jobs, 0);
+  TestScene s = makeScene(context, 1);
+  ct_tracker tracker = nullptr;
+  ASSERT_EQ(ct_tracker_create(s.scene, kConfig, &tracker), CT_OK) << ct_last_error_message();
+  // A batch large enough that the backend splits it over the job system.
+  constexpr uint32_t kRays = 1 << 15;
+  std::vector<float> origins(3 * kRays), targets(3 * kRays);
+  for (uint32_t i = 0; i < kRays; ++i) {
+    origins[3 * i] = static_cast<float>(-5 + 10.0 * i / kRays);
+    origins[3 * i + 1] = 1.0f;
+    origins[3 * i + 2] = 5.0f;
+    targets[3 * i] = 0.0f;
+    targets[3 * i + 1] = 1.5f;
+    targets[3 * i + 2] = -25.0f;
+  }
+  std::vector<uint8_t> classes(kRays);
+  CT_EXPECT_OK(
+      ct_scene_classify_rays(s.scene, origins.data(), targets.data(), kRays, classes.data()));
+
+  ct_tracker_stats stats{};
+  stats.struct_size = sizeof stats;
+  int maxThreads = processThreadCount();
+  for (int frame = 1; frame <= 60000; ++frame) {
+    moveAndCommit(s, frame);
+    const ct_target_state target = targetAt(frame);
+    ct_camera_pose pose{};
+    pose.struct_size = sizeof pose;
+    CT_EXPECT_OK(ct_tracker_update(tracker, kFrame, &target, &pose));
+    EXPECT_TRUE(poseIsFinite(pose));
+    maxThreads = std::max(maxThreads, processThreadCount());
+    CT_EXPECT_OK(ct_tracker_get_stats(tracker, &stats));
+    if (frame >= 120 && stats.plans >= 3) break;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  EXPECT_GE(stats.plans, 3u);
+  EXPECT_EQ(stats.failed_plans, 0u);
+  ct_tracker_destroy(tracker);
+  ct_scene_destroy(s.scene);
+  ct_context_destroy(context);
+  EXPECT_GE(host.jobsRun(), 3) << "async plans run through start_job";
+  EXPECT_GT(host.tasksRun(), 0);
+  EXPECT_EQ(host.foreignThreads(std::this_thread::get_id()), 0);
+  EXPECT_EQ(maxThreads, threadsBefore) << "the library started threads of its own";
+}
+
+TEST(JobSystem, AnIncompleteJobSystemIsRefusedAndNothingIsCreated) {
+  HostThreads host(1);
+  ct_job_system jobs = host.jobSystem();
+  jobs.start_job = nullptr;
+  ct_context_desc desc{};
+  desc.struct_size = sizeof desc;
+  desc.backend = CT_BACKEND_EMBREE;
+  desc.job_system = &jobs;
+  ct_context context = nullptr;
+  EXPECT_EQ(ct_context_create(&desc, &context), CT_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::strstr(ct_last_error_message(), "job_system.start_job"), nullptr)
+      << ct_last_error_message();
+  EXPECT_EQ(context, nullptr);
+  jobs = host.jobSystem();
+  jobs.concurrency = 0;
+  EXPECT_EQ(ct_context_create(&desc, &context), CT_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::strstr(ct_last_error_message(), "job_system.concurrency"), nullptr);
+  jobs = host.jobSystem();
+  jobs.struct_size = 8;
+  EXPECT_EQ(ct_context_create(&desc, &context), CT_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::strstr(ct_last_error_message(), "job_system.struct_size"), nullptr);
+  EXPECT_EQ(context, nullptr);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include "sdk/adaptive/AdaptiveScale.h"
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 #include "sdk/planner/Planner.h"
+#include "sdk/threads/TbbWorkerPool.h"
 #include "tests/support/RecordingTrackEvaluator.h"
 
 #if CINETRACK_HAS_EMBREE && defined(CINETRACK_SAMPLE_SCENES_DIR)
@@ -57,7 +58,7 @@ std::vector<RecordedPlan> recordRun(const std::string& file, const PlannerConfig
   EXPECT_TRUE(mirror) << file << ": " << error;
   if (!mirror) return {};
   auto recorder = std::make_shared<RecordingTrackEvaluator>(std::make_shared<CpuTrackEvaluator>());
-  auto tracker = Tracker::create(mirror->scene(), config, recorder, 2);
+  auto tracker = Tracker::create(mirror->scene(), config, recorder, sharedTbbWorkerPool(2));
   EXPECT_TRUE(tracker.isOk()) << tracker.status().message();
   if (!tracker.isOk()) return {};
   const Vec3* cameraStart =

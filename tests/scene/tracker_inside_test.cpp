@@ -12,6 +12,7 @@
 #include <string>
 
 #include "sdk/evaluator/CpuTrackEvaluator.h"
+#include "sdk/threads/TbbWorkerPool.h"
 #include "tests/support/TrackerHarness.h"
 
 namespace cinetrack::test {
@@ -34,7 +35,8 @@ Mat4 axisAlignedBox(const Vec3& min, const Vec3& max) {
 }
 
 std::unique_ptr<Tracker> makeTracker(BoxWorld& world, const PlannerConfig& config) {
-  auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(), 2);
+  auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(),
+                                 sharedTbbWorkerPool(2));
   EXPECT_TRUE(created.isOk()) << created.status().message();
   if (!created.isOk()) return nullptr;
   return std::move(created).value();

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "sdk/evaluator/CpuTrackEvaluator.h"
+#include "sdk/threads/TbbWorkerPool.h"
 #include "tests/support/RecordingTrackEvaluator.h"
 #include "tests/support/TrackerHarness.h"
 
@@ -234,7 +235,8 @@ struct TriggerOnlyRun {
     config.replanProgress = 1.0;
     config.replanDeviationM = 100;
     config.replanOccludedRays = replanOccludedRays;
-    auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(), 2);
+    auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(),
+                                   sharedTbbWorkerPool(2));
     EXPECT_TRUE(created.isOk()) << created.status().message();
     if (!created.isOk()) return;
     tracker = std::move(created).value();

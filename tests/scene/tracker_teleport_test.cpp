@@ -12,6 +12,7 @@
 #include <string>
 
 #include "sdk/evaluator/CpuTrackEvaluator.h"
+#include "sdk/threads/TbbWorkerPool.h"
 #include "tests/support/TrackerHarness.h"
 
 namespace cinetrack::test {
@@ -27,7 +28,8 @@ void buildOpenGround(BoxWorld& world) {
 }
 
 std::unique_ptr<Tracker> makeTracker(BoxWorld& world, const PlannerConfig& config) {
-  auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(), 2);
+  auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(),
+                                 sharedTbbWorkerPool(2));
   if (!created) {
     ADD_FAILURE() << created.status().message();
     return nullptr;

@@ -10,8 +10,9 @@
 #include <thread>
 
 #include "sdk/config/PlannerConfig.h"
+#include "sdk/threads/TbbWorkerPool.h"
+#include "sdk/threads/ThreadPriority.h"
 #include "sdk/tracker/AsyncPlanWorker.h"
-#include "sdk/tracker/ThreadPriority.h"
 
 namespace cinetrack {
 namespace {
@@ -75,20 +76,18 @@ int niceSeenByAJob(AsyncPlanWorker& worker) {
   return -1000;
 }
 
-TEST(PlanThreadPriority, LowLowersOnlyTheWorkerThread) {
+TEST(PlanThreadPriority, LowLowersOnlyThePoolsPlanThread) {
   const int hostNice = currentThreadNice();
-  AsyncPlanWorker low(PlanThreadPriority::Low);
+  AsyncPlanWorker low(std::make_shared<TbbWorkerPool>(2), PlanThreadPriority::Low);
 #if defined(__linux__)
-  ASSERT_TRUE(low.priorityApplied()) << "setpriority refused nice " << kLowPlanThreadNice;
   // Lowering is capped at 19; a host already lower than nice 10 stays where it is.
   EXPECT_EQ(niceSeenByAJob(low), std::max(hostNice, kLowPlanThreadNice));
 #else
-  EXPECT_FALSE(low.priorityApplied()) << "a no-op outside Linux";
+  EXPECT_EQ(niceSeenByAJob(low), hostNice) << "a no-op outside Linux";
 #endif
   EXPECT_EQ(currentThreadNice(), hostNice) << "the host thread keeps its priority";
 
-  AsyncPlanWorker normal(PlanThreadPriority::Normal);
-  EXPECT_TRUE(normal.priorityApplied());
+  AsyncPlanWorker normal(std::make_shared<TbbWorkerPool>(2), PlanThreadPriority::Normal);
   EXPECT_EQ(niceSeenByAJob(normal), hostNice);
 }
 

@@ -9,6 +9,7 @@
 
 #include "sdk/config/ConfigKeys.h"
 #include "sdk/evaluator/CpuTrackEvaluator.h"
+#include "sdk/threads/TbbWorkerPool.h"
 #include "tests/support/TrackerHarness.h"
 
 namespace cinetrack {
@@ -23,7 +24,8 @@ PlannerConfig quickConfig() {
 }
 
 std::unique_ptr<Tracker> makeTracker(BoxWorld& world, const PlannerConfig& config) {
-  auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(), 1);
+  auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(),
+                                 sharedTbbWorkerPool(1));
   if (!created) {
     ADD_FAILURE() << created.status().message();
     return nullptr;

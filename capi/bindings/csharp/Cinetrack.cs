@@ -244,9 +244,26 @@ namespace Cinetrack
         public IntPtr LogCallback;
         public IntPtr LogUserData;
         public ulong SceneMemoryLimitBytes;
+        /// <summary>A const ct_job_system*, or IntPtr.Zero for cinetrack's own threads.</summary>
+        public IntPtr JobSystem;
 
         public static readonly uint Size = (uint)Marshal.SizeOf(typeof(ContextDesc));
         public static ContextDesc Create() { var s = new ContextDesc(); s.StructSize = Size; return s; }
+    }
+
+    /// <summary>ct_job_system: a host's job system. RunTasks and StartJob are function
+    /// pointers (ct_run_tasks_fn, ct_start_job_fn) that must stay valid for the context's life.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct JobSystem
+    {
+        public uint StructSize;
+        public uint Concurrency;
+        public IntPtr RunTasks;
+        public IntPtr StartJob;
+        public IntPtr UserData;
+
+        public static readonly uint Size = (uint)Marshal.SizeOf(typeof(JobSystem));
+        public static JobSystem Create() { var s = new JobSystem(); s.StructSize = Size; return s; }
     }
 
     /// <summary>void (*ct_log_callback)(void* user_data, ct_log_level level, const char* message).</summary>

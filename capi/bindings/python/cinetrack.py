@@ -276,6 +276,29 @@ class ContextDesc(_SizedStructure):
         ("log_callback", LogCallback),
         ("log_user_data", ctypes.c_void_p),
         ("scene_memory_limit_bytes", ctypes.c_uint64),
+        ("job_system", ctypes.c_void_p),
+    ]
+
+
+# void (*ct_task_fn)(void* task_data, uint32_t task_index)
+TaskFn = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_uint32)
+# void (*ct_job_fn)(void* job_data)
+JobFn = ctypes.CFUNCTYPE(None, ctypes.c_void_p)
+# void (*ct_run_tasks_fn)(void* user_data, ct_task_fn task, void* task_data, uint32_t count)
+RunTasksFn = ctypes.CFUNCTYPE(None, ctypes.c_void_p, TaskFn, ctypes.c_void_p, ctypes.c_uint32)
+# void (*ct_start_job_fn)(void* user_data, ct_job_fn job, void* job_data)
+StartJobFn = ctypes.CFUNCTYPE(None, ctypes.c_void_p, JobFn, ctypes.c_void_p)
+
+
+class JobSystem(_SizedStructure):
+    """ct_job_system. run_tasks and start_job must be kept alive by the caller as long as
+    the context and everything made from it."""
+    _fields_ = [
+        ("struct_size", ctypes.c_uint32),
+        ("concurrency", ctypes.c_uint32),
+        ("run_tasks", RunTasksFn),
+        ("start_job", StartJobFn),
+        ("user_data", ctypes.c_void_p),
     ]
 
 
@@ -285,6 +308,7 @@ STRUCTS = {
     "ct_tracker_stats": TrackerStats,
     "ct_plan_info": PlanInfo,
     "ct_context_desc": ContextDesc,
+    "ct_job_system": JobSystem,
 }
 
 # ---- Prototypes -----------------------------------------------------------------------------

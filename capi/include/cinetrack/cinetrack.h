@@ -17,7 +17,10 @@
  *   - Handles are opaque. ct_*_destroy(NULL) is a no-op.
  *   - Threads: one handle is used by one thread at a time; different handles may be used
  *     concurrently. A scene shared by several trackers is edited and committed only from
- *     the thread that updates them. The library's own worker threads are internal.
+ *     the thread that updates them. The library's work runs on its context's worker
+ *     threads (ct_context_desc.worker_threads, a budget for the whole context) or on the
+ *     host's job system (ct_job_system); none of those threads ever calls the host back
+ *     except through the job system's own functions.
  *   - Memory passed in is copied before the call returns unless stated otherwise; the
  *     caller keeps ownership of every buffer it passes.
  */
@@ -107,6 +110,8 @@ typedef enum ct_ray_class {
 /* Every column of an instance transform's 3x3 part is at least CT_MIN_AXIS_SCALE long. */
 #define CT_MIN_AXIS_SCALE 1e-6
 #define CT_MAX_WORKER_THREADS 1024u
+/* The worker threads a context runs on when ct_context_desc.worker_threads is 0. */
+#define CT_DEFAULT_WORKER_THREADS 2u
 
 typedef enum ct_predictor_kind {
   CT_PREDICTOR_BULLET = 0,            /* a capsule simulated in a physics mirror of the scene */
@@ -203,23 +208,73 @@ typedef struct ct_plan_info {
  * valid only during the callback. */
 typedef void (*ct_log_callback)(void* user_data, ct_log_level level, const char* message);
 
+/* A host's job system, for a host that runs middleware on threads of its own (an engine's
+ * task graph or job system, a console's fixed cores): given in ct_context_desc.job_system,
+ * every thread cinetrack's work runs on is the host's, and cinetrack starts none.
+ *
+ * run_tasks  runs task(task_data, i) for every i in [0, task_count), on any of the
+ *            host's threads (the calling one included), at once or in any order, and
+ *            returns when every one has returned. cinetrack calls it from a thread of
+ *            start_job's (a plan) or from a thread calling into cinetrack (a sync plan, a
+ *            large ct_scene_classify_rays batch), never from inside one of its own tasks.
+ * start_job  starts job(job_data) on one of the host's threads and returns at once. The
+ *            job runs one whole plan (milliseconds to tens of milliseconds) and calls
+ *            run_tasks; it must run exactly once, and ct_tracker_destroy waits for the
+ *            tracker's job in flight, so the host's threads must keep running jobs
+ *            while it waits.
+ * concurrency how many of the host's threads run tasks at once (>= 1): cinetrack splits
+ *            its work into a few times that many tasks.
+ *
+ * Tasks and jobs never let an exception or a longjmp out; they may run on any thread.
+ * With a job system, Embree's BVH builds (ct_scene_add_mesh, and a ct_scene_commit that
+ * changes static instances) run single-threaded on the thread that calls them, and the
+ * Vulkan driver's own threads, if any, are the driver's. The struct is copied at
+ * ct_context_create; the functions and user_data must stay valid for the context's life
+ * and every scene and tracker made from it. */
+typedef void (*ct_task_fn)(void* task_data, uint32_t task_index);
+typedef void (*ct_job_fn)(void* job_data);
+typedef void (*ct_run_tasks_fn)(void* user_data, ct_task_fn task, void* task_data,
+                                uint32_t task_count);
+typedef void (*ct_start_job_fn)(void* user_data, ct_job_fn job, void* job_data);
+typedef struct ct_job_system {
+  uint32_t struct_size;      /* sizeof(ct_job_system) */
+  uint32_t concurrency;      /* >= 1, see above */
+  ct_run_tasks_fn run_tasks; /* must not be NULL */
+  ct_start_job_fn start_job; /* must not be NULL */
+  void* user_data;           /* passed back to run_tasks and start_job */
+} ct_job_system;
+
 /* log_callback and log_user_data must stay valid until the context and every scene and
  * tracker made from it are destroyed: those objects log through their context. On 64-bit
  * platforms the compiler puts 4 bytes of padding after worker_threads; bindings that
  * mirror the struct must reproduce it.
  *
+ * worker_threads is the budget of the whole context: the threads its plans, ray batches
+ * and BVH builds run on, for all its scenes and trackers together, the plans' own thread
+ * included. 0 means CT_DEFAULT_WORKER_THREADS. One of them is a plan thread that runs the
+ * async plans of every tracker of the context, one at a time, each spread over the rest,
+ * which are TBB workers (the process's TBB pool holds at most one fewer worker than the
+ * machine has hardware threads, whatever the budget). The plan thread starts with the
+ * first async plan; a context whose trackers plan only inside their updates (async off)
+ * runs on the calling thread and the TBB workers. docs/INTEGRATION.md says how to choose
+ * the number. With job_system, worker_threads is ignored.
+ *
  * scene_memory_limit_bytes (appended after 0.1.0; 0 = no limit) caps the geometry each
  * scene of the context may hold, counted as 12 bytes per vertex plus 12 per triangle of
  * every mesh added and not removed, plus 128 bytes per instance. An add that would pass
  * it fails with CT_ERROR_OUT_OF_MEMORY and changes nothing. The library's copies and
- * acceleration structures take a small multiple of the counted bytes. */
+ * acceleration structures take a small multiple of the counted bytes.
+ *
+ * job_system (appended after 0.2.0; NULL = cinetrack's own threads, above) runs all of
+ * the context's work on the host's threads (ct_job_system). */
 typedef struct ct_context_desc {
   uint32_t struct_size;        /* sizeof(ct_context_desc) */
   int32_t backend;             /* a ct_backend_kind; 0 = AUTO */
-  uint32_t worker_threads;     /* threads for ray casting and plans; 0 = all cores */
+  uint32_t worker_threads;     /* the context's thread budget; 0 = CT_DEFAULT_WORKER_THREADS */
   ct_log_callback log_callback; /* may be NULL */
   void* log_user_data;         /* passed back to log_callback; may be NULL */
   uint64_t scene_memory_limit_bytes; /* per scene, see above (0 = no limit) */
+  const ct_job_system* job_system;   /* may be NULL, see above */
 } ct_context_desc;
 
 /* ---- Library ---------------------------------------------------------------------- */
@@ -238,10 +293,12 @@ CT_API const char* ct_status_name(ct_status status);
 /* ---- Context ---------------------------------------------------------------------- */
 
 /* Creates a context: the backend and worker threads shared by its scenes and trackers.
- *   desc        may be NULL for all defaults (AUTO, all cores, no log).
+ *   desc        may be NULL for all defaults (AUTO, CT_DEFAULT_WORKER_THREADS, no log).
  *   out_context receives the handle; must not be NULL. Unchanged on error.
  * Errors: INVALID_ARGUMENT (NULL out_context, struct_size too small, unknown backend,
- *         worker_threads above CT_MAX_WORKER_THREADS),
+ *         worker_threads above CT_MAX_WORKER_THREADS, a job_system whose struct_size
+ *         is too small, whose concurrency is 0 or above CT_MAX_WORKER_THREADS, or whose
+ *         run_tasks or start_job is NULL),
  *         BACKEND_UNAVAILABLE (the backend asked for is not built in or cannot run here).
  * AUTO picks Vulkan only for a hardware GPU with ray-tracing pipelines, never a CPU
  * implementation of Vulkan, else Embree, and logs which it chose at CT_LOG_INFO. */
@@ -347,8 +404,9 @@ CT_API void ct_scene_destroy(ct_scene scene);
  *                 defaults. Unknown keys, wrong types and out-of-range values are errors
  *                 whose message names the key.
  * The tracker holds a reference to the scene; several trackers may share one scene.
- * Samples the track set (a few ms for the default 2400 tracks) and, with "async" on,
- * starts one worker thread for its plans. */
+ * Samples the track set (a few ms for the default 2400 tracks). Starts no thread: with
+ * "async" on, its plans run on the context's plan thread (ct_context_desc) or as jobs of
+ * the host's job system. */
 CT_API ct_status ct_tracker_create(ct_scene scene, const char* config_json, ct_tracker* out_tracker);
 
 /* Replaces the goal viewpoints, in priority order.

@@ -88,7 +88,7 @@ namespace Cinetrack.Tests
         static readonly Dictionary<string, Type> Structs = new Dictionary<string, Type> {
             { "ct_target_state", typeof(TargetState) }, { "ct_camera_pose", typeof(CameraPose) },
             { "ct_tracker_stats", typeof(TrackerStats) }, { "ct_plan_info", typeof(PlanInfo) },
-            { "ct_context_desc", typeof(ContextDesc) } };
+            { "ct_context_desc", typeof(ContextDesc) }, { "ct_job_system", typeof(JobSystem) } };
 
         static string Pascal(string snake)
         {

@@ -77,5 +77,13 @@ int main(void) {
   FIELD(ct_context_desc, log_callback);
   FIELD(ct_context_desc, log_user_data);
   FIELD(ct_context_desc, scene_memory_limit_bytes);
+  FIELD(ct_context_desc, job_system);
+
+  STRUCT(ct_job_system);
+  FIELD(ct_job_system, struct_size);
+  FIELD(ct_job_system, concurrency);
+  FIELD(ct_job_system, run_tasks);
+  FIELD(ct_job_system, start_job);
+  FIELD(ct_job_system, user_data);
   return 0;
 }

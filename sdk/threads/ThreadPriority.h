@@ -1,10 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 #pragma once
-// The priority of the tracker's plan worker thread (docs/DESIGN.md#performance: the priority of plan
-// threads is configurable). On Linux a thread has its own nice value: Low sets the
-// worker's to kLowPlanThreadNice. TBB's worker threads that help a plan keep theirs: they
-// are shared by the whole process, and an unprivileged process cannot raise a thread's
-// priority back once lowered. Elsewhere setting a priority is a documented no-op.
+// The priority of the tracker's plan worker thread (docs/DESIGN.md#performance: the priority of
+// plan threads is configurable). On Linux a thread has its own nice value: Low sets the worker's to
+// kLowPlanThreadNice. TBB's worker threads that help a plan keep theirs: they are shared by the
+// whole process, and an unprivileged process cannot raise a thread's priority back once lowered.
+// Elsewhere setting a priority is a documented no-op.
 
 #include "sdk/config/PlannerConfig.h"
 

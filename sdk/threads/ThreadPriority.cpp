@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sdk/tracker/ThreadPriority.h"
+#include "sdk/threads/ThreadPriority.h"
 
 #if defined(__linux__)
 #include <sys/resource.h>

@@ -1,0 +1,199 @@
+// SPDX-License-Identifier: MIT
+// The pruned evaluation: tracks traced a chunk of steps at a time against the bound of
+// the five cheapest exact totals.
+#include <algorithm>
+#include <cstring>
+
+#include "sdk/costs/TrackCostAccumulator.h"
+#include "sdk/evaluator/CpuEvaluation.h"
+
+namespace cinetrack {
+namespace detail {
+namespace {
+
+// ---- Pruned evaluation --------------------------------------------------------------
+//
+// A track's total is the sum of its ray costs (occlusion, collision: non-negative) and
+// its other costs (distance range, view angle, distance change, transition), which need
+// no ray. A crossed step (its sweep ray hit, or its inside probe read Collided) raises
+// the step's collision count, a ray cost traced with the step's target rays, so it is
+// non-negative too. So the other costs alone bound the total from below, and so does
+// the sum over any set of traced steps taken in step order: rounded addition is
+// monotonic in each operand, so putting the missing non-negative terms back into the
+// running sum never lowers it, and the final total is computed by exactly the
+// expression the exhaustive path uses
+// (TrackCostAccumulator's order of operations, split into its ray and non-ray
+// accumulators, which never mix before finish()). A track whose bound exceeds the
+// fifth-cheapest exact total found so far cannot be among the five cheapest, and tracing
+// it stops. Strictly exceeds: a track that ties is traced in full, so ties still go to
+// the lowest index. The argmin and the five cheapest totals are therefore exactly the
+// exhaustive ones, whatever the order in which workers finish; only how many rays were
+// saved depends on it.
+//
+// The adaptive-scale histograms count every histogramStride-th step (k % stride == 0)
+// of every track, traced first. Steps along one track are strongly correlated and
+// tracks are not, so this subsample follows the exhaustive histograms far more closely
+// than every stride-th track traced in full, for the same number of rays (stride 4, the
+// four scenes' replayed plans at 300 x 50: the next scales within 5 % in 102 of 120
+// against 60 of 120; docs/BENCHMARKS.md). Those steps also start every track's bound.
+
+// Steps looked at between two looks at the bound: 8 steps x 21 rays, enough to keep
+// packets full, few enough to stop soon after the bound is hit.
+constexpr int kStepsPerChunk = 8;
+
+// The ray half of TrackCostAccumulator, summed the same way.
+struct RaySums {
+  double occlusion = 0;
+  double collision = 0;
+};
+
+// TrackCostAccumulator::finish() with the ray sums put back into the non-ray breakdown.
+CostBreakdown withRaySums(const CostBreakdown& nonRay, const RaySums& sums, const CostWeights& w) {
+  CostBreakdown c = nonRay;
+  c.occlusion = w.occlusion * sums.occlusion;
+  c.collision = w.collision * sums.collision;
+  c.total = c.sum();
+  return c;
+}
+
+// The ray sums over the traced steps, in step order, with TrackCostAccumulator::addStep's
+// expressions; complete says whether every step was traced (the sums are then exact).
+RaySums knownRaySums(const PlanContext& plan, const KnownStep* known, bool& complete) {
+  const double inverseSamples = 1.0 / plan.samples;
+  RaySums sums;
+  complete = true;
+  for (int k = 1; k <= plan.steps; ++k) {
+    const KnownStep& step = known[k - 1];
+    if (!step.known) {
+      complete = false;
+      continue;
+    }
+    const int occluded = step.occluded, collided = step.collided;
+    sums.occlusion += occluded * inverseSamples * plan.weightDt[k];
+    sums.collision +=
+        TrackCostAccumulator::collisionCount(collided, step.crossed != 0, plan.samples) *
+        inverseSamples * plan.weightDt[k];
+  }
+  return sums;
+}
+
+// Traces steps[0..n) of one track (ascending) in one classify call: each step's target
+// rays are written in place, where their targets already are, and packed into one batch
+// laid out as CpuScratch's.
+void traceSteps(const PlanContext& plan, const Vec3* positions, const int* steps, int n,
+                CpuScratch& scratch, Tally& tally, KnownStep* known,
+                const StepBins* binsForHistograms) {
+  const int samples = plan.samples;
+  RayQuery* packed = scratch.gathered.data();
+  RayQuery* sweeps = packed + static_cast<size_t>(n) * samples;
+  RayQuery* probes = sweeps + (plan.swept ? n : 0);
+  for (int i = 0; i < n; ++i) {
+    RayQuery* slot = scratch.rays.data() + static_cast<size_t>(steps[i] - 1) * samples;
+    writeTargetOrigins(plan, positions, steps[i], slot);
+    std::memcpy(packed + static_cast<size_t>(i) * samples, slot, samples * sizeof(RayQuery));
+    if (plan.swept) writeSweep(positions, steps[i], sweeps[i]);
+    writeProbe(plan, positions, steps[i], probes[i]);
+  }
+  const size_t count = static_cast<size_t>(n) * plan.raysPerStep;
+  plan.scene.classifyOnCallingThread(packed, count, plan.request.rayEpsilon,
+                                     scratch.classes.data());
+  tally.rays += count;
+  const RayClass* classes = scratch.classes.data();
+  const RayClass* sweepClasses = classes + static_cast<size_t>(n) * samples;
+  const RayClass* probeClasses = scratch.classes.data() + (probes - packed);
+  for (int i = 0; i < n; ++i, classes += samples) {
+    const StepClasses c =
+        countStep(plan, classes, plan.swept ? &sweepClasses[i] : nullptr, probeClasses[i]);
+    tally.occluded += c.occluded;
+    tally.collided += c.collided;
+    tally.crossed += c.crossed;
+    KnownStep& step = known[steps[i] - 1];
+    step.occluded = static_cast<uint8_t>(c.occluded);
+    step.collided = static_cast<uint8_t>(c.collided);
+    step.crossed = c.crossed ? 1 : 0;
+    step.known = 1;
+    if (binsForHistograms) addToHistograms(plan, binsForHistograms[steps[i] - 1], c, tally);
+  }
+}
+
+}  // namespace
+
+// Phase one of a pruned plan: a track's camera points, kept for its tracing, and its
+// non-ray costs; then its histogram steps, traced, which make its first bound.
+void placeAndSampleTrack(const PlanContext& plan, size_t track, PrunedBuffers& buffers, int stride,
+                         CpuScratch& scratch, Tally& tally) {
+  const EvaluationRequest& r = plan.request;
+  const int steps = plan.steps;
+  Vec3* positions = &buffers.positions[track * (static_cast<size_t>(steps) + 1)];
+  KnownStep* known = &buffers.steps[track * static_cast<size_t>(steps)];
+  const Vec3 sampledTangent = placeCameraPoints(plan, track, positions);
+  TrackCostAccumulator costs(r.costs, plan.samples);
+  costs.start(r.sphereCentres[0] - positions[0]);
+  for (int k = 1; k <= steps; ++k) {
+    costs.addStep(r.sphereCentres[k] - positions[k], 0, 0, false, plan.weightDt[k]);
+    known[k - 1] = KnownStep{};
+  }
+  buffers.nonRay[track] = costs.finish(transitionOf(plan, sampledTangent));
+
+  int* sampled = scratch.stepList.data();
+  int n = 0;
+  for (int k = stride; k <= steps; k += stride) sampled[n++] = k;
+  if (n > 0)
+    traceSteps(plan, positions, sampled, n, scratch, tally, known,
+               &plan.prepared.bins[track * static_cast<size_t>(steps)]);
+  bool complete = false;
+  plan.result.costs[track] =
+      withRaySums(buffers.nonRay[track], knownRaySums(plan, known, complete), r.costs.weights);
+}
+
+// Phase two: traces the steps not yet traced, chunk by chunk in step order, and stops
+// once the track's bound exceeds the fifth-cheapest exact total. Marks the track exact
+// when every step is known.
+void traceRestOfTrack(const PlanContext& plan, size_t track, PrunedBuffers& buffers,
+                      CpuScratch& scratch, Tally& tally, FiveCheapest& fiveCheapest,
+                      std::vector<uint8_t>& exact) {
+  const int steps = plan.steps;
+  const CostWeights& w = plan.request.costs.weights;
+  const Vec3* positions = &buffers.positions[track * (static_cast<size_t>(steps) + 1)];
+  KnownStep* known = &buffers.steps[track * static_cast<size_t>(steps)];
+  const CostBreakdown& nonRay = buffers.nonRay[track];
+  bool traced = false;  // every step already known (histogram stride 1): the cost is exact
+  knownRaySums(plan, known, traced);
+  if (!traced && plan.result.costs[track].total > fiveCheapest.bound()) return;
+
+  int chunk[kStepsPerChunk];
+  for (int first = 1; first <= steps; first += kStepsPerChunk) {
+    const int last = std::min(steps, first + kStepsPerChunk - 1);
+    int n = 0;
+    for (int k = first; k <= last; ++k)
+      if (!known[k - 1].known) chunk[n++] = k;
+    if (n == 0) continue;
+    traceSteps(plan, positions, chunk, n, scratch, tally, known, nullptr);
+    if (last < steps) {
+      bool complete = false;
+      const CostBreakdown partial = withRaySums(nonRay, knownRaySums(plan, known, complete), w);
+      if (partial.total > fiveCheapest.bound()) {
+        plan.result.costs[track] = partial;
+        return;
+      }
+    }
+  }
+  bool complete = false;
+  const CostBreakdown total = withRaySums(nonRay, knownRaySums(plan, known, complete), w);
+  plan.result.costs[track] = total;
+  exact[track] = 1;
+  fiveCheapest.offer(total.total);
+}
+
+// The argmin over exact costs only, ties to the lowest index: the exhaustive rule on the
+// tracks whose cost is known (the true argmin always is, see above).
+size_t lowestExactCostTrack(const std::vector<CostBreakdown>& costs,
+                            const std::vector<uint8_t>& exact) {
+  size_t best = costs.size();
+  for (size_t j = 0; j < costs.size(); ++j)
+    if (exact[j] && (best == costs.size() || costs[j].total < costs[best].total)) best = j;
+  return best == costs.size() ? 0 : best;
+}
+
+}  // namespace detail
+}  // namespace cinetrack
