@@ -17,7 +17,7 @@ namespace cinetrack::shader {
 #define CT_SHADER_FLOAT float
 #endif
 
-// ---- Ray classification (classify.rgen / .rmiss / .rchit) ----------------------------
+// ---- Ray classification (classify.rgen) ---------------------------------------------
 
 // The values of cinetrack::RayClass (sdk/ray/RayTypes.h), one 32-bit word per ray.
 #define CT_RAY_CLASS_VISIBLE 0
@@ -54,7 +54,7 @@ static_assert(sizeof(ClassifyPushConstants) == 16, "push constants must match th
 }  // namespace cinetrack::shader
 #endif
 
-// ==== Track evaluation (evaluate_tracks.rgen / .rmiss / .rchit, track_costs.comp) =======
+// ==== Track evaluation (evaluate_tracks.rgen, track_costs.comp) =========================
 // Owned by backends/vulkan_rt/VulkanTrackEvaluator; appended as its own section. Both
 // pipelines share one descriptor set layout. Everything is float (no device feature
 // beyond ray tracing is needed); camera points are computed relative to the plan's

@@ -11,6 +11,10 @@
 // nearest front face (or before it), occluded when a front face comes earlier, visible
 // when nothing is hit. On a ray that enters a closed mesh the first back face is that
 // mesh's far side, so the query runs a little past the closest hit, never to tmax.
+// A candidate's facing is decided in its instance's object space against the
+// counter-clockwise winding, so it is physical for mirrored instances too: the same answer
+// as comparing the object-space normal with the object-space direction, which the CPU
+// backend does.
 
 // The class of the ray origin + s * dir, s in [CT_SURFACE_TIE_EPSILON, tmax], dir a unit
 // vector: a camera within the tie epsilon of a surface is on it, and the direction its

@@ -31,6 +31,8 @@
 
 namespace cinetrack {
 
+struct VulkanInstanceFunctions;  // VulkanDeviceSelection.h
+
 // Device-level entry points, loaded with vkGetDeviceProcAddr. Add a name to the list and
 // it is loaded (a missing one is an error at create()).
 #define CINETRACK_VULKAN_DEVICE_FUNCTIONS(X)    \
@@ -231,7 +233,13 @@ class VulkanContext : public std::enable_shared_from_this<VulkanContext> {
 
  private:
   VulkanContext() = default;
+  // The steps of create(), in order; each leaves what it made for the destructor.
   Status initialise(const VulkanContextOptions& options);
+  Status createInstance(VulkanInstanceFunctions& f);  // the loader, instance, messenger
+  void readDeviceProperties(const VulkanInstanceFunctions& f);
+  Status createDevice(const VulkanInstanceFunctions& f, const std::string& name);
+  Status loadDeviceFunctions(const VulkanInstanceFunctions& f);
+  Status createSubmitObjects();  // the queue, command pool, command buffer and fence
   void markLost(std::string reason) const;
   static VKAPI_ATTR VkBool32 VKAPI_CALL onDebugMessage(
       VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT types,
@@ -302,6 +310,8 @@ class VulkanBuffer {
 
  private:
   VulkanBuffer() = default;
+  // Allocates, binds and (where create() says so) maps the memory of buffer_.
+  Status allocateMemory(VkBufferUsageFlags usage, bool hostVisible);
   std::shared_ptr<VulkanContext> context_;
   VkBuffer buffer_ = VK_NULL_HANDLE;
   VkDeviceMemory memory_ = VK_NULL_HANDLE;

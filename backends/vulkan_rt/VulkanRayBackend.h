@@ -3,7 +3,7 @@
 // The Vulkan ray-tracing ray backend: one bottom-level acceleration structure per mesh,
 // a top-level structure over the occluding instances rebuilt (or refitted, when only
 // transforms changed) on commit, and classification through a ray-tracing pipeline
-// (shaders/classify.*). Same interface and answers as EmbreeRayBackend; design notes in
+// (shaders/classify.rgen). Same interface and answers as EmbreeRayBackend; design notes in
 // backends/vulkan_rt/README.md.
 
 #include <cstddef>

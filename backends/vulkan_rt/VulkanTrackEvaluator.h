@@ -33,6 +33,8 @@
 
 namespace cinetrack {
 
+struct VulkanEvaluationScenes;  // VulkanTrackEvaluator.cpp
+
 class VulkanTrackEvaluator final : public TrackEvaluator {
  public:
   VulkanTrackEvaluator();
@@ -56,7 +58,11 @@ class VulkanTrackEvaluator final : public TrackEvaluator {
   uint64_t preparationCount() const;
 
  private:
-  struct DeviceState;
+  struct DeviceState;  // VulkanEvaluationDevice.h
+
+  // evaluate() for a valid request on the scenes' device, under mutex_.
+  Result<EvaluationResult> evaluateOnDevice(const VulkanEvaluationScenes& scenes,
+                                            const EvaluationRequest& request);
 
   mutable std::mutex mutex_;
   std::unique_ptr<DeviceState> device_;

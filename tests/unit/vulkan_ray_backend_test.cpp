@@ -236,7 +236,7 @@ TEST(VulkanContext, ChoosesARayTracingDeviceAndSaysWhichAndCpuOnlyWhenAccepted) 
 
 TEST(VulkanContext, EveryShaderIsEmbeddedAsSpirv) {
   ASSERT_GE(embeddedShaderCount(), 3u);
-  for (const char* name : {"classify.rgen", "classify.rmiss", "classify.rchit"})
+  for (const char* name : {"classify.rgen", "evaluate_tracks.rgen", "track_costs.comp"})
     EXPECT_NE(findEmbeddedShader(name), nullptr) << name;
   EXPECT_EQ(findEmbeddedShader("no-such.rgen"), nullptr);
   for (size_t i = 0; i < embeddedShaderCount(); ++i) {
