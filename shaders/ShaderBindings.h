@@ -79,6 +79,12 @@ namespace cinetrack::shader {
 #define CT_EVAL_BINDING_HISTOGRAMS 9  // uint[CT_EVAL_HISTOGRAM_WORDS], zeroed per plan
 #define CT_EVAL_BINDING_COUNT 10
 
+// A texel packs the step's occluded target rays in bits 0-7 and its collided ones in bits
+// 8-15: each count is at most the request's target samples, CT_EVAL_MAX_TARGET_SAMPLES
+// at most (kMaxTargetSamples, sdk/evaluator/EvaluationRequest.h, checked by the host code).
+#define CT_EVAL_MAX_TARGET_SAMPLES 255
+#define CT_EVAL_TEXEL_COUNT_MASK 0xFFu
+#define CT_EVAL_TEXEL_COLLIDED_SHIFT 8u
 // The texel bit set when the step's sweep ray (camera point k - 1 to k) hit a surface,
 // or when its inside probe (camera point k straight up, sdk/ray/InsideProbe.h) read
 // Collided: the camera is inside a closed mesh.

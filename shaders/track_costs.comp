@@ -77,8 +77,8 @@ void scoreTrack(uint track) {
   for (uint k = 1u; k <= steps; ++k) {
     const uint texelIndex = track * steps + (k - 1u);
     const uint texel = texels[texelIndex];
-    const uint occluded = texel & 0xFFu;
-    const uint collided = (texel >> 8) & 0xFFu;
+    const uint occluded = texel & CT_EVAL_TEXEL_COUNT_MASK;
+    const uint collided = (texel >> CT_EVAL_TEXEL_COLLIDED_SHIFT) & CT_EVAL_TEXEL_COUNT_MASK;
     const bool crossed = (texel & CT_EVAL_TEXEL_CROSSED) != 0u;
     const TrackEvaluationStep step = stepData[k];
     const float weightDt = step.weightDt;

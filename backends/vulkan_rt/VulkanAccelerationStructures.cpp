@@ -66,15 +66,13 @@ Result<std::unique_ptr<VulkanBuffer>> createScratch(const std::shared_ptr<Vulkan
 }
 
 void barrierAfterBuild(const VulkanFunctions& fn, VkCommandBuffer cmd) {
-  auto barrier = vulkanStruct<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
-  barrier.srcAccessMask = VK_ACCESS_ACCELERATION_STRUCTURE_WRITE_BIT_KHR;
-  barrier.dstAccessMask = VK_ACCESS_ACCELERATION_STRUCTURE_READ_BIT_KHR |
-                          VK_ACCESS_ACCELERATION_STRUCTURE_WRITE_BIT_KHR;
-  fn.vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ACCELERATION_STRUCTURE_BUILD_BIT_KHR,
-                          VK_PIPELINE_STAGE_ACCELERATION_STRUCTURE_BUILD_BIT_KHR |
-                              VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR |
-                              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                          0, 1, &barrier, 0, nullptr, 0, nullptr);
+  recordMemoryBarrier(fn, cmd, VK_PIPELINE_STAGE_ACCELERATION_STRUCTURE_BUILD_BIT_KHR,
+                      VK_ACCESS_ACCELERATION_STRUCTURE_WRITE_BIT_KHR,
+                      VK_PIPELINE_STAGE_ACCELERATION_STRUCTURE_BUILD_BIT_KHR |
+                          VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR |
+                          VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_ACCELERATION_STRUCTURE_READ_BIT_KHR |
+                          VK_ACCESS_ACCELERATION_STRUCTURE_WRITE_BIT_KHR);
 }
 
 struct BuiltStructure {

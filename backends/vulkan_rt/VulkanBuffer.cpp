@@ -113,12 +113,9 @@ Status VulkanBuffer::upload(const void* data, VkDeviceSize bytes, VkDeviceSize o
       [&](VkCommandBuffer cmd) {
         VkBufferCopy region{0, offset, bytes};
         fn.vkCmdCopyBuffer(cmd, staging.value()->handle(), buffer_, 1, &region);
-        auto barrier = vulkanStruct<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
-        barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-        barrier.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT;
-        fn.vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                                VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 1, &barrier, 0, nullptr, 0,
-                                nullptr);
+        recordMemoryBarrier(fn, cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                            VK_PIPELINE_STAGE_ALL_COMMANDS_BIT,
+                            VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT);
       },
       "staged upload");
 }
@@ -136,19 +133,12 @@ Status VulkanBuffer::download(void* data, VkDeviceSize bytes, VkDeviceSize offse
   const VulkanFunctions& fn = context_->fn();
   Status s = context_->submitAndWait(
       [&](VkCommandBuffer cmd) {
-        auto before = vulkanStruct<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
-        before.srcAccessMask = VK_ACCESS_MEMORY_WRITE_BIT;
-        before.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-        fn.vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT,
-                                VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &before, 0, nullptr, 0,
-                                nullptr);
+        recordMemoryBarrier(fn, cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_ACCESS_MEMORY_WRITE_BIT,
+                            VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
         VkBufferCopy region{offset, 0, bytes};
         fn.vkCmdCopyBuffer(cmd, buffer_, staging.value()->handle(), 1, &region);
-        auto after = vulkanStruct<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
-        after.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-        after.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        fn.vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0,
-                                1, &after, 0, nullptr, 0, nullptr);
+        recordMemoryBarrier(fn, cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                            VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
       },
       "staged download");
   if (!s) return s;

@@ -181,11 +181,9 @@ Status ClassifyPipeline::launch(ClassifyWorkspace& workspace, VkAccelerationStru
                                    &workspace.set, 0, nullptr);
         fn.vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_RAYGEN_BIT_KHR, 0, sizeof push, &push);
         pipeline_->recordTrace(cmd, width, height);
-        auto barrier = vulkanStruct<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
-        barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-        barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        fn.vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR,
-                                VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+        recordMemoryBarrier(fn, cmd, VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR,
+                            VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+                            VK_ACCESS_HOST_READ_BIT);
       },
       "classify rays");
   if (!s) return s;

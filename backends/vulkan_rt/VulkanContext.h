@@ -329,6 +329,17 @@ T vulkanStruct(VkStructureType type) {
   return value;
 }
 
+// Records one global memory barrier: what srcStages wrote with srcAccess becomes visible
+// to dstAccess in dstStages.
+inline void recordMemoryBarrier(const VulkanFunctions& fn, VkCommandBuffer cmd,
+                                VkPipelineStageFlags srcStages, VkAccessFlags srcAccess,
+                                VkPipelineStageFlags dstStages, VkAccessFlags dstAccess) {
+  auto barrier = vulkanStruct<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
+  barrier.srcAccessMask = srcAccess;
+  barrier.dstAccessMask = dstAccess;
+  fn.vkCmdPipelineBarrier(cmd, srcStages, dstStages, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+}
+
 inline VkDeviceSize alignUp(VkDeviceSize value, VkDeviceSize alignment) {
   return alignment ? (value + alignment - 1) / alignment * alignment : value;
 }

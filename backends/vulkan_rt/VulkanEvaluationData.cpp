@@ -6,6 +6,7 @@
 #include "backends/vulkan_rt/VulkanEvaluationDevice.h"
 #include "sdk/adaptive/HalfAxisHistograms.h"
 #include "sdk/costs/CostTerms.h"
+#include "sdk/evaluator/EvaluationRequest.h"
 #include "sdk/evaluator/WorldTrack.h"
 
 namespace cinetrack {
@@ -18,6 +19,11 @@ static_assert(CT_EVAL_MAX_HISTOGRAM_BINS == 4 * kMaxHistogramResolution,
               "the shader's histogram buffer holds four half-axes at the largest resolution");
 static_assert(CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS + 1 == CT_EVAL_COSTS_PER_TRACK,
               "every cost slot of a track is named");
+static_assert(CT_EVAL_MAX_TARGET_SAMPLES == kMaxTargetSamples &&
+                  CT_EVAL_MAX_TARGET_SAMPLES <= CT_EVAL_TEXEL_COUNT_MASK,
+              "a texel's occluded and collided counts hold every target ray of a step");
+static_assert((CT_EVAL_TEXEL_COUNT_MASK << CT_EVAL_TEXEL_COLLIDED_SHIFT) < CT_EVAL_TEXEL_CROSSED,
+              "the crossed bit lies above both counts of a texel");
 
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 
@@ -195,8 +201,9 @@ Status VulkanTrackEvaluator::DeviceState::readVisibilityTexture(const Evaluation
   t.collided.resize(texels.size());
   t.crossed.resize(texels.size());
   for (size_t i = 0; i < texels.size(); ++i) {
-    t.occluded[i] = static_cast<uint8_t>(texels[i] & 0xFFu);
-    t.collided[i] = static_cast<uint8_t>((texels[i] >> 8) & 0xFFu);
+    t.occluded[i] = static_cast<uint8_t>(texels[i] & CT_EVAL_TEXEL_COUNT_MASK);
+    t.collided[i] = static_cast<uint8_t>((texels[i] >> CT_EVAL_TEXEL_COLLIDED_SHIFT) &
+                                         CT_EVAL_TEXEL_COUNT_MASK);
     t.crossed[i] = (texels[i] & CT_EVAL_TEXEL_CROSSED) != 0u ? 1 : 0;
   }
   return Status::ok();
