@@ -17,7 +17,7 @@ namespace cinetrack::shader {
 #define CT_SHADER_FLOAT float
 #endif
 
-// ---- Ray classification (classify.rgen / .rmiss / .rchit) ----------------------------
+// ---- Ray classification (classify.rgen) ---------------------------------------------
 
 // The values of cinetrack::RayClass (sdk/ray/RayTypes.h), one 32-bit word per ray.
 #define CT_RAY_CLASS_VISIBLE 0
@@ -54,7 +54,7 @@ static_assert(sizeof(ClassifyPushConstants) == 16, "push constants must match th
 }  // namespace cinetrack::shader
 #endif
 
-// ==== Track evaluation (evaluate_tracks.rgen / .rmiss / .rchit, track_costs.comp) =======
+// ==== Track evaluation (evaluate_tracks.rgen, track_costs.comp) =========================
 // Owned by backends/vulkan_rt/VulkanTrackEvaluator; appended as its own section. Both
 // pipelines share one descriptor set layout. Everything is float (no device feature
 // beyond ray tracing is needed); camera points are computed relative to the plan's
@@ -79,6 +79,12 @@ namespace cinetrack::shader {
 #define CT_EVAL_BINDING_HISTOGRAMS 9  // uint[CT_EVAL_HISTOGRAM_WORDS], zeroed per plan
 #define CT_EVAL_BINDING_COUNT 10
 
+// A texel packs the step's occluded target rays in bits 0-7 and its collided ones in bits
+// 8-15: each count is at most the request's target samples, CT_EVAL_MAX_TARGET_SAMPLES
+// at most (kMaxTargetSamples, sdk/evaluator/EvaluationRequest.h, checked by the host code).
+#define CT_EVAL_MAX_TARGET_SAMPLES 255
+#define CT_EVAL_TEXEL_COUNT_MASK 0xFFu
+#define CT_EVAL_TEXEL_COLLIDED_SHIFT 8u
 // The texel bit set when the step's sweep ray (camera point k - 1 to k) hit a surface,
 // or when its inside probe (camera point k straight up, sdk/ray/InsideProbe.h) read
 // Collided: the camera is inside a closed mesh.
