@@ -26,23 +26,23 @@
 #   sweeps/tracks<N>      tracks=100, 800, 1600 (2400, the default, is the matrix's; figs 10-12)
 #   sweeps/penalty        continuity=penalty (the paper's rule, against the default "blend")
 #   sweeps/c1             continuity=c1
-#   sweeps/blend<T>       continuity_blend_s=0.25 and 0.6 (default 0.4)
-#   sweeps/paper_defaults continuity=penalty, weights.occlusion=0.4, weights.collision=0.2,
+#   sweeps/blend<T>       evaluation.continuity_blend_s=0.25 and 0.6 (default 0.4)
+#   sweeps/paper_defaults continuity=penalty, costs.weights.occlusion=0.4, costs.weights.collision=0.2,
 #                         adaptive_scale.min=0.1 (the paper's defaults, which these four replace)
-#   sweeps/occlusion0.4   weights.occlusion=0.4 (default 0.8)
-#   sweeps/collision0.2   weights.collision=0.2 (default 1.0)
+#   sweeps/occlusion0.4   costs.weights.occlusion=0.4 (default 0.8)
+#   sweeps/collision0.2   costs.weights.collision=0.2 (default 1.0)
 #   sweeps/scale_min0.1   adaptive_scale.min=0.1 (default 0.3)
-#   sweeps/lambda<X>      distance_change_lambda=0.001 and 0.016 (default 0.004), seed 1 only
+#   sweeps/lambda<X>      costs.distance_change_lambda_m2=0.001 and 0.016 (default 0.004), seed 1 only
 #   sweeps/seeds          seeds 4..10 on the three static scenes, with the matrix's 1..3
 #                         ten track-sampling seeds (fig 9 shows the toy maze's)
 #   sweeps/pruned         evaluation=pruned (the same choices; scales from its histogram subsample)
-#   sweeps/swept_off      swept_collision=false (the paper's sampling only)
-#   sweeps/occlusion_trigger_off  replan_occluded_rays=0, on the dynamic scene (default 2)
-#   sweeps/motion_prediction_off  predict_instance_motion=false, on the dynamic scene,
+#   sweeps/swept_off      evaluation.swept_collision=false (the paper's sampling only)
+#   sweeps/occlusion_trigger_off  schedule.occluded_rays=0, on the dynamic scene (default 2)
+#   sweeps/motion_prediction_off  prediction.instance_motion=false, on the dynamic scene,
 #                         seeds 1..10 (default true)
-#   sweeps/moving_margin0 moving_margin_m=0, on the dynamic scene, seeds 1..10 (default
+#   sweeps/moving_margin0 prediction.moving_margin_m=0, on the dynamic scene, seeds 1..10 (default
 #                         0.5: moving instances traced that much larger in the slices)
-#   sweeps/view_guard_off view_guard_release_s=0, on the dynamic scene, seeds 1..10
+#   sweeps/view_guard_off view_guard.release_s=0, on the dynamic scene, seeds 1..10
 #                         (default 0.5: the shown camera steps off its track while
 #                         something the plan never saw blocks the view)
 #   more_seeds            the dynamic scene x 4 systems x seeds 4..10: its seed picks the
@@ -52,7 +52,7 @@
 #                         from seed K = 101..110 (the matrix draws them from the run's seed,
 #                         the draw the settings were chosen on)
 #   sweeps/penalty_smoothing1.0
-#                         continuity=penalty, switch_smoothing_s=1.0 (an unscored fade into
+#                         continuity=penalty, playback.switch_smoothing_s=1.0 (an unscored fade into
 #                         each new track, what blend replaced)
 #   frames                rendered runs (toy maze: cinetrack and deoccluder; dynamic:
 #                         cinetrack), every 30th frame at 640x360, and their videos
@@ -257,51 +257,51 @@ fi
 matrix matrix --seeds "$seeds"
 sweep adaptive_off --seeds "$sweep_seeds" --set adaptive_scale.enabled=false
 for tracks in 100 800 1600; do
-  sweep "tracks$tracks" --seeds "$sweep_seeds" --set tracks=$tracks
+  sweep "tracks$tracks" --seeds "$sweep_seeds" --set tracks.count=$tracks
 done
-sweep penalty --seeds "$sweep_seeds" --set continuity=penalty
-sweep c1 --seeds "$sweep_seeds" --set continuity=c1
+sweep penalty --seeds "$sweep_seeds" --set evaluation.continuity=penalty
+sweep c1 --seeds "$sweep_seeds" --set evaluation.continuity=c1
 for blend in 0.25 0.6; do
-  sweep "blend$blend" --seeds "$sweep_seeds" --set continuity_blend_s=$blend
+  sweep "blend$blend" --seeds "$sweep_seeds" --set evaluation.continuity_blend_s=$blend
 done
-sweep paper_defaults --seeds "$sweep_seeds" --set continuity=penalty --set weights.occlusion=0.4 \
-  --set weights.collision=0.2 --set adaptive_scale.min=0.1
-sweep occlusion0.4 --seeds "$sweep_seeds" --set weights.occlusion=0.4
-sweep collision0.2 --seeds "$sweep_seeds" --set weights.collision=0.2
+sweep paper_defaults --seeds "$sweep_seeds" --set evaluation.continuity=penalty --set costs.weights.occlusion=0.4 \
+  --set costs.weights.collision=0.2 --set adaptive_scale.min=0.1
+sweep occlusion0.4 --seeds "$sweep_seeds" --set costs.weights.occlusion=0.4
+sweep collision0.2 --seeds "$sweep_seeds" --set costs.weights.collision=0.2
 sweep scale_min0.1 --seeds "$sweep_seeds" --set adaptive_scale.min=0.1
 # One seed each: the lambda moves distance and jerk far more than the seeds do, and the
 # evaluation stays within about 30 minutes on 2 cores.
 for lambda in 0.001 0.016; do
-  sweep "lambda$lambda" --seeds 1 --set distance_change_lambda=$lambda
+  sweep "lambda$lambda" --seeds 1 --set costs.distance_change_lambda_m2=$lambda
 done
 matrix sweeps/seeds --scenes toy_maze,columns_gate,spheres --systems cinetrack \
   --seeds "$more_seeds"
 # What the defaults beyond the paper change: the pruned evaluation's histogram
 # subsample (same choices, other scales), swept collision off, and the unscored switch
 # smoothing that came before blend continuity.
-sweep pruned --seeds "$sweep_seeds" --set evaluation=pruned
-sweep swept_off --seeds "$sweep_seeds" --set swept_collision=false
-sweep penalty_smoothing1.0 --seeds "$sweep_seeds" --set continuity=penalty \
-  --set switch_smoothing_s=1.0
+sweep pruned --seeds "$sweep_seeds" --set evaluation.mode=pruned
+sweep swept_off --seeds "$sweep_seeds" --set evaluation.swept_collision=false
+sweep penalty_smoothing1.0 --seeds "$sweep_seeds" --set evaluation.continuity=penalty \
+  --set playback.switch_smoothing_s=1.0
 # The re-plan at the onset of an occlusion is for moving occluders: off, in the dynamic
 # scene.
 matrix sweeps/occlusion_trigger_off --scenes dynamic --systems cinetrack --seeds "$sweep_seeds" \
-  --set replan_occluded_rays=0
+  --set schedule.occluded_rays=0
 matrix more_seeds --scenes dynamic --seeds "$more_seeds"
 # Moving instances traced where their velocities carry them: off, on all ten motions.
 matrix sweeps/motion_prediction_off --scenes dynamic --systems cinetrack \
-  --seeds "$sweep_seeds,$more_seeds" --set predict_instance_motion=false
+  --seeds "$sweep_seeds,$more_seeds" --set prediction.instance_motion=false
 # The margin round them: none, on all ten motions.
 matrix sweeps/moving_margin0 --scenes dynamic --systems cinetrack \
-  --seeds "$sweep_seeds,$more_seeds" --set moving_margin_m=0
+  --seeds "$sweep_seeds,$more_seeds" --set prediction.moving_margin_m=0
 # The view guard: off, on all ten motions.
 matrix sweeps/view_guard_off --scenes dynamic --systems cinetrack \
-  --seeds "$sweep_seeds,$more_seeds" --set view_guard_release_s=0
+  --seeds "$sweep_seeds,$more_seeds" --set view_guard.release_s=0
 # The matrix's dynamic runs with other draws of cinetrack's tracks: how much of its
 # criteria is the one draw the settings were chosen on.
 for draw in $track_draws; do
   matrix "track_draws/seed$draw" --scenes dynamic --systems cinetrack --seeds "$sweep_seeds" \
-    --set seed="$draw"
+    --set tracks.seed="$draw"
 done
 
 # Rendered runs: the same runs as the matrix's seed 1 (deterministic), with frames.

@@ -68,8 +68,8 @@ void reportUpdate(ct_tracker_t& handle, double dt, const ReportedCounts& before,
   const ct_context_t& context = *handle.scene->context;
   const PlannerConfig& config = handle.tracker->config();
   if (after.longFrameCuts > before.longFrameCuts)
-    context.log(CT_LOG_WARNING, "ct_tracker_update: dt of " + seconds(dt) + " is at least horizon_s (" +
-                                    seconds(config.horizonS) + "): cut to the best viewpoint");
+    context.log(CT_LOG_WARNING, "ct_tracker_update: dt of " + seconds(dt) + " is at least tracks.horizon_s (" +
+                                    seconds(config.tracks.horizonS) + "): cut to the best viewpoint");
   if (after.lostCameraCuts > before.lostCameraCuts)
     context.log(CT_LOG_WARNING,
                 "ct_tracker_update: the camera was more than twice its reach from the target: cut to the "
@@ -263,7 +263,7 @@ ct_status ct_tracker_get_plan(ct_tracker tracker, ct_plan_info* out_plan, double
     o.goal_viewpoint = -1;
     const auto plan = tracker->tracker->currentPlan();
     if (plan) {
-      const int steps = tracker->tracker->config().steps;
+      const int steps = tracker->tracker->config().tracks.steps;
       o.has_plan = 1;
       o.start_time = plan->startTime;
       o.horizon = plan->horizon;

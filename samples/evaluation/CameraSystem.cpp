@@ -18,12 +18,12 @@ Result<std::unique_ptr<CameraSystem>> makeCameraSystem(const std::string& name,
                                                           ": parameters must be a JSON object");
   if (name == "cinetrack") {
     // The evaluation's runs are deterministic (plans inside the update call) and seeded by
-    // the run, unless the caller says otherwise on purpose.
+    // the run, unless the caller says otherwise on purpose. The caller's keys are merged
+    // in group by group, so that {"tracks": {"count": 800}} keeps the run's seed.
     nlohmann::ordered_json config = nlohmann::ordered_json::object();
-    config["async"] = false;
-    config["seed"] = seed;
-    if (parameters.is_object())
-      for (const auto& item : parameters.items()) config[item.key()] = item.value();
+    config["threads"]["async"] = false;
+    config["tracks"]["seed"] = seed;
+    if (parameters.is_object()) config.merge_patch(parameters);
     return CinetrackCamera::create(ctScene, config);
   }
   if (name == "deoccluder")

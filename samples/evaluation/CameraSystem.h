@@ -69,7 +69,7 @@ const char* const kAllCameraSystemNames[] = {"cinetrack", "deoccluder", "spring_
 
 // Makes a system on ctScene. parameters: cinetrack's config overrides (docs/CONFIG.md),
 // or a baseline's own parameters (unknown keys are errors); seed is cinetrack's track
-// seed unless parameters set "seed".
+// seed unless parameters set tracks.seed.
 Result<std::unique_ptr<CameraSystem>> makeCameraSystem(const std::string& name,
                                                        const nlohmann::ordered_json& parameters,
                                                        ct_scene ctScene, const Framing& framing,

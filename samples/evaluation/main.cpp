@@ -43,8 +43,9 @@ system x seed, writes DIR/matrix.json and prints a table.
   --duration      seconds to play (default: the scene's duration_s)
   --config-json   a JSON object of cinetrack config keys (docs/CONFIG.md)
   --set key=value one config key, repeatable, after --config-json; dotted keys for nested
-                  objects (weights.occlusion=0.5); the value is JSON if it parses
-                  (tracks=800, distance_range=[1.5,6]), else a string (continuity=c1).
+                  objects (costs.weights.occlusion=0.5); the value is JSON if it parses
+                  (tracks.count=800, costs.distance_range_m=[1.5,6]), else a string
+                  (evaluation.continuity=c1).
                   For a baseline in a single run it sets the baseline's parameters; with
                   --matrix, --set and --config-json apply to cinetrack only.
   --render-every  write every N-th frame to <run dir>/frames/frame_%05d.png (0 = off)
@@ -55,7 +56,7 @@ system x seed, writes DIR/matrix.json and prints a table.
   --matrix        run scenes x systems x seeds (default: 4 scenes, the 4 systems but
                   follow, seeds 1,2,3)
   --seeds, --systems, --scenes   comma-separated subsets for --matrix
-cinetrack runs with "async": false and "seed": S unless the config sets them.
+cinetrack runs with threads.async false and tracks.seed S unless the config sets them.
 )";
 
 struct Options {

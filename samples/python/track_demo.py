@@ -71,7 +71,8 @@ def main():
         scene.add_instance(mesh, box(-3.5, 0, -5, -2.5, 3, -4))     # a pillar on the left
         scene.commit()
 
-        config = {"async": False, "tracks": args.tracks, "predictor": "constant_velocity"}
+        config = {"threads": {"async": False}, "tracks": {"count": args.tracks},
+                  "prediction": {"predictor": "constant_velocity"}}
         with cinetrack.Tracker(scene, config) as tracker:
             dt = 1.0 / 60.0
             frames = int(round(args.seconds / dt))

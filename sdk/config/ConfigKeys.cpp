@@ -29,158 +29,215 @@ static_assert(sizeof(Continuity) == sizeof(int) && sizeof(PredictorKind) == size
 constexpr ConfigPhase kCreation = ConfigPhase::Creation;
 constexpr ConfigPhase kRuntime = ConfigPhase::Runtime;
 constexpr double kNoLimit = 0;
+constexpr Bound O = Bound::Open, C = Bound::Closed, N = Bound::None;
+constexpr double kD = kMaxCameraDistance;
 
 #define CT_FIELD(member) [](PlannerConfig& c) -> void* { return &c.member; }
 
+using Field = void* (*)(PlannerConfig&);
+
 ConfigKey number(const char* path, double lo, Bound loBound, double hi, Bound hiBound,
-                 const char* unit, ConfigPhase phase, const char* summary,
-                 void* (*field)(PlannerConfig&)) {
+                 const char* unit, ConfigPhase phase, const char* summary, Field field) {
   return ConfigKey{
       path, ConfigType::Number, lo, loBound, hi, hiBound, nullptr, unit, phase, summary, field};
 }
 ConfigKey integer(const char* path, double lo, double hi, const char* unit, ConfigPhase phase,
-                  const char* summary, void* (*field)(PlannerConfig&)) {
-  return ConfigKey{path,    ConfigType::Integer,
-                   lo,      Bound::Closed,
-                   hi,      Bound::Closed,
-                   nullptr, unit,
-                   phase,   summary,
-                   field};
+                  const char* summary, Field field) {
+  return ConfigKey{path, ConfigType::Integer, lo, C, hi, C, nullptr, unit, phase, summary, field};
 }
 ConfigKey typed(const char* path, ConfigType type, const char* unit, ConfigPhase phase,
-                const char* summary, void* (*field)(PlannerConfig&), double lo = kNoLimit,
-                Bound loBound = Bound::None, double hi = kNoLimit, Bound hiBound = Bound::None) {
+                const char* summary, Field field, double lo = kNoLimit, Bound loBound = N,
+                double hi = kNoLimit, Bound hiBound = N) {
   return ConfigKey{path, type, lo, loBound, hi, hiBound, nullptr, unit, phase, summary, field};
 }
 ConfigKey choice(const char* path, const char* const* choices, ConfigPhase phase,
-                 const char* summary, void* (*field)(PlannerConfig&)) {
-  return ConfigKey{path,     ConfigType::Choice,
-                   kNoLimit, Bound::None,
-                   kNoLimit, Bound::None,
-                   choices,  "-",
-                   phase,    summary,
+                 const char* summary, Field field) {
+  return ConfigKey{path, ConfigType::Choice, kNoLimit, N, kNoLimit, N, choices, "-", phase, summary,
                    field};
 }
 
-std::vector<ConfigKey> makeKeys() {
-  const Bound O = Bound::Open, C = Bound::Closed, N = Bound::None;
-  const double kD = kMaxCameraDistance;
-  return {
-      // Horizon and tracks.
-      number("horizon_s", 0, O, kMaxHorizonS, C, "s", kCreation,
-             "how far ahead each plan looks (h)", CT_FIELD(horizonS)),
-      integer("steps", 1, kMaxSteps, "-", kCreation, "time steps per track over the horizon",
-              CT_FIELD(steps)),
-      integer("tracks", 1, kMaxTracks, "-", kCreation, "candidate tracks scored per plan",
-              CT_FIELD(tracks)),
-      number("tangent_radius", 0, O, kD, C, "-", kCreation,
-             "radius of the ball the canonical tracks' tangents are drawn from",
-             CT_FIELD(tangentRadius)),
-      typed("seed", ConfigType::Seed, "-", kCreation, "the track set's seed", CT_FIELD(seed)),
-      // The target.
-      number("target_radius", 0, O, kD, C, "m", kCreation,
-             "radius of the sphere that stands for the target", CT_FIELD(targetRadius)),
-      typed("target_offset", ConfigType::Vec3, "m", kCreation,
-            "that sphere's centre relative to the target's position", CT_FIELD(targetOffset), -kD,
-            C, kD, C),
-      integer("target_samples", 1, kMaxTargetSamples, "rays", kCreation,
-              "rays from each camera point to the sphere", CT_FIELD(targetSamples)),
-      number("ray_epsilon", 0, C, kNoLimit, N, "m", kCreation,
-             "how far short of its end point each ray stops", CT_FIELD(rayEpsilon)),
-      // When to plan again.
-      number("replan_interval_s", 0, O, kNoLimit, N, "s", kRuntime, "plan at least this often",
-             CT_FIELD(replanIntervalS)),
-      number("replan_progress", 0, O, 1, C, "-", kRuntime,
-             "... or once this share of the played track has played", CT_FIELD(replanProgress)),
-      number("replan_deviation_m", 0, O, kNoLimit, N, "m", kRuntime,
-             "... or once the target is this far from its prediction", CT_FIELD(replanDeviationM)),
-      number("replan_min_interval_s", 0, C, kNoLimit, N, "s", kRuntime,
-             "no two plans closer than this, except after a reset or with the camera inside",
-             CT_FIELD(replanMinIntervalS)),
-      integer("replan_occluded_rays", 0, kTrackerSphereRays, "rays", kRuntime,
-              "plan soon when this many of the six sight rays start to be blocked (0: never)",
-              CT_FIELD(replanOccludedRays)),
-      typed("predict_instance_motion", ConfigType::Boolean, "-", kCreation,
-            "trace moving instances where their velocities carry them",
-            CT_FIELD(predictInstanceMotion)),
-      number("moving_margin_m", 0, C, kMaxMovingMarginM, C, "m", kCreation,
-             "how much larger moving instances are traced on every side", CT_FIELD(movingMarginM)),
-      number("teleport_distance_m", 0, C, kD, C, "m", kRuntime,
-             "a jump of the target this far is answered with a cut (0: never)",
-             CT_FIELD(teleportDistanceM)),
-      number("view_guard_release_s", 0, C, kMaxViewGuardReleaseS, C, "s", kRuntime,
-             "the view guard's fade back onto the track (0: no guard)",
-             CT_FIELD(viewGuardReleaseS)),
-      number("view_guard_min_distance_m", 0, C, kD, C, "m", kRuntime,
-             "the view guard never shows the camera closer to the sphere's centre",
-             CT_FIELD(viewGuardMinDistanceM)),
-      // Costs.
-      number("weights.occlusion", 0, C, kNoLimit, N, "-", kRuntime, "weight of blocked sight rays",
-             CT_FIELD(weights.occlusion)),
-      number("weights.collision", 0, C, kNoLimit, N, "-", kRuntime,
-             "weight of a camera inside or through geometry", CT_FIELD(weights.collision)),
-      number("weights.distance_range", 0, C, kNoLimit, N, "-", kRuntime,
-             "weight of leaving distance_range", CT_FIELD(weights.distanceRange)),
-      number("weights.view_angle", 0, C, kNoLimit, N, "-", kRuntime,
-             "weight of the view direction's turn per step", CT_FIELD(weights.viewAngle)),
-      number("weights.distance_change", 0, C, kNoLimit, N, "-", kRuntime,
-             "weight of the distance's change per step", CT_FIELD(weights.distanceChange)),
-      number("weights.transition", 0, C, kNoLimit, N, "-", kRuntime,
-             "weight of the turn from the played velocity", CT_FIELD(weights.transition)),
-      number("distance_change_lambda", 0, O, kNoLimit, N, "m^2", kRuntime,
-             "saturation of the distance-change cost", CT_FIELD(distanceChangeLambda)),
-      number("decay_sigma_ratio", 0, O, kNoLimit, N, "-", kRuntime,
-             "width of the time weight, as a share of the horizon", CT_FIELD(decaySigmaRatio)),
-      number("decay_floor", 0, C, 1, C, "-", kRuntime, "the time weight falls from 1 towards this",
-             CT_FIELD(decayFloor)),
-      typed("distance_range", ConfigType::Range, "m", kRuntime,
-            "[min, max] distance the camera keeps from the sphere's centre", CT_FIELD(distanceMin),
-            0, C, kD, C),
-      number("min_extent_m", 0, O, kNoLimit, N, "m", kCreation,
-             "the transform's smallest base length", CT_FIELD(minExtentM)),
-      // Goal viewpoints.
-      number("goal_max_occluded", 0, C, 1, C, "-", kCreation,
-             "the share of blocked rays a goal viewpoint may have", CT_FIELD(goalMaxOccluded)),
-      typed("viewpoints", ConfigType::Viewpoints, "-", kRuntime,
-            "goal viewpoints around the target, in priority order", CT_FIELD(viewpoints)),
-      // Adaptive scale.
-      typed("adaptive_scale.enabled", ConfigType::Boolean, "-", kCreation,
-            "scale the tracks' sides to where rays fail", CT_FIELD(adaptiveScale.enabled)),
-      integer("adaptive_scale.resolution", 1, kMaxHistogramResolution, "-", kCreation,
-              "histogram bins per half-axis", CT_FIELD(adaptiveScale.resolution)),
-      number("adaptive_scale.min", 0, O, kNoLimit, N, "-", kCreation, "smallest scale of a side",
-             CT_FIELD(adaptiveScale.min)),
-      number("adaptive_scale.max", 0, O, kNoLimit, N, "-", kCreation, "largest scale of a side",
-             CT_FIELD(adaptiveScale.max)),
-      number("adaptive_scale.inflation", 1, C, kNoLimit, N, "-", kCreation,
-             "growth of a side without fails, per plan", CT_FIELD(adaptiveScale.inflation)),
-      // Continuity, prediction, orientation, threads.
-      choice("continuity", kContinuityChoices, kCreation, "how a new track joins the played one",
-             CT_FIELD(continuity)),
-      number("continuity_blend_s", 0, O, kNoLimit, N, "s", kCreation, "the blend's fade time",
-             CT_FIELD(continuityBlendS)),
-      choice("predictor", kPredictorChoices, kRuntime, "how the target's path is predicted",
-             CT_FIELD(predictor)),
-      number("look_damping_s", 0, C, kNoLimit, N, "s", kRuntime,
-             "time constant of the look-at smoothing (0: none)", CT_FIELD(lookDampingS)),
-      number("switch_smoothing_s", 0, C, kNoLimit, N, "s", kRuntime,
-             "fade from the played curve into a new track (0: at once)",
-             CT_FIELD(switchSmoothingS)),
-      typed("swept_collision", ConfigType::Boolean, "-", kCreation,
-            "one more ray per track and step along the camera's path", CT_FIELD(sweptCollision)),
-      typed("async", ConfigType::Boolean, "-", kCreation,
-            "plans on a worker thread (false: inside the update)", CT_FIELD(async)),
-      // Evaluation.
-      choice("evaluation", kEvaluationChoices, kCreation,
-             "trace every ray, or stop a track that cannot win", CT_FIELD(evaluation)),
-      integer("pruned_histogram_stride", 1, kMaxHistogramStride, "steps", kCreation,
-              "pruned: the histograms count every k-th step", CT_FIELD(prunedHistogramStride)),
-      choice("plan_thread_priority", kPriorityChoices, kCreation,
-             "priority of the plan worker thread", CT_FIELD(planThreadPriority)),
-  };
+// One function per group, in the order the dump and the docs list them.
+void addTrackKeys(std::vector<ConfigKey>& keys) {
+  keys.insert(keys.end(),
+              {
+                  integer("tracks.count", 1, kMaxTracks, "-", kCreation,
+                          "candidate tracks scored per plan", CT_FIELD(tracks.count)),
+                  number("tracks.horizon_s", 0, O, kMaxHorizonS, C, "s", kCreation,
+                         "how far ahead each plan looks (h)", CT_FIELD(tracks.horizonS)),
+                  integer("tracks.steps", 1, kMaxSteps, "-", kCreation,
+                          "time steps per track over the horizon", CT_FIELD(tracks.steps)),
+                  number("tracks.tangent_radius", 0, O, kD, C, "-", kCreation,
+                         "radius of the ball the canonical tracks' tangents are drawn from",
+                         CT_FIELD(tracks.tangentRadius)),
+                  typed("tracks.seed", ConfigType::Seed, "-", kCreation, "the track set's seed",
+                        CT_FIELD(tracks.seed)),
+                  number("tracks.min_extent_m", 0, O, kNoLimit, N, "m", kCreation,
+                         "the transform's smallest base length", CT_FIELD(tracks.minExtentM)),
+              });
+}
+
+void addTargetKeys(std::vector<ConfigKey>& keys) {
+  keys.insert(
+      keys.end(),
+      {
+          number("target.radius_m", 0, O, kD, C, "m", kCreation,
+                 "radius of the sphere that stands for the target", CT_FIELD(target.radiusM)),
+          typed("target.offset_m", ConfigType::Vec3, "m", kCreation,
+                "that sphere's centre relative to the target's position", CT_FIELD(target.offsetM),
+                -kD, C, kD, C),
+          integer("target.samples", 1, kMaxTargetSamples, "rays", kCreation,
+                  "rays from each camera point to the sphere", CT_FIELD(target.samples)),
+      });
+}
+
+void addCostKeys(std::vector<ConfigKey>& keys) {
+  keys.insert(
+      keys.end(),
+      {
+          number("costs.weights.occlusion", 0, C, kNoLimit, N, "-", kRuntime,
+                 "weight of blocked sight rays", CT_FIELD(costs.weights.occlusion)),
+          number("costs.weights.collision", 0, C, kNoLimit, N, "-", kRuntime,
+                 "weight of a camera inside or through geometry",
+                 CT_FIELD(costs.weights.collision)),
+          number("costs.weights.distance_range", 0, C, kNoLimit, N, "-", kRuntime,
+                 "weight of leaving costs.distance_range_m", CT_FIELD(costs.weights.distanceRange)),
+          number("costs.weights.view_angle", 0, C, kNoLimit, N, "-", kRuntime,
+                 "weight of the view direction's turn per step", CT_FIELD(costs.weights.viewAngle)),
+          number("costs.weights.distance_change", 0, C, kNoLimit, N, "-", kRuntime,
+                 "weight of the distance's change per step",
+                 CT_FIELD(costs.weights.distanceChange)),
+          number("costs.weights.transition", 0, C, kNoLimit, N, "-", kRuntime,
+                 "weight of the turn from the played velocity", CT_FIELD(costs.weights.transition)),
+          typed("costs.distance_range_m", ConfigType::Range, "m", kRuntime,
+                "[min, max] distance the camera keeps from the sphere's centre",
+                CT_FIELD(costs.distanceMinM), 0, C, kD, C),
+          number("costs.distance_change_lambda_m2", 0, O, kNoLimit, N, "m^2", kRuntime,
+                 "saturation of the distance-change cost", CT_FIELD(costs.distanceChangeLambdaM2)),
+          number("costs.decay_sigma_ratio", 0, O, kNoLimit, N, "-", kRuntime,
+                 "width of the time weight, as a share of the horizon",
+                 CT_FIELD(costs.decaySigmaRatio)),
+          number("costs.decay_floor", 0, C, 1, C, "-", kRuntime,
+                 "the time weight falls from 1 towards this", CT_FIELD(costs.decayFloor)),
+      });
+}
+
+void addScheduleKeys(std::vector<ConfigKey>& keys) {
+  keys.insert(
+      keys.end(),
+      {
+          number("schedule.interval_s", 0, O, kNoLimit, N, "s", kRuntime,
+                 "plan at least this often", CT_FIELD(schedule.intervalS)),
+          number("schedule.progress", 0, O, 1, C, "-", kRuntime,
+                 "... or once this share of the played track has played",
+                 CT_FIELD(schedule.progress)),
+          number("schedule.deviation_m", 0, O, kNoLimit, N, "m", kRuntime,
+                 "... or once the target is this far from its prediction",
+                 CT_FIELD(schedule.deviationM)),
+          number("schedule.min_interval_s", 0, C, kNoLimit, N, "s", kRuntime,
+                 "no two plans closer than this, except after a reset or with the camera inside",
+                 CT_FIELD(schedule.minIntervalS)),
+          integer("schedule.occluded_rays", 0, kTrackerSphereRays, "rays", kRuntime,
+                  "plan soon when this many of the six sight rays start to be blocked (0: never)",
+                  CT_FIELD(schedule.occludedRays)),
+          number("schedule.teleport_distance_m", 0, C, kD, C, "m", kRuntime,
+                 "a jump of the target this far is answered with a cut (0: never)",
+                 CT_FIELD(schedule.teleportDistanceM)),
+      });
+}
+
+void addGoalAndScaleKeys(std::vector<ConfigKey>& keys) {
+  keys.insert(
+      keys.end(),
+      {
+          typed("goal.viewpoints", ConfigType::Viewpoints, "-", kRuntime,
+                "goal viewpoints around the target, in priority order", CT_FIELD(goal.viewpoints)),
+          number("goal.max_occluded", 0, C, 1, C, "-", kCreation,
+                 "the share of blocked rays a goal viewpoint may have", CT_FIELD(goal.maxOccluded)),
+          typed("adaptive_scale.enabled", ConfigType::Boolean, "-", kCreation,
+                "scale the tracks' sides to where rays fail", CT_FIELD(adaptiveScale.enabled)),
+          integer("adaptive_scale.resolution", 1, kMaxHistogramResolution, "-", kCreation,
+                  "histogram bins per half-axis", CT_FIELD(adaptiveScale.resolution)),
+          number("adaptive_scale.min", 0, O, kNoLimit, N, "-", kCreation,
+                 "smallest scale of a side", CT_FIELD(adaptiveScale.min)),
+          number("adaptive_scale.max", 0, O, kNoLimit, N, "-", kCreation, "largest scale of a side",
+                 CT_FIELD(adaptiveScale.max)),
+          number("adaptive_scale.inflation", 1, C, kNoLimit, N, "-", kCreation,
+                 "growth of a side without fails, per plan", CT_FIELD(adaptiveScale.inflation)),
+      });
+}
+
+void addGuardAndPredictionKeys(std::vector<ConfigKey>& keys) {
+  keys.insert(keys.end(),
+              {
+                  number("view_guard.release_s", 0, C, kMaxViewGuardReleaseS, C, "s", kRuntime,
+                         "the view guard's fade back onto the track (0: no guard)",
+                         CT_FIELD(viewGuard.releaseS)),
+                  number("view_guard.min_distance_m", 0, C, kD, C, "m", kRuntime,
+                         "the view guard never shows the camera closer to the sphere's centre",
+                         CT_FIELD(viewGuard.minDistanceM)),
+                  choice("prediction.predictor", kPredictorChoices, kRuntime,
+                         "how the target's path is predicted", CT_FIELD(prediction.predictor)),
+                  typed("prediction.instance_motion", ConfigType::Boolean, "-", kCreation,
+                        "trace moving instances where their velocities carry them",
+                        CT_FIELD(prediction.instanceMotion)),
+                  number("prediction.moving_margin_m", 0, C, kMaxMovingMarginM, C, "m", kCreation,
+                         "how much larger moving instances are traced on every side",
+                         CT_FIELD(prediction.movingMarginM)),
+              });
+}
+
+void addEvaluationKeys(std::vector<ConfigKey>& keys) {
+  keys.insert(
+      keys.end(),
+      {
+          choice("evaluation.mode", kEvaluationChoices, kCreation,
+                 "trace every ray, or stop a track that cannot win", CT_FIELD(evaluation.mode)),
+          integer("evaluation.pruned_histogram_stride", 1, kMaxHistogramStride, "steps", kCreation,
+                  "pruned: the histograms count every k-th step",
+                  CT_FIELD(evaluation.prunedHistogramStride)),
+          number("evaluation.ray_epsilon_m", 0, C, kNoLimit, N, "m", kCreation,
+                 "how far short of its end point each ray stops", CT_FIELD(evaluation.rayEpsilonM)),
+          typed("evaluation.swept_collision", ConfigType::Boolean, "-", kCreation,
+                "one more ray per track and step along the camera's path",
+                CT_FIELD(evaluation.sweptCollision)),
+          choice("evaluation.continuity", kContinuityChoices, kCreation,
+                 "how a new track joins the played one", CT_FIELD(evaluation.continuity)),
+          number("evaluation.continuity_blend_s", 0, O, kNoLimit, N, "s", kCreation,
+                 "the blend's fade time", CT_FIELD(evaluation.continuityBlendS)),
+      });
+}
+
+void addPlaybackAndThreadKeys(std::vector<ConfigKey>& keys) {
+  keys.insert(
+      keys.end(),
+      {
+          number("playback.switch_smoothing_s", 0, C, kNoLimit, N, "s", kRuntime,
+                 "fade from the played curve into a new track (0: at once)",
+                 CT_FIELD(playback.switchSmoothingS)),
+          number("playback.look_damping_s", 0, C, kNoLimit, N, "s", kRuntime,
+                 "time constant of the look-at smoothing (0: none)",
+                 CT_FIELD(playback.lookDampingS)),
+          typed("threads.async", ConfigType::Boolean, "-", kCreation,
+                "plans on a worker thread (false: inside the update)", CT_FIELD(threads.async)),
+          choice("threads.plan_priority", kPriorityChoices, kCreation,
+                 "priority of the plan worker thread", CT_FIELD(threads.planPriority)),
+      });
 }
 
 #undef CT_FIELD
+
+std::vector<ConfigKey> makeKeys() {
+  std::vector<ConfigKey> keys;
+  addTrackKeys(keys);
+  addTargetKeys(keys);
+  addCostKeys(keys);
+  addScheduleKeys(keys);
+  addGoalAndScaleKeys(keys);
+  addGuardAndPredictionKeys(keys);
+  addEvaluationKeys(keys);
+  addPlaybackAndThreadKeys(keys);
+  return keys;
+}
 
 }  // namespace
 
@@ -202,13 +259,69 @@ bool isConfigGroup(const std::string& path) {
   return false;
 }
 
+const std::vector<RenamedConfigKey>& renamedConfigKeys() {
+  static const std::vector<RenamedConfigKey> renamed = {
+      {"horizon_s", "tracks.horizon_s"},
+      {"steps", "tracks.steps"},
+      {"tracks", "tracks.count"},
+      {"tangent_radius", "tracks.tangent_radius"},
+      {"seed", "tracks.seed"},
+      {"min_extent_m", "tracks.min_extent_m"},
+      {"target_radius", "target.radius_m"},
+      {"target_offset", "target.offset_m"},
+      {"target_samples", "target.samples"},
+      {"weights", "costs.weights"},
+      {"weights.occlusion", "costs.weights.occlusion"},
+      {"weights.collision", "costs.weights.collision"},
+      {"weights.distance_range", "costs.weights.distance_range"},
+      {"weights.view_angle", "costs.weights.view_angle"},
+      {"weights.distance_change", "costs.weights.distance_change"},
+      {"weights.transition", "costs.weights.transition"},
+      {"distance_range", "costs.distance_range_m"},
+      {"distance_change_lambda", "costs.distance_change_lambda_m2"},
+      {"decay_sigma_ratio", "costs.decay_sigma_ratio"},
+      {"decay_floor", "costs.decay_floor"},
+      {"replan_interval_s", "schedule.interval_s"},
+      {"replan_progress", "schedule.progress"},
+      {"replan_deviation_m", "schedule.deviation_m"},
+      {"replan_min_interval_s", "schedule.min_interval_s"},
+      {"replan_occluded_rays", "schedule.occluded_rays"},
+      {"teleport_distance_m", "schedule.teleport_distance_m"},
+      {"viewpoints", "goal.viewpoints"},
+      {"goal_max_occluded", "goal.max_occluded"},
+      {"view_guard_release_s", "view_guard.release_s"},
+      {"view_guard_min_distance_m", "view_guard.min_distance_m"},
+      {"predictor", "prediction.predictor"},
+      {"predict_instance_motion", "prediction.instance_motion"},
+      {"moving_margin_m", "prediction.moving_margin_m"},
+      {"evaluation", "evaluation.mode"},
+      {"pruned_histogram_stride", "evaluation.pruned_histogram_stride"},
+      {"ray_epsilon", "evaluation.ray_epsilon_m"},
+      {"swept_collision", "evaluation.swept_collision"},
+      {"continuity", "evaluation.continuity"},
+      {"continuity_blend_s", "evaluation.continuity_blend_s"},
+      {"switch_smoothing_s", "playback.switch_smoothing_s"},
+      {"look_damping_s", "playback.look_damping_s"},
+      {"async", "threads.async"},
+      {"plan_thread_priority", "threads.plan_priority"},
+  };
+  return renamed;
+}
+
+const char* renamedConfigKey(const std::string& oldPath) {
+  for (const RenamedConfigKey& r : renamedConfigKeys())
+    if (oldPath == r.oldPath) return r.newPath;
+  return nullptr;
+}
+
 const std::vector<const char*>& crossKeyRules() {
   static const std::vector<const char*> rules = {
-      "distance_range: min must be below max",
+      "costs.distance_range_m: min must be below max",
       "adaptive_scale: min must not exceed max",
-      "continuity_blend_s: at most horizon_s when continuity is \"blend\"",
-      "tracks * steps * (target_samples + 1 inside probe + 1 sweep ray with swept_collision) "
-      "must be at most 4294967295 rays per plan",
+      "evaluation.continuity_blend_s: at most tracks.horizon_s when evaluation.continuity is "
+      "\"blend\"",
+      "tracks.count * tracks.steps * (target.samples + 1 inside probe + 1 sweep ray with "
+      "evaluation.swept_collision) must be at most 4294967295 rays per plan",
   };
   return rules;
 }

@@ -32,7 +32,7 @@ enum class ConfigType {
 enum class Bound { Open, Closed, None };
 
 struct ConfigKey {
-  const char* path;  // the JSON path, a dot between nested objects ("weights.occlusion")
+  const char* path;  // the JSON path, a dot between nested objects ("costs.weights.occlusion")
   ConfigType type;
   double lo;
   Bound loBound;
@@ -43,8 +43,8 @@ struct ConfigKey {
   ConfigPhase phase;
   const char* summary;  // one line, for the key table
   // The field the key sets: a double (Number), int (Integer), uint64_t (Seed), bool,
-  // an int-sized enum (Choice), a Vec3, the distance range's min (max follows through
-  // PlannerConfig), or the viewpoint vector.
+  // an int-sized enum (Choice), a Vec3, the distance range's min (the parser and the dump
+  // read the range as costs.distanceMinM and costs.distanceMaxM), or the viewpoint vector.
   void* (*field)(PlannerConfig&);
 };
 
@@ -54,8 +54,18 @@ constexpr size_t kMaxViewpoints = 64;
 const std::vector<ConfigKey>& configKeys();
 // The key at path, or null.
 const ConfigKey* findConfigKey(const std::string& path);
-// Whether path names an object that holds keys ("weights", "adaptive_scale").
+// Whether path names an object that holds keys ("costs", "costs.weights").
 bool isConfigGroup(const std::string& path);
+
+// A key of an older layout of the configuration and the key that replaced it. The parser
+// refuses the old key with a message naming the new one; CHANGELOG.md lists the same map.
+struct RenamedConfigKey {
+  const char* oldPath;
+  const char* newPath;
+};
+const std::vector<RenamedConfigKey>& renamedConfigKeys();
+// The key that replaced oldPath, or null.
+const char* renamedConfigKey(const std::string& oldPath);
 
 // The first creation-only key whose value differs between the two configurations, or null.
 const char* changedCreationKey(const PlannerConfig& from, const PlannerConfig& to);

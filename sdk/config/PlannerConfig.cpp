@@ -257,29 +257,43 @@ Status readKey(const ConfigKey& key, const json& v, const std::string& path, Pla
     case ConfigType::Vec3:
       return readVec3(v, path, key, *static_cast<Vec3*>(field));
     case ConfigType::Range:
-      return readRange(v, path, key, c.distanceMin, c.distanceMax);
+      return readRange(v, path, key, c.costs.distanceMinM, c.costs.distanceMaxM);
     case ConfigType::Viewpoints:
       return readViewpoints(v, path, *static_cast<std::vector<Viewpoint>*>(field));
   }
   return keyError(path, "unknown key");
 }
 
-// One JSON object's keys: each either a key of the table or a group that holds some.
-// Keys not in the table are errors: a misspelt key silently ignored is a tuning session
-// lost.
+Status applyObject(const json& object, const std::string& path, PlannerConfig& c);
+
+// A key of an older layout: the error names the key that replaced it. For a renamed
+// group given as an object, the first of its members names its own new key.
+Status renamedKeyError(const json& value, const std::string& path, const char* newPath) {
+  if (value.is_object() && !value.empty()) {
+    const std::string memberPath = path + "." + value.begin().key();
+    if (const char* memberNewPath = renamedConfigKey(memberPath))
+      return keyError(memberPath, std::string("renamed to ") + memberNewPath);
+    return keyError(memberPath, "unknown key");
+  }
+  return keyError(path, std::string("renamed to ") + newPath);
+}
+
+// One member of a JSON object: a key of the table, a group that holds some, or a key
+// of an older layout. Keys not in the table are errors: a misspelt key silently ignored
+// is a tuning session lost.
+Status applyMember(const json& value, const std::string& path, PlannerConfig& c) {
+  if (const ConfigKey* k = findConfigKey(path)) return readKey(*k, value, path, c);
+  const bool group = isConfigGroup(path);
+  if (group && value.is_object()) return applyObject(value, path, c);
+  if (const char* newPath = renamedConfigKey(path)) return renamedKeyError(value, path, newPath);
+  if (group) return wrongType(path, "an object", value);
+  return keyError(path, "unknown key");
+}
+
 Status applyObject(const json& object, const std::string& path, PlannerConfig& c) {
   if (!object.is_object()) return wrongType(path.empty() ? "config" : path, "an object", object);
-  for (const auto& [key, value] : object.items()) {
-    const std::string keyPath = path.empty() ? key : path + "." + key;
-    Status s;
-    if (const ConfigKey* k = findConfigKey(keyPath))
-      s = readKey(*k, value, keyPath, c);
-    else if (isConfigGroup(keyPath))
-      s = applyObject(value, keyPath, c);
-    else
-      s = keyError(keyPath, "unknown key");
-    if (!s) return s;
-  }
+  for (const auto& [key, value] : object.items())
+    if (Status s = applyMember(value, path.empty() ? key : path + "." + key, c); !s) return s;
   return Status::ok();
 }
 
@@ -289,20 +303,25 @@ Status checkCrossKeyRules(const PlannerConfig& c) {
     return keyError("adaptive_scale", "min (" + formatNumber(c.adaptiveScale.min) +
                                           ") must not exceed max (" +
                                           formatNumber(c.adaptiveScale.max) + ")");
-  if (c.continuity == Continuity::Blend && c.continuityBlendS > c.horizonS)
-    return keyError("continuity_blend_s", "must be at most horizon_s (" + formatNumber(c.horizonS) +
-                                              "), got " + formatNumber(c.continuityBlendS));
+  const EvaluationConfig& e = c.evaluation;
+  if (e.continuity == Continuity::Blend && e.continuityBlendS > c.tracks.horizonS)
+    return keyError("evaluation.continuity_blend_s",
+                    "must be at most tracks.horizon_s (" + formatNumber(c.tracks.horizonS) +
+                        "), got " + formatNumber(e.continuityBlendS));
   // Histogram bins and ray counters are 32-bit on every backend; the ray counter also
   // counts the sweep rays and the inside probes, one of each per track and step.
   const uint64_t raysPerStep =
-      static_cast<uint64_t>(c.targetSamples) + (c.sweptCollision ? 1 : 0) + 1;
-  const uint64_t rays =
-      static_cast<uint64_t>(c.tracks) * static_cast<uint64_t>(c.steps) * raysPerStep;
+      static_cast<uint64_t>(c.target.samples) + (e.sweptCollision ? 1 : 0) + 1;
+  const uint64_t rays = static_cast<uint64_t>(c.tracks.count) *
+                        static_cast<uint64_t>(c.tracks.steps) * raysPerStep;
   if (rays > std::numeric_limits<uint32_t>::max())
     return invalidArgument(
-        std::string("config: tracks * steps * target_samples rays") +
-        (c.sweptCollision ? ", plus tracks * steps sweep rays (swept_collision)," : "") +
-        " plus tracks * steps inside probes must be at most 4294967295 per plan, got " +
+        std::string("config: tracks.count * tracks.steps * target.samples rays") +
+        (e.sweptCollision ? ", plus tracks.count * tracks.steps sweep rays "
+                            "(evaluation.swept_collision),"
+                          : "") +
+        " plus tracks.count * tracks.steps inside probes must be at most 4294967295 per plan, "
+        "got " +
         std::to_string(rays));
   return Status::ok();
 }
@@ -379,7 +398,7 @@ nlohmann::ordered_json configValueToJson(const ConfigKey& key, const PlannerConf
       return ordered::array({v.x(), v.y(), v.z()});
     }
     case ConfigType::Range:
-      return ordered::array({config.distanceMin, config.distanceMax});
+      return ordered::array({config.costs.distanceMinM, config.costs.distanceMaxM});
     case ConfigType::Viewpoints: {
       ordered viewpoints = ordered::array();
       for (const Viewpoint& v : *static_cast<const std::vector<Viewpoint>*>(field)) {

@@ -1,8 +1,10 @@
 #pragma once
 // SPDX-License-Identifier: MIT
-// Every tunable of the planner, with its default. The JSON key of each field, its unit,
-// range and whether it may change while a tracker runs are in the key table
-// (sdk/config/ConfigKeys.cpp), which the parser, the dump and docs/CONFIG.md follow.
+// Every tunable of the planner, with its default, grouped by the stage or component that
+// reads it. Each group is one object of the JSON configuration (tracks.count is
+// {"tracks": {"count": ...}}); the key of each field, its unit, range and whether it may
+// change while a tracker runs are in the key table (sdk/config/ConfigKeys.cpp), which the
+// parser, the dump, the JSON Schema and docs/CONFIG.md follow.
 
 #include <array>
 #include <cstdint>
@@ -15,9 +17,48 @@
 namespace cinetrack {
 
 struct Viewpoint {
-  double distance = 4.0;     // metres from the target sphere's centre
-  double elevationDeg = 20;  // above the target's horizontal plane
-  double azimuthDeg = 30;    // about world up; 0 = straight behind, positive = its right
+  double distance = 4.0;     // metres from the target sphere's centre, (0, 1000]
+  double elevationDeg = 20;  // degrees above the target's horizontal plane, (-90, 90)
+  double azimuthDeg = 30;    // degrees about world up; 0 = straight behind, positive = its right
+};
+
+enum class Continuity { Penalty, C1, Blend };
+// evaluation.continuity_blend_s's default, shared by the config, the evaluation request
+// and the rule.
+constexpr double kDefaultContinuityBlendS = 0.4;
+// Rays the tracker casts each frame from the camera to points on the target sphere.
+constexpr int kTrackerSphereRays = 6;
+enum class PredictorKind { Bullet, Host, ConstantVelocity };
+// Exhaustive traces every ray of every track (the reference a GPU evaluator is checked
+// against); Pruned stops tracing a track once it can no longer be among the five
+// cheapest, which picks the same track with far fewer rays (see CpuTrackEvaluator.h).
+enum class EvaluationMode { Exhaustive, Pruned };
+// The tracker's plan worker thread: Low lowers it below the host's threads (Linux nice
+// 10 via setpriority); elsewhere Low is accepted and changes nothing.
+enum class PlanThreadPriority { Normal, Low };
+
+// Beyond this a moving instance's margin (prediction.moving_margin_m) is taken for a
+// mistake: a box grown by tens of metres hides the whole scene.
+constexpr double kMaxMovingMarginM = 10.0;
+// A fade back longer than this leaves the camera off its track for good: taken for a
+// mistake, like a margin of tens of metres.
+constexpr double kMaxViewGuardReleaseS = 10.0;
+
+// "tracks": the candidate track set, sampled once at creation (all creation-only).
+struct TrackSetConfig {
+  int count = 2400;            // candidate tracks scored per plan, 1..100000
+  double horizonS = 5.0;       // seconds each plan looks ahead, (0, 60]
+  int steps = 100;             // time steps per track over the horizon, 1..1000
+  double tangentRadius = 5.0;  // canonical-frame radius of the tangents' ball, (0, 1000]
+  uint64_t seed = 1;           // the track sample's PCG32 seed, any 64-bit value
+  double minExtentM = 1.0;     // metres, the transform's smallest base length, > 0
+};
+
+// "target": the sphere that stands for the target when rays are cast at it.
+struct TargetConfig {
+  double radiusM = 0.4;         // metres, (0, 1000]
+  Vec3 offsetM{0.0, 1.2, 0.0};  // metres from the target's position, each in [-1000, 1000]
+  int samples = 20;             // rays from each camera point to the sphere, 1..255
 };
 
 struct CostWeights {
@@ -35,105 +76,36 @@ struct CostWeights {
   double transition = 0.2;
 };
 
-struct AdaptiveScaleConfig {
-  bool enabled = true;
-  int resolution = 8;
-  // 0.3, not the paper's 0.1: inside a room every side fails, the scales shrink to their
-  // floor and at 0.1 no candidate reaches the door the target walks through.
-  double min = 0.3;
-  double max = 1.0;
-  double inflation = 1.1;
+// "costs": how a track is scored (all run-time).
+struct CostConfig {
+  CostWeights weights;                   // each >= 0
+  double distanceMinM = 2.0;             // metres from the sphere's centre, >= 0, below max
+  double distanceMaxM = 8.0;             // metres, <= 1000
+  double distanceChangeLambdaM2 = 4e-3;  // square metres, the distance-change saturation, > 0
+  double decaySigmaRatio = 0.25;         // the time weight's width over the horizon, > 0
+  double decayFloor = 0.25;              // the time weight's floor, [0, 1]
 };
 
-enum class Continuity { Penalty, C1, Blend };
-// continuity_blend_s's default, shared by the config, the evaluation request and the rule.
-constexpr double kDefaultContinuityBlendS = 0.4;
-// Rays the tracker casts each frame from the camera to points on the target sphere.
-constexpr int kTrackerSphereRays = 6;
-enum class PredictorKind { Bullet, Host, ConstantVelocity };
-// Exhaustive traces every ray of every track (the reference a GPU evaluator is checked
-// against); Pruned stops tracing a track once it can no longer be among the five
-// cheapest, which picks the same track with far fewer rays (see CpuTrackEvaluator.h).
-enum class EvaluationMode { Exhaustive, Pruned };
-// The tracker's plan worker thread: Low lowers it below the host's threads (Linux nice
-// 10 via setpriority); elsewhere Low is accepted and changes nothing.
-enum class PlanThreadPriority { Normal, Low };
-
-// Beyond this a moving instance's margin (moving_margin_m) is taken for a mistake: a box
-// grown by tens of metres hides the whole scene.
-constexpr double kMaxMovingMarginM = 10.0;
-// A fade back longer than this leaves the camera off its track for good: taken for a
-// mistake, like a margin of tens of metres.
-constexpr double kMaxViewGuardReleaseS = 10.0;
-
-struct PlannerConfig {
-  double horizonS = 5.0;
-  int steps = 100;
-  int tracks = 2400;
-  double tangentRadius = 5.0;
-  uint64_t seed = 1;
-  double targetRadius = 0.4;
-  Vec3 targetOffset{0.0, 1.2, 0.0};
-  int targetSamples = 20;
-  double rayEpsilon = 1e-4;
-  double replanIntervalS = 0.25;
-  double replanProgress = 0.1;
-  double replanDeviationM = 0.5;
-  double replanMinIntervalS = 0.1;
+// "schedule": when the tracker plans again, and when it cuts instead (all run-time).
+struct ScheduleConfig {
+  double intervalS = 0.25;    // seconds, plan at least this often, > 0
+  double progress = 0.1;      // share of the played track's horizon played, (0, 1]
+  double deviationM = 0.5;    // metres of the target from its prediction, > 0
+  double minIntervalS = 0.1;  // seconds between two plans at least, >= 0
   // Plan at once when at least this many of the tracker's per-frame rays from the camera
   // to the target sphere (kTrackerSphereRays of them) start to be blocked; 0 never.
-  int replanOccludedRays = 2;
-  // Trace moving instances where their velocities (ct_scene_set_instance_velocity) carry
-  // them over the first 1.5 s of a plan, rather than frozen at the commit.
-  bool predictInstanceMotion = true;
-  // With predictInstanceMotion, how much larger each moving instance is traced on every
-  // side (metres), for what a straight-line guess misses: a fall, a bounce, a tumble.
-  // Tracks whose camera or line of sight passes this close to a box pay for it.
-  double movingMarginM = 0.5;
-  // A target further than this from where it was the frame before (beyond what its
-  // velocity explains), or from the camera, has jumped: the tracker cuts as on a reset
-  // (sdk/tracker/Tracker.h). 0 turns the detector off.
+  int occludedRays = 2;
+  // Metres: a target further than this from where it was the frame before (beyond what
+  // its velocity explains), or from the camera, has jumped: the tracker cuts as on a
+  // reset (sdk/tracker/Tracker.h). [0, 1000]; 0 turns the detector off.
   double teleportDistanceM = 24.0;
-  // The view guard (sdk/tracker/ViewGuard.h): while something committed since the played
-  // plan blocks the view, show the camera at the nearest nearby spot with the target in
-  // full view, and fade back onto the track with this time constant once clear; 0 turns
-  // the guard off. It never shows the camera closer than view_guard_min_distance_m to the
-  // sphere's centre.
-  double viewGuardReleaseS = 0.5;
-  double viewGuardMinDistanceM = 1.0;
-  CostWeights weights;
-  double distanceChangeLambda = 4e-3;
-  double decaySigmaRatio = 0.25;
-  double decayFloor = 0.25;
-  double distanceMin = 2.0;
-  double distanceMax = 8.0;
-  double minExtentM = 1.0;
-  double goalMaxOccluded = 0.1;
-  std::vector<Viewpoint> viewpoints = defaultViewpoints();
-  AdaptiveScaleConfig adaptiveScale;
-  // Blend by default, not the paper's penalty: every re-plan under penalty is a velocity
-  // kink, which a 60 Hz camera shows as a burst of jerk (docs/RESULTS.md).
-  Continuity continuity = Continuity::Blend;
-  // Blend continuity: how long a candidate takes to fade from the played velocity and
-  // acceleration into its own course (sdk/evaluator/StartContinuity.h).
-  double continuityBlendS = kDefaultContinuityBlendS;
-  PredictorKind predictor = PredictorKind::Bullet;
-  double lookDampingS = 0.0;
-  // Seconds over which the camera fades from the curve it played into a new plan's
-  // track (sdk/tracker/SwitchBlend.h); 0 switches at once, as the paper does.
-  double switchSmoothingS = 0.0;
-  // One more ray per track and step, from the camera point before to the one after: a
-  // step whose segment passes through a surface counts as fully collided, so a track
-  // cannot cut through a wall thinner than the distance between two samples.
-  bool sweptCollision = true;
-  bool async = true;
-  EvaluationMode evaluation = EvaluationMode::Exhaustive;
-  // Pruned: the adaptive-scale histograms count every k-th step of every track.
-  int prunedHistogramStride = 4;
-  PlanThreadPriority planThreadPriority = PlanThreadPriority::Normal;
+};
 
-  double dt() const { return horizonS / steps; }
-  double decaySigma() const { return decaySigmaRatio * horizonS; }
+// "goal": the viewpoints a plan aims for at the end of its horizon.
+struct GoalConfig {
+  // In priority order, 1 to kMaxViewpoints of them (run-time).
+  std::vector<Viewpoint> viewpoints = defaultViewpoints();
+  double maxOccluded = 0.1;  // share of blocked rays a goal may have, [0, 1] (creation)
 
   static std::vector<Viewpoint> defaultViewpoints() {
     return {{4, 20, 30},  {4, 20, -30}, {4, 15, 0},    {4, 10, 90},
@@ -141,10 +113,97 @@ struct PlannerConfig {
   }
 };
 
+// "adaptive_scale": how each side of the track space follows where rays fail (all
+// creation-only).
+struct AdaptiveScaleConfig {
+  bool enabled = true;
+  int resolution = 8;  // histogram bins per half-axis, 1..64
+  // 0.3, not the paper's 0.1: inside a room every side fails, the scales shrink to their
+  // floor and at 0.1 no candidate reaches the door the target walks through.
+  double min = 0.3;        // smallest scale of a side, > 0, at most max
+  double max = 1.0;        // largest scale of a side, > 0
+  double inflation = 1.1;  // growth of a side without fails, per plan, >= 1
+};
+
+// "view_guard" (sdk/tracker/ViewGuard.h): while something committed since the played plan
+// blocks the view, show the camera at the nearest nearby spot with the target in full
+// view, and fade back onto the track once clear (all run-time).
+struct ViewGuardConfig {
+  // Seconds, the fade's time constant, [0, kMaxViewGuardReleaseS]; 0 turns the guard off.
+  double releaseS = 0.5;
+  // Metres: the guard never shows the camera closer to the sphere's centre, [0, 1000].
+  double minDistanceM = 1.0;
+};
+
+// "prediction": the target's predicted path and the scene's moving instances.
+struct PredictionConfig {
+  PredictorKind predictor = PredictorKind::Bullet;  // run-time
+  // Trace moving instances where their velocities (ct_scene_set_instance_velocity) carry
+  // them over the first 1.5 s of a plan, rather than frozen at the commit (creation).
+  bool instanceMotion = true;
+  // With instanceMotion, metres each moving instance is traced larger on every side, for
+  // what a straight-line guess misses: a fall, a bounce, a tumble. Tracks whose camera or
+  // line of sight passes this close to a box pay for it. [0, kMaxMovingMarginM] (creation).
+  double movingMarginM = 0.5;
+};
+
+// "evaluation": how a plan traces its tracks' rays and joins them to the played curve
+// (all creation-only).
+struct EvaluationConfig {
+  EvaluationMode mode = EvaluationMode::Exhaustive;
+  // Pruned: the adaptive-scale histograms count every k-th step of every track, 1..1024.
+  int prunedHistogramStride = 4;
+  double rayEpsilonM = 1e-4;  // metres each ray stops short of its end point, >= 0
+  // One more ray per track and step, from the camera point before to the one after: a
+  // step whose segment passes through a surface counts as fully collided, so a track
+  // cannot cut through a wall thinner than the distance between two samples.
+  bool sweptCollision = true;
+  // Blend by default, not the paper's penalty: every re-plan under penalty is a velocity
+  // kink, which a 60 Hz camera shows as a burst of jerk (docs/RESULTS.md).
+  Continuity continuity = Continuity::Blend;
+  // Blend continuity: seconds a candidate takes to fade from the played velocity and
+  // acceleration into its own course (sdk/evaluator/StartContinuity.h), > 0, at most the
+  // horizon.
+  double continuityBlendS = kDefaultContinuityBlendS;
+};
+
+// "playback": how the tracker plays the chosen track and aims along it (all run-time).
+struct PlaybackConfig {
+  // Seconds over which the camera fades from the curve it played into a new plan's
+  // track (sdk/tracker/SwitchBlend.h), >= 0; 0 switches at once, as the paper does.
+  double switchSmoothingS = 0.0;
+  // Seconds, the time constant of the look-at smoothing, >= 0; 0 looks straight at the
+  // sphere's centre.
+  double lookDampingS = 0.0;
+};
+
+// "threads": where plans run (all creation-only).
+struct ThreadConfig {
+  bool async = true;  // plans on the tracker's worker thread; false: inside the update
+  PlanThreadPriority planPriority = PlanThreadPriority::Normal;
+};
+
+struct PlannerConfig {
+  TrackSetConfig tracks;
+  TargetConfig target;
+  CostConfig costs;
+  ScheduleConfig schedule;
+  GoalConfig goal;
+  AdaptiveScaleConfig adaptiveScale;
+  ViewGuardConfig viewGuard;
+  PredictionConfig prediction;
+  EvaluationConfig evaluation;
+  PlaybackConfig playback;
+  ThreadConfig threads;
+
+  double dt() const { return tracks.horizonS / tracks.steps; }
+  double decaySigma() const { return costs.decaySigmaRatio * tracks.horizonS; }
+};
+
 // Parses a JSON object of overrides onto the defaults (every key is described in
-// sdk/config/ConfigKeys.cpp). Unknown keys, wrong types and
-// out-of-range values are errors whose message names the key (e.g. "weights.occlusion").
-// An empty string or nullptr means all defaults.
+// sdk/config/ConfigKeys.cpp). Unknown keys, keys of an older layout (renamedConfigKeys()),
+// wrong types and out-of-range values are errors whose message names the key (e.g.
+// "costs.weights.occlusion"). An empty string or nullptr means all defaults.
 Result<PlannerConfig> parsePlannerConfig(const char* json);
 // The same overrides applied onto base instead of the defaults.
 Result<PlannerConfig> parsePlannerConfigOnto(const char* json, const PlannerConfig& base);

@@ -5,12 +5,12 @@ namespace cinetrack {
 
 CostParameters CostParameters::fromConfig(const PlannerConfig& config) {
   CostParameters p;
-  p.weights = config.weights;
-  p.distanceChangeLambda = config.distanceChangeLambda;
+  p.weights = config.costs.weights;
+  p.distanceChangeLambda = config.costs.distanceChangeLambdaM2;
   p.decaySigma = config.decaySigma();
-  p.decayFloor = config.decayFloor;
-  p.distanceMin = config.distanceMin;
-  p.distanceMax = config.distanceMax;
+  p.decayFloor = config.costs.decayFloor;
+  p.distanceMin = config.costs.distanceMinM;
+  p.distanceMax = config.costs.distanceMaxM;
   return p;
 }
 

@@ -16,15 +16,15 @@ namespace cinetrack {
 EvaluationRequest EvaluationRequest::fromConfig(const PlannerConfig& config) {
   EvaluationRequest r;
   r.dt = config.dt();
-  r.steps = config.steps;
-  r.sampleOffsets = fibonacciSphere(config.targetSamples);
-  for (Vec3& offset : r.sampleOffsets) offset *= config.targetRadius;
+  r.steps = config.tracks.steps;
+  r.sampleOffsets = fibonacciSphere(config.target.samples);
+  for (Vec3& offset : r.sampleOffsets) offset *= config.target.radiusM;
   r.costs = CostParameters::fromConfig(config);
-  r.rayEpsilon = static_cast<float>(config.rayEpsilon);
-  r.continuity = config.continuity;
-  r.continuityBlendS = config.continuityBlendS;
+  r.rayEpsilon = static_cast<float>(config.evaluation.rayEpsilonM);
+  r.continuity = config.evaluation.continuity;
+  r.continuityBlendS = config.evaluation.continuityBlendS;
   r.histogramResolution = config.adaptiveScale.resolution;
-  r.sweptCollision = config.sweptCollision;
+  r.sweptCollision = config.evaluation.sweptCollision;
   return r;
 }
 

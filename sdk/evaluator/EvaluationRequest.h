@@ -36,7 +36,7 @@ struct EvaluationRequest {
   double dt = 0.05;      // seconds
   int steps = 100;
 
-  // World-space centre of the target sphere (B(t_k) + target_offset) for k = 0..steps:
+  // World-space centre of the target sphere (B(t_k) + target.offset_m) for k = 0..steps:
   // steps + 1 entries.
   std::vector<Vec3> sphereCentres;
   // The target samples relative to the centre: the unit Fibonacci points times the
@@ -78,7 +78,7 @@ struct EvaluationRequest {
   EvaluationMode mode = EvaluationMode::Exhaustive;
   int histogramStride = 4;  // 1..1024
 
-  // Swept collision (config swept_collision). Per track and step k, one
+  // Swept collision (config evaluation.swept_collision). Per track and step k, one
   // more ray from the camera point at k - 1 to the one at k, cast like the target rays
   // (float end points, tfar = length - rayEpsilon): any hit means the camera passes
   // through a surface during the step, and the step's collision criterion becomes 1

@@ -18,7 +18,7 @@
 // - c1: w_v = h10(u), w_a = 0. Hermite curves are linear in their tangents, so this is
 //   the same track with its start tangent swapped for the played velocity, over the
 //   whole horizon.
-// - blend (T_b = continuity_blend_s): over T_b the velocity difference fades out along
+// - blend (T_b = evaluation.continuity_blend_s): over T_b the velocity difference fades out along
 //   1 - smootherstep (so the position offset it built up, T_b / 2 per m/s, stays), and
 //   that held offset returns to 0 along a smootherstep over the whole horizon; the
 //   acceleration difference fades out within T_b along the quintic fade of

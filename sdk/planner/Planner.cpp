@@ -51,16 +51,16 @@ Result<std::unique_ptr<Planner>> Planner::create(const PlannerConfig& config,
 Planner::Planner(const PlannerConfig& config, std::shared_ptr<TrackEvaluator> evaluator,
                  GoalSelector goalSelector)
     : config_(config),
-      tracks_(TrackSet::sample(static_cast<uint32_t>(config.tracks), config.tangentRadius,
-                               config.seed)),
-      extents_(tracks_.halfAxisExtents(config.steps)),
+      tracks_(TrackSet::sample(static_cast<uint32_t>(config.tracks.count),
+                               config.tracks.tangentRadius, config.tracks.seed)),
+      extents_(tracks_.halfAxisExtents(config.tracks.steps)),
       evaluator_(std::move(evaluator)),
       goalSelector_(std::move(goalSelector)),
       request_(EvaluationRequest::fromConfig(config)) {
   request_.tracks = &tracks_;
   request_.halfAxisExtents = extents_;
-  request_.mode = config.evaluation;
-  request_.histogramStride = config.prunedHistogramStride;
+  request_.mode = config.evaluation.mode;
+  request_.histogramStride = config.evaluation.prunedHistogramStride;
 }
 
 void Planner::applyRuntimeConfig(const PlannerConfig& config) {
@@ -69,12 +69,12 @@ void Planner::applyRuntimeConfig(const PlannerConfig& config) {
 }
 
 bool Planner::tracesMotionSlices() const {
-  return config_.predictInstanceMotion && evaluator_->tracesMotionSlices();
+  return config_.prediction.instanceMotion && evaluator_->tracesMotionSlices();
 }
 
 void Planner::traceChosenTrack(const RaySnapshot& rays, const EvaluationRequest& request,
                                PlanResult& out) {
-  const int steps = config_.steps;
+  const int steps = config_.tracks.steps;
   const size_t samples = request.sampleOffsets.size();
   chosenRays_.resize(static_cast<size_t>(steps) * samples);
   chosenClasses_.resize(chosenRays_.size());
@@ -106,7 +106,7 @@ const EvaluationRequest& Planner::requestFor(const PlanRequest& in,
   request.startTime = in.startTime;
   request.sphereCentres.resize(in.predictedPath.size());
   for (size_t k = 0; k < in.predictedPath.size(); ++k)
-    request.sphereCentres[k] = in.predictedPath[k] + config_.targetOffset;
+    request.sphereCentres[k] = in.predictedPath[k] + config_.target.offsetM;
   request.firstPlan = in.firstPlan;
   request.playedVelocity = in.playedVelocity;
   request.playedAcceleration = in.playedAcceleration;
@@ -122,7 +122,7 @@ const EvaluationRequest& Planner::requestFor(const PlanRequest& in,
 
 Result<PlanResult> Planner::plan(const PlanRequest& in) {
   const auto started = std::chrono::steady_clock::now();
-  const int steps = config_.steps;
+  const int steps = config_.tracks.steps;
   if (!in.scene || !in.scene->rays) return invalidArgument("plan: no committed scene snapshot");
   if (in.predictedPath.size() != static_cast<size_t>(steps) + 1)
     return invalidArgument("plan: predicted path must hold steps + 1 points");
@@ -133,17 +133,17 @@ Result<PlanResult> Planner::plan(const PlanRequest& in) {
 
   PlanResult out;
   out.startTime = in.startTime;
-  out.horizon = config_.horizonS;
+  out.horizon = config_.tracks.horizonS;
   out.predictedPath = in.predictedPath;
-  out.targetSamples = config_.targetSamples;
+  out.targetSamples = config_.target.samples;
 
   // Goal viewpoint in the target frame at the end of the horizon.
   const TargetFrame goalFrame =
-      TargetFrame::atPathEnd(in.predictedPath, config_.targetOffset, in.fallbackHeading);
+      TargetFrame::atPathEnd(in.predictedPath, config_.target.offsetM, in.fallbackHeading);
   if (Status s = goalSelector_.select(in.viewpoints, rays, goalFrame, out.goal); !s) return s;
 
   out.transform = AnimationTransform::build(in.startPosition, out.goal.position,
-                                            goalFrame.heading(), config_.minExtentM, in.scales);
+                                            goalFrame.heading(), config_.tracks.minExtentM, in.scales);
 
   const EvaluationRequest& request = requestFor(in, out.transform);
   auto evaluated = evaluator_->evaluate(rays, request);

@@ -48,7 +48,7 @@ Result<PlanResult> PlanRunner::run(const PlanJob& job) {
   const auto started = std::chrono::steady_clock::now();
   const PlannerConfig& config = planner_->config();
   const double dt = config.dt();
-  const int steps = config.steps;
+  const int steps = config.tracks.steps;
   // Predict from now to the end of the plan's horizon, then read B at the plan's steps.
   PredictionInput input = job.prediction;
   const int lead = static_cast<int>(std::ceil((job.plan.startTime - input.t0) / dt - 1e-9));

@@ -43,23 +43,23 @@ Vec3 currentHeading(const TargetState& t, const Vec3& previous) {
   return previous;
 }
 
-// Beyond this many times distance_range's max from the target, a camera is lost rather
+// Beyond this many times costs.distance_range_m's max from the target, a camera is lost rather
 // than lagging: in normal tracking it stays within about 1.1 times (the soak's farthest,
 // docs/RELIABILITY.md), so plans there keep their continuity.
 constexpr double kLostCameraDistanceRatio = 1.5;
 
 // The stages' settings, each read from the keys that describe it (ConfigKeys.cpp).
 ReplanSettings replanSettingsOf(const PlannerConfig& c) {
-  return ReplanSettings{c.replanMinIntervalS, c.replanIntervalS, c.replanProgress,
-                        c.replanDeviationM};
+  const ScheduleConfig& s = c.schedule;
+  return ReplanSettings{s.minIntervalS, s.intervalS, s.progress, s.deviationM};
 }
 SightProbeSettings sightProbeSettingsOf(const PlannerConfig& c) {
-  return SightProbeSettings{c.targetRadius, static_cast<float>(c.rayEpsilon),
-                            c.replanOccludedRays};
+  return SightProbeSettings{c.target.radiusM, static_cast<float>(c.evaluation.rayEpsilonM),
+                            c.schedule.occludedRays};
 }
 ViewGuardSettings viewGuardSettingsOf(const PlannerConfig& c) {
-  return ViewGuardSettings{c.viewGuardReleaseS, c.viewGuardMinDistanceM, c.targetRadius,
-                           static_cast<float>(c.rayEpsilon)};
+  return ViewGuardSettings{c.viewGuard.releaseS, c.viewGuard.minDistanceM, c.target.radiusM,
+                           static_cast<float>(c.evaluation.rayEpsilonM)};
 }
 
 // How fast the latency estimate follows: up at once, down slowly, so that a plan is
@@ -127,17 +127,17 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
       config_(config),
       resetGoalSelector_(std::move(resetGoalSelector)),
       adaptive_(config.adaptiveScale),
-      viewpoints_(config.viewpoints),
+      viewpoints_(config.goal.viewpoints),
       constantVelocity_(std::make_shared<ConstantVelocityPredictor>()),
       hostPath_(std::make_shared<HostPathPredictor>()),
       bullet_(std::make_shared<BulletPredictor>()),
-      predictorKind_(config.predictor),
+      predictorKind_(config.prediction.predictor),
       schedule_(replanSettingsOf(config)),
       sightProbe_(sightProbeSettingsOf(config)),
       viewGuard_(viewGuardSettingsOf(config)),
-      aim_(config.lookDampingS),
+      aim_(config.playback.lookDampingS),
       runner_(std::move(planner),
-              PlanRunnerSettings{config.async, config.planThreadPriority, workerThreads}) {
+              PlanRunnerSettings{config.threads.async, config.threads.planPriority, workerThreads}) {
   // A first guess of the plan latency, replaced by the measured one after the first plan.
   expectedLatencyS_ = 0.05;
   stats_.scales = adaptive_.scales();
@@ -181,7 +181,7 @@ Status Tracker::bestViewpoint(const TargetState& target, const Vec3& heading,
   // Chosen by rays rather than placed at a fixed offset, so the camera does not start
   // inside a wall.
   GoalSelection goal;
-  const TargetFrame frame(target.position + config_.targetOffset, heading);
+  const TargetFrame frame(target.position + config_.target.offsetM, heading);
   if (Status s = resetGoalSelector_.select(viewpoints_, *snapshot.rays, frame, goal); !s) return s;
   camera = goal.position;
   return Status::ok();
@@ -231,7 +231,7 @@ Status Tracker::cutTo(const TargetState& target, CutReason reason, const SceneSn
 }
 
 double Tracker::reach() const {
-  double farthest = config_.distanceMax;
+  double farthest = config_.costs.distanceMaxM;
   for (const Viewpoint& v : viewpoints_) farthest = std::max(farthest, v.distance);
   return farthest;
 }
@@ -242,7 +242,7 @@ void Tracker::fillJob(PlanJob& job, double startTime, const SceneSnapshotPtr& sn
   // worker. Slices that cannot be built (no memory) leave the plan to the committed scene.
   job.plan.motionSlices.clear();
   if (runner_.tracesMotionSlices())
-    if (auto slices = scene_.motionSlices(*job.scene, config_.movingMarginM))
+    if (auto slices = scene_.motionSlices(*job.scene, config_.prediction.movingMarginM))
       job.plan.motionSlices = std::move(slices).value();
   job.predictor = predictorFor(predictorKind_);
   job.prediction.t0 = time_;
@@ -252,18 +252,18 @@ void Tracker::fillJob(PlanJob& job, double startTime, const SceneSnapshotPtr& sn
   job.prediction.yawRate = target_.yawRate;
   job.prediction.behavior = target_.behavior;
   job.prediction.dt = config_.dt();
-  job.prediction.steps = config_.steps;
+  job.prediction.steps = config_.tracks.steps;
 
   PlanRequest& plan = job.plan;
   plan.startTime = startTime;
   plan.startPosition = curve_.positionAt(startTime);
   const PlanResult* played = curve_.current().get();
-  // A camera left far behind (a jump under teleport_distance_m, a target faster than
+  // A camera left far behind (a jump under schedule.teleport_distance_m, a target faster than
   // the sampled tracks can follow) plans as if nothing played: holding on to its course
   // through the transition cost, or its velocity under c1, is what carried it further
   // away plan after plan.
-  const bool lost = (plan.startPosition - (target_.position + config_.targetOffset)).norm() >
-                    kLostCameraDistanceRatio * config_.distanceMax;
+  const bool lost = (plan.startPosition - (target_.position + config_.target.offsetM)).norm() >
+                    kLostCameraDistanceRatio * config_.costs.distanceMaxM;
   plan.firstPlan = played == nullptr || lost;
   if (played && !lost) {
     plan.playedVelocity = curve_.velocityAt(startTime);
@@ -413,7 +413,7 @@ void Tracker::receivePlans(const SceneSnapshot& snapshot) {
 // viewpoint (the scene's rays failed) is left for the next update instead of failing it.
 void Tracker::cutIfLeftBehind(const TargetState& target, const SceneSnapshot& snapshot) {
   const double distance =
-      (curve_.positionAt(time_) - (target_.position + config_.targetOffset)).norm();
+      (curve_.positionAt(time_) - (target_.position + config_.target.offsetM)).norm();
   if (leftBehind_.observe(distance, cutSettings()))
     static_cast<void>(cutTo(target, CutReason::TargetJumped, snapshot));
 }
@@ -425,7 +425,7 @@ void Tracker::launchPlanIfDue(const SceneSnapshotPtr& snapshot) {
   if (runner_.busy() || curve_.next()) return;
   // Async plans start ahead by the expected latency, so they are ready when due.
   const double lead = runner_.async() ? std::clamp(1.5 * expectedLatencyS_ + 1.5 * lastDt_,
-                                                   lastDt_, 0.5 * config_.horizonS)
+                                                   lastDt_, 0.5 * config_.tracks.horizonS)
                                       : 0.0;
   ScheduleInputs in;
   in.startTime = time_ + lead;
@@ -440,7 +440,7 @@ void Tracker::launchPlanIfDue(const SceneSnapshotPtr& snapshot) {
 void Tracker::showPose(double dt, const TargetState& target, const SceneSnapshot& snapshot,
                        CameraPose& pose) {
   pose.position = curve_.positionAt(time_);
-  const Vec3 centre = target.position + config_.targetOffset;
+  const Vec3 centre = target.position + config_.target.offsetM;
   aim_.follow(centre, dt);
   // The sight probe judges the played curve, which the plans continue; the guard only
   // moves what is shown. Its verdict reaches the schedule in the next update.
@@ -454,7 +454,7 @@ void Tracker::showPose(double dt, const TargetState& target, const SceneSnapshot
   stats_.viewGuardMoves += viewGuard_.moves() - movesBefore;
   // Last, on what is shown, so that no pose leaves the bound; a cut that cannot find its
   // viewpoint is left for the next update, as a left-behind one is.
-  const double shownDistance = (pose.position - (target_.position + config_.targetOffset)).norm();
+  const double shownDistance = (pose.position - (target_.position + config_.target.offsetM)).norm();
   if (cameraIsLost(time_ - restartedAt_, shownDistance, reach(), cutSettings()) &&
       cutTo(target, CutReason::CameraLost, snapshot))
     pose.position = curve_.positionAt(time_);
@@ -478,8 +478,8 @@ Status Tracker::setConfig(const char* json) {
                   std::string("config: ") + key +
                       ": fixed when the tracker is created; create another tracker to change it");
   config_ = std::move(parsed).value();
-  viewpoints_ = config_.viewpoints;
-  predictorKind_ = config_.predictor;
+  viewpoints_ = config_.goal.viewpoints;
+  predictorKind_ = config_.prediction.predictor;
   applyStageSettings();
   plannerConfigPending_ = true;
   return Status::ok();
@@ -489,13 +489,13 @@ void Tracker::applyStageSettings() {
   schedule_.setSettings(replanSettingsOf(config_));
   sightProbe_.setSettings(sightProbeSettingsOf(config_));
   viewGuard_.setSettings(viewGuardSettingsOf(config_));
-  aim_.setDamping(config_.lookDampingS);
+  aim_.setDamping(config_.playback.lookDampingS);
 }
 
 PlannerConfig Tracker::effectiveConfig() const {
   PlannerConfig effective = config_;
-  effective.viewpoints = viewpoints_;
-  effective.predictor = predictorKind_;
+  effective.goal.viewpoints = viewpoints_;
+  effective.prediction.predictor = predictorKind_;
   return effective;
 }
 

@@ -51,15 +51,15 @@ struct TrackerStats {
   // Plans launched at once because the camera was found inside geometry.
   uint64_t insideTriggers = 0;
   // Plans asked for at once because the view of the target began to be blocked
-  // (replan_occluded_rays).
+  // (schedule.occluded_rays).
   uint64_t occlusionTriggers = 0;
-  // Frames in which the view guard (view_guard_release_s) found the view from where it
+  // Frames in which the view guard (view_guard.release_s) found the view from where it
   // showed the camera blocked and moved it to another spot.
   uint64_t viewGuardMoves = 0;
   // Jumps of the target that the host did not announce with a reset, answered with a cut
-  // (teleport_distance_m).
+  // (schedule.teleport_distance_m).
   uint64_t teleportCuts = 0;
-  // Frames whose dt was at least horizon_s, answered with a cut: no played track reaches
+  // Frames whose dt was at least tracks.horizon_s, answered with a cut: no played track reaches
   // that far.
   uint64_t longFrameCuts = 0;
   // Cuts made because the camera was more than twice its reach (kLostCameraReachRatio)
@@ -97,7 +97,7 @@ class Tracker {
 
   // Advances the clock by dt (seconds, >= 0) and returns the camera pose for the new
   // time. With async on this never waits for a plan. A target that jumped, or that left
-  // the camera far behind (teleport_distance_m, CutDetection.h), is
+  // the camera far behind (schedule.teleport_distance_m, CutDetection.h), is
   // answered as reset() would answer it, with the camera cut to the best viewpoint, but
   // the clock and the statistics go on.
   Status update(double dt, const TargetState& target, CameraPose& pose);
@@ -151,7 +151,7 @@ class Tracker {
   // A reset that the host did not ask for: to the best viewpoint, planning at once,
   // counted in the statistics.
   Status cutTo(const TargetState& target, CutReason reason, const SceneSnapshot& snapshot);
-  // The farthest the planner aims to put the camera: distance_range's max or the farthest
+  // The farthest the planner aims to put the camera: costs.distance_range_m's max or the farthest
   // viewpoint.
   double reach() const;
   void launchPlan(double startTime, const SceneSnapshotPtr& snapshot);
@@ -171,9 +171,10 @@ class Tracker {
   std::shared_ptr<Predictor> predictorFor(PredictorKind kind) const;
   // The stages' settings from config_, after a change of the run-time keys.
   void applyStageSettings();
-  CutSettings cutSettings() const { return CutSettings{config_.teleportDistanceM, config_.horizonS}; }
+  CutSettings cutSettings() const { return CutSettings{config_.schedule.teleportDistanceM, config_.tracks.horizonS}; }
   SwitchSettings switchSettings() const {
-    return SwitchSettings{config_.switchSmoothingS, static_cast<float>(config_.rayEpsilon)};
+    return SwitchSettings{config_.playback.switchSmoothingS,
+                          static_cast<float>(config_.evaluation.rayEpsilonM)};
   }
 
   const Scene& scene_;

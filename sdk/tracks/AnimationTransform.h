@@ -5,7 +5,7 @@
 // horizontal (world up cross z, or the target's heading when z is vertical) and y = z
 // cross x, so +-y are above/below and +-x left/right. Along x and y the extent is
 // baseLength * the half-axis scale picked by the sign of the canonical coordinate, with
-// baseLength = max(|q_goal - q_start|, min_extent_m) so a camera already at its goal
+// baseLength = max(|q_goal - q_start|, tracks.min_extent_m) so a camera already at its goal
 // still has room to move. M is therefore linear on each of the four quadrants, not
 // one matrix.
 

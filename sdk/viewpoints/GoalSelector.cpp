@@ -30,20 +30,21 @@ Result<GoalSelector> GoalSelector::create(std::vector<Vec3> sampleOffsets, float
     if (!sampleOffsets[i].allFinite())
       return invalidArgument("sample_offsets: point " + std::to_string(i) + " is NaN or infinite");
   if (!(rayEpsilon >= 0.0f) || !std::isfinite(rayEpsilon))
-    return invalidArgument("ray_epsilon: must be non-negative and finite");
+    return invalidArgument("evaluation.ray_epsilon_m: must be non-negative and finite");
   if (!(maxOccludedFraction >= 0.0 && maxOccludedFraction <= 1.0))
-    return invalidArgument("goal_max_occluded: must be in [0, 1], got " +
+    return invalidArgument("goal.max_occluded: must be in [0, 1], got " +
                            std::to_string(maxOccludedFraction));
   return GoalSelector(std::move(sampleOffsets), rayEpsilon, maxOccludedFraction);
 }
 
 Result<GoalSelector> GoalSelector::fromConfig(const PlannerConfig& config) {
-  if (config.targetSamples < 1)
-    return invalidArgument("target_samples: must be at least 1, got " +
-                           std::to_string(config.targetSamples));
-  std::vector<Vec3> offsets = fibonacciSphere(config.targetSamples);
-  for (Vec3& offset : offsets) offset *= config.targetRadius;
-  return create(std::move(offsets), static_cast<float>(config.rayEpsilon), config.goalMaxOccluded);
+  if (config.target.samples < 1)
+    return invalidArgument("target.samples: must be at least 1, got " +
+                           std::to_string(config.target.samples));
+  std::vector<Vec3> offsets = fibonacciSphere(config.target.samples);
+  for (Vec3& offset : offsets) offset *= config.target.radiusM;
+  return create(std::move(offsets), static_cast<float>(config.evaluation.rayEpsilonM),
+                config.goal.maxOccluded);
 }
 
 Status GoalSelector::select(const std::vector<Viewpoint>& viewpoints, const RaySnapshot& rays,

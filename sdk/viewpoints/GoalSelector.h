@@ -42,12 +42,12 @@ struct GoalSelection {
 class GoalSelector {
  public:
   // sampleOffsets: the N points on the target sphere relative to its centre
-  // (fibonacciSphere(N) * target_radius). rayEpsilon: as in RaySnapshot::classify.
+  // (fibonacciSphere(N) * target.radius_m). rayEpsilon: as in RaySnapshot::classify.
   // Refuses (InvalidArgument) no samples, non-finite offsets, a negative or non-finite
   // epsilon and a fraction outside [0, 1].
   static Result<GoalSelector> create(std::vector<Vec3> sampleOffsets, float rayEpsilon,
                                      double maxOccludedFraction);
-  // From target_samples, target_radius, ray_epsilon and goal_max_occluded.
+  // From target.samples, target.radius_m, evaluation.ray_epsilon_m and goal.max_occluded.
   static Result<GoalSelector> fromConfig(const PlannerConfig& config);
 
   // Fills out (its buffer reused). viewpoints must not be empty. Scratch buffers are

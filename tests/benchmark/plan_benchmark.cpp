@@ -115,11 +115,11 @@ PlanRequest mazeRequest(const Scene& scene, const PlannerConfig& config) {
   r.startTime = 0;
   const Vec3 start(22.0, 0.0, 22.0);
   r.startPosition = start + Vec3(-4.0, 2.0, 0.3);
-  r.predictedPath.resize(config.steps + 1);
-  for (int k = 0; k <= config.steps; ++k)
+  r.predictedPath.resize(config.tracks.steps + 1);
+  for (int k = 0; k <= config.tracks.steps; ++k)
     r.predictedPath[k] = start + Vec3(1.4 * k * config.dt(), 0, 0);
   r.fallbackHeading = Vec3(1, 0, 0);
-  r.viewpoints = config.viewpoints;
+  r.viewpoints = config.goal.viewpoints;
   return r;
 }
 
@@ -133,7 +133,7 @@ std::vector<RayQuery> planRays(const Planner& planner, const PlanResult& plan,
   request.startTime = plan.startTime;
   request.sphereCentres.clear();
   for (const Vec3& b : plan.predictedPath)
-    request.sphereCentres.push_back(b + planner.config().targetOffset);
+    request.sphereCentres.push_back(b + planner.config().target.offsetM);
   return bench::exhaustiveRays(request, scene);
 }
 
@@ -152,13 +152,13 @@ void planAgainstFloor(benchmark::State& state, const MazeScene& maze, PlannerCon
 
   const PlanResult first = arena.execute([&] { return planner->plan(request); }).value();
   PlannerConfig exhaustiveConfig = config;
-  exhaustiveConfig.evaluation = EvaluationMode::Exhaustive;
+  exhaustiveConfig.evaluation.mode = EvaluationMode::Exhaustive;
   auto reference = Planner::create(exhaustiveConfig, std::make_shared<CpuTrackEvaluator>()).value();
   const PlanResult exhaustive = arena.execute([&] { return reference->plan(request); }).value();
   const std::vector<RayQuery> rays = planRays(*planner, first, *request.scene->rays);
   std::vector<RayClass> classes(rays.size());
   const RaySnapshot& snapshot = *request.scene->rays;
-  const float epsilon = static_cast<float>(config.rayEpsilon);
+  const float epsilon = static_cast<float>(config.evaluation.rayEpsilonM);
 
   double bestPlan = 1e300, bestFloor = 1e300;
   for (auto _ : state) {
@@ -174,9 +174,9 @@ void planAgainstFloor(benchmark::State& state, const MazeScene& maze, PlannerCon
   size_t blocked = 0;
   for (RayClass c : classes) blocked += c != RayClass::Visible;
   state.counters["threads"] = threads;
-  state.counters["pruned"] = config.evaluation == EvaluationMode::Pruned;
-  state.counters["tracks"] = config.tracks;
-  state.counters["steps"] = config.steps;
+  state.counters["pruned"] = config.evaluation.mode == EvaluationMode::Pruned;
+  state.counters["tracks"] = config.tracks.count;
+  state.counters["steps"] = config.tracks.steps;
   state.counters["triangles"] = static_cast<double>(maze.triangles);
   state.counters["rays"] = static_cast<double>(rays.size());
   state.counters["rays_cast"] = static_cast<double>(first.evaluation.rayCount);
@@ -195,7 +195,7 @@ void FullPlanVsFloor(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const MazeScene maze = makeMazeScene(threads);
   PlannerConfig config;  // the defaults: 2400 tracks x 100 steps x 20 samples
-  config.evaluation = modeOf(state.range(1));
+  config.evaluation.mode = modeOf(state.range(1));
   planAgainstFloor(state, maze, config, threads);
 }
 BENCHMARK(FullPlanVsFloor)
@@ -208,11 +208,11 @@ BENCHMARK(FullPlanVsFloor)
 // One point of a sweep over a size of the plan: the defaults but for that size (Arg 0)
 // and the evaluation (Arg 1: pruned), 2 threads, on the maze (built once for every
 // sweep that shares it).
-void planSweepPoint(benchmark::State& state, int PlannerConfig::*size) {
+void planSweepPoint(benchmark::State& state, int TrackSetConfig::*size) {
   static const MazeScene maze = makeMazeScene(2);
   PlannerConfig config;
-  config.*size = static_cast<int>(state.range(0));
-  config.evaluation = modeOf(state.range(1));
+  config.tracks.*size = static_cast<int>(state.range(0));
+  config.evaluation.mode = modeOf(state.range(1));
   planAgainstFloor(state, maze, config, 2);
 }
 
@@ -228,7 +228,7 @@ void sweepArguments(benchmark::internal::Benchmark* b, const std::vector<int64_t
 
 // Args: tracks, pruned. 2 threads.
 void PlanSweepTracks(benchmark::State& state) {
-  planSweepPoint(state, &PlannerConfig::tracks);
+  planSweepPoint(state, &TrackSetConfig::count);
 }
 BENCHMARK(PlanSweepTracks)->Apply([](benchmark::internal::Benchmark* b) {
   sweepArguments(b, {100, 300, 600, 1200, 2400, 4800}, "tracks");
@@ -236,7 +236,7 @@ BENCHMARK(PlanSweepTracks)->Apply([](benchmark::internal::Benchmark* b) {
 
 // Args: steps, pruned. 2 threads.
 void PlanSweepSteps(benchmark::State& state) {
-  planSweepPoint(state, &PlannerConfig::steps);
+  planSweepPoint(state, &TrackSetConfig::steps);
 }
 BENCHMARK(PlanSweepSteps)->Apply([](benchmark::internal::Benchmark* b) {
   sweepArguments(b, {25, 50, 100, 200}, "steps");
@@ -246,7 +246,7 @@ BENCHMARK(PlanSweepSteps)->Apply([](benchmark::internal::Benchmark* b) {
 void PlanSweepTriangles(benchmark::State& state) {
   const MazeScene maze = makeMazeScene(2, static_cast<size_t>(state.range(0)));
   PlannerConfig config;
-  config.evaluation = modeOf(state.range(1));
+  config.evaluation.mode = modeOf(state.range(1));
   planAgainstFloor(state, maze, config, 2);
 }
 BENCHMARK(PlanSweepTriangles)->Apply([](benchmark::internal::Benchmark* b) {
@@ -285,10 +285,10 @@ double percentile(std::vector<double> v, double p) {
 void UpdateWhilePlanning(benchmark::State& state) {
   const MazeScene maze = makeMazeScene();
   PlannerConfig config;
-  config.async = true;
-  config.predictor = PredictorKind::ConstantVelocity;
-  config.planThreadPriority = state.range(1) ? PlanThreadPriority::Low : PlanThreadPriority::Normal;
-  config.evaluation = modeOf(state.range(2));
+  config.threads.async = true;
+  config.prediction.predictor = PredictorKind::ConstantVelocity;
+  config.threads.planPriority = state.range(1) ? PlanThreadPriority::Low : PlanThreadPriority::Normal;
+  config.evaluation.mode = modeOf(state.range(2));
   MazeWalk walk = startMazeWalk(maze, config);
   auto& tracker = walk.tracker;
   TargetState& target = walk.target;
@@ -360,8 +360,8 @@ void UpdateWhilePlanning(benchmark::State& state) {
   state.counters["last_plan_ms"] = stats.lastPlanMs;
   state.counters["threads"] = static_cast<double>(std::thread::hardware_concurrency());
   state.counters["nice"] =
-      config.planThreadPriority == PlanThreadPriority::Low ? kLowPlanThreadNice : 0;
-  state.counters["pruned"] = config.evaluation == EvaluationMode::Pruned;
+      config.threads.planPriority == PlanThreadPriority::Low ? kLowPlanThreadNice : 0;
+  state.counters["pruned"] = config.evaluation.mode == EvaluationMode::Pruned;
 }
 BENCHMARK(UpdateWhilePlanning)
     ->Args({10000, 0, 0})
@@ -403,7 +403,7 @@ void ViewGuardPerFrame(benchmark::State& state) {
     place(at - Vec3::Constant(0.5), at + Vec3::Constant(0.5), kInstanceDynamic);
   }
   const PlannerConfig defaults;
-  const Vec3 centre = defaults.targetOffset;
+  const Vec3 centre = defaults.target.offsetM;
   const Vec3 planned = centre + Vec3(0, 1.5, 3.7);
   if (blocked) {
     const Vec3 at = planned + 0.3 * (centre - planned);
@@ -414,9 +414,9 @@ void ViewGuardPerFrame(benchmark::State& state) {
     return;
   }
   const SceneSnapshotPtr snapshot = scene.snapshot();
-  ViewGuard guard(ViewGuardSettings{defaults.viewGuardReleaseS, defaults.viewGuardMinDistanceM,
-                                    defaults.targetRadius,
-                                    static_cast<float>(defaults.rayEpsilon)});
+  ViewGuard guard(ViewGuardSettings{defaults.viewGuard.releaseS, defaults.viewGuard.minDistanceM,
+                                    defaults.target.radiusM,
+                                    static_cast<float>(defaults.evaluation.rayEpsilonM)});
   uint64_t calls = 0;
   for (auto _ : state) {
     guard.reset();  // every call starts on the track, so a blocked view searches each time
@@ -446,9 +446,9 @@ void PeakMemory(benchmark::State& state) {
   const MazeScene maze = makeMazeScene();
   const double withScene = peakResidentMiB();
   PlannerConfig config;
-  config.async = false;
-  config.predictor = PredictorKind::ConstantVelocity;
-  config.evaluation = modeOf(state.range(0));
+  config.threads.async = false;
+  config.prediction.predictor = PredictorKind::ConstantVelocity;
+  config.evaluation.mode = modeOf(state.range(0));
   MazeWalk walk = startMazeWalk(maze, config);
   auto& tracker = walk.tracker;
   TargetState& target = walk.target;
@@ -465,7 +465,7 @@ void PeakMemory(benchmark::State& state) {
   state.counters["process_start_MiB"] = atStart;
   state.counters["scene_MiB"] = withScene - atStart;
   state.counters["tracker_and_plans_MiB"] = end - withScene;
-  state.counters["pruned"] = config.evaluation == EvaluationMode::Pruned;
+  state.counters["pruned"] = config.evaluation.mode == EvaluationMode::Pruned;
 }
 BENCHMARK(PeakMemory)
     ->Arg(0)

@@ -207,7 +207,7 @@ void moveAndCommit(benchmark::State& state, int instances, bool withVelocities) 
     if (!world->scene->commit()) state.SkipWithError("commit failed");
     if (withVelocities) {
       auto slices =
-          world->scene->motionSlices(*world->scene->snapshot(), PlannerConfig{}.movingMarginM);
+          world->scene->motionSlices(*world->scene->snapshot(), PlannerConfig{}.prediction.movingMarginM);
       if (!slices || slices.value().size() != static_cast<size_t>(kMotionSlices))
         state.SkipWithError("no motion slices");
     }

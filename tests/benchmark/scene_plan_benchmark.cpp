@@ -59,8 +59,8 @@ const RecordedRun& toyMazeRun() {
     if (!r.mirror) return r;
     r.triangles = r.mirror->triangleCount();
     PlannerConfig config;
-    config.async = false;
-    config.evaluation = EvaluationMode::Exhaustive;
+    config.threads.async = false;
+    config.evaluation.mode = EvaluationMode::Exhaustive;
     auto recorder =
         std::make_shared<RecordingTrackEvaluator>(std::make_shared<CpuTrackEvaluator>());
     auto tracker = Tracker::create(r.mirror->scene(), config, recorder);

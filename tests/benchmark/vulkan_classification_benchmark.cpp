@@ -173,13 +173,13 @@ void commitMovingEverything(benchmark::State& state, bool vulkan) {
 EvaluationRequest mazeRequest(const PlannerConfig& config, const TrackSet& tracks) {
   EvaluationRequest r = EvaluationRequest::fromConfig(config);
   r.tracks = &tracks;
-  r.halfAxisExtents = tracks.halfAxisExtents(config.steps);
+  r.halfAxisExtents = tracks.halfAxisExtents(config.tracks.steps);
   const Vec3 feet(22.0, 0.0, 22.0), velocity(1.4, 0.0, 0.0);
-  const Vec3 centre = feet + config.targetOffset;
+  const Vec3 centre = feet + config.target.offsetM;
   const Vec3 qStart = feet + Vec3(-4.0, 2.0, 0.3);
-  const Vec3 qGoal = centre + velocity * config.horizonS + Vec3(-3.5, 1.0, 1.5);
-  r.transform = AnimationTransform::build(qStart, qGoal, velocity, config.minExtentM, {});
-  for (int k = 0; k <= config.steps; ++k) r.sphereCentres.push_back(centre + velocity * (k * r.dt));
+  const Vec3 qGoal = centre + velocity * config.tracks.horizonS + Vec3(-3.5, 1.0, 1.5);
+  r.transform = AnimationTransform::build(qStart, qGoal, velocity, config.tracks.minExtentM, {});
+  for (int k = 0; k <= config.tracks.steps; ++k) r.sphereCentres.push_back(centre + velocity * (k * r.dt));
   return r;
 }
 #endif
@@ -214,10 +214,10 @@ void EvaluatorPlanTime(benchmark::State& state) {
   const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
 
   PlannerConfig config;
-  config.tracks = static_cast<int>(state.range(0));
-  config.steps = static_cast<int>(state.range(1));
-  config.targetSamples = static_cast<int>(state.range(2));
-  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  config.tracks.count = static_cast<int>(state.range(0));
+  config.tracks.steps = static_cast<int>(state.range(1));
+  config.target.samples = static_cast<int>(state.range(2));
+  const TrackSet tracks = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
   const EvaluationRequest request = mazeRequest(config, tracks);
   CpuTrackEvaluator cpu;
   VulkanTrackEvaluator gpu;
@@ -249,10 +249,10 @@ void EvaluatorPlanTime(benchmark::State& state) {
         !timeOnce(cpu, mirrored.secondary(), cpuOnVulkanTime))
       return;
   }
-  const double rays = double(config.tracks) * config.steps * request.raysPerStep();
-  state.counters["tracks"] = config.tracks;
-  state.counters["steps"] = config.steps;
-  state.counters["samples"] = config.targetSamples;
+  const double rays = double(config.tracks.count) * config.tracks.steps * request.raysPerStep();
+  state.counters["tracks"] = config.tracks.count;
+  state.counters["steps"] = config.tracks.steps;
+  state.counters["samples"] = config.target.samples;
   state.counters["triangles"] = double(12 * boxes);
   state.counters["rays"] = rays;
   state.counters["gpu_ms"] = gpuTime.bestMs;

@@ -711,7 +711,7 @@ static void test_scene_classify_rays(void) {
 /* ---- Tracker ------------------------------------------------------------------------ */
 
 static const char* const kFastConfig =
-    "{\"async\": false, \"tracks\": 200, \"steps\": 20, \"predictor\": \"constant_velocity\"}";
+    "{\"threads\": {\"async\": false}, \"tracks\": {\"count\": 200, \"steps\": 20}, \"prediction\": {\"predictor\": \"constant_velocity\"}}";
 
 /* Two trackers on the shared scene: A gets every bad call, B none; both are stepped with
  * the same input and must stay bit-identical. */
@@ -811,7 +811,7 @@ static void expect_twins_equal(int frames, int line) {
     }
   }
 }
-/* 8 frames at 30 Hz: 0.27 s, past replan_interval_s, so a plan always runs in between. */
+/* 8 frames at 30 Hz: 0.27 s, past schedule.interval_s, so a plan always runs in between. */
 #define TWINS_UNCHANGED() expect_twins_equal(8, __LINE__)
 
 static void expect_create_error(const char* json, const char* word, int line) {
@@ -835,16 +835,17 @@ static void expect_create_error(const char* json, const char* word, int line) {
 /* Deeply nested JSON in a child process: a stack overflow must not take the test along. */
 static void expect_deep_json_refused(void) {
   const size_t depth = 100000;
-  char* json = (char*)malloc(2 * depth + 16);
+  char* json = (char*)malloc(2 * depth + 32);
   pid_t child;
   int status = 0;
   size_t i, n = 0;
   if (!json) return;
   json[n++] = '{';
-  memcpy(json + n, "\"viewpoints\":", 13);
-  n += 13;
+  memcpy(json + n, "\"goal\":{\"viewpoints\":", 22);
+  n += 22;
   for (i = 0; i < depth; ++i) json[n++] = '[';
   for (i = 0; i < depth; ++i) json[n++] = ']';
+  json[n++] = '}';
   json[n++] = '}';
   json[n] = '\0';
   fflush(stdout);
@@ -881,16 +882,16 @@ static void test_tracker_create(void) {
 
   /* Malformed JSON. */
   EXPECT_CREATE_ERROR("{", "config");
-  EXPECT_CREATE_ERROR("{\"steps\": }", "config");
-  EXPECT_CREATE_ERROR("{\"steps\": 10,}", "config");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"steps\": }}", "config");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"steps\": 10,}}", "config");
   EXPECT_CREATE_ERROR("{} trailing", "config");
   EXPECT_CREATE_ERROR("not json", "config");
   EXPECT_CREATE_ERROR("{'steps': 10}", "config");
-  EXPECT_CREATE_ERROR("{\"horizon_s\": NaN}", "config");
-  EXPECT_CREATE_ERROR("{\"horizon_s\": Infinity}", "config");
-  EXPECT_CREATE_ERROR("{\"horizon_s\": -inf}", "config");
-  EXPECT_CREATE_ERROR("{\"horizon_s\": 1e999}", "1e999"); /* refused by the parser: overflow */
-  EXPECT_CREATE_ERROR("{\"seed\": \"\xff\xfe\"}", "config");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"horizon_s\": NaN}}", "config");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"horizon_s\": Infinity}}", "config");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"horizon_s\": -inf}}", "config");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"horizon_s\": 1e999}}", "1e999"); /* refused by the parser: overflow */
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"seed\": \"\xff\xfe\"}}", "config");
   /* Valid JSON that is not an object. */
   EXPECT_CREATE_ERROR("[1, 2]", "config");
   EXPECT_CREATE_ERROR("42", "config");
@@ -901,86 +902,86 @@ static void test_tracker_create(void) {
   /* Unknown keys, at every level. */
   EXPECT_CREATE_ERROR("{\"horizon\": 5}", "horizon");
   EXPECT_CREATE_ERROR("{\"Steps\": 10}", "Steps");
-  EXPECT_CREATE_ERROR("{\"async\": false, \"trakcs\": 200}", "trakcs");
-  EXPECT_CREATE_ERROR("{\"weights\": {\"occlusionn\": 1}}", "weights.occlusionn");
+  EXPECT_CREATE_ERROR("{\"threads\": {\"async\": false}, \"trakcs\": 200}", "trakcs");
+  EXPECT_CREATE_ERROR("{\"costs\": {\"weights\": {\"occlusionn\": 1}}}", "weights.occlusionn");
   EXPECT_CREATE_ERROR("{\"adaptive_scale\": {\"enable\": true}}", "adaptive_scale.enable");
-  EXPECT_CREATE_ERROR("{\"viewpoints\": [{\"distance\": 4, \"elevation_deg\": 20, \"azimuth_deg\": 0, \"roll\": 0}]}",
+  EXPECT_CREATE_ERROR("{\"goal\": {\"viewpoints\": [{\"distance\": 4, \"elevation_deg\": 20, \"azimuth_deg\": 0, \"roll\": 0}]}}",
                       "roll");
 
   /* Wrong types. */
-  EXPECT_CREATE_ERROR("{\"steps\": \"100\"}", "steps");
-  EXPECT_CREATE_ERROR("{\"steps\": 10.5}", "steps");
-  EXPECT_CREATE_ERROR("{\"steps\": null}", "steps");
-  EXPECT_CREATE_ERROR("{\"tracks\": [200]}", "tracks");
-  EXPECT_CREATE_ERROR("{\"async\": 1}", "async");
-  EXPECT_CREATE_ERROR("{\"async\": \"false\"}", "async");
-  EXPECT_CREATE_ERROR("{\"horizon_s\": true}", "horizon_s");
-  EXPECT_CREATE_ERROR("{\"weights\": 0.4}", "weights");
-  EXPECT_CREATE_ERROR("{\"weights\": {\"occlusion\": \"high\"}}", "weights.occlusion");
-  EXPECT_CREATE_ERROR("{\"target_offset\": [0, 1.2]}", "target_offset");
-  EXPECT_CREATE_ERROR("{\"target_offset\": [0, \"1\", 0]}", "target_offset[1]");
-  EXPECT_CREATE_ERROR("{\"distance_range\": 2}", "distance_range");
-  EXPECT_CREATE_ERROR("{\"viewpoints\": {}}", "viewpoints");
-  EXPECT_CREATE_ERROR("{\"viewpoints\": [4, 20, 30]}", "viewpoints[0]");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"steps\": \"100\"}}", "steps");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"steps\": 10.5}}", "steps");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"steps\": null}}", "steps");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"count\": [200]}}", "tracks");
+  EXPECT_CREATE_ERROR("{\"threads\": {\"async\": 1}}", "async");
+  EXPECT_CREATE_ERROR("{\"threads\": {\"async\": \"false\"}}", "async");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"horizon_s\": true}}", "tracks.horizon_s");
+  EXPECT_CREATE_ERROR("{\"costs\": {\"weights\": 0.4}}", "weights");
+  EXPECT_CREATE_ERROR("{\"costs\": {\"weights\": {\"occlusion\": \"high\"}}}", "costs.weights.occlusion");
+  EXPECT_CREATE_ERROR("{\"target\": {\"offset_m\": [0, 1.2]}}", "target.offset_m");
+  EXPECT_CREATE_ERROR("{\"target\": {\"offset_m\": [0, \"1\", 0]}}", "target.offset_m[1]");
+  EXPECT_CREATE_ERROR("{\"costs\": {\"distance_range_m\": 2}}", "costs.distance_range_m");
+  EXPECT_CREATE_ERROR("{\"goal\": {\"viewpoints\": {}}}", "viewpoints");
+  EXPECT_CREATE_ERROR("{\"goal\": {\"viewpoints\": [4, 20, 30]}}", "viewpoints[0]");
   EXPECT_CREATE_ERROR("{\"adaptive_scale\": true}", "adaptive_scale");
   EXPECT_CREATE_ERROR("{\"adaptive_scale\": {\"enabled\": 1}}", "adaptive_scale.enabled");
-  EXPECT_CREATE_ERROR("{\"predictor\": 2}", "predictor");
-  EXPECT_CREATE_ERROR("{\"continuity\": null}", "continuity");
-  EXPECT_CREATE_ERROR("{\"seed\": -1}", "seed");
-  EXPECT_CREATE_ERROR("{\"seed\": 1.5}", "seed");
-  EXPECT_CREATE_ERROR("{\"seed\": \"1\"}", "seed");
+  EXPECT_CREATE_ERROR("{\"prediction\": {\"predictor\": 2}}", "predictor");
+  EXPECT_CREATE_ERROR("{\"evaluation\": {\"continuity\": null}}", "continuity");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"seed\": -1}}", "seed");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"seed\": 1.5}}", "seed");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"seed\": \"1\"}}", "seed");
 
   /* Out of range. */
-  EXPECT_CREATE_ERROR("{\"steps\": 0}", "steps");
-  EXPECT_CREATE_ERROR("{\"steps\": 1001}", "steps");
-  EXPECT_CREATE_ERROR("{\"steps\": -5}", "steps");
-  EXPECT_CREATE_ERROR("{\"tracks\": 0}", "tracks");
-  EXPECT_CREATE_ERROR("{\"tracks\": 100001}", "tracks");
-  EXPECT_CREATE_ERROR("{\"tracks\": 99999999999999999999}", "tracks");
-  EXPECT_CREATE_ERROR("{\"target_samples\": 0}", "target_samples");
-  EXPECT_CREATE_ERROR("{\"target_samples\": 256}", "target_samples");
-  EXPECT_CREATE_ERROR("{\"horizon_s\": 0}", "horizon_s");
-  EXPECT_CREATE_ERROR("{\"horizon_s\": -1}", "horizon_s");
-  EXPECT_CREATE_ERROR("{\"tangent_radius\": 0}", "tangent_radius");
-  EXPECT_CREATE_ERROR("{\"target_radius\": -0.4}", "target_radius");
-  EXPECT_CREATE_ERROR("{\"ray_epsilon\": -1e-4}", "ray_epsilon");
-  EXPECT_CREATE_ERROR("{\"replan_interval_s\": 0}", "replan_interval_s");
-  EXPECT_CREATE_ERROR("{\"replan_progress\": 0}", "replan_progress");
-  EXPECT_CREATE_ERROR("{\"replan_progress\": 1.5}", "replan_progress");
-  EXPECT_CREATE_ERROR("{\"replan_deviation_m\": 0}", "replan_deviation_m");
-  EXPECT_CREATE_ERROR("{\"replan_min_interval_s\": -0.1}", "replan_min_interval_s");
-  EXPECT_CREATE_ERROR("{\"weights\": {\"collision\": -0.2}}", "weights.collision");
-  EXPECT_CREATE_ERROR("{\"distance_change_lambda\": 0}", "distance_change_lambda");
-  EXPECT_CREATE_ERROR("{\"decay_sigma_ratio\": 0}", "decay_sigma_ratio");
-  EXPECT_CREATE_ERROR("{\"decay_floor\": 1.5}", "decay_floor");
-  EXPECT_CREATE_ERROR("{\"distance_range\": [8, 2]}", "distance_range");
-  EXPECT_CREATE_ERROR("{\"distance_range\": [-1, 2]}", "distance_range");
-  EXPECT_CREATE_ERROR("{\"min_extent_m\": 0}", "min_extent_m");
-  EXPECT_CREATE_ERROR("{\"goal_max_occluded\": -0.1}", "goal_max_occluded");
-  EXPECT_CREATE_ERROR("{\"goal_max_occluded\": 1.1}", "goal_max_occluded");
-  EXPECT_CREATE_ERROR("{\"viewpoints\": []}", "viewpoints");
-  EXPECT_CREATE_ERROR("{\"viewpoints\": [{\"distance\": 0, \"elevation_deg\": 20, \"azimuth_deg\": 0}]}",
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"steps\": 0}}", "steps");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"steps\": 1001}}", "steps");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"steps\": -5}}", "steps");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"count\": 0}}", "tracks");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"count\": 100001}}", "tracks");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"count\": 99999999999999999999}}", "tracks");
+  EXPECT_CREATE_ERROR("{\"target\": {\"samples\": 0}}", "target.samples");
+  EXPECT_CREATE_ERROR("{\"target\": {\"samples\": 256}}", "target.samples");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"horizon_s\": 0}}", "tracks.horizon_s");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"horizon_s\": -1}}", "tracks.horizon_s");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"tangent_radius\": 0}}", "tracks.tangent_radius");
+  EXPECT_CREATE_ERROR("{\"target\": {\"radius_m\": -0.4}}", "target.radius_m");
+  EXPECT_CREATE_ERROR("{\"evaluation\": {\"ray_epsilon_m\": -1e-4}}", "evaluation.ray_epsilon_m");
+  EXPECT_CREATE_ERROR("{\"schedule\": {\"interval_s\": 0}}", "schedule.interval_s");
+  EXPECT_CREATE_ERROR("{\"schedule\": {\"progress\": 0}}", "schedule.progress");
+  EXPECT_CREATE_ERROR("{\"schedule\": {\"progress\": 1.5}}", "schedule.progress");
+  EXPECT_CREATE_ERROR("{\"schedule\": {\"deviation_m\": 0}}", "schedule.deviation_m");
+  EXPECT_CREATE_ERROR("{\"schedule\": {\"min_interval_s\": -0.1}}", "schedule.min_interval_s");
+  EXPECT_CREATE_ERROR("{\"costs\": {\"weights\": {\"collision\": -0.2}}}", "costs.weights.collision");
+  EXPECT_CREATE_ERROR("{\"costs\": {\"distance_change_lambda_m2\": 0}}", "costs.distance_change_lambda_m2");
+  EXPECT_CREATE_ERROR("{\"costs\": {\"decay_sigma_ratio\": 0}}", "costs.decay_sigma_ratio");
+  EXPECT_CREATE_ERROR("{\"costs\": {\"decay_floor\": 1.5}}", "costs.decay_floor");
+  EXPECT_CREATE_ERROR("{\"costs\": {\"distance_range_m\": [8, 2]}}", "costs.distance_range_m");
+  EXPECT_CREATE_ERROR("{\"costs\": {\"distance_range_m\": [-1, 2]}}", "costs.distance_range_m");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"min_extent_m\": 0}}", "tracks.min_extent_m");
+  EXPECT_CREATE_ERROR("{\"goal\": {\"max_occluded\": -0.1}}", "goal.max_occluded");
+  EXPECT_CREATE_ERROR("{\"goal\": {\"max_occluded\": 1.1}}", "goal.max_occluded");
+  EXPECT_CREATE_ERROR("{\"goal\": {\"viewpoints\": []}}", "viewpoints");
+  EXPECT_CREATE_ERROR("{\"goal\": {\"viewpoints\": [{\"distance\": 0, \"elevation_deg\": 20, \"azimuth_deg\": 0}]}}",
                       "viewpoints[0].distance");
-  EXPECT_CREATE_ERROR("{\"viewpoints\": [{\"distance\": 4, \"elevation_deg\": 20, \"azimuth_deg\": 0}, "
-                      "{\"distance\": 4, \"elevation_deg\": 90, \"azimuth_deg\": 0}]}",
+  EXPECT_CREATE_ERROR("{\"goal\": {\"viewpoints\": [{\"distance\": 4, \"elevation_deg\": 20, \"azimuth_deg\": 0}, "
+                      "{\"distance\": 4, \"elevation_deg\": 90, \"azimuth_deg\": 0}]}}",
                       "viewpoints[1].elevation_deg");
-  EXPECT_CREATE_ERROR("{\"viewpoints\": [{\"distance\": 4, \"elevation_deg\": 20}]}", "viewpoints[0].azimuth_deg");
+  EXPECT_CREATE_ERROR("{\"goal\": {\"viewpoints\": [{\"distance\": 4, \"elevation_deg\": 20}]}}", "viewpoints[0].azimuth_deg");
   EXPECT_CREATE_ERROR("{\"adaptive_scale\": {\"resolution\": 0}}", "adaptive_scale.resolution");
   EXPECT_CREATE_ERROR("{\"adaptive_scale\": {\"resolution\": 65}}", "adaptive_scale.resolution");
   EXPECT_CREATE_ERROR("{\"adaptive_scale\": {\"min\": 0}}", "adaptive_scale.min");
   EXPECT_CREATE_ERROR("{\"adaptive_scale\": {\"min\": 2, \"max\": 1}}", "adaptive_scale");
   EXPECT_CREATE_ERROR("{\"adaptive_scale\": {\"inflation\": 0.5}}", "adaptive_scale.inflation");
-  EXPECT_CREATE_ERROR("{\"continuity\": \"c2\"}", "continuity");
-  EXPECT_CREATE_ERROR("{\"predictor\": \"kalman\"}", "predictor");
-  EXPECT_CREATE_ERROR("{\"look_damping_s\": -1}", "look_damping_s");
+  EXPECT_CREATE_ERROR("{\"evaluation\": {\"continuity\": \"c2\"}}", "continuity");
+  EXPECT_CREATE_ERROR("{\"prediction\": {\"predictor\": \"kalman\"}}", "predictor");
+  EXPECT_CREATE_ERROR("{\"playback\": {\"look_damping_s\": -1}}", "playback.look_damping_s");
   /* Each value in range, the product over the rays-per-plan limit. */
-  EXPECT_CREATE_ERROR("{\"tracks\": 100000, \"steps\": 1000, \"target_samples\": 255}", "tracks");
+  EXPECT_CREATE_ERROR("{\"tracks\": {\"count\": 100000, \"steps\": 1000}, \"target\": {\"samples\": 255}}", "tracks");
   /* More viewpoints than CT_MAX_VIEWPOINTS. */
-  n = snprintf(many, sizeof many, "{\"viewpoints\": [");
+  n = snprintf(many, sizeof many, "{\"goal\": {\"viewpoints\": [");
   for (i = 0; i <= (int)CT_MAX_VIEWPOINTS; ++i)
     n += snprintf(many + n, sizeof many - n, "%s{\"distance\":4,\"elevation_deg\":20,\"azimuth_deg\":0}",
                   i ? "," : "");
-  snprintf(many + n, sizeof many - n, "]}");
+  snprintf(many + n, sizeof many - n, "]}}");
   EXPECT_CREATE_ERROR(many, "viewpoints");
 
   /* The scene is untouched by refused trackers, and still makes trackers. */

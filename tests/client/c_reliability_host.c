@@ -13,7 +13,7 @@
 
 #include "c_test_support.h"
 
-/* The tracker's reach: twice the larger of distance_range's max (8 m by default) and the
+/* The tracker's reach: twice the larger of costs.distance_range_m's max (8 m by default) and the
  * farthest viewpoint; the camera stays within it outside one horizon after a cut. */
 static double reach_limit(double distance_max, double farthest_viewpoint) {
   return 2.0 * (distance_max > farthest_viewpoint ? distance_max : farthest_viewpoint);
@@ -98,7 +98,7 @@ static int huge_viewpoint_distances(void) {
   ct_scene scene;
   if (make_world(&context, &scene)) return 1;
   ct_tracker tracker;
-  CHECK(ct_tracker_create(scene, "{\"tracks\": 200, \"async\": false}", &tracker));
+  CHECK(ct_tracker_create(scene, "{\"tracks\": {\"count\": 200}, \"threads\": {\"async\": false}}", &tracker));
   const double distances[] = {1e19, 1e30, 1001.0};
   for (int i = 0; i < 3; ++i) {
     const double viewpoints[3] = {distances[i], 20, 0};
@@ -121,7 +121,7 @@ static int long_frames(int async, double dt) {
   if (make_world(&context, &scene)) return 1;
   ct_tracker tracker;
   CHECK(ct_tracker_create(
-      scene, async ? "{\"tracks\": 300, \"async\": true}" : "{\"tracks\": 300, \"async\": false}",
+      scene, async ? "{\"tracks\": {\"count\": 300}, \"threads\": {\"async\": true}}" : "{\"tracks\": {\"count\": 300}, \"threads\": {\"async\": false}}",
       &tracker));
   const double worst = walk(tracker, 16, dt, 0);
   ct_tracker_stats stats;
@@ -142,7 +142,7 @@ static int frames_just_below_the_horizon(void) {
   ct_scene scene;
   if (make_world(&context, &scene)) return 1;
   ct_tracker tracker;
-  CHECK(ct_tracker_create(scene, "{\"tracks\": 300, \"async\": false}", &tracker));
+  CHECK(ct_tracker_create(scene, "{\"tracks\": {\"count\": 300}, \"threads\": {\"async\": false}}", &tracker));
   const double worst = walk(tracker, 16, 4.9, 3);
   printf("frames of 4.9 s: farthest %.3g m\n", worst);
   EXPECT(worst >= 0 && worst <= reach_limit(8, 8));
@@ -177,28 +177,28 @@ static int near_singular_scales(void) {
   EXPECT(ct_scene_set_transform(scene, instance, tiny) == CT_ERROR_INVALID_ARGUMENT);
   CHECK(ct_scene_commit(scene));
   ct_tracker tracker;
-  CHECK(ct_tracker_create(scene, "{\"tracks\": 200, \"async\": false}", &tracker));
+  CHECK(ct_tracker_create(scene, "{\"tracks\": {\"count\": 200}, \"threads\": {\"async\": false}}", &tracker));
   EXPECT(walk(tracker, 20, 1.0 / 60.0, 0) >= 0);
   close_world(tracker, scene, context);
   return 0;
 }
 
-/* 4: {"target_offset": [0, 1e300, 0]} was accepted and the camera went to y = 1e300. */
+/* 4: {"target": {"offset_m": [0, 1e300, 0]}} was accepted and the camera went to y = 1e300. */
 static int huge_config_lengths(void) {
   ct_context context;
   ct_scene scene;
   if (make_world(&context, &scene)) return 1;
   const char* configs[][2] = {
-      {"{\"target_offset\": [0, 1e300, 0]}", "target_offset"},
-      {"{\"target_offset\": [1001, 0, 0]}", "target_offset"},
-      {"{\"viewpoints\": [{\"distance\": 1e19, \"elevation_deg\": 20, \"azimuth_deg\": 0}]}",
+      {"{\"target\": {\"offset_m\": [0, 1e300, 0]}}", "target.offset_m"},
+      {"{\"target\": {\"offset_m\": [1001, 0, 0]}}", "target.offset_m"},
+      {"{\"goal\": {\"viewpoints\": [{\"distance\": 1e19, \"elevation_deg\": 20, \"azimuth_deg\": 0}]}}",
        "distance"},
-      {"{\"distance_range\": [2, 1e9]}", "distance_range"},
-      {"{\"target_radius\": 1e9}", "target_radius"},
-      {"{\"tangent_radius\": 1e9}", "tangent_radius"},
-      {"{\"teleport_distance_m\": 1e9}", "teleport_distance_m"},
-      {"{\"view_guard_min_distance_m\": 1e9}", "view_guard_min_distance_m"},
-      {"{\"horizon_s\": 1e6}", "horizon_s"},
+      {"{\"costs\": {\"distance_range_m\": [2, 1e9]}}", "costs.distance_range_m"},
+      {"{\"target\": {\"radius_m\": 1e9}}", "target.radius_m"},
+      {"{\"tracks\": {\"tangent_radius\": 1e9}}", "tracks.tangent_radius"},
+      {"{\"schedule\": {\"teleport_distance_m\": 1e9}}", "schedule.teleport_distance_m"},
+      {"{\"view_guard\": {\"min_distance_m\": 1e9}}", "view_guard.min_distance_m"},
+      {"{\"tracks\": {\"horizon_s\": 1e6}}", "tracks.horizon_s"},
   };
   for (size_t i = 0; i < sizeof configs / sizeof configs[0]; ++i) {
     ct_tracker tracker = NULL;
@@ -211,7 +211,7 @@ static int huge_config_lengths(void) {
     }
   }
   ct_tracker tracker;
-  CHECK(ct_tracker_create(scene, "{\"tracks\": 200, \"async\": false}", &tracker));
+  CHECK(ct_tracker_create(scene, "{\"tracks\": {\"count\": 200}, \"threads\": {\"async\": false}}", &tracker));
   ct_target_state target;
   walking_target(&target, 0, 0);
   target.yaw_rate = 1e6;
@@ -232,8 +232,8 @@ static int short_messages(void) {
   ct_scene scene;
   if (make_world(&context, &scene)) return 1;
   const size_t big = 10u * 1024u * 1024u;
-  const char* shapes[] = {"{\"predictor\": \"%s\"}", "{\"%s\": 1}", "{\"async\": %s}",
-                          "{\"steps\": 1%s}", "%s"};
+  const char* shapes[] = {"{\"prediction\": {\"predictor\": \"%s\"}}", "{\"%s\": 1}", "{\"threads\": {\"async\": %s}}",
+                          "{\"tracks\": {\"steps\": 1%s}}", "%s"};
   for (size_t s = 0; s < sizeof shapes / sizeof shapes[0]; ++s) {
     char* text = malloc(big + 64);
     if (!text) return 1;
@@ -301,7 +301,7 @@ static int async_ahead_of_the_wall_clock(double speedup) {
   CHECK(ct_scene_add_instance(scene, mesh, t, 0, &instance));
   CHECK(ct_scene_commit(scene));
   ct_tracker tracker;
-  CHECK(ct_tracker_create(scene, "{\"tracks\": 600, \"async\": true}", &tracker));
+  CHECK(ct_tracker_create(scene, "{\"tracks\": {\"count\": 600}, \"threads\": {\"async\": true}}", &tracker));
 
   const double dt = 1.0 / 60.0, duration = 20.0;
   const int frames = (int)(duration / dt);
@@ -362,7 +362,7 @@ static int effective_config(void) {
   ct_scene scene;
   if (make_world(&context, &scene)) return 1;
   ct_tracker tracker;
-  CHECK(ct_tracker_create(scene, "{\"tracks\": 200, \"async\": false}", &tracker));
+  CHECK(ct_tracker_create(scene, "{\"tracks\": {\"count\": 200}, \"threads\": {\"async\": false}}", &tracker));
   size_t length = 0;
   CHECK(ct_tracker_get_config(tracker, NULL, 0, &length));
   EXPECT(length > 100);
@@ -377,7 +377,7 @@ static int effective_config(void) {
   size_t written = 0;
   CHECK(ct_tracker_get_config(tracker, text, length, &written));
   EXPECT(written == length && strlen(text) + 1 == length);
-  EXPECT(strstr(text, "\"tracks\": 200") != NULL);
+  EXPECT(strstr(text, "\"count\": 200") != NULL);
   EXPECT(strstr(text, "\"horizon_s\": 5") != NULL);
   const double viewpoints[3] = {6.5, 15, 30};
   CHECK(ct_tracker_set_viewpoints(tracker, viewpoints, 1));
@@ -413,22 +413,22 @@ static int set_config(void) {
   ct_scene scene;
   if (make_world(&context, &scene)) return 1;
   ct_tracker tracker;
-  CHECK(ct_tracker_create(scene, "{\"tracks\": 200, \"async\": false}", &tracker));
-  CHECK(ct_tracker_set_config(tracker, "{\"replan_interval_s\": 0.5, \"weights\": {\"occlusion\": 0.3}}"));
+  CHECK(ct_tracker_create(scene, "{\"tracks\": {\"count\": 200}, \"threads\": {\"async\": false}}", &tracker));
+  CHECK(ct_tracker_set_config(tracker, "{\"schedule\": {\"interval_s\": 0.5}, \"costs\": {\"weights\": {\"occlusion\": 0.3}}}"));
   char* before = config_text(tracker);
   if (!before) return 1;
-  EXPECT(strstr(before, "\"replan_interval_s\": 0.5") != NULL);
+  EXPECT(strstr(before, "\"interval_s\": 0.5") != NULL);
   EXPECT(strstr(before, "\"occlusion\": 0.3") != NULL);
   struct {
     const char* json;
     ct_status status;
     const char* named;
   } bad[] = {
-      {"{\"replan_interval_s\": 1, \"tracks\": 300}", CT_ERROR_INVALID_STATE, "tracks"},
-      {"{\"replan_interval_s\": 1, \"async\": true}", CT_ERROR_INVALID_STATE, "async"},
-      {"{\"replan_interval_s\": -1}", CT_ERROR_INVALID_ARGUMENT, "replan_interval_s"},
-      {"{\"weights\": {\"occlusionn\": 1}}", CT_ERROR_INVALID_ARGUMENT, "weights.occlusionn"},
-      {"{\"replan_interval_s\": 1,", CT_ERROR_INVALID_ARGUMENT, "malformed JSON"},
+      {"{\"schedule\": {\"interval_s\": 1}, \"tracks\": {\"count\": 300}}", CT_ERROR_INVALID_STATE, "tracks"},
+      {"{\"schedule\": {\"interval_s\": 1}, \"threads\": {\"async\": true}}", CT_ERROR_INVALID_STATE, "async"},
+      {"{\"schedule\": {\"interval_s\": -1}}", CT_ERROR_INVALID_ARGUMENT, "schedule.interval_s"},
+      {"{\"costs\": {\"weights\": {\"occlusionn\": 1}}}", CT_ERROR_INVALID_ARGUMENT, "weights.occlusionn"},
+      {"{\"schedule\": {\"interval_s\": 1},", CT_ERROR_INVALID_ARGUMENT, "malformed JSON"},
       {"[1]", CT_ERROR_INVALID_ARGUMENT, "object"},
   };
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {

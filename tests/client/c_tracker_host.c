@@ -65,7 +65,7 @@ int main(void) {
   CHECK(addBox(scene, box, -3.5, 0, -9, -2.5, 3, -8));   /* a pillar on its left */
   CHECK(ct_scene_commit(scene));
 
-  CHECK(ct_tracker_create(scene, "{\"async\": false, \"tracks\": 800, \"predictor\": \"constant_velocity\"}",
+  CHECK(ct_tracker_create(scene, "{\"threads\": {\"async\": false}, \"tracks\": {\"count\": 800}, \"prediction\": {\"predictor\": \"constant_velocity\"}}",
                           &tracker));
 
   memset(&target, 0, sizeof target);

@@ -65,7 +65,7 @@ void boxTransform(double m[16], double cx, double cy, double cz, double sx, doub
 // Small plans, so that many run (and run while the host commits) even under TSan.
 // The default predictor (Bullet), so each plan also steps its own physics world.
 constexpr const char* kConfig =
-    R"({"async": true, "tracks": 48, "steps": 16, "target_samples": 8})";
+    R"({"threads": {"async": true}, "tracks": {"count": 48, "steps": 16}, "target": {"samples": 8}})";
 constexpr double kFrame = 1.0 / 60.0;
 
 struct TestScene {

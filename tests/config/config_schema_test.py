@@ -22,9 +22,9 @@ except ImportError:
 
 # What the parser says when a cross-key rule decides (sdk/config/PlannerConfig.cpp).
 CROSS_KEY_MESSAGES = [
-    r"config: distance_range: min \(.*\) must be below max",
+    r"config: costs.distance_range_m: min \(.*\) must be below max",
     r"config: adaptive_scale: min \(.*\) must not exceed max",
-    r"config: continuity_blend_s: must be at most horizon_s",
+    r"config: evaluation.continuity_blend_s: must be at most tracks.horizon_s",
     r"must be at most 4294967295 per plan",
 ]
 

@@ -146,14 +146,14 @@ void onLog(void* userData, ct_log_level level, const char* message) {
 // only the bound catches a lost camera), plan over the longest horizon, and pass a
 // target offset far past the bound, which must be refused.
 const char* const kConfigs[] = {
-    R"({"tracks": 16, "steps": 8, "async": false})",
-    R"({"tracks": 8, "steps": 4, "target_samples": 4, "async": false, "predictor": "constant_velocity"})",
-    R"({"tracks": 12, "steps": 6, "target_samples": 6, "async": true})",
-    R"({"tracks": 8, "steps": 5, "async": false, "continuity": "c1", "look_damping_s": 0.2, "predictor": "host"})",
-    R"({"tracks": 10, "steps": 6, "async": false, "adaptive_scale": {"enabled": false}, "continuity": "penalty"})",
-    R"({"tracks": 8, "steps": 4, "async": false, "teleport_distance_m": 0, "target_offset": [0, 1000, 0], "viewpoints": [{"distance": 1000, "elevation_deg": 30, "azimuth_deg": 0}]})",
-    R"({"tracks": 10, "steps": 5, "async": true, "horizon_s": 60, "distance_range": [0, 1000], "teleport_distance_m": 0})",
-    R"({"tracks": 8, "steps": 4, "async": false, "target_offset": [0, 1e300, 0]})",
+    R"({"tracks": {"count": 16, "steps": 8}, "threads": {"async": false}})",
+    R"({"tracks": {"count": 8, "steps": 4}, "target": {"samples": 4}, "threads": {"async": false}, "prediction": {"predictor": "constant_velocity"}})",
+    R"({"tracks": {"count": 12, "steps": 6}, "target": {"samples": 6}, "threads": {"async": true}})",
+    R"({"tracks": {"count": 8, "steps": 5}, "threads": {"async": false}, "evaluation": {"continuity": "c1"}, "playback": {"look_damping_s": 0.2}, "prediction": {"predictor": "host"}})",
+    R"({"tracks": {"count": 10, "steps": 6}, "threads": {"async": false}, "adaptive_scale": {"enabled": false}, "evaluation": {"continuity": "penalty"}})",
+    R"({"tracks": {"count": 8, "steps": 4}, "threads": {"async": false}, "schedule": {"teleport_distance_m": 0}, "target": {"offset_m": [0, 1000, 0]}, "goal": {"viewpoints": [{"distance": 1000, "elevation_deg": 30, "azimuth_deg": 0}]}})",
+    R"({"tracks": {"count": 10, "steps": 5, "horizon_s": 60}, "threads": {"async": true}, "costs": {"distance_range_m": [0, 1000]}, "schedule": {"teleport_distance_m": 0}})",
+    R"({"tracks": {"count": 8, "steps": 4}, "threads": {"async": false}, "target": {"offset_m": [0, 1e300, 0]}})",
 };
 
 // What the invariant needs of a tracker: its reach and offset, read back through
@@ -175,10 +175,10 @@ void readBound(ct_tracker tracker, TrackerBound& bound) {
   if (ct_tracker_get_config(tracker, text.data(), text.size(), &written) != CT_OK || written != length)
     broken("ct_tracker_get_config: text");
   const nlohmann::json config = nlohmann::json::parse(text.c_str());
-  bound.reach = config["distance_range"][1].get<double>();
-  for (const auto& v : config["viewpoints"]) bound.reach = std::max(bound.reach, v["distance"].get<double>());
-  for (int i = 0; i < 3; ++i) bound.offset[i] = config["target_offset"][i].get<double>();
-  bound.horizon = config["horizon_s"].get<double>();
+  bound.reach = config["costs"]["distance_range_m"][1].get<double>();
+  for (const auto& v : config["goal"]["viewpoints"]) bound.reach = std::max(bound.reach, v["distance"].get<double>());
+  for (int i = 0; i < 3; ++i) bound.offset[i] = config["target"]["offset_m"][i].get<double>();
+  bound.horizon = config["tracks"]["horizon_s"].get<double>();
 }
 
 struct Harness {

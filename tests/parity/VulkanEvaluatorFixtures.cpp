@@ -78,10 +78,10 @@ EvaluationRequest makeRequest(const PlannerConfig& config, const TrackSet& track
                               const Vec3& centreVelocity, const HalfAxisScales& scales) {
   EvaluationRequest r = EvaluationRequest::fromConfig(config);
   r.tracks = &tracks;
-  r.halfAxisExtents = tracks.halfAxisExtents(config.steps);
-  r.transform = AnimationTransform::build(qStart, qGoal, centreVelocity, config.minExtentM, scales);
+  r.halfAxisExtents = tracks.halfAxisExtents(config.tracks.steps);
+  r.transform = AnimationTransform::build(qStart, qGoal, centreVelocity, config.tracks.minExtentM, scales);
   r.startTime = 3.0;
-  for (int k = 0; k <= config.steps; ++k)
+  for (int k = 0; k <= config.tracks.steps; ++k)
     r.sphereCentres.push_back(centre + centreVelocity * (k * r.dt));
   r.wantVisibilityTexture = true;
   return r;

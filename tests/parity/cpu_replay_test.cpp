@@ -17,10 +17,10 @@ namespace {
 
 PlannerConfig smallExhaustiveConfig() {
   PlannerConfig config = fastTestConfig();
-  config.tracks = 200;
-  config.steps = 20;
-  config.targetSamples = 8;
-  config.evaluation = EvaluationMode::Exhaustive;
+  config.tracks.count = 200;
+  config.tracks.steps = 20;
+  config.target.samples = 8;
+  config.evaluation.mode = EvaluationMode::Exhaustive;
   return config;
 }
 
@@ -109,13 +109,13 @@ TEST(PlanRecorder, RefusesASnapshotNotOwnedBySharedPtr) {
     }
   };
   const PlannerConfig config = smallExhaustiveConfig();
-  const TrackSet tracks = TrackSet::sample(16, config.tangentRadius, config.seed);
+  const TrackSet tracks = TrackSet::sample(16, config.tracks.tangentRadius, config.tracks.seed);
   EvaluationRequest request = EvaluationRequest::fromConfig(config);
   request.tracks = &tracks;
-  request.halfAxisExtents = tracks.halfAxisExtents(config.steps);
+  request.halfAxisExtents = tracks.halfAxisExtents(config.tracks.steps);
   request.transform =
       AnimationTransform::build(Vec3(0, 1, 4), Vec3(0, 1, 0), Vec3(0, 0, -1), 1.0, {});
-  request.sphereCentres.assign(config.steps + 1, Vec3(0, 1.2, -2));
+  request.sphereCentres.assign(config.tracks.steps + 1, Vec3(0, 1.2, -2));
 
   RecordingTrackEvaluator recorder(std::make_shared<CpuTrackEvaluator>());
   NothingInTheWay onStack;

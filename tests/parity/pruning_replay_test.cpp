@@ -42,10 +42,10 @@ constexpr double kScaleTolerance = 0.05;
 
 PlannerConfig replayConfig() {
   PlannerConfig config;
-  config.async = false;
-  config.tracks = 300;
-  config.steps = 50;
-  config.evaluation = EvaluationMode::Exhaustive;  // the recorded reference
+  config.threads.async = false;
+  config.tracks.count = 300;
+  config.tracks.steps = 50;
+  config.evaluation.mode = EvaluationMode::Exhaustive;  // the recorded reference
   return config;
 }
 

@@ -47,10 +47,10 @@ namespace {
 
 PlannerConfig paritySizeConfig() {
   PlannerConfig config;
-  config.tracks = 320;
-  config.steps = 10;
-  config.targetSamples = 8;
-  config.evaluation = EvaluationMode::Exhaustive;
+  config.tracks.count = 320;
+  config.tracks.steps = 10;
+  config.target.samples = 8;
+  config.evaluation.mode = EvaluationMode::Exhaustive;
   return config;
 }
 
@@ -62,16 +62,16 @@ std::vector<EvaluationRequest> requestsAlong(const std::vector<Vec3>& waypoints,
                                              const PlannerConfig& base, const TrackSet& tracks,
                                              size_t count, double cameraHeight = 1.6) {
   std::vector<EvaluationRequest> requests;
-  const Vec3 offset = base.targetOffset;
+  const Vec3 offset = base.target.offsetM;
   for (size_t i = 0; i + 1 < waypoints.size() && requests.size() < count; ++i) {
     const Vec3 from = waypoints[i], to = waypoints[i + 1];
     const Vec3 heading = (to - from).normalized();
     const Vec3 velocity = 1.5 * heading;
     const Vec3 qStart = from - 3.0 * heading + Vec3(0.4, cameraHeight, 0);
-    const Vec3 qGoal = from + velocity * base.horizonS - 3.5 * heading + Vec3(-0.5, 1.4, 0);
+    const Vec3 qGoal = from + velocity * base.tracks.horizonS - 3.5 * heading + Vec3(-0.5, 1.4, 0);
     PlannerConfig config = base;
     const size_t turn = requests.size() % 4;
-    config.continuity = turn == 2   ? Continuity::C1
+    config.evaluation.continuity = turn == 2   ? Continuity::C1
                         : turn == 3 ? Continuity::Blend
                                     : Continuity::Penalty;
     EvaluationRequest r = makeRequest(config, tracks, qStart, qGoal, from + offset, velocity);
@@ -277,7 +277,7 @@ class VulkanEvaluatorParity : public ::testing::Test {
     const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
 
     const PlannerConfig config = paritySizeConfig();
-    const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+    const TrackSet tracks = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
     const std::vector<EvaluationRequest> requests =
         requestsAlong(loaded.value().waypoints, config, tracks, planCount, cameraHeight);
     ASSERT_EQ(requests.size(), planCount);
@@ -352,10 +352,10 @@ TEST_F(VulkanEvaluatorParity, UploadsTheTrackSetOnlyWhenItChanges) {
   const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
   const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
   PlannerConfig config = paritySizeConfig();
-  config.tracks = 64;
-  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
-  const TrackSet sameContent = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
-  const TrackSet other = TrackSet::sample(config.tracks, config.tangentRadius, config.seed + 1);
+  config.tracks.count = 64;
+  const TrackSet tracks = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
+  const TrackSet sameContent = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
+  const TrackSet other = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed + 1);
   std::vector<EvaluationRequest> requests =
       requestsAlong(loaded.value().waypoints, config, tracks, 3);
 
@@ -380,7 +380,7 @@ TEST_F(VulkanEvaluatorParity, UploadsTheTrackSetOnlyWhenItChanges) {
   check(r);
   EXPECT_EQ(gpu.preparationCount(), 2u);
   PlannerConfig moreSteps = config;
-  moreSteps.steps = 12;
+  moreSteps.tracks.steps = 12;
   r = requestsAlong(loaded.value().waypoints, moreSteps, other, 1).front();
   check(r);
   EXPECT_EQ(gpu.preparationCount(), 3u);
@@ -394,7 +394,7 @@ TEST_F(VulkanEvaluatorParity, TextureOnRequestAndPrunedRequestsAnsweredExhaustiv
   const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
   const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
   const PlannerConfig config = paritySizeConfig();
-  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  const TrackSet tracks = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
   EvaluationRequest r = requestsAlong(loaded.value().waypoints, config, tracks, 1).front();
 
   VulkanTrackEvaluator gpu;
@@ -413,7 +413,7 @@ TEST_F(VulkanEvaluatorParity, TextureOnRequestAndPrunedRequestsAnsweredExhaustiv
   EXPECT_EQ(without.value().rayCount, withTexture.value().rayCount);
 }
 
-// swept_collision off: neither evaluator casts a sweep ray, only the inside probes mark
+// evaluation.swept_collision off: neither evaluator casts a sweep ray, only the inside probes mark
 // steps crossed (each of them crossed with sweeps too), and the collision costs are never
 // more than with sweeps.
 TEST_F(VulkanEvaluatorParity, WithoutSweptCollisionNoSweepRayIsCast) {
@@ -422,8 +422,8 @@ TEST_F(VulkanEvaluatorParity, WithoutSweptCollisionNoSweepRayIsCast) {
   const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
   const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
   PlannerConfig config = paritySizeConfig();
-  config.tracks = 128;
-  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  config.tracks.count = 128;
+  const TrackSet tracks = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
   EvaluationRequest r = requestsAlong(loaded.value().waypoints, config, tracks, 1).front();
 
   VulkanTrackEvaluator gpu;
@@ -435,8 +435,8 @@ TEST_F(VulkanEvaluatorParity, WithoutSweptCollisionNoSweepRayIsCast) {
   auto cpuOff = cpu.evaluate(mirrored.primary(), r);
   ASSERT_TRUE(gpuOff.isOk()) << gpuOff.status().message();
   ASSERT_TRUE(cpuOff.isOk()) << cpuOff.status().message();
-  const uint64_t targetRays = uint64_t(config.tracks) * config.steps * config.targetSamples;
-  const uint64_t probes = uint64_t(config.tracks) * config.steps;
+  const uint64_t targetRays = uint64_t(config.tracks.count) * config.tracks.steps * config.target.samples;
+  const uint64_t probes = uint64_t(config.tracks.count) * config.tracks.steps;
   EXPECT_EQ(gpuOff.value().rayCount, targetRays + probes);
   EXPECT_EQ(cpuOff.value().rayCount, targetRays + probes);
   EXPECT_EQ(swept.value().rayCount, targetRays + 2 * probes);
@@ -470,8 +470,8 @@ TEST_F(VulkanEvaluatorParity, ALostDeviceIsAStatusNotACrash) {
   const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
   const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
   PlannerConfig config = paritySizeConfig();
-  config.tracks = 32;
-  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  config.tracks.count = 32;
+  const TrackSet tracks = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
   const EvaluationRequest r = requestsAlong(loaded.value().waypoints, config, tracks, 1).front();
 
   VulkanTrackEvaluator gpu;
@@ -493,8 +493,8 @@ TEST_F(VulkanEvaluatorParity, ValidationLayerReportsNoError) {
   const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
   const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
   PlannerConfig config = paritySizeConfig();
-  config.tracks = 96;
-  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  config.tracks.count = 96;
+  const TrackSet tracks = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
   const std::vector<EvaluationRequest> requests =
       requestsAlong(loaded.value().waypoints, config, tracks, 3);
 
@@ -538,14 +538,14 @@ TEST_F(VulkanEvaluatorParity, MotionSlicesMatchTheCpuEvaluator) {
   }
   ASSERT_TRUE(scene.commit().isOk());
   const SceneSnapshotPtr snapshot = scene.snapshot();
-  auto slices = scene.motionSlices(*snapshot, PlannerConfig{}.movingMarginM);
+  auto slices = scene.motionSlices(*snapshot, PlannerConfig{}.prediction.movingMarginM);
   ASSERT_TRUE(slices.isOk()) << slices.status().message();
   ASSERT_EQ(slices.value().size(), static_cast<size_t>(kMotionSlices));
 
   PlannerConfig config = paritySizeConfig();
-  config.steps = 20;
-  config.horizonS = 2.0;
-  const TrackSet tracks = TrackSet::sample(config.tracks, config.tangentRadius, config.seed);
+  config.tracks.steps = 20;
+  config.tracks.horizonS = 2.0;
+  const TrackSet tracks = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
   EvaluationRequest cpuRequest =
       makeRequest(config, tracks, Vec3(0.3, 2.4, 5.6), Vec3(2.9, 2.2, 4.1), Vec3(0, 1.2, 0),
                   Vec3(0.2, 0, -1.1));
@@ -556,7 +556,7 @@ TEST_F(VulkanEvaluatorParity, MotionSlicesMatchTheCpuEvaluator) {
     gpuRequest.motionSlices.push_back(mirrored.secondary().shared_from_this());
   }
   std::vector<int> slicesTraced;
-  for (int k = 1; k <= config.steps; ++k) slicesTraced.push_back(cpuRequest.motionSliceOfStep(k));
+  for (int k = 1; k <= config.tracks.steps; ++k) slicesTraced.push_back(cpuRequest.motionSliceOfStep(k));
   EXPECT_EQ(std::set<int>(slicesTraced.begin(), slicesTraced.end()).size(), 12u);
 
   const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
@@ -635,9 +635,9 @@ class VulkanEvaluatorInsideProbe : public VulkanEvaluatorParity {
   }
   EvaluationRequest request(const TrackSet& tracks, bool swept, double horizonS) const {
     PlannerConfig config = paritySizeConfig();
-    config.horizonS = horizonS;
-    config.continuityBlendS = std::min(config.continuityBlendS, horizonS);
-    config.sweptCollision = swept;
+    config.tracks.horizonS = horizonS;
+    config.evaluation.continuityBlendS = std::min(config.evaluation.continuityBlendS, horizonS);
+    config.evaluation.sweptCollision = swept;
     EvaluationRequest r = makeRequest(config, tracks, Vec3(0.3, 1.6, 5.5), Vec3(0.4, 1.5, 0.9),
                                       Vec3(0, 1.2, 0), Vec3::Zero());
     r.wantVisibilityTexture = true;
@@ -680,7 +680,7 @@ TEST_F(VulkanEvaluatorInsideProbe, ACameraInTheStaticBoxTheTargetStandsInIsCross
   EXPECT_NEAR(scenes->rays(kGpu)->surfaceTopY(), boxCentre_.y() + kHalf, 1e-12);
   const auto reference = scenes->raysAs<BruteForceRaySnapshot>(kReference);
   ASSERT_TRUE(reference);
-  const TrackSet tracks = TrackSet::sample(paritySizeConfig().tracks, 5.0, 11);
+  const TrackSet tracks = TrackSet::sample(paritySizeConfig().tracks.count, 5.0, 11);
   CpuTrackEvaluator cpu;
   VulkanTrackEvaluator gpu;
   for (bool swept : {true, false}) {
@@ -718,7 +718,7 @@ TEST_F(VulkanEvaluatorInsideProbe, ACameraInTheSlicedBoxTheTargetStandsInIsCross
     ASSERT_TRUE(scenes->scene(i).setVelocity(box, velocity, Vec3::Zero()).isOk());
   scenes->commit();
   ASSERT_FALSE(HasFatalFailure());
-  const double margin = PlannerConfig{}.movingMarginM;
+  const double margin = PlannerConfig{}.prediction.movingMarginM;
   std::vector<std::vector<RaySnapshotPtr>> slices;
   for (size_t i = 0; i < scenes->size(); ++i) {
     auto built = scenes->scene(i).motionSlices(*scenes->scene(i).snapshot(), margin);
@@ -734,7 +734,7 @@ TEST_F(VulkanEvaluatorInsideProbe, ACameraInTheSlicedBoxTheTargetStandsInIsCross
   const auto reference = scenes->raysAs<BruteForceRaySnapshot>(kReference);
   ASSERT_TRUE(reference);
 
-  const TrackSet tracks = TrackSet::sample(paritySizeConfig().tracks, 5.0, 12);
+  const TrackSet tracks = TrackSet::sample(paritySizeConfig().tracks.count, 5.0, 12);
   EvaluationRequest cpuRequest = request(tracks, true, 1.5);
   EvaluationRequest gpuRequest = cpuRequest;
   cpuRequest.motionSlices = slices[kCpu];
@@ -772,7 +772,7 @@ TEST(VulkanTrackEvaluator, RefusesASnapshotOfAnotherBackendAndABadRequest) {
   auto snapshot = embree.value()->commit();
   ASSERT_TRUE(snapshot.isOk());
   const PlannerConfig config = paritySizeConfig();
-  const TrackSet tracks = TrackSet::sample(16, config.tangentRadius, config.seed);
+  const TrackSet tracks = TrackSet::sample(16, config.tracks.tangentRadius, config.tracks.seed);
   EvaluationRequest r = requestsAlong({Vec3(0, 0, 0), Vec3(0, 0, -5)}, config, tracks, 1).front();
 
   VulkanTrackEvaluator gpu;

@@ -43,10 +43,10 @@ void recordAndReplay(const char* file, size_t legs) {
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
 
   PlannerConfig config = fastTestConfig();  // async off, constant-velocity prediction
-  config.tracks = 300;
-  config.steps = 10;
-  config.targetSamples = 8;
-  config.evaluation = EvaluationMode::Exhaustive;
+  config.tracks.count = 300;
+  config.tracks.steps = 10;
+  config.target.samples = 8;
+  config.evaluation.mode = EvaluationMode::Exhaustive;
   const std::vector<Vec3>& path = loaded.value().waypoints;
   ASSERT_GT(path.size(), legs);
   const ScriptedTarget target(std::vector<Vec3>(path.begin(), path.begin() + legs + 1), 1.5);

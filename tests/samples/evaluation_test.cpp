@@ -418,8 +418,8 @@ void checkShortRun(const std::string& system) {
   const bool planner = system == "cinetrack";
   EXPECT_EQ(m["plan_ms_mean"].is_null(), !planner);
   if (planner) {
-    EXPECT_EQ(written["config"]["async"], false);
-    EXPECT_EQ(written["config"]["seed"], 2);
+    EXPECT_EQ(written["config"]["threads"]["async"], false);
+    EXPECT_EQ(written["config"]["tracks"]["seed"], 2);
     EXPECT_GT(m["plan_ms_max"].get<double>(), 0.0);
   }
 
@@ -610,16 +610,17 @@ TEST(EvaluateCommand, NoTargetBodyLetsBoxesBuryTheTarget) {
 TEST(EvaluateCommand, SetReachesTheConfigAndMatrixWritesEveryRun) {
   const std::filesystem::path dir = freshDirectory("matrix");
   ASSERT_EQ(runCli("--scene columns_gate --duration 0.5 --out \"" + dir.string() +
-                       "\" --set tracks=200 --set weights.occlusion=0.5 --set continuity=c1 "
-                       "--set distance_range=[1.5,6]",
+                       "\" --set tracks.count=200 --set costs.weights.occlusion=0.5 "
+                       "--set evaluation.continuity=c1 --set costs.distance_range_m=[1.5,6]",
                    dir / "log"),
             0);
   const Json single = readJson(dir / "columns_gate" / "cinetrack" / "seed1" / "summary.json");
   ASSERT_FALSE(single.is_discarded());
-  EXPECT_EQ(single["config"]["tracks"], 200);
-  EXPECT_EQ(single["config"]["weights"]["occlusion"], 0.5);
-  EXPECT_EQ(single["config"]["continuity"], "c1");
-  EXPECT_EQ(single["config"]["distance_range"], Json::array({1.5, 6}));
+  EXPECT_EQ(single["config"]["tracks"]["count"], 200);
+  EXPECT_EQ(single["config"]["tracks"]["seed"], 1);  // the run's seed, merged with the set keys
+  EXPECT_EQ(single["config"]["costs"]["weights"]["occlusion"], 0.5);
+  EXPECT_EQ(single["config"]["evaluation"]["continuity"], "c1");
+  EXPECT_EQ(single["config"]["costs"]["distance_range_m"], Json::array({1.5, 6}));
 
   ASSERT_EQ(runCli("--matrix --duration 0.5 --scenes columns_gate,dynamic --systems "
                    "deoccluder,spring_arm --seeds 1,2 --out \"" +

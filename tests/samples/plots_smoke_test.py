@@ -107,13 +107,13 @@ def main():
             write_run(os.path.join(results, "sweeps", "adaptive_off"), "toy_maze", "cinetrack", seed,
                       0.85, 60, 0.3, config={"adaptive_scale": {"enabled": False}})
             write_run(os.path.join(results, "sweeps", "tracks100"), "toy_maze", "cinetrack", seed,
-                      0.6, 300, 0.8, config={"tracks": 100})
+                      0.6, 300, 0.8, config={"tracks": {"count": 100}})
             # Other draws of the tracks: 101 loses the visibility check, 102 the jerk check and,
             # inside geometry at seed 2, the walls check.
             write_run(os.path.join(results, "track_draws", "seed101"), "toy_maze", "cinetrack", seed,
-                      0.6, 60, 0.2, config={"seed": 101})
+                      0.6, 60, 0.2, config={"tracks": {"seed": 101}})
             write_run(os.path.join(results, "track_draws", "seed102"), "toy_maze", "cinetrack", seed,
-                      0.9, 95, 0.3, inside=2 * (seed == 2), config={"seed": 102})
+                      0.9, 95, 0.3, inside=2 * (seed == 2), config={"tracks": {"seed": 102}})
         write_run(os.path.join(results, "sweeps", "seeds"), "toy_maze", "cinetrack", 3, 0.9, 50, 0.2)
         # A good third seed does not rescue columns_gate: its first two are inside geometry.
         write_run(os.path.join(results, "sweeps", "seeds"), "columns_gate", "cinetrack", 3, 0.95, 50,
@@ -158,7 +158,7 @@ def main():
         check("mean partial-occlusion duration at most every other system's | toy_maze" not in text,
               "occlusion criterion applied to toy_maze")
         check("Met: 3 of 7 checks." in text, "wrong count of met checks")
-        check("| sweeps/tracks100 | `tracks=100` | 1,2 |" in text, "sweep row missing")
+        check("| sweeps/tracks100 | `tracks.count=100` | 1,2 |" in text, "sweep row missing")
         check("### columns_gate, seeds 1,2,3" in text, "more-seeds table missing")
         # cinetrack episodes: 0.9, 0.9 (matrix) and 0.4 (more_seeds); visibility 0.917, 0.917, 0.983.
         check("| cinetrack | 3 | 0.939 | 0.733 | 1.0 | 0.73 | 2.0 | 150 |" in text,

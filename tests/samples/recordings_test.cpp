@@ -30,7 +30,7 @@ namespace {
 using test::CtWorld;
 
 constexpr double kFrameSeconds = 1.0 / 60.0;
-constexpr const char* kRecordedConfig = R"({"async": false})";
+constexpr const char* kRecordedConfig = R"({"threads": {"async": false}})";
 
 // FNV-1a over the bytes of every double of the pose: equal hashes mean equal bits.
 uint64_t poseHash(const ct_camera_pose& pose) {

@@ -81,7 +81,7 @@ TEST(TrackerInside, TheCameraStaysOutOfAStaticBoxTheTargetStandsIn) {
     const TargetState target = targetAt(f * kDt);
     CameraPose pose;
     ASSERT_TRUE(tracker->update(kDt, target, pose).isOk());
-    const bool targetIn = insideBox(box, target.position + config.targetOffset);
+    const bool targetIn = insideBox(box, target.position + config.target.offsetM);
     targetInside += targetIn;
     if (insideBox(box, pose.position)) {
       ++inside;
@@ -142,7 +142,7 @@ TEST(TrackerInside, TheCameraDoesNotEnterABoxDrivingOverTheTarget) {
     ASSERT_TRUE(world.scene().setVelocity(bus, speed * drive, Vec3::Zero()).isOk());
     world.commit();
     ASSERT_TRUE(tracker->update(kDt, target, pose).isOk());
-    targetInside += insideBox(transform, target.position + config.targetOffset);
+    targetInside += insideBox(transform, target.position + config.target.offsetM);
     inside += insideBox(transform, pose.position);
     // Where the camera stands relative to the box's path, to tell a box that ran the
     // camera over from a camera that moved in.

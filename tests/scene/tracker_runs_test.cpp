@@ -36,7 +36,7 @@ TEST(TrackerRuns, WallBlockingTheFirstViewpointKeepsTheTargetInView) {
   world.commit();
   const ScriptedTarget target({Vec3(0, 0, 0), Vec3(0, 0, -15)}, 1.5);
   PlannerConfig config = fastTestConfig();
-  config.predictor = PredictorKind::Bullet;  // the product's default, on a real floor
+  config.prediction.predictor = PredictorKind::Bullet;  // the product's default, on a real floor
   const auto frames = runTracker(world, config, target);
   ASSERT_FALSE(frames.empty());
   const double visibility = meanVisibilityFrom(frames, 2.0);
@@ -129,8 +129,8 @@ std::vector<FrameRecord> zigZagUnder(Continuity continuity) {
   BoxWorld world;
   buildPillars(world);
   PlannerConfig config = fastTestConfig();
-  config.continuity = continuity;
-  config.switchSmoothingS = 0.0;
+  config.evaluation.continuity = continuity;
+  config.playback.switchSmoothingS = 0.0;
   return runTracker(world, config, kZigZag);
 }
 
@@ -173,10 +173,10 @@ TEST(TrackerRuns, SwitchSmoothingRemovesTheJerkOfReplans) {
   buildPillars(world);
   // Under the paper's penalty rule, whose switches are kinks; blend candidates have none.
   PlannerConfig sharp = fastTestConfig();
-  sharp.continuity = Continuity::Penalty;
-  sharp.switchSmoothingS = 0.0;
+  sharp.evaluation.continuity = Continuity::Penalty;
+  sharp.playback.switchSmoothingS = 0.0;
   PlannerConfig smooth = sharp;
-  smooth.switchSmoothingS = 0.5;
+  smooth.playback.switchSmoothingS = 0.5;
   const double dt = 1.0 / 60.0;
   const auto sharpFrames = runTracker(world, sharp, kZigZag);
   const auto smoothFrames = runTracker(world, smooth, kZigZag);
@@ -226,14 +226,14 @@ struct TriggerOnlyRun {
   static constexpr double kDt = 1.0 / 60.0;
 
   explicit TriggerOnlyRun(int replanOccludedRays,
-                          double viewGuardReleaseS = PlannerConfig{}.viewGuardReleaseS) {
+                          double viewGuardReleaseS = PlannerConfig{}.viewGuard.releaseS) {
     world.addBox(Vec3(-40, -1, -40), Vec3(40, 0, 40));  // floor
     world.commit();
-    config.viewGuardReleaseS = viewGuardReleaseS;
-    config.replanIntervalS = 100;
-    config.replanProgress = 1.0;
-    config.replanDeviationM = 100;
-    config.replanOccludedRays = replanOccludedRays;
+    config.viewGuard.releaseS = viewGuardReleaseS;
+    config.schedule.intervalS = 100;
+    config.schedule.progress = 1.0;
+    config.schedule.deviationM = 100;
+    config.schedule.occludedRays = replanOccludedRays;
     auto created = Tracker::create(world.scene(), config, std::make_shared<CpuTrackEvaluator>(), 2);
     EXPECT_TRUE(created.isOk()) << created.status().message();
     if (!created.isOk()) return;
@@ -246,7 +246,7 @@ struct TriggerOnlyRun {
 };
 
 TEST(TrackerRuns, CameraInsideGeometryTriggersAnImmediatePlan) {
-  TriggerOnlyRun run(PlannerConfig{}.replanOccludedRays);  // the default trigger
+  TriggerOnlyRun run(PlannerConfig{}.schedule.occludedRays);  // the default trigger
   ASSERT_TRUE(run.tracker);
   BoxWorld& world = run.world;
   Tracker& tracker = *run.tracker;
@@ -273,10 +273,10 @@ TEST(TrackerRuns, CameraInsideGeometryTriggersAnImmediatePlan) {
 // target sphere stays inside it and reads Visible, so only the inside probe tells the
 // tracker that its camera is inside geometry; it plans at once all the same.
 TEST(TrackerRuns, ACameraInTheMeshTheTargetStandsInTriggersAnImmediatePlan) {
-  TriggerOnlyRun run(PlannerConfig{}.replanOccludedRays);
+  TriggerOnlyRun run(PlannerConfig{}.schedule.occludedRays);
   ASSERT_TRUE(run.tracker);
   Tracker& tracker = *run.tracker;
-  const Vec3 centre = run.target.position + run.config.targetOffset;
+  const Vec3 centre = run.target.position + run.config.target.offsetM;
   const uint64_t plansBefore = tracker.stats().plans;
   EXPECT_EQ(tracker.stats().insideTriggers, 0u);
 
@@ -285,7 +285,7 @@ TEST(TrackerRuns, ACameraInTheMeshTheTargetStandsInTriggersAnImmediatePlan) {
   run.world.addBox(low, high, true);
   run.world.commit();
   ASSERT_EQ(probeVisibility(*run.world.scene().snapshot()->rays, run.pose.position, centre,
-                            run.config.targetRadius),
+                            run.config.target.radiusM),
             1.0)
       << "the sight rays must not see the box";
   ASSERT_TRUE(tracker.update(TriggerOnlyRun::kDt, run.target, run.pose).isOk());
@@ -295,7 +295,7 @@ TEST(TrackerRuns, ACameraInTheMeshTheTargetStandsInTriggersAnImmediatePlan) {
 }
 
 // A wall slides into the line of sight: the tracker sees its own rays to the target
-// blocked and plans as soon as replan_min_interval_s allows, not at the next regular
+// blocked and plans as soon as schedule.min_interval_s allows, not at the next regular
 // re-plan (pushed far away here); with the trigger off, nothing plans.
 uint64_t plansAfterAWallCutsTheView(int replanOccludedRays, uint64_t& triggers) {
   TriggerOnlyRun run(replanOccludedRays);
@@ -304,7 +304,7 @@ uint64_t plansAfterAWallCutsTheView(int replanOccludedRays, uint64_t& triggers) 
   EXPECT_EQ(run.tracker->stats().occlusionTriggers, 0u);
 
   // A 2 m box half way between the camera and the sphere centre, across the sight line.
-  const Vec3 centre = run.target.position + run.config.targetOffset;
+  const Vec3 centre = run.target.position + run.config.target.offsetM;
   const Vec3 middle = 0.5 * (run.pose.position + centre);
   run.world.addBox(middle - Vec3::Constant(1.0), middle + Vec3::Constant(1.0), true);
   run.world.commit();
@@ -327,21 +327,21 @@ TEST(TrackerRuns, AnOcclusionOnsetTriggersAPlan) {
 // played curve, which the trigger re-plans from, is still behind the box); without the
 // guard the camera stays behind the box until a plan takes it round.
 double visibilityAfterABoxCutsTheView(double viewGuardReleaseS, uint64_t& moves) {
-  TriggerOnlyRun run(PlannerConfig{}.replanOccludedRays, viewGuardReleaseS);
+  TriggerOnlyRun run(PlannerConfig{}.schedule.occludedRays, viewGuardReleaseS);
   if (!run.tracker) return -1;
-  const Vec3 centre = run.target.position + run.config.targetOffset;
+  const Vec3 centre = run.target.position + run.config.target.offsetM;
   const Vec3 nearCamera = run.pose.position + 0.3 * (centre - run.pose.position);
   run.world.addBox(nearCamera - Vec3::Constant(0.3), nearCamera + Vec3::Constant(0.3), true);
   run.world.commit();
   run.frames(1);
   moves = run.tracker->stats().viewGuardMoves;
   return probeVisibility(*run.world.scene().snapshot()->rays, run.pose.position, centre,
-                         run.config.targetRadius);
+                         run.config.target.radiusM);
 }
 
 TEST(TrackerRuns, TheViewGuardClearsTheViewInTheFrameABoxAppears) {
   uint64_t moves = 0;
-  EXPECT_EQ(visibilityAfterABoxCutsTheView(PlannerConfig{}.viewGuardReleaseS, moves), 1.0);
+  EXPECT_EQ(visibilityAfterABoxCutsTheView(PlannerConfig{}.viewGuard.releaseS, moves), 1.0);
   EXPECT_EQ(moves, 1u);
   EXPECT_LT(visibilityAfterABoxCutsTheView(0.0, moves), 0.9);
   EXPECT_EQ(moves, 0u);
@@ -355,10 +355,10 @@ TEST(TrackerRuns, TheViewGuardClearsTheViewInTheFrameABoxAppears) {
 enum class AfterThePlan { Nothing, CommitWithoutEdits, CommitAnEdit };
 
 uint64_t triggersWhenTheTargetStepsBehindAKnownBox(AfterThePlan after) {
-  TriggerOnlyRun run(PlannerConfig{}.replanOccludedRays);
+  TriggerOnlyRun run(PlannerConfig{}.schedule.occludedRays);
   if (!run.tracker) return 0;
   const Vec3 step(3, 0, 0);
-  const Vec3 hiddenCentre = run.target.position + step + run.config.targetOffset;
+  const Vec3 hiddenCentre = run.target.position + step + run.config.target.offsetM;
   const Vec3 middle = 0.5 * (run.pose.position + hiddenCentre);
   run.world.addBox(middle - Vec3::Constant(0.5), middle + Vec3::Constant(0.5), true);
   run.world.commit();
@@ -408,7 +408,7 @@ std::vector<size_t> slicesGivenToPlans(bool predict, std::shared_ptr<TrackEvalua
   EXPECT_TRUE(world.scene().setVelocity(box, Vec3(0, 0, 2), Vec3(0, 1, 0)).isOk());
   world.commit();
   PlannerConfig config = fastTestConfig();
-  config.predictInstanceMotion = predict;
+  config.prediction.instanceMotion = predict;
   auto recorder = std::make_shared<RecordingTrackEvaluator>(std::move(inner));
   const ScriptedTarget walk({Vec3(0, 0, 0), Vec3(0, 0, -2)}, 1.5);
   runTracker(world.scene(), config, walk, 1.0 / 60.0, false, recorder);
@@ -453,8 +453,8 @@ TEST(TrackerRuns, AsyncPlansArePlayedWithoutBlockingTheFrames) {
   BoxWorld world;
   buildPillars(world);
   PlannerConfig config = fastTestConfig();
-  config.async = true;
-  config.switchSmoothingS = 0.0;
+  config.threads.async = true;
+  config.playback.switchSmoothingS = 0.0;
   const ScriptedTarget shortWalk({Vec3(0, 0, 0), Vec3(0, 0, -6)}, 1.8);
   const auto frames = runTracker(world, config, shortWalk, 1.0 / 60.0, /*realTime=*/true);
   const TrackerStats& last = frames.back().stats;

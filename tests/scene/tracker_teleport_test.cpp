@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Jumps of the target that the host does not announce with a reset (a respawn, a
 // networking correction, a cutscene): the tracker notices them by itself
-// (teleport_distance_m) and cuts as a reset would, while fast but continuous motion,
+// (schedule.teleport_distance_m) and cuts as a reset would, while fast but continuous motion,
 // long frames included, never looks like a jump.
 #include <gtest/gtest.h>
 
@@ -37,7 +37,7 @@ std::unique_ptr<Tracker> makeTracker(BoxWorld& world, const PlannerConfig& confi
 
 double distanceToSphere(const CameraPose& pose, const TargetState& target,
                         const PlannerConfig& config) {
-  return (pose.position - (target.position + config.targetOffset)).norm();
+  return (pose.position - (target.position + config.target.offsetM)).norm();
 }
 
 // A target walking along -Z at speed from start.
@@ -79,8 +79,8 @@ JumpRun runJump(const PlannerConfig& config, const Vec3& jump) {
       run.plansAfterJumpFrame = tracker->stats().plans;
     }
     run.farthestAfter = std::max(run.farthestAfter, distance);
-    if (run.backInRangeAfterS < 0 && distance >= config.distanceMin &&
-        distance <= config.distanceMax)
+    if (run.backInRangeAfterS < 0 && distance >= config.costs.distanceMinM &&
+        distance <= config.costs.distanceMaxM)
       run.backInRangeAfterS = (frame - jumpFrame) * kFrame;
   }
   run.cuts = tracker->stats().teleportCuts;
@@ -96,14 +96,14 @@ TEST(TrackerTeleport, UnannouncedJumpCutsBackIntoTheDistanceRangeAtOnce) {
   EXPECT_EQ(run.cuts, 1u);
   // The cut plans in the same update (sync), from the best viewpoint.
   EXPECT_EQ(run.plansAfterJumpFrame, run.plansAtJump + 1);
-  EXPECT_GE(run.distanceAtJump, config.distanceMin);
-  EXPECT_LE(run.distanceAtJump, config.distanceMax);
-  EXPECT_LE(run.farthestAfter, 2 * config.distanceMax);
+  EXPECT_GE(run.distanceAtJump, config.costs.distanceMinM);
+  EXPECT_LE(run.distanceAtJump, config.costs.distanceMaxM);
+  EXPECT_LE(run.farthestAfter, 2 * config.costs.distanceMaxM);
 }
 
 TEST(TrackerTeleport, AsyncCutShowsTheBestViewpointBeforeThePlanArrives) {
   PlannerConfig config = fastTestConfig();
-  config.async = true;
+  config.threads.async = true;
   BoxWorld world;
   buildOpenGround(world);
   auto tracker = makeTracker(world, config);
@@ -115,13 +115,13 @@ TEST(TrackerTeleport, AsyncCutShowsTheBestViewpointBeforeThePlanArrives) {
   ASSERT_TRUE(tracker->update(kFrame, jumped, pose).isOk());
   EXPECT_EQ(tracker->stats().teleportCuts, 1u);
   const double distance = distanceToSphere(pose, jumped, config);
-  EXPECT_GE(distance, config.distanceMin);
-  EXPECT_LE(distance, config.distanceMax);
+  EXPECT_GE(distance, config.costs.distanceMinM);
+  EXPECT_LE(distance, config.costs.distanceMaxM);
 }
 
 TEST(TrackerTeleport, ZeroTurnsTheDetectorOff) {
   PlannerConfig config = fastTestConfig();
-  config.teleportDistanceM = 0;
+  config.schedule.teleportDistanceM = 0;
   const JumpRun run = runJump(config, Vec3(46, 0, 0));
   EXPECT_EQ(run.cuts, 0u);
   // Without the cut the camera is still where it was: about 46 m away.
@@ -149,10 +149,10 @@ TEST(TrackerTeleport, TargetDraggedAwayOverSeveralFramesIsCaughtByItsDistanceFro
     const double distance = distanceToSphere(pose, target, config);
     // The cut comes mid-drag; what is left of it is followed by re-planning.
     if (cutFrame > 0) {
-      EXPECT_LE(distance, config.teleportDistanceM) << "frame " << frame;
+      EXPECT_LE(distance, config.schedule.teleportDistanceM) << "frame " << frame;
     }
-    if (frame > 130 && backInRangeFrame == 0 && distance >= config.distanceMin &&
-        distance <= config.distanceMax)
+    if (frame > 130 && backInRangeFrame == 0 && distance >= config.costs.distanceMinM &&
+        distance <= config.costs.distanceMaxM)
       backInRangeFrame = frame;
   }
   std::printf("dragged 50 m in ten frames: cut at frame %d, back in range at frame %d\n", cutFrame,
@@ -161,7 +161,7 @@ TEST(TrackerTeleport, TargetDraggedAwayOverSeveralFramesIsCaughtByItsDistanceFro
   EXPECT_GT(cutFrame, 120);
   EXPECT_LE(cutFrame, 130);
   ASSERT_GT(backInRangeFrame, 0) << "never back in the distance range";
-  EXPECT_LE((backInRangeFrame - 130) * kFrame, config.horizonS + config.replanIntervalS);
+  EXPECT_LE((backInRangeFrame - 130) * kFrame, config.tracks.horizonS + config.schedule.intervalS);
 }
 
 // A car at 30 m/s (0.5 m per 60 Hz frame), turning, with a few long frames (a 0.5 s
@@ -171,7 +171,7 @@ TEST(TrackerTeleport, FastContinuousTargetNeverCuts) {
   PlannerConfig config = fastTestConfig();
   // The product's track count: 600 tracks cannot follow 30 m/s, and the camera they lose
   // is cut on purpose (docs/RELIABILITY.md).
-  config.tracks = PlannerConfig{}.tracks;
+  config.tracks.count = PlannerConfig{}.tracks.count;
   BoxWorld world;
   buildOpenGround(world);
   auto tracker = makeTracker(world, config);
@@ -194,7 +194,7 @@ TEST(TrackerTeleport, FastContinuousTargetNeverCuts) {
     ASSERT_EQ(tracker->stats().teleportCuts, 0u) << "frame " << frame << ", t = " << t;
   }
   std::printf("30 m/s for %.1f s: the camera at most %.2f m from the target\n", t, farthest);
-  EXPECT_LT(farthest, config.teleportDistanceM);
+  EXPECT_LT(farthest, config.schedule.teleportDistanceM);
 }
 
 // A host that starts the camera far out on purpose (ct_tracker_reset with a camera
@@ -216,7 +216,7 @@ TEST(TrackerTeleport, ResetWithADistantCameraIsNotCut) {
     closest = std::min(closest, distanceToSphere(pose, target, config));
   }
   EXPECT_EQ(tracker->stats().teleportCuts, 0u);
-  EXPECT_LT(closest, config.distanceMax);  // it did fly in
+  EXPECT_LT(closest, config.costs.distanceMaxM);  // it did fly in
 }
 
 // A jump under the limit is not cut: re-planning brings the camera back, well within
@@ -230,24 +230,24 @@ TEST(TrackerTeleport, JumpUnderTheLimitIsFollowedByReplanning) {
         jump.x(), jump.y(), jump.z(), run.distanceAtJump, run.farthestAfter, run.backInRangeAfterS);
     EXPECT_EQ(run.cuts, 0u);
     EXPECT_GE(run.backInRangeAfterS, 0.0) << "never back in the distance range";
-    EXPECT_LE(run.backInRangeAfterS, config.horizonS + config.replanIntervalS);
+    EXPECT_LE(run.backInRangeAfterS, config.tracks.horizonS + config.schedule.intervalS);
     EXPECT_LE(run.farthestAfter, run.distanceAtJump + 0.5);
   }
 }
 
 TEST(TrackerTeleport, ConfigKeyParsesAndRoundTrips) {
-  EXPECT_EQ(PlannerConfig{}.teleportDistanceM, 24.0);
-  const auto off = parsePlannerConfig(R"({"teleport_distance_m": 0})");
+  EXPECT_EQ(PlannerConfig{}.schedule.teleportDistanceM, 24.0);
+  const auto off = parsePlannerConfig(R"({"schedule": {"teleport_distance_m": 0}})");
   ASSERT_TRUE(off.isOk()) << off.status().message();
-  EXPECT_EQ(off.value().teleportDistanceM, 0.0);
-  const auto negative = parsePlannerConfig(R"({"teleport_distance_m": -1})");
+  EXPECT_EQ(off.value().schedule.teleportDistanceM, 0.0);
+  const auto negative = parsePlannerConfig(R"({"schedule": {"teleport_distance_m": -1}})");
   ASSERT_FALSE(negative.isOk());
-  EXPECT_NE(negative.status().message().find("teleport_distance_m"), std::string::npos);
+  EXPECT_NE(negative.status().message().find("schedule.teleport_distance_m"), std::string::npos);
   PlannerConfig c;
-  c.teleportDistanceM = 12.5;
+  c.schedule.teleportDistanceM = 12.5;
   const auto again = parsePlannerConfig(plannerConfigToJson(c).c_str());
   ASSERT_TRUE(again.isOk()) << again.status().message();
-  EXPECT_EQ(again.value().teleportDistanceM, 12.5);
+  EXPECT_EQ(again.value().schedule.teleportDistanceM, 12.5);
 }
 
 }  // namespace

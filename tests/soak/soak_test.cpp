@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The soak: a long run in the dynamic scene, driven through the C ABI the way a host
 // drives it, in simulated time (fixed 60 Hz steps, no sleeping, plans inline with
-// "async": false so simulated time and plans stay in step).
+// "threads": {"async": false} so simulated time and plans stay in step).
 //
 // Every frame the scene's own simulation moves its boxes and its sliding wall, and the
 // host adds one piece of debris (a mesh of its own and a dynamic instance of it), moves
@@ -24,7 +24,7 @@
 //   CINETRACK_SOAK_REPORT    a file to write the figures to as JSON (default: none)
 //   CINETRACK_SOAK_UNANNOUNCED_TELEPORTS=1   do not call ct_tracker_reset on a teleport
 // Soak.UnannouncedTeleportsShortRun is a fixed short run in which the host never calls
-// ct_tracker_reset (the tracker's teleport_distance_m must notice every jump), long
+// ct_tracker_reset (the tracker's schedule.teleport_distance_m must notice every jump), long
 // enough for the timed jump at 53 s and the path's restart after it.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -63,8 +63,8 @@ using Eigen::Matrix4d;
 using Eigen::Vector3d;
 
 constexpr double kFrame = 1.0 / 60.0;
-constexpr double kHorizonS = 5.0;          // the config's horizon_s (the default)
-constexpr double kReplanIntervalS = 0.25;  // the config's replan_interval_s (the default)
+constexpr double kHorizonS = 5.0;          // the config's tracks.horizon_s (the default)
+constexpr double kReplanIntervalS = 0.25;  // the config's schedule.interval_s (the default)
 constexpr double kDistanceMin = 2.0, kDistanceMax = 8.0;
 constexpr double kTeleportEveryS = 53.0;      // prime to the path's length: varied jump points
 constexpr double kCameraTrapEveryS = 31.0;    // a box dropped around the camera
@@ -73,7 +73,7 @@ constexpr size_t kDebrisAlive = 16;
 constexpr double kWarmUpShare = 0.25;  // of the run, at least kMinWarmUpS
 constexpr double kMinWarmUpS = 30.0;
 constexpr double kRunawayM = 100.0;          // the farthest the camera may be from the target
-constexpr double kTeleportDistanceM = 24.0;  // the config's teleport_distance_m (the default)
+constexpr double kTeleportDistanceM = 24.0;  // the config's schedule.teleport_distance_m (the default)
 constexpr double kCiGrowthLimit = 0.20;      // the CI form's bound; the goal is 5 %
 
 double envNumber(const char* name, double fallback) {
@@ -135,7 +135,7 @@ struct Figures {
   int teleports = 0;
   double longestJumpM = 0;
   uint64_t teleportCuts = 0;     // the tracker's own
-  int jumpsOverCutDistance = 0;  // teleports longer than teleport_distance_m
+  int jumpsOverCutDistance = 0;  // teleports longer than schedule.teleport_distance_m
   int cutsWithoutJump = 0;       // cuts with no jump awaiting recovery
   int teleportsOverOneHorizon = 0;
   double worstTeleportRecoveryS = 0;
@@ -229,7 +229,7 @@ void Soak::run(const SoakOptions& options) {
   ASSERT_TRUE(driver) << driver.error();
   const double pathS = driver->timeline().duration();
 
-  const std::string config = "{\"async\": false, \"tracks\": " + std::to_string(tracks) + "}";
+  const std::string config = "{\"threads\": {\"async\": false}, \"tracks\": {\"count\": " + std::to_string(tracks) + "}}";
   CT_ASSERT_OK(ct_tracker_create(scene_, config.c_str(), &tracker_));
 
   const MeshData cube = makeUnitBox();

@@ -86,10 +86,10 @@ TargetState ScriptedTarget::stateAt(double t) const {
 
 PlannerConfig fastTestConfig() {
   PlannerConfig c;
-  c.tracks = 600;
-  c.steps = 50;
-  c.predictor = PredictorKind::ConstantVelocity;
-  c.async = false;
+  c.tracks.count = 600;
+  c.tracks.steps = 50;
+  c.prediction.predictor = PredictorKind::ConstantVelocity;
+  c.threads.async = false;
   return c;
 }
 
@@ -116,7 +116,7 @@ std::vector<FrameRecord> runTracker(const Scene& scene, const PlannerConfig& con
     r.target = target.stateAt(time);
     if (Status s = t.update(frameDt, r.target, r.pose); !s) throw std::runtime_error(s.message());
     r.visibility = probeVisibility(*scene.snapshot()->rays, r.pose.position,
-                                   r.target.position + config.targetOffset, config.targetRadius);
+                                   r.target.position + config.target.offsetM, config.target.radiusM);
     r.plan = t.currentPlan();
     r.stats = t.stats();
     frames.push_back(std::move(r));

@@ -92,7 +92,7 @@ TEST(AnimationTransform, VerticalZUsesTheHeadingForX) {
 
 TEST(AnimationTransform, GoalAtStartKeepsRoomOfMinExtentAlongTheHeading) {
   // No z length: the frame comes from heading (1, 0, 0): x = up x h = (0, 0, -1),
-  // z dir = h, y = h x x = (0, 1, 0); extents are min_extent_m = 1.5.
+  // z dir = h, y = h x x = (0, 1, 0); extents are tracks.min_extent_m = 1.5.
   const Vec3 q(2, 0, 2);
   const AnimationTransform m =
       AnimationTransform::build(q, q, Vec3(1, 0, 0), 1.5, scales(1.0, 0.5, 1.0, 1.0));
@@ -110,7 +110,7 @@ TEST(AnimationTransform, GoalAtStartKeepsRoomOfMinExtentAlongTheHeading) {
 }
 
 TEST(AnimationTransform, ShortMoveStillSpansMinExtentSideways) {
-  // |q_goal - q_start| = 0.25 < min_extent_m = 1: x and y span 1, z keeps 0.25.
+  // |q_goal - q_start| = 0.25 < tracks.min_extent_m = 1: x and y span 1, z keeps 0.25.
   const AnimationTransform m = AnimationTransform::build(
       Vec3(0, 0, 0), Vec3(0, 0, 0.25), Vec3(0, 0, -1), 1.0, scales(1, 1, 1, 1));
   EXPECT_DOUBLE_EQ(m.baseLength(), 1.0);

@@ -75,23 +75,23 @@ TEST(ConfigKeys, EveryKeyIsInTheDumpAndEveryDumpedKeyIsInTheTable) {
 }
 
 TEST(ConfigKeys, GroupsAndKeysAreFound) {
-  ASSERT_NE(findConfigKey("weights.occlusion"), nullptr);
+  ASSERT_NE(findConfigKey("costs.weights.occlusion"), nullptr);
   EXPECT_EQ(findConfigKey("weights"), nullptr);
   EXPECT_TRUE(isConfigGroup("weights"));
   EXPECT_TRUE(isConfigGroup("adaptive_scale"));
-  EXPECT_FALSE(isConfigGroup("weights.occlusion"));
-  EXPECT_EQ(findConfigKey("replan_interval_s")->phase, ConfigPhase::Runtime);
+  EXPECT_FALSE(isConfigGroup("costs.weights.occlusion"));
+  EXPECT_EQ(findConfigKey("schedule.interval_s")->phase, ConfigPhase::Runtime);
   EXPECT_EQ(findConfigKey("tracks")->phase, ConfigPhase::Creation);
 }
 
 TEST(ConfigKeys, ACreationKeyThatChangedIsNamed) {
   PlannerConfig before;
   PlannerConfig after = before;
-  after.replanIntervalS = 1.0;
+  after.schedule.intervalS = 1.0;
   EXPECT_EQ(changedCreationKey(before, after), nullptr);
-  after.weights.occlusion = 0.1;
+  after.costs.weights.occlusion = 0.1;
   EXPECT_EQ(changedCreationKey(before, after), nullptr);
-  after.tracks = 10;
+  after.tracks.count = 10;
   ASSERT_NE(changedCreationKey(before, after), nullptr);
   EXPECT_STREQ(changedCreationKey(before, after), "tracks");
   after = before;
@@ -101,11 +101,11 @@ TEST(ConfigKeys, ACreationKeyThatChangedIsNamed) {
 
 TEST(ConfigKeys, OverridesApplyOntoTheConfigurationGiven) {
   PlannerConfig base;
-  base.tracks = 77;
-  auto parsed = parsePlannerConfigOnto(R"({"replan_interval_s": 0.5})", base);
+  base.tracks.count = 77;
+  auto parsed = parsePlannerConfigOnto(R"({"schedule": {"interval_s": 0.5}})", base);
   ASSERT_TRUE(parsed) << parsed.status().message();
-  EXPECT_EQ(parsed.value().tracks, 77);
-  EXPECT_EQ(parsed.value().replanIntervalS, 0.5);
+  EXPECT_EQ(parsed.value().tracks.count, 77);
+  EXPECT_EQ(parsed.value().schedule.intervalS, 0.5);
 }
 
 }  // namespace

@@ -28,9 +28,9 @@ TEST(TimeWeight, OneAtTheStartFloorFarAwayGaussianBetween) {
 
 TEST(TimeWeight, TotalOverTheDefaultHorizon) {
   const PlannerConfig config;
-  const TimeWeight w(0.0, config.decaySigma(), config.decayFloor);
+  const TimeWeight w(0.0, config.decaySigma(), config.costs.decayFloor);
   double total = 0;
-  for (int k = 1; k <= config.steps; ++k) total += w(k * config.dt()) * config.dt();
+  for (int k = 1; k <= config.tracks.steps; ++k) total += w(k * config.dt()) * config.dt();
   // The integral of the weight over [0, h]: floor * h + (1 - floor) * sigma *
   // sqrt(pi / 2) * erf(h / (sigma sqrt 2)) = 1.25 + 0.75 * 1.25 * 1.2533 * 0.99994 =
   // 2.4249. The sum over k = 1..steps is its right Riemann sum, below it by about
@@ -159,9 +159,9 @@ TEST(TrackCostAccumulator, FractionsRangeAndWeightsPerStep) {
 
 TEST(CostParameters, ComeFromTheConfig) {
   PlannerConfig config;
-  config.horizonS = 4.0;
-  config.decaySigmaRatio = 0.5;
-  config.weights.viewAngle = 0.3;
+  config.tracks.horizonS = 4.0;
+  config.costs.decaySigmaRatio = 0.5;
+  config.costs.weights.viewAngle = 0.3;
   const CostParameters p = CostParameters::fromConfig(config);
   EXPECT_DOUBLE_EQ(p.decaySigma, 2.0);
   EXPECT_DOUBLE_EQ(p.decayFloor, 0.25);

@@ -166,7 +166,7 @@ HalfAxisScales scales(double plusX, double minusX, double plusY, double minusY) 
 EvaluationRequest makeRequest(const TrackSet& set, int steps, const Vec3& qStart, const Vec3& qGoal,
                               const HalfAxisScales& s, const std::function<Vec3(int)>& centre) {
   PlannerConfig config;
-  config.steps = steps;
+  config.tracks.steps = steps;
   EvaluationRequest r = EvaluationRequest::fromConfig(config);
   r.tracks = &set;
   r.transform = AnimationTransform::build(qStart, qGoal, Vec3(0, 0, -1), 1.0, s);
@@ -1095,15 +1095,15 @@ TEST(TrackCostAccumulator, ACrossedStepCountsAsEveryRayCollided) {
 
 TEST(EvaluationRequest, FromConfigTakesEveryScoringSetting) {
   PlannerConfig config;
-  config.steps = 40;
-  config.horizonS = 4.0;
-  config.targetSamples = 12;
-  config.targetRadius = 0.5;
-  config.rayEpsilon = 3e-4;
-  config.continuity = Continuity::C1;
+  config.tracks.steps = 40;
+  config.tracks.horizonS = 4.0;
+  config.target.samples = 12;
+  config.target.radiusM = 0.5;
+  config.evaluation.rayEpsilonM = 3e-4;
+  config.evaluation.continuity = Continuity::C1;
   config.adaptiveScale.resolution = 16;
-  config.weights.collision = 0.7;
-  config.sweptCollision = false;
+  config.costs.weights.collision = 0.7;
+  config.evaluation.sweptCollision = false;
   const EvaluationRequest r = EvaluationRequest::fromConfig(config);
   EXPECT_EQ(r.steps, 40);
   EXPECT_DOUBLE_EQ(r.dt, 0.1);

@@ -135,7 +135,7 @@ class GoalSelectionTest : public ::testing::Test {
  protected:
   GoalSelectionTest()
       : frame_(Vec3(0, 1.2, 0), Vec3(0, 0, -1)),
-        viewpoints_(PlannerConfig::defaultViewpoints()),
+        viewpoints_(GoalConfig::defaultViewpoints()),
         selector_(GoalSelector::fromConfig(PlannerConfig{}).value()) {}
 
   std::vector<Vec3> cameras() const {
@@ -306,7 +306,7 @@ TEST_F(GoalSelectionTest, OneCollidedRayDisqualifiesEvenWithNothingOccluded) {
 
 TEST_F(GoalSelectionTest, OccludedFractionAtTheLimitQualifies) {
   // The two highest Fibonacci samples (y = 0.95 r and 0.85 r) hidden from every camera:
-  // 2 of 20 = 0.1 = goal_max_occluded, accepted.
+  // 2 of 20 = 0.1 = goal.max_occluded, accepted.
   const double centreY = frame_.centre().y();
   const std::vector<Vec3> samples = targets();
   ScriptedSnapshot rays(cameras(), samples, [&](size_t, size_t sample) {
@@ -381,11 +381,11 @@ TEST(GoalSelector, RefusesBadSetupAndEmptyViewpoints) {
             StatusCode::InvalidArgument);
   const auto badFraction = GoalSelector::create({Vec3(0, 1, 0)}, 1e-4f, 1.5);
   EXPECT_EQ(badFraction.status().code(), StatusCode::InvalidArgument);
-  EXPECT_NE(badFraction.status().message().find("goal_max_occluded"), std::string::npos);
+  EXPECT_NE(badFraction.status().message().find("goal.max_occluded"), std::string::npos);
 
   PlannerConfig noSamples;
-  noSamples.targetSamples = 0;
-  EXPECT_NE(GoalSelector::fromConfig(noSamples).status().message().find("target_samples"),
+  noSamples.target.samples = 0;
+  EXPECT_NE(GoalSelector::fromConfig(noSamples).status().message().find("target.samples"),
             std::string::npos);
 
   auto selector = GoalSelector::fromConfig(PlannerConfig{}).value();
@@ -399,8 +399,8 @@ TEST(GoalSelector, RefusesBadSetupAndEmptyViewpoints) {
 
 TEST(GoalSelector, FromConfigScalesTheFibonacciSamples) {
   PlannerConfig config;
-  config.targetSamples = 12;
-  config.targetRadius = 0.25;
+  config.target.samples = 12;
+  config.target.radiusM = 0.25;
   const auto selector = GoalSelector::fromConfig(config).value();
   const auto unit = fibonacciSphere(12);
   ASSERT_EQ(selector.sampleOffsets().size(), 12u);

@@ -18,28 +18,28 @@ namespace {
 
 TEST(EvaluationConfig, DefaultsAreExhaustiveStrideFourNormalPriority) {
   const PlannerConfig c;
-  EXPECT_EQ(c.evaluation, EvaluationMode::Exhaustive);
-  EXPECT_EQ(c.prunedHistogramStride, 4);
-  EXPECT_EQ(c.planThreadPriority, PlanThreadPriority::Normal);
+  EXPECT_EQ(c.evaluation.mode, EvaluationMode::Exhaustive);
+  EXPECT_EQ(c.evaluation.prunedHistogramStride, 4);
+  EXPECT_EQ(c.threads.planPriority, PlanThreadPriority::Normal);
 }
 
 TEST(EvaluationConfig, ParsesAndRoundTripsTheKeys) {
   auto c = parsePlannerConfig(
-      R"({"evaluation": "pruned", "pruned_histogram_stride": 16, "plan_thread_priority": "low"})");
+      R"({"evaluation": {"mode": "pruned", "pruned_histogram_stride": 16}, "threads": {"plan_priority": "low"}})");
   ASSERT_TRUE(c.isOk()) << c.status().message();
-  EXPECT_EQ(c.value().evaluation, EvaluationMode::Pruned);
-  EXPECT_EQ(c.value().prunedHistogramStride, 16);
-  EXPECT_EQ(c.value().planThreadPriority, PlanThreadPriority::Low);
+  EXPECT_EQ(c.value().evaluation.mode, EvaluationMode::Pruned);
+  EXPECT_EQ(c.value().evaluation.prunedHistogramStride, 16);
+  EXPECT_EQ(c.value().threads.planPriority, PlanThreadPriority::Low);
 
   const std::string text = plannerConfigToJson(c.value());
   EXPECT_NE(text.find("\"evaluation\": \"pruned\""), std::string::npos) << text;
   EXPECT_NE(text.find("\"pruned_histogram_stride\": 16"), std::string::npos) << text;
-  EXPECT_NE(text.find("\"plan_thread_priority\": \"low\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"threads.plan_priority\": \"low\""), std::string::npos) << text;
   auto again = parsePlannerConfig(text.c_str());
   ASSERT_TRUE(again.isOk()) << again.status().message();
-  EXPECT_EQ(again.value().evaluation, EvaluationMode::Pruned);
-  EXPECT_EQ(again.value().prunedHistogramStride, 16);
-  EXPECT_EQ(again.value().planThreadPriority, PlanThreadPriority::Low);
+  EXPECT_EQ(again.value().evaluation.mode, EvaluationMode::Pruned);
+  EXPECT_EQ(again.value().evaluation.prunedHistogramStride, 16);
+  EXPECT_EQ(again.value().threads.planPriority, PlanThreadPriority::Low);
 }
 
 void expectErrorNaming(const char* json, const std::string& key) {
@@ -49,12 +49,12 @@ void expectErrorNaming(const char* json, const std::string& key) {
 }
 
 TEST(EvaluationConfig, RefusesBadValuesNamingTheKey) {
-  expectErrorNaming(R"({"evaluation": "fast"})", "evaluation");
-  expectErrorNaming(R"({"evaluation": true})", "evaluation");
-  expectErrorNaming(R"({"pruned_histogram_stride": 0})", "pruned_histogram_stride");
-  expectErrorNaming(R"({"pruned_histogram_stride": 1025})", "pruned_histogram_stride");
-  expectErrorNaming(R"({"pruned_histogram_stride": 2.5})", "pruned_histogram_stride");
-  expectErrorNaming(R"({"plan_thread_priority": "high"})", "plan_thread_priority");
+  expectErrorNaming(R"({"evaluation": {"mode": "fast"}})", "evaluation");
+  expectErrorNaming(R"({"evaluation": {"mode": true}})", "evaluation");
+  expectErrorNaming(R"({"evaluation": {"pruned_histogram_stride": 0}})", "evaluation.pruned_histogram_stride");
+  expectErrorNaming(R"({"evaluation": {"pruned_histogram_stride": 1025}})", "evaluation.pruned_histogram_stride");
+  expectErrorNaming(R"({"evaluation": {"pruned_histogram_stride": 2.5}})", "evaluation.pruned_histogram_stride");
+  expectErrorNaming(R"({"threads": {"plan_priority": "high"}})", "threads.plan_priority");
 }
 
 // The job reports the nice value of the thread it runs on, through the track index.

@@ -38,7 +38,7 @@ constexpr int kSteps = 40;
 EvaluationRequest mazeRequest(const TrackSet& set, const Vec3& walkStart, double side,
                               bool firstPlan, EvaluationMode mode, int stride) {
   PlannerConfig config;
-  config.steps = kSteps;
+  config.tracks.steps = kSteps;
   EvaluationRequest r = EvaluationRequest::fromConfig(config);
   r.tracks = &set;
   r.halfAxisExtents = set.halfAxisExtents(kSteps);
@@ -137,7 +137,7 @@ TEST_F(PrunedEvaluation, ChoosesTheExhaustiveTrackWithFewerRaysOnManyPlans) {
   EXPECT_LT(prunedRays, exhaustiveRays / 2);
 }
 
-// swept_collision off: no sweep rays, pruned and exhaustive still agreeing, with no sweep
+// evaluation.swept_collision off: no sweep rays, pruned and exhaustive still agreeing, with no sweep
 // ray cast or counted; the inside probes still are, and still mark the camera points
 // that stand inside the maze's walls.
 TEST_F(PrunedEvaluation, WithoutSweptCollisionTheAnswerStillMatches) {
@@ -276,14 +276,14 @@ class HalfSpaceSnapshot final : public RaySnapshot {
 TEST(PrunedEvaluationTies, ExactTiesGoToTheLowestIndex) {
   const TrackSet set = TrackSet::sample(300, 5.0, 4);
   PlannerConfig config;
-  config.steps = 20;
-  config.weights = {0.4, 0.2, 0.0, 0.0, 0.0, 0.0};
+  config.tracks.steps = 20;
+  config.costs.weights = {0.4, 0.2, 0.0, 0.0, 0.0, 0.0};
   EvaluationRequest request = EvaluationRequest::fromConfig(config);
   request.tracks = &set;
-  request.halfAxisExtents = set.halfAxisExtents(config.steps);
+  request.halfAxisExtents = set.halfAxisExtents(config.tracks.steps);
   request.transform = AnimationTransform::build(Vec3(-1e-3, 0, 0), Vec3(-1e-3, 0, 1),
                                                 Vec3(0, 0, -1), 1.0, HalfAxisScales{});
-  for (int k = 0; k <= config.steps; ++k) request.sphereCentres.push_back(Vec3(-20, 0, 0.5));
+  for (int k = 0; k <= config.tracks.steps; ++k) request.sphereCentres.push_back(Vec3(-20, 0, 0.5));
   const HalfSpaceSnapshot snapshot;
   CpuTrackEvaluator evaluator;
   const auto e = evaluateOk(evaluator, snapshot, request);

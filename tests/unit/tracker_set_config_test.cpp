@@ -18,7 +18,7 @@ using test::BoxWorld;
 
 PlannerConfig quickConfig() {
   PlannerConfig config = test::fastTestConfig();
-  config.async = false;
+  config.threads.async = false;
   return config;
 }
 
@@ -51,19 +51,22 @@ class TrackerSetConfig : public ::testing::Test {
 
 TEST_F(TrackerSetConfig, RunTimeKeysApply) {
   const Status s = tracker->setConfig(
-      R"({"replan_interval_s": 0.5, "weights": {"occlusion": 0.3}, "look_damping_s": 0.2,
-          "predictor": "constant_velocity"})");
+      R"({
+          "schedule": {"interval_s": 0.5},
+          "costs": {"weights": {"occlusion": 0.3}},
+          "playback": {"look_damping_s": 0.2},
+          "prediction": {"predictor": "constant_velocity"}})");
   ASSERT_TRUE(s) << s.message();
   const PlannerConfig now = tracker->effectiveConfig();
-  EXPECT_EQ(now.replanIntervalS, 0.5);
-  EXPECT_EQ(now.weights.occlusion, 0.3);
-  EXPECT_EQ(now.lookDampingS, 0.2);
+  EXPECT_EQ(now.schedule.intervalS, 0.5);
+  EXPECT_EQ(now.costs.weights.occlusion, 0.3);
+  EXPECT_EQ(now.playback.lookDampingS, 0.2);
   EXPECT_EQ(tracker->predictorKind(), PredictorKind::ConstantVelocity);
-  EXPECT_EQ(now.tracks, quickConfig().tracks);  // untouched keys keep their values
+  EXPECT_EQ(now.tracks.count, quickConfig().tracks.count);  // untouched keys keep their values
 }
 
 TEST_F(TrackerSetConfig, ACreationKeyIsInvalidStateAndNamed) {
-  const Status s = tracker->setConfig(R"({"replan_interval_s": 0.5, "tracks": 12})");
+  const Status s = tracker->setConfig(R"({"schedule": {"interval_s": 0.5}, "tracks": {"count": 12}})");
   EXPECT_EQ(s.code(), StatusCode::InvalidState);
   EXPECT_NE(s.message().find("tracks"), std::string::npos) << s.message();
   EXPECT_EQ(dumpOf(*tracker), before);  // the run-time key before it did not apply either
@@ -77,11 +80,11 @@ TEST_F(TrackerSetConfig, ACreationKeyAtItsValueIsAccepted) {
 
 TEST_F(TrackerSetConfig, BadInputChangesNothingAndNamesTheKey) {
   const char* const bad[][2] = {
-      {R"({"replan_interval_s": 0.5, "replan_progress": 2})", "replan_progress"},
-      {R"({"look_damping_s": 0.2, "weights": {"occlusionn": 1}})", "weights.occlusionn"},
-      {R"({"distance_range": [8, 2]})", "distance_range"},
-      {R"({"viewpoints": [{"distance": 4, "elevation_deg": 20}]})", "viewpoints[0].azimuth_deg"},
-      {R"({"replan_interval_s": 0.5,)", "malformed JSON"},
+      {R"({"schedule": {"interval_s": 0.5, "progress": 2}})", "schedule.progress"},
+      {R"({"playback": {"look_damping_s": 0.2}, "costs": {"weights": {"occlusionn": 1}}})", "weights.occlusionn"},
+      {R"({"costs": {"distance_range_m": [8, 2]}})", "costs.distance_range_m"},
+      {R"({"goal": {"viewpoints": [{"distance": 4, "elevation_deg": 20}]}})", "viewpoints[0].azimuth_deg"},
+      {R"({"schedule": {"interval_s": 0.5},)", "malformed JSON"},
   };
   for (const auto& [text, named] : bad) {
     SCOPED_TRACE(text);
@@ -98,11 +101,11 @@ TEST_F(TrackerSetConfig, TheNextPlansUseTheNewSettings) {
   ASSERT_TRUE(tracker->reset(target, nullptr));
   for (int f = 0; f < 30; ++f) ASSERT_TRUE(tracker->update(1.0 / 60, target, pose));
   const uint64_t plansBefore = tracker->stats().plans;
-  // A standing target plans every replan_interval_s: a long interval leaves 1 s without one.
-  ASSERT_TRUE(tracker->setConfig(R"({"replan_interval_s": 10, "replan_progress": 1})"));
+  // A standing target plans every schedule.interval_s: a long interval leaves 1 s without one.
+  ASSERT_TRUE(tracker->setConfig(R"({"schedule": {"interval_s": 10, "progress": 1}})"));
   for (int f = 0; f < 60; ++f) ASSERT_TRUE(tracker->update(1.0 / 60, target, pose));
   EXPECT_EQ(tracker->stats().plans, plansBefore);
-  ASSERT_TRUE(tracker->setConfig(R"({"replan_interval_s": 0.1})"));
+  ASSERT_TRUE(tracker->setConfig(R"({"schedule": {"interval_s": 0.1}})"));
   for (int f = 0; f < 60; ++f) ASSERT_TRUE(tracker->update(1.0 / 60, target, pose));
   EXPECT_GE(tracker->stats().plans, plansBefore + 5);
 }

@@ -84,7 +84,7 @@ TEST(TargetFrame, ViewpointFollowsAnotherHeading) {
 
 TEST(TargetFrame, EveryViewpointIsAtItsDistance) {
   const TargetFrame frame(Vec3(3, 4, 5), Vec3(0.3, 0, -0.7));
-  for (const Viewpoint& v : PlannerConfig::defaultViewpoints())
+  for (const Viewpoint& v : GoalConfig::defaultViewpoints())
     EXPECT_NEAR((frame.cameraPosition(v) - frame.centre()).norm(), v.distance, 1e-12);
 }
 

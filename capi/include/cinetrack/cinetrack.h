@@ -97,10 +97,10 @@ typedef enum ct_ray_class {
 #define CT_MAX_RAYS_PER_CALL (1u << 26)
 #define CT_MAX_COORDINATE 1e7
 /* Lengths that place the camera relative to the target (viewpoint distances, the config's
- * target_offset components, target_radius, tangent_radius, distance_range,
- * teleport_distance_m, view_guard_min_distance_m) are at most CT_MAX_DISTANCE metres. */
+ * target.offset_m components, target.radius_m, tracks.tangent_radius, costs.distance_range_m,
+ * schedule.teleport_distance_m, view_guard.min_distance_m) are at most CT_MAX_DISTANCE metres. */
 #define CT_MAX_DISTANCE 1e3
-/* horizon_s and the step_s of ct_tracker_set_prediction are at most CT_MAX_TIME_STEP s. */
+/* tracks.horizon_s and the step_s of ct_tracker_set_prediction are at most CT_MAX_TIME_STEP s. */
 #define CT_MAX_TIME_STEP 60.0
 /* |ct_target_state.yaw_rate| is at most CT_MAX_YAW_RATE rad/s. */
 #define CT_MAX_YAW_RATE 100.0
@@ -170,13 +170,13 @@ typedef struct ct_tracker_stats {
   uint32_t plan_in_flight;      /* 1 while an async plan runs */
   uint32_t predictor_fallback;  /* 1 when the last plan's predictor fell back to constant velocity */
   /* Jumps of the target that no ct_tracker_reset announced, answered with a cut to the
-   * best viewpoint (config key teleport_distance_m), since the last reset. */
+   * best viewpoint (config key schedule.teleport_distance_m), since the last reset. */
   uint64_t teleport_cuts;
   /* Since the last reset: frames whose dt was at least the config's
-   * horizon_s, each answered with a cut (no played track reaches across such a frame); */
+   * tracks.horizon_s, each answered with a cut (no played track reaches across such a frame); */
   uint64_t long_frame_cuts;
   /* cuts made because the camera was more than twice its reach (the larger of
-   * distance_range's max and the farthest viewpoint) from the target sphere's centre, one
+   * costs.distance_range_m's max and the farthest viewpoint) from the target sphere's centre, one
    * horizon or more after the last reset or cut; */
   uint64_t lost_camera_cuts;
   /* updates that waited for the async plan in flight because the tracker's clock had
@@ -296,8 +296,8 @@ CT_API ct_status ct_scene_set_transform(ct_scene scene, uint32_t instance_id,
 
 /* The velocity of a DYNAMIC instance, for motion prediction: plans of the commits that
  * follow also trace the scene as it will be every 0.125 s up to 1.5 s ahead, the
- * instance carried on at these velocities (config predict_instance_motion) and grown
- * by a margin for what a straight line misses (config moving_margin_m), so they steer
+ * instance carried on at these velocities (config prediction.instance_motion) and grown
+ * by a margin for what a straight line misses (config prediction.moving_margin_m), so they steer
  * around a box about to fly into the view rather than react once it has.
  *   linear_velocity3    m/s, world, 3 doubles. Not NULL.
  *   angular_velocity3   rad/s, world, about an axis through the instance's origin (the
@@ -321,7 +321,7 @@ CT_API ct_status ct_scene_remove_instance(ct_scene scene, uint32_t instance_id);
  * dynamic instances; static geometry only when a static instance changed. A commit
  * without edits since the last one publishes nothing and costs nothing, so committing
  * every frame is fine: the tracker then sees the same scene, and its occlusion trigger
- * (config replan_occluded_rays) does not take a static wall for something new. */
+ * (config schedule.occluded_rays) does not take a static wall for something new. */
 CT_API ct_status ct_scene_commit(ct_scene scene);
 
 /* Classifies rays against the last committed scene: each ray runs from origins[i] to
@@ -375,15 +375,15 @@ CT_API ct_status ct_tracker_reset(ct_tracker tracker, const ct_target_state* tar
  * CT_LOG_WARNING; a host at real time is never stalled by a late plan. With "async" off, a plan that falls due runs inside this call
  * (deterministic: same inputs, same poses). One call runs at most one plan. The first
  * update after creation resets at the given target state, then advances the clock by dt.
- * A target that jumped further than the config's teleport_distance_m without a
+ * A target that jumped further than the config's schedule.teleport_distance_m without a
  * ct_tracker_reset gets one (a cut to the best viewpoint, counted in
  * ct_tracker_stats.teleport_cuts) but the clock keeps running. So does a frame whose dt
- * is at least the config's horizon_s (long_frame_cuts; a paused host may resume with one
+ * is at least the config's tracks.horizon_s (long_frame_cuts; a paused host may resume with one
  * long frame), and a camera found more than twice its reach from the target one horizon
  * or more after the last reset or cut (lost_camera_cuts); both are logged at
  * CT_LOG_WARNING. Every pose is finite.
  * The pose is the played track's point, except while the config's view guard
- * (view_guard_release_s) holds the camera off it because something committed since the
+ * (view_guard.release_s) holds the camera off it because something committed since the
  * plan blocks the view; ct_tracker_get_plan always gives the track itself. */
 CT_API ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_target_state* target,
                                    ct_camera_pose* out_pose);

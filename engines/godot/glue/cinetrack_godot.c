@@ -269,7 +269,8 @@ static int setup(camera_data* d, godot_object* owner) {
   if (!read_static(d, owner)) return 0;
 
   /* The config: the node's JSON with the target sphere's properties put first (so the
-   * properties are what counts unless the JSON names them itself). */
+   * properties are what counts unless the JSON gives a "target" object itself, which then
+   * replaces them whole). */
   char* user = variant_text(&d->props[PROP_CONFIG_JSON]);
   if (!user) {
     fail(d, "out of memory reading config_json");
@@ -294,7 +295,7 @@ static int setup(camera_data* d, godot_object* owner) {
     fail(d, "out of memory composing the config");
     return 0;
   }
-  snprintf(config, capacity, "{\"target_offset\": [%.9g, %.9g, %.9g], \"target_radius\": %.9g%s%s",
+  snprintf(config, capacity, "{\"target\": {\"offset_m\": [%.9g, %.9g, %.9g], \"radius_m\": %.9g}%s%s",
            offset[0], offset[1], offset[2], radius, *rest == '}' ? "" : ", ", rest);
   free(user);
   const int ok = check(d, ct_tracker_create(d->scene, config, &d->tracker), "ct_tracker_create");

@@ -18,7 +18,7 @@ what is there decides what is drawn:
   seeds.png                 fig 9: mean over seeds with a 95 % interval
   tracks.png                figs 10-12: 100 / 800 / 1600 / 2400 tracks (sweeps/tracks<N>)
   continuity.png            "blend" against "penalty" and "c1" (sweeps/penalty, sweeps/c1)
-  distance_lambda.png       distance_change_lambda values (sweeps/lambda<X>)
+  distance_lambda.png       costs.distance_change_lambda_m2 values (sweeps/lambda<X>)
 
 Prints each file it writes. Needs Debian's matplotlib and numpy (python3-matplotlib,
 python3-numpy): run it with /usr/bin/python3.
@@ -377,7 +377,7 @@ class Plotter:
         groups = {}
         for label in sorted({r.label for r in self.runs if r.label.startswith("sweeps/lambda")}):
             for r in self.sweep_runs(label):
-                groups.setdefault(float(r.config.get("distance_change_lambda", 4e-3)), []).append(r)
+                groups.setdefault(float(r.config.get("costs.distance_change_lambda_m2", 4e-3)), []).append(r)
         if not groups:
             return
         seeds = {r.seed for runs in groups.values() for r in runs}
@@ -389,7 +389,7 @@ class Plotter:
         for (legend, runs), color in zip(ordered, colors):
             t, stack = _stack(runs, "distance", 1)
             axes[0].plot(t, np.nanmean(stack, axis=0), color=color, lw=1.0, label=legend)
-        axes[0].axhspan(2.0, 8.0, color="grey", alpha=0.1, label="distance_range")
+        axes[0].axhspan(2.0, 8.0, color="grey", alpha=0.1, label="costs.distance_range_m")
         axes[0].set_xlabel("time (s)")
         axes[0].set_ylabel("camera-target distance (m)")
         axes[0].legend(fontsize=7)

@@ -28,7 +28,7 @@ MORE_SEEDS_LABEL = "more_seeds"
 # cinetrack alone on the static scenes, seeds 4..10: there the seed is only its track
 # sampling, and the baselines, which draw no random numbers, would repeat their runs.
 SEED_SWEEP_LABEL = "sweeps/seeds"
-# cinetrack on the matrix's seeds with its tracks drawn from other seeds (--set seed=K):
+# cinetrack on the matrix's seeds with its tracks drawn from other seeds (--set tracks.seed=K):
 # the matrix's own draw is the one its settings were chosen on.
 TRACK_DRAWS_PREFIX = "track_draws/"
 
@@ -81,6 +81,17 @@ def duration_met(dur):
 def fmt(value, pattern):
     return "-" if value is None else pattern % value
 
+
+
+def _flat(config, prefix=""):
+    """A nested cinetrack config as {dotted path: value}, the form --set takes."""
+    flat = {}
+    for key, value in config.items():
+        if isinstance(value, dict):
+            flat.update(_flat(value, prefix + key + "."))
+        else:
+            flat[prefix + key] = value
+    return flat
 
 class Report:
     def __init__(self, results, figures, out):
@@ -198,7 +209,7 @@ class Report:
         self.w()
         self.w("Met: %d of %d checks." % (sum(checks), len(checks)))
         self.w()
-        self.w("In-range share (camera within `distance_range` = [2, 8] m of the target "
+        self.w("In-range share (camera within `costs.distance_range_m` = [2, 8] m of the target "
                "sphere's centre), reported for every system, no threshold:")
         self.w()
         systems = [s for s in ed.SYSTEMS if any(s in self.systems(sc) for sc in self.scenes())]
@@ -380,7 +391,7 @@ class Report:
         self.w()
         self.w("In the matrix cinetrack's seed is also the seed of its sampled tracks, and that "
                "draw is the one its settings were chosen on. These runs play the matrix's seeds "
-               "again with the tracks drawn from other seeds (`--set seed=K`; in the dynamic "
+               "again with the tracks drawn from other seeds (`--set tracks.seed=K`; in the dynamic "
                "scene the boxes' motion still follows the matrix's seed), and judge the scene's "
                "checks against the baselines' matrix runs.")
         self.w()
@@ -416,7 +427,8 @@ class Report:
                 if label == self.main:
                     source = "the matrix's seed (matrix)"
                 else:
-                    source = "seed %s (`%s`)" % (runs[0].config.get("seed", "?"), label)
+                    source = "seed %s (`%s`)" % (
+                        runs[0].config.get("tracks", {}).get("seed", "?"), label)
                     drawn.append((mine("visibility_mean"), mine("partial_occlusion_mean_s")))
                     for c in checked:
                         met_counts[c] += met[c]
@@ -440,8 +452,8 @@ class Report:
 
     def setting(self, label):
         runs = ed.select(self.runs, label=label)
-        config = dict(runs[0].config) if runs else {}
-        for key in ("async", "seed"):
+        config = _flat(runs[0].config) if runs else {}
+        for key in ("threads.async", "tracks.seed"):
             config.pop(key, None)
         if not config:
             return "defaults, more seeds"

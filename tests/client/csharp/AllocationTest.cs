@@ -35,7 +35,7 @@ namespace Cinetrack.Tests
                 uint door = scene.AddInstance(scene.AddMesh(Scenario.BoxVertices, Scenario.BoxTriangles),
                                               Scenario.Box(-1, 0, -20, 1, 2, -19.8), InstanceFlags.Dynamic);
                 scene.Commit();
-                using (var tracker = scene.CreateTracker("{\"async\": false, \"tracks\": 200, \"predictor\": \"constant_velocity\"}"))
+                using (var tracker = scene.CreateTracker("{\"threads\": {\"async\": false}, \"tracks\": {\"count\": 200}, \"prediction\": {\"predictor\": \"constant_velocity\"}}"))
                 {
                     // Buffers a host keeps for as long as the tracker lives.
                     var unityMatrix = Scenario.Box(-1, 0, -20, 1, 2, -19.8);

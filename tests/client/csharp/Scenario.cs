@@ -12,7 +12,7 @@ namespace Cinetrack.Tests
         public static readonly uint[] BoxTriangles = {
             0, 3, 2, 0, 2, 1, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
             3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5 };
-        public const string Config = "{\"async\": false, \"tracks\": 800, \"predictor\": \"constant_velocity\"}";
+        public const string Config = "{\"threads\": {\"async\": false}, \"tracks\": {\"count\": 800}, \"prediction\": {\"predictor\": \"constant_velocity\"}}";
         public const double Dt = 1.0 / 60.0, Speed = 1.5;
 
         public static double[] Box(double x0, double y0, double z0, double x1, double y1, double z1)

@@ -221,11 +221,11 @@ namespace Cinetrack.Tests
                     string config = tracker.GetConfig();
                     run.Check(config.StartsWith("{") && config.Contains("\"horizon_s\": 5.0"),
                               "effective config " + (config.Length > 80 ? config.Substring(0, 80) : config));
-                    tracker.SetConfig("{\"replan_interval_s\": 0.5}");
-                    run.Check(tracker.GetConfig().Contains("\"replan_interval_s\": 0.5"), "set_config applied");
+                    tracker.SetConfig("{\"schedule\": {\"interval_s\": 0.5}}");
+                    run.Check(tracker.GetConfig().Contains("\"interval_s\": 0.5"), "set_config applied");
                     try
                     {
-                        tracker.SetConfig("{\"tracks\": 17}");
+                        tracker.SetConfig("{\"tracks\": {\"count\": 17}}");
                         run.Check(false, "set_config accepted a creation key");
                     }
                     catch (CinetrackException e)
@@ -281,10 +281,10 @@ namespace Cinetrack.Tests
                     run.Check(after.Position.IsFinite, "tracks on after the error");
                     run.Near(tracker.GetStats().Time, before + Scenario.Dt, 1e-9, "clock after the next update");
 
-                    run.Throws(() => scene.CreateTracker("{\"async\": false, \"trakcs\": 800}"), Status.InvalidArgument, "trakcs",
+                    run.Throws(() => scene.CreateTracker("{\"threads\": {\"async\": false}, \"trakcs\": 800}"), Status.InvalidArgument, "trakcs",
                                "unknown config key");
-                    run.Throws(() => scene.CreateTracker("{\"async\": fals"), Status.InvalidArgument, null, "malformed JSON");
-                    run.Throws(() => scene.CreateTracker("{\"predictor\": \"psychic\"}"), Status.InvalidArgument, "predictor",
+                    run.Throws(() => scene.CreateTracker("{\"threads\": {\"async\": fals"), Status.InvalidArgument, null, "malformed JSON");
+                    run.Throws(() => scene.CreateTracker("{\"prediction\": {\"predictor\": \"psychic\"}}"), Status.InvalidArgument, "predictor",
                                "unknown predictor");
                     run.Check(tracker.Update(Scenario.Dt, Scenario.Walking(3 * Scenario.Dt)).Position.IsFinite,
                               "the tracker still works after the bad configs");

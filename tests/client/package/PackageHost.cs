@@ -44,7 +44,7 @@ namespace Cinetrack.PackageTest
                 scene.AddInstance(mesh, Box(-40, -1, -40, 40, 0, 40));
                 scene.AddInstance(mesh, Box(1.5, 0, -30, 1.7, 3, 6));
                 scene.Commit();
-                using (var tracker = scene.CreateTracker("{\"async\": false, \"tracks\": 400, \"predictor\": \"constant_velocity\"}"))
+                using (var tracker = scene.CreateTracker("{\"threads\": {\"async\": false}, \"tracks\": {\"count\": 400}, \"prediction\": {\"predictor\": \"constant_velocity\"}}"))
                 {
                     CameraPose pose = default(CameraPose);
                     for (int frame = 1; frame <= 120; ++frame)

@@ -37,8 +37,8 @@ def main(backend, version):
         scene.add_instance(mesh, box(-40, -1, -40, 40, 0, 40))
         scene.add_instance(mesh, box(1.5, 0, -30, 1.7, 3, 6))
         scene.commit()
-        with cinetrack.Tracker(scene, {"async": False, "tracks": 400,
-                                       "predictor": "constant_velocity"}) as tracker:
+        with cinetrack.Tracker(scene, {"threads": {"async": False}, "tracks": {"count": 400},
+                                       "prediction": {"predictor": "constant_velocity"}}) as tracker:
             pose = None
             for frame in range(1, 121):
                 t = frame / 60.0

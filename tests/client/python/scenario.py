@@ -7,7 +7,8 @@ BOX_VERTICES = [(-0.5, -0.5, -0.5), (0.5, -0.5, -0.5), (0.5, 0.5, -0.5), (-0.5, 
 BOX_TRIANGLES = [0, 3, 2, 0, 2, 1, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
                  3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5]
 
-CONFIG = {"async": False, "tracks": 800, "predictor": "constant_velocity"}
+CONFIG = {"threads": {"async": False}, "tracks": {"count": 800},
+          "prediction": {"predictor": "constant_velocity"}}
 SPEED = 1.5
 DT = 1.0 / 60.0
 FRAMES = 600

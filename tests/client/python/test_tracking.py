@@ -105,14 +105,14 @@ class TrackingTest(unittest.TestCase):
 
     def test_unknown_config_key_raises_naming_the_key(self):
         with self.assertRaises(CinetrackError) as caught:
-            cinetrack.Tracker(self.scene, {"async": False, "trakcs": 800})
+            cinetrack.Tracker(self.scene, {"threads": {"async": False}, "trakcs": 800})
         self.assertEqual(caught.exception.status, Status.ERROR_INVALID_ARGUMENT)
         self.assertIn("trakcs", caught.exception.message)
         with self.assertRaises(CinetrackError) as caught:
-            cinetrack.Tracker(self.scene, '{"async": false, "tracks": ')
+            cinetrack.Tracker(self.scene, '{"threads": {"async": false}, "tracks": ')
         self.assertEqual(caught.exception.status, Status.ERROR_INVALID_ARGUMENT)
         with self.assertRaises(CinetrackError) as caught:
-            cinetrack.Tracker(self.scene, {"predictor": "psychic"})
+            cinetrack.Tracker(self.scene, {"prediction": {"predictor": "psychic"}})
         self.assertIn("predictor", caught.exception.message)
         # The scene and the existing tracker are untouched.
         pose = self.tracker.update(scenario.DT, walking_target(scenario.DT))
@@ -149,26 +149,26 @@ class TrackingTest(unittest.TestCase):
 
     def test_config_reads_back_the_effective_settings(self):
         config = self.tracker.config()
-        self.assertEqual(config["horizon_s"], 5.0)
+        self.assertEqual(config["tracks"]["horizon_s"], 5.0)
         self.tracker.set_viewpoints([(6.5, 15.0, 30.0)])
-        self.assertEqual(self.tracker.config()["viewpoints"],
+        self.assertEqual(self.tracker.config()["goal"]["viewpoints"],
                          [{"distance": 6.5, "elevation_deg": 15.0, "azimuth_deg": 30.0}])
         copy = cinetrack.Tracker(self.scene, self.tracker.config())
         self.assertEqual(copy.config(), self.tracker.config())
 
     def test_set_config_changes_run_time_keys_and_refuses_creation_keys(self):
-        self.tracker.set_config({"replan_interval_s": 0.5, "weights": {"occlusion": 0.3}})
+        self.tracker.set_config({"schedule": {"interval_s": 0.5}, "costs": {"weights": {"occlusion": 0.3}}})
         config = self.tracker.config()
-        self.assertEqual(config["replan_interval_s"], 0.5)
-        self.assertEqual(config["weights"]["occlusion"], 0.3)
+        self.assertEqual(config["schedule"]["interval_s"], 0.5)
+        self.assertEqual(config["costs"]["weights"]["occlusion"], 0.3)
         with self.assertRaises(CinetrackError) as caught:
-            self.tracker.set_config({"replan_interval_s": 1.0, "tracks": 17})
+            self.tracker.set_config({"schedule": {"interval_s": 1.0}, "tracks": {"count": 17}})
         self.assertEqual(caught.exception.status, Status.ERROR_INVALID_STATE)
         self.assertIn("tracks", caught.exception.message)
         with self.assertRaises(CinetrackError) as caught:
-            self.tracker.set_config('{"replan_progress": 7}')
+            self.tracker.set_config('{"schedule": {"progress": 7}}')
         self.assertEqual(caught.exception.status, Status.ERROR_INVALID_ARGUMENT)
-        self.assertIn("replan_progress", caught.exception.message)
+        self.assertIn("schedule.progress", caught.exception.message)
         self.assertEqual(self.tracker.config(), config)
         self.tracker.set_config(config)  # creation keys at their values pass
 
