@@ -76,12 +76,14 @@ TEST(ConfigKeys, EveryKeyIsInTheDumpAndEveryDumpedKeyIsInTheTable) {
 
 TEST(ConfigKeys, GroupsAndKeysAreFound) {
   ASSERT_NE(findConfigKey("costs.weights.occlusion"), nullptr);
-  EXPECT_EQ(findConfigKey("weights"), nullptr);
-  EXPECT_TRUE(isConfigGroup("weights"));
+  EXPECT_EQ(findConfigKey("costs.weights"), nullptr);
+  EXPECT_TRUE(isConfigGroup("costs.weights"));
+  EXPECT_TRUE(isConfigGroup("costs"));
+  EXPECT_FALSE(isConfigGroup("weights"));
   EXPECT_TRUE(isConfigGroup("adaptive_scale"));
   EXPECT_FALSE(isConfigGroup("costs.weights.occlusion"));
   EXPECT_EQ(findConfigKey("schedule.interval_s")->phase, ConfigPhase::Runtime);
-  EXPECT_EQ(findConfigKey("tracks")->phase, ConfigPhase::Creation);
+  EXPECT_EQ(findConfigKey("tracks.count")->phase, ConfigPhase::Creation);
 }
 
 TEST(ConfigKeys, ACreationKeyThatChangedIsNamed) {
@@ -93,7 +95,7 @@ TEST(ConfigKeys, ACreationKeyThatChangedIsNamed) {
   EXPECT_EQ(changedCreationKey(before, after), nullptr);
   after.tracks.count = 10;
   ASSERT_NE(changedCreationKey(before, after), nullptr);
-  EXPECT_STREQ(changedCreationKey(before, after), "tracks");
+  EXPECT_STREQ(changedCreationKey(before, after), "tracks.count");
   after = before;
   after.adaptiveScale.min = 0.5;
   EXPECT_STREQ(changedCreationKey(before, after), "adaptive_scale.min");

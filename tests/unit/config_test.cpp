@@ -166,17 +166,17 @@ TEST(PlannerConfig, IntegralFloatsAreIntegers) {
   EXPECT_ERROR_NAMES(R"({"tracks": {"seed": 1e30}})", "seed");
   // A count of the tracker's six sphere rays.
   EXPECT_ERROR_NAMES(R"({"schedule": {"occluded_rays": 7}})",
-                     "replan_occluded_rays: must be an integer in [0, 6]");
-  EXPECT_ERROR_NAMES(R"({"schedule": {"occluded_rays": -1}})", "replan_occluded_rays");
-  EXPECT_ERROR_NAMES(R"({"prediction": {"instance_motion": 1}})", "predict_instance_motion");
-  EXPECT_ERROR_NAMES(R"({"prediction": {"moving_margin_m": -0.1}})", "moving_margin_m: must be in [0, 10]");
-  EXPECT_ERROR_NAMES(R"({"prediction": {"moving_margin_m": 11}})", "moving_margin_m: must be in [0, 10]");
-  EXPECT_ERROR_NAMES(R"({"prediction": {"moving_margin_m": "0.5"}})", "moving_margin_m");
+                     "schedule.occluded_rays: must be an integer in [0, 6]");
+  EXPECT_ERROR_NAMES(R"({"schedule": {"occluded_rays": -1}})", "schedule.occluded_rays");
+  EXPECT_ERROR_NAMES(R"({"prediction": {"instance_motion": 1}})", "prediction.instance_motion");
+  EXPECT_ERROR_NAMES(R"({"prediction": {"moving_margin_m": -0.1}})", "prediction.moving_margin_m: must be in [0, 10]");
+  EXPECT_ERROR_NAMES(R"({"prediction": {"moving_margin_m": 11}})", "prediction.moving_margin_m: must be in [0, 10]");
+  EXPECT_ERROR_NAMES(R"({"prediction": {"moving_margin_m": "0.5"}})", "prediction.moving_margin_m");
   EXPECT_ERROR_NAMES(R"({"view_guard": {"release_s": -0.1}})",
-                     "view_guard_release_s: must be in [0, 10]");
+                     "view_guard.release_s: must be in [0, 10]");
   EXPECT_ERROR_NAMES(R"({"view_guard": {"release_s": 10.5}})",
-                     "view_guard_release_s: must be in [0, 10]");
-  EXPECT_ERROR_NAMES(R"({"view_guard": {"min_distance_m": -1}})", "view_guard_min_distance_m");
+                     "view_guard.release_s: must be in [0, 10]");
+  EXPECT_ERROR_NAMES(R"({"view_guard": {"min_distance_m": -1}})", "view_guard.min_distance_m");
 }
 
 TEST(PlannerConfig, UnknownKeysAreNamedWithTheirPath) {
@@ -192,14 +192,14 @@ TEST(PlannerConfig, UnknownKeysAreNamedWithTheirPath) {
 
 TEST(PlannerConfig, WrongTypesAreNamed) {
   EXPECT_ERROR_NAMES(R"({"tracks": {"steps": "100"}})", "steps: expected an integer, got a string");
-  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": true}})", "horizon_s");
-  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": null}})", "horizon_s");
+  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": true}})", "tracks.horizon_s");
+  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": null}})", "tracks.horizon_s");
   EXPECT_ERROR_NAMES(R"({"threads": {"async": 1}})", "async: expected a boolean");
   EXPECT_ERROR_NAMES(R"({"costs": {"weights": [0.4]}})", "weights: expected an object");
-  EXPECT_ERROR_NAMES(R"({"costs": {"weights": {"collision": "high"}}})", "weights.collision");
-  EXPECT_ERROR_NAMES(R"({"target": {"offset_m": [0, "1", 0]}})", "target_offset[1]");
-  EXPECT_ERROR_NAMES(R"({"target": {"offset_m": [0, 1]}})", "target_offset");
-  EXPECT_ERROR_NAMES(R"({"costs": {"distance_range_m": 2}})", "distance_range");
+  EXPECT_ERROR_NAMES(R"({"costs": {"weights": {"collision": "high"}}})", "costs.weights.collision");
+  EXPECT_ERROR_NAMES(R"({"target": {"offset_m": [0, "1", 0]}})", "target.offset_m[1]");
+  EXPECT_ERROR_NAMES(R"({"target": {"offset_m": [0, 1]}})", "target.offset_m");
+  EXPECT_ERROR_NAMES(R"({"costs": {"distance_range_m": 2}})", "costs.distance_range_m");
   EXPECT_ERROR_NAMES(R"({"goal": {"viewpoints": {"distance": 4}}})", "viewpoints");
   EXPECT_ERROR_NAMES(R"({"goal": {"viewpoints": [3]}})", "viewpoints[0]");
   EXPECT_ERROR_NAMES(R"({"evaluation": {"continuity": 1}})", "continuity");
@@ -215,15 +215,15 @@ TEST(PlannerConfig, OutOfRangeValuesAreNamed) {
   EXPECT_ERROR_NAMES(R"({"tracks": {"steps": 99999999999999999999}})", "steps");
   EXPECT_ERROR_NAMES(R"({"tracks": {"count": 0}})", "tracks");
   EXPECT_ERROR_NAMES(R"({"tracks": {"count": 100001}})", "tracks");
-  EXPECT_ERROR_NAMES(R"({"target": {"samples": 0}})", "target_samples");
-  EXPECT_ERROR_NAMES(R"({"target": {"samples": 256}})", "target_samples");
-  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": 0}})", "horizon_s");
-  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": -1}})", "horizon_s");
+  EXPECT_ERROR_NAMES(R"({"target": {"samples": 0}})", "target.samples");
+  EXPECT_ERROR_NAMES(R"({"target": {"samples": 256}})", "target.samples");
+  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": 0}})", "tracks.horizon_s");
+  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": -1}})", "tracks.horizon_s");
   EXPECT_ERROR_NAMES(R"({"tracks": {"seed": -1}})", "seed");
-  EXPECT_ERROR_NAMES(R"({"costs": {"weights": {"view_angle": -0.1}}})", "weights.view_angle");
-  EXPECT_ERROR_NAMES(R"({"costs": {"distance_range_m": [3, 3]}})", "distance_range");
-  EXPECT_ERROR_NAMES(R"({"costs": {"distance_range_m": [8, 2]}})", "distance_range");
-  EXPECT_ERROR_NAMES(R"({"costs": {"distance_range_m": [-1, 2]}})", "distance_range[0]");
+  EXPECT_ERROR_NAMES(R"({"costs": {"weights": {"view_angle": -0.1}}})", "costs.weights.view_angle");
+  EXPECT_ERROR_NAMES(R"({"costs": {"distance_range_m": [3, 3]}})", "costs.distance_range_m");
+  EXPECT_ERROR_NAMES(R"({"costs": {"distance_range_m": [8, 2]}})", "costs.distance_range_m");
+  EXPECT_ERROR_NAMES(R"({"costs": {"distance_range_m": [-1, 2]}})", "costs.distance_range_m[0]");
   EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"min": 0.5, "max": 0.4}})", "adaptive_scale");
   EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"max": 0.05}})", "adaptive_scale");  // min 0.3
   EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"resolution": 0}})", "adaptive_scale.resolution");
@@ -239,22 +239,22 @@ TEST(PlannerConfig, OutOfRangeValuesAreNamed) {
                      "viewpoints[0].distance");
   EXPECT_ERROR_NAMES(R"({"goal": {"viewpoints": [{"distance": 4, "elevation_deg": 10}]}})",
                      "viewpoints[0].azimuth_deg: missing");
-  EXPECT_ERROR_NAMES(R"({"costs": {"decay_floor": 1.5}})", "decay_floor");
-  EXPECT_ERROR_NAMES(R"({"schedule": {"progress": 0}})", "replan_progress");
-  EXPECT_ERROR_NAMES(R"({"goal": {"max_occluded": -0.1}})", "goal_max_occluded");
-  EXPECT_ERROR_NAMES(R"({"costs": {"distance_change_lambda_m2": 0}})", "distance_change_lambda");
-  EXPECT_ERROR_NAMES(R"({"playback": {"look_damping_s": -1}})", "look_damping_s");
-  EXPECT_ERROR_NAMES(R"({"playback": {"switch_smoothing_s": -0.1}})", "switch_smoothing_s");
-  EXPECT_ERROR_NAMES(R"({"evaluation": {"continuity_blend_s": 0}})", "continuity_blend_s");
-  EXPECT_ERROR_NAMES(R"({"evaluation": {"continuity_blend_s": 5.5}})", "continuity_blend_s");  // > horizon_s
-  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": 0.3}})", "continuity_blend_s");  // below its default 0.4
-  EXPECT_ERROR_NAMES(R"({"evaluation": {"ray_epsilon_m": -1e-4}})", "ray_epsilon");
-  EXPECT_ERROR_NAMES(R"({"tracks": {"min_extent_m": 0}})", "min_extent_m");
-  EXPECT_ERROR_NAMES(R"({"tracks": {"tangent_radius": 0}})", "tangent_radius");
-  EXPECT_ERROR_NAMES(R"({"target": {"radius_m": 0}})", "target_radius");
+  EXPECT_ERROR_NAMES(R"({"costs": {"decay_floor": 1.5}})", "costs.decay_floor");
+  EXPECT_ERROR_NAMES(R"({"schedule": {"progress": 0}})", "schedule.progress");
+  EXPECT_ERROR_NAMES(R"({"goal": {"max_occluded": -0.1}})", "goal.max_occluded");
+  EXPECT_ERROR_NAMES(R"({"costs": {"distance_change_lambda_m2": 0}})", "costs.distance_change_lambda_m2");
+  EXPECT_ERROR_NAMES(R"({"playback": {"look_damping_s": -1}})", "playback.look_damping_s");
+  EXPECT_ERROR_NAMES(R"({"playback": {"switch_smoothing_s": -0.1}})", "playback.switch_smoothing_s");
+  EXPECT_ERROR_NAMES(R"({"evaluation": {"continuity_blend_s": 0}})", "evaluation.continuity_blend_s");
+  EXPECT_ERROR_NAMES(R"({"evaluation": {"continuity_blend_s": 5.5}})", "evaluation.continuity_blend_s");  // > tracks.horizon_s
+  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": 0.3}})", "evaluation.continuity_blend_s");  // below its default 0.4
+  EXPECT_ERROR_NAMES(R"({"evaluation": {"ray_epsilon_m": -1e-4}})", "evaluation.ray_epsilon_m");
+  EXPECT_ERROR_NAMES(R"({"tracks": {"min_extent_m": 0}})", "tracks.min_extent_m");
+  EXPECT_ERROR_NAMES(R"({"tracks": {"tangent_radius": 0}})", "tracks.tangent_radius");
+  EXPECT_ERROR_NAMES(R"({"target": {"radius_m": 0}})", "target.radius_m");
   // 100000 * 1000 * 255 rays would overflow the 32-bit counters.
   EXPECT_ERROR_NAMES(R"({"tracks": {"count": 100000, "steps": 1000}, "target": {"samples": 255}})",
-                     "tracks * steps * target_samples");
+                     "tracks.count * tracks.steps * target.samples");
   // 100000 * 1000 * 20 = 2e9 still fits.
   EXPECT_TRUE(parsePlannerConfig(R"({"tracks": {"count": 100000, "steps": 1000}})").isOk());
 }
@@ -262,17 +262,17 @@ TEST(PlannerConfig, OutOfRangeValuesAreNamed) {
 // Every length that places the camera relative to the target is bounded, so that no
 // accepted config puts a ray out of float's reach.
 TEST(PlannerConfig, LengthsThatPlaceTheCameraAreBounded) {
-  EXPECT_ERROR_NAMES(R"({"target": {"offset_m": [0, 1e300, 0]}})", "target_offset[1]");
-  EXPECT_ERROR_NAMES(R"({"target": {"offset_m": [-1000.5, 0, 0]}})", "target_offset[0]");
+  EXPECT_ERROR_NAMES(R"({"target": {"offset_m": [0, 1e300, 0]}})", "target.offset_m[1]");
+  EXPECT_ERROR_NAMES(R"({"target": {"offset_m": [-1000.5, 0, 0]}})", "target.offset_m[0]");
   EXPECT_ERROR_NAMES(
       R"({"goal": {"viewpoints": [{"distance": 1e19, "elevation_deg": 10, "azimuth_deg": 0}]}})",
       "viewpoints[0].distance");
-  EXPECT_ERROR_NAMES(R"({"costs": {"distance_range_m": [2, 1000.5]}})", "distance_range[1]");
-  EXPECT_ERROR_NAMES(R"({"target": {"radius_m": 1001}})", "target_radius");
-  EXPECT_ERROR_NAMES(R"({"tracks": {"tangent_radius": 1001}})", "tangent_radius");
-  EXPECT_ERROR_NAMES(R"({"schedule": {"teleport_distance_m": 1001}})", "teleport_distance_m");
-  EXPECT_ERROR_NAMES(R"({"view_guard": {"min_distance_m": 1001}})", "view_guard_min_distance_m");
-  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": 60.5}})", "horizon_s");
+  EXPECT_ERROR_NAMES(R"({"costs": {"distance_range_m": [2, 1000.5]}})", "costs.distance_range_m[1]");
+  EXPECT_ERROR_NAMES(R"({"target": {"radius_m": 1001}})", "target.radius_m");
+  EXPECT_ERROR_NAMES(R"({"tracks": {"tangent_radius": 1001}})", "tracks.tangent_radius");
+  EXPECT_ERROR_NAMES(R"({"schedule": {"teleport_distance_m": 1001}})", "schedule.teleport_distance_m");
+  EXPECT_ERROR_NAMES(R"({"view_guard": {"min_distance_m": 1001}})", "view_guard.min_distance_m");
+  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": 60.5}})", "tracks.horizon_s");
   // The bounds themselves are accepted.
   const Result<PlannerConfig> edge = parsePlannerConfig(
       R"({
@@ -432,9 +432,9 @@ TEST(PlannerConfig, SweptCollisionIsABooleanOnByDefault) {
   EXPECT_TRUE(on.value().evaluation.sweptCollision);
   EXPECT_NE(plannerConfigToJson(off.value()).find("\"swept_collision\": false"), std::string::npos);
 
-  EXPECT_ERROR_NAMES(R"({"evaluation": {"swept_collision": 1}})", "swept_collision: expected a boolean");
-  EXPECT_ERROR_NAMES(R"({"evaluation": {"swept_collision": "true"}})", "swept_collision: expected a boolean");
-  EXPECT_ERROR_NAMES(R"({"evaluation": {"swept_collision": null}})", "swept_collision");
+  EXPECT_ERROR_NAMES(R"({"evaluation": {"swept_collision": 1}})", "evaluation.swept_collision: expected a boolean");
+  EXPECT_ERROR_NAMES(R"({"evaluation": {"swept_collision": "true"}})", "evaluation.swept_collision: expected a boolean");
+  EXPECT_ERROR_NAMES(R"({"evaluation": {"swept_collision": null}})", "evaluation.swept_collision");
   EXPECT_ERROR_NAMES(R"({"swept_colision": true})", "swept_colision: unknown key");
 
   // The sweep rays and the inside probes count against the 2^32 - 1 rays of a plan:

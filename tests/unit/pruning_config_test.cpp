@@ -32,9 +32,9 @@ TEST(EvaluationConfig, ParsesAndRoundTripsTheKeys) {
   EXPECT_EQ(c.value().threads.planPriority, PlanThreadPriority::Low);
 
   const std::string text = plannerConfigToJson(c.value());
-  EXPECT_NE(text.find("\"evaluation\": \"pruned\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"mode\": \"pruned\""), std::string::npos) << text;
   EXPECT_NE(text.find("\"pruned_histogram_stride\": 16"), std::string::npos) << text;
-  EXPECT_NE(text.find("\"threads.plan_priority\": \"low\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"plan_priority\": \"low\""), std::string::npos) << text;
   auto again = parsePlannerConfig(text.c_str());
   ASSERT_TRUE(again.isOk()) << again.status().message();
   EXPECT_EQ(again.value().evaluation.mode, EvaluationMode::Pruned);
