@@ -23,11 +23,11 @@
 # unless said):
 #   matrix                4 scenes x 4 systems x seeds 1,2,3, each scene's own duration
 #   sweeps/adaptive_off   adaptive_scale.enabled=false (the paper's naive scale, fig 8)
-#   sweeps/tracks<N>      tracks=100, 800, 1600 (2400, the default, is the matrix's; figs 10-12)
-#   sweeps/penalty        continuity=penalty (the paper's rule, against the default "blend")
-#   sweeps/c1             continuity=c1
+#   sweeps/tracks<N>      tracks.count=100, 800, 1600 (2400, the default, is the matrix's; figs 10-12)
+#   sweeps/penalty        evaluation.continuity=penalty (the paper's rule, against the default "blend")
+#   sweeps/c1             evaluation.continuity=c1
 #   sweeps/blend<T>       evaluation.continuity_blend_s=0.25 and 0.6 (default 0.4)
-#   sweeps/paper_defaults continuity=penalty, costs.weights.occlusion=0.4, costs.weights.collision=0.2,
+#   sweeps/paper_defaults evaluation.continuity=penalty, costs.weights.occlusion=0.4, costs.weights.collision=0.2,
 #                         adaptive_scale.min=0.1 (the paper's defaults, which these four replace)
 #   sweeps/occlusion0.4   costs.weights.occlusion=0.4 (default 0.8)
 #   sweeps/collision0.2   costs.weights.collision=0.2 (default 1.0)
@@ -35,7 +35,7 @@
 #   sweeps/lambda<X>      costs.distance_change_lambda_m2=0.001 and 0.016 (default 0.004), seed 1 only
 #   sweeps/seeds          seeds 4..10 on the three static scenes, with the matrix's 1..3
 #                         ten track-sampling seeds (fig 9 shows the toy maze's)
-#   sweeps/pruned         evaluation=pruned (the same choices; scales from its histogram subsample)
+#   sweeps/pruned         evaluation.mode=pruned (the same choices; scales from its histogram subsample)
 #   sweeps/swept_off      evaluation.swept_collision=false (the paper's sampling only)
 #   sweeps/occlusion_trigger_off  schedule.occluded_rays=0, on the dynamic scene (default 2)
 #   sweeps/motion_prediction_off  prediction.instance_motion=false, on the dynamic scene,
@@ -52,7 +52,7 @@
 #                         from seed K = 101..110 (the matrix draws them from the run's seed,
 #                         the draw the settings were chosen on)
 #   sweeps/penalty_smoothing1.0
-#                         continuity=penalty, playback.switch_smoothing_s=1.0 (an unscored fade into
+#                         evaluation.continuity=penalty, playback.switch_smoothing_s=1.0 (an unscored fade into
 #                         each new track, what blend replaced)
 #   frames                rendered runs (toy maze: cinetrack and deoccluder; dynamic:
 #                         cinetrack), every 30th frame at 640x360, and their videos

@@ -45,7 +45,7 @@ func _init():
 	_camera.set_script(load("res://addons/cinetrack/cinetrack_camera.gdns"))
 	level.add_child(_camera)
 	_camera.target = _camera.get_path_to(target)
-	_camera.config_json = "{\"async\": false}"
+	_camera.config_json = "{\"threads\": {\"async\": false}}"
 
 
 func _through(p):  # a ray along z through p

@@ -3,7 +3,7 @@
 #   godot3-server --path PROJECT -s res://tests/run.gd -- --level NAME --camera KIND
 #                 --csv FILE [--seconds S] [--triangles FILE] [--config JSON]
 #
-# KIND: cinetrack (CinetrackCamera with its defaults and "async": false, unless --config
+# KIND: cinetrack (CinetrackCamera with its defaults and threads.async false, unless --config
 # gives other JSON), cinetrack_close (the same with tests/close_viewpoints.json: the
 # default viewpoints and two closer ones, 2.5 m behind and 3 m ahead, for levels whose
 # walls stand nearer than 4 m), spring_arm (SpringArm, 4 m, with a Camera child) or clipped
@@ -19,7 +19,7 @@ extends SceneTree
 const OFFSET = Vector3(0, 1.2, 0)
 const RADIUS = 0.4
 
-var _opts = {"seconds": "30", "config": "{\"async\": false}"}
+var _opts = {"seconds": "30", "config": "{\"threads\": {\"async\": false}}"}
 var _frames = 0
 var _probe = null
 var _camera = null

@@ -8,7 +8,7 @@ CSVs, with the evaluation runner's definitions (samples/evaluation/RunMetrics.cp
   episodes         occlusion episodes: runs of frames with visibility below 1
   inside           frames with the camera inside a solid of the scene
   in range         share of frames with the camera 2 to 8 m from the sphere's centre
-                   (cinetrack's default distance_range)
+                   (cinetrack's default costs.distance_range_m)
   jerk p95         95th percentile of |d3x/dt3| of the camera position, backward finite
                    differences at the 60 Hz physics step, m/s^3
   update           CinetrackCamera's ct_tracker_update, mean and p95 wall ms
@@ -120,7 +120,7 @@ def section(results, crosscheck, commit, seconds, strips=None):
              "Godot 3.2.3 (Debian 12's godot3-server), headless at a fixed 60 physics frames per "
              "second of simulated time, %s s per run, commit %s. Each of the three levels of "
              "engines/godot/tests/levels is played with each camera on the same scripted target "
-             "path: CinetrackCamera with its defaults and `\"async\": false` (plans run inside "
+             "path: CinetrackCamera with its defaults and `threads.async` false (plans run inside "
              "the update that falls due, so runs are reproducible; the update figures below are "
              "therefore the synchronous cost, a plan's frames included), the same with two "
              "viewpoints closer than the default 4 m added (engines/godot/tests/close_viewpoints.json, "
