@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 #pragma once
 // How a candidate's world curve continues the curve the camera plays (config
-// `continuity`), in one place for WorldTrack, the CPU evaluator and the Vulkan shaders.
+// `evaluation.continuity`), in one place for WorldTrack, the CPU evaluator and the Vulkan shaders.
 //
 // Every rule adds to the sampled curve M(p(u)) a correction that depends on the track
 // only through two vectors and on the time only through two weights:

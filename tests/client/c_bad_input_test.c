@@ -841,8 +841,8 @@ static void expect_deep_json_refused(void) {
   size_t i, n = 0;
   if (!json) return;
   json[n++] = '{';
-  memcpy(json + n, "\"goal\":{\"viewpoints\":", 22);
-  n += 22;
+  memcpy(json + n, "\"goal\":{\"viewpoints\":", 21);
+  n += 21;
   for (i = 0; i < depth; ++i) json[n++] = '[';
   for (i = 0; i < depth; ++i) json[n++] = ']';
   json[n++] = '}';

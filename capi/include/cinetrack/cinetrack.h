@@ -347,7 +347,7 @@ CT_API void ct_scene_destroy(ct_scene scene);
  *                 defaults. Unknown keys, wrong types and out-of-range values are errors
  *                 whose message names the key.
  * The tracker holds a reference to the scene; several trackers may share one scene.
- * Samples the track set (a few ms for the default 2400 tracks) and, with "async" on,
+ * Samples the track set (a few ms for the default 2400 tracks) and, with threads.async on,
  * starts one worker thread for its plans. */
 CT_API ct_status ct_tracker_create(ct_scene scene, const char* config_json, ct_tracker* out_tracker);
 
@@ -366,13 +366,13 @@ CT_API ct_status ct_tracker_reset(ct_tracker tracker, const ct_target_state* tar
                                   const double* camera_position);
 
 /* Advances the tracker's clock by dt seconds (0..60) and writes the camera pose for the new
- * time into out_pose (whose struct_size the caller sets). With "async" on, plans run on
+ * time into out_pose (whose struct_size the caller sets). With threads.async on, plans run on
  * the tracker's worker, launched ahead of their start by the measured plan latency in
  * wall-clock time, which assumes dt close to the wall time that passed; a call waits for
  * the plan in flight only once the tracker's clock has reached its start time and has run
  * more than twice as fast as the wall clock since the plan was launched (a host running
  * faster than real time), counted in ct_tracker_stats.async_waits and logged at
- * CT_LOG_WARNING; a host at real time is never stalled by a late plan. With "async" off, a plan that falls due runs inside this call
+ * CT_LOG_WARNING; a host at real time is never stalled by a late plan. With threads.async off, a plan that falls due runs inside this call
  * (deterministic: same inputs, same poses). One call runs at most one plan. The first
  * update after creation resets at the given target state, then advances the clock by dt.
  * A target that jumped further than the config's schedule.teleport_distance_m without a

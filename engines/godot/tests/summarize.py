@@ -120,7 +120,7 @@ def section(results, crosscheck, commit, seconds, strips=None):
              "Godot 3.2.3 (Debian 12's godot3-server), headless at a fixed 60 physics frames per "
              "second of simulated time, %s s per run, commit %s. Each of the three levels of "
              "engines/godot/tests/levels is played with each camera on the same scripted target "
-             "path: CinetrackCamera with its defaults and `threads.async` false (plans run inside "
+             "path: CinetrackCamera with its defaults and `\"threads\": {\"async\": false}` (plans run inside "
              "the update that falls due, so runs are reproducible; the update figures below are "
              "therefore the synchronous cost, a plan's frames included), the same with two "
              "viewpoints closer than the default 4 m added (engines/godot/tests/close_viewpoints.json, "
