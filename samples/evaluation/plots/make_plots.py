@@ -355,7 +355,7 @@ class Plotter:
         groups = {}
         for label in sorted({r.label for r in self.runs if r.label.startswith("sweeps/tracks")}):
             for r in self.sweep_runs(label):
-                groups.setdefault(int(r.config.get("tracks", 2400)), []).append(r)
+                groups.setdefault(int(r.config.get("tracks", {}).get("count", 2400)), []).append(r)
         if not groups:
             return
         groups.setdefault(2400, []).extend(self.default_runs())
@@ -377,7 +377,8 @@ class Plotter:
         groups = {}
         for label in sorted({r.label for r in self.runs if r.label.startswith("sweeps/lambda")}):
             for r in self.sweep_runs(label):
-                groups.setdefault(float(r.config.get("costs.distance_change_lambda_m2", 4e-3)), []).append(r)
+                groups.setdefault(float(r.config.get("costs", {}).get("distance_change_lambda_m2", 4e-3)),
+                                   []).append(r)
         if not groups:
             return
         seeds = {r.seed for runs in groups.values() for r in runs}
