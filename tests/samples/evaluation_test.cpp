@@ -501,7 +501,7 @@ void checkHardSceneRuns(const std::string& scene) {
     request.system = system;
     request.durationS = 2.0;
     request.outRoot = out.string();
-    if (std::string(system) == "cinetrack") request.parameters = Json{{"tracks", 200}};
+    if (std::string(system) == "cinetrack") request.parameters = Json{{"tracks", {{"count", 200}}}};
     Result<Json> summary = runEvaluation(request);
     ASSERT_TRUE(summary) << summary.error();
     EXPECT_EQ(summary.value()["frames"], 120);
