@@ -142,8 +142,9 @@ Result<PlanResult> Planner::plan(const PlanRequest& in) {
       TargetFrame::atPathEnd(in.predictedPath, config_.target.offsetM, in.fallbackHeading);
   if (Status s = goalSelector_.select(in.viewpoints, rays, goalFrame, out.goal); !s) return s;
 
-  out.transform = AnimationTransform::build(in.startPosition, out.goal.position,
-                                            goalFrame.heading(), config_.tracks.minExtentM, in.scales);
+  out.transform =
+      AnimationTransform::build(in.startPosition, out.goal.position, goalFrame.heading(),
+                                config_.tracks.minExtentM, in.scales);
 
   const EvaluationRequest& request = requestFor(in, out.transform);
   auto evaluated = evaluator_->evaluate(rays, request);

@@ -206,8 +206,8 @@ void moveAndCommit(benchmark::State& state, int instances, bool withVelocities) 
     }
     if (!world->scene->commit()) state.SkipWithError("commit failed");
     if (withVelocities) {
-      auto slices =
-          world->scene->motionSlices(*world->scene->snapshot(), PlannerConfig{}.prediction.movingMarginM);
+      auto slices = world->scene->motionSlices(*world->scene->snapshot(),
+                                               PlannerConfig{}.prediction.movingMarginM);
       if (!slices || slices.value().size() != static_cast<size_t>(kMotionSlices))
         state.SkipWithError("no motion slices");
     }

@@ -179,7 +179,8 @@ EvaluationRequest mazeRequest(const PlannerConfig& config, const TrackSet& track
   const Vec3 qStart = feet + Vec3(-4.0, 2.0, 0.3);
   const Vec3 qGoal = centre + velocity * config.tracks.horizonS + Vec3(-3.5, 1.0, 1.5);
   r.transform = AnimationTransform::build(qStart, qGoal, velocity, config.tracks.minExtentM, {});
-  for (int k = 0; k <= config.tracks.steps; ++k) r.sphereCentres.push_back(centre + velocity * (k * r.dt));
+  for (int k = 0; k <= config.tracks.steps; ++k)
+    r.sphereCentres.push_back(centre + velocity * (k * r.dt));
   return r;
 }
 #endif
@@ -217,7 +218,8 @@ void EvaluatorPlanTime(benchmark::State& state) {
   config.tracks.count = static_cast<int>(state.range(0));
   config.tracks.steps = static_cast<int>(state.range(1));
   config.target.samples = static_cast<int>(state.range(2));
-  const TrackSet tracks = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
+  const TrackSet tracks =
+      TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
   const EvaluationRequest request = mazeRequest(config, tracks);
   CpuTrackEvaluator cpu;
   VulkanTrackEvaluator gpu;

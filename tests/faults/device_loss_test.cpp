@@ -42,7 +42,8 @@ TEST(DeviceLoss, CommitReportsItRaysStayConservativeAndANewContextRecovers) {
   ct_tracker tracker = nullptr;
   ASSERT_EQ(
       ct_tracker_create(
-          scene, R"({"threads": {"async": false}, "tracks": {"count": 32, "steps": 10}, "prediction": {"predictor": "constant_velocity"}})",
+          scene,
+          R"({"threads": {"async": false}, "tracks": {"count": 32, "steps": 10}, "prediction": {"predictor": "constant_velocity"}})",
           &tracker),
       CT_OK)
       << ct_last_error_message();

@@ -140,7 +140,9 @@ TEST(ContextDestroy, ReportsTheScenesAndTrackersItStillOwns) {
   ct_tracker tracker = nullptr;
   ASSERT_EQ(ct_scene_create(context, &scene), CT_OK);
   buildFloorScene(scene);
-  ASSERT_EQ(ct_tracker_create(scene, R"({"threads": {"async": false}, "tracks": {"count": 32, "steps": 10}})", &tracker),
+  ASSERT_EQ(ct_tracker_create(
+                scene, R"({"threads": {"async": false}, "tracks": {"count": 32, "steps": 10}})",
+                &tracker),
             CT_OK)
       << ct_last_error_message();
   ct_scene_destroy(scene);  // the tracker keeps the scene alive

@@ -79,7 +79,8 @@ EvaluationRequest makeRequest(const PlannerConfig& config, const TrackSet& track
   EvaluationRequest r = EvaluationRequest::fromConfig(config);
   r.tracks = &tracks;
   r.halfAxisExtents = tracks.halfAxisExtents(config.tracks.steps);
-  r.transform = AnimationTransform::build(qStart, qGoal, centreVelocity, config.tracks.minExtentM, scales);
+  r.transform =
+      AnimationTransform::build(qStart, qGoal, centreVelocity, config.tracks.minExtentM, scales);
   r.startTime = 3.0;
   for (int k = 0; k <= config.tracks.steps; ++k)
     r.sphereCentres.push_back(centre + centreVelocity * (k * r.dt));

@@ -1159,8 +1159,9 @@ struct TrackerDeleter {
 // the Bullet predictor) with plans inside the update call so the run is deterministic, at
 // the evaluation's 60 Hz. On 2 cores the four runs take about 1.5 minutes.
 // CINETRACK_SMOKE_CONFIG and CINETRACK_SMOKE_HZ override both for experiments, e.g.
-// '{"threads": {"async": false}, "tracks": {"count": 600}}' and 30 for a quick look. (With either cut the camera
-// has been seen to clip the toy maze's walls beside its doorways: see samples/scenes/README.md.)
+// '{"threads": {"async": false}, "tracks": {"count": 600}}' and 30 for a quick look. (With either
+// cut the camera has been seen to clip the toy maze's walls beside its doorways: see
+// samples/scenes/README.md.)
 std::string smokeConfig() {
   const char* config = std::getenv("CINETRACK_SMOKE_CONFIG");
   return config ? config : R"({"threads": {"async": false}})";

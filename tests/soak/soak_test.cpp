@@ -72,9 +72,10 @@ constexpr double kCameraTrapLifetimeS = 6.0;  // then removed
 constexpr size_t kDebrisAlive = 16;
 constexpr double kWarmUpShare = 0.25;  // of the run, at least kMinWarmUpS
 constexpr double kMinWarmUpS = 30.0;
-constexpr double kRunawayM = 100.0;          // the farthest the camera may be from the target
-constexpr double kTeleportDistanceM = 24.0;  // the config's schedule.teleport_distance_m (the default)
-constexpr double kCiGrowthLimit = 0.20;      // the CI form's bound; the goal is 5 %
+constexpr double kRunawayM = 100.0;  // the farthest the camera may be from the target
+constexpr double kTeleportDistanceM =
+    24.0;                                // the config's schedule.teleport_distance_m (the default)
+constexpr double kCiGrowthLimit = 0.20;  // the CI form's bound; the goal is 5 %
 
 double envNumber(const char* name, double fallback) {
   const char* text = std::getenv(name);
@@ -229,7 +230,8 @@ void Soak::run(const SoakOptions& options) {
   ASSERT_TRUE(driver) << driver.error();
   const double pathS = driver->timeline().duration();
 
-  const std::string config = "{\"threads\": {\"async\": false}, \"tracks\": {\"count\": " + std::to_string(tracks) + "}}";
+  const std::string config =
+      "{\"threads\": {\"async\": false}, \"tracks\": {\"count\": " + std::to_string(tracks) + "}}";
   CT_ASSERT_OK(ct_tracker_create(scene_, config.c_str(), &tracker_));
 
   const MeshData cube = makeUnitBox();

@@ -151,14 +151,17 @@ TEST(PlannerConfig, OverridesApplyOnTopOfDefaults) {
   EXPECT_EQ(c.playback.lookDampingS, 0.2);
   EXPECT_EQ(c.playback.switchSmoothingS, 0.25);
   EXPECT_FALSE(c.threads.async);
-  EXPECT_TRUE(parsePlannerConfig(R"({"prediction": {"predictor": "host"}})").value().prediction.predictor ==
-              PredictorKind::Host);
-  EXPECT_TRUE(parsePlannerConfig(R"({"evaluation": {"continuity": "penalty"}})").value().evaluation.continuity ==
-              Continuity::Penalty);
+  EXPECT_TRUE(
+      parsePlannerConfig(R"({"prediction": {"predictor": "host"}})").value().prediction.predictor ==
+      PredictorKind::Host);
+  EXPECT_TRUE(parsePlannerConfig(R"({"evaluation": {"continuity": "penalty"}})")
+                  .value()
+                  .evaluation.continuity == Continuity::Penalty);
 }
 
 TEST(PlannerConfig, IntegralFloatsAreIntegers) {
-  const Result<PlannerConfig> r = parsePlannerConfig(R"({"tracks": {"steps": 100.0, "seed": 7.0}})");
+  const Result<PlannerConfig> r =
+      parsePlannerConfig(R"({"tracks": {"steps": 100.0, "seed": 7.0}})");
   ASSERT_TRUE(r.isOk()) << r.status().message();
   EXPECT_EQ(r.value().tracks.steps, 100);
   EXPECT_EQ(r.value().tracks.seed, 7u);
@@ -169,8 +172,10 @@ TEST(PlannerConfig, IntegralFloatsAreIntegers) {
                      "schedule.occluded_rays: must be an integer in [0, 6]");
   EXPECT_ERROR_NAMES(R"({"schedule": {"occluded_rays": -1}})", "schedule.occluded_rays");
   EXPECT_ERROR_NAMES(R"({"prediction": {"instance_motion": 1}})", "prediction.instance_motion");
-  EXPECT_ERROR_NAMES(R"({"prediction": {"moving_margin_m": -0.1}})", "prediction.moving_margin_m: must be in [0, 10]");
-  EXPECT_ERROR_NAMES(R"({"prediction": {"moving_margin_m": 11}})", "prediction.moving_margin_m: must be in [0, 10]");
+  EXPECT_ERROR_NAMES(R"({"prediction": {"moving_margin_m": -0.1}})",
+                     "prediction.moving_margin_m: must be in [0, 10]");
+  EXPECT_ERROR_NAMES(R"({"prediction": {"moving_margin_m": 11}})",
+                     "prediction.moving_margin_m: must be in [0, 10]");
   EXPECT_ERROR_NAMES(R"({"prediction": {"moving_margin_m": "0.5"}})", "prediction.moving_margin_m");
   EXPECT_ERROR_NAMES(R"({"view_guard": {"release_s": -0.1}})",
                      "view_guard.release_s: must be in [0, 10]");
@@ -231,23 +236,31 @@ TEST(PlannerConfig, OutOfRangeValuesAreNamed) {
   EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"min": 0}})", "adaptive_scale.min");
   EXPECT_ERROR_NAMES(R"({"adaptive_scale": {"inflation": 0.9}})", "adaptive_scale.inflation");
   EXPECT_ERROR_NAMES(R"({"goal": {"viewpoints": []}})", "viewpoints");
-  EXPECT_ERROR_NAMES(R"({"goal": {"viewpoints": [{"distance": 4, "elevation_deg": 90, "azimuth_deg": 0}]}})",
-                     "viewpoints[0].elevation_deg");
-  EXPECT_ERROR_NAMES(R"({"goal": {"viewpoints": [{"distance": 4, "elevation_deg": -90, "azimuth_deg": 0}]}})",
-                     "viewpoints[0].elevation_deg");
-  EXPECT_ERROR_NAMES(R"({"goal": {"viewpoints": [{"distance": 0, "elevation_deg": 10, "azimuth_deg": 0}]}})",
-                     "viewpoints[0].distance");
+  EXPECT_ERROR_NAMES(
+      R"({"goal": {"viewpoints": [{"distance": 4, "elevation_deg": 90, "azimuth_deg": 0}]}})",
+      "viewpoints[0].elevation_deg");
+  EXPECT_ERROR_NAMES(
+      R"({"goal": {"viewpoints": [{"distance": 4, "elevation_deg": -90, "azimuth_deg": 0}]}})",
+      "viewpoints[0].elevation_deg");
+  EXPECT_ERROR_NAMES(
+      R"({"goal": {"viewpoints": [{"distance": 0, "elevation_deg": 10, "azimuth_deg": 0}]}})",
+      "viewpoints[0].distance");
   EXPECT_ERROR_NAMES(R"({"goal": {"viewpoints": [{"distance": 4, "elevation_deg": 10}]}})",
                      "viewpoints[0].azimuth_deg: missing");
   EXPECT_ERROR_NAMES(R"({"costs": {"decay_floor": 1.5}})", "costs.decay_floor");
   EXPECT_ERROR_NAMES(R"({"schedule": {"progress": 0}})", "schedule.progress");
   EXPECT_ERROR_NAMES(R"({"goal": {"max_occluded": -0.1}})", "goal.max_occluded");
-  EXPECT_ERROR_NAMES(R"({"costs": {"distance_change_lambda_m2": 0}})", "costs.distance_change_lambda_m2");
+  EXPECT_ERROR_NAMES(R"({"costs": {"distance_change_lambda_m2": 0}})",
+                     "costs.distance_change_lambda_m2");
   EXPECT_ERROR_NAMES(R"({"playback": {"look_damping_s": -1}})", "playback.look_damping_s");
-  EXPECT_ERROR_NAMES(R"({"playback": {"switch_smoothing_s": -0.1}})", "playback.switch_smoothing_s");
-  EXPECT_ERROR_NAMES(R"({"evaluation": {"continuity_blend_s": 0}})", "evaluation.continuity_blend_s");
-  EXPECT_ERROR_NAMES(R"({"evaluation": {"continuity_blend_s": 5.5}})", "evaluation.continuity_blend_s");  // > tracks.horizon_s
-  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": 0.3}})", "evaluation.continuity_blend_s");  // below its default 0.4
+  EXPECT_ERROR_NAMES(R"({"playback": {"switch_smoothing_s": -0.1}})",
+                     "playback.switch_smoothing_s");
+  EXPECT_ERROR_NAMES(R"({"evaluation": {"continuity_blend_s": 0}})",
+                     "evaluation.continuity_blend_s");
+  EXPECT_ERROR_NAMES(R"({"evaluation": {"continuity_blend_s": 5.5}})",
+                     "evaluation.continuity_blend_s");  // > tracks.horizon_s
+  EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": 0.3}})",
+                     "evaluation.continuity_blend_s");  // below its default 0.4
   EXPECT_ERROR_NAMES(R"({"evaluation": {"ray_epsilon_m": -1e-4}})", "evaluation.ray_epsilon_m");
   EXPECT_ERROR_NAMES(R"({"tracks": {"min_extent_m": 0}})", "tracks.min_extent_m");
   EXPECT_ERROR_NAMES(R"({"tracks": {"tangent_radius": 0}})", "tracks.tangent_radius");
@@ -267,10 +280,12 @@ TEST(PlannerConfig, LengthsThatPlaceTheCameraAreBounded) {
   EXPECT_ERROR_NAMES(
       R"({"goal": {"viewpoints": [{"distance": 1e19, "elevation_deg": 10, "azimuth_deg": 0}]}})",
       "viewpoints[0].distance");
-  EXPECT_ERROR_NAMES(R"({"costs": {"distance_range_m": [2, 1000.5]}})", "costs.distance_range_m[1]");
+  EXPECT_ERROR_NAMES(R"({"costs": {"distance_range_m": [2, 1000.5]}})",
+                     "costs.distance_range_m[1]");
   EXPECT_ERROR_NAMES(R"({"target": {"radius_m": 1001}})", "target.radius_m");
   EXPECT_ERROR_NAMES(R"({"tracks": {"tangent_radius": 1001}})", "tracks.tangent_radius");
-  EXPECT_ERROR_NAMES(R"({"schedule": {"teleport_distance_m": 1001}})", "schedule.teleport_distance_m");
+  EXPECT_ERROR_NAMES(R"({"schedule": {"teleport_distance_m": 1001}})",
+                     "schedule.teleport_distance_m");
   EXPECT_ERROR_NAMES(R"({"view_guard": {"min_distance_m": 1001}})", "view_guard.min_distance_m");
   EXPECT_ERROR_NAMES(R"({"tracks": {"horizon_s": 60.5}})", "tracks.horizon_s");
   // The bounds themselves are accepted.
@@ -293,7 +308,8 @@ TEST(PlannerConfig, MessagesQuoteOnlyTheStartOfAHugeValue) {
   const std::string digits(1 << 20, '9');
   for (const std::string& text :
        {R"({")" + huge + R"(": 1})", R"({"prediction": {"predictor": ")" + huge + R"("}})",
-        R"({"threads": {"async": )" + huge + "}}", R"({"tracks": {"steps": 1)" + digits + "}}", huge}) {
+        R"({"threads": {"async": )" + huge + "}}", R"({"tracks": {"steps": 1)" + digits + "}}",
+        huge}) {
     const std::string message = errorOf(text.c_str());
     EXPECT_LT(message.size(), 4 * kQuotedValueLimit + 40) << message.substr(0, 200);
   }
@@ -336,24 +352,55 @@ TEST(PlannerConfig, TopLevelMustBeAnObject) {
 TEST(PlannerConfig, ToJsonWritesEveryKey) {
   const std::string text = plannerConfigToJson(PlannerConfig{});
   const nlohmann::json dump = nlohmann::json::parse(text);
-  for (const char* pointer :
-       {"/tracks/count", "/tracks/horizon_s", "/tracks/steps", "/tracks/tangent_radius",
-        "/tracks/seed", "/tracks/min_extent_m", "/target/radius_m", "/target/offset_m",
-        "/target/samples", "/costs/weights/occlusion", "/costs/weights/collision",
-        "/costs/weights/distance_range", "/costs/weights/view_angle",
-        "/costs/weights/distance_change", "/costs/weights/transition", "/costs/distance_range_m",
-        "/costs/distance_change_lambda_m2", "/costs/decay_sigma_ratio", "/costs/decay_floor",
-        "/schedule/interval_s", "/schedule/progress", "/schedule/deviation_m",
-        "/schedule/min_interval_s", "/schedule/occluded_rays", "/schedule/teleport_distance_m",
-        "/goal/viewpoints/0/distance", "/goal/viewpoints/0/elevation_deg",
-        "/goal/viewpoints/0/azimuth_deg", "/goal/max_occluded", "/adaptive_scale/enabled",
-        "/adaptive_scale/resolution", "/adaptive_scale/min", "/adaptive_scale/max",
-        "/adaptive_scale/inflation", "/view_guard/release_s", "/view_guard/min_distance_m",
-        "/prediction/predictor", "/prediction/instance_motion", "/prediction/moving_margin_m",
-        "/evaluation/mode", "/evaluation/pruned_histogram_stride", "/evaluation/ray_epsilon_m",
-        "/evaluation/swept_collision", "/evaluation/continuity", "/evaluation/continuity_blend_s",
-        "/playback/switch_smoothing_s", "/playback/look_damping_s", "/threads/async",
-        "/threads/plan_priority"})
+  for (const char* pointer : {"/tracks/count",
+                              "/tracks/horizon_s",
+                              "/tracks/steps",
+                              "/tracks/tangent_radius",
+                              "/tracks/seed",
+                              "/tracks/min_extent_m",
+                              "/target/radius_m",
+                              "/target/offset_m",
+                              "/target/samples",
+                              "/costs/weights/occlusion",
+                              "/costs/weights/collision",
+                              "/costs/weights/distance_range",
+                              "/costs/weights/view_angle",
+                              "/costs/weights/distance_change",
+                              "/costs/weights/transition",
+                              "/costs/distance_range_m",
+                              "/costs/distance_change_lambda_m2",
+                              "/costs/decay_sigma_ratio",
+                              "/costs/decay_floor",
+                              "/schedule/interval_s",
+                              "/schedule/progress",
+                              "/schedule/deviation_m",
+                              "/schedule/min_interval_s",
+                              "/schedule/occluded_rays",
+                              "/schedule/teleport_distance_m",
+                              "/goal/viewpoints/0/distance",
+                              "/goal/viewpoints/0/elevation_deg",
+                              "/goal/viewpoints/0/azimuth_deg",
+                              "/goal/max_occluded",
+                              "/adaptive_scale/enabled",
+                              "/adaptive_scale/resolution",
+                              "/adaptive_scale/min",
+                              "/adaptive_scale/max",
+                              "/adaptive_scale/inflation",
+                              "/view_guard/release_s",
+                              "/view_guard/min_distance_m",
+                              "/prediction/predictor",
+                              "/prediction/instance_motion",
+                              "/prediction/moving_margin_m",
+                              "/evaluation/mode",
+                              "/evaluation/pruned_histogram_stride",
+                              "/evaluation/ray_epsilon_m",
+                              "/evaluation/swept_collision",
+                              "/evaluation/continuity",
+                              "/evaluation/continuity_blend_s",
+                              "/playback/switch_smoothing_s",
+                              "/playback/look_damping_s",
+                              "/threads/async",
+                              "/threads/plan_priority"})
     EXPECT_TRUE(dump.contains(nlohmann::json::json_pointer(pointer))) << pointer;
   EXPECT_NE(text.find("\"blend\""), std::string::npos);
   EXPECT_NE(text.find("\"bullet\""), std::string::npos);
@@ -368,10 +415,9 @@ TEST(PlannerConfig, EveryRenamedKeyNamesItsNewKey) {
     EXPECT_TRUE(findConfigKey(renamed.newPath) || isConfigGroup(renamed.newPath))
         << renamed.newPath << " is neither a key nor a group";
     const size_t dot = oldPath.find('.');
-    const std::string text =
-        dot == std::string::npos
-            ? "{\"" + oldPath + "\": 1}"
-            : "{\"" + oldPath.substr(0, dot) + "\": {\"" + oldPath.substr(dot + 1) + "\": 1}}";
+    const std::string text = dot == std::string::npos ? "{\"" + oldPath + "\": 1}"
+                                                      : "{\"" + oldPath.substr(0, dot) + "\": {\"" +
+                                                            oldPath.substr(dot + 1) + "\": 1}}";
     EXPECT_EQ(errorOf(text.c_str()),
               "config: " + oldPath + ": renamed to " + std::string(renamed.newPath))
         << text;
@@ -380,8 +426,7 @@ TEST(PlannerConfig, EveryRenamedKeyNamesItsNewKey) {
   EXPECT_EQ(errorOf(R"({"tracks": 800})"), "config: tracks: renamed to tracks.count");
   EXPECT_EQ(errorOf(R"({"evaluation": "pruned"})"),
             "config: evaluation: renamed to evaluation.mode");
-  EXPECT_EQ(errorOf(R"({"schedule": 1})"),
-            "config: schedule: expected an object, got an integer");
+  EXPECT_EQ(errorOf(R"({"schedule": 1})"), "config: schedule: expected an object, got an integer");
 }
 
 TEST(PlannerConfig, RoundTripsExactly) {
@@ -424,23 +469,28 @@ TEST(PlannerConfig, RoundTripsExactly) {
 
 TEST(PlannerConfig, SweptCollisionIsABooleanOnByDefault) {
   EXPECT_TRUE(PlannerConfig{}.evaluation.sweptCollision);
-  const Result<PlannerConfig> off = parsePlannerConfig(R"({"evaluation": {"swept_collision": false}})");
+  const Result<PlannerConfig> off =
+      parsePlannerConfig(R"({"evaluation": {"swept_collision": false}})");
   ASSERT_TRUE(off.isOk()) << off.status().message();
   EXPECT_FALSE(off.value().evaluation.sweptCollision);
-  const Result<PlannerConfig> on = parsePlannerConfig(R"({"evaluation": {"swept_collision": true}})");
+  const Result<PlannerConfig> on =
+      parsePlannerConfig(R"({"evaluation": {"swept_collision": true}})");
   ASSERT_TRUE(on.isOk()) << on.status().message();
   EXPECT_TRUE(on.value().evaluation.sweptCollision);
   EXPECT_NE(plannerConfigToJson(off.value()).find("\"swept_collision\": false"), std::string::npos);
 
-  EXPECT_ERROR_NAMES(R"({"evaluation": {"swept_collision": 1}})", "evaluation.swept_collision: expected a boolean");
-  EXPECT_ERROR_NAMES(R"({"evaluation": {"swept_collision": "true"}})", "evaluation.swept_collision: expected a boolean");
+  EXPECT_ERROR_NAMES(R"({"evaluation": {"swept_collision": 1}})",
+                     "evaluation.swept_collision: expected a boolean");
+  EXPECT_ERROR_NAMES(R"({"evaluation": {"swept_collision": "true"}})",
+                     "evaluation.swept_collision: expected a boolean");
   EXPECT_ERROR_NAMES(R"({"evaluation": {"swept_collision": null}})", "evaluation.swept_collision");
   EXPECT_ERROR_NAMES(R"({"swept_colision": true})", "swept_colision: unknown key");
 
   // The sweep rays and the inside probes count against the 2^32 - 1 rays of a plan:
   // 100000 * 1000 * 41 target rays and one probe per step (42 rays per step) fit, but not
   // with one sweep ray per step too (43 rays per step).
-  EXPECT_ERROR_NAMES(R"({"tracks": {"count": 100000, "steps": 1000}, "target": {"samples": 41}})", "sweep rays");
+  EXPECT_ERROR_NAMES(R"({"tracks": {"count": 100000, "steps": 1000}, "target": {"samples": 41}})",
+                     "sweep rays");
   EXPECT_TRUE(parsePlannerConfig(R"({
                                      "tracks": {"count": 100000, "steps": 1000},
                                      "target": {"samples": 41},

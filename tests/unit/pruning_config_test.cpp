@@ -51,9 +51,12 @@ void expectErrorNaming(const char* json, const std::string& key) {
 TEST(EvaluationConfig, RefusesBadValuesNamingTheKey) {
   expectErrorNaming(R"({"evaluation": {"mode": "fast"}})", "evaluation");
   expectErrorNaming(R"({"evaluation": {"mode": true}})", "evaluation");
-  expectErrorNaming(R"({"evaluation": {"pruned_histogram_stride": 0}})", "evaluation.pruned_histogram_stride");
-  expectErrorNaming(R"({"evaluation": {"pruned_histogram_stride": 1025}})", "evaluation.pruned_histogram_stride");
-  expectErrorNaming(R"({"evaluation": {"pruned_histogram_stride": 2.5}})", "evaluation.pruned_histogram_stride");
+  expectErrorNaming(R"({"evaluation": {"pruned_histogram_stride": 0}})",
+                    "evaluation.pruned_histogram_stride");
+  expectErrorNaming(R"({"evaluation": {"pruned_histogram_stride": 1025}})",
+                    "evaluation.pruned_histogram_stride");
+  expectErrorNaming(R"({"evaluation": {"pruned_histogram_stride": 2.5}})",
+                    "evaluation.pruned_histogram_stride");
   expectErrorNaming(R"({"threads": {"plan_priority": "high"}})", "threads.plan_priority");
 }
 

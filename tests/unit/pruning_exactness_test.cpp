@@ -137,9 +137,9 @@ TEST_F(PrunedEvaluation, ChoosesTheExhaustiveTrackWithFewerRaysOnManyPlans) {
   EXPECT_LT(prunedRays, exhaustiveRays / 2);
 }
 
-// evaluation.swept_collision off: no sweep rays, pruned and exhaustive still agreeing, with no sweep
-// ray cast or counted; the inside probes still are, and still mark the camera points
-// that stand inside the maze's walls.
+// evaluation.swept_collision off: no sweep rays, pruned and exhaustive still agreeing, with no
+// sweep ray cast or counted; the inside probes still are, and still mark the camera points that
+// stand inside the maze's walls.
 TEST_F(PrunedEvaluation, WithoutSweptCollisionTheAnswerStillMatches) {
   const TrackSet set = TrackSet::sample(300, 5.0, 6);
   CpuTrackEvaluator evaluator;

@@ -66,7 +66,8 @@ TEST_F(TrackerSetConfig, RunTimeKeysApply) {
 }
 
 TEST_F(TrackerSetConfig, ACreationKeyIsInvalidStateAndNamed) {
-  const Status s = tracker->setConfig(R"({"schedule": {"interval_s": 0.5}, "tracks": {"count": 12}})");
+  const Status s =
+      tracker->setConfig(R"({"schedule": {"interval_s": 0.5}, "tracks": {"count": 12}})");
   EXPECT_EQ(s.code(), StatusCode::InvalidState);
   EXPECT_NE(s.message().find("tracks"), std::string::npos) << s.message();
   EXPECT_EQ(dumpOf(*tracker), before);  // the run-time key before it did not apply either
@@ -81,9 +82,11 @@ TEST_F(TrackerSetConfig, ACreationKeyAtItsValueIsAccepted) {
 TEST_F(TrackerSetConfig, BadInputChangesNothingAndNamesTheKey) {
   const char* const bad[][2] = {
       {R"({"schedule": {"interval_s": 0.5, "progress": 2}})", "schedule.progress"},
-      {R"({"playback": {"look_damping_s": 0.2}, "costs": {"weights": {"occlusionn": 1}}})", "weights.occlusionn"},
+      {R"({"playback": {"look_damping_s": 0.2}, "costs": {"weights": {"occlusionn": 1}}})",
+       "weights.occlusionn"},
       {R"({"costs": {"distance_range_m": [8, 2]}})", "costs.distance_range_m"},
-      {R"({"goal": {"viewpoints": [{"distance": 4, "elevation_deg": 20}]}})", "viewpoints[0].azimuth_deg"},
+      {R"({"goal": {"viewpoints": [{"distance": 4, "elevation_deg": 20}]}})",
+       "viewpoints[0].azimuth_deg"},
       {R"({"schedule": {"interval_s": 0.5},)", "malformed JSON"},
   };
   for (const auto& [text, named] : bad) {

@@ -295,8 +295,9 @@ static int setup(camera_data* d, godot_object* owner) {
     fail(d, "out of memory composing the config");
     return 0;
   }
-  snprintf(config, capacity, "{\"target\": {\"offset_m\": [%.9g, %.9g, %.9g], \"radius_m\": %.9g}%s%s",
-           offset[0], offset[1], offset[2], radius, *rest == '}' ? "" : ", ", rest);
+  snprintf(config, capacity,
+           "{\"target\": {\"offset_m\": [%.9g, %.9g, %.9g], \"radius_m\": %.9g}%s%s", offset[0],
+           offset[1], offset[2], radius, *rest == '}' ? "" : ", ", rest);
   free(user);
   const int ok = check(d, ct_tracker_create(d->scene, config, &d->tracker), "ct_tracker_create");
   free(config);
