@@ -9,6 +9,22 @@
 
 namespace ctsamples {
 
+namespace {
+
+// Merges from into onto: an object into an object member by member, any other value
+// (null included, which the parser then refuses) in place of what was there.
+void mergeGroups(nlohmann::ordered_json& onto, const nlohmann::ordered_json& from) {
+  for (const auto& item : from.items()) {
+    nlohmann::ordered_json& slot = onto[item.key()];
+    if (slot.is_object() && item.value().is_object())
+      mergeGroups(slot, item.value());
+    else
+      slot = item.value();
+  }
+}
+
+}  // namespace
+
 Result<std::unique_ptr<CameraSystem>> makeCameraSystem(const std::string& name,
                                                        const nlohmann::ordered_json& parameters,
                                                        ct_scene ctScene, const Framing& framing,
@@ -23,7 +39,7 @@ Result<std::unique_ptr<CameraSystem>> makeCameraSystem(const std::string& name,
     nlohmann::ordered_json config = nlohmann::ordered_json::object();
     config["threads"]["async"] = false;
     config["tracks"]["seed"] = seed;
-    if (parameters.is_object()) config.merge_patch(parameters);
+    if (parameters.is_object()) mergeGroups(config, parameters);
     return CinetrackCamera::create(ctScene, config);
   }
   if (name == "deoccluder")
