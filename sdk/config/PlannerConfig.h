@@ -61,6 +61,7 @@ struct TargetConfig {
   int samples = 20;             // rays from each camera point to the sphere, 1..255
 };
 
+// Each weight multiplies one criterion's cost; each is >= 0, unitless.
 struct CostWeights {
   // 0.8 and 1.0 where the paper has 0.4 and 0.2: with blend continuity the smoothness is in
   // the curves themselves, and the rays' criteria may outweigh the motion terms more.
@@ -70,10 +71,10 @@ struct CostWeights {
   // costs less than one that keeps the target in view around the frame, and the toy
   // maze's camera entered the wall.
   double collision = 1.0;
-  double distanceRange = 0.12;
-  double viewAngle = 0.04;
-  double distanceChange = 0.04;
-  double transition = 0.2;
+  double distanceRange = 0.12;   // a step outside costs.distance_range_m
+  double viewAngle = 0.04;       // the view direction's turn per step
+  double distanceChange = 0.04;  // the distance's change per step
+  double transition = 0.2;       // once per track: the turn from the played velocity
 };
 
 // "costs": how a track is scored (all run-time).
@@ -116,8 +117,8 @@ struct GoalConfig {
 // "adaptive_scale": how each side of the track space follows where rays fail (all
 // creation-only).
 struct AdaptiveScaleConfig {
-  bool enabled = true;
-  int resolution = 8;  // histogram bins per half-axis, 1..64
+  bool enabled = true;  // false: every side keeps scale 1
+  int resolution = 8;   // histogram bins per half-axis, 1..64
   // 0.3, not the paper's 0.1: inside a room every side fails, the scales shrink to their
   // floor and at 0.1 no candidate reaches the door the target walks through.
   double min = 0.3;        // smallest scale of a side, > 0, at most max
