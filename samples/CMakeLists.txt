@@ -39,7 +39,7 @@ cinetrack_target_defaults(cinetrack_samples_common)
 find_package(embree 3.13 QUIET)
 find_package(PNG QUIET)
 if(TARGET embree AND PNG_FOUND)
-  add_library(cinetrack_samples_render STATIC render/SceneRenderer.cpp)
+  add_library(cinetrack_samples_render STATIC render/SceneRenderer.cpp render/DebugOverlay.cpp)
   target_link_libraries(cinetrack_samples_render
     PUBLIC cinetrack_samples_common
     PRIVATE embree PNG::PNG TBB::tbb)

@@ -17,7 +17,8 @@ using namespace cinetrack::capi;
 static_assert(sizeof(ct_target_state) == kTargetStateSizeV0_1 && sizeof(ct_camera_pose) == kCameraPoseSizeV0_1 &&
                   offsetof(ct_tracker_stats, teleport_cuts) == kTrackerStatsSizeV0_1 &&
                   offsetof(ct_tracker_stats, async_waits) == kTrackerStatsSizeV0_1 + 24 &&
-                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 32 && sizeof(ct_plan_info) == kPlanInfoSizeV0_1,
+                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 32 && sizeof(ct_plan_info) == kPlanInfoSizeV0_1 &&
+                  sizeof(ct_debug_draw) == kDebugDrawFirstSize,
               "an ABI struct changed size: append fields and keep the first-version sizes");
 
 namespace {
@@ -95,6 +96,104 @@ ct_predictor_kind toC(PredictorKind k) {
     case PredictorKind::ConstantVelocity: return CT_PREDICTOR_CONSTANT_VELOCITY;
   }
   return CT_PREDICTOR_CONSTANT_VELOCITY;
+}
+
+static_assert(kRankedTracks == CT_DEBUG_BEST_TRACKS &&
+                  sizeof(ct_debug_draw::track_costs) == CT_DEBUG_BEST_TRACKS * sizeof(double),
+              "the C ABI gives every ranked track");
+
+// The parts of a debug fill whose sizes the caller's buffers must hold.
+struct DebugCounts {
+  uint32_t viewpoints = 0;
+  uint32_t trackPoints = 0;  // every track's points together
+  uint32_t sightRays = 0;
+};
+
+// One caller buffer against what it must hold: NULL skips it, unless a capacity says
+// otherwise.
+ct_status checkDebugBuffer(const void* buffer, uint32_t capacity, uint32_t needed, const char* name,
+                           const char* capacityName) {
+  if (!buffer && capacity > 0)
+    return fail(CT_ERROR_INVALID_ARGUMENT,
+                std::string("debug.") + name + ": NULL with " + capacityName + " > 0");
+  if (buffer && capacity < needed)
+    return fail(CT_ERROR_INVALID_ARGUMENT, std::string("debug.") + capacityName + ": " +
+                                               std::to_string(capacity) + ", " + name + " needs " +
+                                               std::to_string(needed));
+  return CT_OK;
+}
+
+ct_status checkDebugBuffers(const ct_debug_draw& d, const DebugCounts& n) {
+  if (ct_status s = checkDebugBuffer(d.viewpoint_positions, d.viewpoint_capacity, n.viewpoints,
+                                     "viewpoint_positions", "viewpoint_capacity");
+      s != CT_OK)
+    return s;
+  if (ct_status s = checkDebugBuffer(d.track_points, d.track_point_capacity, n.trackPoints,
+                                     "track_points", "track_point_capacity");
+      s != CT_OK)
+    return s;
+  if (ct_status s = checkDebugBuffer(d.sight_ray_points, d.sight_ray_capacity, n.sightRays,
+                                     "sight_ray_points", "sight_ray_capacity");
+      s != CT_OK)
+    return s;
+  return checkDebugBuffer(d.sight_ray_classes, d.sight_ray_capacity, n.sightRays,
+                          "sight_ray_classes", "sight_ray_capacity");
+}
+
+// The counts and fixed-size fields of o from the tracker's debug values.
+DebugCounts fillDebugFields(const TrackerDebug& t, ct_debug_draw& o) {
+  DebugCounts n;
+  o.has_plan = t.plan ? 1u : 0u;
+  o.goal_viewpoint = -1;
+  o.viewpoint_count = o.track_count = o.points_per_track = 0;
+  for (double& cost : o.track_costs) cost = 0;
+  store(Vec3::Zero(), o.goal_position);
+  if (t.plan) {
+    const PlanResult& plan = *t.plan;
+    o.viewpoint_count = static_cast<uint32_t>(plan.goal.viewpoints.size());
+    o.goal_viewpoint = plan.goal.index;
+    store(plan.goal.position, o.goal_position);
+    o.track_count =
+        static_cast<uint32_t>(std::min<size_t>(plan.bestTracks.size(), CT_DEBUG_BEST_TRACKS));
+    o.points_per_track =
+        plan.bestTracks.empty() ? 0u : static_cast<uint32_t>(plan.bestTracks[0].points.size());
+    for (uint32_t r = 0; r < o.track_count; ++r) o.track_costs[r] = plan.bestTracks[r].cost;
+  }
+  o.sight_ray_count = static_cast<uint32_t>(t.sightRayCount);
+  store(t.targetCentre, o.target_centre);
+  o.target_radius = t.targetRadius;
+  o.distance_min = t.distanceMin;
+  o.distance_max = t.distanceMax;
+  store(t.viewGuardOffset, o.view_guard_offset);
+  o.view_guard_active = t.viewGuardActive ? 1u : 0u;
+  o.reserved = 0;
+  n.viewpoints = o.viewpoint_count;
+  n.trackPoints = o.track_count * o.points_per_track;
+  n.sightRays = o.sight_ray_count;
+  return n;
+}
+
+// Writes the buffers of d that are given; checkDebugBuffers has passed.
+void writeDebugBuffers(const TrackerDebug& t, const ct_debug_draw& d) {
+  if (t.plan && d.viewpoint_positions)
+    for (size_t v = 0; v < t.plan->goal.viewpoints.size(); ++v)
+      store(t.plan->goal.viewpoints[v].position, d.viewpoint_positions + 3 * v);
+  if (t.plan && d.track_points) {
+    double* out = d.track_points;
+    for (uint32_t r = 0; r < d.track_count; ++r)
+      for (const Vec3& p : t.plan->bestTracks[r].points) {
+        store(p, out);
+        out += 3;
+      }
+  }
+  for (size_t r = 0; r < t.sightRayCount; ++r) {
+    const SightRay& ray = t.sightRays[r];
+    if (d.sight_ray_points) {
+      store(ray.from, d.sight_ray_points + 6 * r);
+      store(ray.to, d.sight_ray_points + 6 * r + 3);
+    }
+    if (d.sight_ray_classes) d.sight_ray_classes[r] = static_cast<uint8_t>(ray.rayClass);
+  }
 }
 
 }  // namespace
@@ -277,6 +376,21 @@ ct_status ct_tracker_get_plan(ct_tracker tracker, ct_plan_info* out_plan, double
         store(plan->track.position(static_cast<double>(k) / steps), positions_out + 3 * k);
     }
     writeVersioned(o, out_plan);
+    return CT_OK;
+  });
+}
+
+ct_status ct_tracker_get_debug(ct_tracker tracker, ct_debug_draw* debug) {
+  return guarded("ct_tracker_get_debug", [&]() -> ct_status {
+    if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
+    ct_debug_draw o;
+    if (ct_status s = readVersioned(debug, kDebugDrawFirstSize, "debug", o); s != CT_OK) return s;
+    const TrackerDebug t = tracker->tracker->debug();
+    const DebugCounts counts = fillDebugFields(t, o);
+    const ct_status fits = checkDebugBuffers(o, counts);
+    writeVersioned(o, debug);
+    if (fits != CT_OK) return fits;
+    writeDebugBuffers(t, o);
     return CT_OK;
   });
 }

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cinetrack/cinetrack.h"
 #include "samples/common/Result.h"
@@ -44,6 +45,25 @@ struct PlannerStats {
   double lastPlanMs = 0;
 };
 
+// What a planner keeps for debug drawing (cinetrack's ct_tracker_get_debug), world
+// coordinates; the baselines have none.
+struct PlannerDebug {
+  struct SightRay {
+    Eigen::Vector3d from = Eigen::Vector3d::Zero();
+    Eigen::Vector3d to = Eigen::Vector3d::Zero();
+    int rayClass = CT_RAY_VISIBLE;  // a ct_ray_class
+  };
+  std::vector<Eigen::Vector3d> viewpoints;           // the last plan's candidates
+  int goalViewpoint = -1;                            // among them; -1 without a plan
+  std::vector<std::vector<Eigen::Vector3d>> tracks;  // the cheapest first
+  Eigen::Vector3d targetCentre = Eigen::Vector3d::Zero();
+  double targetRadius = 0;
+  double distanceMin = 0, distanceMax = 0;
+  std::vector<SightRay> sightRays;
+  Eigen::Vector3d viewGuardOffset = Eigen::Vector3d::Zero();
+  bool viewGuardActive = false;
+};
+
 class CameraSystem {
  public:
   virtual ~CameraSystem() = default;
@@ -58,6 +78,8 @@ class CameraSystem {
                        const std::optional<Eigen::Vector3d>& cameraStart) = 0;
   virtual Result<CameraPose> update(const FrameInput& frame) = 0;
   virtual std::optional<PlannerStats> plannerStats() const { return std::nullopt; }
+  // Read only for the frames drawn with --render-debug.
+  virtual std::optional<PlannerDebug> plannerDebug() const { return std::nullopt; }
 };
 
 // The systems the matrix runs by default, in its order: the paper's comparison.

@@ -2,12 +2,42 @@
 #include "samples/evaluation/CinetrackCamera.h"
 
 #include <cstring>
+#include <vector>
 
 namespace ctsamples {
 namespace {
 
 Status callFailed(const char* call) {
   return Status::failure(std::string(call) + ": " + ct_last_error_message());
+}
+
+Eigen::Vector3d point(const double* xyz) {
+  return Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+}
+
+// The buffers of a ct_debug_draw filled by a host: the counts first, then the data.
+PlannerDebug debugFrom(const ct_debug_draw& d, const std::vector<double>& viewpoints,
+                       const std::vector<double>& tracks, const std::vector<double>& rays,
+                       const std::vector<uint8_t>& classes) {
+  PlannerDebug out;
+  for (uint32_t v = 0; v < d.viewpoint_count; ++v)
+    out.viewpoints.push_back(point(&viewpoints[3 * v]));
+  out.goalViewpoint = d.goal_viewpoint;
+  for (uint32_t t = 0; t < d.track_count; ++t) {
+    std::vector<Eigen::Vector3d> polyline;
+    for (uint32_t k = 0; k < d.points_per_track; ++k)
+      polyline.push_back(point(&tracks[3 * (t * d.points_per_track + k)]));
+    out.tracks.push_back(std::move(polyline));
+  }
+  out.targetCentre = point(d.target_centre);
+  out.targetRadius = d.target_radius;
+  out.distanceMin = d.distance_min;
+  out.distanceMax = d.distance_max;
+  for (uint32_t r = 0; r < d.sight_ray_count; ++r)
+    out.sightRays.push_back({point(&rays[6 * r]), point(&rays[6 * r + 3]), classes[r]});
+  out.viewGuardOffset = point(d.view_guard_offset);
+  out.viewGuardActive = d.view_guard_active != 0;
+  return out;
 }
 
 }  // namespace
@@ -44,6 +74,26 @@ Result<CameraPose> CinetrackCamera::update(const FrameInput& frame) {
   result.position = Eigen::Vector3d(pose.position[0], pose.position[1], pose.position[2]);
   result.lookAt = Eigen::Vector3d(pose.look_at[0], pose.look_at[1], pose.look_at[2]);
   return result;
+}
+
+std::optional<PlannerDebug> CinetrackCamera::plannerDebug() const {
+  ct_debug_draw d;
+  std::memset(&d, 0, sizeof d);
+  d.struct_size = sizeof d;
+  if (ct_tracker_get_debug(tracker_, &d) != CT_OK) return std::nullopt;
+  std::vector<double> viewpoints(3 * d.viewpoint_count);
+  std::vector<double> tracks(3 * d.track_count * d.points_per_track);
+  std::vector<double> rays(6 * d.sight_ray_count);
+  std::vector<uint8_t> classes(d.sight_ray_count);
+  d.viewpoint_positions = viewpoints.data();
+  d.viewpoint_capacity = d.viewpoint_count;
+  d.track_points = tracks.data();
+  d.track_point_capacity = d.track_count * d.points_per_track;
+  d.sight_ray_points = rays.data();
+  d.sight_ray_classes = classes.data();
+  d.sight_ray_capacity = d.sight_ray_count;
+  if (ct_tracker_get_debug(tracker_, &d) != CT_OK) return std::nullopt;
+  return debugFrom(d, viewpoints, tracks, rays, classes);
 }
 
 Status CinetrackCamera::readStats() {

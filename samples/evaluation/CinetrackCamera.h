@@ -24,6 +24,7 @@ class CinetrackCamera : public CameraSystem {
   Status reset(const FrameInput& start, const std::optional<Eigen::Vector3d>& cameraStart) override;
   Result<CameraPose> update(const FrameInput& frame) override;
   std::optional<PlannerStats> plannerStats() const override { return stats_; }
+  std::optional<PlannerDebug> plannerDebug() const override;
 
  private:
   CinetrackCamera(ct_tracker tracker, nlohmann::ordered_json config)

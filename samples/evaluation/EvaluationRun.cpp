@@ -20,11 +20,63 @@
 #include "samples/evaluation/VisibilityProbe.h"
 
 #ifdef CINETRACK_EVALUATION_HAS_RENDERER
+#include "samples/render/DebugOverlay.h"
 #include "samples/render/SceneRenderer.h"
 #endif
 
 namespace ctsamples {
 namespace {
+
+#ifdef CINETRACK_EVALUATION_HAS_RENDERER
+// The colours of --render-debug (docs/INTEGRATION.md#debug-drawing lists them).
+constexpr OverlayColour kCandidateColour{255, 255, 255};
+constexpr OverlayColour kGoalColour{255, 220, 0};
+constexpr OverlayColour kBestTrackColour{0, 230, 80};
+constexpr OverlayColour kOtherTrackColour{70, 140, 255};
+constexpr OverlayColour kSphereColour{0, 230, 230};
+constexpr OverlayColour kRangeColour{160, 160, 160};
+constexpr OverlayColour kGuardColour{255, 0, 255};
+OverlayColour rayColour(int rayClass) {
+  if (rayClass == CT_RAY_OCCLUDED) return {255, 140, 0};
+  if (rayClass == CT_RAY_COLLIDED) return {200, 0, 0};
+  return {0, 230, 80};
+}
+
+// A horizontal circle about centre, for the distance range.
+void horizontalCircle(DebugOverlay& overlay, const Eigen::Vector3d& centre, double radius,
+                      OverlayColour colour) {
+  constexpr int kSegments = 48;
+  constexpr double kStep = 2 * 3.14159265358979323846 / kSegments;
+  for (int s = 0; s < kSegments; ++s) {
+    const double a = kStep * s, b = kStep * (s + 1);
+    overlay.line(centre + radius * Eigen::Vector3d(std::cos(a), 0, std::sin(a)),
+                 centre + radius * Eigen::Vector3d(std::cos(b), 0, std::sin(b)), colour);
+  }
+}
+
+// What a host's debug drawing would show of a planner's decisions.
+DebugOverlay overlayOf(const PlannerDebug& debug) {
+  DebugOverlay overlay;
+  for (size_t v = 0; v < debug.viewpoints.size(); ++v) {
+    const bool goal = static_cast<int>(v) == debug.goalViewpoint;
+    overlay.cross(debug.viewpoints[v], goal ? 0.4 : 0.2, goal ? kGoalColour : kCandidateColour);
+  }
+  // The cheaper tracks last, so that the played one is on top.
+  for (size_t t = debug.tracks.size(); t-- > 0;)
+    overlay.polyline(debug.tracks[t], t == 0 ? kBestTrackColour : kOtherTrackColour);
+  overlay.sphere(debug.targetCentre, debug.targetRadius, kSphereColour);
+  horizontalCircle(overlay, debug.targetCentre, debug.distanceMin, kRangeColour);
+  horizontalCircle(overlay, debug.targetCentre, debug.distanceMax, kRangeColour);
+  for (const PlannerDebug::SightRay& ray : debug.sightRays)
+    overlay.line(ray.from, ray.to, rayColour(ray.rayClass));
+  if (debug.viewGuardActive && !debug.sightRays.empty()) {
+    const Eigen::Vector3d played = debug.sightRays.front().from;  // the rays leave the track
+    overlay.cross(played, 0.15, kGuardColour);
+    overlay.line(played, played + debug.viewGuardOffset, kGuardColour);
+  }
+  return overlay;
+}
+#endif
 
 // A context (Embree, the reference, when built; else AUTO) and one scene on it.
 class CtWorld {
@@ -240,8 +292,11 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
       RenderCamera camera;
       camera.position = record.camera;
       camera.lookAt = record.lookAt;
-      const Image image = renderer->render(camera, record.targetCentre, framing.targetRadius,
-                                           request.renderWidth, request.renderHeight);
+      Image image = renderer->render(camera, record.targetCentre, framing.targetRadius,
+                                     request.renderWidth, request.renderHeight);
+      if (request.renderDebug)
+        if (const std::optional<PlannerDebug> debug = system.plannerDebug())
+          drawOverlay(image, camera, overlayOf(*debug));
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05d.png", f);
       if (!writePng((runDir / "frames" / name).string(), image))

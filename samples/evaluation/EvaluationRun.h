@@ -26,6 +26,8 @@ struct RunRequest {
   int renderEvery = 0;  // 0 = no frames
   int renderWidth = 640;
   int renderHeight = 360;
+  // Draws the system's debug data (CameraSystem::plannerDebug) over the rendered frames.
+  bool renderDebug = false;
   uint32_t workerThreads = 0;  // cinetrack's context; 0 = all cores
   // The target's body in the dynamic simulation (DynamicSimulation::AvatarBody); off
   // reproduces the runs from before it had one.

@@ -24,7 +24,7 @@ using namespace ctsamples;
 const char* const kUsage = R"(usage:
   cinetrack_evaluate --scene <file|name> --system <name> --seed S --out DIR
                      [--duration SECONDS] [--config-json FILE] [--set key=value ...]
-                     [--render-every N] [--render-size WxH] [--threads N]
+                     [--render-every N] [--render-size WxH] [--render-debug] [--threads N]
                      [--no-target-body]
   cinetrack_evaluate --matrix --out DIR [--seeds 1,2,3] [--systems a,b] [--scenes a,b]
                      [--duration SECONDS] [--config-json FILE] [--set key=value ...]
@@ -49,6 +49,10 @@ system x seed, writes DIR/matrix.json and prints a table.
                   --matrix, --set and --config-json apply to cinetrack only.
   --render-every  write every N-th frame to <run dir>/frames/frame_%05d.png (0 = off)
   --render-size   rendered frame size, default 640x360
+  --render-debug  draw cinetrack's debug data (ct_tracker_get_debug) over the frames: the
+                  candidate viewpoints and the goal, the five cheapest tracks, the target
+                  sphere and distance range, the sight rays by class and the view guard's
+                  offset (docs/INTEGRATION.md#debug-drawing gives the colours)
   --threads       cinetrack's worker threads (0 = all cores, the default)
   --no-target-body  the dynamic scene as it ran before the target had a body: boxes pass
                   through the target (and sit inside its sphere), for comparison
@@ -66,6 +70,7 @@ struct Options {
   std::optional<std::string> configJson;
   std::vector<std::string> sets;
   int renderEvery = 0, renderWidth = 640, renderHeight = 360;
+  bool renderDebug = false;
   uint32_t threads = 0;
   bool targetBody = true;
   std::vector<uint64_t> seeds = {1, 2, 3};
@@ -110,6 +115,8 @@ std::optional<std::string> parseArguments(int argc, char** argv, Options& o) {
       o.matrix = true;
     } else if (arg == "--no-target-body") {
       o.targetBody = false;
+    } else if (arg == "--render-debug") {
+      o.renderDebug = true;
     } else if (arg == "--scene" || arg == "--system" || arg == "--out" || arg == "--seed" ||
                arg == "--duration" || arg == "--config-json" || arg == "--set" ||
                arg == "--render-every" || arg == "--render-size" || arg == "--threads" ||
@@ -228,6 +235,7 @@ int runSingle(const Options& o, const Json& parameters) {
   request.renderEvery = o.renderEvery;
   request.renderWidth = o.renderWidth;
   request.renderHeight = o.renderHeight;
+  request.renderDebug = o.renderDebug;
   request.workerThreads = o.threads;
   request.targetBody = o.targetBody;
   const std::string label = runLabel(sceneNameOf(request.scenePath), o.system, o.seed);

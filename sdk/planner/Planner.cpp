@@ -39,6 +39,23 @@ double meanOfFiveCheapest(const EvaluationResult& evaluation) {
   return n ? sum / n : 0.0;
 }
 
+std::vector<size_t> cheapestTracks(const EvaluationResult& evaluation, size_t count) {
+  std::vector<size_t> order;
+  order.reserve(evaluation.costs.size());
+  for (size_t j = 0; j < evaluation.costs.size(); ++j)
+    if (evaluation.costIsExact(j)) order.push_back(j);
+  const size_t kept = std::min(count, order.size());
+  // The pair (total, index) orders ties by index; NaN totals never reach a plan.
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(kept), order.end(),
+                    [&](size_t a, size_t b) {
+                      const double ca = evaluation.costs[a].total;
+                      const double cb = evaluation.costs[b].total;
+                      return ca < cb || (!(cb < ca) && a < b);
+                    });
+  order.resize(kept);
+  return order;
+}
+
 Result<std::unique_ptr<Planner>> Planner::create(const PlannerConfig& config,
                                                  std::shared_ptr<TrackEvaluator> evaluator) {
   if (!evaluator) return invalidArgument("evaluator: null");
@@ -70,6 +87,21 @@ void Planner::applyRuntimeConfig(const PlannerConfig& config) {
 
 bool Planner::tracesMotionSlices() const {
   return config_.predictInstanceMotion && evaluator_->tracesMotionSlices();
+}
+
+void Planner::keepBestTracks(const EvaluationRequest& request, PlanResult& out) const {
+  const int steps = config_.steps;
+  const std::vector<size_t> order = cheapestTracks(out.evaluation, kRankedTracks);
+  out.bestTracks.resize(order.size());
+  for (size_t r = 0; r < order.size(); ++r) {
+    RankedTrack& ranked = out.bestTracks[r];
+    ranked.index = order[r];
+    ranked.cost = out.evaluation.costs[order[r]].total;
+    const WorldTrack track = WorldTrack::fromRequest(request, order[r]);
+    ranked.points.resize(static_cast<size_t>(steps) + 1);
+    for (int k = 0; k <= steps; ++k)
+      ranked.points[static_cast<size_t>(k)] = track.position(static_cast<double>(k) / steps);
+  }
 }
 
 void Planner::traceChosenTrack(const RaySnapshot& rays, const EvaluationRequest& request,
@@ -153,6 +185,7 @@ Result<PlanResult> Planner::plan(const PlanRequest& in) {
   out.track = WorldTrack::fromRequest(request, out.trackIndex);
 
   out.meanCostOfFiveBest = meanOfFiveCheapest(out.evaluation);
+  keepBestTracks(request, out);
 
   traceChosenTrack(rays, request, out);
 

@@ -38,6 +38,16 @@ struct PlanRequest {
   std::vector<RaySnapshotPtr> motionSlices;
 };
 
+// One of the cheapest tracks of a plan, kept for debug drawing.
+struct RankedTrack {
+  size_t index = 0;          // into the sampled track set
+  double cost = 0;           // its exact total, transition included
+  std::vector<Vec3> points;  // the track in the world at the plan's steps k = 0..steps
+};
+
+// How many of a plan's cheapest tracks PlanResult::bestTracks keeps.
+constexpr size_t kRankedTracks = 5;
+
 struct PlanResult {
   double startTime = 0;
   double horizon = 0;
@@ -56,6 +66,10 @@ struct PlanResult {
   double elapsedMs = 0;            // the whole plan, prediction included when the tracker ran it
   bool predictorFallback = false;  // the predictor answered with constant velocity
   uint64_t sceneVersion = 0;       // of the committed scene the plan traced
+  // The kRankedTracks cheapest tracks with exact costs (fewer when there are fewer),
+  // cheapest first: the first is the chosen one. Sampled once per plan, on the thread that
+  // plans, so that reading them costs the tracker's update nothing.
+  std::vector<RankedTrack> bestTracks;
 
   // Fraction of the target's samples the planner expects to see at time t.
   double expectedVisibility(double t) const;
@@ -64,6 +78,10 @@ struct PlanResult {
 // The mean of the five cheapest exact totals (fewer when there are fewer tracks), the
 // paper's figure 8c.
 double meanOfFiveCheapest(const EvaluationResult& evaluation);
+
+// The indices of the count cheapest tracks with exact costs, cheapest first, ties going to
+// the lower index (the argmin rule of lowestCostTrack).
+std::vector<size_t> cheapestTracks(const EvaluationResult& evaluation, size_t count);
 
 class Planner {
  public:
@@ -88,6 +106,8 @@ class Planner {
   // The evaluation request of one plan: the fields set from the config at creation, and
   // this plan's transform, times, sphere centres and continuity.
   const EvaluationRequest& requestFor(const PlanRequest& in, const AnimationTransform& transform);
+  // PlanResult::bestTracks from the evaluation, each sampled at the plan's steps.
+  void keepBestTracks(const EvaluationRequest& request, PlanResult& out) const;
   // The chosen track's own rays again (steps * N, a small share of the plan), so the
   // tracker knows what the camera is expected to see without the whole texture.
   void traceChosenTrack(const RaySnapshot& rays, const EvaluationRequest& request,

@@ -20,6 +20,7 @@ constexpr int kInsideCollidedRays = 4;
 void SightProbe::restart() {
   insideArmed_ = true;
   occlusionArmed_ = true;
+  lastRayCount_ = 0;
 }
 
 SightVerdict SightProbe::look(const RaySnapshot& rays, const Vec3& camera, const Vec3& centre,
@@ -33,6 +34,9 @@ SightVerdict SightProbe::look(const RaySnapshot& rays, const Vec3& camera, const
   queries[kTrackerSphereRays] = insideProbe(camera, insideProbeTopY(rays));
   rays.classify(queries.data(), queries.size(), settings_.rayEpsilon, classes.data());
   const auto sphereEnd = classes.begin() + kTrackerSphereRays;
+  for (int r = 0; r < kTrackerSphereRays; ++r)
+    lastRays_[r] = SightRay{camera, centre + settings_.targetRadius * kDirections[r], classes[r]};
+  lastRayCount_ = kTrackerSphereRays;
 
   SightVerdict verdict;
   if (settings_.replanOccludedRays > 0) {

@@ -13,6 +13,10 @@
 //   at its edge would only trade one way past it for another.
 // Each is reported once per onset: the probe re-arms when the condition ends.
 
+#include <array>
+#include <cstddef>
+
+#include "sdk/config/PlannerConfig.h"
 #include "sdk/math/Types.h"
 #include "sdk/ray/RayBackend.h"
 
@@ -27,6 +31,14 @@ struct SightVerdict {
     cameraInside = cameraInside || later.cameraInside;
     occlusionOnset = occlusionOnset || later.occlusionOnset;
   }
+};
+
+// One ray of the probe's last look, for debug drawing: from the camera to a point on the
+// target sphere, with what it met.
+struct SightRay {
+  Vec3 from = Vec3::Zero();
+  Vec3 to = Vec3::Zero();
+  RayClass rayClass = RayClass::Visible;
 };
 
 struct SightProbeSettings {
@@ -48,10 +60,18 @@ class SightProbe {
   SightVerdict look(const RaySnapshot& rays, const Vec3& camera, const Vec3& centre,
                     bool sceneChangedSincePlan);
 
+  const SightProbeSettings& settings() const { return settings_; }
+  // The sphere rays of the last look since the last restart: the first lastRayCount()
+  // entries of lastRays() (0 before the first look).
+  const std::array<SightRay, kTrackerSphereRays>& lastRays() const { return lastRays_; }
+  size_t lastRayCount() const { return lastRayCount_; }
+
  private:
   SightProbeSettings settings_;
   bool insideArmed_ = true;
   bool occlusionArmed_ = true;
+  std::array<SightRay, kTrackerSphereRays> lastRays_{};
+  size_t lastRayCount_ = 0;
 };
 
 }  // namespace cinetrack

@@ -190,6 +190,7 @@ Status Tracker::bestViewpoint(const TargetState& target, const Vec3& heading,
 void Tracker::restartAt(const TargetState& target, const Vec3& heading, const Vec3& camera) {
   ++generation_;
   curve_.restart(camera);
+  lastAccepted_.reset();
   viewGuard_.reset();
   target_ = target;
   haveTarget_ = true;
@@ -322,6 +323,7 @@ void Tracker::recordPlanStats(const PlanResult& plan) {
 void Tracker::acceptPlan(std::shared_ptr<PlanResult> plan, const SceneSnapshot& snapshot) {
   adaptive_.update(plan->evaluation.histograms);
   recordPlanStats(*plan);
+  lastAccepted_ = plan;
   if (!curve_.accept(std::move(plan), time_, *snapshot.rays, switchSettings()))
     ++stats_.unsmoothedSwitches;
 }
@@ -490,6 +492,20 @@ void Tracker::applyStageSettings() {
   sightProbe_.setSettings(sightProbeSettingsOf(config_));
   viewGuard_.setSettings(viewGuardSettingsOf(config_));
   aim_.setDamping(config_.lookDampingS);
+}
+
+TrackerDebug Tracker::debug() const {
+  TrackerDebug d;
+  d.plan = lastAccepted_;
+  d.targetCentre = target_.position + config_.targetOffset;
+  d.targetRadius = sightProbe_.settings().targetRadius;
+  d.distanceMin = config_.distanceMin;
+  d.distanceMax = config_.distanceMax;
+  d.sightRays = sightProbe_.lastRays();
+  d.sightRayCount = sightProbe_.lastRayCount();
+  d.viewGuardOffset = viewGuard_.offset();
+  d.viewGuardActive = viewGuard_.active();
+  return d;
 }
 
 PlannerConfig Tracker::effectiveConfig() const {

@@ -81,6 +81,24 @@ struct TrackerStats {
   int goalViewpoint = -1;
 };
 
+// What a host draws to see the tracker's decisions (ct_tracker_get_debug): values and
+// one shared plan, so that taking it copies no track.
+struct TrackerDebug {
+  // The last plan accepted since the last reset or cut (null before one): its goal
+  // selection (the candidate viewpoints' positions, which one is the goal) and its
+  // bestTracks.
+  std::shared_ptr<const PlanResult> plan;
+  Vec3 targetCentre = Vec3::Zero();  // the target sphere of the last update
+  double targetRadius = 0;
+  double distanceMin = 0;  // distance_range
+  double distanceMax = 0;
+  // The sight probe's rays of the last update, from the played camera to the sphere.
+  std::array<SightRay, kTrackerSphereRays> sightRays{};
+  size_t sightRayCount = 0;
+  Vec3 viewGuardOffset = Vec3::Zero();  // shown camera minus played track's point
+  bool viewGuardActive = false;
+};
+
 class Tracker {
  public:
   // scene must outlive the tracker (the C ABI guarantees it by reference counting).
@@ -120,6 +138,7 @@ class Tracker {
   const Status& lastPlanError() const { return lastError_; }
   // The played plan, or null before the first. Shared: stays valid while held.
   std::shared_ptr<const PlanResult> currentPlan() const { return curve_.current(); }
+  TrackerDebug debug() const;
   const PlannerConfig& config() const { return config_; }
   // The configuration in force: the creation's, with the viewpoints and predictor set
   // since.
@@ -203,6 +222,8 @@ class Tracker {
   LeftBehindWatch leftBehind_;
   ViewGuard viewGuard_;  // where the shown camera leaves the played curve for a clear view
   Aim aim_;
+  // The last plan accepted, for debug drawing; a plan waiting for its start is in it too.
+  std::shared_ptr<const PlanResult> lastAccepted_;
 
   // The planner has yet to take the run-time keys set since the last launch.
   bool plannerConfigPending_ = false;

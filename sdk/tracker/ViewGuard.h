@@ -59,6 +59,8 @@ class ViewGuard {
   void reset() { offset_ = Vec3::Zero(); }
 
   const Vec3& offset() const { return offset_; }
+  // Whether the shown camera is off the track: an offset is held or fading.
+  bool active() const { return !offset_.isZero(); }
   // Frames in which the guard had to look for a new spot (the view from where it showed
   // the camera was blocked).
   uint64_t moves() const { return moves_; }

@@ -86,6 +86,7 @@ Status GoalSelector::select(const std::vector<Viewpoint>& viewpoints, const RayS
       collided += c == RayClass::Collided;
     }
     ViewpointVisibility& visibility = out.viewpoints[v];
+    visibility.position = frame.cameraPosition(viewpoints[v]);
     visibility.occludedFraction = static_cast<double>(occluded) / static_cast<double>(samples);
     visibility.collidedFraction = static_cast<double>(collided) / static_cast<double>(samples);
     visibility.inside = probeSaysInside(classScratch_[sightRays + v]);

@@ -26,6 +26,7 @@
 namespace cinetrack {
 
 struct ViewpointVisibility {
+  Vec3 position = Vec3::Zero();   // the camera position tested, world
   double occludedFraction = 0.0;  // of the N rays from this viewpoint's camera position
   double collidedFraction = 0.0;
   bool inside = false;     // the inside probe read Collided: inside a closed mesh

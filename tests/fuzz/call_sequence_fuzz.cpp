@@ -315,7 +315,7 @@ struct Harness {
   }
 
   void step(uint8_t op) {
-    switch (op % 23) {
+    switch (op % 24) {
       case 0: {  // ct_context_create
         if (contexts.size() >= 2) return;
         ct_context_desc desc{};
@@ -611,6 +611,26 @@ struct Harness {
         checkStatus(
             ct_scene_set_instance_velocity(scene, id, in.orNull(linear), in.orNull(angular)),
             "ct_scene_set_instance_velocity");
+        return;
+      }
+      case 22: {  // ct_tracker_get_debug: buffers of any size, NULL or not
+        std::vector<double> viewpoints(3 * 8), tracks(3 * 64), rays(6 * 6);
+        std::vector<uint8_t> classes(6);
+        ct_debug_draw debug;
+        std::memset(&debug, 0, sizeof debug);
+        debug.struct_size = in.chance(8) ? in.u8() : sizeof debug;
+        debug.viewpoint_positions = in.orNull(viewpoints.data());
+        debug.track_points = in.orNull(tracks.data());
+        debug.sight_ray_points = in.orNull(rays.data());
+        debug.sight_ray_classes = in.orNull(classes.data());
+        debug.viewpoint_capacity = in.u8() % 9;
+        debug.track_point_capacity = in.u8() % 65;
+        debug.sight_ray_capacity = in.u8() % 7;
+        const ct_status s = ct_tracker_get_debug(pick(trackers), in.orNull(&debug));
+        checkStatus(s, "ct_tracker_get_debug");
+        if (s == CT_OK && debug.sight_ray_classes)
+          for (uint32_t r = 0; r < debug.sight_ray_count; ++r)
+            if (classes[r] > CT_RAY_COLLIDED) broken("ct_tracker_get_debug: not a ray class");
         return;
       }
       default: {

@@ -27,7 +27,7 @@ gtest_discover_tests(cinetrack_recordings_tests DISCOVERY_MODE PRE_TEST DISCOVER
 # The samples' renderer (samples/render), label `scene` too.
 if(TARGET cinetrack_samples_render)
   find_package(PNG REQUIRED)
-  add_executable(cinetrack_render_tests render_test.cpp)
+  add_executable(cinetrack_render_tests render_test.cpp debug_overlay_test.cpp)
   target_link_libraries(cinetrack_render_tests PRIVATE cinetrack_samples_render PNG::PNG GTest::gtest_main)
   cinetrack_target_defaults(cinetrack_render_tests)
   gtest_discover_tests(cinetrack_render_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -558,6 +559,37 @@ TEST(EvaluationRun, RendersEveryNthFrame) {
   for (const char* name : {"frame_00000.png", "frame_00005.png", "frame_00010.png"})
     EXPECT_GT(std::filesystem::file_size(frames / name), 0u) << name;
   EXPECT_FALSE(std::filesystem::exists(frames / "frame_00001.png"));
+  std::filesystem::remove_all(out);
+}
+
+// cinetrack's debug data drawn over the frames: the same run with and without it gives
+// other pixels (and the run without is unchanged by the option's existence).
+TEST(EvaluationRun, RenderDebugDrawsOverTheFrames) {
+  if (!renderingAvailable()) GTEST_SKIP() << "built without samples/render (needs libpng)";
+  const std::filesystem::path out = freshDirectory("render_debug");
+  RunRequest request;
+  request.scenePath = resolveScenePath("columns_gate");
+  request.system = "cinetrack";
+  request.parameters = Json{{"tracks", 200}, {"steps", 30}};
+  request.durationS = 0.1;
+  request.renderEvery = 5;
+  request.renderWidth = 96;
+  request.renderHeight = 54;
+  request.outRoot = (out / "plain").string();
+  ASSERT_TRUE(runEvaluation(request));
+  request.renderDebug = true;
+  request.outRoot = (out / "debug").string();
+  ASSERT_TRUE(runEvaluation(request));
+  const std::filesystem::path frame =
+      std::filesystem::path("columns_gate") / "cinetrack" / "seed1" / "frames" / "frame_00005.png";
+  auto bytes = [](const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string plain = bytes(out / "plain" / frame), debug = bytes(out / "debug" / frame);
+  ASSERT_FALSE(plain.empty());
+  ASSERT_FALSE(debug.empty());
+  EXPECT_NE(plain, debug);
   std::filesystem::remove_all(out);
 }
 

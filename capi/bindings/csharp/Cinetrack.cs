@@ -132,6 +132,18 @@ namespace Cinetrack
         public override string ToString() { return string.Format("({0:F3}, {1:F3}, {2:F3}, {3:F3})", X, Y, Z, W); }
     }
 
+    /// <summary>double[5] of ct_debug_draw.track_costs (CT_DEBUG_BEST_TRACKS).</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct Double5
+    {
+        public double A, B, C, D, E;
+
+        public double this[int i]
+        {
+            get { switch (i) { case 0: return A; case 1: return B; case 2: return C; case 3: return D; case 4: return E; } throw new IndexOutOfRangeException(); }
+        }
+    }
+
     /// <summary>One goal viewpoint for ct_tracker_set_viewpoints (3 doubles, blittable).</summary>
     [StructLayout(LayoutKind.Sequential)]
     public struct Viewpoint
@@ -232,6 +244,54 @@ namespace Cinetrack
 
         public static readonly uint Size = (uint)Marshal.SizeOf(typeof(PlanInfo));
         public static PlanInfo Create() { var s = new PlanInfo(); s.StructSize = Size; return s; }
+    }
+
+    /// <summary>ct_debug_draw: what the tracker keeps for debug drawing. The buffer fields
+    /// are pointers to caller-owned memory; Tracker.GetDebug fills them from
+    /// DebugDrawBuffers.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct DebugDraw
+    {
+        public const int BestTracks = 5;  // CT_DEBUG_BEST_TRACKS
+
+        public uint StructSize;
+        public uint HasPlan;
+        public IntPtr ViewpointPositions;
+        public IntPtr TrackPoints;
+        public IntPtr SightRayPoints;
+        public IntPtr SightRayClasses;
+        public uint ViewpointCapacity;
+        public uint TrackPointCapacity;
+        public uint SightRayCapacity;
+        public uint ViewpointCount;
+        public int GoalViewpoint;
+        public uint TrackCount;
+        public uint PointsPerTrack;
+        public uint SightRayCount;
+        public Double5 TrackCosts;
+        public Double3 GoalPosition;
+        public Double3 TargetCentre;
+        public double TargetRadius;
+        public double DistanceMin;
+        public double DistanceMax;
+        public Double3 ViewGuardOffset;
+        public uint ViewGuardActive;
+        public uint Reserved;
+
+        public static readonly uint Size = (uint)Marshal.SizeOf(typeof(DebugDraw));
+        public static DebugDraw Create() { var s = new DebugDraw(); s.StructSize = Size; return s; }
+    }
+
+    /// <summary>The arrays Tracker.GetDebug writes into, grown only when the tracker has
+    /// more to give than they hold, so that a host drawing every frame allocates nothing
+    /// once they have their size. Tracks: TrackCount polylines of PointsPerTrack points,
+    /// one after the other, cheapest first. Sight rays: origin and end per ray.</summary>
+    public sealed class DebugDrawBuffers
+    {
+        public Double3[] Viewpoints = new Double3[0];
+        public Double3[] TrackPoints = new Double3[0];
+        public Double3[] SightRayPoints = new Double3[0];
+        public byte[] SightRayClasses = new byte[0];
     }
 
     /// <summary>ct_context_desc. LogCallback is a function pointer (see Context for a managed one).</summary>
@@ -379,6 +439,9 @@ namespace Cinetrack
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
         public static extern Status ct_tracker_get_plan(TrackerHandle tracker, ref PlanInfo outPlan,
                                                         Double3[] positionsOut, uint capacity);
+
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
+        public static extern Status ct_tracker_get_debug(TrackerHandle tracker, ref DebugDraw debug);
 
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
         public static extern Status ct_tracker_get_config(TrackerHandle tracker, byte[] buffer, UIntPtr capacity,
@@ -816,6 +879,47 @@ namespace Cinetrack
                 info = GetPlan(points);
             }
             return (int)Math.Min(info.PointCount, (uint)points.Length);
+        }
+
+        /// <summary>What the tracker keeps for debug drawing (ct_tracker_get_debug), its
+        /// viewpoints, tracks and sight rays written into buffers (grown when too small).
+        /// The returned struct's counts say how much of each array holds data; its pointer
+        /// fields are only valid during the call.</summary>
+        public DebugDraw GetDebug(DebugDrawBuffers buffers)
+        {
+            if (buffers == null) throw new ArgumentNullException("buffers");
+            var d = DebugDraw.Create();
+            Native.Check(Native.ct_tracker_get_debug(Handle, ref d), "ct_tracker_get_debug");
+            if (buffers.Viewpoints.Length < d.ViewpointCount) buffers.Viewpoints = new Double3[d.ViewpointCount];
+            uint points = d.TrackCount * d.PointsPerTrack;
+            if (buffers.TrackPoints.Length < points) buffers.TrackPoints = new Double3[points];
+            if (buffers.SightRayPoints.Length < 2 * d.SightRayCount) buffers.SightRayPoints = new Double3[2 * d.SightRayCount];
+            if (buffers.SightRayClasses.Length < d.SightRayCount) buffers.SightRayClasses = new byte[d.SightRayCount];
+            // Four handles rather than an array of them: nothing is allocated per call.
+            GCHandle viewpoints = GCHandle.Alloc(buffers.Viewpoints, GCHandleType.Pinned);
+            GCHandle tracks = GCHandle.Alloc(buffers.TrackPoints, GCHandleType.Pinned);
+            GCHandle rays = GCHandle.Alloc(buffers.SightRayPoints, GCHandleType.Pinned);
+            GCHandle classes = GCHandle.Alloc(buffers.SightRayClasses, GCHandleType.Pinned);
+            try
+            {
+                d.ViewpointPositions = viewpoints.AddrOfPinnedObject();
+                d.ViewpointCapacity = (uint)buffers.Viewpoints.Length;
+                d.TrackPoints = tracks.AddrOfPinnedObject();
+                d.TrackPointCapacity = (uint)buffers.TrackPoints.Length;
+                d.SightRayPoints = rays.AddrOfPinnedObject();
+                d.SightRayClasses = classes.AddrOfPinnedObject();
+                d.SightRayCapacity = (uint)Math.Min(buffers.SightRayPoints.Length / 2, buffers.SightRayClasses.Length);
+                Native.Check(Native.ct_tracker_get_debug(Handle, ref d), "ct_tracker_get_debug");
+            }
+            finally
+            {
+                viewpoints.Free();
+                tracks.Free();
+                rays.Free();
+                classes.Free();
+            }
+            d.ViewpointPositions = d.TrackPoints = d.SightRayPoints = d.SightRayClasses = IntPtr.Zero;
+            return d;
         }
 
         public void SetViewpoints(Viewpoint[] viewpoints)

@@ -133,6 +133,7 @@ class VersionMismatchError(ImportError):
 
 _c_double3 = ctypes.c_double * 3
 _c_double4 = ctypes.c_double * 4
+DEBUG_BEST_TRACKS = 5  # CT_DEBUG_BEST_TRACKS
 
 # Opaque handle types, so that a scene handle passed where a context is expected is refused
 # by ctypes instead of reaching the library.
@@ -263,6 +264,36 @@ class PlanInfo(_SizedStructure):
     ]
 
 
+class DebugDraw(_SizedStructure):
+    """ct_debug_draw: what the tracker keeps for debug drawing; the buffers are the
+    caller's (Tracker.debug fills them)."""
+    _fields_ = [
+        ("struct_size", ctypes.c_uint32),
+        ("has_plan", ctypes.c_uint32),
+        ("viewpoint_positions", ctypes.POINTER(ctypes.c_double)),
+        ("track_points", ctypes.POINTER(ctypes.c_double)),
+        ("sight_ray_points", ctypes.POINTER(ctypes.c_double)),
+        ("sight_ray_classes", ctypes.POINTER(ctypes.c_uint8)),
+        ("viewpoint_capacity", ctypes.c_uint32),
+        ("track_point_capacity", ctypes.c_uint32),
+        ("sight_ray_capacity", ctypes.c_uint32),
+        ("viewpoint_count", ctypes.c_uint32),
+        ("goal_viewpoint", ctypes.c_int32),
+        ("track_count", ctypes.c_uint32),
+        ("points_per_track", ctypes.c_uint32),
+        ("sight_ray_count", ctypes.c_uint32),
+        ("track_costs", ctypes.c_double * DEBUG_BEST_TRACKS),
+        ("goal_position", _c_double3),
+        ("target_centre", _c_double3),
+        ("target_radius", ctypes.c_double),
+        ("distance_min", ctypes.c_double),
+        ("distance_max", ctypes.c_double),
+        ("view_guard_offset", _c_double3),
+        ("view_guard_active", ctypes.c_uint32),
+        ("reserved", ctypes.c_uint32),
+    ]
+
+
 # void (*ct_log_callback)(void* user_data, ct_log_level level, const char* message)
 LogCallback = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_int32, ctypes.c_char_p)
 
@@ -284,6 +315,7 @@ STRUCTS = {
     "ct_camera_pose": CameraPose,
     "ct_tracker_stats": TrackerStats,
     "ct_plan_info": PlanInfo,
+    "ct_debug_draw": DebugDraw,
     "ct_context_desc": ContextDesc,
 }
 
@@ -323,6 +355,7 @@ PROTOTYPES = [
     ("ct_tracker_set_predictor", _STATUS, [TrackerHandle, ctypes.c_int32]),
     ("ct_tracker_get_stats", _STATUS, [TrackerHandle, _P(TrackerStats)]),
     ("ct_tracker_get_plan", _STATUS, [TrackerHandle, _P(PlanInfo), _P(ctypes.c_double), ctypes.c_uint32]),
+    ("ct_tracker_get_debug", _STATUS, [TrackerHandle, _P(DebugDraw)]),
     ("ct_tracker_get_config", _STATUS, [TrackerHandle, ctypes.c_char_p, ctypes.c_size_t,
                                         _P(ctypes.c_size_t)]),
     ("ct_tracker_set_config", _STATUS, [TrackerHandle, ctypes.c_char_p]),
@@ -756,6 +789,44 @@ class Tracker(_Handle):
         _lib.ct_tracker_get_plan(self.handle, ctypes.byref(info), points, capacity)
         n = min(capacity, info.point_count)
         return info, [tuple(points[3 * i:3 * i + 3]) for i in range(n)]
+
+    def debug(self):
+        """What the tracker keeps for debug drawing (ct_tracker_get_debug), as a dict:
+        has_plan, viewpoints [(x, y, z)] and goal_viewpoint (an index, -1 without a plan),
+        goal_position, tracks [(cost, [(x, y, z), ...])] cheapest first, target_centre,
+        target_radius, distance_range (min, max), sight_rays [((x, y, z), (x, y, z),
+        RayClass)], view_guard_offset and view_guard_active. Two calls: the counts, then
+        the data into buffers of those sizes."""
+        d = DebugDraw()
+        _lib.ct_tracker_get_debug(self.handle, ctypes.byref(d))
+        viewpoints = (ctypes.c_double * (3 * d.viewpoint_count))()
+        points = (ctypes.c_double * (3 * d.track_count * d.points_per_track))()
+        rays = (ctypes.c_double * (6 * d.sight_ray_count))()
+        classes = (ctypes.c_uint8 * d.sight_ray_count)()
+        d.viewpoint_positions, d.viewpoint_capacity = viewpoints, d.viewpoint_count
+        d.track_points, d.track_point_capacity = points, d.track_count * d.points_per_track
+        d.sight_ray_points, d.sight_ray_classes = rays, classes
+        d.sight_ray_capacity = d.sight_ray_count
+        _lib.ct_tracker_get_debug(self.handle, ctypes.byref(d))
+
+        def xyz(buffer, i):
+            return tuple(buffer[3 * i:3 * i + 3])
+        per = d.points_per_track
+        return {
+            "has_plan": bool(d.has_plan),
+            "viewpoints": [xyz(viewpoints, i) for i in range(d.viewpoint_count)],
+            "goal_viewpoint": d.goal_viewpoint,
+            "goal_position": tuple(d.goal_position),
+            "tracks": [(d.track_costs[t], [xyz(points, t * per + k) for k in range(per)])
+                       for t in range(d.track_count)],
+            "target_centre": tuple(d.target_centre),
+            "target_radius": d.target_radius,
+            "distance_range": (d.distance_min, d.distance_max),
+            "sight_rays": [(xyz(rays, 2 * i), xyz(rays, 2 * i + 1), RayClass(classes[i]))
+                           for i in range(d.sight_ray_count)],
+            "view_guard_offset": tuple(d.view_guard_offset),
+            "view_guard_active": bool(d.view_guard_active),
+        }
 
     def config(self):
         """The effective configuration, defaults included, as a dict (ct_tracker_get_config)."""

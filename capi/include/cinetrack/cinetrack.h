@@ -198,6 +198,52 @@ typedef struct ct_plan_info {
   double cost;                  /* total; the parts are in ct_tracker_stats */
 } ct_plan_info;
 
+/* How many of a plan's cheapest tracks ct_tracker_get_debug gives. */
+#define CT_DEBUG_BEST_TRACKS 5u
+
+/* What the tracker decided and saw, for drawing over the host's view
+ * (ct_tracker_get_debug). The caller owns every buffer and sets the fields marked "in";
+ * the call writes the fields marked "out". A buffer may be NULL with capacity 0: that part
+ * is then only counted. The counts change only in ct_tracker_update and ct_tracker_reset,
+ * so a query with NULL buffers followed by a call with buffers of those sizes, with no
+ * update or reset in between, always fits. The layout has no padding (216 bytes with
+ * 64-bit pointers). */
+typedef struct ct_debug_draw {
+  uint32_t struct_size;          /* in: sizeof(ct_debug_draw) */
+  uint32_t has_plan;             /* out: 0 before the first plan since a reset or cut: the
+                                  * viewpoint and track parts are then empty */
+  /* in: caller-owned buffers */
+  double* viewpoint_positions;   /* viewpoint_capacity * 3 doubles: the candidate viewpoints
+                                  * of the last plan in priority order, world, as placed
+                                  * around the target at the end of its horizon */
+  double* track_points;          /* track_point_capacity * 3 doubles: track_count polylines of
+                                  * points_per_track positions each, one after the other,
+                                  * the cheapest track first (the one played) */
+  double* sight_ray_points;      /* sight_ray_capacity * 6 doubles: per ray its origin (the
+                                  * played camera) then its end on the target sphere */
+  uint8_t* sight_ray_classes;    /* sight_ray_capacity bytes, each a ct_ray_class */
+  uint32_t viewpoint_capacity;   /* in: viewpoints the buffer holds */
+  uint32_t track_point_capacity; /* in: points the buffer holds, all tracks together */
+  uint32_t sight_ray_capacity;   /* in: rays both sight ray buffers hold */
+  uint32_t viewpoint_count;      /* out: candidate viewpoints of the last plan */
+  int32_t goal_viewpoint;        /* out: the index of the goal among them, -1 without a plan */
+  uint32_t track_count;          /* out: 0..CT_DEBUG_BEST_TRACKS */
+  uint32_t points_per_track;     /* out: the plan's steps + 1, 0 without a plan */
+  uint32_t sight_ray_count;      /* out: the sight rays of the last update (6), 0 before one */
+  double track_costs[5];         /* out: CT_DEBUG_BEST_TRACKS entries, the total cost per
+                                  * track, ascending; those from track_count on are 0 */
+  double goal_position[3];       /* out: q_goal, metres (0 without a plan) */
+  double target_centre[3];       /* out: the target sphere of the last update: its position
+                                  * plus the config's target_offset */
+  double target_radius;          /* out: the config's target_radius */
+  double distance_min;           /* out: the config's distance_range */
+  double distance_max;
+  double view_guard_offset[3];   /* out: shown camera minus the played track's point */
+  uint32_t view_guard_active;    /* out: 1 while the offset is not zero (the guard holds the
+                                  * camera off its track or fades it back) */
+  uint32_t reserved;             /* 0 */
+} ct_debug_draw;
+
 /* Called for library messages (backend choice, fallbacks, warnings), always on the thread
  * that made the call that produced the message, before that call returns. message is
  * valid only during the callback. */
@@ -408,6 +454,20 @@ CT_API ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_
  *                   (ask for point_count first). At most capacity points are written. */
 CT_API ct_status ct_tracker_get_plan(ct_tracker tracker, ct_plan_info* out_plan, double* positions_out,
                                      uint32_t capacity);
+
+/* Fills debug (struct_size and the buffers set by the caller) with what the tracker keeps
+ * for drawing: the last plan's candidate and goal viewpoints and its CT_DEBUG_BEST_TRACKS
+ * cheapest tracks, the target sphere and distance range, the sight rays of the last update
+ * and the view guard's offset. Reads only values the tracker keeps anyway: no ray is cast
+ * and no plan waited for, so it may be called every frame; the tracks are sampled once
+ * per plan, when the plan is made.
+ * Every count is written whatever the buffers' capacities. All or nothing: when a buffer
+ * given (not NULL) is smaller than its count, the call returns INVALID_ARGUMENT naming
+ * it, writes the counts and the fixed-size fields, and writes no buffer at all.
+ * Errors: INVALID_ARGUMENT (NULL tracker or debug, struct_size smaller than the first
+ * ct_debug_draw, a buffer NULL with a capacity above 0, a buffer too small). The same
+ * thread rules as every tracker call: not concurrently with ct_tracker_update. */
+CT_API ct_status ct_tracker_get_debug(ct_tracker tracker, ct_debug_draw* debug);
 
 /* Writes the tracker's effective configuration as a JSON object: every key
  * ct_tracker_create takes, defaults included, with the viewpoints and predictor in force

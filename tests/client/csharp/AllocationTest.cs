@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 // The per-frame path of the C# binding allocates nothing on the managed heap once warm:
 // what a Unity camera does every LateUpdate (a moved instance's matrix converted and
-// sent, a commit, the tracker's update, the plan's polyline for debug drawing, the pose
-// converted back) runs 10,000 times while GC.GetAllocatedBytesForCurrentThread() must
-// not move. First it checks that the counter does see a deliberate small allocation, so
-// a counter that never moves cannot pass the test.
+// sent, a commit, the tracker's update, the plan's polyline and the debug data for debug
+// drawing, the pose converted back) runs 10,000 times while
+// GC.GetAllocatedBytesForCurrentThread() must not move. First it checks that the counter
+// does see a deliberate small allocation, so a counter that never moves cannot pass the
+// test.
 using System;
 
 namespace Cinetrack.Tests
@@ -41,6 +42,7 @@ namespace Cinetrack.Tests
                     var unityMatrix = Scenario.Box(-1, 0, -20, 1, 2, -19.8);
                     var transform = new double[16];
                     Double3[] polyline = null;
+                    var debugBuffers = new DebugDrawBuffers();
                     var target = new TargetState();
                     double sink = 0;
                     long allocatedFrom = 0;
@@ -69,7 +71,8 @@ namespace Cinetrack.Tests
                         UnityConversion.PoseToUnity(pose, out position, out rotation, out lookAt);
                         PlanInfo info;
                         int points = tracker.GetPlanPolyline(ref polyline, out info);
-                        sink += position.X + rotation.W + lookAt.Y + points;
+                        DebugDraw debug = tracker.GetDebug(debugBuffers);
+                        sink += position.X + rotation.W + lookAt.Y + points + debug.TrackCount;
                     }
                     long allocated = GC.GetAllocatedBytesForCurrentThread() - allocatedFrom;
                     int plans = (int)tracker.GetStats().Plans - plansBefore;

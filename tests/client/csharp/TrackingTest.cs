@@ -36,6 +36,7 @@ namespace Cinetrack.Tests
             run.Add("tracking.walking_target_stays_in_view", () => WalkingTarget(run));
             run.Add("tracking.bad_input", () => BadInput(run));
             run.Add("tracking.viewpoints_prediction_reset", () => ViewpointsPredictionReset(run));
+            run.Add("tracking.debug_draw", () => DebugDrawing(run));
             run.Add("scene.edits_and_rays", () => SceneEdits(run));
             run.Add("lifetimes_and_log", () => Lifetimes(run));
             return run.Run();
@@ -88,7 +89,7 @@ namespace Cinetrack.Tests
         static readonly Dictionary<string, Type> Structs = new Dictionary<string, Type> {
             { "ct_target_state", typeof(TargetState) }, { "ct_camera_pose", typeof(CameraPose) },
             { "ct_tracker_stats", typeof(TrackerStats) }, { "ct_plan_info", typeof(PlanInfo) },
-            { "ct_context_desc", typeof(ContextDesc) } };
+            { "ct_debug_draw", typeof(DebugDraw) }, { "ct_context_desc", typeof(ContextDesc) } };
 
         static string Pascal(string snake)
         {
@@ -324,6 +325,56 @@ namespace Cinetrack.Tests
                     var points = new Double3[5];
                     PlanInfo info = tracker.GetPlan(points);
                     run.Check(info.HasPlan == 1 && info.PointCount > 5 && points[4].IsFinite, "plan into a short buffer");
+                }
+            }
+        }
+
+        static double Distance(Double3 a, Double3 b)
+        {
+            double dx = a.X - b.X, dy = a.Y - b.Y, dz = a.Z - b.Z;
+            return Math.Sqrt(dx * dx + dy * dy + dz * dz);
+        }
+
+        // What a Unity overlay reads: the counts, the sphere and range as configured, five
+        // tracks after a plan with the cheapest the one played, six sight rays ending on
+        // the sphere.
+        static void DebugDrawing(TestRun run)
+        {
+            using (var context = new Context(BackendKind.Embree))
+            using (var scene = context.CreateScene())
+            {
+                Scenario.Build(scene);
+                const string config = "{\"async\": false, \"tracks\": 300, \"steps\": 40, \"predictor\": \"constant_velocity\"," +
+                                      " \"target_radius\": 0.5, \"target_offset\": [0, 1.5, 0], \"distance_range\": [2.5, 7]}";
+                using (var tracker = new Tracker(scene, config))
+                {
+                    var buffers = new DebugDrawBuffers();
+                    DebugDraw none = tracker.GetDebug(buffers);
+                    run.Check(none.HasPlan == 0 && none.TrackCount == 0 && none.GoalViewpoint == -1, "nothing before the first update");
+                    for (int frame = 1; frame <= 30; ++frame) tracker.Update(Scenario.Dt, Scenario.Walking(frame * Scenario.Dt));
+                    DebugDraw d = tracker.GetDebug(buffers);
+                    run.Check(d.HasPlan == 1 && d.TrackCount == DebugDraw.BestTracks, "five tracks after a plan: " + d.TrackCount);
+                    run.Check(d.PointsPerTrack == 41 && buffers.TrackPoints.Length >= 5 * 41, "steps + 1 points per track");
+                    run.Check(d.ViewpointCount == 8 && d.GoalViewpoint >= 0 && d.GoalViewpoint < 8, "the default viewpoints and a goal");
+                    run.Near(Distance(d.GoalPosition, buffers.Viewpoints[d.GoalViewpoint]), 0, 1e-9, "the goal is a candidate");
+                    for (int t = 1; t < (int)d.TrackCount; ++t) run.Check(d.TrackCosts[t - 1] <= d.TrackCosts[t], "costs ascend");
+                    var points = new Double3[41];
+                    PlanInfo plan = tracker.GetPlan(points);
+                    run.Near(d.TrackCosts[0], plan.Cost, 1e-12, "the cheapest is the played plan");
+                    run.Near(Distance(buffers.TrackPoints[40], points[40]), 0, 1e-9, "and so is its polyline");
+                    Double3 target = Scenario.Walking(30 * Scenario.Dt).Position;
+                    run.Near(Distance(d.TargetCentre, new Double3(target.X, target.Y + 1.5, target.Z)), 0, 1e-12, "sphere centre");
+                    run.Check(d.TargetRadius == 0.5 && d.DistanceMin == 2.5 && d.DistanceMax == 7, "sphere radius and range");
+                    run.Check(d.SightRayCount == 6, "six sight rays");
+                    for (int r = 0; r < (int)d.SightRayCount; ++r)
+                    {
+                        run.Near(Distance(buffers.SightRayPoints[2 * r + 1], d.TargetCentre), 0.5, 1e-9, "a ray ends on the sphere");
+                        run.Check(buffers.SightRayClasses[r] <= (byte)RayClass.Collided, "a ray class");
+                    }
+                    run.Check(d.ViewGuardActive == 0 || Distance(d.ViewGuardOffset, new Double3(0, 0, 0)) > 0, "guard state");
+                    var viewpoints = buffers.Viewpoints;
+                    tracker.GetDebug(buffers);
+                    run.Check(ReferenceEquals(viewpoints, buffers.Viewpoints), "buffers large enough are kept");
                 }
             }
         }

@@ -70,6 +70,31 @@ int main(void) {
   FIELD(ct_plan_info, reserved);
   FIELD(ct_plan_info, cost);
 
+  STRUCT(ct_debug_draw);
+  FIELD(ct_debug_draw, struct_size);
+  FIELD(ct_debug_draw, has_plan);
+  FIELD(ct_debug_draw, viewpoint_positions);
+  FIELD(ct_debug_draw, track_points);
+  FIELD(ct_debug_draw, sight_ray_points);
+  FIELD(ct_debug_draw, sight_ray_classes);
+  FIELD(ct_debug_draw, viewpoint_capacity);
+  FIELD(ct_debug_draw, track_point_capacity);
+  FIELD(ct_debug_draw, sight_ray_capacity);
+  FIELD(ct_debug_draw, viewpoint_count);
+  FIELD(ct_debug_draw, goal_viewpoint);
+  FIELD(ct_debug_draw, track_count);
+  FIELD(ct_debug_draw, points_per_track);
+  FIELD(ct_debug_draw, sight_ray_count);
+  FIELD(ct_debug_draw, track_costs);
+  FIELD(ct_debug_draw, goal_position);
+  FIELD(ct_debug_draw, target_centre);
+  FIELD(ct_debug_draw, target_radius);
+  FIELD(ct_debug_draw, distance_min);
+  FIELD(ct_debug_draw, distance_max);
+  FIELD(ct_debug_draw, view_guard_offset);
+  FIELD(ct_debug_draw, view_guard_active);
+  FIELD(ct_debug_draw, reserved);
+
   STRUCT(ct_context_desc);
   FIELD(ct_context_desc, struct_size);
   FIELD(ct_context_desc, backend);

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
 """The scenario of tests/client/c_tracker_host.c through the Python binding, plus bad input."""
+import ctypes
 import math
 import unittest
 
@@ -55,6 +56,54 @@ class TrackingTest(unittest.TestCase):
         self.assertEqual(len(polyline), info.point_count)
         self.assertTrue(all(len(p) == 3 and all(math.isfinite(c) for c in p) for p in polyline))
         self.assertGreaterEqual(mean, 0.9, "the camera did not keep the target in view")
+
+    def test_debug_draw_after_a_plan(self):
+        config = {"async": False, "tracks": 300, "steps": 40, "predictor": "constant_velocity",
+                  "target_radius": 0.5, "target_offset": [0, 1.5, 0], "distance_range": [2.5, 7],
+                  "viewpoints": [{"distance": d, "elevation_deg": e, "azimuth_deg": a}
+                                 for d, e, a in ((5, 20, 0), (5, 20, 40), (4, 10, -40))]}
+        with cinetrack.Tracker(self.scene, config) as tracker:
+            empty = tracker.debug()
+            self.assertFalse(empty["has_plan"])
+            self.assertEqual((empty["tracks"], empty["sight_rays"], empty["goal_viewpoint"]), ([], [], -1))
+            for frame in range(1, 31):
+                tracker.update(scenario.DT, walking_target(frame * scenario.DT))
+            d = tracker.debug()
+            self.assertTrue(d["has_plan"])
+            self.assertEqual(len(d["viewpoints"]), 3)
+            self.assertIn(d["goal_viewpoint"], (0, 1, 2))
+            self.assertLess(math.dist(d["goal_position"], d["viewpoints"][d["goal_viewpoint"]]), 1e-9)
+            self.assertEqual(len(d["tracks"]), cinetrack.DEBUG_BEST_TRACKS)
+            costs = [cost for cost, _ in d["tracks"]]
+            self.assertEqual(costs, sorted(costs))
+            self.assertTrue(all(len(points) == 41 for _, points in d["tracks"]))
+            info, played = tracker.plan()
+            self.assertAlmostEqual(costs[0], info.cost, places=12)
+            self.assertLess(max(math.dist(a, b) for a, b in zip(d["tracks"][0][1], played)), 1e-9)
+            # The sphere as configured: the target's position plus (0, 1.5, 0), radius 0.5.
+            target = walking_target(30 * scenario.DT).position
+            self.assertLess(math.dist(d["target_centre"], (target[0], target[1] + 1.5, target[2])), 1e-12)
+            self.assertEqual(d["target_radius"], 0.5)
+            self.assertEqual(d["distance_range"], (2.5, 7.0))
+            self.assertEqual(len(d["sight_rays"]), 6)
+            for origin, end, ray_class in d["sight_rays"]:
+                self.assertAlmostEqual(math.dist(end, d["target_centre"]), 0.5, places=9)
+                self.assertIsInstance(ray_class, cinetrack.RayClass)
+            if not d["view_guard_active"]:
+                self.assertEqual(d["view_guard_offset"], (0.0, 0.0, 0.0))
+
+    def test_debug_draw_refuses_a_short_buffer(self):
+        for frame in range(1, 4):
+            self.tracker.update(scenario.DT, walking_target(frame * scenario.DT))
+        d = cinetrack.DebugDraw()
+        cinetrack.lib.ct_tracker_get_debug(self.tracker.handle, d)
+        points = (ctypes.c_double * 3)(7.0, 7.0, 7.0)
+        d.track_points, d.track_point_capacity = points, 1
+        with self.assertRaises(CinetrackError) as caught:
+            cinetrack.lib.ct_tracker_get_debug(self.tracker.handle, d)
+        self.assertEqual(caught.exception.status, Status.ERROR_INVALID_ARGUMENT)
+        self.assertIn("track_point_capacity", str(caught.exception))
+        self.assertEqual(tuple(points), (7.0, 7.0, 7.0))
 
     def test_same_inputs_same_poses(self):
         # async off: deterministic. A second tracker on the same scene replays the same poses.
