@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The values the tracker keeps for debug drawing (Tracker::debug, ct_tracker_get_debug):
 // the cheapest tracks of a plan in cost order, the candidate viewpoints' positions, the
 // sight probe's last rays and the view guard's state, each against values worked out by
