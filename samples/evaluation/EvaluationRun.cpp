@@ -67,8 +67,12 @@ DebugOverlay overlayOf(const PlannerDebug& debug) {
   overlay.sphere(debug.targetCentre, debug.targetRadius, kSphereColour);
   horizontalCircle(overlay, debug.targetCentre, debug.distanceMin, kRangeColour);
   horizontalCircle(overlay, debug.targetCentre, debug.distanceMax, kRangeColour);
-  for (const PlannerDebug::SightRay& ray : debug.sightRays)
+  // Seen from the camera they leave, the rays are points: their ends on the sphere,
+  // marked in the ray's colour, show which parts of the target are blocked.
+  for (const PlannerDebug::SightRay& ray : debug.sightRays) {
     overlay.line(ray.from, ray.to, rayColour(ray.rayClass));
+    overlay.cross(ray.to, 0.06, rayColour(ray.rayClass));
+  }
   if (debug.viewGuardActive && !debug.sightRays.empty()) {
     const Eigen::Vector3d played = debug.sightRays.front().from;  // the rays leave the track
     overlay.cross(played, 0.15, kGuardColour);
