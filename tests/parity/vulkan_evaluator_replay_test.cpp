@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sdk/evaluator/CpuTrackEvaluator.h"
+#include "sdk/planner/Planner.h"
 #include "tests/parity/VulkanEvaluatorFixtures.h"
 #include "tests/support/MirroredRayBackend.h"
 #include "tests/support/RecordingTrackEvaluator.h"
@@ -32,6 +33,27 @@ namespace {
 // stricter than the bound of docs/DESIGN.md#parity: the scenes are traced as shipped, and the tie
 // rule leaves only degenerate rays to differ.
 constexpr double kMinIdenticalShareOnLevels = 0.995;
+
+// The planner's five cheapest tracks for debug drawing (cheapestTracks, PlanResult::
+// bestTracks) come from either evaluator's costs alike: five, ascending, the first the
+// evaluator's own choice; and on most plans the GPU's five are the CPU's.
+void expectFiveCheapestOnBoth(const std::vector<RecordedPlan>& plans,
+                              const std::vector<EvaluationResult>& gpu) {
+  ASSERT_EQ(plans.size(), gpu.size());
+  size_t sameFive = 0;
+  for (size_t p = 0; p < plans.size(); ++p) {
+    const std::vector<size_t> cpuFive = cheapestTracks(plans[p].result, kRankedTracks);
+    const std::vector<size_t> gpuFive = cheapestTracks(gpu[p], kRankedTracks);
+    ASSERT_EQ(gpuFive.size(), kRankedTracks) << "plan " << p;
+    EXPECT_EQ(gpuFive[0], gpu[p].bestTrack) << "plan " << p;
+    EXPECT_EQ(cpuFive[0], plans[p].result.bestTrack) << "plan " << p;
+    for (size_t r = 1; r < gpuFive.size(); ++r)
+      EXPECT_LE(gpu[p].costs[gpuFive[r - 1]].total, gpu[p].costs[gpuFive[r]].total);
+    sameFive += cpuFive == gpuFive;
+  }
+  std::printf("five cheapest: the same five in %zu of %zu plans\n", sameFive, plans.size());
+  EXPECT_GE(sameFive, plans.size() * 9 / 10);
+}
 
 // Records a run along the first `legs` + 1 waypoints of the scene's path on the CPU
 // evaluator and replays it on the GPU.
@@ -69,6 +91,7 @@ void recordAndReplay(const char* file, size_t legs) {
   EXPECT_EQ(c.unjudgedChoices, 0u);
   EXPECT_LE(c.worstExcess, kChoiceCostTolerance) << "plan " << c.worstPlan;
   EXPECT_GE(c.identicalShare(), kMinIdenticalShareOnLevels);
+  expectFiveCheapestOnBoth(plans, replayed.value());
 }
 
 // The first corridors, their two sharp turns and the start of the third. The path runs
