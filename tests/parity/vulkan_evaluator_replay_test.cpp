@@ -36,7 +36,8 @@ constexpr double kMinIdenticalShareOnLevels = 0.995;
 
 // The planner's five cheapest tracks for debug drawing (cheapestTracks, PlanResult::
 // bestTracks) come from either evaluator's costs alike: five, ascending, the first the
-// evaluator's own choice; and on most plans the GPU's five are the CPU's.
+// evaluator's own choice; and the GPU's five are the CPU's in as many plans as its choice
+// must be.
 void expectFiveCheapestOnBoth(const std::vector<RecordedPlan>& plans,
                               const std::vector<EvaluationResult>& gpu) {
   ASSERT_EQ(plans.size(), gpu.size());
@@ -52,7 +53,7 @@ void expectFiveCheapestOnBoth(const std::vector<RecordedPlan>& plans,
     sameFive += cpuFive == gpuFive;
   }
   std::printf("five cheapest: the same five in %zu of %zu plans\n", sameFive, plans.size());
-  EXPECT_GE(sameFive, plans.size() * 9 / 10);
+  EXPECT_GE(static_cast<double>(sameFive), kMinIdenticalShareOnLevels * plans.size());
 }
 
 // Records a run along the first `legs` + 1 waypoints of the scene's path on the CPU
