@@ -52,6 +52,10 @@ namespace Cinetrack
         [Tooltip("Draw the played plan's track in the Scene view.")]
         public bool drawPlan = true;
 
+        [Tooltip("Draw the tracker's debug data in the Scene view (ct_tracker_get_debug): the last plan's " +
+                 "viewpoints and five cheapest tracks, the target sphere, the sight rays by class, the view guard.")]
+        public bool drawDebug = false;
+
         /// <summary>The player's movement input (x right, y forward) in [-1, 1]. Set it from the
         /// new Input System; with the legacy Input Manager it is read from Horizontal/Vertical.</summary>
         [NonSerialized] public Vector2 moveInput;
@@ -78,6 +82,8 @@ namespace Cinetrack
         bool hasLast;
         Double3[] plan;
         int planPoints;
+        readonly DebugDrawBuffers debugBuffers = new DebugDrawBuffers();
+        DebugDraw debug;
 
         void OnEnable()
         {
@@ -239,6 +245,7 @@ namespace Cinetrack
                     PlanInfo info;
                     planPoints = tracker.GetPlanPolyline(ref plan, out info);
                 }
+                if (drawDebug) debug = tracker.GetDebug(debugBuffers);
             }
             catch (CinetrackException e)
             {
@@ -276,10 +283,44 @@ namespace Cinetrack
 
         void OnDrawGizmos()
         {
+            if (drawDebug) DrawDebugGizmos();
             if (!drawPlan || plan == null || planPoints < 2) return;
             Gizmos.color = Color.cyan;
             for (int i = 1; i < planPoints; ++i)
                 Gizmos.DrawLine(UnityConversion.ToUnityVector(plan[i - 1]), UnityConversion.ToUnityVector(plan[i]));
+        }
+
+        // The colours of docs/INTEGRATION.md#debug-drawing.
+        void DrawDebugGizmos()
+        {
+            int per = (int)debug.PointsPerTrack;
+            for (int t = (int)debug.TrackCount - 1; t >= 0; --t)
+            {
+                Gizmos.color = t == 0 ? Color.green : Color.blue;
+                for (int k = 1; k < per; ++k)
+                    Gizmos.DrawLine(UnityConversion.ToUnityVector(debugBuffers.TrackPoints[t * per + k - 1]),
+                                    UnityConversion.ToUnityVector(debugBuffers.TrackPoints[t * per + k]));
+            }
+            for (int v = 0; v < (int)debug.ViewpointCount; ++v)
+            {
+                Gizmos.color = v == debug.GoalViewpoint ? Color.yellow : Color.white;
+                Gizmos.DrawWireCube(UnityConversion.ToUnityVector(debugBuffers.Viewpoints[v]), Vector3.one * 0.2f);
+            }
+            Gizmos.color = Color.cyan;
+            Gizmos.DrawWireSphere(UnityConversion.ToUnityVector(debug.TargetCentre), (float)debug.TargetRadius);
+            for (int r = 0; r < (int)debug.SightRayCount; ++r)
+            {
+                byte c = debugBuffers.SightRayClasses[r];
+                Gizmos.color = c == (byte)RayClass.Visible ? Color.green
+                             : c == (byte)RayClass.Occluded ? new Color(1f, 0.55f, 0f) : Color.red;
+                Gizmos.DrawLine(UnityConversion.ToUnityVector(debugBuffers.SightRayPoints[2 * r]),
+                                UnityConversion.ToUnityVector(debugBuffers.SightRayPoints[2 * r + 1]));
+            }
+            if (debug.ViewGuardActive != 0)
+            {
+                Gizmos.color = Color.magenta;
+                Gizmos.DrawLine(transform.position, transform.position - UnityConversion.ToUnityVector(debug.ViewGuardOffset));
+            }
         }
     }
 }
