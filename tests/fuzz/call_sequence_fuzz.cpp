@@ -626,7 +626,10 @@ struct Harness {
         debug.viewpoint_capacity = in.u8() % 9;
         debug.track_point_capacity = in.u8() % 65;
         debug.sight_ray_capacity = in.u8() % 7;
-        const ct_status s = ct_tracker_get_debug(pick(trackers), in.orNull(&debug));
+        // Read in this order whatever the compiler's order of arguments.
+        ct_tracker tracker = pick(trackers);
+        ct_debug_draw* debugArg = in.orNull(&debug);
+        const ct_status s = ct_tracker_get_debug(tracker, debugArg);
         checkStatus(s, "ct_tracker_get_debug");
         if (s == CT_OK && debug.sight_ray_classes)
           for (uint32_t r = 0; r < debug.sight_ray_count; ++r)

@@ -119,6 +119,11 @@ def plan():
     return [19, 4, 20] + pick() + [NO, NO]
 
 
+def debug(viewpoints=8, track_points=64, sight_rays=6):
+    """ct_tracker_get_debug with every buffer given and the capacities asked for."""
+    return [22, NO, NO, NO, NO, NO, viewpoints, track_points, sight_rays] + pick() + [NO]
+
+
 def world():
     program = context_create() + scene_create() + add_cube_mesh()
     program += add_instance(scale=(19.9, 0.5, 19.9), translation=(0, -0.5, -10))
@@ -142,6 +147,9 @@ SEEDS = {
     + commit() + update(4, z=-0.1) + [8] + pick() + [NO, 1] + commit() + update(8, z=-0.2),
     "async_tracker_destroy_scene_first": world() + tracker_create(2) + update(8) + [3, 0] + update(8, z=-0.2) + [1, 0]
     + update(4, z=-0.3) + [12, 0],
+    # Debug data before the first plan (nothing to hold), after it (buffers too small for
+    # the tracks: refused, nothing written) and with no room at all.
+    "debug_draw": world() + tracker_create(0) + debug() + update(8) + debug() + debug(0, 0, 0) + update(2),
     "context_destroyed_first": world() + tracker_create(3) + [1, 0] + update(8) + stats(),
     # Values that once aborted the library or carried the camera off (issue: inputs the
     # library accepts must never abort it): huge viewpoint distances, frames as long as
