@@ -193,6 +193,7 @@ Status Tracker::bestViewpoint(const TargetState& target, const Vec3& heading,
 void Tracker::restartAt(const TargetState& target, const Vec3& heading, const Vec3& camera) {
   ++generation_;
   curve_.restart(camera);
+  lastAccepted_.reset();
   viewGuard_.reset();
   target_ = target;
   haveTarget_ = true;
@@ -325,6 +326,7 @@ void Tracker::recordPlanStats(const PlanResult& plan) {
 void Tracker::acceptPlan(std::shared_ptr<PlanResult> plan, const SceneSnapshot& snapshot) {
   adaptive_.update(plan->evaluation.histograms);
   recordPlanStats(*plan);
+  lastAccepted_ = plan;
   if (!curve_.accept(std::move(plan), time_, *snapshot.rays, switchSettings()))
     ++stats_.unsmoothedSwitches;
 }
@@ -493,6 +495,20 @@ void Tracker::applyStageSettings() {
   sightProbe_.setSettings(sightProbeSettingsOf(config_));
   viewGuard_.setSettings(viewGuardSettingsOf(config_));
   aim_.setDamping(config_.playback.lookDampingS);
+}
+
+TrackerDebug Tracker::debug() const {
+  TrackerDebug d;
+  d.plan = lastAccepted_;
+  d.targetCentre = target_.position + config_.target.offsetM;
+  d.targetRadius = sightProbe_.settings().targetRadius;
+  d.distanceMin = config_.costs.distanceMinM;
+  d.distanceMax = config_.costs.distanceMaxM;
+  d.sightRays = sightProbe_.lastRays();
+  d.sightRayCount = sightProbe_.lastRayCount();
+  d.viewGuardOffset = viewGuard_.offset();
+  d.viewGuardActive = viewGuard_.active();
+  return d;
 }
 
 PlannerConfig Tracker::effectiveConfig() const {
