@@ -148,14 +148,16 @@ EvaluationMode modeOf(int64_t arg) {
 // against the configuration's (pruned) one.
 void planAgainstFloor(benchmark::State& state, const MazeScene& maze, PlannerConfig config,
                       int threads) {
-  auto planner = Planner::create(config, std::make_shared<CpuTrackEvaluator>()).value();
+  const WorkerPoolPtr pool = sharedTbbWorkerPool(threads);  // the scene's backend's too
+  auto planner = Planner::create(config, std::make_shared<CpuTrackEvaluator>(pool)).value();
   const PlanRequest request = mazeRequest(*maze.scene, config);
   tbb::task_arena arena(threads);
 
   const PlanResult first = arena.execute([&] { return planner->plan(request); }).value();
   PlannerConfig exhaustiveConfig = config;
   exhaustiveConfig.evaluation.mode = EvaluationMode::Exhaustive;
-  auto reference = Planner::create(exhaustiveConfig, std::make_shared<CpuTrackEvaluator>()).value();
+  auto reference =
+      Planner::create(exhaustiveConfig, std::make_shared<CpuTrackEvaluator>(pool)).value();
   const PlanResult exhaustive = arena.execute([&] { return reference->plan(request); }).value();
   const std::vector<RayQuery> rays = planRays(*planner, first, *request.scene->rays);
   std::vector<RayClass> classes(rays.size());
@@ -203,6 +205,22 @@ void FullPlanVsFloor(benchmark::State& state) {
 BENCHMARK(FullPlanVsFloor)
     ->ArgsProduct({{1, 2}, {0, 1}})
     ->ArgNames({"threads", "pruned"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5)
+    ->UseRealTime();
+
+// The default configuration's plan, whatever its evaluation mode and sizes are, against
+// the same floor as FullPlanVsFloor's: one classify call over the exhaustive plan's rays
+// at 2400 x 100 x 20. Arg: threads.
+void DefaultPlanVsFloor(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const MazeScene maze = makeMazeScene(threads);
+  planAgainstFloor(state, maze, PlannerConfig{}, threads);
+}
+BENCHMARK(DefaultPlanVsFloor)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5)
     ->UseRealTime();
@@ -289,7 +307,8 @@ void UpdateWhilePlanning(benchmark::State& state) {
   PlannerConfig config;
   config.threads.async = true;
   config.prediction.predictor = PredictorKind::ConstantVelocity;
-  config.threads.planPriority = state.range(1) ? PlanThreadPriority::Low : PlanThreadPriority::Normal;
+  config.threads.planPriority =
+      state.range(1) ? PlanThreadPriority::Low : PlanThreadPriority::Normal;
   config.evaluation.mode = modeOf(state.range(2));
   MazeWalk walk = startMazeWalk(maze, config);
   auto& tracker = walk.tracker;
@@ -529,7 +548,7 @@ void ManyTrackers(benchmark::State& state) {
   const double withCameras = residentMiB();
 
   std::vector<double> frameUs, updateUs, latencyMs;
-  int maxLaunchesInAFrame = 0;
+  int maxLaunchesInAFrame = 0, maxLaunchesLater = 0;  // later: after the first second
   double cpuSeconds = 0, wallSeconds = 0;
   for (auto _ : state) {
     const double cpuBefore = processCpuSeconds();
@@ -563,6 +582,7 @@ void ManyTrackers(benchmark::State& state) {
       }
       frameUs.push_back(msSince(frameStart) * 1000.0);
       maxLaunchesInAFrame = std::max(maxLaunchesInAFrame, launches);
+      if (time >= 1.0) maxLaunchesLater = std::max(maxLaunchesLater, launches);
     }
     wallSeconds = msSince(begin) / 1000.0;
     cpuSeconds = processCpuSeconds() - cpuBefore;
@@ -585,6 +605,7 @@ void ManyTrackers(benchmark::State& state) {
   state.counters["dropped"] = static_cast<double>(dropped);
   state.counters["async_waits"] = static_cast<double>(waits);
   state.counters["max_launches_in_a_frame"] = maxLaunchesInAFrame;
+  state.counters["max_launches_after_1s"] = maxLaunchesLater;
   state.counters["cpu_ms_per_plan"] =
       plans + dropped ? 1000.0 * cpuSeconds / static_cast<double>(plans + dropped) : 0.0;
   state.counters["cpu_cores"] = cpuSeconds / wallSeconds;

@@ -27,6 +27,7 @@
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 #include "sdk/evaluator/WorldTrack.h"
 #include "sdk/planner/Planner.h"
+#include "sdk/threads/TbbWorkerPool.h"
 #include "tests/benchmark/ExhaustiveRays.h"
 #include "tests/support/RecordingTrackEvaluator.h"
 #include "tests/support/SampleSceneMirror.h"
@@ -93,7 +94,7 @@ void ToyMazeEvaluationVsFloor(benchmark::State& state) {
   const bool pruned = state.range(0) != 0;
   const int threads = static_cast<int>(state.range(1));
   tbb::task_arena arena(threads);
-  CpuTrackEvaluator evaluator;
+  CpuTrackEvaluator evaluator(sharedTbbWorkerPool(threads));
 
   // Every recorded plan through the evaluation under test: identical choices and rays.
   uint64_t exhaustiveRayCount = 0, castRayCount = 0;

@@ -6,7 +6,6 @@
 // histogram and cost values follow from the geometry by hand.
 
 #include <gtest/gtest.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -28,6 +27,7 @@
 #include "sdk/evaluator/WorldTrack.h"
 #include "sdk/ray/InsideProbe.h"
 #include "sdk/scene/Scene.h"
+#include "sdk/threads/TbbWorkerPool.h"
 #include "tests/support/Shapes.h"
 
 #if CINETRACK_HAS_EMBREE
@@ -239,7 +239,8 @@ TEST(CpuTrackEvaluator, WallInFrontOccludesExactlyTheCameraPointsOnItsFarSide) {
       if (behindWall) occlusionIntegral += weightDt(request, k);
       if (crosses) crossingIntegral += weightDt(request, k);
     }
-    EXPECT_NEAR(result.costs[j].occlusion, request.costs.weights.occlusion * occlusionIntegral, 1e-12)
+    EXPECT_NEAR(result.costs[j].occlusion, request.costs.weights.occlusion * occlusionIntegral,
+                1e-12)
         << j;
     // No target ray collides; a step whose segment goes through the wall counts in full.
     EXPECT_NEAR(result.costs[j].collision, request.costs.weights.collision * crossingIntegral,
@@ -645,11 +646,8 @@ TEST(CpuTrackEvaluator, MatchesAStraightforwardReferenceAndIsDeterministic) {
     EXPECT_EQ(b.collidedRays, a.collidedRays);
   };
   expectIdentical(evaluateOk(evaluator, scene, request));
-  tbb::task_arena single(1);
-  single.execute([&] {
-    CpuTrackEvaluator fresh;
-    expectIdentical(evaluateOk(fresh, scene, request));
-  });
+  CpuTrackEvaluator fresh(std::make_shared<TbbWorkerPool>(1));
+  expectIdentical(evaluateOk(fresh, scene, request));
   // The texture is optional; nothing else changes without it.
   request.wantVisibilityTexture = false;
   const EvaluationResult plain = evaluateOk(evaluator, scene, request);

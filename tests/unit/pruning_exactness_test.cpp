@@ -7,7 +7,6 @@
 // where pruning must stand aside: ties, the visibility texture, thread counts.
 
 #include <gtest/gtest.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +19,7 @@
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 #include "sdk/planner/Planner.h"
 #include "sdk/scene/Scene.h"
+#include "sdk/threads/TbbWorkerPool.h"
 #include "sdk/tracks/Pcg32.h"
 #include "tests/support/RandomScenes.h"
 
@@ -224,13 +224,13 @@ TEST_F(PrunedEvaluation, HistogramsCountEveryStrideThStepOfEveryTrack) {
 // The answer does not depend on how many workers raced for the bound.
 TEST_F(PrunedEvaluation, OneAndTwoWorkersChooseTheSameTrack) {
   const TrackSet set = TrackSet::sample(400, 5.0, 8);
-  CpuTrackEvaluator evaluator;
+  CpuTrackEvaluator one(std::make_shared<TbbWorkerPool>(1)),
+      two(std::make_shared<TbbWorkerPool>(2));
   const Vec3 walkStart(6, 0, 22);
   const EvaluationRequest request =
       mazeRequest(set, walkStart, -2, false, EvaluationMode::Pruned, 8);
-  tbb::task_arena one(1), two(2);
-  const auto a = one.execute([&] { return evaluateOk(evaluator, rays(), request); });
-  const auto b = two.execute([&] { return evaluateOk(evaluator, rays(), request); });
+  const auto a = evaluateOk(one, rays(), request);
+  const auto b = evaluateOk(two, rays(), request);
   EXPECT_EQ(a.bestTrack, b.bestTrack);
   EXPECT_EQ(meanOfFiveCheapest(a), meanOfFiveCheapest(b));
   // Histograms come from the fixed subsample, traced in full either way.
