@@ -10,6 +10,8 @@
 #   scripts/test.sh --with-tsan        also a ThreadSanitizer build of the concurrency test
 #   scripts/test.sh --with-clang       also a clang build (-Werror, no benchmarks or samples)
 #                                      running the unit and client labels
+#   scripts/test.sh --with-gpu-bundle  also pack the GPU test bundle from the release build
+#                                      (tests/gpu/README.md; always done with CI=true)
 #   scripts/test.sh --skip-release     leave out the release tier (run the chosen ones alone)
 #   scripts/test.sh --label unit       only one ctest label (unit, parity, client, ...)
 set -euo pipefail
@@ -21,6 +23,8 @@ fuzz=0
 tsan=0
 clang=0
 release=1
+gpu_bundle=0
+[ "${CI:-}" = true ] && gpu_bundle=1
 label=
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -29,6 +33,7 @@ while [ $# -gt 0 ]; do
     --with-fuzz) fuzz=1 ;;
     --with-tsan) tsan=1 ;;
     --with-clang) clang=1 ;;
+    --with-gpu-bundle) gpu_bundle=1 ;;
     --skip-release) release=0 ;;
     --label) label=${2:?--label needs a value}; shift ;;
     -h|--help) sed -n '3,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
@@ -53,6 +58,13 @@ if [ $release = 1 ]; then
 
   step "release tests"
   ctest --test-dir build/release "${ctest_args[@]}"
+
+  if [ $gpu_bundle = 1 ]; then
+    # Ready for a session that is lent a GPU machine: the Vulkan parity tests and
+    # benchmarks with every library they load, checked against the size limit.
+    step "GPU test bundle (build/release/cinetrack-gpu.tar.xz)"
+    tests/gpu/pack_gpu_bundle.sh build/release build/release/cinetrack-gpu.tar.xz
+  fi
 fi
 
 if [ $clang = 1 ]; then
