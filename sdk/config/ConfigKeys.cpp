@@ -207,6 +207,29 @@ void addEvaluationKeys(std::vector<ConfigKey>& keys) {
       });
 }
 
+void addFramingKeys(std::vector<ConfigKey>& keys) {
+  keys.insert(keys.end(),
+              {
+                  number("framing.screen_x", -1, C, 1, C, "-", kRuntime,
+                         "where the target is shown, across (-1 left edge, 1 right)",
+                         CT_FIELD(framing.screenX)),
+                  number("framing.screen_y", -1, C, 1, C, "-", kRuntime,
+                         "where the target is shown, up (-1 bottom edge, 1 top)",
+                         CT_FIELD(framing.screenY)),
+                  number("framing.vertical_fov_deg", 0, O, 180, O, "deg", kRuntime,
+                         "the host camera's vertical field of view",
+                         CT_FIELD(framing.verticalFovDeg)),
+                  number("framing.aspect", 0, O, 10, C, "-", kRuntime,
+                         "the host's width over height", CT_FIELD(framing.aspect)),
+                  number("framing.dead_zone_width", 0, C, 2, C, "-", kRuntime,
+                         "how far across the target may drift unfollowed",
+                         CT_FIELD(framing.deadZoneWidth)),
+                  number("framing.dead_zone_height", 0, C, 2, C, "-", kRuntime,
+                         "how far up or down the target may drift unfollowed",
+                         CT_FIELD(framing.deadZoneHeight)),
+              });
+}
+
 void addPlaybackAndThreadKeys(std::vector<ConfigKey>& keys) {
   keys.insert(
       keys.end(),
@@ -236,6 +259,7 @@ std::vector<ConfigKey> makeKeys() {
   addGuardAndPredictionKeys(keys);
   addEvaluationKeys(keys);
   addPlaybackAndThreadKeys(keys);
+  addFramingKeys(keys);
   return keys;
 }
 

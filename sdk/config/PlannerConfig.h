@@ -178,6 +178,18 @@ struct PlaybackConfig {
   double lookDampingS = 0.0;
 };
 
+// "framing": where the target sphere's centre is shown on screen (all run-time;
+// sdk/tracker/Framing.h). Screen positions are normalised device coordinates, x right and
+// y up, -1 to 1 from edge to edge.
+struct FramingConfig {
+  double screenX = 0.0;        // [-1, 1]; e.g. -1/3 for a rule of thirds, 0.3 for a shoulder
+  double screenY = 0.0;        // [-1, 1]
+  double verticalFovDeg = 60;  // the host camera's vertical field of view, degrees, (0, 180)
+  double aspect = 16.0 / 9.0;  // the host's width over height, (0, 10]
+  double deadZoneWidth = 0.0;  // the zone the centre may drift in unfollowed, [0, 2]
+  double deadZoneHeight = 0.0; // [0, 2]
+};
+
 // "threads": where plans run (all creation-only).
 struct ThreadConfig {
   bool async = true;  // plans on the tracker's worker thread; false: inside the update
@@ -195,6 +207,7 @@ struct PlannerConfig {
   PredictionConfig prediction;
   EvaluationConfig evaluation;
   PlaybackConfig playback;
+  FramingConfig framing;
   ThreadConfig threads;
 
   double dt() const { return tracks.horizonS / tracks.steps; }

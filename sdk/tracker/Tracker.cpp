@@ -64,6 +64,12 @@ ViewGuardSettings viewGuardSettingsOf(const PlannerConfig& c) {
                            static_cast<float>(c.evaluation.rayEpsilonM)};
 }
 
+FramingSettings framingSettingsOf(const PlannerConfig& c) {
+  const FramingConfig& f = c.framing;
+  return FramingSettings{f.screenX,      f.screenY,       f.verticalFovDeg,
+                         f.aspect,       f.deadZoneWidth, f.deadZoneHeight};
+}
+
 // How fast the latency estimate follows: up at once, down slowly, so that a plan is
 // rarely launched too late to be used.
 double nextLatencyEstimate(double estimate, double measured) {
@@ -139,6 +145,7 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
       sightProbe_(sightProbeSettingsOf(config)),
       viewGuard_(viewGuardSettingsOf(config)),
       aim_(config.playback.lookDampingS),
+      framing_(framingSettingsOf(config)),
       runner_(std::move(planner),
               PlanRunnerSettings{config.threads.async, config.threads.planPriority, std::move(pool)}) {
   // A first guess of the plan latency, replaced by the measured one after the first plan.
@@ -207,6 +214,7 @@ void Tracker::restartAt(const TargetState& target, const Vec3& heading, const Ve
   inFlightStart_ = -1e300;
   restartedAt_ = time_;
   aim_.restart();
+  framing_.restart();
   lastHeading_ = heading;
 }
 
@@ -463,7 +471,10 @@ void Tracker::showPose(double dt, const TargetState& target, const SceneSnapshot
   if (cameraIsLost(time_ - restartedAt_, shownDistance, reach(), cutSettings()) &&
       cutTo(target, CutReason::CameraLost, snapshot))
     pose.position = curve_.positionAt(time_);
-  pose.orientation = aim_.orient(pose.position);
+  const Quat& lookingAt = aim_.orient(pose.position);
+  pose.orientation = framing_.settings().isPlainLookAt()
+                         ? lookingAt
+                         : framing_.orient(pose.position, aim_.lookAt(), lookingAt);
   pose.lookAt = aim_.lookAt();
   const PlanResult* played = curve_.current().get();
   pose.visibility = played ? played->expectedVisibility(time_) : 1.0;
@@ -495,6 +506,7 @@ void Tracker::applyStageSettings() {
   sightProbe_.setSettings(sightProbeSettingsOf(config_));
   viewGuard_.setSettings(viewGuardSettingsOf(config_));
   aim_.setDamping(config_.playback.lookDampingS);
+  framing_.setSettings(framingSettingsOf(config_));
 }
 
 TrackerDebug Tracker::debug() const {

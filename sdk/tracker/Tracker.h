@@ -25,6 +25,7 @@
 #include "sdk/scene/Scene.h"
 #include "sdk/tracker/Aim.h"
 #include "sdk/tracker/CutDetection.h"
+#include "sdk/tracker/Framing.h"
 #include "sdk/tracker/PlanRunner.h"
 #include "sdk/tracker/PlayedCurve.h"
 #include "sdk/tracker/ReplanSchedule.h"
@@ -224,6 +225,7 @@ class Tracker {
   LeftBehindWatch leftBehind_;
   ViewGuard viewGuard_;  // where the shown camera leaves the played curve for a clear view
   Aim aim_;
+  Framing framing_;
   // The last plan accepted, for debug drawing; a plan waiting for its start is in it too.
   std::shared_ptr<const PlanResult> lastAccepted_;
 

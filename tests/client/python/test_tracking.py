@@ -223,6 +223,46 @@ class TrackingTest(unittest.TestCase):
         self.assertEqual(self.tracker.config(), config)
         self.tracker.set_config(config)  # creation keys at their values pass
 
+    def test_framing_shows_the_target_where_asked(self):
+        """The pose's orientation, applied by hand: the look-at point projects to the
+        configured screen position for the given field of view and aspect."""
+        fov, aspect, wanted = 60.0, 16.0 / 9.0, (0.3, -0.2)
+        config = {"threads": {"async": False}, "tracks": {"count": 300, "steps": 40},
+                  "framing": {"screen_x": wanted[0], "screen_y": wanted[1],
+                              "vertical_fov_deg": fov, "aspect": aspect}}
+        tan_y = math.tan(math.radians(fov) / 2)
+
+        def screen_of(pose, point):
+            x, y, z, w = pose.orientation
+            v = [point[i] - pose.position[i] for i in range(3)]
+            # The inverse rotation (conjugate quaternion) takes world into camera space.
+            qx, qy, qz = -x, -y, -z
+            tx = 2 * (qy * v[2] - qz * v[1])
+            ty = 2 * (qz * v[0] - qx * v[2])
+            tz = 2 * (qx * v[1] - qy * v[0])
+            local = (v[0] + w * tx + (qy * tz - qz * ty),
+                     v[1] + w * ty + (qz * tx - qx * tz),
+                     v[2] + w * tz + (qx * ty - qy * tx))
+            self.assertLess(local[2], 0, "the point is in front of the camera")
+            return (local[0] / (-local[2] * tan_y * aspect), local[1] / (-local[2] * tan_y))
+
+        with cinetrack.Tracker(self.scene, config) as tracker:
+            pose = cinetrack.CameraPose()
+            for frame in range(1, 61):
+                tracker.update(scenario.DT, walking_target(frame * scenario.DT), out=pose)
+                sx, sy = screen_of(pose, pose.look_at)
+                self.assertAlmostEqual(sx, wanted[0], places=9, msg="frame %d" % frame)
+                self.assertAlmostEqual(sy, wanted[1], places=9, msg="frame %d" % frame)
+                right_y = 2 * (pose.orientation[0] * pose.orientation[1]
+                               + pose.orientation[3] * pose.orientation[2])
+                self.assertAlmostEqual(right_y, 0.0, places=9, msg="zero roll")
+            # A dead zone as wide as the screen: the camera stops turning with the target.
+            tracker.set_config({"framing": {"dead_zone_width": 2.0, "dead_zone_height": 2.0}})
+            tracker.update(scenario.DT, walking_target(61 * scenario.DT), out=pose)
+            held = tuple(pose.orientation)
+            tracker.update(scenario.DT, walking_target(62 * scenario.DT), out=pose)
+            self.assertEqual(tuple(pose.orientation), held)
+
     def test_plan_before_any_update(self):
         info, points = self.tracker.plan()
         self.assertFalse(info.has_plan)
