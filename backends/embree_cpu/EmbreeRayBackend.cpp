@@ -385,6 +385,10 @@ struct EmbreeRayBackend::Impl {
 
   Status buildMeshScene(const MeshData& mesh, SharedScene& out);
   Status buildStaticScene(SharedScene& out);
+  template <typename FillVertices, typename FillIndices>
+  Status buildTriangleScene(const char* during, size_t vertexCount, size_t triangleCount,
+                            FillVertices&& fillVertices, FillIndices&& fillIndices,
+                            SharedScene& out);
   Result<RaySnapshotPtr> buildSnapshot();
   Result<SharedScene> newScene(RTCBuildQuality quality, const char* during);
 };
@@ -428,27 +432,74 @@ void attachTriangles(RTCDevice device, RTCScene scene, size_t vertexCount, size_
   rtcAttachGeometry(scene, geometry.get());
 }
 
+// The baked instances' vertices in world space, instance after instance in id order.
+void fillBakedVertices(const std::map<MeshId, MeshEntry>& meshes,
+                       const std::map<InstanceId, InstanceEntry>& instances, float* v) {
+  for (const auto& [id, instance] : instances) {
+    if (!instance.isBaked()) continue;
+    const MeshData& mesh = *meshes.at(instance.mesh).data;
+    for (size_t k = 0; k < mesh.vertexCount(); ++k) {
+      const Vec3 p(mesh.positions[3 * k], mesh.positions[3 * k + 1], mesh.positions[3 * k + 2]);
+      const Vec3 world = transformPoint(instance.transform, p);
+      *v++ = static_cast<float>(world.x());
+      *v++ = static_cast<float>(world.y());
+      *v++ = static_cast<float>(world.z());
+    }
+  }
+}
+
+// The baked instances' index triples, in the order of fillBakedVertices.
+void fillBakedIndices(const std::map<MeshId, MeshEntry>& meshes,
+                      const std::map<InstanceId, InstanceEntry>& instances, uint32_t* out3) {
+  uint32_t base = 0;
+  for (const auto& [id, instance] : instances) {
+    if (!instance.isBaked()) continue;
+    const MeshData& mesh = *meshes.at(instance.mesh).data;
+    // A mirror turns counter-clockwise into clockwise; swapping two indices restores
+    // the winding, so the baked normal keeps pointing physically outward.
+    const bool mirrored = instance.transform.topLeftCorner<3, 3>().determinant() < 0.0;
+    for (size_t t = 0; t < mesh.triangleCount(); ++t) {
+      const uint32_t a = mesh.indices[3 * t], b = mesh.indices[3 * t + 1],
+                     c = mesh.indices[3 * t + 2];
+      *out3++ = base + a;
+      *out3++ = base + (mirrored ? c : b);
+      *out3++ = base + (mirrored ? b : c);
+    }
+    base += static_cast<uint32_t>(mesh.vertexCount());
+  }
+}
+
 }  // namespace
 
-Status EmbreeRayBackend::Impl::buildMeshScene(const MeshData& mesh, SharedScene& out) {
+// A scene of one triangle geometry, built at high quality on the pool's threads; out is
+// set only when the build succeeded. during names the operation in errors.
+template <typename FillVertices, typename FillIndices>
+Status EmbreeRayBackend::Impl::buildTriangleScene(const char* during, size_t vertexCount,
+                                                  size_t triangleCount, FillVertices&& fillVertices,
+                                                  FillIndices&& fillIndices, SharedScene& out) {
   Status status;
   device->pool().runConfined([&] {
-    auto scene = newScene(RTC_BUILD_QUALITY_HIGH, "add mesh");
+    auto scene = newScene(RTC_BUILD_QUALITY_HIGH, during);
     if (!scene) {
       status = scene.status();
       return;
     }
-    attachTriangles(
-        device->handle(), scene.value().get(), mesh.vertexCount(), mesh.triangleCount(),
-        [&](float* v) { std::copy(mesh.positions.begin(), mesh.positions.end(), v); },
-        [&](uint32_t* i) { std::copy(mesh.indices.begin(), mesh.indices.end(), i); });
-    status = device->takeError("add mesh");
+    attachTriangles(device->handle(), scene.value().get(), vertexCount, triangleCount, fillVertices,
+                    fillIndices);
+    status = device->takeError(during);
     if (!status) return;
     rtcCommitScene(scene.value().get());
-    status = device->takeError("add mesh: build");
+    status = device->takeError(std::string(during) + ": build");
     if (status) out = std::move(scene).value();
   });
   return status;
+}
+
+Status EmbreeRayBackend::Impl::buildMeshScene(const MeshData& mesh, SharedScene& out) {
+  return buildTriangleScene(
+      "add mesh", mesh.vertexCount(), mesh.triangleCount(),
+      [&](float* v) { std::copy(mesh.positions.begin(), mesh.positions.end(), v); },
+      [&](uint32_t* i) { std::copy(mesh.indices.begin(), mesh.indices.end(), i); }, out);
 }
 
 Status EmbreeRayBackend::Impl::buildStaticScene(SharedScene& out) {
@@ -467,53 +518,10 @@ Status EmbreeRayBackend::Impl::buildStaticScene(SharedScene& out) {
   if (vertexCount > std::numeric_limits<uint32_t>::max())
     return {StatusCode::OutOfMemory,
             "embree: static scene: more than 2^32 vertices in static instances; mark some dynamic"};
-
-  Status status;
-  device->pool().runConfined([&] {
-    auto scene = newScene(RTC_BUILD_QUALITY_HIGH, "commit: static scene");
-    if (!scene) {
-      status = scene.status();
-      return;
-    }
-    auto fillVertices = [&](float* v) {
-      for (const auto& [id, instance] : instances) {
-        if (!instance.isBaked()) continue;
-        const MeshData& mesh = *meshes.at(instance.mesh).data;
-        for (size_t k = 0; k < mesh.vertexCount(); ++k) {
-          const Vec3 p(mesh.positions[3 * k], mesh.positions[3 * k + 1], mesh.positions[3 * k + 2]);
-          const Vec3 world = transformPoint(instance.transform, p);
-          *v++ = static_cast<float>(world.x());
-          *v++ = static_cast<float>(world.y());
-          *v++ = static_cast<float>(world.z());
-        }
-      }
-    };
-    auto fillIndices = [&](uint32_t* out3) {
-      uint32_t base = 0;
-      for (const auto& [id, instance] : instances) {
-        if (!instance.isBaked()) continue;
-        const MeshData& mesh = *meshes.at(instance.mesh).data;
-        // A mirror turns counter-clockwise into clockwise; swapping two indices restores
-        // the winding, so the baked normal keeps pointing physically outward.
-        const bool mirrored = instance.transform.topLeftCorner<3, 3>().determinant() < 0.0;
-        for (size_t t = 0; t < mesh.triangleCount(); ++t) {
-          const uint32_t a = mesh.indices[3 * t], b = mesh.indices[3 * t + 1],
-                         c = mesh.indices[3 * t + 2];
-          *out3++ = base + a;
-          *out3++ = base + (mirrored ? c : b);
-          *out3++ = base + (mirrored ? b : c);
-        }
-        base += static_cast<uint32_t>(mesh.vertexCount());
-      }
-    };
-    attachTriangles(device->handle(), scene.value().get(), vertexCount, triangleCount, fillVertices,
-                    fillIndices);
-    status = device->takeError("commit: static scene");
-    if (!status) return;
-    rtcCommitScene(scene.value().get());
-    status = device->takeError("commit: static scene build");
-    if (status) out = std::move(scene).value();
-  });
+  Status status = buildTriangleScene(
+      "commit: static scene", vertexCount, triangleCount,
+      [&](float* v) { fillBakedVertices(meshes, instances, v); },
+      [&](uint32_t* i) { fillBakedIndices(meshes, instances, i); }, out);
   if (status) ++staticBuilds;
   return status;
 }
