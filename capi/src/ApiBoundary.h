@@ -42,6 +42,13 @@ inline ct_status requireNotNull(const void* p, const char* name) {
   return fail(CT_ERROR_INVALID_ARGUMENT, std::string(name) + ": NULL");
 }
 
+// A count that must lie in 1..max.
+inline ct_status requireCount(uint32_t count, uint32_t max, const char* name) {
+  if (count != 0 && count <= max) return CT_OK;
+  return fail(CT_ERROR_INVALID_ARGUMENT, std::string(name) + ": " + std::to_string(count) +
+                                             " is not in 1.." + std::to_string(max));
+}
+
 inline ct_status requireStructSize(uint32_t given, size_t minimum, const char* name) {
   if (given >= minimum) return CT_OK;
   return fail(CT_ERROR_INVALID_ARGUMENT,

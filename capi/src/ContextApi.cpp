@@ -39,10 +39,10 @@ ct_status readJobSystem(const ct_job_system* given, HostJobSystem& out) {
     return fail(CT_ERROR_INVALID_ARGUMENT,
                 "desc.job_system.struct_size: " + std::to_string(given->struct_size) +
                     " is below " + std::to_string(kJobSystemSizeV0_3));
-  if (given->concurrency == 0 || given->concurrency > CT_MAX_WORKER_THREADS)
-    return fail(CT_ERROR_INVALID_ARGUMENT,
-                "desc.job_system.concurrency: " + std::to_string(given->concurrency) +
-                    " is not in 1.." + std::to_string(CT_MAX_WORKER_THREADS));
+  if (ct_status s =
+          requireCount(given->concurrency, CT_MAX_WORKER_THREADS, "desc.job_system.concurrency");
+      s != CT_OK)
+    return s;
   if (!given->run_tasks) return fail(CT_ERROR_INVALID_ARGUMENT, "desc.job_system.run_tasks: NULL");
   if (!given->start_job) return fail(CT_ERROR_INVALID_ARGUMENT, "desc.job_system.start_job: NULL");
   out.runTasks = given->run_tasks;

@@ -18,7 +18,8 @@ static_assert(sizeof(ct_target_state) == kTargetStateSizeV0_1 &&
                   sizeof(ct_camera_pose) == kCameraPoseSizeV0_1 &&
                   offsetof(ct_tracker_stats, teleport_cuts) == kTrackerStatsSizeV0_1 &&
                   offsetof(ct_tracker_stats, async_waits) == kTrackerStatsSizeV0_1 + 24 &&
-                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 32 && sizeof(ct_plan_info) == kPlanInfoSizeV0_1 &&
+                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 32 &&
+                  sizeof(ct_plan_info) == kPlanInfoSizeV0_1 &&
                   sizeof(ct_debug_draw) == kDebugDrawFirstSize,
               "an ABI struct changed size: append fields and keep the first-version sizes");
 
@@ -75,8 +76,9 @@ void reportUpdate(ct_tracker_t& handle, double dt, const ReportedCounts& before,
   const ct_context_t& context = *handle.scene->context;
   const PlannerConfig& config = handle.tracker->config();
   if (after.longFrameCuts > before.longFrameCuts)
-    context.log(CT_LOG_WARNING, "ct_tracker_update: dt of " + seconds(dt) + " is at least tracks.horizon_s (" +
-                                    seconds(config.tracks.horizonS) + "): cut to the best viewpoint");
+    context.log(CT_LOG_WARNING,
+                "ct_tracker_update: dt of " + seconds(dt) + " is at least tracks.horizon_s (" +
+                    seconds(config.tracks.horizonS) + "): cut to the best viewpoint");
   if (after.lostCameraCuts > before.lostCameraCuts)
     context.log(
         CT_LOG_WARNING,
@@ -238,9 +240,7 @@ ct_status ct_tracker_set_viewpoints(ct_tracker tracker, const double* viewpoints
   return guarded("ct_tracker_set_viewpoints", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
     if (ct_status s = requireNotNull(viewpoints, "viewpoints"); s != CT_OK) return s;
-    if (count == 0 || count > CT_MAX_VIEWPOINTS)
-      return fail(CT_ERROR_INVALID_ARGUMENT, "count: " + std::to_string(count) + " is not in 1.." +
-                                                 std::to_string(CT_MAX_VIEWPOINTS));
+    if (ct_status s = requireCount(count, CT_MAX_VIEWPOINTS, "count"); s != CT_OK) return s;
     std::vector<Viewpoint> list(count);
     for (uint32_t i = 0; i < count; ++i)
       list[i] = Viewpoint{viewpoints[3 * i], viewpoints[3 * i + 1], viewpoints[3 * i + 2]};
@@ -290,9 +290,7 @@ ct_status ct_tracker_set_prediction(ct_tracker tracker, const double* positions,
   return guarded("ct_tracker_set_prediction", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
     if (ct_status s = requireNotNull(positions, "positions"); s != CT_OK) return s;
-    if (count == 0 || count > CT_MAX_PREDICTION_POINTS)
-      return fail(CT_ERROR_INVALID_ARGUMENT, "count: " + std::to_string(count) + " is not in 1.." +
-                                                 std::to_string(CT_MAX_PREDICTION_POINTS));
+    if (ct_status s = requireCount(count, CT_MAX_PREDICTION_POINTS, "count"); s != CT_OK) return s;
     std::vector<Vec3> path(count);
     for (uint32_t i = 0; i < count; ++i) {
       path[i] = vec3(positions + 3 * i);
