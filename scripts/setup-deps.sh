@@ -10,7 +10,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config clang libclang-rt-14-dev
+  build-essential cmake ninja-build pkg-config clang clang-tidy libclang-rt-14-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libeigen3-dev libembree-dev libbullet-dev nlohmann-json3-dev libtbb-dev libassimp-dev
   libvulkan-dev glslc vulkan-validationlayers

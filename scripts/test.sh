@@ -9,7 +9,8 @@
 #                                      CINETRACK_FUZZ_SECONDS (default 20) from its corpus
 #   scripts/test.sh --with-tsan        also a ThreadSanitizer build of the concurrency test
 #   scripts/test.sh --with-clang       also a clang build (-Werror, no benchmarks or samples)
-#                                      running the unit and client labels
+#                                      running the unit and client labels, and the size
+#                                      limits of scripts/check-sizes.sh on it
 #   scripts/test.sh --skip-release     leave out the release tier (run the chosen ones alone)
 #   scripts/test.sh --label unit       only one ctest label (unit, parity, client, ...)
 set -euo pipefail
@@ -61,10 +62,12 @@ if [ $clang = 1 ]; then
   clang_dir=${CINETRACK_CLANG_BUILD_DIR:-build/clang}
   step "clang build ($clang_dir)"
   CC=clang CXX=clang++ cmake -S . -B "$clang_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCINETRACK_WERROR=ON \
-    -DCINETRACK_BUILD_BENCHMARKS=OFF -DCINETRACK_BUILD_SAMPLES=OFF >/dev/null
+    -DCINETRACK_BUILD_BENCHMARKS=OFF -DCINETRACK_BUILD_SAMPLES=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
   cmake --build "$clang_dir" -j "$jobs"
   step "clang tests (unit, client)"
   ctest --test-dir "$clang_dir" "${ctest_args[@]}" -L '^(unit|client)$'
+  step "size limits (scripts/check-sizes.sh $clang_dir)"
+  bash scripts/check-sizes.sh "$clang_dir"
 fi
 
 if [ $sanitizers = 1 ]; then
