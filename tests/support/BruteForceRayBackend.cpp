@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sdk/prediction/CapsuleTriangle.h"
 #include "sdk/ray/SurfaceTies.h"
 
 namespace cinetrack::test {
@@ -21,28 +22,6 @@ double distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
   const double s =
       lengthSquared > 0.0 ? std::clamp((p - a).dot(ab) / lengthSquared, 0.0, 1.0) : 0.0;
   return (p - (a + s * ab)).norm();
-}
-
-// Closest point on a triangle (Ericson, Real-Time Collision Detection 5.1.5).
-Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-  const double denom = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
 // Does the segment origin + t * dir, t in [t0, t1], touch the box?
@@ -89,7 +68,7 @@ BruteForceRaySnapshot::RayResult BruteForceRaySnapshot::trace(
   const Vec3 endPoint = origin + tfar * dir;
 
   double frontT = kInfinity, backT = kInfinity;
-  double nearEdgeT = kInfinity;  // smallest t of a hit or near miss close to an edge
+  double nearEdgeT = kInfinity;    // smallest t of a hit or near miss close to an edge
   bool endPointOnSurface = false;  // the start point or the end point
   const double margin = wantDegeneracy ? std::max({tol.edge, tol.endPoint}) : 0.0;
 
@@ -140,8 +119,7 @@ BruteForceRaySnapshot::RayResult BruteForceRaySnapshot::trace(
         if (!point || endPointOnSurface ||
             std::abs(tri.outwardNormal.dot(*point - tri.v0)) > tol.endPoint)
           continue;
-        const Vec3 closest =
-            closestPointOnTriangle(*point, tri.v0, tri.v0 + tri.e1, tri.v0 + tri.e2);
+        const Vec3 closest = closestOnTriangle(*point, tri.v0, tri.v0 + tri.e1, tri.v0 + tri.e2);
         endPointOnSurface = (closest - *point).norm() <= tol.endPoint;
       }
     }
