@@ -47,6 +47,8 @@ for entry in json.load(open(sys.argv[1])):
 EOF
 )
 
+[ -n "$units" ] || { echo "check-sizes: $database names no source of sdk/, backends/ or capi/" >&2; exit 2; }
+
 logs=$(mktemp -d)
 trap 'rm -rf "$logs"' EXIT
 config="{CheckOptions: [{key: readability-function-size.LineThreshold, value: $max_function_lines}]}"

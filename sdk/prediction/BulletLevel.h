@@ -5,7 +5,7 @@
 // bounds, and the one static collision shape through which the capsule meets all of it.
 //
 // Bullet would walk every collision object of the world several times per substep and
-// answer each capsule-triangle pair with GJK; with a few hundred instances that was most
+// answer each capsule-triangle pair with GJK, which with a few hundred instances costs most
 // of a prediction. Here the capsule meets the level through one collision algorithm: the
 // tree over the instances' bounds, each nearby instance's BVH, and the exact closest points
 // between the capsule's axis and each triangle (CapsuleTriangle.h). One contact per

@@ -19,9 +19,10 @@
 // rebuilds no BVH, only a tree over the instances' bounds.
 //
 // Bullet steps the capsule (integration, contact solver, continuous collision); the scene
-// is one static collision object whose contacts with the capsule come from an exact
-// capsule-triangle test of ours. With a few hundred instances, Bullet's per-object
-// bookkeeping and its GJK test for each triangle took two thirds of a prediction.
+// is one static collision object (BulletLevel.h) whose contacts with the capsule come from
+// an exact capsule-triangle test of ours (CapsuleTriangle.h): with a few hundred
+// instances, Bullet's per-object bookkeeping and its GJK test for each triangle would cost
+// most of a prediction.
 //
 // The simulation runs in a frame centred on the target's start position: Bullet is
 // single precision, and a world kilometres wide would otherwise cost the contacts near the
