@@ -9,21 +9,40 @@
 
 namespace ctsamples {
 
+const char* const kCinetrackAsyncKey = "/async";
+const char* const kCinetrackSeedKey = "/seed";
+
+namespace {
+
+// Writes every key of overrides into config, in place where config has it: an object into
+// an object merges key by key, anything else replaces.
+void mergeInto(nlohmann::ordered_json& config, const nlohmann::ordered_json& overrides) {
+  for (const auto& item : overrides.items()) {
+    const auto existing = config.find(item.key());
+    if (existing != config.end() && existing->is_object() && item.value().is_object())
+      mergeInto(*existing, item.value());
+    else
+      config[item.key()] = item.value();
+  }
+}
+
+}  // namespace
+
 Result<std::unique_ptr<CameraSystem>> makeCameraSystem(const std::string& name,
                                                        const nlohmann::ordered_json& parameters,
                                                        ct_scene ctScene, const Framing& framing,
-                                                       uint64_t seed) {
+                                                       const CinetrackRunSettings& cinetrack) {
   if (!parameters.is_null() && !parameters.is_object())
     return Result<std::unique_ptr<CameraSystem>>::failure(name +
                                                           ": parameters must be a JSON object");
   if (name == "cinetrack") {
-    // The evaluation's runs are deterministic (plans inside the update call) and seeded by
-    // the run, unless the caller says otherwise on purpose.
-    nlohmann::ordered_json config = nlohmann::ordered_json::object();
-    config["async"] = false;
-    config["seed"] = seed;
-    if (parameters.is_object())
-      for (const auto& item : parameters.items()) config[item.key()] = item.value();
+    // The runner's settings first, so that the parameters override them in place (a
+    // nested group merges, keeping the runner's key beside the caller's).
+    using Json = nlohmann::ordered_json;
+    Json config = Json::object();
+    config[Json::json_pointer(kCinetrackAsyncKey)] = cinetrack.asyncPlans;
+    config[Json::json_pointer(kCinetrackSeedKey)] = cinetrack.seed;
+    if (parameters.is_object()) mergeInto(config, parameters);
     return CinetrackCamera::create(ctScene, config);
   }
   if (name == "deoccluder")

@@ -42,6 +42,11 @@ struct PlannerStats {
   double bestCost = 0;
   double meanCostOfFiveBest = 0;
   double lastPlanMs = 0;
+  uint64_t droppedPlans = 0;
+  uint64_t failedPlans = 0;
+  uint64_t asyncWaits = 0;
+  bool planInFlight = false;  // an async plan was running after the update
+  double expectedLatencyMs = 0;
 };
 
 class CameraSystem {
@@ -67,12 +72,23 @@ const char* const kCameraSystemNames[] = {"cinetrack", "deoccluder", "spring_arm
 const char* const kAllCameraSystemNames[] = {"cinetrack", "deoccluder", "spring_arm",
                                              "local_sampler", "follow"};
 
+// The cinetrack config keys the runner sets itself (docs/CONFIG.md), as JSON pointers into
+// the config object. The runner and its tests name cinetrack's keys through these alone.
+extern const char* const kCinetrackAsyncKey;  // plans on the plan thread (true) or inline
+extern const char* const kCinetrackSeedKey;   // the track-sampling seed
+
+// How the runner plays cinetrack unless the parameters say otherwise.
+struct CinetrackRunSettings {
+  uint64_t seed = 1;        // the track seed
+  bool asyncPlans = false;  // false: plans inside the update call, deterministic
+};
+
 // Makes a system on ctScene. parameters: cinetrack's config overrides (docs/CONFIG.md),
-// or a baseline's own parameters (unknown keys are errors); seed is cinetrack's track
-// seed unless parameters set "seed".
+// or a baseline's own parameters (unknown keys are errors); cinetrack takes the seed and
+// async setting of `cinetrack` for the keys the parameters do not set.
 Result<std::unique_ptr<CameraSystem>> makeCameraSystem(const std::string& name,
                                                        const nlohmann::ordered_json& parameters,
                                                        ct_scene ctScene, const Framing& framing,
-                                                       uint64_t seed);
+                                                       const CinetrackRunSettings& cinetrack);
 
 }  // namespace ctsamples

@@ -59,6 +59,11 @@ Status CinetrackCamera::readStats() {
   stats_.bestCost = stats.best_cost;
   stats_.meanCostOfFiveBest = stats.mean_cost_of_five_best;
   stats_.lastPlanMs = stats.last_plan_ms;
+  stats_.droppedPlans = stats.dropped_plans;
+  stats_.failedPlans = stats.failed_plans;
+  stats_.asyncWaits = stats.async_waits;
+  stats_.planInFlight = stats.plan_in_flight != 0;
+  stats_.expectedLatencyMs = stats.expected_latency_ms;
   return {};
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <thread>
 
 #include "cinetrack/cinetrack.h"
 #include "samples/common/DynamicSimulation.h"
@@ -164,7 +165,8 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
   if (!simulation) return simulation.status();
 
   Result<std::unique_ptr<CameraSystem>> made =
-      makeCameraSystem(request.system, request.parameters, ctScene, framing, request.seed);
+      makeCameraSystem(request.system, request.parameters, ctScene, framing,
+                       CinetrackRunSettings{request.seed, /*asyncPlans=*/request.realtime});
   if (!made) return made.status();
   CameraSystem& system = *made.value();
 
@@ -197,8 +199,17 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
 
   const SceneQueries queries(ctScene);
   const VisibilityProbe probe(queries, framing.targetRadius);
-  RunMetrics metrics(dt);
+  RunMetrics metrics(dt, request.realtime);
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point runStart = Clock::now();
   for (int f = 0; f < frames; ++f) {
+    double lateMs = 0;
+    if (request.realtime) {
+      const Clock::time_point due = runStart + std::chrono::duration_cast<Clock::duration>(
+                                                   std::chrono::duration<double>(f * dt));
+      std::this_thread::sleep_until(due);
+      lateMs = std::chrono::duration<double, std::milli>(Clock::now() - due).count();
+    }
     const ct_target_state& target = driver->step();
     simulation.value()->moveAvatarTo(vec(target.position));
     if (Status s = simulation.value()->advance(dt); !s) return s;
@@ -206,9 +217,9 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
     input = frameInput(target, driver->time(), dt, framing, heading);
     heading = input.heading;
 
-    const auto began = std::chrono::steady_clock::now();
+    const Clock::time_point began = Clock::now();
     Result<CameraPose> pose = system.update(input);
-    const auto ended = std::chrono::steady_clock::now();
+    const Clock::time_point ended = Clock::now();
     if (!pose)
       return Result<Json>::failure("t = " + std::to_string(input.time) + " s: " + pose.error());
 
@@ -231,6 +242,8 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
     record.distance = (record.camera - record.targetCentre).norm();
     record.inRange = framing.inRange(record.distance);
     record.updateUs = std::chrono::duration<double, std::micro>(ended - began).count();
+    record.wallMs = std::chrono::duration<double, std::milli>(began - runStart).count();
+    record.lateMs = lateMs;
     record.planner = system.plannerStats();
     metrics.add(record);
 
@@ -263,6 +276,7 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
   summary["scene_file"] = std::filesystem::path(request.scenePath).filename().string();
   summary["scene_seed"] = sceneSeed ? Json(*sceneSeed) : Json(nullptr);
   summary["target_body"] = request.targetBody;
+  summary["realtime"] = request.realtime;
   if (Status s = writeJson((runDir / "summary.json").string(), summary); !s) return s;
   return summary;
 }

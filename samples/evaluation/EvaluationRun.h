@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 #pragma once
-// One evaluation run: a scene played at a fixed 60 Hz in simulated time with one camera
-// system, measured every frame, written as <out>/<scene>/<system>/seed<S>/timeseries.csv
-// and summary.json (the format is in samples/evaluation/README.md).
+// One evaluation run: a scene played at a fixed 60 Hz step with one camera system, measured
+// every frame, written as <out>/<scene>/<system>/seed<S>/timeseries.csv and summary.json
+// (the format is in samples/evaluation/README.md). Frames follow one another at once
+// (simulated time, deterministic), or in real time as a game plays them.
 
 #include <cstdint>
 #include <functional>
@@ -26,10 +27,15 @@ struct RunRequest {
   int renderEvery = 0;  // 0 = no frames
   int renderWidth = 640;
   int renderHeight = 360;
-  uint32_t workerThreads = 0;  // cinetrack's context; 0 = all cores
+  uint32_t workerThreads = 0;  // cinetrack's context budget; 0 = CT_DEFAULT_WORKER_THREADS
   // The target's body in the dynamic simulation (DynamicSimulation::AvatarBody); off
   // reproduces the runs from before it had one.
   bool targetBody = true;
+  // As a game plays: frame f starts no earlier than f / 60 s of wall time after the first
+  // (the same fixed step and target motion, a late frame followed by the next at once),
+  // and cinetrack plans on its plan thread (async) unless the parameters set it. Off,
+  // cinetrack plans inside its update and the run is deterministic.
+  bool realtime = false;
 };
 
 // A scene argument: a file path as it is, or the stem of a shipped scene.

@@ -54,6 +54,27 @@ double quantile(std::vector<double> values, double p) {
   return values[below] + t * (values[above] - values[below]);
 }
 
+std::vector<double> asyncPlanLatenciesMs(const std::vector<FrameRecord>& records) {
+  std::vector<double> latencies;
+  std::optional<double> launchedAtMs;
+  uint64_t plans = 0, resolved = 0;  // played, and played + dropped + failed
+  for (const FrameRecord& r : records) {
+    if (!r.planner) continue;
+    const PlannerStats& p = *r.planner;
+    const uint64_t resolvedNow = p.plans + p.droppedPlans + p.failedPlans;
+    if (resolvedNow != resolved) {
+      // The plan in flight came back in this update: played, or dropped, or failed.
+      if (launchedAtMs && p.plans > plans) latencies.push_back(r.wallMs - *launchedAtMs);
+      launchedAtMs.reset();
+    }
+    // One plan in flight at a time: once the last one came back, a plan in flight is new.
+    if (p.planInFlight && !launchedAtMs) launchedAtMs = r.wallMs;
+    plans = p.plans;
+    resolved = resolvedNow;
+  }
+  return latencies;
+}
+
 void RunMetrics::add(const FrameRecord& record) {
   const size_t n = records_.size();
   records_.push_back(record);
@@ -75,7 +96,7 @@ nlohmann::ordered_json RunMetrics::summary() const {
   double visibilitySum = 0;
   size_t fullyVisible = 0, fullyOccluded = 0, inside = 0, insideStatic = 0, inRange = 0;
   size_t targetInside = 0;
-  std::vector<double> episodes, updateUs, planMs;
+  std::vector<double> episodes, updateUs, planMs, lateMs;
   size_t episodeFrames = 0;
   uint64_t lastPlans = 0;
   for (size_t i = 0; i < n; ++i) {
@@ -88,6 +109,7 @@ nlohmann::ordered_json RunMetrics::summary() const {
     targetInside += r.targetPointsInside > 0;
     inRange += r.inRange;
     updateUs.push_back(r.updateUs);
+    lateMs.push_back(r.lateMs);
     if (r.visibility < 1.0) {
       ++episodeFrames;
     } else if (episodeFrames > 0) {
@@ -134,6 +156,29 @@ nlohmann::ordered_json RunMetrics::summary() const {
   m["inside_static_frames"] = insideStatic;
   m["target_inside_geometry_frames"] = targetInside;
   m["plans"] = planner ? nlohmann::ordered_json(lastPlans) : nullptr;
+  // The planner's own counts at the end, async plans' launch-to-adoption wall times (none
+  // when plans run inside the update), and in a real-time run how late frames started.
+  using Json = nlohmann::ordered_json;
+  const auto plannerValue = [&](auto get) -> Json {
+    return planner ? Json(get(*records_.back().planner)) : Json(nullptr);
+  };
+  m["dropped_plans"] = plannerValue([](const PlannerStats& p) { return p.droppedPlans; });
+  m["failed_plans"] = plannerValue([](const PlannerStats& p) { return p.failedPlans; });
+  m["async_waits"] = plannerValue([](const PlannerStats& p) { return p.asyncWaits; });
+  m["expected_latency_ms"] =
+      plannerValue([](const PlannerStats& p) { return p.expectedLatencyMs; });
+  const std::vector<double> latencies = asyncPlanLatenciesMs(records_);
+  const bool measured = !latencies.empty();
+  m["async_plans_measured"] = latencies.size();
+  m["plan_latency_ms_mean"] = measured ? Json(meanOf(latencies)) : Json(nullptr);
+  m["plan_latency_ms_p50"] = measured ? Json(quantile(latencies, 0.5)) : Json(nullptr);
+  m["plan_latency_ms_p95"] = measured ? Json(quantile(latencies, 0.95)) : Json(nullptr);
+  m["plan_latency_ms_max"] = measured ? Json(maxOf(latencies)) : Json(nullptr);
+  const size_t late = static_cast<size_t>(
+      std::count_if(lateMs.begin(), lateMs.end(), [&](double ms) { return ms > 1000.0 * dt_; }));
+  m["late_frames"] = realtime_ ? Json(late) : Json(nullptr);
+  m["late_ms_max"] = realtime_ ? Json(maxOf(lateMs)) : Json(nullptr);
+  m["wall_s"] = n ? records_.back().wallMs / 1000.0 : 0.0;
   return m;
 }
 
@@ -141,7 +186,8 @@ const char* RunMetrics::csvHeader() {
   return "frame,time,target_x,target_y,target_z,cam_x,cam_y,cam_z,look_x,look_y,look_z,"
          "visibility,inside_geometry,distance,in_range,speed,accel,jerk,update_us,plan_count,"
          "scale_px,scale_nx,scale_py,scale_ny,fail_px,fail_nx,fail_py,fail_ny,best_cost,"
-         "mean5_cost,plan_ms,target_points_inside";
+         "mean5_cost,plan_ms,target_points_inside,wall_ms,late_ms,dropped_plans,failed_plans,"
+         "async_waits,plan_in_flight,expected_latency_ms";
 }
 
 Status RunMetrics::writeCsv(const std::string& path) const {
@@ -181,7 +227,20 @@ Status RunMetrics::writeCsv(const std::string& path) const {
     } else {
       std::fputs(",,,,,,,,,,,,", f);  // the 12 planner columns, empty
     }
-    std::fprintf(f, ",%d\n", r.targetPointsInside);
+    std::fprintf(f, ",%d,", r.targetPointsInside);
+    putNumber(f, r.wallMs);
+    std::fputc(',', f);
+    if (realtime_) putNumber(f, r.lateMs);
+    if (r.planner) {
+      const PlannerStats& p = *r.planner;
+      std::fprintf(f, ",%llu,%llu,%llu,%d,", static_cast<unsigned long long>(p.droppedPlans),
+                   static_cast<unsigned long long>(p.failedPlans),
+                   static_cast<unsigned long long>(p.asyncWaits), p.planInFlight ? 1 : 0);
+      putNumber(f, p.expectedLatencyMs);
+      std::fputc('\n', f);
+    } else {
+      std::fputs(",,,,,\n", f);  // the 5 planner columns, empty
+    }
   }
   if (std::ferror(f)) return Status::failure("error writing " + path);
   return {};

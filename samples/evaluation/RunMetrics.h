@@ -27,12 +27,16 @@ struct FrameRecord {
   double distance = 0;
   bool inRange = false;
   double updateUs = 0;
+  double wallMs = 0;  // wall time from the first frame's update call to this frame's
+  double lateMs = 0;  // real-time runs: how long after its due time the frame started
   std::optional<PlannerStats> planner;
 };
 
 class RunMetrics {
  public:
-  explicit RunMetrics(double frameSeconds) : dt_(frameSeconds) {}
+  // realtime: the frames were paced at the wall clock (their lateness is measured).
+  explicit RunMetrics(double frameSeconds, bool realtime = false)
+      : dt_(frameSeconds), realtime_(realtime) {}
 
   void add(const FrameRecord& record);
   size_t frames() const { return records_.size(); }
@@ -53,10 +57,16 @@ class RunMetrics {
 
  private:
   double dt_;
+  bool realtime_;
   std::vector<FrameRecord> records_;
   std::vector<Eigen::Vector3d> velocity_, acceleration_, jerkVector_;
   std::vector<double> speed_, accel_, jerk_;
 };
+
+// Wall time from each async plan's launch to its adoption, ms: from the update after which
+// the tracker reported a plan in flight to the update that counted it played, to the
+// frame (a plan dropped or failed is not counted).
+std::vector<double> asyncPlanLatenciesMs(const std::vector<FrameRecord>& records);
 
 // The p-quantile (p in [0, 1]) of values, interpolating linearly between order statistics
 // (numpy's default); 0 for no values.

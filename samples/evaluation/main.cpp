@@ -25,12 +25,12 @@ const char* const kUsage = R"(usage:
   cinetrack_evaluate --scene <file|name> --system <name> --seed S --out DIR
                      [--duration SECONDS] [--config-json FILE] [--set key=value ...]
                      [--render-every N] [--render-size WxH] [--threads N]
-                     [--no-target-body]
+                     [--no-target-body] [--realtime]
   cinetrack_evaluate --matrix --out DIR [--seeds 1,2,3] [--systems a,b] [--scenes a,b]
                      [--duration SECONDS] [--config-json FILE] [--set key=value ...]
-                     [--no-target-body]
+                     [--no-target-body] [--realtime]
 
-Plays a scene at a fixed 60 Hz (simulated time) with one camera system and writes
+Plays a scene at a fixed 60 Hz step (simulated time) with one camera system and writes
 DIR/<scene>/<system>/seed<S>/timeseries.csv and summary.json; --matrix runs every scene x
 system x seed, writes DIR/matrix.json and prints a table.
 
@@ -49,13 +49,19 @@ system x seed, writes DIR/matrix.json and prints a table.
                   --matrix, --set and --config-json apply to cinetrack only.
   --render-every  write every N-th frame to <run dir>/frames/frame_%05d.png (0 = off)
   --render-size   rendered frame size, default 640x360
-  --threads       cinetrack's worker threads (0 = all cores, the default)
+  --threads       cinetrack's context thread budget, worker_threads (0 = the library's
+                  default, CT_DEFAULT_WORKER_THREADS)
   --no-target-body  the dynamic scene as it ran before the target had a body: boxes pass
                   through the target (and sit inside its sphere), for comparison
+  --realtime      play as a game does: frames paced at the wall clock (60 Hz, each frame
+                  started at its time), cinetrack with async plans; the run takes its
+                  duration in wall time, and the summary adds the plan latency and late
+                  frames (not deterministic)
   --matrix        run scenes x systems x seeds (default: 4 scenes, the 4 systems but
                   follow, seeds 1,2,3)
   --seeds, --systems, --scenes   comma-separated subsets for --matrix
-cinetrack runs with "async": false and "seed": S unless the config sets them.
+cinetrack runs with "async": false ("async": true with --realtime) and "seed": S unless
+the config sets them.
 )";
 
 struct Options {
@@ -68,6 +74,7 @@ struct Options {
   int renderEvery = 0, renderWidth = 640, renderHeight = 360;
   uint32_t threads = 0;
   bool targetBody = true;
+  bool realtime = false;
   std::vector<uint64_t> seeds = {1, 2, 3};
   std::vector<std::string> systems, scenes;
 };
@@ -110,6 +117,8 @@ std::optional<std::string> parseArguments(int argc, char** argv, Options& o) {
       o.matrix = true;
     } else if (arg == "--no-target-body") {
       o.targetBody = false;
+    } else if (arg == "--realtime") {
+      o.realtime = true;
     } else if (arg == "--scene" || arg == "--system" || arg == "--out" || arg == "--seed" ||
                arg == "--duration" || arg == "--config-json" || arg == "--set" ||
                arg == "--render-every" || arg == "--render-size" || arg == "--threads" ||
@@ -217,6 +226,23 @@ std::string runLabel(const std::string& scene, const std::string& system, uint64
   return scene + "/" + system + "/seed" + std::to_string(seed);
 }
 
+// A real-time run's host-thread and plan timings, for the terminal.
+std::string realtimeLine(const Json& m) {
+  const auto number = [&](const char* key) {
+    return m[key].is_number() ? m[key].get<double>() : std::nan("");
+  };
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "  real time: update p50 %.1f us, p99 %.1f us, max %.1f us; plans %.0f, dropped "
+                "%.0f, async waits %.0f; plan latency launch to use mean %.1f ms, max %.1f ms; "
+                "late frames %.0f",
+                number("update_us_p50"), number("update_us_p99"), number("update_us_max"),
+                number("plans"), number("dropped_plans"), number("async_waits"),
+                number("plan_latency_ms_mean"), number("plan_latency_ms_max"),
+                number("late_frames"));
+  return line;
+}
+
 int runSingle(const Options& o, const Json& parameters) {
   RunRequest request;
   request.scenePath = resolveScenePath(o.scene);
@@ -230,6 +256,7 @@ int runSingle(const Options& o, const Json& parameters) {
   request.renderHeight = o.renderHeight;
   request.workerThreads = o.threads;
   request.targetBody = o.targetBody;
+  request.realtime = o.realtime;
   const std::string label = runLabel(sceneNameOf(request.scenePath), o.system, o.seed);
   Result<int> frames = plannedFrames(request.scenePath, o.duration);
   if (!frames) {
@@ -251,6 +278,7 @@ int runSingle(const Options& o, const Json& parameters) {
       label.c_str(), summary.value()["frames"].get<int>(), m["visibility_mean"].get<double>(),
       m["jerk_p95"].get<double>(), m["partial_occlusion_mean_s"].get<double>(),
       m["inside_geometry_frames"].get<int>(), m["in_range_share"].get<double>());
+  if (o.realtime) std::printf("%s\n", realtimeLine(m).c_str());
   return 0;
 }
 
@@ -266,9 +294,10 @@ int runMatrix(const Options& o, const Json& cinetrackParameters) {
     uint64_t units;  // of progress: frames, weighted by the system's cost
   };
   // A cinetrack frame (a plan every 15 frames, thousands of tracks) costs about 30 times a
-  // baseline's on 2 cores; weighting by it keeps the time-left estimate honest.
-  const auto frameWeight = [](const std::string& system) -> uint64_t {
-    return system == "cinetrack" ? 30 : 1;
+  // baseline's on 2 cores; weighting by it keeps the time-left estimate honest. At real
+  // time every frame takes its 1/60 s.
+  const auto frameWeight = [&](const std::string& system) -> uint64_t {
+    return system == "cinetrack" && !o.realtime ? 30 : 1;
   };
   std::vector<Planned> planned;
   uint64_t totalUnits = 0;
@@ -283,6 +312,7 @@ int runMatrix(const Options& o, const Json& cinetrackParameters) {
         p.request.outRoot = o.out;
         p.request.workerThreads = o.threads;
         p.request.targetBody = o.targetBody;
+        p.request.realtime = o.realtime;
         if (system == "cinetrack") p.request.parameters = cinetrackParameters;
         p.label = runLabel(sceneNameOf(p.request.scenePath), system, seed);
         Result<int> frames = plannedFrames(p.request.scenePath, o.duration);
@@ -337,6 +367,13 @@ int runMatrix(const Options& o, const Json& cinetrackParameters) {
   }
   std::fputs(matrixTable(runs).c_str(), stdout);
   std::fputs(criteriaReport(runs).c_str(), stdout);
+  if (o.realtime)
+    for (const Json& run : runs)
+      std::printf("%s\n%s\n",
+                  runLabel(run["scene"].get<std::string>(), run["system"].get<std::string>(),
+                           run["seed"].get<uint64_t>())
+                      .c_str(),
+                  realtimeLine(run["metrics"]).c_str());
   return failures.empty() ? 0 : 1;
 }
 
