@@ -6,6 +6,8 @@
 // its C ABI, as the runner does.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -204,6 +206,55 @@ TEST(RunMetrics, OcclusionEpisodesAndShares) {
   EXPECT_NEAR(m["in_range_share"].get<double>(), 0.5, 1e-12);
 }
 
+// A plan in flight after frame 1 played at frame 4; the next launched in that same update
+// dropped at frame 6; one launched at frame 7 failed at 8; one launched at 9 played at 11.
+TEST(RunMetrics, AsyncPlanLatencyFromLaunchToAdoption) {
+  struct Step {
+    uint64_t plans, dropped, failed;
+    bool inFlight;
+  };
+  const Step steps[] = {{0, 0, 0, false}, {0, 0, 0, true}, {0, 0, 0, true},  {0, 0, 0, true},
+                        {1, 0, 0, true},  {1, 0, 0, true}, {1, 1, 0, false}, {1, 1, 0, true},
+                        {1, 1, 1, false}, {1, 1, 1, true}, {1, 1, 1, true},  {2, 1, 1, false}};
+  std::vector<FrameRecord> records;
+  RunMetrics metrics(kEvaluationFrameSeconds, /*realtime=*/true);
+  for (size_t f = 0; f < std::size(steps); ++f) {
+    FrameRecord r;
+    r.visibility = 1;
+    r.wallMs = 10.0 * static_cast<double>(f);
+    r.lateMs = f == 3 ? 40.0 : 1.0;  // one frame more than a frame period late
+    PlannerStats p;
+    p.plans = steps[f].plans;
+    p.droppedPlans = steps[f].dropped;
+    p.failedPlans = steps[f].failed;
+    p.planInFlight = steps[f].inFlight;
+    r.planner = p;
+    records.push_back(r);
+    metrics.add(r);
+  }
+  EXPECT_EQ(asyncPlanLatenciesMs(records), (std::vector<double>{30.0, 20.0}));
+  const Json m = metrics.summary();
+  EXPECT_EQ(m["async_plans_measured"].get<int>(), 2);
+  EXPECT_DOUBLE_EQ(m["plan_latency_ms_mean"].get<double>(), 25.0);
+  EXPECT_DOUBLE_EQ(m["plan_latency_ms_max"].get<double>(), 30.0);
+  EXPECT_EQ(m["dropped_plans"].get<int>(), 1);
+  EXPECT_EQ(m["failed_plans"].get<int>(), 1);
+  EXPECT_EQ(m["late_frames"].get<int>(), 1);
+  EXPECT_DOUBLE_EQ(m["late_ms_max"].get<double>(), 40.0);
+  EXPECT_DOUBLE_EQ(m["wall_s"].get<double>(), 0.11);
+
+  // Plans inside the update are never in flight: no latency, and no lateness off real time.
+  RunMetrics inline_(kEvaluationFrameSeconds);
+  for (FrameRecord r : records) {
+    r.planner->planInFlight = false;
+    inline_.add(r);
+  }
+  const Json n = inline_.summary();
+  EXPECT_EQ(n["async_plans_measured"].get<int>(), 0);
+  EXPECT_TRUE(n["plan_latency_ms_mean"].is_null());
+  EXPECT_TRUE(n["late_frames"].is_null());
+}
+
 TEST(RunMetrics, QuantileInterpolatesLikeNumpy) {
   EXPECT_EQ(quantile({}, 0.5), 0.0);
   EXPECT_EQ(quantile({4, 1, 3, 2}, 0.5), 2.5);
@@ -315,17 +366,17 @@ TEST(Baselines, FollowHoldsTheOffsetWhateverTheGeometry) {
 TEST(Baselines, UnknownParametersAreRefused) {
   CtWorld world;
   Result<std::unique_ptr<CameraSystem>> made =
-      makeCameraSystem("spring_arm", Json{{"probe_sise", 0.2}}, world.scene(), Framing(), 1);
+      makeCameraSystem("spring_arm", Json{{"probe_sise", 0.2}}, world.scene(), Framing(), {});
   ASSERT_FALSE(made);
   EXPECT_NE(made.error().find("probe_sise: unknown parameter"), std::string::npos) << made.error();
-  made = makeCameraSystem("deoccluder", Json{{"camera_radius", -1}}, world.scene(), Framing(), 1);
+  made = makeCameraSystem("deoccluder", Json{{"camera_radius", -1}}, world.scene(), Framing(), {});
   ASSERT_FALSE(made);
   EXPECT_NE(made.error().find("camera_radius"), std::string::npos) << made.error();
-  made = makeCameraSystem("follow", Json{{"follow_damping", 1}}, world.scene(), Framing(), 1);
+  made = makeCameraSystem("follow", Json{{"follow_damping", 1}}, world.scene(), Framing(), {});
   ASSERT_FALSE(made);
   EXPECT_NE(made.error().find("follow_damping: unknown parameter"), std::string::npos)
       << made.error();
-  made = makeCameraSystem("dolly", Json::object(), world.scene(), Framing(), 1);
+  made = makeCameraSystem("dolly", Json::object(), world.scene(), Framing(), {});
   EXPECT_FALSE(made);
 }
 
@@ -379,7 +430,30 @@ const char* const kMetricKeys[] = {"visibility_mean",
                                    "update_us_p99",
                                    "update_us_max",
                                    "plan_ms_mean",
-                                   "plan_ms_max"};
+                                   "plan_ms_max",
+                                   "dropped_plans",
+                                   "failed_plans",
+                                   "async_waits",
+                                   "expected_latency_ms",
+                                   "async_plans_measured",
+                                   "plan_latency_ms_mean",
+                                   "plan_latency_ms_p50",
+                                   "plan_latency_ms_p95",
+                                   "plan_latency_ms_max",
+                                   "late_frames",
+                                   "late_ms_max",
+                                   "wall_s"};
+
+// The planner's CSV columns (empty for a baseline), and the one only a real-time run fills.
+bool isPlannerColumn(const std::string& name) {
+  for (const char* column :
+       {"plan_count", "scale_px", "scale_nx", "scale_py", "scale_ny", "fail_px", "fail_nx",
+        "fail_py", "fail_ny", "best_cost", "mean5_cost", "plan_ms", "dropped_plans", "failed_plans",
+        "async_waits", "plan_in_flight", "expected_latency_ms"})
+    if (name == column) return true;
+  return false;
+}
+const char* const kRealtimeColumn = "late_ms";
 
 // The columns_gate scene for 2 s with one system: every file of the contract, every
 // number finite and in its range, and the summary agreeing with the time series.
@@ -404,6 +478,7 @@ void checkShortRun(const std::string& system) {
   EXPECT_EQ(written["scene"], "columns_gate");
   EXPECT_EQ(written["system"], system);
   EXPECT_EQ(written["seed"], 2);
+  EXPECT_EQ(written["realtime"], false);
   EXPECT_EQ(written["frames"], 120);
   EXPECT_NEAR(written["duration_s"].get<double>(), 2.0, 1e-9);
   EXPECT_TRUE(written["config"].is_object());
@@ -417,10 +492,14 @@ void checkShortRun(const std::string& system) {
   }
   const bool planner = system == "cinetrack";
   EXPECT_EQ(m["plan_ms_mean"].is_null(), !planner);
+  EXPECT_EQ(m["dropped_plans"].is_null(), !planner);
+  EXPECT_TRUE(m["late_frames"].is_null());  // frames in simulated time are never late
+  EXPECT_EQ(m["async_plans_measured"].get<int>(), 0);
   if (planner) {
-    EXPECT_EQ(written["config"]["async"], false);
-    EXPECT_EQ(written["config"]["seed"], 2);
+    EXPECT_EQ(written["config"][Json::json_pointer(kCinetrackAsyncKey)], false);
+    EXPECT_EQ(written["config"][Json::json_pointer(kCinetrackSeedKey)], 2);
     EXPECT_GT(m["plan_ms_max"].get<double>(), 0.0);
+    EXPECT_TRUE(m["plan_latency_ms_mean"].is_null());  // plans inside the update
   }
 
   std::ifstream csv(runDir / "timeseries.csv");
@@ -428,7 +507,7 @@ void checkShortRun(const std::string& system) {
   ASSERT_TRUE(std::getline(csv, line));
   EXPECT_EQ(line, RunMetrics::csvHeader());
   const std::vector<std::string> header = splitCsvLine(line);
-  ASSERT_EQ(header.size(), 32u);
+  ASSERT_EQ(header.size(), 39u);
   int rows = 0;
   double visibilitySum = 0;
   while (std::getline(csv, line)) {
@@ -437,11 +516,11 @@ void checkShortRun(const std::string& system) {
     EXPECT_EQ(std::stoi(fields[0]), rows);
     for (size_t c = 0; c < fields.size(); ++c) {
       const std::string& name = header[c];
-      // The 12 planner columns, before the last (target_points_inside).
-      const bool plannerColumn = c >= 19 && c < 31;
+      const bool plannerColumn = isPlannerColumn(name);
       const bool historyColumn = name == "speed" || name == "accel" || name == "jerk";
       const int needsHistory = name == "speed" ? 1 : name == "accel" ? 2 : 3;
-      if ((plannerColumn && !planner) || (historyColumn && rows < needsHistory)) {
+      if ((plannerColumn && !planner) || (historyColumn && rows < needsHistory) ||
+          name == kRealtimeColumn) {
         EXPECT_TRUE(fields[c].empty()) << name << " at row " << rows;
         continue;
       }
@@ -541,6 +620,28 @@ TEST(HardScenes, VerticalEverySystemRuns) {
   checkHardSceneRuns("vertical");
 }
 
+// The runner's settings go first in cinetrack's config, and the caller's parameters
+// override them in place.
+TEST(EvaluationRun, CinetrackConfigTakesTheRunnerSettingsUnlessTheParametersSetThem) {
+  CtWorld world;
+  addWall(world, -3.0);
+  Result<std::unique_ptr<CameraSystem>> made =
+      makeCameraSystem("cinetrack", Json{{"tracks", 50}}, world.scene(), Framing(),
+                       CinetrackRunSettings{/*seed=*/3, /*asyncPlans=*/true});
+  ASSERT_TRUE(made) << made.error();
+  Json config = made.value()->config();
+  EXPECT_EQ(config[Json::json_pointer(kCinetrackAsyncKey)], true);
+  EXPECT_EQ(config[Json::json_pointer(kCinetrackSeedKey)], 3);
+  EXPECT_EQ(config["tracks"], 50);
+  made = makeCameraSystem("cinetrack", Json::parse(R"({"async": false, "seed": 9})"), world.scene(),
+                          Framing(), CinetrackRunSettings{3, true});
+  ASSERT_TRUE(made) << made.error();
+  config = made.value()->config();
+  EXPECT_EQ(config[Json::json_pointer(kCinetrackAsyncKey)], false);
+  EXPECT_EQ(config[Json::json_pointer(kCinetrackSeedKey)], 9);
+  EXPECT_EQ(config.size(), 2u);
+}
+
 TEST(EvaluationRun, RendersEveryNthFrame) {
   if (!renderingAvailable()) GTEST_SKIP() << "built without samples/render (needs libpng)";
   const std::filesystem::path out = freshDirectory("render");
@@ -604,6 +705,61 @@ TEST(EvaluateCommand, NoTargetBodyLetsBoxesBuryTheTarget) {
   EXPECT_EQ(without["target_body"], false);
   EXPECT_EQ(with["metrics"]["target_inside_geometry_frames"].get<int>(), 0);
   EXPECT_GT(without["metrics"]["target_inside_geometry_frames"].get<int>(), 10);
+  std::filesystem::remove_all(dir);
+}
+
+// Two seconds of wall time as a game plays them: the frames paced at 60 Hz, cinetrack's
+// plans launched on the plan thread and adopted later, and the real-time figures written.
+// Async waits and late frames depend on the machine's load and are not asserted.
+TEST(EvaluateCommand, RealtimePacesFramesAndPlansAsync) {
+  const std::filesystem::path dir = freshDirectory("realtime");
+  const auto began = std::chrono::steady_clock::now();
+  ASSERT_EQ(runCli("--scene columns_gate --duration 2 --realtime --set tracks=200 --out \"" +
+                       dir.string() + "\"",
+                   dir / "log"),
+            0);
+  const double wallS =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  EXPECT_GE(wallS, 119.0 / 60.0);  // the last frame starts at 119/60 s
+  const std::filesystem::path run = dir / "columns_gate" / "cinetrack" / "seed1";
+  const Json summary = readJson(run / "summary.json");
+  ASSERT_FALSE(summary.is_discarded());
+  EXPECT_EQ(summary["realtime"], true);
+  EXPECT_EQ(summary["config"][Json::json_pointer(kCinetrackAsyncKey)], true);
+  EXPECT_EQ(summary["frames"], 120);
+  const Json& m = summary["metrics"];
+  for (const char* key : kMetricKeys) EXPECT_TRUE(m.contains(key)) << key;
+  EXPECT_GE(m["wall_s"].get<double>(), 119.0 / 60.0 - 1e-3);
+  EXPECT_GT(m["plans"].get<int>(), 0);
+  EXPECT_GT(m["async_plans_measured"].get<int>(), 0);  // launched, in flight, then adopted
+  EXPECT_GT(m["plan_latency_ms_mean"].get<double>(), 0.0);
+  EXPECT_GE(m["plan_latency_ms_max"].get<double>(), m["plan_latency_ms_p50"].get<double>());
+  EXPECT_GE(m["update_us_max"].get<double>(), m["update_us_p99"].get<double>());
+  EXPECT_GE(m["update_us_p99"].get<double>(), m["update_us_p50"].get<double>());
+  EXPECT_TRUE(m["async_waits"].is_number());
+  EXPECT_TRUE(m["late_frames"].is_number());
+
+  std::ifstream csv(run / "timeseries.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  const std::vector<std::string> header = splitCsvLine(line);
+  const auto column = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const size_t wall = column("wall_ms"), late = column("late_ms");
+  const size_t inFlight = column("plan_in_flight");
+  ASSERT_LT(inFlight, header.size());
+  int rows = 0, inFlightRows = 0;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> fields = splitCsvLine(line);
+    ASSERT_EQ(fields.size(), header.size());
+    EXPECT_GE(std::stod(fields[wall]), rows * 1000.0 / 60.0 - 1e-6) << "row " << rows;
+    EXPECT_GE(std::stod(fields[late]), 0.0) << "row " << rows;
+    inFlightRows += fields[inFlight] == "1";
+    ++rows;
+  }
+  EXPECT_EQ(rows, 120);
+  EXPECT_GT(inFlightRows, 0);
   std::filesystem::remove_all(dir);
 }
 
