@@ -4,7 +4,7 @@
 # and the sweeps the paper's figures need, draws the plots, renders a few frames and writes
 # docs/RESULTS.md with its figures under docs/results/.
 #
-#   scripts/evaluate.sh                  everything (about 34 minutes on 2 idle cores)
+#   scripts/evaluate.sh                  everything (about 42 minutes on 2 idle cores)
 #   scripts/evaluate.sh --quick          a smoke run: 15 s per run, one seed, no sweeps
 #                                        beyond one of each (minutes; never for RESULTS.md)
 #   scripts/evaluate.sh --no-docs        leave docs/ alone; results only under --out
@@ -17,6 +17,9 @@
 #   scripts/evaluate.sh --hard-baselines-only
 #                                        only the hard scenes' baselines (minutes): what is
 #                                        committed before anyone tunes cinetrack on them
+#   scripts/evaluate.sh --realtime       only the real-time step (below) and its section of
+#                                        docs/RESULTS.md (about 5 minutes; most of it plays
+#                                        at the wall clock, so it takes that long anywhere)
 #
 # What runs (cinetrack's settings from docs/CONFIG.md; every sweep is cinetrack on the toy
 # maze, the paper's scene for figures 8 to 12, at the scene's full 70 s, seeds 1,2,3
@@ -68,6 +71,13 @@
 #                         the static ones (its track draws), 1..10 on the crowd
 #   hard/frames           the spring arm on each hard scene, every 120th frame at 480x270,
 #                         for the frame strips
+#   realtime/deterministic  cinetrack on the 4 scenes, seed 1, in simulated time (plans
+#                         inside the update), on this build
+#   realtime/realtime     the same with --realtime: frames paced at the wall clock (60 Hz),
+#                         async plans; the host thread's update times, the plans' launch to
+#                         use latency and the camera's figures against the deterministic
+#                         runs (RESULTS.md's real-time section); realtime/load.txt has the
+#                         machine's uptime before and after
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -77,6 +87,7 @@ build=build/release
 quick=0
 hard_only=0
 hard_cinetrack=1
+realtime_only=0
 docs=1
 resume=0
 godot_only=0
@@ -90,6 +101,7 @@ while [ $# -gt 0 ]; do
     --out) out=${2:?--out needs a directory}; shift ;;
     --build-dir) build=${2:?--build-dir needs a directory}; shift ;;
     --godot) godot_only=1 ;;
+    --realtime) realtime_only=1 ;;
     -h|--help) sed -n '3,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
     *) echo "evaluate.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -254,6 +266,34 @@ if [ $hard_only = 1 ]; then
   exit 0
 fi
 
+# The real-time step: cinetrack as a game plays it. Its section of docs/RESULTS.md is
+# written by make_realtime_results.py alone, so the step runs without the rest (--realtime).
+realtime_step() {
+  local rdir=$out/realtime
+  if [ $resume = 1 ] && [ -f "$rdir/realtime/matrix.json" ]; then
+    echo "(realtime: done before, kept)"
+  else
+    rm -rf "${rdir:?}"
+    mkdir -p "$rdir"
+    step "realtime/deterministic: cinetrack, 4 scenes, seed 1, simulated time"
+    "$evaluate" --matrix --systems cinetrack --seeds 1 --out "$rdir/deterministic" "${duration[@]}"
+    step "realtime/realtime: the same paced at the wall clock, async plans"
+    echo "before: $(uptime)" >"$rdir/load.txt"
+    "$evaluate" --matrix --realtime --systems cinetrack --seeds 1 --out "$rdir/realtime" \
+      "${duration[@]}"
+    echo "after: $(uptime)" >>"$rdir/load.txt"
+  fi
+  local md=$rdir/RESULTS.md
+  [ $docs = 1 ] && md=docs/RESULTS.md
+  "$python" "$plots/make_realtime_results.py" "$rdir" "$md" --command "scripts/evaluate.sh --realtime"
+}
+if [ $realtime_only = 1 ]; then
+  realtime_step
+  printf '\nevaluate.sh: real-time step done in %d min; results under %s/realtime\n' \
+    $((($(date +%s) - started) / 60)) "$out"
+  exit 0
+fi
+
 matrix matrix --seeds "$seeds"
 sweep adaptive_off --seeds "$sweep_seeds" --set adaptive_scale.enabled=false
 for tracks in 100 800 1600; do
@@ -340,6 +380,7 @@ if [ $docs = 1 ]; then
   "$python" "$plots/make_results.py" "$out" docs/results docs/RESULTS.md
 fi
 hard_step
+realtime_step
 
 godot_step  # after make_results.py, which writes RESULTS.md anew
 

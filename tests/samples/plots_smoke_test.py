@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: MIT
 """The evaluation's plots and RESULTS.md generator on a small synthetic results tree:
-every script runs, writes what it should, and make_results.py judges the evaluation's
+every script runs, writes what it should (the hard scenes' and the real-time blocks kept
+in place), and make_results.py judges the evaluation's
 criteria from the numbers it is given (a case built to pass some and fail others).
 
 Exit 77 (ctest's skip) when Debian's numpy or matplotlib is missing.
@@ -213,6 +214,43 @@ def main():
         check(os.path.isfile(os.path.join(hard_figures, "map_interiors.png")), "no hard map")
         run(os.path.join(PLOTS, "make_results.py"), results, figures, out)
         check(block in open(out).read(), "make_results.py dropped the hard block")
+
+        # The real-time block: the same scene in sync and async mode side by side, the
+        # update p99 judged against 100 us, the async plans' figures and the load; before
+        # the Discussion, and kept by make_results.py.
+        realtime = os.path.join(work, "realtime")
+        for mode, p99, latency, late in (("deterministic", 48000.0, None, None),
+                                         ("realtime", 35.5, 90.25, 2)):
+            summary = dict(summaries[0])
+            summary["metrics"] = dict(summary["metrics"], update_us_p50=0.5 if latency is None else 12.0,
+                                      update_us_p99=p99, update_us_max=2 * p99,
+                                      plans=40, dropped_plans=1, failed_plans=0,
+                                      async_waits=0, expected_latency_ms=80.0,
+                                      plan_latency_ms_mean=latency, plan_latency_ms_p50=latency,
+                                      plan_latency_ms_p95=latency, plan_latency_ms_max=latency,
+                                      late_frames=late, late_ms_max=None if late is None else 30.0,
+                                      wall_s=3.0)
+            os.makedirs(os.path.join(realtime, mode))
+            with open(os.path.join(realtime, mode, "matrix.json"), "w") as f:
+                json.dump({"commit": "rt-commit", "date": "2000-01-02T00:00:00Z",
+                           "machine": {"cpu": "test cpu", "cores": 2}, "runs": [summary]}, f)
+        with open(os.path.join(realtime, "load.txt"), "w") as f:
+            f.write("before: load average: 1.00\nafter: load average: 2.00\n")
+        run(os.path.join(PLOTS, "make_realtime_results.py"), realtime, out, "--command", "rt-command")
+        text = open(out).read()
+        start, end = text.find("<!-- realtime:begin"), text.find("<!-- realtime:end -->")
+        check(0 <= start < end < text.find("## Discussion"), "the real-time block is missing or misplaced")
+        rt_block = text[start:end]
+        check("| toy_maze | 1 | sync | 0.983 |" in rt_block and "| 0.5 | 48000.0 | 96000 | no |" in rt_block,
+              "sync row:\n" + rt_block)
+        check("| toy_maze | 1 | async | 0.983 |" in rt_block and "| 12.0 | 35.5 | 71 | yes |" in rt_block,
+              "async row:\n" + rt_block)
+        check("| toy_maze | 1 | 40 | 1 | 0 | 0 | 50.0 / 50.0 | 90.2 / 90.2 / 90.2 / 90.2 | 80.0 | 2 | 30.0 | 3.0 |"
+              in rt_block, "async plans row:\n" + rt_block)
+        check("load before (`uptime`) | load average: 1.00" in rt_block and "`rt-command`" in rt_block,
+              "load or command missing")
+        run(os.path.join(PLOTS, "make_results.py"), results, figures, out)
+        check(rt_block in open(out).read(), "make_results.py dropped the real-time block")
 
         table = run(os.path.join(PLOTS, "print_table.py"), results)
         check("columns_gate  cinetrack" in table and "0.917" in table, "print_table.py output:\n" + table)

@@ -516,6 +516,21 @@ class Report:
         self.w(text[start:stop + len(end)])
         self.w()
 
+    def realtime(self):
+        """The real-time section, kept as make_realtime_results.py wrote it (its own step of
+        scripts/evaluate.sh writes it, from runs this report does not read)."""
+        try:
+            with open(self.out) as f:
+                text = f.read()
+        except OSError:
+            return
+        begin, end = "<!-- realtime:begin", "<!-- realtime:end -->"
+        start, stop = text.find(begin), text.find(end)
+        if start < 0 or stop < start:
+            return
+        self.w(text[start:stop + len(end)])
+        self.w()
+
     def discussion(self):
         self.w("## Discussion")
         self.w()
@@ -545,6 +560,7 @@ class Report:
         self.static_seeds()
         self.track_draws()
         self.hard_scenes()
+        self.realtime()
         self.discussion()
         self.figures_section()
         with open(self.out, "w") as f:
