@@ -9,20 +9,20 @@
 
 namespace ctsamples {
 
-const char* const kCinetrackAsyncKey = "/async";
-const char* const kCinetrackSeedKey = "/seed";
+const char* const kCinetrackAsyncKey = "/threads/async";
+const char* const kCinetrackSeedKey = "/tracks/seed";
 
 namespace {
 
-// Writes every key of overrides into config, in place where config has it: an object into
-// an object merges key by key, anything else replaces.
-void mergeInto(nlohmann::ordered_json& config, const nlohmann::ordered_json& overrides) {
-  for (const auto& item : overrides.items()) {
-    const auto existing = config.find(item.key());
-    if (existing != config.end() && existing->is_object() && item.value().is_object())
-      mergeInto(*existing, item.value());
+// Merges from into onto: an object into an object member by member, any other value
+// (null included, which the parser then refuses) in place of what was there.
+void mergeGroups(nlohmann::ordered_json& onto, const nlohmann::ordered_json& from) {
+  for (const auto& item : from.items()) {
+    nlohmann::ordered_json& slot = onto[item.key()];
+    if (slot.is_object() && item.value().is_object())
+      mergeGroups(slot, item.value());
     else
-      config[item.key()] = item.value();
+      slot = item.value();
   }
 }
 
@@ -36,13 +36,14 @@ Result<std::unique_ptr<CameraSystem>> makeCameraSystem(const std::string& name,
     return Result<std::unique_ptr<CameraSystem>>::failure(name +
                                                           ": parameters must be a JSON object");
   if (name == "cinetrack") {
-    // The runner's settings first, so that the parameters override them in place (a
-    // nested group merges, keeping the runner's key beside the caller's).
+    // The runner's settings first, so that the parameters override them in place; the
+    // caller's keys merge group by group, so that {"tracks": {"count": 800}} keeps the
+    // run's seed.
     using Json = nlohmann::ordered_json;
     Json config = Json::object();
     config[Json::json_pointer(kCinetrackAsyncKey)] = cinetrack.asyncPlans;
     config[Json::json_pointer(kCinetrackSeedKey)] = cinetrack.seed;
-    if (parameters.is_object()) mergeInto(config, parameters);
+    if (parameters.is_object()) mergeGroups(config, parameters);
     return CinetrackCamera::create(ctScene, config);
   }
   if (name == "deoccluder")

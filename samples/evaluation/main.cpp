@@ -24,7 +24,7 @@ using namespace ctsamples;
 const char* const kUsage = R"(usage:
   cinetrack_evaluate --scene <file|name> --system <name> --seed S --out DIR
                      [--duration SECONDS] [--config-json FILE] [--set key=value ...]
-                     [--render-every N] [--render-size WxH] [--threads N]
+                     [--render-every N] [--render-size WxH] [--render-debug] [--threads N]
                      [--no-target-body] [--realtime]
   cinetrack_evaluate --matrix --out DIR [--seeds 1,2,3] [--systems a,b] [--scenes a,b]
                      [--duration SECONDS] [--config-json FILE] [--set key=value ...]
@@ -43,12 +43,17 @@ system x seed, writes DIR/matrix.json and prints a table.
   --duration      seconds to play (default: the scene's duration_s)
   --config-json   a JSON object of cinetrack config keys (docs/CONFIG.md)
   --set key=value one config key, repeatable, after --config-json; dotted keys for nested
-                  objects (weights.occlusion=0.5); the value is JSON if it parses
-                  (tracks=800, distance_range=[1.5,6]), else a string (continuity=c1).
+                  objects (costs.weights.occlusion=0.5); the value is JSON if it parses
+                  (tracks.count=800, costs.distance_range_m=[1.5,6]), else a string
+                  (evaluation.continuity=c1).
                   For a baseline in a single run it sets the baseline's parameters; with
                   --matrix, --set and --config-json apply to cinetrack only.
   --render-every  write every N-th frame to <run dir>/frames/frame_%05d.png (0 = off)
   --render-size   rendered frame size, default 640x360
+  --render-debug  draw cinetrack's debug data (ct_tracker_get_debug) over the frames: the
+                  candidate viewpoints and the goal, the five cheapest tracks, the target
+                  sphere and distance range, the sight rays by class and the view guard's
+                  offset (docs/INTEGRATION.md#debug-drawing gives the colours)
   --threads       cinetrack's context thread budget, worker_threads (0 = the library's
                   default, CT_DEFAULT_WORKER_THREADS)
   --no-target-body  the dynamic scene as it ran before the target had a body: boxes pass
@@ -60,7 +65,7 @@ system x seed, writes DIR/matrix.json and prints a table.
   --matrix        run scenes x systems x seeds (default: 4 scenes, the 4 systems but
                   follow, seeds 1,2,3)
   --seeds, --systems, --scenes   comma-separated subsets for --matrix
-cinetrack runs with "async": false ("async": true with --realtime) and "seed": S unless
+cinetrack runs with threads.async false (true with --realtime) and tracks.seed S unless
 the config sets them.
 )";
 
@@ -72,6 +77,7 @@ struct Options {
   std::optional<std::string> configJson;
   std::vector<std::string> sets;
   int renderEvery = 0, renderWidth = 640, renderHeight = 360;
+  bool renderDebug = false;
   uint32_t threads = 0;
   bool targetBody = true;
   bool realtime = false;
@@ -119,6 +125,8 @@ std::optional<std::string> parseArguments(int argc, char** argv, Options& o) {
       o.targetBody = false;
     } else if (arg == "--realtime") {
       o.realtime = true;
+    } else if (arg == "--render-debug") {
+      o.renderDebug = true;
     } else if (arg == "--scene" || arg == "--system" || arg == "--out" || arg == "--seed" ||
                arg == "--duration" || arg == "--config-json" || arg == "--set" ||
                arg == "--render-every" || arg == "--render-size" || arg == "--threads" ||
@@ -254,6 +262,7 @@ int runSingle(const Options& o, const Json& parameters) {
   request.renderEvery = o.renderEvery;
   request.renderWidth = o.renderWidth;
   request.renderHeight = o.renderHeight;
+  request.renderDebug = o.renderDebug;
   request.workerThreads = o.threads;
   request.targetBody = o.targetBody;
   request.realtime = o.realtime;

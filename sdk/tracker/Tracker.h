@@ -51,15 +51,15 @@ struct TrackerStats {
   // Plans launched at once because the camera was found inside geometry.
   uint64_t insideTriggers = 0;
   // Plans asked for at once because the view of the target began to be blocked
-  // (replan_occluded_rays).
+  // (schedule.occluded_rays).
   uint64_t occlusionTriggers = 0;
-  // Frames in which the view guard (view_guard_release_s) found the view from where it
+  // Frames in which the view guard (view_guard.release_s) found the view from where it
   // showed the camera blocked and moved it to another spot.
   uint64_t viewGuardMoves = 0;
   // Jumps of the target that the host did not announce with a reset, answered with a cut
-  // (teleport_distance_m).
+  // (schedule.teleport_distance_m).
   uint64_t teleportCuts = 0;
-  // Frames whose dt was at least horizon_s, answered with a cut: no played track reaches
+  // Frames whose dt was at least tracks.horizon_s, answered with a cut: no played track reaches
   // that far.
   uint64_t longFrameCuts = 0;
   // Cuts made because the camera was more than twice its reach (kLostCameraReachRatio)
@@ -81,6 +81,24 @@ struct TrackerStats {
   int goalViewpoint = -1;
 };
 
+// What a host draws to see the tracker's decisions (ct_tracker_get_debug): values and
+// one shared plan, so that taking it copies no track.
+struct TrackerDebug {
+  // The last plan accepted since the last reset or cut (null before one): its goal
+  // selection (the candidate viewpoints' positions, which one is the goal) and its
+  // bestTracks.
+  std::shared_ptr<const PlanResult> plan;
+  Vec3 targetCentre = Vec3::Zero();  // the target sphere of the last update
+  double targetRadius = 0;
+  double distanceMin = 0;  // distance_range
+  double distanceMax = 0;
+  // The sight probe's rays of the last update, from the played camera to the sphere.
+  std::array<SightRay, kTrackerSphereRays> sightRays{};
+  size_t sightRayCount = 0;
+  Vec3 viewGuardOffset = Vec3::Zero();  // shown camera minus played track's point
+  bool viewGuardActive = false;
+};
+
 class Tracker {
  public:
   // scene must outlive the tracker (the C ABI guarantees it by reference counting).
@@ -98,7 +116,7 @@ class Tracker {
 
   // Advances the clock by dt (seconds, >= 0) and returns the camera pose for the new
   // time. With async on this never waits for a plan. A target that jumped, or that left
-  // the camera far behind (teleport_distance_m, CutDetection.h), is
+  // the camera far behind (schedule.teleport_distance_m, CutDetection.h), is
   // answered as reset() would answer it, with the camera cut to the best viewpoint, but
   // the clock and the statistics go on.
   Status update(double dt, const TargetState& target, CameraPose& pose);
@@ -121,6 +139,7 @@ class Tracker {
   const Status& lastPlanError() const { return lastError_; }
   // The played plan, or null before the first. Shared: stays valid while held.
   std::shared_ptr<const PlanResult> currentPlan() const { return curve_.current(); }
+  TrackerDebug debug() const;
   const PlannerConfig& config() const { return config_; }
   // The configuration in force: the creation's, with the viewpoints and predictor set
   // since.
@@ -152,7 +171,7 @@ class Tracker {
   // A reset that the host did not ask for: to the best viewpoint, planning at once,
   // counted in the statistics.
   Status cutTo(const TargetState& target, CutReason reason, const SceneSnapshot& snapshot);
-  // The farthest the planner aims to put the camera: distance_range's max or the farthest
+  // The farthest the planner aims to put the camera: costs.distance_range_m's max or the farthest
   // viewpoint.
   double reach() const;
   void launchPlan(double startTime, const SceneSnapshotPtr& snapshot);
@@ -172,11 +191,10 @@ class Tracker {
   std::shared_ptr<Predictor> predictorFor(PredictorKind kind) const;
   // The stages' settings from config_, after a change of the run-time keys.
   void applyStageSettings();
-  CutSettings cutSettings() const {
-    return CutSettings{config_.teleportDistanceM, config_.horizonS};
-  }
+  CutSettings cutSettings() const { return CutSettings{config_.schedule.teleportDistanceM, config_.tracks.horizonS}; }
   SwitchSettings switchSettings() const {
-    return SwitchSettings{config_.switchSmoothingS, static_cast<float>(config_.rayEpsilon)};
+    return SwitchSettings{config_.playback.switchSmoothingS,
+                          static_cast<float>(config_.evaluation.rayEpsilonM)};
   }
 
   const Scene& scene_;
@@ -206,6 +224,8 @@ class Tracker {
   LeftBehindWatch leftBehind_;
   ViewGuard viewGuard_;  // where the shown camera leaves the played curve for a clear view
   Aim aim_;
+  // The last plan accepted, for debug drawing; a plan waiting for its start is in it too.
+  std::shared_ptr<const PlanResult> lastAccepted_;
 
   // The planner has yet to take the run-time keys set since the last launch.
   bool plannerConfigPending_ = false;

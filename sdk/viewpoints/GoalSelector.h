@@ -26,6 +26,7 @@
 namespace cinetrack {
 
 struct ViewpointVisibility {
+  Vec3 position = Vec3::Zero();   // the camera position tested, world
   double occludedFraction = 0.0;  // of the N rays from this viewpoint's camera position
   double collidedFraction = 0.0;
   bool inside = false;     // the inside probe read Collided: inside a closed mesh
@@ -42,12 +43,12 @@ struct GoalSelection {
 class GoalSelector {
  public:
   // sampleOffsets: the N points on the target sphere relative to its centre
-  // (fibonacciSphere(N) * target_radius). rayEpsilon: as in RaySnapshot::classify.
+  // (fibonacciSphere(N) * target.radius_m). rayEpsilon: as in RaySnapshot::classify.
   // Refuses (InvalidArgument) no samples, non-finite offsets, a negative or non-finite
   // epsilon and a fraction outside [0, 1].
   static Result<GoalSelector> create(std::vector<Vec3> sampleOffsets, float rayEpsilon,
                                      double maxOccludedFraction);
-  // From target_samples, target_radius, ray_epsilon and goal_max_occluded.
+  // From target.samples, target.radius_m, evaluation.ray_epsilon_m and goal.max_occluded.
   static Result<GoalSelector> fromConfig(const PlannerConfig& config);
 
   // Fills out (its buffer reused). viewpoints must not be empty. Scratch buffers are

@@ -27,6 +27,7 @@
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 #include "sdk/evaluator/WorldTrack.h"
 #include "sdk/planner/Planner.h"
+#include "sdk/threads/TbbWorkerPool.h"
 #include "tests/benchmark/ExhaustiveRays.h"
 #include "tests/support/RecordingTrackEvaluator.h"
 #include "tests/support/SampleSceneMirror.h"
@@ -59,8 +60,8 @@ const RecordedRun& toyMazeRun() {
     if (!r.mirror) return r;
     r.triangles = r.mirror->triangleCount();
     PlannerConfig config;
-    config.async = false;
-    config.evaluation = EvaluationMode::Exhaustive;
+    config.threads.async = false;
+    config.evaluation.mode = EvaluationMode::Exhaustive;
     auto recorder =
         std::make_shared<RecordingTrackEvaluator>(std::make_shared<CpuTrackEvaluator>());
     auto tracker = Tracker::create(r.mirror->scene(), config, recorder);
@@ -93,7 +94,7 @@ void ToyMazeEvaluationVsFloor(benchmark::State& state) {
   const bool pruned = state.range(0) != 0;
   const int threads = static_cast<int>(state.range(1));
   tbb::task_arena arena(threads);
-  CpuTrackEvaluator evaluator;
+  CpuTrackEvaluator evaluator(sharedTbbWorkerPool(threads));
 
   // Every recorded plan through the evaluation under test: identical choices and rays.
   uint64_t exhaustiveRayCount = 0, castRayCount = 0;

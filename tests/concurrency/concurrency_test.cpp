@@ -76,7 +76,7 @@ void boxTransform(double m[16], double cx, double cy, double cz, double sx, doub
 // Small plans, so that many run (and run while the host commits) even under TSan.
 // The default predictor (Bullet), so each plan also steps its own physics world.
 constexpr const char* kConfig =
-    R"({"async": true, "tracks": 48, "steps": 16, "target_samples": 8})";
+    R"({"threads": {"async": true}, "tracks": {"count": 48, "steps": 16}, "target": {"samples": 8}})";
 constexpr double kFrame = 1.0 / 60.0;
 
 struct TestScene {
@@ -466,7 +466,7 @@ ct_context contextOn(const ct_job_system* jobs, uint32_t workerThreads) {
 std::vector<ct_camera_pose> syncRun(ct_context context, int frames) {
   TestScene s = makeScene(context, 0);
   ct_tracker tracker = nullptr;
-  EXPECT_EQ(ct_tracker_create(s.scene, R"({"async": false, "tracks": 600, "steps": 50})", &tracker),
+  EXPECT_EQ(ct_tracker_create(s.scene, R"({"threads": {"async": false}, "tracks": {"count": 600, "steps": 50}})", &tracker),
             CT_OK)
       << ct_last_error_message();
   std::vector<ct_camera_pose> poses;

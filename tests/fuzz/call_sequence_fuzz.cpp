@@ -146,14 +146,14 @@ void onLog(void* userData, ct_log_level level, const char* message) {
 // only the bound catches a lost camera), plan over the longest horizon, and pass a
 // target offset far past the bound, which must be refused.
 const char* const kConfigs[] = {
-    R"({"tracks": 16, "steps": 8, "async": false})",
-    R"({"tracks": 8, "steps": 4, "target_samples": 4, "async": false, "predictor": "constant_velocity"})",
-    R"({"tracks": 12, "steps": 6, "target_samples": 6, "async": true})",
-    R"({"tracks": 8, "steps": 5, "async": false, "continuity": "c1", "look_damping_s": 0.2, "predictor": "host"})",
-    R"({"tracks": 10, "steps": 6, "async": false, "adaptive_scale": {"enabled": false}, "continuity": "penalty"})",
-    R"({"tracks": 8, "steps": 4, "async": false, "teleport_distance_m": 0, "target_offset": [0, 1000, 0], "viewpoints": [{"distance": 1000, "elevation_deg": 30, "azimuth_deg": 0}]})",
-    R"({"tracks": 10, "steps": 5, "async": true, "horizon_s": 60, "distance_range": [0, 1000], "teleport_distance_m": 0})",
-    R"({"tracks": 8, "steps": 4, "async": false, "target_offset": [0, 1e300, 0]})",
+    R"({"tracks": {"count": 16, "steps": 8}, "threads": {"async": false}})",
+    R"({"tracks": {"count": 8, "steps": 4}, "target": {"samples": 4}, "threads": {"async": false}, "prediction": {"predictor": "constant_velocity"}})",
+    R"({"tracks": {"count": 12, "steps": 6}, "target": {"samples": 6}, "threads": {"async": true}})",
+    R"({"tracks": {"count": 8, "steps": 5}, "threads": {"async": false}, "evaluation": {"continuity": "c1"}, "playback": {"look_damping_s": 0.2}, "prediction": {"predictor": "host"}})",
+    R"({"tracks": {"count": 10, "steps": 6}, "threads": {"async": false}, "adaptive_scale": {"enabled": false}, "evaluation": {"continuity": "penalty"}})",
+    R"({"tracks": {"count": 8, "steps": 4}, "threads": {"async": false}, "schedule": {"teleport_distance_m": 0}, "target": {"offset_m": [0, 1000, 0]}, "goal": {"viewpoints": [{"distance": 1000, "elevation_deg": 30, "azimuth_deg": 0}]}})",
+    R"({"tracks": {"count": 10, "steps": 5, "horizon_s": 60}, "threads": {"async": true}, "costs": {"distance_range_m": [0, 1000]}, "schedule": {"teleport_distance_m": 0}})",
+    R"({"tracks": {"count": 8, "steps": 4}, "threads": {"async": false}, "target": {"offset_m": [0, 1e300, 0]}})",
 };
 
 // What the invariant needs of a tracker: its reach and offset, read back through
@@ -175,10 +175,10 @@ void readBound(ct_tracker tracker, TrackerBound& bound) {
   if (ct_tracker_get_config(tracker, text.data(), text.size(), &written) != CT_OK || written != length)
     broken("ct_tracker_get_config: text");
   const nlohmann::json config = nlohmann::json::parse(text.c_str());
-  bound.reach = config["distance_range"][1].get<double>();
-  for (const auto& v : config["viewpoints"]) bound.reach = std::max(bound.reach, v["distance"].get<double>());
-  for (int i = 0; i < 3; ++i) bound.offset[i] = config["target_offset"][i].get<double>();
-  bound.horizon = config["horizon_s"].get<double>();
+  bound.reach = config["costs"]["distance_range_m"][1].get<double>();
+  for (const auto& v : config["goal"]["viewpoints"]) bound.reach = std::max(bound.reach, v["distance"].get<double>());
+  for (int i = 0; i < 3; ++i) bound.offset[i] = config["target"]["offset_m"][i].get<double>();
+  bound.horizon = config["tracks"]["horizon_s"].get<double>();
 }
 
 struct Harness {
@@ -315,7 +315,7 @@ struct Harness {
   }
 
   void step(uint8_t op) {
-    switch (op % 23) {
+    switch (op % 24) {
       case 0: {  // ct_context_create
         if (contexts.size() >= 2) return;
         ct_context_desc desc{};
@@ -611,6 +611,29 @@ struct Harness {
         checkStatus(
             ct_scene_set_instance_velocity(scene, id, in.orNull(linear), in.orNull(angular)),
             "ct_scene_set_instance_velocity");
+        return;
+      }
+      case 22: {  // ct_tracker_get_debug: buffers of any size, NULL or not
+        std::vector<double> viewpoints(3 * 8), tracks(3 * 64), rays(6 * 6);
+        std::vector<uint8_t> classes(6);
+        ct_debug_draw debug;
+        std::memset(&debug, 0, sizeof debug);
+        debug.struct_size = in.chance(8) ? in.u8() : sizeof debug;
+        debug.viewpoint_positions = in.orNull(viewpoints.data());
+        debug.track_points = in.orNull(tracks.data());
+        debug.sight_ray_points = in.orNull(rays.data());
+        debug.sight_ray_classes = in.orNull(classes.data());
+        debug.viewpoint_capacity = in.u8() % 9;
+        debug.track_point_capacity = in.u8() % 65;
+        debug.sight_ray_capacity = in.u8() % 7;
+        // Read in this order whatever the compiler's order of arguments.
+        ct_tracker tracker = pick(trackers);
+        ct_debug_draw* debugArg = in.orNull(&debug);
+        const ct_status s = ct_tracker_get_debug(tracker, debugArg);
+        checkStatus(s, "ct_tracker_get_debug");
+        if (s == CT_OK && debug.sight_ray_classes)
+          for (uint32_t r = 0; r < debug.sight_ray_count; ++r)
+            if (classes[r] > CT_RAY_COLLIDED) broken("ct_tracker_get_debug: not a ray class");
         return;
       }
       default: {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sdk/evaluator/CpuTrackEvaluator.h"
+#include "sdk/planner/Planner.h"
 #include "tests/parity/VulkanEvaluatorFixtures.h"
 #include "tests/support/MirroredRayBackend.h"
 #include "tests/support/RecordingTrackEvaluator.h"
@@ -33,6 +34,28 @@ namespace {
 // rule leaves only degenerate rays to differ.
 constexpr double kMinIdenticalShareOnLevels = 0.995;
 
+// The planner's five cheapest tracks for debug drawing (cheapestTracks, PlanResult::
+// bestTracks) come from either evaluator's costs alike: five, ascending, the first the
+// evaluator's own choice; and the GPU's five are the CPU's in as many plans as its choice
+// must be.
+void expectFiveCheapestOnBoth(const std::vector<RecordedPlan>& plans,
+                              const std::vector<EvaluationResult>& gpu) {
+  ASSERT_EQ(plans.size(), gpu.size());
+  size_t sameFive = 0;
+  for (size_t p = 0; p < plans.size(); ++p) {
+    const std::vector<size_t> cpuFive = cheapestTracks(plans[p].result, kRankedTracks);
+    const std::vector<size_t> gpuFive = cheapestTracks(gpu[p], kRankedTracks);
+    ASSERT_EQ(gpuFive.size(), kRankedTracks) << "plan " << p;
+    EXPECT_EQ(gpuFive[0], gpu[p].bestTrack) << "plan " << p;
+    EXPECT_EQ(cpuFive[0], plans[p].result.bestTrack) << "plan " << p;
+    for (size_t r = 1; r < gpuFive.size(); ++r)
+      EXPECT_LE(gpu[p].costs[gpuFive[r - 1]].total, gpu[p].costs[gpuFive[r]].total);
+    sameFive += cpuFive == gpuFive;
+  }
+  std::printf("five cheapest: the same five in %zu of %zu plans\n", sameFive, plans.size());
+  EXPECT_GE(static_cast<double>(sameFive), kMinIdenticalShareOnLevels * plans.size());
+}
+
 // Records a run along the first `legs` + 1 waypoints of the scene's path on the CPU
 // evaluator and replays it on the GPU.
 void recordAndReplay(const char* file, size_t legs) {
@@ -43,10 +66,10 @@ void recordAndReplay(const char* file, size_t legs) {
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
 
   PlannerConfig config = fastTestConfig();  // async off, constant-velocity prediction
-  config.tracks = 300;
-  config.steps = 10;
-  config.targetSamples = 8;
-  config.evaluation = EvaluationMode::Exhaustive;
+  config.tracks.count = 300;
+  config.tracks.steps = 10;
+  config.target.samples = 8;
+  config.evaluation.mode = EvaluationMode::Exhaustive;
   const std::vector<Vec3>& path = loaded.value().waypoints;
   ASSERT_GT(path.size(), legs);
   const ScriptedTarget target(std::vector<Vec3>(path.begin(), path.begin() + legs + 1), 1.5);
@@ -69,6 +92,7 @@ void recordAndReplay(const char* file, size_t legs) {
   EXPECT_EQ(c.unjudgedChoices, 0u);
   EXPECT_LE(c.worstExcess, kChoiceCostTolerance) << "plan " << c.worstPlan;
   EXPECT_GE(c.identicalShare(), kMinIdenticalShareOnLevels);
+  expectFiveCheapestOnBoth(plans, replayed.value());
 }
 
 // The first corridors, their two sharp turns and the start of the third. The path runs

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -580,7 +581,7 @@ void checkHardSceneRuns(const std::string& scene) {
     request.system = system;
     request.durationS = 2.0;
     request.outRoot = out.string();
-    if (std::string(system) == "cinetrack") request.parameters = Json{{"tracks", 200}};
+    if (std::string(system) == "cinetrack") request.parameters = Json{{"tracks", {{"count", 200}}}};
     Result<Json> summary = runEvaluation(request);
     ASSERT_TRUE(summary) << summary.error();
     EXPECT_EQ(summary.value()["frames"], 120);
@@ -626,20 +627,21 @@ TEST(EvaluationRun, CinetrackConfigTakesTheRunnerSettingsUnlessTheParametersSetT
   CtWorld world;
   addWall(world, -3.0);
   Result<std::unique_ptr<CameraSystem>> made =
-      makeCameraSystem("cinetrack", Json{{"tracks", 50}}, world.scene(), Framing(),
-                       CinetrackRunSettings{/*seed=*/3, /*asyncPlans=*/true});
+      makeCameraSystem("cinetrack", Json::parse(R"({"tracks": {"count": 50}})"), world.scene(),
+                       Framing(), CinetrackRunSettings{/*seed=*/3, /*asyncPlans=*/true});
   ASSERT_TRUE(made) << made.error();
   Json config = made.value()->config();
   EXPECT_EQ(config[Json::json_pointer(kCinetrackAsyncKey)], true);
   EXPECT_EQ(config[Json::json_pointer(kCinetrackSeedKey)], 3);
-  EXPECT_EQ(config["tracks"], 50);
-  made = makeCameraSystem("cinetrack", Json::parse(R"({"async": false, "seed": 9})"), world.scene(),
-                          Framing(), CinetrackRunSettings{3, true});
+  EXPECT_EQ(config["tracks"]["count"], 50);  // beside the run's seed, in its group
+  made = makeCameraSystem("cinetrack",
+                          Json::parse(R"({"threads": {"async": false}, "tracks": {"seed": 9}})"),
+                          world.scene(), Framing(), CinetrackRunSettings{3, true});
   ASSERT_TRUE(made) << made.error();
   config = made.value()->config();
   EXPECT_EQ(config[Json::json_pointer(kCinetrackAsyncKey)], false);
   EXPECT_EQ(config[Json::json_pointer(kCinetrackSeedKey)], 9);
-  EXPECT_EQ(config.size(), 2u);
+  EXPECT_EQ(config.dump(), R"({"threads":{"async":false},"tracks":{"seed":9}})");
 }
 
 TEST(EvaluationRun, RendersEveryNthFrame) {
@@ -659,6 +661,37 @@ TEST(EvaluationRun, RendersEveryNthFrame) {
   for (const char* name : {"frame_00000.png", "frame_00005.png", "frame_00010.png"})
     EXPECT_GT(std::filesystem::file_size(frames / name), 0u) << name;
   EXPECT_FALSE(std::filesystem::exists(frames / "frame_00001.png"));
+  std::filesystem::remove_all(out);
+}
+
+// cinetrack's debug data drawn over the frames: the same run with and without it gives
+// other pixels (and the run without is unchanged by the option's existence).
+TEST(EvaluationRun, RenderDebugDrawsOverTheFrames) {
+  if (!renderingAvailable()) GTEST_SKIP() << "built without samples/render (needs libpng)";
+  const std::filesystem::path out = freshDirectory("render_debug");
+  RunRequest request;
+  request.scenePath = resolveScenePath("columns_gate");
+  request.system = "cinetrack";
+  request.parameters = Json{{"tracks", {{"count", 200}, {"steps", 30}}}};
+  request.durationS = 0.1;
+  request.renderEvery = 5;
+  request.renderWidth = 96;
+  request.renderHeight = 54;
+  request.outRoot = (out / "plain").string();
+  ASSERT_TRUE(runEvaluation(request));
+  request.renderDebug = true;
+  request.outRoot = (out / "debug").string();
+  ASSERT_TRUE(runEvaluation(request));
+  const std::filesystem::path frame =
+      std::filesystem::path("columns_gate") / "cinetrack" / "seed1" / "frames" / "frame_00005.png";
+  auto bytes = [](const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string plain = bytes(out / "plain" / frame), debug = bytes(out / "debug" / frame);
+  ASSERT_FALSE(plain.empty());
+  ASSERT_FALSE(debug.empty());
+  EXPECT_NE(plain, debug);
   std::filesystem::remove_all(out);
 }
 
@@ -714,7 +747,7 @@ TEST(EvaluateCommand, NoTargetBodyLetsBoxesBuryTheTarget) {
 TEST(EvaluateCommand, RealtimePacesFramesAndPlansAsync) {
   const std::filesystem::path dir = freshDirectory("realtime");
   const auto began = std::chrono::steady_clock::now();
-  ASSERT_EQ(runCli("--scene columns_gate --duration 2 --realtime --set tracks=200 --out \"" +
+  ASSERT_EQ(runCli("--scene columns_gate --duration 2 --realtime --set tracks.count=200 --out \"" +
                        dir.string() + "\"",
                    dir / "log"),
             0);
@@ -766,16 +799,17 @@ TEST(EvaluateCommand, RealtimePacesFramesAndPlansAsync) {
 TEST(EvaluateCommand, SetReachesTheConfigAndMatrixWritesEveryRun) {
   const std::filesystem::path dir = freshDirectory("matrix");
   ASSERT_EQ(runCli("--scene columns_gate --duration 0.5 --out \"" + dir.string() +
-                       "\" --set tracks=200 --set weights.occlusion=0.5 --set continuity=c1 "
-                       "--set distance_range=[1.5,6]",
+                       "\" --set tracks.count=200 --set costs.weights.occlusion=0.5 "
+                       "--set evaluation.continuity=c1 --set costs.distance_range_m=[1.5,6]",
                    dir / "log"),
             0);
   const Json single = readJson(dir / "columns_gate" / "cinetrack" / "seed1" / "summary.json");
   ASSERT_FALSE(single.is_discarded());
-  EXPECT_EQ(single["config"]["tracks"], 200);
-  EXPECT_EQ(single["config"]["weights"]["occlusion"], 0.5);
-  EXPECT_EQ(single["config"]["continuity"], "c1");
-  EXPECT_EQ(single["config"]["distance_range"], Json::array({1.5, 6}));
+  EXPECT_EQ(single["config"]["tracks"]["count"], 200);
+  EXPECT_EQ(single["config"]["tracks"]["seed"], 1);  // the run's seed, merged with the set keys
+  EXPECT_EQ(single["config"]["costs"]["weights"]["occlusion"], 0.5);
+  EXPECT_EQ(single["config"]["evaluation"]["continuity"], "c1");
+  EXPECT_EQ(single["config"]["costs"]["distance_range_m"], Json::array({1.5, 6}));
 
   ASSERT_EQ(runCli("--matrix --duration 0.5 --scenes columns_gate,dynamic --systems "
                    "deoccluder,spring_arm --seeds 1,2 --out \"" +

@@ -6,7 +6,6 @@
 // histogram and cost values follow from the geometry by hand.
 
 #include <gtest/gtest.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -28,6 +27,7 @@
 #include "sdk/evaluator/WorldTrack.h"
 #include "sdk/ray/InsideProbe.h"
 #include "sdk/scene/Scene.h"
+#include "sdk/threads/TbbWorkerPool.h"
 #include "tests/support/Shapes.h"
 
 #if CINETRACK_HAS_EMBREE
@@ -166,7 +166,7 @@ HalfAxisScales scales(double plusX, double minusX, double plusY, double minusY) 
 EvaluationRequest makeRequest(const TrackSet& set, int steps, const Vec3& qStart, const Vec3& qGoal,
                               const HalfAxisScales& s, const std::function<Vec3(int)>& centre) {
   PlannerConfig config;
-  config.steps = steps;
+  config.tracks.steps = steps;
   EvaluationRequest r = EvaluationRequest::fromConfig(config);
   r.tracks = &set;
   r.transform = AnimationTransform::build(qStart, qGoal, Vec3(0, 0, -1), 1.0, s);
@@ -239,7 +239,8 @@ TEST(CpuTrackEvaluator, WallInFrontOccludesExactlyTheCameraPointsOnItsFarSide) {
       if (behindWall) occlusionIntegral += weightDt(request, k);
       if (crosses) crossingIntegral += weightDt(request, k);
     }
-    EXPECT_NEAR(result.costs[j].occlusion, request.costs.weights.occlusion * occlusionIntegral, 1e-12)
+    EXPECT_NEAR(result.costs[j].occlusion, request.costs.weights.occlusion * occlusionIntegral,
+                1e-12)
         << j;
     // No target ray collides; a step whose segment goes through the wall counts in full.
     EXPECT_NEAR(result.costs[j].collision, request.costs.weights.collision * crossingIntegral,
@@ -645,11 +646,8 @@ TEST(CpuTrackEvaluator, MatchesAStraightforwardReferenceAndIsDeterministic) {
     EXPECT_EQ(b.collidedRays, a.collidedRays);
   };
   expectIdentical(evaluateOk(evaluator, scene, request));
-  tbb::task_arena single(1);
-  single.execute([&] {
-    CpuTrackEvaluator fresh;
-    expectIdentical(evaluateOk(fresh, scene, request));
-  });
+  CpuTrackEvaluator fresh(std::make_shared<TbbWorkerPool>(1));
+  expectIdentical(evaluateOk(fresh, scene, request));
   // The texture is optional; nothing else changes without it.
   request.wantVisibilityTexture = false;
   const EvaluationResult plain = evaluateOk(evaluator, scene, request);
@@ -1095,15 +1093,15 @@ TEST(TrackCostAccumulator, ACrossedStepCountsAsEveryRayCollided) {
 
 TEST(EvaluationRequest, FromConfigTakesEveryScoringSetting) {
   PlannerConfig config;
-  config.steps = 40;
-  config.horizonS = 4.0;
-  config.targetSamples = 12;
-  config.targetRadius = 0.5;
-  config.rayEpsilon = 3e-4;
-  config.continuity = Continuity::C1;
+  config.tracks.steps = 40;
+  config.tracks.horizonS = 4.0;
+  config.target.samples = 12;
+  config.target.radiusM = 0.5;
+  config.evaluation.rayEpsilonM = 3e-4;
+  config.evaluation.continuity = Continuity::C1;
   config.adaptiveScale.resolution = 16;
-  config.weights.collision = 0.7;
-  config.sweptCollision = false;
+  config.costs.weights.collision = 0.7;
+  config.evaluation.sweptCollision = false;
   const EvaluationRequest r = EvaluationRequest::fromConfig(config);
   EXPECT_EQ(r.steps, 40);
   EXPECT_DOUBLE_EQ(r.dt, 0.1);

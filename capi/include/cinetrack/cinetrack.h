@@ -100,10 +100,10 @@ typedef enum ct_ray_class {
 #define CT_MAX_RAYS_PER_CALL (1u << 26)
 #define CT_MAX_COORDINATE 1e7
 /* Lengths that place the camera relative to the target (viewpoint distances, the config's
- * target_offset components, target_radius, tangent_radius, distance_range,
- * teleport_distance_m, view_guard_min_distance_m) are at most CT_MAX_DISTANCE metres. */
+ * target.offset_m components, target.radius_m, tracks.tangent_radius, costs.distance_range_m,
+ * schedule.teleport_distance_m, view_guard.min_distance_m) are at most CT_MAX_DISTANCE metres. */
 #define CT_MAX_DISTANCE 1e3
-/* horizon_s and the step_s of ct_tracker_set_prediction are at most CT_MAX_TIME_STEP s. */
+/* tracks.horizon_s and the step_s of ct_tracker_set_prediction are at most CT_MAX_TIME_STEP s. */
 #define CT_MAX_TIME_STEP 60.0
 /* |ct_target_state.yaw_rate| is at most CT_MAX_YAW_RATE rad/s. */
 #define CT_MAX_YAW_RATE 100.0
@@ -175,13 +175,13 @@ typedef struct ct_tracker_stats {
   uint32_t plan_in_flight;      /* 1 while an async plan runs */
   uint32_t predictor_fallback;  /* 1 when the last plan's predictor fell back to constant velocity */
   /* Jumps of the target that no ct_tracker_reset announced, answered with a cut to the
-   * best viewpoint (config key teleport_distance_m), since the last reset. */
+   * best viewpoint (config key schedule.teleport_distance_m), since the last reset. */
   uint64_t teleport_cuts;
   /* Since the last reset: frames whose dt was at least the config's
-   * horizon_s, each answered with a cut (no played track reaches across such a frame); */
+   * tracks.horizon_s, each answered with a cut (no played track reaches across such a frame); */
   uint64_t long_frame_cuts;
   /* cuts made because the camera was more than twice its reach (the larger of
-   * distance_range's max and the farthest viewpoint) from the target sphere's centre, one
+   * costs.distance_range_m's max and the farthest viewpoint) from the target sphere's centre, one
    * horizon or more after the last reset or cut; */
   uint64_t lost_camera_cuts;
   /* updates that waited for the async plan in flight because the tracker's clock had
@@ -202,6 +202,52 @@ typedef struct ct_plan_info {
   uint32_t reserved;
   double cost;                  /* total; the parts are in ct_tracker_stats */
 } ct_plan_info;
+
+/* How many of a plan's cheapest tracks ct_tracker_get_debug gives. */
+#define CT_DEBUG_BEST_TRACKS 5u
+
+/* What the tracker decided and saw, for drawing over the host's view
+ * (ct_tracker_get_debug). The caller owns every buffer and sets the fields marked "in";
+ * the call writes the fields marked "out". A buffer may be NULL with capacity 0: that part
+ * is then only counted. The counts change only in ct_tracker_update and ct_tracker_reset,
+ * so a query with NULL buffers followed by a call with buffers of those sizes, with no
+ * update or reset in between, always fits. The layout has no padding (216 bytes with
+ * 64-bit pointers). */
+typedef struct ct_debug_draw {
+  uint32_t struct_size;          /* in: sizeof(ct_debug_draw) */
+  uint32_t has_plan;             /* out: 0 before the first plan since a reset or cut: the
+                                  * viewpoint and track parts are then empty */
+  /* in: caller-owned buffers */
+  double* viewpoint_positions;   /* viewpoint_capacity * 3 doubles: the candidate viewpoints
+                                  * of the last plan in priority order, world, as placed
+                                  * around the target at the end of its horizon */
+  double* track_points;          /* track_point_capacity * 3 doubles: track_count polylines of
+                                  * points_per_track positions each, one after the other,
+                                  * the cheapest track first (the one played) */
+  double* sight_ray_points;      /* sight_ray_capacity * 6 doubles: per ray its origin (the
+                                  * played camera) then its end on the target sphere */
+  uint8_t* sight_ray_classes;    /* sight_ray_capacity bytes, each a ct_ray_class */
+  uint32_t viewpoint_capacity;   /* in: viewpoints the buffer holds */
+  uint32_t track_point_capacity; /* in: points the buffer holds, all tracks together */
+  uint32_t sight_ray_capacity;   /* in: rays both sight ray buffers hold */
+  uint32_t viewpoint_count;      /* out: candidate viewpoints of the last plan */
+  int32_t goal_viewpoint;        /* out: the index of the goal among them, -1 without a plan */
+  uint32_t track_count;          /* out: 0..CT_DEBUG_BEST_TRACKS */
+  uint32_t points_per_track;     /* out: the plan's steps + 1, 0 without a plan */
+  uint32_t sight_ray_count;      /* out: the sight rays of the last update (6), 0 before one */
+  double track_costs[5];         /* out: CT_DEBUG_BEST_TRACKS entries, the total cost per
+                                  * track, ascending; those from track_count on are 0 */
+  double goal_position[3];       /* out: q_goal, metres (0 without a plan) */
+  double target_centre[3];       /* out: the target sphere of the last update: its position
+                                  * plus the config's target_offset */
+  double target_radius;          /* out: the config's target_radius */
+  double distance_min;           /* out: the config's distance_range */
+  double distance_max;
+  double view_guard_offset[3];   /* out: shown camera minus the played track's point */
+  uint32_t view_guard_active;    /* out: 1 while the offset is not zero (the guard holds the
+                                  * camera off its track or fades it back) */
+  uint32_t reserved;             /* 0 */
+} ct_debug_draw;
 
 /* Called for library messages (backend choice, fallbacks, warnings), always on the thread
  * that made the call that produced the message, before that call returns. message is
@@ -353,8 +399,8 @@ CT_API ct_status ct_scene_set_transform(ct_scene scene, uint32_t instance_id,
 
 /* The velocity of a DYNAMIC instance, for motion prediction: plans of the commits that
  * follow also trace the scene as it will be every 0.125 s up to 1.5 s ahead, the
- * instance carried on at these velocities (config predict_instance_motion) and grown
- * by a margin for what a straight line misses (config moving_margin_m), so they steer
+ * instance carried on at these velocities (config prediction.instance_motion) and grown
+ * by a margin for what a straight line misses (config prediction.moving_margin_m), so they steer
  * around a box about to fly into the view rather than react once it has.
  *   linear_velocity3    m/s, world, 3 doubles. Not NULL.
  *   angular_velocity3   rad/s, world, about an axis through the instance's origin (the
@@ -378,7 +424,7 @@ CT_API ct_status ct_scene_remove_instance(ct_scene scene, uint32_t instance_id);
  * dynamic instances; static geometry only when a static instance changed. A commit
  * without edits since the last one publishes nothing and costs nothing, so committing
  * every frame is fine: the tracker then sees the same scene, and its occlusion trigger
- * (config replan_occluded_rays) does not take a static wall for something new. */
+ * (config schedule.occluded_rays) does not take a static wall for something new. */
 CT_API ct_status ct_scene_commit(ct_scene scene);
 
 /* Classifies rays against the last committed scene: each ray runs from origins[i] to
@@ -405,7 +451,7 @@ CT_API void ct_scene_destroy(ct_scene scene);
  *                 whose message names the key.
  * The tracker holds a reference to the scene; several trackers may share one scene.
  * Samples the track set (a few ms for the default 2400 tracks). Starts no thread: with
- * "async" on, its plans run on the context's plan thread (ct_context_desc) or as jobs of
+ * threads.async on, its plans run on the context's plan thread (ct_context_desc) or as jobs of
  * the host's job system. */
 CT_API ct_status ct_tracker_create(ct_scene scene, const char* config_json, ct_tracker* out_tracker);
 
@@ -424,24 +470,24 @@ CT_API ct_status ct_tracker_reset(ct_tracker tracker, const ct_target_state* tar
                                   const double* camera_position);
 
 /* Advances the tracker's clock by dt seconds (0..60) and writes the camera pose for the new
- * time into out_pose (whose struct_size the caller sets). With "async" on, plans run on
+ * time into out_pose (whose struct_size the caller sets). With threads.async on, plans run on
  * the tracker's worker, launched ahead of their start by the measured plan latency in
  * wall-clock time, which assumes dt close to the wall time that passed; a call waits for
  * the plan in flight only once the tracker's clock has reached its start time and has run
  * more than twice as fast as the wall clock since the plan was launched (a host running
  * faster than real time), counted in ct_tracker_stats.async_waits and logged at
- * CT_LOG_WARNING; a host at real time is never stalled by a late plan. With "async" off, a plan that falls due runs inside this call
+ * CT_LOG_WARNING; a host at real time is never stalled by a late plan. With threads.async off, a plan that falls due runs inside this call
  * (deterministic: same inputs, same poses). One call runs at most one plan. The first
  * update after creation resets at the given target state, then advances the clock by dt.
- * A target that jumped further than the config's teleport_distance_m without a
+ * A target that jumped further than the config's schedule.teleport_distance_m without a
  * ct_tracker_reset gets one (a cut to the best viewpoint, counted in
  * ct_tracker_stats.teleport_cuts) but the clock keeps running. So does a frame whose dt
- * is at least the config's horizon_s (long_frame_cuts; a paused host may resume with one
+ * is at least the config's tracks.horizon_s (long_frame_cuts; a paused host may resume with one
  * long frame), and a camera found more than twice its reach from the target one horizon
  * or more after the last reset or cut (lost_camera_cuts); both are logged at
  * CT_LOG_WARNING. Every pose is finite.
  * The pose is the played track's point, except while the config's view guard
- * (view_guard_release_s) holds the camera off it because something committed since the
+ * (view_guard.release_s) holds the camera off it because something committed since the
  * plan blocks the view; ct_tracker_get_plan always gives the track itself. */
 CT_API ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_target_state* target,
                                    ct_camera_pose* out_pose);
@@ -466,6 +512,20 @@ CT_API ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_
  *                   (ask for point_count first). At most capacity points are written. */
 CT_API ct_status ct_tracker_get_plan(ct_tracker tracker, ct_plan_info* out_plan, double* positions_out,
                                      uint32_t capacity);
+
+/* Fills debug (struct_size and the buffers set by the caller) with what the tracker keeps
+ * for drawing: the last plan's candidate and goal viewpoints and its CT_DEBUG_BEST_TRACKS
+ * cheapest tracks, the target sphere and distance range, the sight rays of the last update
+ * and the view guard's offset. Reads only values the tracker keeps anyway: no ray is cast
+ * and no plan waited for, so it may be called every frame; the tracks are sampled once
+ * per plan, when the plan is made.
+ * Every count is written whatever the buffers' capacities. All or nothing: when a buffer
+ * given (not NULL) is smaller than its count, the call returns INVALID_ARGUMENT naming
+ * it, writes the counts and the fixed-size fields, and writes no buffer at all.
+ * Errors: INVALID_ARGUMENT (NULL tracker or debug, struct_size smaller than the first
+ * ct_debug_draw, a buffer NULL with a capacity above 0, a buffer too small). The same
+ * thread rules as every tracker call: not concurrently with ct_tracker_update. */
+CT_API ct_status ct_tracker_get_debug(ct_tracker tracker, ct_debug_draw* debug);
 
 /* Writes the tracker's effective configuration as a JSON object: every key
  * ct_tracker_create takes, defaults included, with the viewpoints and predictor in force

@@ -92,15 +92,15 @@ def section(results, command):
         "build. Every column says which mode it comes from:")
     lines.append("")
     lines.append(
-        "- **sync** (deterministic): frames one after another in simulated time, `\"async\": "
-        "false`, each plan inside the update call that falls due, so the update's p99 and max "
+        "- **sync** (deterministic): frames one after another in simulated time, "
+        "`threads.async` false, each plan inside the update call that falls due, so the update's p99 and max "
         "are a plan's time: the matrix's runs at the seed below, played again on this build "
         "just before the real-time ones.")
     lines.append(
         "- **async** (real time, `--realtime`): frame f starts f/60 s of wall time after the "
         "first, with the same fixed 1/60 s step and the same target and scene motion (a late "
         "frame is followed by the next at once, as a fixed-step game loop catches up), "
-        "`\"async\": true`: plans run on the context's plan thread (`worker_threads` at its "
+        "`threads.async` true: plans run on the context's plan thread (`worker_threads` at its "
         "default), launched ahead of their start by the tracker's expected latency, and the "
         "update only launches and adopts them. Not reproducible: plan timing depends on the "
         "machine and its load, and it moves the camera.")
