@@ -9,6 +9,9 @@
 
 namespace ctsamples {
 
+const char* const kCinetrackAsyncKey = "/threads/async";
+const char* const kCinetrackSeedKey = "/tracks/seed";
+
 namespace {
 
 // Merges from into onto: an object into an object member by member, any other value
@@ -28,17 +31,18 @@ void mergeGroups(nlohmann::ordered_json& onto, const nlohmann::ordered_json& fro
 Result<std::unique_ptr<CameraSystem>> makeCameraSystem(const std::string& name,
                                                        const nlohmann::ordered_json& parameters,
                                                        ct_scene ctScene, const Framing& framing,
-                                                       uint64_t seed) {
+                                                       const CinetrackRunSettings& cinetrack) {
   if (!parameters.is_null() && !parameters.is_object())
     return Result<std::unique_ptr<CameraSystem>>::failure(name +
                                                           ": parameters must be a JSON object");
   if (name == "cinetrack") {
-    // The evaluation's runs are deterministic (plans inside the update call) and seeded by
-    // the run, unless the caller says otherwise on purpose. The caller's keys are merged
-    // in group by group, so that {"tracks": {"count": 800}} keeps the run's seed.
-    nlohmann::ordered_json config = nlohmann::ordered_json::object();
-    config["threads"]["async"] = false;
-    config["tracks"]["seed"] = seed;
+    // The runner's settings first, so that the parameters override them in place; the
+    // caller's keys merge group by group, so that {"tracks": {"count": 800}} keeps the
+    // run's seed.
+    using Json = nlohmann::ordered_json;
+    Json config = Json::object();
+    config[Json::json_pointer(kCinetrackAsyncKey)] = cinetrack.asyncPlans;
+    config[Json::json_pointer(kCinetrackSeedKey)] = cinetrack.seed;
     if (parameters.is_object()) mergeGroups(config, parameters);
     return CinetrackCamera::create(ctScene, config);
   }
