@@ -71,24 +71,8 @@ for lib in "$pkg"/lib/*.so*; do
     done
 done
 
-# Licenses of what lib/ carries: Debian's copyright file of each package a bundled library
-# comes from, plus the common license texts those files refer to.
-mkdir -p "$pkg/licenses"
-for lib in "$pkg"/lib/*.so*; do
-  [ -L "$lib" ] && continue
-  case "$(basename "$lib")" in libcinetrack.so*) continue ;; esac
-  # dpkg knows the file under the path it installed (/usr/lib or /lib, merged /usr).
-  soname=$(basename "$lib")
-  package=$(dpkg -S "*/$soname" 2>/dev/null | grep -v -- '-dev' | head -n 1 | cut -d: -f1)
-  [ -n "$package" ] || { log "no Debian package owns $soname: cannot ship its license"; exit 1; }
-  cp "/usr/share/doc/$package/copyright" "$pkg/licenses/$package.copyright"
-done
-for package in nlohmann-json3-dev libeigen3-dev; do
-  [ -f "/usr/share/doc/$package/copyright" ] && cp "/usr/share/doc/$package/copyright" "$pkg/licenses/$package.copyright"
-done
-for text in Apache-2.0 MPL-2.0; do
-  [ -f "/usr/share/common-licenses/$text" ] && cp "/usr/share/common-licenses/$text" "$pkg/licenses/$text.txt"
-done
+# Licenses of what lib/ carries.
+"$root/scripts/gather-licenses.sh" "$pkg/licenses" "$pkg/lib"
 
 mkdir -p "$pkg/bindings/python" "$pkg/bindings/csharp"
 cp "$root/capi/bindings/python/cinetrack.py" "$root/capi/bindings/python/README.md" "$pkg/bindings/python/"

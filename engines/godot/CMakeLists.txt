@@ -28,13 +28,18 @@ endif()
 message(STATUS "cinetrack: CINETRACK_WITH_GODOT=ON (headers in ${CINETRACK_GODOT_HEADERS})")
 
 set(godot_project "${CMAKE_CURRENT_BINARY_DIR}/project")
-set(godot_addon_bin "${godot_project}/addons/cinetrack/bin")
+set(godot_addon "${godot_project}/addons/cinetrack")
+set(godot_addon_bin "${godot_addon}/bin")
 
 # The project's sources, copied on every build (cheap) so that edited GDScript and levels
-# reach the staged project without a reconfigure.
+# reach the staged project without a reconfigure. The .gdnlib is left to the addon's
+# staging below, which lists the bundled libraries in it.
+file(GLOB godot_addon_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/addons/cinetrack/*)
+list(FILTER godot_addon_sources EXCLUDE REGEX "[.]gdnlib$")
 add_custom_target(cinetrack_godot_project ALL
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/project.godot ${godot_project}/project.godot
-  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/addons ${godot_project}/addons
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${godot_addon}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${godot_addon_sources} ${godot_addon}
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/tests ${godot_project}/tests
   COMMENT "Staging the Godot project in ${godot_project}")
 
@@ -49,8 +54,22 @@ set_target_properties(cinetrack_godot PROPERTIES
 target_link_options(cinetrack_godot PRIVATE -Wl,--enable-new-dtags)
 cinetrack_target_defaults(cinetrack_godot)
 add_dependencies(cinetrack_godot cinetrack_godot_project)
-add_custom_command(TARGET cinetrack_godot POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:cinetrack> ${godot_addon_bin}/$<TARGET_SONAME_FILE_NAME:cinetrack>
-  COMMENT "Copying libcinetrack into the addon's bin/")
+
+# The addon folder made self-contained (stage_addon.sh): libcinetrack and the libraries it
+# needs in bin/, their licenses, and the .gdnlib listing them. Redone when the library,
+# the glue or what the staging copies changes.
+add_custom_command(OUTPUT ${godot_addon}/cinetrack.gdnlib
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/addons/cinetrack/cinetrack.gdnlib ${godot_addon}/cinetrack.gdnlib
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stage_addon.sh ${godot_addon} $<TARGET_FILE:cinetrack> ${PROJECT_SOURCE_DIR}
+  DEPENDS cinetrack cinetrack_godot
+          ${CMAKE_CURRENT_SOURCE_DIR}/addons/cinetrack/cinetrack.gdnlib
+          ${CMAKE_CURRENT_SOURCE_DIR}/stage_addon.sh
+          ${PROJECT_SOURCE_DIR}/scripts/gather-libs.sh
+          ${PROJECT_SOURCE_DIR}/scripts/gather-licenses.sh
+          ${PROJECT_SOURCE_DIR}/LICENSE
+          ${PROJECT_SOURCE_DIR}/THIRD_PARTY_NOTICES.md
+  COMMENT "Bundling libcinetrack and its libraries into the addon's bin/"
+  VERBATIM)
+add_custom_target(cinetrack_godot_addon ALL DEPENDS ${godot_addon}/cinetrack.gdnlib)
 
 include(GodotEngineTests.cmake)

@@ -6,6 +6,8 @@
 #   engine.bodies            a RigidBody and a KinematicBody followed as DYNAMIC instances
 #   engine.probe_crosscheck  the corridor's cinetrack run replayed through the evaluation
 #                            runner's probe on the level's triangles: >= 99 % of rays agree
+#   engine.copied_addon      the staged addon folder copied alone into a fresh project and
+#                            a level played there: its libraries all come from its bin/
 # Without godot3-server they are skipped (exit 77) unless CI=true, when they fail.
 if(NOT CINETRACK_BUILD_TESTS OR NOT TARGET cinetrack_evaluation)
   return()
@@ -37,6 +39,10 @@ foreach(check winding bodies)
   add_test(NAME engine.${check} COMMAND ${godot_run} ${godot_project} ${check}.gd)
   set_tests_properties(engine.${check} PROPERTIES LABELS engine SKIP_RETURN_CODE 77 TIMEOUT 120)
 endforeach()
+
+add_test(NAME engine.copied_addon
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_copied_addon.sh ${godot_project} corridor)
+set_tests_properties(engine.copied_addon PROPERTIES LABELS engine SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Skipped with the run it replays: the fixture's failure or skip carries over.
 add_test(NAME engine.probe_crosscheck
