@@ -118,7 +118,7 @@ godot_step() {
   [ $quick = 1 ] && seconds=15
   step "godot: 3 levels x 4 cameras, $seconds s each ($gdir)"
   cmake --build "$build" -j "$jobs" --target cinetrack_godot cinetrack_godot_project \
-    cinetrack_godot_probe_crosscheck
+    cinetrack_godot_addon cinetrack_godot_probe_crosscheck
   rm -rf "$gdir"
   mkdir -p "$gdir"
   gdir=$(cd "$gdir" && pwd)  # the engine runs in the project's folder

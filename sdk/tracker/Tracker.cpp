@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "sdk/config/ConfigKeys.h"
 #include "sdk/prediction/BulletPredictor.h"
@@ -62,6 +63,29 @@ SightProbeSettings sightProbeSettingsOf(const PlannerConfig& c) {
 ViewGuardSettings viewGuardSettingsOf(const PlannerConfig& c) {
   return ViewGuardSettings{c.viewGuard.releaseS, c.viewGuard.minDistanceM, c.target.radiusM,
                            static_cast<float>(c.evaluation.rayEpsilonM)};
+}
+
+// Where no viewpoint qualifies at a reset or a cut (a corridor narrower, or a wall nearer,
+// than the viewpoints' distances), each viewpoint is tried again closer to the target
+// along its own line, as a spring arm pulls in, in this many equal steps down to
+// costs.distance_range_m's min: the first viewpoint in priority order that qualifies at
+// some step wins, at the first step it qualifies. A camera started at the least blocked viewpoint
+// as it is stands behind the wall it failed on and sees nothing until a plan brings it through.
+constexpr int kPullInSteps = 8;
+
+std::vector<Viewpoint> pulledInViewpoints(const std::vector<Viewpoint>& viewpoints,
+                                          double minDistance) {
+  std::vector<Viewpoint> closer;
+  closer.reserve(viewpoints.size() * kPullInSteps);
+  for (const Viewpoint& v : viewpoints) {
+    if (v.distance <= minDistance) continue;
+    for (int step = 1; step <= kPullInSteps; ++step) {
+      Viewpoint pulled = v;
+      pulled.distance = v.distance - (v.distance - minDistance) * step / kPullInSteps;
+      closer.push_back(pulled);
+    }
+  }
+  return closer;
 }
 
 // How fast the latency estimate follows: up at once, down slowly, so that a plan is
@@ -139,8 +163,9 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
       sightProbe_(sightProbeSettingsOf(config)),
       viewGuard_(viewGuardSettingsOf(config)),
       aim_(config.playback.lookDampingS),
-      runner_(std::move(planner),
-              PlanRunnerSettings{config.threads.async, config.threads.planPriority, std::move(pool)}) {
+      runner_(
+          std::move(planner),
+          PlanRunnerSettings{config.threads.async, config.threads.planPriority, std::move(pool)}) {
   // A first guess of the plan latency, replaced by the measured one after the first plan.
   expectedLatencyS_ = 0.05;
   stats_.scales = adaptive_.scales();
@@ -187,6 +212,12 @@ Status Tracker::bestViewpoint(const TargetState& target, const Vec3& heading,
   const TargetFrame frame(target.position + config_.target.offsetM, heading);
   if (Status s = resetGoalSelector_.select(viewpoints_, *snapshot.rays, frame, goal); !s) return s;
   camera = goal.position;
+  if (goal.qualified) return Status::ok();
+  const std::vector<Viewpoint> closer = pulledInViewpoints(viewpoints_, config_.costs.distanceMinM);
+  if (closer.empty()) return Status::ok();
+  GoalSelection pulled;
+  if (Status s = resetGoalSelector_.select(closer, *snapshot.rays, frame, pulled); !s) return s;
+  if (pulled.qualified) camera = pulled.position;
   return Status::ok();
 }
 
@@ -429,8 +460,8 @@ void Tracker::launchPlanIfDue(const SceneSnapshotPtr& snapshot) {
   // until it has started.
   if (runner_.busy() || curve_.next()) return;
   // Async plans start ahead by the expected latency, so they are ready when due.
-  const double lead = runner_.async() ? std::clamp(1.5 * expectedLatencyS_ + 1.5 * lastDt_,
-                                                   lastDt_, 0.5 * config_.tracks.horizonS)
+  const double lead = runner_.async() ? std::clamp(1.5 * expectedLatencyS_ + 1.5 * lastDt_, lastDt_,
+                                                   0.5 * config_.tracks.horizonS)
                                       : 0.0;
   ScheduleInputs in;
   in.startTime = time_ + lead;
