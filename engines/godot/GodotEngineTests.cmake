@@ -4,6 +4,8 @@
 #                            of simulated time; the CSVs land in ${godot_results}
 #   engine.winding           a ray from outside a Godot box reads OCCLUDED, from inside COLLIDED
 #   engine.bodies            a RigidBody and a KinematicBody followed as DYNAMIC instances
+#   engine.shapes            a PlaneShape and a HeightMapShape read with the right winding,
+#                            the height map where Godot's own physics has it
 #   engine.probe_crosscheck  the corridor's cinetrack run replayed through the evaluation
 #                            runner's probe on the level's triangles: >= 99 % of rays agree
 #   engine.copied_addon      the staged addon folder copied alone into a fresh project and
@@ -35,7 +37,7 @@ foreach(level corridor pillars bridge)
 endforeach()
 set_tests_properties(engine.corridor.cinetrack PROPERTIES FIXTURES_SETUP godot_corridor_run)
 
-foreach(check winding bodies)
+foreach(check winding bodies shapes)
   add_test(NAME engine.${check} COMMAND ${godot_run} ${godot_project} ${check}.gd)
   set_tests_properties(engine.${check} PROPERTIES LABELS engine SKIP_RETURN_CODE 77 TIMEOUT 120)
 endforeach()

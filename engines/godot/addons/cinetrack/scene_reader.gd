@@ -10,9 +10,10 @@
 #   - KinematicBody and RigidBody: their shapes in the body's own frame, with the body's
 #     global transform and velocity each frame (read_bodies).
 # The target node and everything under it are left out.
-# Shapes read: BoxShape, SphereShape, CapsuleShape, CylinderShape, ConcavePolygonShape.
-# Others (ConvexPolygonShape, PlaneShape, RayShape, HeightMapShape) are skipped with one
-# warning each.
+# Shapes read: BoxShape, SphereShape, CapsuleShape, CylinderShape, ConcavePolygonShape,
+# PlaneShape (a square 2 km on a side) and HeightMapShape. Skipped with one warning each:
+# ConvexPolygonShape (Godot 3.2 gives scripts its points but not its faces, and no hull
+# builder) and RayShape (a ray, no surface).
 extends Reference
 
 var _body_shapes = {}  # instance id -> PoolVector3Array in the body's frame
@@ -126,6 +127,10 @@ func shape_faces(shape, xf):
 		mesh.rings = 1
 	elif shape is ConcavePolygonShape:
 		return _transformed(shape.get_faces(), xf)
+	elif shape is PlaneShape:
+		return _transformed(_plane_faces(shape.plane), xf)
+	elif shape is HeightMapShape:
+		return _transformed(_height_map_faces(shape), xf)
 	else:
 		var kind = shape.get_class()
 		if not _warned.has(kind):
@@ -133,6 +138,50 @@ func shape_faces(shape, xf):
 			push_warning("cinetrack: %s is not read as scene geometry" % kind)
 		return PoolVector3Array()
 	return _mesh_faces(mesh, xf)
+
+
+# An infinite plane as a square of PLANE_HALF_SIZE m each way round the point of the plane
+# nearest the shape's origin, its front face on the normal's side (Godot's winding:
+# clockwise seen from the front, so (b - a) x (c - a) points behind).
+const PLANE_HALF_SIZE = 1000.0
+
+
+func _plane_faces(plane):
+	var n = plane.normal.normalized()
+	var centre = n * plane.d
+	var u = n.cross(Vector3.UP if abs(n.y) < 0.9 else Vector3.RIGHT).normalized() * PLANE_HALF_SIZE
+	var v = n.cross(u)  # u, v, n right-handed
+	var a = centre - u - v
+	var b = centre + u - v
+	var c = centre + u + v
+	var d = centre - u + v
+	# (b - a) x (d - a) is along u x v = n: the reverse order is Godot's front.
+	return PoolVector3Array([a, d, c, a, c, b])
+
+
+# A height map as Godot's physics builds it: map_width x map_depth heights, one metre
+# apart, centred on the shape's origin (x = i - (width - 1) / 2, z = j - (depth - 1) / 2,
+# y = map_data[j * width + i]); each cell split along its diagonal from (i + 1, j) to
+# (i, j + 1), as Godot's physics does (engine.shapes checks it against intersect_ray).
+# Front faces up.
+func _height_map_faces(shape):
+	var w = shape.map_width
+	var dep = shape.map_depth
+	var h = shape.map_data
+	var faces = PoolVector3Array()
+	if w < 2 or dep < 2 or h.size() < w * dep:
+		return faces
+	var x0 = (w - 1) / 2.0
+	var z0 = (dep - 1) / 2.0
+	for j in range(dep - 1):
+		for i in range(w - 1):
+			var p00 = Vector3(i - x0, h[j * w + i], j - z0)
+			var p10 = Vector3(i + 1 - x0, h[j * w + i + 1], j - z0)
+			var p01 = Vector3(i - x0, h[(j + 1) * w + i], j + 1 - z0)
+			var p11 = Vector3(i + 1 - x0, h[(j + 1) * w + i + 1], j + 1 - z0)
+			# Clockwise seen from above (+Y): (b - a) x (c - a) points down.
+			faces.append_array(PoolVector3Array([p00, p10, p01, p10, p11, p01]))
+	return faces
 
 
 func _mesh_faces(mesh, xf):
