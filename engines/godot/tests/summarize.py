@@ -21,6 +21,7 @@ CSVs, with the evaluation runner's definitions (samples/evaluation/RunMetrics.cp
 """
 import argparse
 import csv
+import datetime
 import math
 import os
 import sys
@@ -118,7 +119,7 @@ def verdicts(results):
 def section(results, crosscheck, commit, seconds, strips=None):
     lines = [BEGIN, "## In Godot", "",
              "Godot 3.2.3 (Debian 12's godot3-server), headless at a fixed 60 physics frames per "
-             "second of simulated time, %s s per run, commit %s. Each of the three levels of "
+             "second of simulated time, %s s per run, commit %s, run on %s. Each of the three levels of "
              "engines/godot/tests/levels is played with each camera on the same scripted target "
              "path: CinetrackCamera with its defaults and `\"threads\": {\"async\": false}` (plans run inside "
              "the update that falls due, so runs are reproducible; the update figures below are "
@@ -132,7 +133,8 @@ def section(results, crosscheck, commit, seconds, strips=None):
              "(engines/godot/tests/summarize.py). Command: `scripts/evaluate.sh --godot`. Everything "
              "but the update times is reproducible run to run; those are wall times on a machine "
              "shared with other work, and two runs of this step on the same 2 cores gave means a "
-             "factor of 2 apart: read them as an order of magnitude." % (seconds, commit),
+             "factor of 2 apart: read them as an order of magnitude." % (
+                 seconds, commit, datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")),
              "", table(results), ""]
     lines += verdicts(results)
     if crosscheck and os.path.exists(crosscheck):
