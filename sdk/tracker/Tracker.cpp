@@ -69,8 +69,9 @@ ViewGuardSettings viewGuardSettingsOf(const PlannerConfig& c) {
 // than the viewpoints' distances), each viewpoint is tried again closer to the target
 // along its own line, as a spring arm pulls in, in this many equal steps down to
 // costs.distance_range_m's min: the first viewpoint in priority order that qualifies at
-// some step wins, at the first step it qualifies. A camera started at the least blocked viewpoint
-// as it is stands behind the wall it failed on and sees nothing until a plan brings it through.
+// some step wins, at the first step it qualifies. A camera started at the least blocked
+// viewpoint as it is stands behind the wall it failed on, and sees nothing until a plan
+// brings it through.
 constexpr int kPullInSteps = 8;
 
 std::vector<Viewpoint> pulledInViewpoints(const std::vector<Viewpoint>& viewpoints,
@@ -163,9 +164,8 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
       sightProbe_(sightProbeSettingsOf(config)),
       viewGuard_(viewGuardSettingsOf(config)),
       aim_(config.playback.lookDampingS),
-      runner_(
-          std::move(planner),
-          PlanRunnerSettings{config.threads.async, config.threads.planPriority, std::move(pool)}) {
+      runner_(std::move(planner),
+              PlanRunnerSettings{config.threads.async, config.threads.planPriority, std::move(pool)}) {
   // A first guess of the plan latency, replaced by the measured one after the first plan.
   expectedLatencyS_ = 0.05;
   stats_.scales = adaptive_.scales();
@@ -460,8 +460,8 @@ void Tracker::launchPlanIfDue(const SceneSnapshotPtr& snapshot) {
   // until it has started.
   if (runner_.busy() || curve_.next()) return;
   // Async plans start ahead by the expected latency, so they are ready when due.
-  const double lead = runner_.async() ? std::clamp(1.5 * expectedLatencyS_ + 1.5 * lastDt_, lastDt_,
-                                                   0.5 * config_.tracks.horizonS)
+  const double lead = runner_.async() ? std::clamp(1.5 * expectedLatencyS_ + 1.5 * lastDt_,
+                                                   lastDt_, 0.5 * config_.tracks.horizonS)
                                       : 0.0;
   ScheduleInputs in;
   in.startTime = time_ + lead;
