@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <new>
@@ -451,12 +452,18 @@ void ViewGuardPerFrame(benchmark::State& state) {
 BENCHMARK(ViewGuardPerFrame)->Arg(0)->Arg(1)->ArgName("blocked")->Unit(benchmark::kMicrosecond);
 
 // The resident set's high-water mark (Linux VmHWM), MiB; 0 where unknown.
-double peakResidentMiB() {
+// A memory figure of /proc/self/status ("VmHWM:", "VmRSS:"), in MiB; 0 where there is none.
+double processStatusMiB(const char* field) {
   std::ifstream status("/proc/self/status");
   std::string line;
+  const size_t length = std::strlen(field);
   while (std::getline(status, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::atof(line.c_str() + 6) / 1024.0;
+    if (line.rfind(field, 0) == 0) return std::atof(line.c_str() + length) / 1024.0;
   return 0.0;
+}
+
+double peakResidentMiB() {
+  return processStatusMiB("VmHWM:");
 }
 
 // Peak memory of the default configuration: run alone (--benchmark_filter=PeakMemory),
@@ -496,11 +503,7 @@ BENCHMARK(PeakMemory)
     ->UseRealTime();
 
 double residentMiB() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::atof(line.c_str() + 6) / 1024.0;
-  return 0.0;
+  return processStatusMiB("VmRSS:");
 }
 
 double processCpuSeconds() {

@@ -281,3 +281,24 @@ def scene_footprints(scene_file):
             entry["swept"] = _hull(swept[:, [0, 2]])
         footprints.append(entry)
     return scene, footprints
+
+
+def replace_block(path, block, begin, end):
+    """Writes block (which starts with begin and ends with end) into the file at path in
+    place of the text between those markers; where the file has none yet, before its
+    "## Discussion" section, or else at its end."""
+    try:
+        with open(path) as f:
+            text = f.read()
+    except OSError:
+        text = ""
+    start, stop = text.find(begin), text.find(end)
+    if start >= 0 and stop > start:
+        text = text[:start] + block + text[stop + len(end):]
+    elif "\n## Discussion\n" in text:  # where make_results.py keeps it
+        at = text.find("\n## Discussion\n") + 1
+        text = text[:at] + block + "\n\n" + text[at:]
+    else:
+        text = text.rstrip() + "\n\n" + block + "\n"
+    with open(path, "w") as f:
+        f.write(text)

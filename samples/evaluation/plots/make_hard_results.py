@@ -174,24 +174,6 @@ class Report:
         return True
 
 
-def replace_block(path, block):
-    try:
-        with open(path) as f:
-            text = f.read()
-    except OSError:
-        text = ""
-    start, end = text.find(BEGIN), text.find(END)
-    if start >= 0 and end > start:
-        text = text[:start] + block + text[end + len(END):]
-    elif "\n## Discussion\n" in text:  # where make_results.py keeps it
-        at = text.find("\n## Discussion\n") + 1
-        text = text[:at] + block + "\n\n" + text[at:]
-    else:
-        text = text.rstrip() + "\n\n" + block + "\n"
-    with open(path, "w") as f:
-        f.write(text)
-
-
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("results")
@@ -203,7 +185,7 @@ def main(argv):
     report = Report(args.results, args.figures)
     if not report.write():
         return 1
-    replace_block(args.out, "\n".join(report.lines))
+    ed.replace_block(args.out, "\n".join(report.lines), BEGIN, END)
     print(args.out)
     return 0 if report.ok or not args.check else 1
 

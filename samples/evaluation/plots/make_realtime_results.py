@@ -179,31 +179,13 @@ def section(results, command):
     return "\n".join(lines)
 
 
-def replace_block(path, block):
-    try:
-        with open(path) as f:
-            text = f.read()
-    except OSError:
-        text = ""
-    start, end = text.find(MARKER), text.find(END)
-    if start >= 0 and end > start:
-        text = text[:start] + block + text[end + len(END):]
-    elif "\n## Discussion\n" in text:  # where make_results.py keeps it
-        at = text.find("\n## Discussion\n") + 1
-        text = text[:at] + block + "\n\n" + text[at:]
-    else:
-        text = text.rstrip() + "\n\n" + block + "\n"
-    with open(path, "w") as f:
-        f.write(text)
-
-
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("results")
     parser.add_argument("out")
     parser.add_argument("--command", default="scripts/evaluate.sh --realtime")
     args = parser.parse_args(argv)
-    replace_block(args.out, section(args.results, args.command))
+    ed.replace_block(args.out, section(args.results, args.command), MARKER, END)
     print(args.out)
     return 0
 
