@@ -95,6 +95,10 @@ namespace cinetrack::shader {
 // Its lean off the vertical per metre of rise (sdk/ray/InsideProbe.h, kInsideProbeLean*).
 #define CT_EVAL_PROBE_LEAN_X 0.0137
 #define CT_EVAL_PROBE_LEAN_Z 0.0219
+// Clearance rays per (track, step) when the plan's cameraRadius is above 0: to the face
+// centres and corners of the cube of half-size cameraRadius; any hit sets
+// CT_EVAL_TEXEL_CROSSED (cinetrack::kClearanceRays, sdk/ray/CameraClearance.h).
+#define CT_EVAL_CLEARANCE_RAYS 14
 
 // Per track in the costs buffer: the unweighted time integrals of occlusion, collision,
 // distance range, view angle and distance change, then 1 when some camera point came
@@ -144,6 +148,8 @@ struct TrackPlanParameters {
   // scene and every motion slice of the plan (insideProbeTopY).
   CT_SHADER_FLOAT playedCurvatureX, playedCurvatureY, playedCurvatureZ, probeTopY;
   CT_SHADER_UINT trackCount, steps, samples, flags;  // flags: CT_EVAL_FLAG_*
+  // The camera's radius, metres: 0 casts no clearance ray and leaves the sweeps' ends.
+  CT_SHADER_FLOAT cameraRadius, reservedA, reservedB, reservedC;
 };
 
 // One ray-generation invocation per ray of one run of steps, stepFirst .. stepFirst +
@@ -152,8 +158,9 @@ struct TrackPlanParameters {
 // first, numbered track-major: ray = (track * stepCount + k - stepFirst) * N + sample,
 // below tracks * stepCount * N. With CT_EVAL_FLAG_SWEPT_COLLISION the run's sweep rays
 // follow: ray = tracks * stepCount * N + track * stepCount + k - stepFirst. The run's
-// inside probes come last, one per (track, step) in the same order, after the sweeps
-// where there are any. A launch is a
+// inside probes follow, one per (track, step) in the same order, after the sweeps
+// where there are any. With a camera radius the run's clearance rays come last,
+// CT_EVAL_CLEARANCE_RAYS per (track, step) in the same order. A launch is a
 // 2D grid (each dimension within the device's limits) over the run's rays firstRay ..
 // firstRay + rayCount - 1: ray = firstRay + y * launchWidth + x.
 struct TrackEvaluationPushConstants {
@@ -167,7 +174,7 @@ struct TrackEvaluationPushConstants {
 
 #ifdef __cplusplus
 static_assert(sizeof(TrackEvaluationStep) == 32, "TrackEvaluationStep must match std430");
-static_assert(sizeof(TrackPlanParameters) == 32 * 4, "TrackPlanParameters must match std430");
+static_assert(sizeof(TrackPlanParameters) == 36 * 4, "TrackPlanParameters must match std430");
 static_assert(offsetof(TrackPlanParameters, probeTopY) == 27 * 4,
               "TrackPlanParameters::probeTopY must match std430");
 static_assert(sizeof(TrackEvaluationPushConstants) == 32,

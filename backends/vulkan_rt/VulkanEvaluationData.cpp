@@ -90,6 +90,7 @@ TrackPlanParameters planParameters(const EvaluationRequest& r, float probeTopY) 
   setVector(plan.playedCurvatureX, plan.playedCurvatureY, plan.playedCurvatureZ,
             r.horizon() * r.horizon() * r.playedAcceleration);
   plan.probeTopY = probeTopY;
+  plan.cameraRadius = r.cameraRadius;
   const int samples = r.targetSamples();
   plan.inverseSamples = static_cast<float>(1.0 / samples);
   plan.trackCount = static_cast<uint32_t>(r.tracks->size());

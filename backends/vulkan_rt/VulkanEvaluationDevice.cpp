@@ -128,11 +128,11 @@ void VulkanTrackEvaluator::DeviceState::writeDescriptors(VkDescriptorSet set,
 }
 
 void VulkanTrackEvaluator::DeviceState::record(
-    VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples, bool swept,
+    VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples, uint32_t raysBeyondTargets,
     const std::vector<EvaluationRequest::SliceRun>& runs) const {
   const VulkanFunctions& fn = context->fn();
   clearOutputs(cmd, trackCount);
-  traceRuns(cmd, trackCount, samples, swept, runs);
+  traceRuns(cmd, trackCount, samples, raysBeyondTargets, runs);
   recordMemoryBarrier(fn, cmd, VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR,
                       VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                       VK_ACCESS_SHADER_READ_BIT);
@@ -158,12 +158,13 @@ void VulkanTrackEvaluator::DeviceState::clearOutputs(VkCommandBuffer cmd,
 }
 
 // The texture: one invocation per ray, a run of steps at a time against the run's scene or
-// motion slice (the run's target rays, then its sweep rays, then its inside probes), in
+// motion slice (the run's target rays, then its sweep rays, its inside probes and its
+// clearance rays: raysBeyondTargets per track and step after the target rays), in
 // launches of at most the device's limits (and kMaxLaunchDimension per dimension), each a
 // 2D grid over a range of the run's rays; a launch may hold rays of every kind. Runs write
 // disjoint texels, so their launches need no barrier between them.
 void VulkanTrackEvaluator::DeviceState::traceRuns(
-    VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples, bool swept,
+    VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples, uint32_t raysBeyondTargets,
     const std::vector<EvaluationRequest::SliceRun>& runs) const {
   const VulkanFunctions& fn = context->fn();
   const VkPhysicalDeviceLimits& limits = context->limits();
@@ -184,7 +185,7 @@ void VulkanTrackEvaluator::DeviceState::traceRuns(
     const uint32_t runFirst = static_cast<uint32_t>(run.first);
     const uint32_t runSteps = static_cast<uint32_t>(run.last - run.first + 1);
     const uint64_t runTexels = uint64_t(trackCount) * runSteps;
-    const uint64_t totalRays = runTexels * samples + (swept ? runTexels : 0) + runTexels;
+    const uint64_t totalRays = runTexels * (uint64_t(samples) + raysBeyondTargets);
     const uint32_t width = static_cast<uint32_t>(std::min(totalRays, maxWidth));
     for (uint64_t first = 0; first < totalRays;) {
       const uint64_t count = std::min(totalRays - first, maxInvocations / width * width);

@@ -57,7 +57,8 @@ struct VulkanTrackEvaluator::DeviceState {
   Status createPipelines();
   void writeDescriptors(VkDescriptorSet set, VkAccelerationStructureKHR tlas);
   // Each run's steps are traced with descriptorSets[run.slice].
-  void record(VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples, bool swept,
+  void record(VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples,
+              uint32_t raysBeyondTargets,
               const std::vector<EvaluationRequest::SliceRun>& runs) const;
 
   // VulkanEvaluationData.cpp
@@ -71,7 +72,8 @@ struct VulkanTrackEvaluator::DeviceState {
   Status createDescriptorSets();
   Status createCostPipeline();
   void clearOutputs(VkCommandBuffer cmd, uint32_t trackCount) const;
-  void traceRuns(VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples, bool swept,
+  void traceRuns(VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples,
+                 uint32_t raysBeyondTargets,
                  const std::vector<EvaluationRequest::SliceRun>& runs) const;
   void dispatchCosts(VkCommandBuffer cmd, uint32_t trackCount) const;
   // Grows a buffer to at least bytes (never shrinks: plans of one tracker keep their size).

@@ -34,6 +34,8 @@ static_assert(CT_EVAL_PROBE_CLEARANCE == kInsideProbeClearanceM,
 static_assert(static_cast<float>(CT_EVAL_PROBE_LEAN_X) == kInsideProbeLeanX &&
                   static_cast<float>(CT_EVAL_PROBE_LEAN_Z) == kInsideProbeLeanZ,
               "the shader's probe leans as InsideProbe.h does");
+static_assert(CT_EVAL_CLEARANCE_RAYS == kClearanceRays,
+              "the shader casts as many clearance rays as CameraClearance.h");
 
 Status errorIn(const Status& s, const char* what) {
   return Status(s.code(), std::string("vulkan track evaluator: ") + what + ": " + s.message());
@@ -112,9 +114,12 @@ Result<EvaluationResult> VulkanTrackEvaluator::evaluateOnDevice(
     d.writeDescriptors(d.descriptorSets[set], scenes.tlases[set]);
   const uint32_t trackCount = static_cast<uint32_t>(request.tracks->size());
   const uint32_t samples = static_cast<uint32_t>(request.targetSamples());
-  const bool swept = request.sweptCollision;
+  const uint32_t raysBeyondTargets =
+      static_cast<uint32_t>(request.raysPerStep() - request.targetSamples());
   if (Status s = context->submitAndWait(
-          [&](VkCommandBuffer cmd) { d.record(cmd, trackCount, samples, swept, scenes.runs); },
+          [&](VkCommandBuffer cmd) {
+            d.record(cmd, trackCount, samples, raysBeyondTargets, scenes.runs);
+          },
           "track evaluation");
       !s)
     return errorIn(s, "evaluation");

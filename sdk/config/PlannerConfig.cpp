@@ -13,6 +13,7 @@
 
 #include "sdk/config/ConfigJson.h"
 #include "sdk/config/ConfigKeys.h"
+#include "sdk/ray/CameraClearance.h"
 
 namespace cinetrack {
 
@@ -310,8 +311,9 @@ Status checkCrossKeyRules(const PlannerConfig& c) {
                         "), got " + formatNumber(e.continuityBlendS));
   // Histogram bins and ray counters are 32-bit on every backend; the ray counter also
   // counts the sweep rays and the inside probes, one of each per track and step.
-  const uint64_t raysPerStep =
-      static_cast<uint64_t>(c.target.samples) + (e.sweptCollision ? 1 : 0) + 1;
+  const uint64_t raysPerStep = static_cast<uint64_t>(c.target.samples) +
+                               (e.sweptCollision ? 1 : 0) + 1 +
+                               (e.cameraRadiusM > 0 ? kClearanceRays : 0);
   const uint64_t rays = static_cast<uint64_t>(c.tracks.count) *
                         static_cast<uint64_t>(c.tracks.steps) * raysPerStep;
   if (rays > std::numeric_limits<uint32_t>::max())
@@ -320,7 +322,8 @@ Status checkCrossKeyRules(const PlannerConfig& c) {
         (e.sweptCollision ? ", plus tracks.count * tracks.steps sweep rays "
                             "(evaluation.swept_collision),"
                           : "") +
-        " plus tracks.count * tracks.steps inside probes must be at most 4294967295 per plan, "
+        " plus tracks.count * tracks.steps inside probes (and clearance rays, "
+        "evaluation.camera_radius_m) must be at most 4294967295 per plan, "
         "got " +
         std::to_string(rays));
   return Status::ok();

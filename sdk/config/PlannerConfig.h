@@ -40,6 +40,8 @@ enum class PlanThreadPriority { Normal, Low };
 // Beyond this a moving instance's margin (prediction.moving_margin_m) is taken for a
 // mistake: a box grown by tens of metres hides the whole scene.
 constexpr double kMaxMovingMarginM = 10.0;
+// Largest camera radius (evaluation.camera_radius_m), metres.
+constexpr double kMaxCameraRadiusM = 10.0;
 // A fade back longer than this leaves the camera off its track for good: taken for a
 // mistake, like a margin of tens of metres.
 constexpr double kMaxViewGuardReleaseS = 10.0;
@@ -159,6 +161,10 @@ struct EvaluationConfig {
   // step whose segment passes through a surface counts as fully collided, so a track
   // cannot cut through a wall thinner than the distance between two samples.
   bool sweptCollision = true;
+  // The camera is a sphere of this radius, metres, in [0, kMaxCameraRadiusM]: a camera
+  // point closer than it to a surface counts as collided in the plans, the view guard and
+  // the inside check (sdk/ray/CameraClearance.h). About a near plane; 0: a point.
+  double cameraRadiusM = 0.2;
   // Blend by default, not the paper's penalty: every re-plan under penalty is a velocity
   // kink, which a 60 Hz camera shows as a burst of jerk (docs/RESULTS.md).
   Continuity continuity = Continuity::Blend;

@@ -47,12 +47,12 @@ struct CpuPreparedTracks {
 //
 // Layout of a batch: the target rays of its steps, step-major, then with swept collision
 // one sweep ray per step in the same order, then one inside probe per step in the same
-// order. Kept apart because a 16-ray packet of target rays shares one origin and a
-// narrow cone of directions, which Embree traverses far faster than a packet that mixes
-// in a sweep (interleaved, the sweeps cost 23 % of plan time for 5 % of the rays;
-// docs/BENCHMARKS.md); the probes, all parallel, make coherent packets of their own.
-// `rays` holds a whole track so laid out; the pruned path packs the steps it traces into
-// `gathered` the same way.
+// order, then with a camera radius kClearanceRays clearance rays per step. Kept apart because a
+// 16-ray packet of target rays shares one origin and a narrow cone of directions, which Embree
+// traverses far faster than a packet that mixes in a sweep (interleaved, the sweeps cost 23 % of
+// plan time for 5 % of the rays; docs/BENCHMARKS.md); the probes, all parallel, make coherent
+// packets of their own. `rays` holds a whole track so laid out; the pruned path packs the steps it
+// traces into `gathered` the same way.
 struct CpuScratch {
   std::vector<Vec3> positions;     // k = 0..steps
   std::vector<RayQuery> rays;      // steps * raysPerStep
@@ -131,8 +131,10 @@ struct PlanContext {
   const RaySnapshot& scene;
   int steps = 0;
   int samples = 0;
-  bool swept = false;   // one sweep ray per step, after its target rays
-  int raysPerStep = 0;  // samples, plus 1 when swept, plus the inside probe
+  bool swept = false;     // one sweep ray per step, after its target rays
+  int raysPerStep = 0;    // samples, plus 1 when swept, plus the inside probe, plus clearance
+  int clearanceRays = 0;  // per step: kClearanceRays with a camera radius, else 0
+  float cameraRadius = 0;
   // Where every inside probe ends: above the scene and every motion slice the plan
   // traces, so a step's probe is the same ray whichever of them it is cast against.
   float probeTopY = 0;
@@ -160,18 +162,23 @@ Vec3 placeCameraPoints(const PlanContext& plan, size_t track, Vec3* positions);
 double transitionOf(const PlanContext& plan, const Vec3& sampledTangent);
 // Rewrites the parts of step k's rays that change from track to track.
 void writeTargetOrigins(const PlanContext& plan, const Vec3* positions, int k, RayQuery* rays);
-void writeSweep(const Vec3* positions, int k, RayQuery& ray);
+void writeSweep(const PlanContext& plan, const Vec3* positions, int k, RayQuery& ray);
 void writeProbe(const PlanContext& plan, const Vec3* positions, int k, RayQuery& ray);
+// Step k's plan.clearanceRays clearance rays (sdk/ray/CameraClearance.h) into rays.
+void writeClearance(const PlanContext& plan, const Vec3* positions, int k, RayQuery* rays);
 
-// One step's classes: its target rays, its sweep ray if there is one, and its probe.
-// Crossed: the sweep hit anything, or the probe left through a back face.
+// One step's classes: its target rays, its sweep ray if there is one, its probe and its
+// clearance rays (plan.clearanceRays of them, none without a camera radius).
+// Crossed: the sweep hit anything, the probe left through a back face, or a clearance
+// ray hit anything.
 struct StepClasses {
   int occluded = 0;
   int collided = 0;
   bool crossed = false;
 };
 StepClasses countStep(const PlanContext& plan, const RayClass* targetClasses,
-                      const RayClass* sweepClass, RayClass probeClass);
+                      const RayClass* sweepClass, RayClass probeClass,
+                      const RayClass* clearanceClasses);
 void addToHistograms(const PlanContext& plan, const StepBins& bins, const StepClasses& c,
                      Tally& tally);
 

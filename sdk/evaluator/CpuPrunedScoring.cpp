@@ -87,12 +87,15 @@ void traceSteps(const PlanContext& plan, const Vec3* positions, const int* steps
   RayQuery* packed = scratch.gathered.data();
   RayQuery* sweeps = packed + static_cast<size_t>(n) * samples;
   RayQuery* probes = sweeps + (plan.swept ? n : 0);
+  RayQuery* clearances = probes + n;
   for (int i = 0; i < n; ++i) {
     RayQuery* slot = scratch.rays.data() + static_cast<size_t>(steps[i] - 1) * samples;
     writeTargetOrigins(plan, positions, steps[i], slot);
     std::memcpy(packed + static_cast<size_t>(i) * samples, slot, samples * sizeof(RayQuery));
-    if (plan.swept) writeSweep(positions, steps[i], sweeps[i]);
+    if (plan.swept) writeSweep(plan, positions, steps[i], sweeps[i]);
     writeProbe(plan, positions, steps[i], probes[i]);
+    writeClearance(plan, positions, steps[i],
+                   clearances + static_cast<size_t>(i) * plan.clearanceRays);
   }
   const size_t count = static_cast<size_t>(n) * plan.raysPerStep;
   plan.scene.classifyOnCallingThread(packed, count, plan.request.rayEpsilon,
@@ -101,9 +104,11 @@ void traceSteps(const PlanContext& plan, const Vec3* positions, const int* steps
   const RayClass* classes = scratch.classes.data();
   const RayClass* sweepClasses = classes + static_cast<size_t>(n) * samples;
   const RayClass* probeClasses = scratch.classes.data() + (probes - packed);
+  const RayClass* clearanceClasses = scratch.classes.data() + (clearances - packed);
   for (int i = 0; i < n; ++i, classes += samples) {
     const StepClasses c =
-        countStep(plan, classes, plan.swept ? &sweepClasses[i] : nullptr, probeClasses[i]);
+        countStep(plan, classes, plan.swept ? &sweepClasses[i] : nullptr, probeClasses[i],
+                  clearanceClasses + static_cast<size_t>(i) * plan.clearanceRays);
     tally.occluded += c.occluded;
     tally.collided += c.collided;
     tally.crossed += c.crossed;

@@ -7,6 +7,7 @@
 #include "sdk/costs/TrackCostAccumulator.h"
 #include "sdk/evaluator/CpuEvaluation.h"
 #include "sdk/evaluator/WorldTrack.h"
+#include "sdk/ray/CameraClearance.h"
 #include "sdk/ray/InsideProbe.h"
 
 namespace cinetrack {
@@ -45,21 +46,30 @@ void writeTargetOrigins(const PlanContext& plan, const Vec3* positions, int k, R
   roundToFloat(positions[k], camera);
   for (int s = 0; s < plan.samples; ++s) std::memcpy(rays[s].origin, camera, sizeof camera);
 }
-void writeSweep(const Vec3* positions, int k, RayQuery& ray) {
+void writeSweep(const PlanContext& plan, const Vec3* positions, int k, RayQuery& ray) {
   roundToFloat(positions[k - 1], ray.origin);
   roundToFloat(positions[k], ray.target);
+  sweptEndWithRadius(ray.origin, ray.target, plan.cameraRadius);
 }
 void writeProbe(const PlanContext& plan, const Vec3* positions, int k, RayQuery& ray) {
   float camera[3];
   roundToFloat(positions[k], camera);
   ray = insideProbe(camera, plan.probeTopY);
 }
+void writeClearance(const PlanContext& plan, const Vec3* positions, int k, RayQuery* rays) {
+  float camera[3];
+  roundToFloat(positions[k], camera);
+  for (int i = 0; i < plan.clearanceRays; ++i) rays[i] = clearanceRay(camera, i, plan.cameraRadius);
+}
 
 StepClasses countStep(const PlanContext& plan, const RayClass* targetClasses,
-                      const RayClass* sweepClass, RayClass probeClass) {
+                      const RayClass* sweepClass, RayClass probeClass,
+                      const RayClass* clearanceClasses) {
   StepClasses c;
   countClasses(targetClasses, plan.samples, c.occluded, c.collided);
   c.crossed = (sweepClass && *sweepClass != RayClass::Visible) || probeSaysInside(probeClass);
+  for (int i = 0; i < plan.clearanceRays; ++i)
+    c.crossed = c.crossed || clearanceSaysTouching(clearanceClasses[i]);
   return c;
 }
 
@@ -104,11 +114,13 @@ double transitionOf(const PlanContext& plan, const Vec3& sampledTangent) {
 
 namespace {
 
-// Step k's target rays, its sweep and its probe in the scratch's layout (CpuScratch).
+// Step k's target rays, its sweep, its probe and its clearance rays in the scratch's
+// layout (CpuScratch).
 struct TrackRays {
   RayQuery* targets;
   RayQuery* sweeps;
   RayQuery* probes;
+  RayQuery* clearances;
 };
 
 TrackRays writeTrackRays(const PlanContext& plan, const Vec3* positions, CpuScratch& scratch) {
@@ -116,12 +128,15 @@ TrackRays writeTrackRays(const PlanContext& plan, const Vec3* positions, CpuScra
   RayQuery* rays = scratch.rays.data();
   RayQuery* sweeps = rays + static_cast<size_t>(steps) * plan.samples;
   RayQuery* probes = sweeps + (plan.swept ? steps : 0);
+  RayQuery* clearances = probes + steps;
   for (int k = 1; k <= steps; ++k) {
     writeTargetOrigins(plan, positions, k, rays + static_cast<size_t>(k - 1) * plan.samples);
-    if (plan.swept) writeSweep(positions, k, sweeps[k - 1]);
+    if (plan.swept) writeSweep(plan, positions, k, sweeps[k - 1]);
     writeProbe(plan, positions, k, probes[k - 1]);
+    writeClearance(plan, positions, k,
+                   clearances + static_cast<size_t>(k - 1) * plan.clearanceRays);
   }
-  return {rays, sweeps, probes};
+  return {rays, sweeps, probes, clearances};
 }
 
 // Classifies a track's rays into scratch.classes, laid out as the rays are.
@@ -136,10 +151,12 @@ void classifyTrack(const PlanContext& plan, const TrackRays& rays, CpuScratch& s
     return;
   }
   // The same rays and classes, a run of steps at a time: target rays, then the run's
-  // sweep rays, then its probes, each against the run's slice.
+  // sweep rays, then its probes, then its clearance rays, each against the run's slice.
   RayClass* targetOut = scratch.classes.data();
   RayClass* sweepOut = targetOut + (rays.sweeps - rays.targets);
   RayClass* probeOut = targetOut + (rays.probes - rays.targets);
+  RayClass* clearanceOut = targetOut + (rays.clearances - rays.targets);
+  const size_t perStep = static_cast<size_t>(plan.clearanceRays);
   for (const EvaluationRequest::SliceRun& run : plan.sliceRuns) {
     const RaySnapshot& slice = plan.sceneOf(run);
     const size_t first = static_cast<size_t>(run.first - 1);
@@ -149,6 +166,9 @@ void classifyTrack(const PlanContext& plan, const TrackRays& rays, CpuScratch& s
     if (plan.swept)
       slice.classifyOnCallingThread(rays.sweeps + first, count, epsilon, sweepOut + first);
     slice.classifyOnCallingThread(rays.probes + first, count, epsilon, probeOut + first);
+    if (perStep > 0)
+      slice.classifyOnCallingThread(rays.clearances + first * perStep, count * perStep, epsilon,
+                                    clearanceOut + first * perStep);
   }
 }
 
@@ -166,12 +186,14 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
   const RayClass* classes = scratch.classes.data();
   const RayClass* sweepClasses = classes + (rays.sweeps - rays.targets);
   const RayClass* probeClasses = classes + (rays.probes - rays.targets);
+  const RayClass* clearanceClasses = classes + (rays.clearances - rays.targets);
   VisibilityTexture& texture = plan.result.visibilityTexture;
   TrackCostAccumulator costs(r.costs, plan.samples);
   costs.start(r.sphereCentres[0] - positions[0]);
   for (int k = 1; k <= steps; ++k, classes += plan.samples) {
     const StepClasses c =
-        countStep(plan, classes, plan.swept ? &sweepClasses[k - 1] : nullptr, probeClasses[k - 1]);
+        countStep(plan, classes, plan.swept ? &sweepClasses[k - 1] : nullptr, probeClasses[k - 1],
+                  clearanceClasses + static_cast<size_t>(k - 1) * plan.clearanceRays);
     if (r.wantVisibilityTexture) {
       const size_t texel = texture.index(track, k);
       texture.occluded[texel] = static_cast<uint8_t>(c.occluded);

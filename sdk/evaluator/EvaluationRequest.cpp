@@ -25,6 +25,7 @@ EvaluationRequest EvaluationRequest::fromConfig(const PlannerConfig& config) {
   r.continuityBlendS = config.evaluation.continuityBlendS;
   r.histogramResolution = config.adaptiveScale.resolution;
   r.sweptCollision = config.evaluation.sweptCollision;
+  r.cameraRadius = static_cast<float>(config.evaluation.cameraRadiusM);
   return r;
 }
 
@@ -106,13 +107,14 @@ Status EvaluationRequest::validate() const {
     return fieldError("steps * samples", "exceeds the rays one classify call may take");
   if (raysPerTrack * tracks->size() > std::numeric_limits<uint32_t>::max())
     return fieldError("tracks * steps * samples",
-                      sweptCollision ? "plus the sweep rays and inside probes exceeds 2^32 - 1 rays"
-                                     : "plus the inside probes exceeds 2^32 - 1 rays");
+                      "plus the sweep, inside and clearance rays exceeds 2^32 - 1 rays");
 
   if (Status s = validateTransform(transform); !s) return s;
   if (Status s = validateCosts(costs); !s) return s;
   if (!std::isfinite(rayEpsilon) || rayEpsilon < 0)
     return fieldError("rayEpsilon", "must be finite and >= 0");
+  if (!(std::isfinite(cameraRadius) && cameraRadius >= 0 && cameraRadius <= kMaxCameraRadiusM))
+    return fieldError("cameraRadius", "must be in [0, " + std::to_string(kMaxCameraRadiusM) + "]");
   if (!firstPlan && !finite(playedVelocity)) return fieldError("playedVelocity", "is not finite");
   if (!firstPlan && !finite(playedAcceleration))
     return fieldError("playedAcceleration", "is not finite");

@@ -17,6 +17,7 @@
 #include "sdk/costs/CostParameters.h"
 #include "sdk/evaluator/StartContinuity.h"
 #include "sdk/math/Types.h"
+#include "sdk/ray/CameraClearance.h"
 #include "sdk/ray/RayBackend.h"
 #include "sdk/tracks/AnimationTransform.h"
 #include "sdk/tracks/TrackSet.h"
@@ -87,6 +88,12 @@ struct EvaluationRequest {
   // False: no sweep ray, the paper's costs.
   bool sweptCollision = true;
 
+  // The camera's radius, metres (config evaluation.camera_radius_m, sdk/ray/CameraClearance.h).
+  // Above 0, each step also casts kClearanceRays clearance rays from its camera point, the
+  // radius long, and any hit marks the step crossed, as the sweep ray's does; the sweep ray
+  // runs on by the radius past the step's camera point. 0: neither, the point camera.
+  float cameraRadius = 0;
+
   // Motion prediction: the scene as it will be, motionSliceS apart after
   // the scene the request is evaluated against (slice 0): step k traces the slice
   // nearest its time since the start, k * dt, and every step past the last slice that
@@ -137,8 +144,10 @@ struct EvaluationRequest {
   // camera point straight up past the top of the step's scene or motion slice; when it
   // reads Collided the camera point is inside a closed mesh, whether or not the target
   // is too, and the step counts as crossed. Like the sweep, it is counted in
-  // EvaluationResult::rayCount and nowhere else.
-  int raysPerStep() const { return targetSamples() + (sweptCollision ? 1 : 0) + 1; }
+  // EvaluationResult::rayCount and nowhere else, as are the clearance rays.
+  int raysPerStep() const {
+    return targetSamples() + (sweptCollision ? 1 : 0) + 1 + clearanceRayCount(cameraRadius);
+  }
   // The continuity rule in force: penalty on the first plan, whatever the config says.
   StartContinuity startContinuity() const {
     return StartContinuity{firstPlan ? Continuity::Penalty : continuity, horizon(),
@@ -149,8 +158,8 @@ struct EvaluationRequest {
   bool scoresTransition() const { return !firstPlan && continuity != Continuity::C1; }
 
   // The fields that come straight from the config: steps, dt, sample offsets, cost
-  // parameters, ray epsilon, continuity, histogram resolution, swept collision. The caller adds the
-  // tracks, transform, start time, sphere centres, played velocity and extents.
+  // parameters, ray epsilon, continuity, histogram resolution, swept collision, camera radius. The
+  // caller adds the tracks, transform, start time, sphere centres, played velocity and extents.
   static EvaluationRequest fromConfig(const PlannerConfig& config);
 
   // InvalidArgument naming the first field that no backend can evaluate: missing or

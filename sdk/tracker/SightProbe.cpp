@@ -5,6 +5,7 @@
 #include <array>
 
 #include "sdk/config/PlannerConfig.h"
+#include "sdk/ray/CameraClearance.h"
 #include "sdk/ray/InsideProbe.h"
 
 namespace cinetrack {
@@ -27,12 +28,23 @@ SightVerdict SightProbe::look(const RaySnapshot& rays, const Vec3& camera, const
                               bool sceneChangedSincePlan) {
   static const Vec3 kDirections[kTrackerSphereRays] = {
       Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
-  std::array<RayQuery, kTrackerSphereRays + 1> queries;
-  std::array<RayClass, kTrackerSphereRays + 1> classes;
+  // The sphere rays, the inside probe, then the clearance rays (none without a radius).
+  constexpr int kClearanceFirst = kTrackerSphereRays + 1;
+  std::array<RayQuery, kClearanceFirst + kClearanceRays> queries;
+  std::array<RayClass, kClearanceFirst + kClearanceRays> classes;
   for (int r = 0; r < kTrackerSphereRays; ++r)
     queries[r] = RayQuery::between(camera, centre + settings_.targetRadius * kDirections[r]);
   queries[kTrackerSphereRays] = insideProbe(camera, insideProbeTopY(rays));
-  rays.classify(queries.data(), queries.size(), settings_.rayEpsilon, classes.data());
+  const int clearanceRays = clearanceRayCount(settings_.cameraRadius);
+  float point[3];
+  roundToFloat(camera, point);
+  for (int i = 0; i < clearanceRays; ++i)
+    queries[kClearanceFirst + i] = clearanceRay(point, i, settings_.cameraRadius);
+  rays.classify(queries.data(), static_cast<size_t>(kClearanceFirst + clearanceRays),
+                settings_.rayEpsilon, classes.data());
+  const bool touching =
+      std::any_of(classes.begin() + kClearanceFirst,
+                  classes.begin() + kClearanceFirst + clearanceRays, clearanceSaysTouching);
   const auto sphereEnd = classes.begin() + kTrackerSphereRays;
   for (int r = 0; r < kTrackerSphereRays; ++r)
     lastRays_[r] = SightRay{camera, centre + settings_.targetRadius * kDirections[r], classes[r]};
@@ -50,7 +62,8 @@ SightVerdict SightProbe::look(const RaySnapshot& rays, const Vec3& camera, const
   }
 
   const auto collided = std::count(classes.begin(), sphereEnd, RayClass::Collided);
-  if (collided < kInsideCollidedRays && !probeSaysInside(classes[kTrackerSphereRays])) {
+  if (collided < kInsideCollidedRays && !probeSaysInside(classes[kTrackerSphereRays]) &&
+      !touching) {
     insideArmed_ = true;
   } else if (insideArmed_) {
     verdict.cameraInside = true;

@@ -3,7 +3,8 @@
 // The sight probe: each frame the tracker looks from the played camera at the target
 // sphere with kTrackerSphereRays rays and casts the inside probe (sdk/ray/InsideProbe.h)
 // with them. It answers two questions as a verdict for the re-plan schedule:
-// - inside: the probe reads Collided, or most sphere rays leave through a back face. The
+// - inside: the probe reads Collided, most sphere rays leave through a back face, or a
+//   clearance ray (sdk/ray/CameraClearance.h) finds a surface within the camera's radius. The
 //   camera is inside a closed mesh (a wall moved onto it, a thin wall crossed between the
 //   planner's samples, the mesh the target stands in) and the next plan is due at once.
 // - occlusion onset: at least replanOccludedRays sphere rays start to hit front faces
@@ -45,6 +46,7 @@ struct SightProbeSettings {
   double targetRadius = 0.4;   // m, the sphere the rays aim at
   float rayEpsilon = 1e-4f;    // m, as for every other ray
   int replanOccludedRays = 2;  // blocked sphere rays, 0..kTrackerSphereRays; 0 never
+  float cameraRadius = 0;      // m: closer to a surface counts as inside (CameraClearance.h)
 };
 
 class SightProbe {

@@ -57,11 +57,13 @@ ReplanSettings replanSettingsOf(const PlannerConfig& c) {
 }
 SightProbeSettings sightProbeSettingsOf(const PlannerConfig& c) {
   return SightProbeSettings{c.target.radiusM, static_cast<float>(c.evaluation.rayEpsilonM),
-                            c.schedule.occludedRays};
+                            c.schedule.occludedRays,
+                            static_cast<float>(c.evaluation.cameraRadiusM)};
 }
 ViewGuardSettings viewGuardSettingsOf(const PlannerConfig& c) {
   return ViewGuardSettings{c.viewGuard.releaseS, c.viewGuard.minDistanceM, c.target.radiusM,
-                           static_cast<float>(c.evaluation.rayEpsilonM)};
+                           static_cast<float>(c.evaluation.rayEpsilonM),
+                           static_cast<float>(c.evaluation.cameraRadiusM)};
 }
 
 // How fast the latency estimate follows: up at once, down slowly, so that a plan is

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sdk/math/FibonacciSphere.h"
+#include "sdk/ray/CameraClearance.h"
 #include "sdk/ray/InsideProbe.h"
 
 namespace cinetrack {
@@ -21,11 +22,14 @@ ViewGuard::ViewGuard(const ViewGuardSettings& settings)
 
 void ViewGuard::classifySpots(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre,
                               const std::vector<Spot>& spots, std::vector<char>& clear) {
-  // The sphere points, then the path, then the inside probe: a spot inside a closed mesh
-  // that the target stands in too sees the whole sphere, and only the probe tells.
-  constexpr int kPerSpot = kSphereRays + 2;
+  // The sphere points, then the path, then the inside probe, then the clearance rays: a
+  // spot inside a closed mesh that the target stands in too sees the whole sphere, and
+  // only the probe tells.
+  const int clearanceRays = clearanceRayCount(settings_.cameraRadius);
+  const int kPerSpot = kSphereRays + 2 + clearanceRays;
   constexpr int kPath = kSphereRays;
   constexpr int kProbe = kSphereRays + 1;
+  constexpr int kClearance = kSphereRays + 2;
   const float probeTopY = insideProbeTopY(rays);
   queries_.resize(spots.size() * kPerSpot);
   classes_.resize(queries_.size());
@@ -42,6 +46,10 @@ void ViewGuard::classifySpots(const RaySnapshot& rays, const Vec3& planned, cons
       put(q[kPath], camera, camera);  // zero length: always Visible, never read
     }
     q[kProbe] = insideProbe(camera, probeTopY);
+    float point[3];
+    roundToFloat(camera, point);
+    for (int i = 0; i < clearanceRays; ++i)
+      q[kClearance + i] = clearanceRay(point, i, settings_.cameraRadius);
   }
   rays.classify(queries_.data(), queries_.size(), settings_.rayEpsilon, classes_.data());
   clear.assign(spots.size(), 1);
@@ -51,6 +59,8 @@ void ViewGuard::classifySpots(const RaySnapshot& rays, const Vec3& planned, cons
       if (c[r] != RayClass::Visible) clear[s] = 0;
     if (spots[s].needsClearPath && c[kPath] != RayClass::Visible) clear[s] = 0;
     if (probeSaysInside(c[kProbe])) clear[s] = 0;
+    for (int i = 0; i < clearanceRays; ++i)
+      if (clearanceSaysTouching(c[kClearance + i])) clear[s] = 0;
   }
 }
 
@@ -62,7 +72,8 @@ Vec3 ViewGuard::apply(const RaySnapshot& rays, const Vec3& planned, const Vec3& 
   }
   Vec3 start = dt > 0 ? Vec3(offset_ * std::exp(-dt / settings_.releaseS)) : offset_;
   if (start.norm() < kNegligibleOffsetM) start = Vec3::Zero();
-  if (!sceneChanged && start.isZero()) {
+  if (!sceneChanged && start.isZero() &&
+      !cameraTouchesSurface(rays, planned, settings_.cameraRadius, settings_.rayEpsilon)) {
     offset_ = start;
     return planned;
   }

@@ -28,6 +28,10 @@ struct ViewGuardSettings {
   double minDistanceM = 1.0;
   double targetRadius = 0.4;
   float rayEpsilon = 1e-4f;
+  // The camera's radius, metres (sdk/ray/CameraClearance.h): no spot closer than it to a
+  // surface is clear, and above 0 the guard checks each frame that the camera shown on
+  // the track keeps it, moving it off the track where it does not.
+  float cameraRadius = 0;
 };
 
 class ViewGuard {
@@ -48,7 +52,9 @@ class ViewGuard {
   // Where to show the camera this frame. planned: the played track's position; centre:
   // the target sphere's centre; sceneChanged: whether the scene was committed since the
   // played plan traced it. With sceneChanged false and no offset left the guard casts no
-  // ray: everything in view then was scored by the plan, which chose how to pass it.
+  // ray but the clearance rays of a camera radius: everything in view then was scored by
+  // the plan, which chose how to pass it, but its samples may pass a surface closer than
+  // the radius between them.
   Vec3 apply(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre, double dt,
              bool sceneChanged);
 
@@ -71,8 +77,8 @@ class ViewGuard {
     bool needsClearPath;  // the camera may not jump through a surface to get there
   };
   // Whether each spot sees every sphere point, is not inside a closed mesh (its inside
-  // probe, sdk/ray/InsideProbe.h) and, where asked, has a clear path from the track's
-  // point.
+  // probe, sdk/ray/InsideProbe.h), keeps the camera's radius from every surface (its
+  // clearance rays) and, where asked, has a clear path from the track's point.
   void classifySpots(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre,
                      const std::vector<Spot>& spots, std::vector<char>& clear);
 

@@ -2,14 +2,15 @@
 #pragma once
 // The rays the exhaustive CPU evaluation casts for a request, in its order (per track,
 // every step's N target rays, then with swept collision one sweep ray per step, then one
-// inside probe per step): the floor a plan is timed against is one Embree call on exactly
-// these.
+// inside probe per step, then with a camera radius the clearance rays of each step): the floor a
+// plan is timed against is one Embree call on exactly these.
 
 #include <algorithm>
 #include <vector>
 
 #include "sdk/evaluator/EvaluationRequest.h"
 #include "sdk/evaluator/WorldTrack.h"
+#include "sdk/ray/CameraClearance.h"
 #include "sdk/ray/InsideProbe.h"
 #include "sdk/ray/RayTypes.h"
 
@@ -44,10 +45,17 @@ inline std::vector<RayQuery> exhaustiveRays(const EvaluationRequest& request,
       rays.emplace_back();
       setRayEnds(track.position(static_cast<double>(k - 1) / request.steps),
                  track.position(static_cast<double>(k) / request.steps), rays.back());
+      sweptEndWithRadius(rays.back().origin, rays.back().target, request.cameraRadius);
     }
     for (int k = 1; k <= request.steps; ++k)
       rays.push_back(
           insideProbe(track.position(static_cast<double>(k) / request.steps), probeTopY));
+    for (int k = 1; k <= request.steps; ++k) {
+      float camera[3];
+      roundToFloat(track.position(static_cast<double>(k) / request.steps), camera);
+      for (int i = 0; i < clearanceRayCount(request.cameraRadius); ++i)
+        rays.push_back(clearanceRay(camera, i, request.cameraRadius));
+    }
   }
   return rays;
 }

@@ -207,6 +207,23 @@ BENCHMARK(FullPlanVsFloor)
     ->Iterations(5)
     ->UseRealTime();
 
+// The same with the camera as a point (evaluation.camera_radius_m 0): no clearance rays,
+// what the camera radius costs. Args: plan threads, pruned (0/1).
+void FullPlanVsFloorPointCamera(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const MazeScene maze = makeMazeScene(threads);
+  PlannerConfig config;
+  config.evaluation.mode = modeOf(state.range(1));
+  config.evaluation.cameraRadiusM = 0;
+  planAgainstFloor(state, maze, config, threads);
+}
+BENCHMARK(FullPlanVsFloorPointCamera)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "pruned"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5)
+    ->UseRealTime();
+
 // One point of a sweep over a size of the plan: the defaults but for that size (Arg 0)
 // and the evaluation (Arg 1: pruned), 2 threads, on the maze (built once for every
 // sweep that shares it).

@@ -27,6 +27,7 @@
 #include "sdk/costs/TimeWeight.h"
 #include "sdk/evaluator/CpuTrackEvaluator.h"
 #include "sdk/evaluator/WorldTrack.h"
+#include "sdk/ray/CameraClearance.h"
 #include "sdk/ray/InsideProbe.h"
 #include "tests/parity/VulkanEvaluatorFixtures.h"
 #include "tests/support/LockstepScenes.h"
@@ -99,7 +100,7 @@ std::vector<RayQuery> raysOf(const EvaluationRequest& r, size_t track, int k) {
 }
 
 // The sweep ray of one (track, step) as the CPU evaluator casts it: camera point k - 1
-// to camera point k, both rounded to float.
+// to camera point k, both rounded to float, run on by the camera radius.
 RayQuery sweepOf(const EvaluationRequest& r, size_t track, int k) {
   const WorldTrack world = WorldTrack::fromRequest(r, track);
   const Vec3 from = world.position(static_cast<double>(k - 1) / r.steps);
@@ -109,7 +110,19 @@ RayQuery sweepOf(const EvaluationRequest& r, size_t track, int k) {
     ray.origin[a] = static_cast<float>(from[a]);
     ray.target[a] = static_cast<float>(to[a]);
   }
+  sweptEndWithRadius(ray.origin, ray.target, r.cameraRadius);
   return ray;
+}
+
+// The clearance rays of one (track, step) as the CPU evaluator casts them (none at radius 0).
+std::vector<RayQuery> clearanceOf(const EvaluationRequest& r, size_t track, int k) {
+  const WorldTrack world = WorldTrack::fromRequest(r, track);
+  float camera[3];
+  roundToFloat(world.position(static_cast<double>(k) / r.steps), camera);
+  std::vector<RayQuery> rays;
+  for (int i = 0; i < clearanceRayCount(r.cameraRadius); ++i)
+    rays.push_back(clearanceRay(camera, i, r.cameraRadius));
+  return rays;
 }
 
 // Where both evaluators end a plan's inside probes: above the scene and every slice.
@@ -189,18 +202,19 @@ void compareEvaluations(const EvaluationRequest& r, const EvaluationResult& cpu,
           std::abs(int(gpu.visibilityTexture.collided[t]) - int(cpu.visibilityTexture.collided[t]));
       const bool dCrossed = gpu.visibilityTexture.crossed[t] != cpu.visibilityTexture.crossed[t];
       if (dCrossed) {
-        // A step crossed on one side only: its whole collision term may differ. Either
-        // its sweep or its inside probe must be degenerate.
+        // A step crossed on one side only: its whole collision term may differ. Its
+        // sweep, its inside probe or one of its clearance rays must be degenerate.
         ++differingSweeps;
         allowance += w.collision * weight(r.startTime + k * r.dt) * r.dt;
-        std::vector<RayQuery> markers = {probeOf(r, j, k, probeTopY)};
+        std::vector<RayQuery> markers = clearanceOf(r, j, k);
+        markers.push_back(probeOf(r, j, k, probeTopY));
         if (r.sweptCollision) markers.push_back(sweepOf(r, j, k));
         if (degenerateRays(reference, markers, r.rayEpsilon) == 0) {
           ++tally.unexplainedTexels;
           ADD_FAILURE() << "track " << j << " step " << k << ": crossed on the cpu "
                         << int(cpu.visibilityTexture.crossed[t]) << ", on the gpu "
                         << int(gpu.visibilityTexture.crossed[t])
-                        << ", and neither its sweep ray nor its inside probe is degenerate";
+                        << ", and none of its sweep, inside and clearance rays is degenerate";
         }
       }
       if (dOccluded == 0 && dCollided == 0) continue;
@@ -423,6 +437,7 @@ TEST_F(VulkanEvaluatorParity, WithoutSweptCollisionNoSweepRayIsCast) {
   const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
   PlannerConfig config = paritySizeConfig();
   config.tracks.count = 128;
+  config.evaluation.cameraRadiusM = 0;  // the sweeps alone: no clearance ray marks a step
   const TrackSet tracks = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
   EvaluationRequest r = requestsAlong(loaded.value().waypoints, config, tracks, 1).front();
 
@@ -763,6 +778,81 @@ TEST_F(VulkanEvaluatorInsideProbe, ACameraInTheSlicedBoxTheTargetStandsInIsCross
               tracks.size() * cpuRequest.steps,
               static_cast<unsigned long long>(expected.value().crossedSteps));
   EXPECT_GE(inside, tracks.size() * cpuRequest.steps / 10) << "the candidates must enter the box";
+}
+
+// The camera radius on both evaluators (sdk/ray/CameraClearance.h): a wall 0.2 m thick
+// stands upright beside the candidates, so many of their camera points pass it closer
+// than the radius without entering it, where only a clearance ray tells. Every camera
+// point whose nearest feature of the wall is a face, between 1 mm and the radius less
+// 1 mm away, must be crossed on both; all else as in compareEvaluations. At radius 0
+// fewer steps are crossed.
+class VulkanEvaluatorCameraRadius : public VulkanEvaluatorInsideProbe {
+ protected:
+  const Vec3 wallCentre_{1.1, 2.0, 3.0};
+  const Vec3 wallHalf_{0.1, 2.0, 3.0};
+
+  // The distance from p to the wall where its nearest feature is a face, else -1.
+  double faceDistance(const Vec3& p) const {
+    const Vec3 outside = ((p - wallCentre_).cwiseAbs() - wallHalf_).cwiseMax(0.0);
+    int positive = 0;
+    for (int a = 0; a < 3; ++a) positive += outside[a] > 0;
+    return positive == 1 ? outside.maxCoeff() : -1.0;
+  }
+  // Camera points grazing the wall, each expected crossed in both textures.
+  size_t expectGrazingPointsCrossed(const EvaluationRequest& r, const EvaluationResult& cpu,
+                                    const EvaluationResult& gpu) const {
+    size_t grazing = 0;
+    for (size_t j = 0; j < r.tracks->size(); ++j) {
+      const WorldTrack world = WorldTrack::fromRequest(r, j);
+      for (int k = 1; k <= r.steps; ++k) {
+        const double d = faceDistance(world.position(static_cast<double>(k) / r.steps));
+        if (d < 1e-3 || d > r.cameraRadius - 1e-3) continue;
+        ++grazing;
+        const size_t t = cpu.visibilityTexture.index(j, k);
+        EXPECT_EQ(cpu.visibilityTexture.crossed[t], 1) << "cpu, track " << j << " step " << k;
+        EXPECT_EQ(gpu.visibilityTexture.crossed[t], 1) << "gpu, track " << j << " step " << k;
+      }
+    }
+    return grazing;
+  }
+};
+
+TEST_F(VulkanEvaluatorCameraRadius, ACameraGrazingAWallCloserThanTheRadiusIsCrossed) {
+  std::unique_ptr<LockstepScenes> scenes = makeScenes();
+  ASSERT_TRUE(scenes);
+  Mat4 wall = translation(wallCentre_);
+  wall.topLeftCorner<3, 3>() = Vec3(2 * wallHalf_).asDiagonal();
+  scenes->addInstance(mesh_, wall, 0);
+  scenes->commit();
+  ASSERT_FALSE(HasFatalFailure());
+  const auto reference = scenes->raysAs<BruteForceRaySnapshot>(kReference);
+  ASSERT_TRUE(reference);
+  const TrackSet tracks = TrackSet::sample(paritySizeConfig().tracks.count, 5.0, 13);
+  CpuTrackEvaluator cpu;
+  VulkanTrackEvaluator gpu;
+  uint64_t crossed[2] = {0, 0};
+  for (const float radius : {0.2f, 0.0f}) {
+    SCOPED_TRACE(radius > 0 ? "radius 0.2 m" : "radius 0");
+    EvaluationRequest r = request(tracks, true, 2.5);
+    r.cameraRadius = radius;
+    auto expected = cpu.evaluate(*scenes->rays(kCpu), r);
+    auto actual = gpu.evaluate(*scenes->rays(kGpu), r);
+    ASSERT_TRUE(expected.isOk()) << expected.status().message();
+    ASSERT_TRUE(actual.isOk()) << actual.status().message();
+    ParityTally tally;
+    compareEvaluations(r, expected.value(), actual.value(), *reference, tally,
+                       probeTopOf(*scenes->rays(kCpu), r));
+    EXPECT_EQ(tally.unexplainedTexels, 0u);
+    crossed[radius > 0 ? 0 : 1] = expected.value().crossedSteps;
+    if (radius > 0) {
+      const size_t grazing = expectGrazingPointsCrossed(r, expected.value(), actual.value());
+      std::printf("wall: %zu of %zu camera points grazing it, %llu crossed steps\n", grazing,
+                  tracks.size() * r.steps,
+                  static_cast<unsigned long long>(expected.value().crossedSteps));
+      EXPECT_GE(grazing, 20u) << "the candidates must pass the wall closer than the radius";
+    }
+  }
+  EXPECT_GT(crossed[0], crossed[1]);
 }
 
 // Needs no device: the evaluator refuses what it cannot trace before touching one.

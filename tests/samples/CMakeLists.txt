@@ -24,6 +24,14 @@ cinetrack_target_defaults(cinetrack_recordings_tests)
 gtest_discover_tests(cinetrack_recordings_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS scene TIMEOUT 300)
 
+# The camera's radius on every shipped scene: the shown camera against each static
+# triangle, by brute force. Label `scene`.
+add_executable(cinetrack_camera_radius_tests camera_radius_test.cpp)
+target_link_libraries(cinetrack_camera_radius_tests PRIVATE cinetrack_samples_common cinetrack GTest::gtest_main)
+cinetrack_target_defaults(cinetrack_camera_radius_tests)
+gtest_discover_tests(cinetrack_camera_radius_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS scene TIMEOUT 300)
+
 # The samples' renderer (samples/render), label `scene` too.
 if(TARGET cinetrack_samples_render)
   find_package(PNG REQUIRED)

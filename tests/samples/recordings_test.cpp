@@ -4,7 +4,9 @@
 // inputs alone) and every pose hashed. The hashes in tests/samples/recordings/ are the
 // contract a refactoring of the tracker keeps: a change of one bit in any pose of any
 // frame fails the test and names the first frame that differs. A change that means to
-// alter the camera's path rewrites them with CINETRACK_WRITE_RECORDINGS=1.
+// alter the camera's path rewrites them with CINETRACK_WRITE_RECORDINGS=1. The same runs
+// with the camera as a point (evaluation.camera_radius_m 0) keep their own hashes in
+// recordings/point_camera/.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,18 +21,17 @@
 #include <vector>
 
 #include "cinetrack/cinetrack.h"
-#include "samples/common/DynamicSimulation.h"
-#include "samples/common/SceneLoader.h"
-#include "samples/common/TargetDriver.h"
-#include "tests/samples/CtWorld.h"
+#include "tests/samples/SyncRun.h"
 
 namespace ctsamples {
 namespace {
 
-using test::CtWorld;
-
-constexpr double kFrameSeconds = 1.0 / 60.0;
 constexpr const char* kRecordedConfig = R"({"threads": {"async": false}})";
+// The camera as a point (evaluation.camera_radius_m 0): no clearance ray is cast and the
+// sweeps end at the camera points, so these runs keep the poses of the tracker before
+// the camera had a radius, hashed in recordings/point_camera/.
+constexpr const char* kPointCameraConfig =
+    R"({"threads": {"async": false}, "evaluation": {"camera_radius_m": 0}})";
 
 // FNV-1a over the bytes of every double of the pose: equal hashes mean equal bits.
 uint64_t poseHash(const ct_camera_pose& pose) {
@@ -54,55 +55,11 @@ std::string recordingPath(const std::string& scene) {
 }
 
 // One hash per frame, in the order shown. The dynamic scene's motion is its seed's.
-std::vector<uint64_t> recordRun(const std::string& name) {
+std::vector<uint64_t> recordRun(const std::string& name, const char* config) {
   std::vector<uint64_t> hashes;
-  CtWorld world;
-  Result<LoadedScene> loaded =
-      loadSceneFile(std::string(CINETRACK_SAMPLE_SCENES_DIR) + "/" + name + ".json", world.scene());
-  if (!loaded) {
-    ADD_FAILURE() << loaded.error();
-    return hashes;
-  }
-  LoadedScene scene = std::move(loaded).value();
-  Result<std::unique_ptr<DynamicSimulation>> simulation = DynamicSimulation::create(scene);
-  if (!simulation) {
-    ADD_FAILURE() << simulation.error();
-    return hashes;
-  }
-  DynamicSimulation& sim = *simulation.value();
-  Result<TargetDriver> driverResult = TargetDriver::create(scene.description.target, kFrameSeconds);
-  if (!driverResult) {
-    ADD_FAILURE() << driverResult.error();
-    return hashes;
-  }
-  TargetDriver& driver = driverResult.value();
-
-  ct_tracker tracker = nullptr;
-  if (ct_tracker_create(world.scene(), kRecordedConfig, &tracker) != CT_OK) {
-    ADD_FAILURE() << ct_last_error_message();
-    return hashes;
-  }
-  const double* start =
-      scene.description.cameraPosition ? scene.description.cameraPosition->data() : nullptr;
-  EXPECT_EQ(ct_tracker_reset(tracker, &driver.state(), start), CT_OK) << ct_last_error_message();
-  const int frames =
-      static_cast<int>(std::ceil(scene.description.durationS / kFrameSeconds - 1e-9));
-  for (int f = 0; f < frames; ++f) {
-    const ct_target_state& target = driver.step();
-    if (!sim.advance(kFrameSeconds) || !sim.publish(scene.geometry, world.scene())) {
-      ADD_FAILURE() << "frame " << f << ": the scene's simulation failed";
-      break;
-    }
-    ct_camera_pose pose;
-    std::memset(&pose, 0, sizeof pose);
-    pose.struct_size = sizeof pose;
-    if (ct_tracker_update(tracker, kFrameSeconds, &target, &pose) != CT_OK) {
-      ADD_FAILURE() << "frame " << f << ": " << ct_last_error_message();
-      break;
-    }
+  test::runSyncScene(name, config, [&](int, const ct_camera_pose& pose, const SceneGeometry&) {
     hashes.push_back(poseHash(pose));
-  }
-  ct_tracker_destroy(tracker);
+  });
   return hashes;
 }
 
@@ -115,10 +72,10 @@ std::vector<uint64_t> readRecording(const std::string& path) {
   return hashes;
 }
 
-void writeRecording(const std::string& path, const std::string& name,
+void writeRecording(const std::string& path, const std::string& name, const char* config,
                     const std::vector<uint64_t>& hashes) {
   std::ofstream out(path);
-  out << "# " << name << ", " << kRecordedConfig << ", 60 Hz: FNV-1a of each frame's pose\n";
+  out << "# " << name << ", " << config << ", 60 Hz: FNV-1a of each frame's pose\n";
   char buffer[32];
   for (uint64_t h : hashes) {
     std::snprintf(buffer, sizeof buffer, "%016llx\n", static_cast<unsigned long long>(h));
@@ -126,12 +83,15 @@ void writeRecording(const std::string& path, const std::string& name,
   }
 }
 
-void replay(const std::string& name) {
-  const std::vector<uint64_t> run = recordRun(name);
+// config: kRecordedConfig, whose hashes are recordings/<scene>.txt, or
+// kPointCameraConfig, recordings/point_camera/<scene>.txt.
+void replay(const std::string& name, const char* config = kRecordedConfig) {
+  const std::vector<uint64_t> run = recordRun(name, config);
   ASSERT_FALSE(run.empty());
-  const std::string path = recordingPath(name);
+  const bool pointCamera = std::strcmp(config, kPointCameraConfig) == 0;
+  const std::string path = recordingPath(pointCamera ? "point_camera/" + name : name);
   if (std::getenv("CINETRACK_WRITE_RECORDINGS")) {
-    writeRecording(path, name, run);
+    writeRecording(path, name, config, run);
     return;
   }
   const std::vector<uint64_t> recorded = readRecording(path);
@@ -151,6 +111,19 @@ TEST(SyncRecordings, Spheres) {
 }
 TEST(SyncRecordings, Dynamic) {
   replay("dynamic");
+}
+
+TEST(SyncRecordingsPointCamera, ToyMaze) {
+  replay("toy_maze", kPointCameraConfig);
+}
+TEST(SyncRecordingsPointCamera, ColumnsGate) {
+  replay("columns_gate", kPointCameraConfig);
+}
+TEST(SyncRecordingsPointCamera, Spheres) {
+  replay("spheres", kPointCameraConfig);
+}
+TEST(SyncRecordingsPointCamera, Dynamic) {
+  replay("dynamic", kPointCameraConfig);
 }
 
 }  // namespace

@@ -489,19 +489,29 @@ TEST(PlannerConfig, SweptCollisionIsABooleanOnByDefault) {
   // The sweep rays and the inside probes count against the 2^32 - 1 rays of a plan:
   // 100000 * 1000 * 41 target rays and one probe per step (42 rays per step) fit, but not
   // with one sweep ray per step too (43 rays per step).
-  EXPECT_ERROR_NAMES(R"({"tracks": {"count": 100000, "steps": 1000}, "target": {"samples": 41}})",
+  EXPECT_ERROR_NAMES(R"({"tracks": {"count": 100000, "steps": 1000}, "target": {"samples": 41},
+                         "evaluation": {"camera_radius_m": 0}})",
                      "sweep rays");
   EXPECT_TRUE(parsePlannerConfig(R"({
                                      "tracks": {"count": 100000, "steps": 1000},
                                      "target": {"samples": 41},
-                                     "evaluation": {"swept_collision": false}})")
+                                     "evaluation": {"swept_collision": false, "camera_radius_m": 0}})")
                   .isOk());
   // 42 target rays and the probe (43 per step) do not fit, sweep or no sweep.
   EXPECT_ERROR_NAMES(R"({
                          "tracks": {"count": 100000, "steps": 1000},
                          "target": {"samples": 42},
-                         "evaluation": {"swept_collision": false}})",
+                         "evaluation": {"swept_collision": false, "camera_radius_m": 0}})",
                      "inside probes");
+  // So do the 14 clearance rays of a camera radius: 27 target rays, the sweep, the probe
+  // and 14 clearance rays are 43 per step.
+  EXPECT_ERROR_NAMES(R"({"tracks": {"count": 100000, "steps": 1000}, "target": {"samples": 27}})",
+                     "clearance rays");
+  EXPECT_TRUE(parsePlannerConfig(R"({"tracks": {"count": 100000, "steps": 1000},
+                                     "target": {"samples": 26}})")
+                  .isOk());
+  EXPECT_ERROR_NAMES(R"({"evaluation": {"camera_radius_m": -0.1}})", "evaluation.camera_radius_m");
+  EXPECT_ERROR_NAMES(R"({"evaluation": {"camera_radius_m": 11}})", "evaluation.camera_radius_m");
 }
 
 }  // namespace

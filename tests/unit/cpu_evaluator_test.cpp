@@ -161,13 +161,15 @@ HalfAxisScales scales(double plusX, double minusX, double plusY, double minusY) 
   return s;
 }
 
-// A request over `set` with the config's defaults but `steps` steps, M from q_start to
-// q_goal, and the sphere centre at each step given by `centre(k)`.
+// A request over `set` with the config's defaults but `steps` steps and the camera as a
+// point (the camera-radius tests set their own), M from q_start to q_goal, and the
+// sphere centre at each step given by `centre(k)`.
 EvaluationRequest makeRequest(const TrackSet& set, int steps, const Vec3& qStart, const Vec3& qGoal,
                               const HalfAxisScales& s, const std::function<Vec3(int)>& centre) {
   PlannerConfig config;
   config.tracks.steps = steps;
   EvaluationRequest r = EvaluationRequest::fromConfig(config);
+  r.cameraRadius = 0;
   r.tracks = &set;
   r.transform = AnimationTransform::build(qStart, qGoal, Vec3(0, 0, -1), 1.0, s);
   r.startTime = 2.0;
@@ -239,7 +241,8 @@ TEST(CpuTrackEvaluator, WallInFrontOccludesExactlyTheCameraPointsOnItsFarSide) {
       if (behindWall) occlusionIntegral += weightDt(request, k);
       if (crosses) crossingIntegral += weightDt(request, k);
     }
-    EXPECT_NEAR(result.costs[j].occlusion, request.costs.weights.occlusion * occlusionIntegral, 1e-12)
+    EXPECT_NEAR(result.costs[j].occlusion, request.costs.weights.occlusion * occlusionIntegral,
+                1e-12)
         << j;
     // No target ray collides; a step whose segment goes through the wall counts in full.
     EXPECT_NEAR(result.costs[j].collision, request.costs.weights.collision * crossingIntegral,
@@ -877,6 +880,83 @@ TEST(CpuTrackEvaluatorSweptCollision, AThinSlabBetweenTwoSamplesCrossesExactlyTh
   EXPECT_EQ(pruned.rayCount, swept.rayCount);
 }
 
+// The camera radius: a wall beside the straight track, 0.1 m from it (closer than the
+// 0.2 m radius) over z 1.3..2.7, where camera points 4 to 6 pass. No ray to the target,
+// no sweep and no probe meets it; only the clearance rays towards -x do, so exactly
+// steps 4 to 6 are crossed, by as much as a sweep hit, and at radius 0 none is. A wall
+// 0.3 m away is clear of a 0.2 m camera.
+TEST(CpuTrackEvaluatorCameraRadius, AWallCloserThanTheRadiusCrossesThoseSteps) {
+  const auto near = boxScene({{Vec3(-0.35, 0, 2.0), Vec3(0.25, 0.5, 0.7)}});
+  const auto far = boxScene({{Vec3(-0.55, 0, 2.0), Vec3(0.25, 0.5, 0.7)}});
+  const TrackSet set = TrackSet::sample(3, 1e-9, 1);
+  EvaluationRequest request = straightTrackRequest(set);
+  request.cameraRadius = 0.2f;
+  const int n = request.targetSamples();
+  CpuTrackEvaluator evaluator;
+
+  const EvaluationResult grazing = evaluateOk(evaluator, *near->snapshot()->rays, request);
+  double expectedCollision = 0;
+  for (int k = 4; k <= 6; ++k)
+    expectedCollision += request.costs.weights.collision * handWeightDt(request, k);
+  for (size_t j = 0; j < set.size(); ++j) {
+    for (int k = 1; k <= kSweptSteps; ++k) {
+      const size_t texel = grazing.visibilityTexture.index(j, k);
+      EXPECT_EQ(grazing.visibilityTexture.crossed[texel], k >= 4 && k <= 6 ? 1 : 0)
+          << "track " << j << " step " << k;
+      EXPECT_EQ(grazing.visibilityTexture.occluded[texel], 0) << "track " << j << " step " << k;
+    }
+    EXPECT_NEAR(grazing.costs[j].collision, expectedCollision, 1e-12) << j;
+  }
+  EXPECT_EQ(grazing.crossedSteps, 3 * set.size());
+  EXPECT_EQ(grazing.rayCount, set.size() * kSweptSteps * (n + 2 + kClearanceRays));
+
+  const EvaluationResult clear = evaluateOk(evaluator, *far->snapshot()->rays, request);
+  EXPECT_EQ(clear.crossedSteps, 0u);
+  request.cameraRadius = 0;
+  const EvaluationResult point = evaluateOk(evaluator, *near->snapshot()->rays, request);
+  EXPECT_EQ(point.crossedSteps, 0u);
+  EXPECT_EQ(point.rayCount, set.size() * kSweptSteps * (n + 2));
+
+  // The pruned path casts the same clearance rays in its chunks: the same costs, bit for bit.
+  request.cameraRadius = 0.2f;
+  request.wantVisibilityTexture = false;
+  request.mode = EvaluationMode::Pruned;
+  request.histogramStride = 1;
+  const EvaluationResult pruned = evaluateOk(evaluator, *near->snapshot()->rays, request);
+  for (size_t j = 0; j < set.size(); ++j) {
+    ASSERT_TRUE(pruned.costIsExact(j));
+    EXPECT_EQ(pruned.costs[j].total, grazing.costs[j].total) << j;
+  }
+  EXPECT_EQ(pruned.crossedSteps, grazing.crossedSteps);
+}
+
+// The sweep runs on by the radius: a box 0.1 m ahead of the track's last point along
+// its motion (z 4.1..5) is reached by step 10's sweep, which ends 0.2 m past z = 4, and
+// by its clearance ray towards +z; at radius 0 by neither.
+TEST(CpuTrackEvaluatorCameraRadius, TheSweepRunsOnByTheRadius) {
+  float from[3] = {0, 0, 3.8f};
+  float to[3] = {0, 0, 4.0f};
+  sweptEndWithRadius(from, to, 0.2f);
+  EXPECT_FLOAT_EQ(to[2], 4.2f);
+  EXPECT_EQ(to[0], 0.0f);
+  float still[3] = {1, 2, 3};
+  sweptEndWithRadius(still, still, 0.2f);  // a step of length 0 keeps its end
+  EXPECT_EQ(still[2], 3.0f);
+  const auto scene = boxScene({{Vec3(0, 0, 4.55), Vec3(0.5, 0.5, 0.45)}});
+  const TrackSet set = TrackSet::sample(2, 1e-9, 1);
+  EvaluationRequest request = straightTrackRequest(set);
+  request.cameraRadius = 0.2f;
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult result = evaluateOk(evaluator, *scene->snapshot()->rays, request);
+  for (size_t j = 0; j < set.size(); ++j)
+    for (int k = 1; k <= kSweptSteps; ++k)
+      EXPECT_EQ(result.visibilityTexture.crossed[result.visibilityTexture.index(j, k)],
+                k == 10 ? 1 : 0)
+          << "track " << j << " step " << k;
+  request.cameraRadius = 0;
+  EXPECT_EQ(evaluateOk(evaluator, *scene->snapshot()->rays, request).crossedSteps, 0u);
+}
+
 TEST(CpuTrackEvaluatorSweptCollision, ACameraInsideABoxCountsEachStepOnce) {
   // A box over z 0.7..2.8 holds camera points 3 to 6: step 3 enters it (its sweep hits,
   // its target rays collide), steps 4 to 6 stay inside (collided rays, no sweep hit),
@@ -1104,6 +1184,7 @@ TEST(EvaluationRequest, FromConfigTakesEveryScoringSetting) {
   config.adaptiveScale.resolution = 16;
   config.costs.weights.collision = 0.7;
   config.evaluation.sweptCollision = false;
+  config.evaluation.cameraRadiusM = 0.35;
   const EvaluationRequest r = EvaluationRequest::fromConfig(config);
   EXPECT_EQ(r.steps, 40);
   EXPECT_DOUBLE_EQ(r.dt, 0.1);
@@ -1117,8 +1198,13 @@ TEST(EvaluationRequest, FromConfigTakesEveryScoringSetting) {
   EXPECT_DOUBLE_EQ(r.costs.decaySigma, 1.0);
   EXPECT_TRUE(r.firstPlan);
   EXPECT_FALSE(r.sweptCollision);
-  EXPECT_EQ(r.raysPerStep(), 13);  // the 12 target rays and the inside probe
+  EXPECT_EQ(r.cameraRadius, 0.35f);
+  // The 12 target rays, the inside probe and the 14 clearance rays.
+  EXPECT_EQ(r.raysPerStep(), 27);
   EXPECT_TRUE(EvaluationRequest::fromConfig(PlannerConfig{}).sweptCollision);
+  EXPECT_EQ(EvaluationRequest::fromConfig(PlannerConfig{}).cameraRadius, 0.2f);
+  config.evaluation.cameraRadiusM = 0;
+  EXPECT_EQ(EvaluationRequest::fromConfig(config).raysPerStep(), 13);
 }
 
 }  // namespace

@@ -155,7 +155,7 @@ TEST_F(PrunedEvaluation, WithoutSweptCollisionTheAnswerStillMatches) {
     const auto p = evaluateOk(evaluator, rays(), pruned);
     SCOPED_TRACE("plan " + std::to_string(plan));
     expectSameAnswer(e, p);
-    EXPECT_EQ(e.rayCount, 300u * kSteps * (exhaustive.targetSamples() + 1));
+    EXPECT_EQ(e.rayCount, 300u * kSteps * (exhaustive.targetSamples() + 1 + kClearanceRays));
     EXPECT_GT(e.crossedSteps, 0u);
     EXPECT_LE(p.crossedSteps, e.crossedSteps);
   }
@@ -250,10 +250,11 @@ TEST_F(PrunedEvaluation, AVisibilityTextureRequestIsAnsweredExhaustively) {
   const auto r = evaluateOk(evaluator, rays(), request);
   EXPECT_TRUE(r.exactCost.empty());
   EXPECT_EQ(r.histogramStride, 1u);
-  // Every target ray and, with the default swept collision, one sweep ray and one inside
-  // probe per step.
+  // Every target ray and, with the default swept collision and camera radius, one sweep
+  // ray, one inside probe and six clearance rays per step.
   ASSERT_TRUE(request.sweptCollision);
-  EXPECT_EQ(r.rayCount, 100u * kSteps * (request.targetSamples() + 2));
+  ASSERT_GT(request.cameraRadius, 0.0f);
+  EXPECT_EQ(r.rayCount, 100u * kSteps * (request.targetSamples() + 2 + kClearanceRays));
   EXPECT_EQ(r.visibilityTexture.tracks, 100);
 }
 #else

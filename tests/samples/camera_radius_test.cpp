@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: MIT
+// The camera's radius (evaluation.camera_radius_m, sdk/ray/CameraClearance.h) on the four
+// shipped scenes: each played through the tracker in sync mode with the default config,
+// and each frame's shown camera measured against every static triangle of the scene, by
+// brute force over the triangles (a point-triangle distance, independent of every ray
+// the tracker casts). The camera must never come closer to a static surface than the
+// radius. The closest approach to moving instances, which the plans only predict, is
+// printed for docs/CONFIG.md.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "tests/samples/SyncRun.h"
+
+namespace ctsamples {
+namespace {
+
+using Triangle = std::array<Eigen::Vector3d, 3>;
+
+// Default camera radius, metres (PlannerConfig's evaluation.cameraRadiusM).
+constexpr double kDefaultRadiusM = 0.2;
+// What float rounding of the camera point and of the rays' ends may take off the radius.
+constexpr double kRoundingM = 1e-4;
+
+// The closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Triangle& t) {
+  const Eigen::Vector3d &a = t[0], &b = t[1], &c = t[2];
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+double distanceToBox(const Eigen::Vector3d& p, const Aabb& box) {
+  return (p.cwiseMax(box.min).cwiseMin(box.max) - p).norm();
+}
+
+// The distance from p to the nearest triangle of the instances for which pick(instance)
+// holds, skipping an instance whose bounds lie farther than the best found.
+template <typename Pick>
+double nearestSurface(const SceneGeometry& geometry, const Eigen::Vector3d& p, Pick pick) {
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < geometry.instances.size(); ++i) {
+    if (!pick(geometry.instances[i]) || distanceToBox(p, geometry.worldBounds(i)) >= best) continue;
+    for (const Triangle& t : geometry.worldTriangles(i))
+      best = std::min(best, (closestOnTriangle(p, t) - p).norm());
+  }
+  return best;
+}
+
+struct Approach {
+  double staticM = std::numeric_limits<double>::infinity();
+  int staticFrame = -1;
+  double movingM = std::numeric_limits<double>::infinity();
+  int movingFrame = -1;
+};
+
+Approach closestApproach(const std::string& name) {
+  Approach closest;
+  test::runSyncScene(
+      name, R"({"threads": {"async": false}})",
+      [&](int frame, const ct_camera_pose& pose, const SceneGeometry& geometry) {
+        const Eigen::Vector3d camera(pose.position[0], pose.position[1], pose.position[2]);
+        const double still = nearestSurface(geometry, camera,
+                                            [](const GeometryInstance& g) { return !g.dynamic(); });
+        const double moving =
+            nearestSurface(geometry, camera, [](const GeometryInstance& g) { return g.dynamic(); });
+        if (still < closest.staticM) closest = {still, frame, closest.movingM, closest.movingFrame};
+        if (moving < closest.movingM) {
+          closest.movingM = moving;
+          closest.movingFrame = frame;
+        }
+      });
+  std::printf("%s: closest to static geometry %.4f m (frame %d), to moving %.4f m (frame %d)\n",
+              name.c_str(), closest.staticM, closest.staticFrame, closest.movingM,
+              closest.movingFrame);
+  return closest;
+}
+
+void expectRadiusKept(const std::string& name) {
+  const Approach closest = closestApproach(name);
+  ASSERT_GE(closest.staticFrame, 0) << name << ": no frame was measured";
+  EXPECT_GE(closest.staticM, kDefaultRadiusM - kRoundingM)
+      << name << ": the shown camera came closer than its radius to a static surface at frame "
+      << closest.staticFrame;
+}
+
+TEST(CameraRadius, ToyMazeKeepsTheRadiusFromStaticSurfaces) {
+  expectRadiusKept("toy_maze");
+}
+TEST(CameraRadius, ColumnsGateKeepsTheRadiusFromStaticSurfaces) {
+  expectRadiusKept("columns_gate");
+}
+TEST(CameraRadius, SpheresKeepTheRadiusFromStaticSurfaces) {
+  expectRadiusKept("spheres");
+}
+TEST(CameraRadius, DynamicKeepsTheRadiusFromStaticSurfaces) {
+  expectRadiusKept("dynamic");
+}
+
+}  // namespace
+}  // namespace ctsamples
