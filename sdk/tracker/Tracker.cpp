@@ -58,11 +58,13 @@ ReplanSettings replanSettingsOf(const PlannerConfig& c) {
 }
 SightProbeSettings sightProbeSettingsOf(const PlannerConfig& c) {
   return SightProbeSettings{c.target.radiusM, static_cast<float>(c.evaluation.rayEpsilonM),
-                            c.schedule.occludedRays};
+                            c.schedule.occludedRays,
+                            static_cast<float>(c.evaluation.cameraRadiusM)};
 }
 ViewGuardSettings viewGuardSettingsOf(const PlannerConfig& c) {
   return ViewGuardSettings{c.viewGuard.releaseS, c.viewGuard.minDistanceM, c.target.radiusM,
-                           static_cast<float>(c.evaluation.rayEpsilonM)};
+                           static_cast<float>(c.evaluation.rayEpsilonM),
+                           static_cast<float>(c.evaluation.cameraRadiusM)};
 }
 
 FramingSettings framingSettingsOf(const PlannerConfig& c) {

@@ -147,8 +147,9 @@ EvaluationMode modeOf(int64_t arg) {
 // One plan configuration against its floor on one scene: best of the iterations of
 // each, timed alternately in the same run. The exhaustive plan's choice is checked
 // against the configuration's (pruned) one.
+// floorConfig: whose exhaustive rays make the floor (null: config's own).
 void planAgainstFloor(benchmark::State& state, const MazeScene& maze, PlannerConfig config,
-                      int threads) {
+                      int threads, const PlannerConfig* floorConfig = nullptr) {
   const WorkerPoolPtr pool = sharedTbbWorkerPool(threads);  // the scene's backend's too
   auto planner = Planner::create(config, std::make_shared<CpuTrackEvaluator>(pool)).value();
   const PlanRequest request = mazeRequest(*maze.scene, config);
@@ -160,7 +161,13 @@ void planAgainstFloor(benchmark::State& state, const MazeScene& maze, PlannerCon
   auto reference =
       Planner::create(exhaustiveConfig, std::make_shared<CpuTrackEvaluator>(pool)).value();
   const PlanResult exhaustive = arena.execute([&] { return reference->plan(request); }).value();
-  const std::vector<RayQuery> rays = planRays(*planner, first, *request.scene->rays);
+  std::vector<RayQuery> rays = planRays(*planner, first, *request.scene->rays);
+  if (floorConfig) {
+    auto floorPlanner =
+        Planner::create(*floorConfig, std::make_shared<CpuTrackEvaluator>(pool)).value();
+    const PlanResult floorPlan = arena.execute([&] { return floorPlanner->plan(request); }).value();
+    rays = planRays(*floorPlanner, floorPlan, *request.scene->rays);
+  }
   std::vector<RayClass> classes(rays.size());
   const RaySnapshot& snapshot = *request.scene->rays;
   const float epsilon = static_cast<float>(config.evaluation.rayEpsilonM);
@@ -210,13 +217,34 @@ BENCHMARK(FullPlanVsFloor)
     ->Iterations(5)
     ->UseRealTime();
 
-// The default configuration's plan, whatever its evaluation mode and sizes are, against
-// the same floor as FullPlanVsFloor's: one classify call over the exhaustive plan's rays
-// at 2400 x 100 x 20. Arg: threads.
+// The same with the camera as a point (evaluation.camera_radius_m 0): no clearance rays,
+// what the camera radius costs. Args: plan threads, pruned (0/1).
+void FullPlanVsFloorPointCamera(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const MazeScene maze = makeMazeScene(threads);
+  PlannerConfig config;
+  config.evaluation.mode = modeOf(state.range(1));
+  config.evaluation.cameraRadiusM = 0;
+  planAgainstFloor(state, maze, config, threads);
+}
+BENCHMARK(FullPlanVsFloorPointCamera)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "pruned"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5)
+    ->UseRealTime();
+
+// The default configuration's plan, whatever its evaluation mode, sizes and camera radius
+// are, against the CPU-budget issue's fixed floor: one classify call over the rays of the
+// exhaustive point-camera plan at 2400 x 100 x 20 (FullPlanVsFloorPointCamera's). Arg:
+// threads.
 void DefaultPlanVsFloor(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const MazeScene maze = makeMazeScene(threads);
-  planAgainstFloor(state, maze, PlannerConfig{}, threads);
+  PlannerConfig floor;
+  floor.evaluation.mode = EvaluationMode::Exhaustive;
+  floor.evaluation.cameraRadiusM = 0;
+  planAgainstFloor(state, maze, PlannerConfig{}, threads, &floor);
 }
 BENCHMARK(DefaultPlanVsFloor)
     ->Arg(1)
