@@ -95,8 +95,12 @@ if [ $sanitizers = 1 ]; then
   # hosts load the library into runtimes that do not mix with ASan, and the install and
   # package tests build uninstrumented hosts against it; the engine tests (label engine)
   # load the glue into Godot, which is not built with ASan: those run against the release
-  # build only.
-  ctest --test-dir build/asan "${ctest_args[@]}" -E '^client\.(python|csharp|install|package|unity)\.' -LE engine
+  # build only. The camera-radius check and the point-camera replay play whole scenes in
+  # sync mode, as SyncRecordings does here already, through the same code: under ASan each
+  # takes minutes, so they run in the release tier alone, which keeps CI near 45 minutes.
+  ctest --test-dir build/asan "${ctest_args[@]}" \
+    -E '^(client\.(python|csharp|install|package|unity)\.|CameraRadius\.|SyncRecordingsPointCamera\.)' \
+    -LE engine
 fi
 
 if [ $fuzz = 1 ]; then
