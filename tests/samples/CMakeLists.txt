@@ -27,7 +27,9 @@ gtest_discover_tests(cinetrack_recordings_tests DISCOVERY_MODE PRE_TEST DISCOVER
 # The camera's radius on every shipped scene: the shown camera against each static
 # triangle, by brute force. Label `scene`.
 add_executable(cinetrack_camera_radius_tests camera_radius_test.cpp)
-target_link_libraries(cinetrack_camera_radius_tests PRIVATE cinetrack_samples_common cinetrack GTest::gtest_main)
+# The SDK (static) for its closest-point routine only; the runs go through the C ABI.
+target_link_libraries(cinetrack_camera_radius_tests PRIVATE cinetrack_samples_common cinetrack cinetrack_sdk
+                                                            GTest::gtest_main)
 cinetrack_target_defaults(cinetrack_camera_radius_tests)
 gtest_discover_tests(cinetrack_camera_radius_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS scene TIMEOUT 300)

@@ -2,10 +2,10 @@
 // The camera's radius (evaluation.camera_radius_m, sdk/ray/CameraClearance.h) on the four
 // shipped scenes: each played through the tracker in sync mode with the default config,
 // and each frame's shown camera measured against every static triangle of the scene, by
-// brute force over the triangles (a point-triangle distance, independent of every ray
-// the tracker casts). The camera must never come closer to a static surface than the
-// radius. The closest approach to moving instances, which the plans only predict, is
-// printed for docs/CONFIG.md.
+// brute force over the triangles (the SDK's point-triangle distance, unit-tested on its
+// own, independent of every ray the tracker casts). The camera must never come closer to a static
+// surface than the radius. The closest approach to moving instances, which the plans only predict,
+// is printed for docs/CONFIG.md.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "sdk/prediction/CapsuleTriangle.h"
 #include "tests/samples/SyncRun.h"
 
 namespace ctsamples {
@@ -27,29 +28,6 @@ using Triangle = std::array<Eigen::Vector3d, 3>;
 constexpr double kDefaultRadiusM = 0.2;
 // What float rounding of the camera point and of the rays' ends may take off the radius.
 constexpr double kRoundingM = 1e-4;
-
-// The closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
-Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Triangle& t) {
-  const Eigen::Vector3d &a = t[0], &b = t[1], &c = t[2];
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-  const double denom = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
 
 double distanceToBox(const Eigen::Vector3d& p, const Aabb& box) {
   return (p.cwiseMax(box.min).cwiseMin(box.max) - p).norm();
@@ -63,7 +41,7 @@ double nearestSurface(const SceneGeometry& geometry, const Eigen::Vector3d& p, P
   for (size_t i = 0; i < geometry.instances.size(); ++i) {
     if (!pick(geometry.instances[i]) || distanceToBox(p, geometry.worldBounds(i)) >= best) continue;
     for (const Triangle& t : geometry.worldTriangles(i))
-      best = std::min(best, (closestOnTriangle(p, t) - p).norm());
+      best = std::min(best, (cinetrack::closestOnTriangle(p, t[0], t[1], t[2]) - p).norm());
   }
   return best;
 }
