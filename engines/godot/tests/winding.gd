@@ -77,20 +77,4 @@ func _check_winding():
 
 # Classifies each case's ray through the camera's scene; the number that read wrong.
 func _check(cases):
-	var names = ["VISIBLE", "OCCLUDED", "COLLIDED"]
-	var origins = PoolVector3Array()
-	var targets = PoolVector3Array()
-	for c in cases:
-		origins.append(c[1])
-		targets.append(c[2])
-	var got = _camera.classify_rays(origins, targets)
-	var stats = _camera.get_stats()
-	if got.size() != cases.size():
-		printerr("winding.gd: classify_rays gave %d classes for %d rays (%s)" % [got.size(), cases.size(), stats["error"]])
-		return cases.size()
-	var failed = 0
-	for i in range(cases.size()):
-		var ok = got[i] == cases[i][3]
-		failed += 0 if ok else 1
-		print("winding.gd: %s reads %s (%s)" % [cases[i][0], names[got[i]], "ok" if ok else "expected " + names[cases[i][3]]])
-	return failed
+	return load("res://tests/ray_cases.gd").check(_camera, cases, "winding.gd")
