@@ -18,7 +18,8 @@ static_assert(sizeof(ct_target_state) == kTargetStateSizeV0_1 &&
                   sizeof(ct_camera_pose) == kCameraPoseSizeV0_1 &&
                   offsetof(ct_tracker_stats, teleport_cuts) == kTrackerStatsSizeV0_1 &&
                   offsetof(ct_tracker_stats, async_waits) == kTrackerStatsSizeV0_1 + 24 &&
-                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 32 &&
+                  offsetof(ct_tracker_stats, view_guard_moves) == kTrackerStatsSizeV0_1 + 32 &&
+                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 56 &&
                   sizeof(ct_plan_info) == kPlanInfoSizeV0_1 &&
                   sizeof(ct_debug_draw) == kDebugDrawFirstSize,
               "an ABI struct changed size: append fields and keep the first-version sizes");
@@ -363,6 +364,9 @@ ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats) 
     o.long_frame_cuts = st.longFrameCuts;
     o.lost_camera_cuts = st.lostCameraCuts;
     o.async_waits = st.asyncWaits;
+    o.view_guard_moves = st.viewGuardMoves;
+    o.view_guard_jumps = st.viewGuardJumps;
+    o.view_guard_state = st.viewGuardState;
     writeVersioned(o, out_stats);
     return CT_OK;
   });

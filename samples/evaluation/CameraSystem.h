@@ -48,6 +48,9 @@ struct PlannerStats {
   uint64_t asyncWaits = 0;
   bool planInFlight = false;  // an async plan was running after the update
   double expectedLatencyMs = 0;
+  uint32_t viewGuardState = 0;  // ct_tracker_stats.view_guard_state after the update
+  uint64_t viewGuardMoves = 0;
+  uint64_t viewGuardJumps = 0;
 };
 
 // What a planner keeps for debug drawing (cinetrack's ct_tracker_get_debug), world

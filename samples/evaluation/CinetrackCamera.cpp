@@ -114,6 +114,9 @@ Status CinetrackCamera::readStats() {
   stats_.asyncWaits = stats.async_waits;
   stats_.planInFlight = stats.plan_in_flight != 0;
   stats_.expectedLatencyMs = stats.expected_latency_ms;
+  stats_.viewGuardState = stats.view_guard_state;
+  stats_.viewGuardMoves = stats.view_guard_moves;
+  stats_.viewGuardJumps = stats.view_guard_jumps;
   return {};
 }
 

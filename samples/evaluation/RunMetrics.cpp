@@ -179,7 +179,42 @@ nlohmann::ordered_json RunMetrics::summary() const {
   m["late_frames"] = realtime_ ? Json(late) : Json(nullptr);
   m["late_ms_max"] = realtime_ ? Json(maxOf(lateMs)) : Json(nullptr);
   m["wall_s"] = n ? records_.back().wallMs / 1000.0 : 0.0;
+  addViewGuardMetrics(m);
   return m;
+}
+
+void RunMetrics::addViewGuardMetrics(nlohmann::ordered_json& m) const {
+  using Json = nlohmann::ordered_json;
+  const bool planner = !records_.empty() && records_.front().planner.has_value();
+  if (!planner) {
+    for (const char* key : {"view_guard_moves", "view_guard_jumps", "view_guard_active_share",
+                            "jerk_p95_guard_share"})
+      m[key] = nullptr;
+    return;
+  }
+  // A frame's jerk spans its position and the three before it: the guard shares in it
+  // when it held the camera off the track in any of those four.
+  const size_t n = records_.size();
+  size_t active = 0;
+  std::vector<char> guarded(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const bool on = records_[i].planner->viewGuardState != 0;
+    active += on;
+    for (size_t k = i; on && k < std::min(n, i + 4); ++k) guarded[k] = 1;
+  }
+  // Of the frames whose jerk is above the run's p95, the share the guard shared in.
+  const double p95 = quantile(defined(jerk_), 0.95);
+  size_t above = 0, aboveGuarded = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!(jerk_[i] > p95)) continue;
+    ++above;
+    aboveGuarded += guarded[i];
+  }
+  m["view_guard_moves"] = records_.back().planner->viewGuardMoves;
+  m["view_guard_jumps"] = records_.back().planner->viewGuardJumps;
+  m["view_guard_active_share"] = static_cast<double>(active) / static_cast<double>(n);
+  m["jerk_p95_guard_share"] =
+      above ? Json(static_cast<double>(aboveGuarded) / static_cast<double>(above)) : Json(nullptr);
 }
 
 const char* RunMetrics::csvHeader() {
@@ -187,7 +222,8 @@ const char* RunMetrics::csvHeader() {
          "visibility,inside_geometry,distance,in_range,speed,accel,jerk,update_us,plan_count,"
          "scale_px,scale_nx,scale_py,scale_ny,fail_px,fail_nx,fail_py,fail_ny,best_cost,"
          "mean5_cost,plan_ms,target_points_inside,wall_ms,late_ms,dropped_plans,failed_plans,"
-         "async_waits,plan_in_flight,expected_latency_ms";
+         "async_waits,plan_in_flight,expected_latency_ms,view_guard_state,view_guard_moves,"
+         "view_guard_jumps";
 }
 
 Status RunMetrics::writeCsv(const std::string& path) const {
@@ -237,9 +273,11 @@ Status RunMetrics::writeCsv(const std::string& path) const {
                    static_cast<unsigned long long>(p.failedPlans),
                    static_cast<unsigned long long>(p.asyncWaits), p.planInFlight ? 1 : 0);
       putNumber(f, p.expectedLatencyMs);
-      std::fputc('\n', f);
+      std::fprintf(f, ",%u,%llu,%llu\n", p.viewGuardState,
+                   static_cast<unsigned long long>(p.viewGuardMoves),
+                   static_cast<unsigned long long>(p.viewGuardJumps));
     } else {
-      std::fputs(",,,,,\n", f);  // the 5 planner columns, empty
+      std::fputs(",,,,,,,,\n", f);  // the 8 planner columns, empty
     }
   }
   if (std::ferror(f)) return Status::failure("error writing " + path);

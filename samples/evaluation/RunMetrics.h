@@ -56,6 +56,11 @@ class RunMetrics {
   static const char* csvHeader();
 
  private:
+  // view_guard_moves, view_guard_jumps, view_guard_active_share (frames with the camera
+  // held off the track) and jerk_p95_guard_share (of the frames above the p95 jerk, those
+  // the guard shared in); null for a baseline.
+  void addViewGuardMetrics(nlohmann::ordered_json& m) const;
+
   double dt_;
   bool realtime_;
   std::vector<FrameRecord> records_;

@@ -167,23 +167,30 @@ void addGoalAndScaleKeys(std::vector<ConfigKey>& keys) {
 }
 
 void addGuardAndPredictionKeys(std::vector<ConfigKey>& keys) {
-  keys.insert(keys.end(),
-              {
-                  number("view_guard.release_s", 0, C, kMaxViewGuardReleaseS, C, "s", kRuntime,
-                         "the view guard's fade back onto the track (0: no guard)",
-                         CT_FIELD(viewGuard.releaseS)),
-                  number("view_guard.min_distance_m", 0, C, kD, C, "m", kRuntime,
-                         "the view guard never shows the camera closer to the sphere's centre",
-                         CT_FIELD(viewGuard.minDistanceM)),
-                  choice("prediction.predictor", kPredictorChoices, kRuntime,
-                         "how the target's path is predicted", CT_FIELD(prediction.predictor)),
-                  typed("prediction.instance_motion", ConfigType::Boolean, "-", kCreation,
-                        "trace moving instances where their velocities carry them",
-                        CT_FIELD(prediction.instanceMotion)),
-                  number("prediction.moving_margin_m", 0, C, kMaxMovingMarginM, C, "m", kCreation,
-                         "how much larger moving instances are traced on every side",
-                         CT_FIELD(prediction.movingMarginM)),
-              });
+  keys.insert(
+      keys.end(),
+      {
+          number("view_guard.release_s", 0, C, kMaxViewGuardReleaseS, C, "s", kRuntime,
+                 "the view guard's way back onto the track (0: no guard)",
+                 CT_FIELD(viewGuard.releaseS)),
+          number("view_guard.engage_s", 0, C, kMaxViewGuardEngageS, C, "s", kRuntime,
+                 "the view guard's way to a clear spot (0: at once)", CT_FIELD(viewGuard.engageS)),
+          number("view_guard.max_speed_m_s", 0, O, kMaxViewGuardSpeedMS, C, "m/s", kRuntime,
+                 "the view guard offset's largest speed", CT_FIELD(viewGuard.maxSpeedMS)),
+          number("view_guard.max_accel_m_s2", 0, O, kMaxViewGuardAccelMS2, C, "m/s^2", kRuntime,
+                 "the view guard offset's largest acceleration", CT_FIELD(viewGuard.maxAccelMS2)),
+          number("view_guard.min_distance_m", 0, C, kD, C, "m", kRuntime,
+                 "the view guard never shows the camera closer to the sphere's centre",
+                 CT_FIELD(viewGuard.minDistanceM)),
+          choice("prediction.predictor", kPredictorChoices, kRuntime,
+                 "how the target's path is predicted", CT_FIELD(prediction.predictor)),
+          typed("prediction.instance_motion", ConfigType::Boolean, "-", kCreation,
+                "trace moving instances where their velocities carry them",
+                CT_FIELD(prediction.instanceMotion)),
+          number("prediction.moving_margin_m", 0, C, kMaxMovingMarginM, C, "m", kCreation,
+                 "how much larger moving instances are traced on every side",
+                 CT_FIELD(prediction.movingMarginM)),
+      });
 }
 
 void addEvaluationKeys(std::vector<ConfigKey>& keys) {

@@ -45,6 +45,11 @@ constexpr double kMaxCameraRadiusM = 10.0;
 // A fade back longer than this leaves the camera off its track for good: taken for a
 // mistake, like a margin of tens of metres.
 constexpr double kMaxViewGuardReleaseS = 10.0;
+// The same bound on the guard's way to a clear spot (view_guard.engage_s), and the
+// largest speed (m/s) and acceleration (m/s^2) its limits take.
+constexpr double kMaxViewGuardEngageS = 10.0;
+constexpr double kMaxViewGuardSpeedMS = 1e4;
+constexpr double kMaxViewGuardAccelMS2 = 1e6;
 
 // "tracks": the candidate track set, sampled once at creation (all creation-only).
 struct TrackSetConfig {
@@ -129,11 +134,19 @@ struct AdaptiveScaleConfig {
 };
 
 // "view_guard" (sdk/tracker/ViewGuard.h): while something committed since the played plan
-// blocks the view, show the camera at the nearest nearby spot with the target in full
-// view, and fade back onto the track once clear (all run-time).
+// blocks the view, steer the shown camera to the nearest nearby spot with the target in
+// full view, and back onto the track once clear (all run-time).
 struct ViewGuardConfig {
-  // Seconds, the fade's time constant, [0, kMaxViewGuardReleaseS]; 0 turns the guard off.
+  // Seconds, the time constant of the way back, [0, kMaxViewGuardReleaseS]; 0 turns the
+  // guard off.
   double releaseS = 0.5;
+  // Seconds, the time constant of the way to a clear spot, [0, kMaxViewGuardEngageS]; 0
+  // puts the camera at the spot in the frame it is found.
+  double engageS = 0.0;
+  // The offset's speed, m/s, (0, kMaxViewGuardSpeedMS], and acceleration, m/s^2,
+  // (0, kMaxViewGuardAccelMS2], on both ways.
+  double maxSpeedMS = 12.0;
+  double maxAccelMS2 = 150.0;
   // Metres: the guard never shows the camera closer to the sphere's centre, [0, 1000].
   double minDistanceM = 1.0;
 };

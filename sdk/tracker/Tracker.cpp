@@ -62,9 +62,16 @@ SightProbeSettings sightProbeSettingsOf(const PlannerConfig& c) {
                             static_cast<float>(c.evaluation.cameraRadiusM)};
 }
 ViewGuardSettings viewGuardSettingsOf(const PlannerConfig& c) {
-  return ViewGuardSettings{c.viewGuard.releaseS, c.viewGuard.minDistanceM, c.target.radiusM,
-                           static_cast<float>(c.evaluation.rayEpsilonM),
-                           static_cast<float>(c.evaluation.cameraRadiusM)};
+  ViewGuardSettings s;
+  s.releaseS = c.viewGuard.releaseS;
+  s.engageS = c.viewGuard.engageS;
+  s.maxSpeedMS = c.viewGuard.maxSpeedMS;
+  s.maxAccelMS2 = c.viewGuard.maxAccelMS2;
+  s.minDistanceM = c.viewGuard.minDistanceM;
+  s.targetRadius = c.target.radiusM;
+  s.rayEpsilon = static_cast<float>(c.evaluation.rayEpsilonM);
+  s.cameraRadius = static_cast<float>(c.evaluation.cameraRadiusM);
+  return s;
 }
 
 FramingSettings framingSettingsOf(const PlannerConfig& c) {
@@ -496,8 +503,11 @@ void Tracker::showPose(double dt, const TargetState& target, const SceneSnapshot
   if (sight.cameraInside) ++stats_.insideTriggers;
   sightSinceLaunch_.merge(sight);
   const uint64_t movesBefore = viewGuard_.moves();
+  const uint64_t jumpsBefore = viewGuard_.jumps();
   pose.position = viewGuard_.apply(*snapshot.rays, pose.position, centre, dt, sceneChanged);
   stats_.viewGuardMoves += viewGuard_.moves() - movesBefore;
+  stats_.viewGuardJumps += viewGuard_.jumps() - jumpsBefore;
+  stats_.viewGuardState = static_cast<uint32_t>(viewGuard_.state());
   // Last, on what is shown, so that no pose leaves the bound; a cut that cannot find its
   // viewpoint is left for the next update, as a left-behind one is.
   const double shownDistance = (pose.position - (target_.position + config_.target.offsetM)).norm();

@@ -57,6 +57,13 @@ struct TrackerStats {
   // Frames in which the view guard (view_guard.release_s) found the view from where it
   // showed the camera blocked and moved it to another spot.
   uint64_t viewGuardMoves = 0;
+  // Of those moves, and of the frames on the way to a spot, the ones in which the guard
+  // put the camera at its spot at once (the damped way would have crossed a surface or
+  // left the camera's radius).
+  uint64_t viewGuardJumps = 0;
+  // ViewGuard::State after the last update: 0 idle, 1 on its way to a spot, 2 on its
+  // way back.
+  uint32_t viewGuardState = 0;
   // Jumps of the target that the host did not announce with a reset, answered with a cut
   // (schedule.teleport_distance_m).
   uint64_t teleportCuts = 0;

@@ -2,7 +2,9 @@
 /* A C99 host that reads ct_tracker_get_debug as an engine's debug overlay would: first
  * the counts with NULL buffers, then the data into buffers of those sizes, and checks it
  * against the configuration it created the tracker with (sphere, distance range, steps)
- * and against ct_tracker_get_plan (the cheapest track is the one played). */
+ * and against ct_tracker_get_plan (the cheapest track is the one played). Then a post is
+ * committed into the view, and the view guard's counts in ct_tracker_stats and its offset
+ * in the debug data are read frame by frame. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -142,6 +144,68 @@ static int run(ct_scene scene) {
   return 0;
 }
 
+/* A post committed between camera and target after the plan: the guard steers the shown
+ * camera off the track (state 1 on its damped way, 3 while held), counts the move, and
+ * every frame's step stays that of the track plus the guard's speed limit unless it
+ * counts a jump. */
+static int runGuard(ct_scene scene, uint32_t box) {
+  ct_tracker tracker;
+  ct_target_state target;
+  ct_camera_pose pose;
+  ct_tracker_stats stats;
+  ct_debug_draw d;
+  double last[3], centre[3];
+  uint64_t jumps = 0;
+  int frame, engaged = 0;
+  const double dt = 1.0 / 60.0, guardSpeed = 6.0, trackSpeed = 10.0;
+
+  CHECK(ct_tracker_create(scene,
+                          "{\"threads\": {\"async\": false}, \"tracks\": {\"count\": 300,"
+                          " \"steps\": 40}, \"prediction\": {\"predictor\": \"constant_velocity\"},"
+                          " \"view_guard\": {\"engage_s\": 0.03, \"max_speed_m_s\": 6}}",
+                          &tracker));
+  memset(&target, 0, sizeof target);
+  target.struct_size = sizeof target;
+  memset(&pose, 0, sizeof pose);
+  pose.struct_size = sizeof pose;
+  memset(&stats, 0, sizeof stats);
+  stats.struct_size = sizeof stats;
+  for (frame = 1; frame <= 30; ++frame) CHECK(ct_tracker_update(tracker, dt, &target, &pose));
+  CHECK(ct_tracker_get_stats(tracker, &stats));
+  EXPECT(stats.view_guard_moves == 0 && stats.view_guard_state == 0);
+  /* A 0.4 m post halfway along the line of sight, from the floor to well above it. */
+  centre[0] = 0, centre[1] = 1.2, centre[2] = 0;
+  {
+    const double mx = 0.5 * (pose.position[0] + centre[0]);
+    const double mz = 0.5 * (pose.position[2] + centre[2]);
+    CHECK(addBox(scene, box, mx - 0.2, 0, mz - 0.2, mx + 0.2, 2.2, mz + 0.2));
+  }
+  CHECK(ct_scene_commit(scene));
+  memcpy(last, pose.position, sizeof last);
+  for (frame = 0; frame < 90; ++frame) {
+    CHECK(ct_tracker_update(tracker, dt, &target, &pose));
+    CHECK(ct_tracker_get_stats(tracker, &stats));
+    memset(&d, 0, sizeof d);
+    d.struct_size = sizeof d;
+    CHECK(ct_tracker_get_debug(tracker, &d));
+    EXPECT((d.view_guard_active != 0) == (stats.view_guard_state != 0));
+    EXPECT(stats.view_guard_state <= 3);
+    engaged |= stats.view_guard_state == 1;
+    if (stats.view_guard_jumps == jumps)
+      EXPECT(distance(pose.position, last) <= (trackSpeed + guardSpeed) * dt);
+    jumps = stats.view_guard_jumps;
+    memcpy(last, pose.position, sizeof last);
+  }
+  EXPECT(engaged);
+  EXPECT(stats.view_guard_moves >= 1);
+  EXPECT(stats.view_guard_jumps <= stats.view_guard_moves);
+  printf("view guard: %llu moves, %llu jumps, state %u after 1.5 s\n",
+         (unsigned long long)stats.view_guard_moves, (unsigned long long)stats.view_guard_jumps,
+         stats.view_guard_state);
+  ct_tracker_destroy(tracker);
+  return 0;
+}
+
 int main(void) {
   ct_context_desc desc;
   ct_context context;
@@ -158,7 +222,7 @@ int main(void) {
   CHECK(addBox(scene, box, -40, -1, -40, 40, 0, 40)); /* floor */
   CHECK(addBox(scene, box, 1.5, 0, -30, 1.7, 3, 6));  /* a wall on the target's right */
   CHECK(ct_scene_commit(scene));
-  failed = run(scene);
+  failed = run(scene) || runGuard(scene, box);
   ct_scene_destroy(scene);
   ct_context_destroy(context);
   return failed || ct_test_failures() ? 1 : 0;

@@ -443,14 +443,34 @@ const char* const kMetricKeys[] = {"visibility_mean",
                                    "plan_latency_ms_max",
                                    "late_frames",
                                    "late_ms_max",
-                                   "wall_s"};
+                                   "wall_s",
+                                   "view_guard_moves",
+                                   "view_guard_jumps",
+                                   "view_guard_active_share",
+                                   "jerk_p95_guard_share"};
 
 // The planner's CSV columns (empty for a baseline), and the one only a real-time run fills.
 bool isPlannerColumn(const std::string& name) {
-  for (const char* column :
-       {"plan_count", "scale_px", "scale_nx", "scale_py", "scale_ny", "fail_px", "fail_nx",
-        "fail_py", "fail_ny", "best_cost", "mean5_cost", "plan_ms", "dropped_plans", "failed_plans",
-        "async_waits", "plan_in_flight", "expected_latency_ms"})
+  for (const char* column : {"plan_count",
+                             "scale_px",
+                             "scale_nx",
+                             "scale_py",
+                             "scale_ny",
+                             "fail_px",
+                             "fail_nx",
+                             "fail_py",
+                             "fail_ny",
+                             "best_cost",
+                             "mean5_cost",
+                             "plan_ms",
+                             "dropped_plans",
+                             "failed_plans",
+                             "async_waits",
+                             "plan_in_flight",
+                             "expected_latency_ms",
+                             "view_guard_state",
+                             "view_guard_moves",
+                             "view_guard_jumps"})
     if (name == column) return true;
   return false;
 }
@@ -494,6 +514,14 @@ void checkShortRun(const std::string& system) {
   const bool planner = system == "cinetrack";
   EXPECT_EQ(m["plan_ms_mean"].is_null(), !planner);
   EXPECT_EQ(m["dropped_plans"].is_null(), !planner);
+  EXPECT_EQ(m["view_guard_moves"].is_null(), !planner);
+  EXPECT_EQ(m["view_guard_active_share"].is_null(), !planner);
+  if (planner) {
+    // A jump ends the way to a spot, and each way starts with a move.
+    EXPECT_LE(m["view_guard_jumps"].get<int>(), m["view_guard_moves"].get<int>());
+    EXPECT_GE(m["view_guard_active_share"].get<double>(), 0.0);
+    EXPECT_LE(m["view_guard_active_share"].get<double>(), 1.0);
+  }
   EXPECT_TRUE(m["late_frames"].is_null());  // frames in simulated time are never late
   EXPECT_EQ(m["async_plans_measured"].get<int>(), 0);
   if (planner) {

@@ -110,6 +110,7 @@ TEST(ViewGuardState, ActiveWhileItHoldsAnOffset) {
   world.commit();
   guard.apply(*world.scene().snapshot()->rays, planned, centre, 1.0 / 60, true);
   EXPECT_TRUE(guard.active());
+  EXPECT_EQ(guard.state(), ViewGuard::State::Holding);  // at the spot, the post in the way
   EXPECT_GT(guard.offset().norm(), 0.1);
   guard.reset();
   EXPECT_FALSE(guard.active());

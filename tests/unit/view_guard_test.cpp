@@ -2,10 +2,14 @@
 // The view guard (sdk/tracker/ViewGuard.h) on boxes whose answers are worked out by hand:
 // the track's camera at (0, 1.2, 8) looks at a sphere of radius 0.4 at (0, 1.2, 0), so
 // the line of sight runs along -z, the sideways axis is +x and the spots along the line
-// of sight lie k * 7/16 m apart (k = 1..16, the last 1 m from the centre).
+// of sight lie k * 7/16 m apart (k = 1..16, the last 1 m from the centre). The guard
+// puts the shown camera at the spot it picks in the frame it is found (engageS 0, the
+// default, which the spot tests use) or steers it there, and back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "sdk/tracker/ViewGuard.h"
 #include "tests/support/TrackerHarness.h"
@@ -19,9 +23,10 @@ const Vec3 kPlanned(0, 1.2, 8);
 const Vec3 kCentre(0, 1.2, 0);
 constexpr double kDt = 0.1;
 
-ViewGuardSettings settings(double releaseS = 0.5) {
+ViewGuardSettings settings(double releaseS = 0.5, double engageS = 0.0) {
   ViewGuardSettings s;
   s.releaseS = releaseS;
+  s.engageS = engageS;
   s.minDistanceM = 1.0;
   s.targetRadius = 0.4;
   return s;
@@ -104,7 +109,7 @@ TEST(ViewGuard, NeverTakesASpotInsideTheMeshTheTargetStandsIn) {
   EXPECT_EQ(guard.moves(), 1u);
 }
 
-TEST(ViewGuard, FadesBackOnceTheViewIsClear) {
+TEST(ViewGuard, ComesBackOnceTheViewIsClear) {
   BoxWorld world;
   const InstanceId box = world.addBox(Vec3(-10, -8, 5.9), Vec3(10, 12, 6.1), true);
   world.commit();
@@ -112,18 +117,81 @@ TEST(ViewGuard, FadesBackOnceTheViewIsClear) {
   guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, true);
   const Vec3 pulled(0, 0, -5 * 7.0 / 16.0);
   ASSERT_NEAR((guard.offset() - pulled).norm(), 0, 1e-12);
+  EXPECT_EQ(guard.state(), ViewGuard::State::Holding);
+  // Held while the wall still blocks the track's own view.
+  guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, true);
+  ASSERT_NEAR((guard.offset() - pulled).norm(), 0, 1e-12);
+  EXPECT_EQ(guard.state(), ViewGuard::State::Holding);
 
   ASSERT_TRUE(world.scene().removeInstance(box).isOk());
   world.commit();
-  // Each frame the offset shrinks by exp(-dt / release); after the plan's own commit
-  // (sceneChanged false) the fade still runs.
+  // The track's view is clear: from rest, a critically damped spring of time constant T = 0.5 s (its acceleration,
+  // 2.19 / T^2 = 8.75 m/s^2 at most, and speed stay inside the limits) leaves the offset
+  // at pulled * (1 + t / T) * exp(-t / T); after the plan's own commit (sceneChanged
+  // false) the way back still runs.
   Vec3 shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, true);
-  EXPECT_NEAR((shown - (kPlanned + std::exp(-0.2) * pulled)).norm(), 0, 1e-12);
+  EXPECT_NEAR((shown - (kPlanned + 1.2 * std::exp(-0.2) * pulled)).norm(), 0, 1e-12);
   shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, false);
-  EXPECT_NEAR((shown - (kPlanned + std::exp(-0.4) * pulled)).norm(), 0, 1e-12);
+  EXPECT_NEAR((shown - (kPlanned + 1.4 * std::exp(-0.4) * pulled)).norm(), 0, 1e-12);
   for (int frame = 0; frame < 60; ++frame)
     shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, false);
-  EXPECT_EQ(shown, kPlanned) << "an offset under 1 mm is dropped";
+  EXPECT_EQ(shown, kPlanned) << "an offset under 1 mm, slower than 1 cm/s, is dropped";
+  EXPECT_EQ(guard.state(), ViewGuard::State::Idle);
+  EXPECT_EQ(guard.moves(), 1u);
+}
+
+TEST(ViewGuard, TheWayToASpotIsDampedAndLimited) {
+  BoxWorld world;
+  addSmallBlocker(world);
+  world.commit();
+  ViewGuardSettings s = settings(0.5, 0.03);
+  s.maxSpeedMS = 6.0;
+  s.maxAccelMS2 = 100.0;
+  ViewGuard guard(s);
+  const double dt = 1.0 / 60.0;
+  const Vec3 spot(0, 0.5, 0);  // the smallest move up, as in ASmallBoxIsPassedByTheSmallestJumpUp
+  std::vector<Vec3> shown;
+  for (int frame = 0; frame < 30; ++frame) {
+    shown.push_back(guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, dt, true));
+    if (frame == 0) {
+      EXPECT_EQ(guard.state(), ViewGuard::State::Engaging);
+      // The spring asks 0.5 / 0.03^2 = 556 m/s^2: the limit gives 100 m/s^2. A frame is
+      // three steps of h = dt / 3 (at most a quarter of the time constant each), explicit
+      // Euler while limited: the speed grows by 100 h a step, the height by h times it.
+      const double h = dt / 3;
+      EXPECT_NEAR(shown[0].y() - kPlanned.y(), 100.0 * h * h * (1 + 2 + 3), 1e-12);
+    }
+  }
+  Vec3 before = kPlanned;
+  Vec3 speedBefore = Vec3::Zero();
+  double closest = INFINITY;
+  for (const Vec3& p : shown) {
+    closest = std::min(closest, (p - (kPlanned + spot)).norm());
+    const Vec3 speed = (p - before) / dt;
+    EXPECT_LE(speed.norm(), s.maxSpeedMS + 1e-9);
+    EXPECT_LE(((speed - speedBefore) / dt).norm(), s.maxAccelMS2 + 1e-6);
+    before = p;
+    speedBefore = speed;
+  }
+  EXPECT_LT(closest, 0.01) << "arrived within 0.5 s";
+  EXPECT_NEAR((shown.back() - (kPlanned + spot)).norm(), 0, 0.01);
+  EXPECT_EQ(visibilityFrom(world, shown.back()), 1.0);
+  EXPECT_EQ(guard.state(), ViewGuard::State::Holding) << "the box still blocks the track";
+  EXPECT_EQ(guard.moves(), 1u);
+  EXPECT_EQ(guard.jumps(), 0u);
+}
+
+TEST(ViewGuard, ASpotBeyondTheOccluderIsReachedAtOnce) {
+  BoxWorld world;
+  // The wide wall of AWideWallIsPassedAlongTheLineOfSight: the spot lies beyond it, and a
+  // damped way there would pass through it.
+  world.addBox(Vec3(-10, -8, 5.9), Vec3(10, 12, 6.1), true);
+  world.commit();
+  ViewGuard guard(settings(0.5, 0.03));
+  const Vec3 shown =
+      guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, 1.0 / 60.0, true);
+  EXPECT_NEAR((shown - Vec3(0, 1.2, 8 - 5 * 7.0 / 16.0)).norm(), 0, 1e-12);
+  EXPECT_EQ(guard.jumps(), 1u);
   EXPECT_EQ(guard.moves(), 1u);
 }
 

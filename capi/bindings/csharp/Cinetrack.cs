@@ -222,6 +222,10 @@ namespace Cinetrack
         public ulong LongFrameCuts;
         public ulong LostCameraCuts;
         public ulong AsyncWaits;
+        public ulong ViewGuardMoves;
+        public ulong ViewGuardJumps;
+        public uint ViewGuardState;
+        public uint ReservedGuard;
 
         public static readonly uint Size = (uint)Marshal.SizeOf(typeof(TrackerStats));
         public static TrackerStats Create() { var s = new TrackerStats(); s.StructSize = Size; return s; }

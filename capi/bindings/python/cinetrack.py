@@ -245,6 +245,10 @@ class TrackerStats(_SizedStructure):
         ("long_frame_cuts", ctypes.c_uint64),
         ("lost_camera_cuts", ctypes.c_uint64),
         ("async_waits", ctypes.c_uint64),
+        ("view_guard_moves", ctypes.c_uint64),
+        ("view_guard_jumps", ctypes.c_uint64),
+        ("view_guard_state", ctypes.c_uint32),
+        ("reserved_guard", ctypes.c_uint32),
     ]
 
 

@@ -187,6 +187,19 @@ typedef struct ct_tracker_stats {
   /* updates that waited for the async plan in flight because the tracker's clock had
    * reached that plan's start time, running more than twice as fast as the wall clock. */
   uint64_t async_waits;
+  /* Since the last reset: frames in which the view guard (config group view_guard) found
+   * the view from where it showed the camera blocked by something committed since the
+   * played plan, and looked for a clear spot; */
+  uint64_t view_guard_moves;
+  /* those moves, or frames on the guard's damped way to a spot, in which the camera was
+   * put at the spot at once because the way would have crossed a surface or come closer
+   * than evaluation.camera_radius_m to one (a visible jump). */
+  uint64_t view_guard_jumps;
+  /* After the last update: 0 the camera is shown on the played track, 1 the guard steers it
+   * to a clear spot, 2 it steers it back onto the track, 3 it holds it at the spot until the
+   * view from the track is clear. */
+  uint32_t view_guard_state;
+  uint32_t reserved_guard;      /* 0 */
 } ct_tracker_stats;
 
 /* The played plan, for debug drawing. */
@@ -245,7 +258,7 @@ typedef struct ct_debug_draw {
   double distance_max;
   double view_guard_offset[3];   /* out: shown camera minus the played track's point */
   uint32_t view_guard_active;    /* out: 1 while the offset is not zero (the guard holds the
-                                  * camera off its track or fades it back) */
+                                  * camera off its track or steers it back) */
   uint32_t reserved;             /* 0 */
 } ct_debug_draw;
 

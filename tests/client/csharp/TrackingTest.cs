@@ -218,6 +218,8 @@ namespace Cinetrack.Tests
                     run.Check(stats.Backend == (int)BackendKind.Embree, "backend " + stats.Backend);
                     run.Check(stats.Predictor == (int)PredictorKind.ConstantVelocity, "predictor " + stats.Predictor);
                     run.Near(stats.Time, 600 * Scenario.Dt, 1e-6, "tracker clock");
+                    run.Check(stats.ViewGuardState <= 3 && stats.ViewGuardJumps <= stats.ViewGuardMoves,
+                              "view guard state " + stats.ViewGuardState + ", jumps " + stats.ViewGuardJumps);
                     run.Check(stats.LongFrameCuts == 0 && stats.LostCameraCuts == 0 && stats.AsyncWaits == 0,
                               "no long-frame or lost-camera cut, no async wait");
                     string config = tracker.GetConfig();

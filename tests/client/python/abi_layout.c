@@ -57,6 +57,10 @@ int main(void) {
   FIELD(ct_tracker_stats, long_frame_cuts);
   FIELD(ct_tracker_stats, lost_camera_cuts);
   FIELD(ct_tracker_stats, async_waits);
+  FIELD(ct_tracker_stats, view_guard_moves);
+  FIELD(ct_tracker_stats, view_guard_jumps);
+  FIELD(ct_tracker_stats, view_guard_state);
+  FIELD(ct_tracker_stats, reserved_guard);
 
   STRUCT(ct_plan_info);
   FIELD(ct_plan_info, struct_size);

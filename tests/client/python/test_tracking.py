@@ -52,6 +52,10 @@ class TrackingTest(unittest.TestCase):
         self.assertEqual(stats.backend, cinetrack.BackendKind.EMBREE)
         self.assertEqual(stats.predictor, cinetrack.PredictorKind.CONSTANT_VELOCITY)
         self.assertAlmostEqual(stats.time, scenario.FRAMES * scenario.DT, places=6)
+        # The view guard's fields, appended last: a state of the three, and no jump
+        # without the move that started its way.
+        self.assertIn(stats.view_guard_state, (0, 1, 2, 3))
+        self.assertLessEqual(stats.view_guard_jumps, stats.view_guard_moves)
         self.assertTrue(info.has_plan)
         self.assertEqual(len(polyline), info.point_count)
         self.assertTrue(all(len(p) == 3 and all(math.isfinite(c) for c in p) for p in polyline))
