@@ -250,6 +250,22 @@ void addPlaybackAndThreadKeys(std::vector<ConfigKey>& keys) {
       });
 }
 
+void addCutKeys(std::vector<ConfigKey>& keys) {
+  keys.insert(
+      keys.end(),
+      {
+          typed("cuts.enabled", ConfigType::Boolean, "-", kRuntime,
+                "cut to a viewpoint that sees the target when no plan brings it back",
+                CT_FIELD(cuts.enabled)),
+          number("cuts.min_interval_s", 0, C, kMaxCutIntervalS, C, "s", kRuntime,
+                 "time between two editor cuts, at least", CT_FIELD(cuts.minIntervalS)),
+          number("cuts.unseen_s", 0, C, kMaxCutIntervalS, C, "s", kRuntime,
+                 "time the target is out of sight before a cut", CT_FIELD(cuts.unseenS)),
+          number("cuts.min_angle_deg", 0, C, 180, C, "deg", kRuntime,
+                 "turn of the viewing direction at a cut, at least", CT_FIELD(cuts.minAngleDeg)),
+      });
+}
+
 #undef CT_FIELD
 
 std::vector<ConfigKey> makeKeys() {
@@ -263,6 +279,7 @@ std::vector<ConfigKey> makeKeys() {
   addEvaluationKeys(keys);
   addPlaybackAndThreadKeys(keys);
   addFramingKeys(keys);
+  addCutKeys(keys);
   return keys;
 }
 

@@ -45,6 +45,8 @@ constexpr double kMaxCameraRadiusM = 10.0;
 // A fade back longer than this leaves the camera off its track for good: taken for a
 // mistake, like a margin of tens of metres.
 constexpr double kMaxViewGuardReleaseS = 10.0;
+// The longest editor-cut interval and unseen time, seconds (cuts.min_interval_s, cuts.unseen_s).
+constexpr double kMaxCutIntervalS = 3600.0;
 
 // "tracks": the candidate track set, sampled once at creation (all creation-only).
 struct TrackSetConfig {
@@ -202,6 +204,18 @@ struct ThreadConfig {
   PlanThreadPriority planPriority = PlanThreadPriority::Normal;
 };
 
+// "cuts" (sdk/tracker/EditorCut.h): the editor's cut to a viewpoint that sees the target
+// when it has been out of sight and the played plan shows no way back (all run-time).
+struct CutsConfig {
+  bool enabled = true;
+  // Seconds between two editor cuts, at least, [0, kMaxCutIntervalS].
+  double minIntervalS = 10.0;
+  // Seconds the target must have been out of sight of the shown camera, [0, kMaxCutIntervalS].
+  double unseenS = 1.0;
+  // Degrees the viewing direction turns at a cut, at least, [0, 180].
+  double minAngleDeg = 30.0;
+};
+
 struct PlannerConfig {
   TrackSetConfig tracks;
   TargetConfig target;
@@ -215,6 +229,7 @@ struct PlannerConfig {
   PlaybackConfig playback;
   FramingConfig framing;
   ThreadConfig threads;
+  CutsConfig cuts;
 
   double dt() const { return tracks.horizonS / tracks.steps; }
   double decaySigma() const { return costs.decaySigmaRatio * tracks.horizonS; }

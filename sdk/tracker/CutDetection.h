@@ -9,8 +9,9 @@
 
 namespace cinetrack {
 
-// Why the tracker cut on its own; each reason is counted apart in the statistics.
-enum class CutReason { None, LongFrame, TargetJumped, CameraLost };
+// Why the tracker cut on its own; each reason is counted apart in the statistics. Editor:
+// the target was out of sight with no way back in the played plan (EditorCut.h).
+enum class CutReason { None, LongFrame, TargetJumped, CameraLost, Editor };
 
 struct CutSettings {
   // A jump of the target further than this (m), beyond what its reported speeds cover in

@@ -66,6 +66,18 @@ ViewGuardSettings viewGuardSettingsOf(const PlannerConfig& c) {
                            static_cast<float>(c.evaluation.rayEpsilonM),
                            static_cast<float>(c.evaluation.cameraRadiusM)};
 }
+EditorCutSettings editorCutSettingsOf(const PlannerConfig& c) {
+  const double near = c.costs.distanceMinM;
+  return EditorCutSettings{c.cuts.enabled,
+                           c.cuts.minIntervalS,
+                           c.cuts.unseenS,
+                           c.cuts.minAngleDeg,
+                           c.target.radiusM,
+                           static_cast<float>(c.evaluation.rayEpsilonM),
+                           static_cast<float>(c.evaluation.cameraRadiusM),
+                           near,
+                           0.5 * (near + c.costs.distanceMaxM)};
+}
 
 FramingSettings framingSettingsOf(const PlannerConfig& c) {
   const FramingConfig& f = c.framing;
@@ -171,6 +183,7 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
       schedule_(replanSettingsOf(config)),
       sightProbe_(sightProbeSettingsOf(config)),
       viewGuard_(viewGuardSettingsOf(config)),
+      editorCut_(editorCutSettingsOf(config)),
       aim_(config.playback.lookDampingS),
       framing_(framingSettingsOf(config)),
       runner_(std::move(planner),
@@ -202,6 +215,7 @@ Status Tracker::resetAgainst(const TargetState& target, const Vec3* cameraPositi
   }
 
   restartAt(target, heading, camera);
+  editorCut_.forgetCuts();
   inFlightLaunchTime_ -= time_;  // the clock restarts: keep a plan in flight's age on it
   time_ = 0;
   previousTime_ = 0;
@@ -235,6 +249,7 @@ void Tracker::restartAt(const TargetState& target, const Vec3& heading, const Ve
   curve_.restart(camera);
   lastAccepted_.reset();
   viewGuard_.reset();
+  editorCut_.restart();
   target_ = target;
   haveTarget_ = true;
   adaptive_.reset();
@@ -258,6 +273,12 @@ Status Tracker::cutTo(const TargetState& target, CutReason reason, const SceneSn
   Vec3 camera;
   if (Status s = bestViewpoint(target, heading, snapshot, camera); !s) return s;
   restartAt(target, heading, camera);
+  countCut(reason);
+  return Status::ok();
+}
+
+void Tracker::countCut(CutReason reason) {
+  cutThisUpdate_ = reason;
   switch (reason) {
     case CutReason::TargetJumped:
       ++stats_.teleportCuts;
@@ -268,11 +289,13 @@ Status Tracker::cutTo(const TargetState& target, CutReason reason, const SceneSn
     case CutReason::CameraLost:
       ++stats_.lostCameraCuts;
       break;
+    case CutReason::Editor:
+      ++stats_.editorCuts;
+      break;
     case CutReason::None:
       break;
   }
   stats_.scales = adaptive_.scales();
-  return Status::ok();
 }
 
 double Tracker::reach() const {
@@ -416,12 +439,15 @@ Status Tracker::update(double dt, const TargetState& target, CameraPose& pose) {
   if (Status s = checkTarget(target); !s) return s;
   // Every step of this update traces this one snapshot.
   const SceneSnapshotPtr snapshot = scene_.snapshot();
+  cutThisUpdate_ = CutReason::None;
   if (Status s = cutIfDiscontinuous(dt, target, *snapshot); !s) return s;
   advanceClock(dt, target);
   receivePlans(*snapshot);
   cutIfLeftBehind(target, *snapshot);
+  cutIfUnseen(target, *snapshot);
   launchPlanIfDue(snapshot);
   showPose(dt, target, *snapshot, pose);
+  pose.cut = cutThisUpdate_;
   stats_.time = time_;
   stats_.planInFlight = runner_.busy();
   stats_.expectedLatencyMs = expectedLatencyS_ * 1000.0;
@@ -462,6 +488,22 @@ void Tracker::cutIfLeftBehind(const TargetState& target, const SceneSnapshot& sn
       (curve_.positionAt(time_) - (target_.position + config_.target.offsetM)).norm();
   if (leftBehind_.observe(distance, cutSettings()))
     static_cast<void>(cutTo(target, CutReason::TargetJumped, snapshot));
+}
+
+// On the sight recorded from the last pose shown (showPose): a cut there restarts the
+// played curve before this update plans, so the first plan starts from the new viewpoint.
+void Tracker::cutIfUnseen(const TargetState& target, const SceneSnapshot& snapshot) {
+  if (!editorCut_.due(*snapshot.rays, time_, curve_.current().get(), curve_.next().get())) return;
+  std::vector<Viewpoint> candidates = viewpoints_;
+  const std::vector<Viewpoint> closer = pulledInViewpoints(viewpoints_, config_.costs.distanceMinM);
+  candidates.insert(candidates.end(), closer.begin(), closer.end());
+  const Vec3 centre = target.position + config_.target.offsetM;
+  Vec3 camera;
+  if (!editorCut_.choose(*snapshot.rays, time_, shownPosition_, centre, lastHeading_, candidates,
+                         camera))
+    return;
+  restartAt(target, lastHeading_, camera);
+  countCut(CutReason::Editor);
 }
 
 void Tracker::launchPlanIfDue(const SceneSnapshotPtr& snapshot) {
@@ -511,6 +553,8 @@ void Tracker::showPose(double dt, const TargetState& target, const SceneSnapshot
   pose.lookAt = aim_.lookAt();
   const PlanResult* played = curve_.current().get();
   pose.visibility = played ? played->expectedVisibility(time_) : 1.0;
+  shownPosition_ = pose.position;
+  editorCut_.observe(*snapshot.rays, pose.position, centre, dt);
 }
 
 bool Tracker::sceneChangedSincePlan(const SceneSnapshot& snapshot) const {
@@ -540,6 +584,7 @@ void Tracker::applyStageSettings() {
   viewGuard_.setSettings(viewGuardSettingsOf(config_));
   aim_.setDamping(config_.playback.lookDampingS);
   framing_.setSettings(framingSettingsOf(config_));
+  editorCut_.setSettings(editorCutSettingsOf(config_));
 }
 
 TrackerDebug Tracker::debug() const {

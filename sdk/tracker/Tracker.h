@@ -2,9 +2,9 @@
 #pragma once
 // The camera tracker: what a host calls every frame. An update is a short sequence of
 // stages, each in its own file: cut detection (CutDetection.h), the plan runner
-// (PlanRunner.h), the played curve (PlayedCurve.h), the re-plan schedule
-// (ReplanSchedule.h), the sight probe (SightProbe.h), the view guard on the shown pose
-// (ViewGuard.h) and the aim (Aim.h). The tracker owns the clock, the adaptive scales
+// (PlanRunner.h), the played curve (PlayedCurve.h), the editor's cut (EditorCut.h), the
+// re-plan schedule (ReplanSchedule.h), the sight probe (SightProbe.h), the view guard on
+// the shown pose (ViewGuard.h) and the aim (Aim.h). The tracker owns the clock, the adaptive scales
 // between plans and the statistics, and hands each stage's decision to the next as a
 // value (docs/DESIGN.md#scheduling).
 
@@ -25,6 +25,7 @@
 #include "sdk/scene/Scene.h"
 #include "sdk/tracker/Aim.h"
 #include "sdk/tracker/CutDetection.h"
+#include "sdk/tracker/EditorCut.h"
 #include "sdk/tracker/Framing.h"
 #include "sdk/tracker/PlanRunner.h"
 #include "sdk/tracker/PlayedCurve.h"
@@ -41,6 +42,9 @@ struct CameraPose {
   Quat orientation = Quat::Identity();  // looks along local -Z, +Y up, zero roll
   Vec3 lookAt = Vec3::Zero();           // the point looked at (smoothed sphere centre)
   double visibility = 1.0;              // the planner's expectation, 0..1
+  // Why this frame starts a new shot, None when it continues the last one: the tracker cut
+  // on its own during this update (a host's reset is not reported, the host knows).
+  CutReason cut = CutReason::None;
 };
 
 struct TrackerStats {
@@ -69,6 +73,9 @@ struct TrackerStats {
   // Updates that waited for the async plan in flight because the host's clock had reached
   // that plan's start time (a host running faster than the wall clock).
   uint64_t asyncWaits = 0;
+  // Cuts to a viewpoint that sees the target, made because it had been out of sight for
+  // cuts.unseen_s with no way back in the played plan (EditorCut.h).
+  uint64_t editorCuts = 0;
   double lastPlanMs = 0;
   double expectedLatencyMs = 0;
   CostBreakdown bestCost;  // of the played track
@@ -156,6 +163,7 @@ class Tracker {
   void advanceClock(double dt, const TargetState& target);
   void receivePlans(const SceneSnapshot& snapshot);
   void cutIfLeftBehind(const TargetState& target, const SceneSnapshot& snapshot);
+  void cutIfUnseen(const TargetState& target, const SceneSnapshot& snapshot);
   void launchPlanIfDue(const SceneSnapshotPtr& snapshot);
   void showPose(double dt, const TargetState& target, const SceneSnapshot& snapshot,
                 CameraPose& pose);
@@ -172,6 +180,8 @@ class Tracker {
   // A reset that the host did not ask for: to the best viewpoint, planning at once,
   // counted in the statistics.
   Status cutTo(const TargetState& target, CutReason reason, const SceneSnapshot& snapshot);
+  // Counts a cut in the statistics and reports it on this update's pose.
+  void countCut(CutReason reason);
   // The farthest the planner aims to put the camera: costs.distance_range_m's max or the farthest
   // viewpoint.
   double reach() const;
@@ -224,6 +234,9 @@ class Tracker {
   SightVerdict sightSinceLaunch_;
   LeftBehindWatch leftBehind_;
   ViewGuard viewGuard_;  // where the shown camera leaves the played curve for a clear view
+  EditorCut editorCut_;
+  Vec3 shownPosition_ = Vec3::Zero();  // the camera of the last pose shown
+  CutReason cutThisUpdate_ = CutReason::None;
   Aim aim_;
   Framing framing_;
   // The last plan accepted, for debug drawing; a plan waiting for its start is in it too.
