@@ -15,10 +15,12 @@ using namespace cinetrack;
 using namespace cinetrack::capi;
 
 static_assert(sizeof(ct_target_state) == kTargetStateSizeV0_1 &&
-                  sizeof(ct_camera_pose) == kCameraPoseSizeV0_1 &&
+                  offsetof(ct_camera_pose, cut) == kCameraPoseSizeV0_1 &&
+                  sizeof(ct_camera_pose) == kCameraPoseSizeV0_1 + 8 &&
                   offsetof(ct_tracker_stats, teleport_cuts) == kTrackerStatsSizeV0_1 &&
                   offsetof(ct_tracker_stats, async_waits) == kTrackerStatsSizeV0_1 + 24 &&
-                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 32 &&
+                  offsetof(ct_tracker_stats, editor_cuts) == kTrackerStatsSizeV0_1 + 32 &&
+                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 40 &&
                   sizeof(ct_plan_info) == kPlanInfoSizeV0_1 &&
                   sizeof(ct_debug_draw) == kDebugDrawFirstSize,
               "an ABI struct changed size: append fields and keep the first-version sizes");
@@ -44,6 +46,22 @@ ct_status readTarget(const ct_target_state* given, TargetState& out) {
   out.yawRate = in.yaw_rate;
   out.behavior = in.behavior;
   return CT_OK;
+}
+
+int32_t cutReasonToC(CutReason reason) {
+  switch (reason) {
+    case CutReason::Editor:
+      return CT_CUT_EDITOR;
+    case CutReason::TargetJumped:
+      return CT_CUT_TELEPORT;
+    case CutReason::LongFrame:
+      return CT_CUT_LONG_FRAME;
+    case CutReason::CameraLost:
+      return CT_CUT_LOST_CAMERA;
+    case CutReason::None:
+      break;
+  }
+  return CT_CUT_NONE;
 }
 
 ct_status requireTracker(ct_tracker tracker) {
@@ -265,6 +283,13 @@ ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_target_state
   return guarded("ct_tracker_update", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
     if (ct_status s = checkOutput(out_pose, kCameraPoseSizeV0_1, "out_pose"); s != CT_OK) return s;
+    // Every field appended after the first version is 4 bytes: a size that cuts one in two
+    // is a bug.
+    const uint32_t poseSize = out_pose->struct_size;
+    if (poseSize < sizeof(ct_camera_pose) &&
+        (poseSize - kCameraPoseSizeV0_1) % sizeof(uint32_t) != 0)
+      return fail(CT_ERROR_INVALID_ARGUMENT, "out_pose.struct_size: " + std::to_string(poseSize) +
+                                                 " ends inside an appended field");
     TargetState state;
     if (ct_status s = readTarget(target, state); s != CT_OK) return s;
     CameraPose pose;
@@ -280,6 +305,8 @@ ct_status ct_tracker_update(ct_tracker tracker, double dt, const ct_target_state
     o.orientation[3] = pose.orientation.w();
     store(pose.lookAt, o.look_at);
     o.visibility = pose.visibility;
+    o.cut = pose.cut == CutReason::None ? 0u : 1u;
+    o.cut_reason = cutReasonToC(pose.cut);
     writeVersioned(o, out_pose);
     return CT_OK;
   });
@@ -363,6 +390,7 @@ ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats) 
     o.long_frame_cuts = st.longFrameCuts;
     o.lost_camera_cuts = st.lostCameraCuts;
     o.async_waits = st.asyncWaits;
+    o.editor_cuts = st.editorCuts;
     writeVersioned(o, out_stats);
     return CT_OK;
   });

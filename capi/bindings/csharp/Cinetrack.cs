@@ -63,6 +63,16 @@ namespace Cinetrack
         ConstantVelocity = 2,
     }
 
+    /// <summary>ct_cut_reason: why a frame starts a new shot (CameraPose.CutReason).</summary>
+    public enum CutReason : int
+    {
+        None = 0,
+        Editor = 1,
+        Teleport = 2,
+        LongFrame = 3,
+        LostCamera = 4,
+    }
+
     [Flags]
     public enum InstanceFlags : uint
     {
@@ -186,6 +196,10 @@ namespace Cinetrack
         public Double4 Orientation;
         public Double3 LookAt;
         public double Visibility;
+        /// <summary>1 when the tracker cut on its own in this update: the frame starts a new shot.</summary>
+        public uint Cut;
+        /// <summary>Why the frame starts a new shot (CutReason.None when Cut is 0).</summary>
+        public CutReason CutReason;
 
         public static readonly uint Size = (uint)Marshal.SizeOf(typeof(CameraPose));
         public static CameraPose Create() { var s = new CameraPose(); s.StructSize = Size; return s; }
@@ -222,6 +236,7 @@ namespace Cinetrack
         public ulong LongFrameCuts;
         public ulong LostCameraCuts;
         public ulong AsyncWaits;
+        public ulong EditorCuts;
 
         public static readonly uint Size = (uint)Marshal.SizeOf(typeof(TrackerStats));
         public static TrackerStats Create() { var s = new TrackerStats(); s.StructSize = Size; return s; }

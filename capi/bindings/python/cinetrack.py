@@ -102,6 +102,15 @@ class PredictorKind(enum.IntEnum):
     CONSTANT_VELOCITY = 2
 
 
+class CutReason(enum.IntEnum):
+    """ct_cut_reason: why a frame starts a new shot (CameraPose.cut_reason)."""
+    NONE = 0
+    EDITOR = 1
+    TELEPORT = 2
+    LONG_FRAME = 3
+    LOST_CAMERA = 4
+
+
 # ---- Errors -------------------------------------------------------------------------------
 
 
@@ -212,6 +221,8 @@ class CameraPose(_SizedStructure):
         ("orientation", _c_double4),
         ("look_at", _c_double3),
         ("visibility", ctypes.c_double),
+        ("cut", ctypes.c_uint32),  # 1: this frame starts a new shot (the tracker cut on its own)
+        ("cut_reason", ctypes.c_int32),  # a CutReason
     ]
 
 
@@ -245,6 +256,7 @@ class TrackerStats(_SizedStructure):
         ("long_frame_cuts", ctypes.c_uint64),
         ("lost_camera_cuts", ctypes.c_uint64),
         ("async_waits", ctypes.c_uint64),
+        ("editor_cuts", ctypes.c_uint64),
     ]
 
 

@@ -120,6 +120,18 @@ typedef enum ct_predictor_kind {
   CT_PREDICTOR_FORCE_32BIT = 0x7FFFFFFF
 } ct_predictor_kind;
 
+/* Why a frame starts a new shot (ct_camera_pose.cut_reason). The camera jumps there: a
+ * host drops what it carries over from the frames before (motion blur, temporal
+ * anti-aliasing and reprojection history, auto-exposure adaptation, audio panning). */
+typedef enum ct_cut_reason {
+  CT_CUT_NONE = 0,        /* the frame continues the shot before */
+  CT_CUT_EDITOR = 1,      /* the target was out of sight with no way back: cuts.* config keys */
+  CT_CUT_TELEPORT = 2,    /* the target jumped, or left the camera behind (teleport_cuts) */
+  CT_CUT_LONG_FRAME = 3,  /* dt of at least tracks.horizon_s (long_frame_cuts) */
+  CT_CUT_LOST_CAMERA = 4, /* the camera was more than twice its reach away (lost_camera_cuts) */
+  CT_CUT_FORCE_32BIT = 0x7FFFFFFF
+} ct_cut_reason;
+
 /* Documented maxima of the tracker calls. */
 #define CT_MAX_VIEWPOINTS 64u
 #define CT_MAX_PREDICTION_POINTS (1u << 20)
@@ -147,6 +159,15 @@ typedef struct ct_camera_pose {
   double orientation[4];        /* unit quaternion x, y, z, w; looks along local -Z, +Y up, no roll */
   double look_at[3];            /* the point looked at */
   double visibility;            /* the planner's expected visible fraction of the target, 0..1 */
+  /* 1 when the tracker cut on its own in this update: this frame starts a new shot, from a
+   * position the camera did not fly to (see ct_cut_reason for what a host resets). 0 for a
+   * frame that continues the shot, and for the frames after a ct_tracker_reset, which the
+   * host asked for. Editor cuts (cuts.enabled) come at most once per cuts.min_interval_s,
+   * after the target was out of sight for cuts.unseen_s with no way back in the played
+   * plan; they turn the viewing direction by cuts.min_angle_deg or more and keep the
+   * camera on the same side of the target's line of action. */
+  uint32_t cut;
+  int32_t cut_reason;           /* ct_cut_reason: why; CT_CUT_NONE when cut is 0 */
 } ct_camera_pose;
 
 /* Counters and the last plan's figures, for overlays and tuning. */
@@ -187,6 +208,9 @@ typedef struct ct_tracker_stats {
   /* updates that waited for the async plan in flight because the tracker's clock had
    * reached that plan's start time, running more than twice as fast as the wall clock. */
   uint64_t async_waits;
+  /* Editor cuts since the last reset (ct_camera_pose.cut, CT_CUT_EDITOR), counted apart
+   * from teleport_cuts, long_frame_cuts and lost_camera_cuts. */
+  uint64_t editor_cuts;
 } ct_tracker_stats;
 
 /* The played plan, for debug drawing. */
@@ -485,7 +509,9 @@ CT_API ct_status ct_tracker_reset(ct_tracker tracker, const ct_target_state* tar
  * is at least the config's tracks.horizon_s (long_frame_cuts; a paused host may resume with one
  * long frame), and a camera found more than twice its reach from the target one horizon
  * or more after the last reset or cut (lost_camera_cuts); both are logged at
- * CT_LOG_WARNING. Every pose is finite.
+ * CT_LOG_WARNING. A target out of sight with no way back in the played plan gets an
+ * editor's cut to a viewpoint that sees it (config group cuts, editor_cuts). Every cut
+ * sets out_pose's cut and cut_reason for the frame it is shown in. Every pose is finite.
  * The pose is the played track's point, except while the config's view guard
  * (view_guard.release_s) holds the camera off it because something committed since the
  * plan blocks the view; ct_tracker_get_plan always gives the track itself. */

@@ -200,6 +200,8 @@ namespace Cinetrack.Tests
                         run.Near(Math.Sqrt(q.X * q.X + q.Y * q.Y + q.Z * q.Z + q.W * q.W), 1.0, 1e-6, "unit orientation");
                         var centre = new Double3(target.Position.X, target.Position.Y + 1.2, target.Position.Z);
                         double visibility = Scenario.Probe(scene, pose.Position, centre, origins, targets, classes);
+                        if (pose.Cut != 0 || pose.CutReason != CutReason.None)
+                            run.Check(false, "frame " + frame + ": a cut while the target is in view");
                         if (t >= 2.0)
                         {
                             sum += visibility;
@@ -220,6 +222,7 @@ namespace Cinetrack.Tests
                     run.Near(stats.Time, 600 * Scenario.Dt, 1e-6, "tracker clock");
                     run.Check(stats.LongFrameCuts == 0 && stats.LostCameraCuts == 0 && stats.AsyncWaits == 0,
                               "no long-frame or lost-camera cut, no async wait");
+                    run.Check(stats.EditorCuts == 0, "no editor cut while the target is in view");
                     string config = tracker.GetConfig();
                     run.Check(config.StartsWith("{") && config.Contains("\"horizon_s\": 5.0"),
                               "effective config " + (config.Length > 80 ? config.Substring(0, 80) : config));

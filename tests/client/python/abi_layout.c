@@ -28,6 +28,8 @@ int main(void) {
   FIELD(ct_camera_pose, orientation);
   FIELD(ct_camera_pose, look_at);
   FIELD(ct_camera_pose, visibility);
+  FIELD(ct_camera_pose, cut);
+  FIELD(ct_camera_pose, cut_reason);
 
   STRUCT(ct_tracker_stats);
   FIELD(ct_tracker_stats, struct_size);
@@ -57,6 +59,7 @@ int main(void) {
   FIELD(ct_tracker_stats, long_frame_cuts);
   FIELD(ct_tracker_stats, lost_camera_cuts);
   FIELD(ct_tracker_stats, async_waits);
+  FIELD(ct_tracker_stats, editor_cuts);
 
   STRUCT(ct_plan_info);
   FIELD(ct_plan_info, struct_size);

@@ -40,6 +40,8 @@ class TrackingTest(unittest.TestCase):
             centre = (target.position[0], target.position[1] + 1.2, target.position[2])
             visibility = scenario.probe(self.scene, pose.position, centre)
             self.assertGreaterEqual(visibility, 0.0)
+            # The target stays in view: no frame starts a new shot.
+            self.assertEqual((pose.cut, pose.cut_reason), (0, cinetrack.CutReason.NONE), "frame %d" % frame)
             if t >= 2.0:
                 visibility_sum += visibility
                 frames += 1
@@ -49,6 +51,7 @@ class TrackingTest(unittest.TestCase):
         print("\nplans %d, last plan %.1f ms, mean visibility from 2 s on %.3f, plan polyline %d points"
               % (stats.plans, stats.last_plan_ms, mean, info.point_count))
         self.assertGreaterEqual(stats.plans, 30)
+        self.assertEqual(stats.editor_cuts, 0)
         self.assertEqual(stats.backend, cinetrack.BackendKind.EMBREE)
         self.assertEqual(stats.predictor, cinetrack.PredictorKind.CONSTANT_VELOCITY)
         self.assertAlmostEqual(stats.time, scenario.FRAMES * scenario.DT, places=6)
