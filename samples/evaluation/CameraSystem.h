@@ -46,6 +46,7 @@ struct PlannerStats {
   uint64_t droppedPlans = 0;
   uint64_t failedPlans = 0;
   uint64_t asyncWaits = 0;
+  uint64_t editorCuts = 0;    // cuts to a view of the target lost from sight (cuts.*)
   bool planInFlight = false;  // an async plan was running after the update
   double expectedLatencyMs = 0;
 };

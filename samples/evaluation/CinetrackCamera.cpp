@@ -112,6 +112,7 @@ Status CinetrackCamera::readStats() {
   stats_.droppedPlans = stats.dropped_plans;
   stats_.failedPlans = stats.failed_plans;
   stats_.asyncWaits = stats.async_waits;
+  stats_.editorCuts = stats.editor_cuts;
   stats_.planInFlight = stats.plan_in_flight != 0;
   stats_.expectedLatencyMs = stats.expected_latency_ms;
   return {};

@@ -165,6 +165,7 @@ nlohmann::ordered_json RunMetrics::summary() const {
   m["dropped_plans"] = plannerValue([](const PlannerStats& p) { return p.droppedPlans; });
   m["failed_plans"] = plannerValue([](const PlannerStats& p) { return p.failedPlans; });
   m["async_waits"] = plannerValue([](const PlannerStats& p) { return p.asyncWaits; });
+  m["editor_cuts"] = plannerValue([](const PlannerStats& p) { return p.editorCuts; });
   m["expected_latency_ms"] =
       plannerValue([](const PlannerStats& p) { return p.expectedLatencyMs; });
   const std::vector<double> latencies = asyncPlanLatenciesMs(records_);
@@ -187,7 +188,7 @@ const char* RunMetrics::csvHeader() {
          "visibility,inside_geometry,distance,in_range,speed,accel,jerk,update_us,plan_count,"
          "scale_px,scale_nx,scale_py,scale_ny,fail_px,fail_nx,fail_py,fail_ny,best_cost,"
          "mean5_cost,plan_ms,target_points_inside,wall_ms,late_ms,dropped_plans,failed_plans,"
-         "async_waits,plan_in_flight,expected_latency_ms";
+         "async_waits,plan_in_flight,expected_latency_ms,editor_cuts";
 }
 
 Status RunMetrics::writeCsv(const std::string& path) const {
@@ -237,9 +238,9 @@ Status RunMetrics::writeCsv(const std::string& path) const {
                    static_cast<unsigned long long>(p.failedPlans),
                    static_cast<unsigned long long>(p.asyncWaits), p.planInFlight ? 1 : 0);
       putNumber(f, p.expectedLatencyMs);
-      std::fputc('\n', f);
+      std::fprintf(f, ",%llu\n", static_cast<unsigned long long>(p.editorCuts));
     } else {
-      std::fputs(",,,,,\n", f);  // the 5 planner columns, empty
+      std::fputs(",,,,,,\n", f);  // the 6 planner columns, empty
     }
   }
   if (std::ferror(f)) return Status::failure("error writing " + path);

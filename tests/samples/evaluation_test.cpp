@@ -435,6 +435,7 @@ const char* const kMetricKeys[] = {"visibility_mean",
                                    "dropped_plans",
                                    "failed_plans",
                                    "async_waits",
+                                   "editor_cuts",
                                    "expected_latency_ms",
                                    "async_plans_measured",
                                    "plan_latency_ms_mean",
@@ -450,7 +451,7 @@ bool isPlannerColumn(const std::string& name) {
   for (const char* column :
        {"plan_count", "scale_px", "scale_nx", "scale_py", "scale_ny", "fail_px", "fail_nx",
         "fail_py", "fail_ny", "best_cost", "mean5_cost", "plan_ms", "dropped_plans", "failed_plans",
-        "async_waits", "plan_in_flight", "expected_latency_ms"})
+        "async_waits", "plan_in_flight", "expected_latency_ms", "editor_cuts"})
     if (name == column) return true;
   return false;
 }
