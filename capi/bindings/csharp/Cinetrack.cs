@@ -198,8 +198,8 @@ namespace Cinetrack
         public double Visibility;
         /// <summary>1 when the tracker cut on its own in this update: the frame starts a new shot.</summary>
         public uint Cut;
-        /// <summary>Why the frame starts a new shot (CutReason.None when Cut is 0).</summary>
-        public CutReason CutReason;
+        /// <summary>Why the frame starts a new shot, a CutReason (None when Cut is 0).</summary>
+        public int CutReason;
 
         public static readonly uint Size = (uint)Marshal.SizeOf(typeof(CameraPose));
         public static CameraPose Create() { var s = new CameraPose(); s.StructSize = Size; return s; }

@@ -200,7 +200,7 @@ namespace Cinetrack.Tests
                         run.Near(Math.Sqrt(q.X * q.X + q.Y * q.Y + q.Z * q.Z + q.W * q.W), 1.0, 1e-6, "unit orientation");
                         var centre = new Double3(target.Position.X, target.Position.Y + 1.2, target.Position.Z);
                         double visibility = Scenario.Probe(scene, pose.Position, centre, origins, targets, classes);
-                        if (pose.Cut != 0 || pose.CutReason != CutReason.None)
+                        if (pose.Cut != 0 || pose.CutReason != (int)CutReason.None)
                             run.Check(false, "frame " + frame + ": a cut while the target is in view");
                         if (t >= 2.0)
                         {
