@@ -509,7 +509,7 @@ void checkShortRun(const std::string& system) {
   ASSERT_TRUE(std::getline(csv, line));
   EXPECT_EQ(line, RunMetrics::csvHeader());
   const std::vector<std::string> header = splitCsvLine(line);
-  ASSERT_EQ(header.size(), 39u);
+  ASSERT_EQ(header.size(), 40u);
   int rows = 0;
   double visibilitySum = 0;
   while (std::getline(csv, line)) {
