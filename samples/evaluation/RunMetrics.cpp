@@ -165,6 +165,7 @@ nlohmann::ordered_json RunMetrics::summary() const {
   m["dropped_plans"] = plannerValue([](const PlannerStats& p) { return p.droppedPlans; });
   m["failed_plans"] = plannerValue([](const PlannerStats& p) { return p.failedPlans; });
   m["async_waits"] = plannerValue([](const PlannerStats& p) { return p.asyncWaits; });
+  m["editor_cuts"] = plannerValue([](const PlannerStats& p) { return p.editorCuts; });
   m["expected_latency_ms"] =
       plannerValue([](const PlannerStats& p) { return p.expectedLatencyMs; });
   const std::vector<double> latencies = asyncPlanLatenciesMs(records_);
@@ -222,8 +223,8 @@ const char* RunMetrics::csvHeader() {
          "visibility,inside_geometry,distance,in_range,speed,accel,jerk,update_us,plan_count,"
          "scale_px,scale_nx,scale_py,scale_ny,fail_px,fail_nx,fail_py,fail_ny,best_cost,"
          "mean5_cost,plan_ms,target_points_inside,wall_ms,late_ms,dropped_plans,failed_plans,"
-         "async_waits,plan_in_flight,expected_latency_ms,view_guard_state,view_guard_moves,"
-         "view_guard_jumps";
+         "async_waits,plan_in_flight,expected_latency_ms,editor_cuts,view_guard_state,"
+         "view_guard_moves,view_guard_jumps";
 }
 
 Status RunMetrics::writeCsv(const std::string& path) const {
@@ -273,11 +274,11 @@ Status RunMetrics::writeCsv(const std::string& path) const {
                    static_cast<unsigned long long>(p.failedPlans),
                    static_cast<unsigned long long>(p.asyncWaits), p.planInFlight ? 1 : 0);
       putNumber(f, p.expectedLatencyMs);
-      std::fprintf(f, ",%u,%llu,%llu\n", p.viewGuardState,
-                   static_cast<unsigned long long>(p.viewGuardMoves),
+      std::fprintf(f, ",%llu,%u,%llu,%llu\n", static_cast<unsigned long long>(p.editorCuts),
+                   p.viewGuardState, static_cast<unsigned long long>(p.viewGuardMoves),
                    static_cast<unsigned long long>(p.viewGuardJumps));
     } else {
-      std::fputs(",,,,,,,,\n", f);  // the 8 planner columns, empty
+      std::fputs(",,,,,,,,,\n", f);  // the 9 planner columns, empty
     }
   }
   if (std::ferror(f)) return Status::failure("error writing " + path);

@@ -435,6 +435,7 @@ const char* const kMetricKeys[] = {"visibility_mean",
                                    "dropped_plans",
                                    "failed_plans",
                                    "async_waits",
+                                   "editor_cuts",
                                    "expected_latency_ms",
                                    "async_plans_measured",
                                    "plan_latency_ms_mean",
@@ -451,26 +452,11 @@ const char* const kMetricKeys[] = {"visibility_mean",
 
 // The planner's CSV columns (empty for a baseline), and the one only a real-time run fills.
 bool isPlannerColumn(const std::string& name) {
-  for (const char* column : {"plan_count",
-                             "scale_px",
-                             "scale_nx",
-                             "scale_py",
-                             "scale_ny",
-                             "fail_px",
-                             "fail_nx",
-                             "fail_py",
-                             "fail_ny",
-                             "best_cost",
-                             "mean5_cost",
-                             "plan_ms",
-                             "dropped_plans",
-                             "failed_plans",
-                             "async_waits",
-                             "plan_in_flight",
-                             "expected_latency_ms",
-                             "view_guard_state",
-                             "view_guard_moves",
-                             "view_guard_jumps"})
+  for (const char* column :
+       {"plan_count", "scale_px", "scale_nx", "scale_py", "scale_ny", "fail_px", "fail_nx",
+        "fail_py", "fail_ny", "best_cost", "mean5_cost", "plan_ms", "dropped_plans", "failed_plans",
+        "async_waits", "plan_in_flight", "expected_latency_ms", "editor_cuts", "view_guard_state",
+        "view_guard_moves", "view_guard_jumps"})
     if (name == column) return true;
   return false;
 }
@@ -536,7 +522,7 @@ void checkShortRun(const std::string& system) {
   ASSERT_TRUE(std::getline(csv, line));
   EXPECT_EQ(line, RunMetrics::csvHeader());
   const std::vector<std::string> header = splitCsvLine(line);
-  ASSERT_EQ(header.size(), 39u);
+  ASSERT_EQ(header.size(), 43u);
   int rows = 0;
   double visibilitySum = 0;
   while (std::getline(csv, line)) {

@@ -200,6 +200,8 @@ namespace Cinetrack.Tests
                         run.Near(Math.Sqrt(q.X * q.X + q.Y * q.Y + q.Z * q.Z + q.W * q.W), 1.0, 1e-6, "unit orientation");
                         var centre = new Double3(target.Position.X, target.Position.Y + 1.2, target.Position.Z);
                         double visibility = Scenario.Probe(scene, pose.Position, centre, origins, targets, classes);
+                        if (pose.Cut != 0 || pose.CutReason != (int)CutReason.None)
+                            run.Check(false, "frame " + frame + ": a cut while the target is in view");
                         if (t >= 2.0)
                         {
                             sum += visibility;
@@ -222,6 +224,7 @@ namespace Cinetrack.Tests
                               "view guard state " + stats.ViewGuardState + ", jumps " + stats.ViewGuardJumps);
                     run.Check(stats.LongFrameCuts == 0 && stats.LostCameraCuts == 0 && stats.AsyncWaits == 0,
                               "no long-frame or lost-camera cut, no async wait");
+                    run.Check(stats.EditorCuts == 0, "no editor cut while the target is in view");
                     string config = tracker.GetConfig();
                     run.Check(config.StartsWith("{") && config.Contains("\"horizon_s\": 5.0"),
                               "effective config " + (config.Length > 80 ? config.Substring(0, 80) : config));
