@@ -102,6 +102,8 @@ constexpr size_t kTargetStateSizeV0_1 = 88;
 constexpr size_t kCameraPoseSizeV0_1 = 96;
 constexpr size_t kTrackerStatsSizeV0_1 = 208;
 constexpr size_t kPlanInfoSizeV0_1 = 72;
+// ct_look_input's first version.
+constexpr size_t kLookInputFirstSize = 32;
 // ct_debug_draw's first version (after 0.2.0): 216 bytes with 64-bit pointers.
 constexpr size_t kDebugDrawFirstSize = 8 + 4 * sizeof(void*) + 32 + 17 * sizeof(double) + 8;
 

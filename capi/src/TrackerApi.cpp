@@ -18,7 +18,8 @@ static_assert(sizeof(ct_target_state) == kTargetStateSizeV0_1 &&
                   sizeof(ct_camera_pose) == kCameraPoseSizeV0_1 &&
                   offsetof(ct_tracker_stats, teleport_cuts) == kTrackerStatsSizeV0_1 &&
                   offsetof(ct_tracker_stats, async_waits) == kTrackerStatsSizeV0_1 + 24 &&
-                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 32 &&
+                  sizeof(ct_tracker_stats) == kTrackerStatsSizeV0_1 + 48 &&
+                  sizeof(ct_look_input) == kLookInputFirstSize &&
                   sizeof(ct_plan_info) == kPlanInfoSizeV0_1 &&
                   sizeof(ct_debug_draw) == kDebugDrawFirstSize,
               "an ABI struct changed size: append fields and keep the first-version sizes");
@@ -320,6 +321,32 @@ ct_status ct_tracker_set_predictor(ct_tracker tracker, ct_predictor_kind predict
   });
 }
 
+ct_status ct_tracker_set_look_input(ct_tracker tracker, const ct_look_input* input) {
+  return guarded("ct_tracker_set_look_input", [&]() -> ct_status {
+    if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
+    ct_look_input in;
+    if (ct_status s = readVersioned(input, kLookInputFirstSize, "look_input", in); s != CT_OK)
+      return s;
+    LookInput look;
+    switch (enumValue(in.mode)) {
+      case CT_LOOK_RATE:
+        look.mode = LookMode::Rate;
+        break;
+      case CT_LOOK_DELTA:
+        look.mode = LookMode::Delta;
+        break;
+      default:
+        return fail(
+            CT_ERROR_INVALID_ARGUMENT,
+            "look_input.mode: " + std::to_string(enumValue(in.mode)) + " is not a ct_look_mode");
+    }
+    look.yaw = in.yaw;
+    look.pitch = in.pitch;
+    look.zoom = in.zoom;
+    return fromStatus(tracker->tracker->setLookInput(look));
+  });
+}
+
 ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats) {
   return guarded("ct_tracker_get_stats", [&]() -> ct_status {
     if (ct_status s = requireTracker(tracker); s != CT_OK) return s;
@@ -363,6 +390,9 @@ ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats) 
     o.long_frame_cuts = st.longFrameCuts;
     o.lost_camera_cuts = st.lostCameraCuts;
     o.async_waits = st.asyncWaits;
+    o.look_state = static_cast<uint32_t>(st.lookState);
+    o.look_blocked = st.lookBlocked ? 1u : 0u;
+    o.look_offset_deg = st.lookOffsetDeg;
     writeVersioned(o, out_stats);
     return CT_OK;
   });

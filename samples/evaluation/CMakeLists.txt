@@ -12,6 +12,7 @@ add_library(cinetrack_evaluation STATIC
   Framing.cpp
   LocalSamplerCamera.cpp
   MatrixReport.cpp
+  OrbitScenario.cpp
   ParameterReader.cpp
   ProgressBar.cpp
   RunMetrics.cpp

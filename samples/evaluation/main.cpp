@@ -14,6 +14,7 @@
 #include "samples/evaluation/CameraSystem.h"
 #include "samples/evaluation/EvaluationRun.h"
 #include "samples/evaluation/MatrixReport.h"
+#include "samples/evaluation/OrbitScenario.h"
 #include "samples/evaluation/ProgressBar.h"
 
 namespace {
@@ -29,6 +30,7 @@ const char* const kUsage = R"(usage:
   cinetrack_evaluate --matrix --out DIR [--seeds 1,2,3] [--systems a,b] [--scenes a,b]
                      [--duration SECONDS] [--config-json FILE] [--set key=value ...]
                      [--no-target-body] [--realtime]
+  cinetrack_evaluate --orbit --out DIR
 
 Plays a scene at a fixed 60 Hz step (simulated time) with one camera system and writes
 DIR/<scene>/<system>/seed<S>/timeseries.csv and summary.json; --matrix runs every scene x
@@ -65,6 +67,9 @@ system x seed, writes DIR/matrix.json and prints a table.
   --matrix        run scenes x systems x seeds (default: 4 scenes, the 4 systems but
                   follow, seeds 1,2,3)
   --seeds, --systems, --scenes   comma-separated subsets for --matrix
+  --orbit         the player input scenario alone (scripted stick and mouse turns of 90
+                  and 180 degrees, in the open and beside a wall, each against a run
+                  without input): DIR/orbit/results.md, summary.json and yaw.csv
 cinetrack runs with threads.async false (true with --realtime) and tracks.seed S unless
 the config sets them.
 )";
@@ -394,6 +399,8 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return 0;
     }
+  if (argc == 4 && std::string(argv[1]) == "--orbit" && std::string(argv[2]) == "--out")
+    return runOrbitScenario(argv[3]);
   Options options;
   if (auto error = parseArguments(argc, argv, options)) {
     std::fprintf(stderr, "cinetrack_evaluate: %s\n\n%s", error->c_str(), kUsage);

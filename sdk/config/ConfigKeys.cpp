@@ -250,6 +250,24 @@ void addPlaybackAndThreadKeys(std::vector<ConfigKey>& keys) {
       });
 }
 
+void addOrbitKeys(std::vector<ConfigKey>& keys) {
+  keys.insert(keys.end(),
+              {
+                  number("orbit.pitch_min_deg", -89, C, 89, C, "deg", kRuntime,
+                         "the lowest elevation the player's pitch reaches",
+                         CT_FIELD(orbit.pitchMinDeg)),
+                  number("orbit.pitch_max_deg", -89, C, 89, C, "deg", kRuntime,
+                         "the highest elevation the player's pitch reaches",
+                         CT_FIELD(orbit.pitchMaxDeg)),
+                  number("orbit.recenter_idle_s", 0, C, kMaxOrbitSeconds, C, "s", kRuntime,
+                         "time without look input before the camera recenters",
+                         CT_FIELD(orbit.recenterIdleS)),
+                  number("orbit.recenter_time_s", 0, C, kMaxOrbitSeconds, C, "s", kRuntime,
+                         "how long the recentering takes (0: at once)",
+                         CT_FIELD(orbit.recenterTimeS)),
+              });
+}
+
 #undef CT_FIELD
 
 std::vector<ConfigKey> makeKeys() {
@@ -263,6 +281,7 @@ std::vector<ConfigKey> makeKeys() {
   addEvaluationKeys(keys);
   addPlaybackAndThreadKeys(keys);
   addFramingKeys(keys);
+  addOrbitKeys(keys);
   return keys;
 }
 
@@ -345,6 +364,7 @@ const std::vector<const char*>& crossKeyRules() {
   static const std::vector<const char*> rules = {
       "costs.distance_range_m: min must be below max",
       "adaptive_scale: min must not exceed max",
+      "orbit: pitch_min_deg must not exceed pitch_max_deg",
       "evaluation.continuity_blend_s: at most tracks.horizon_s when evaluation.continuity is "
       "\"blend\"",
       "tracks.count * tracks.steps * (target.samples + 1 inside probe + 1 sweep ray with "

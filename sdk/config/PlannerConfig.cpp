@@ -304,6 +304,10 @@ Status checkCrossKeyRules(const PlannerConfig& c) {
     return keyError("adaptive_scale", "min (" + formatNumber(c.adaptiveScale.min) +
                                           ") must not exceed max (" +
                                           formatNumber(c.adaptiveScale.max) + ")");
+  if (c.orbit.pitchMinDeg > c.orbit.pitchMaxDeg)
+    return keyError("orbit", "pitch_min_deg (" + formatNumber(c.orbit.pitchMinDeg) +
+                                 ") must not exceed pitch_max_deg (" +
+                                 formatNumber(c.orbit.pitchMaxDeg) + ")");
   const EvaluationConfig& e = c.evaluation;
   if (e.continuity == Continuity::Blend && e.continuityBlendS > c.tracks.horizonS)
     return keyError("evaluation.continuity_blend_s",

@@ -45,6 +45,8 @@ constexpr double kMaxCameraRadiusM = 10.0;
 // A fade back longer than this leaves the camera off its track for good: taken for a
 // mistake, like a margin of tens of metres.
 constexpr double kMaxViewGuardReleaseS = 10.0;
+// Longest orbit.recenter_idle_s and orbit.recenter_time_s, seconds.
+constexpr double kMaxOrbitSeconds = 3600.0;
 
 // "tracks": the candidate track set, sampled once at creation (all creation-only).
 struct TrackSetConfig {
@@ -196,6 +198,21 @@ struct FramingConfig {
   double deadZoneHeight = 0.0; // [0, 2]
 };
 
+// "orbit": the player's look input (ct_tracker_set_look_input, sdk/tracker/OrbitInput.h;
+// all run-time).
+struct OrbitConfig {
+  // Degrees: the camera's elevation above the sphere's centre that the player's pitch
+  // may reach, each in [-89, 89], min at most max.
+  double pitchMinDeg = -20;
+  double pitchMaxDeg = 60;
+  // Seconds without input before the camera recenters onto the planner's own track,
+  // [0, kMaxOrbitSeconds].
+  double recenterIdleS = 3.0;
+  // Seconds the recentering takes (a smoothstep of the offset to zero),
+  // [0, kMaxOrbitSeconds]; 0 drops the offset at once.
+  double recenterTimeS = 1.0;
+};
+
 // "threads": where plans run (all creation-only).
 struct ThreadConfig {
   bool async = true;  // plans on the tracker's worker thread; false: inside the update
@@ -215,6 +232,7 @@ struct PlannerConfig {
   PlaybackConfig playback;
   FramingConfig framing;
   ThreadConfig threads;
+  OrbitConfig orbit;
 
   double dt() const { return tracks.horizonS / tracks.steps; }
   double decaySigma() const { return costs.decaySigmaRatio * tracks.horizonS; }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sdk/config/ConfigKeys.h"
@@ -71,6 +72,18 @@ FramingSettings framingSettingsOf(const PlannerConfig& c) {
   const FramingConfig& f = c.framing;
   return FramingSettings{f.screenX,      f.screenY,       f.verticalFovDeg,
                          f.aspect,       f.deadZoneWidth, f.deadZoneHeight};
+}
+
+OrbitSettings orbitSettingsOf(const PlannerConfig& c) {
+  constexpr double kRadiansPerDegree = M_PI / 180.0;
+  return OrbitSettings{c.orbit.pitchMinDeg * kRadiansPerDegree,
+                       c.orbit.pitchMaxDeg * kRadiansPerDegree,
+                       c.orbit.recenterIdleS,
+                       c.orbit.recenterTimeS,
+                       c.costs.distanceMinM,
+                       c.costs.distanceMaxM,
+                       static_cast<float>(c.evaluation.rayEpsilonM),
+                       static_cast<float>(c.evaluation.cameraRadiusM)};
 }
 
 // Where no viewpoint qualifies at a reset or a cut (a corridor narrower, or a wall nearer,
@@ -173,6 +186,7 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
       viewGuard_(viewGuardSettingsOf(config)),
       aim_(config.playback.lookDampingS),
       framing_(framingSettingsOf(config)),
+      orbit_(orbitSettingsOf(config)),
       runner_(std::move(planner),
               PlanRunnerSettings{config.threads.async, config.threads.planPriority, std::move(pool)}) {
   // A first guess of the plan latency, replaced by the measured one after the first plan.
@@ -248,6 +262,7 @@ void Tracker::restartAt(const TargetState& target, const Vec3& heading, const Ve
   restartedAt_ = time_;
   aim_.restart();
   framing_.restart();
+  orbit_.restart();
   lastHeading_ = heading;
 }
 
@@ -317,6 +332,9 @@ void Tracker::fillJob(PlanJob& job, double startTime, const SceneSnapshotPtr& sn
   plan.fallbackHeading = lastHeading_;
   plan.scales = adaptive_.scales();
   plan.viewpoints = viewpoints_;
+  // The player's request comes first, ahead of the configured viewpoints.
+  if (auto requested = orbit_.goalViewpoint(lastHeading_))
+    plan.viewpoints.insert(plan.viewpoints.begin(), *requested);
 }
 
 void Tracker::launchPlan(double startTime, const SceneSnapshotPtr& snapshot) {
@@ -495,6 +513,7 @@ void Tracker::showPose(double dt, const TargetState& target, const SceneSnapshot
   if (sight.occlusionOnset) ++stats_.occlusionTriggers;
   if (sight.cameraInside) ++stats_.insideTriggers;
   sightSinceLaunch_.merge(sight);
+  pose.position = steerByPlayer(pose.position, centre, dt, snapshot);
   const uint64_t movesBefore = viewGuard_.moves();
   pose.position = viewGuard_.apply(*snapshot.rays, pose.position, centre, dt, sceneChanged);
   stats_.viewGuardMoves += viewGuard_.moves() - movesBefore;
@@ -511,6 +530,28 @@ void Tracker::showPose(double dt, const TargetState& target, const SceneSnapshot
   pose.lookAt = aim_.lookAt();
   const PlanResult* played = curve_.current().get();
   pose.visibility = played ? played->expectedVisibility(time_) : 1.0;
+}
+
+Vec3 Tracker::steerByPlayer(const Vec3& played, const Vec3& centre, double dt,
+                            const SceneSnapshot& snapshot) {
+  const Vec3 shown = orbit_.apply(*snapshot.rays, played, centre, dt);
+  // The goal changed: the plans should turn towards it (or back) without waiting.
+  if (orbit_.takeGoalChange()) schedule_.requestRetry();
+  stats_.lookState = static_cast<int>(orbit_.state());
+  stats_.lookBlocked = orbit_.blocked();
+  stats_.lookOffsetDeg = orbit_.offsetDeg();
+  return shown;
+}
+
+Status Tracker::setLookInput(const LookInput& input) {
+  const std::pair<const char*, double> values[] = {
+      {"yaw", input.yaw}, {"pitch", input.pitch}, {"zoom", input.zoom}};
+  for (const auto& [name, value] : values)
+    if (!(std::abs(value) <= kMaxLookInput))
+      return invalidArgument(std::string("look_input.") + name +
+                             ": must be finite and at most 100 in magnitude");
+  orbit_.setInput(input);
+  return Status::ok();
 }
 
 bool Tracker::sceneChangedSincePlan(const SceneSnapshot& snapshot) const {
@@ -540,6 +581,7 @@ void Tracker::applyStageSettings() {
   viewGuard_.setSettings(viewGuardSettingsOf(config_));
   aim_.setDamping(config_.playback.lookDampingS);
   framing_.setSettings(framingSettingsOf(config_));
+  orbit_.setSettings(orbitSettingsOf(config_));
 }
 
 TrackerDebug Tracker::debug() const {

@@ -26,6 +26,7 @@
 #include "sdk/tracker/Aim.h"
 #include "sdk/tracker/CutDetection.h"
 #include "sdk/tracker/Framing.h"
+#include "sdk/tracker/OrbitInput.h"
 #include "sdk/tracker/PlanRunner.h"
 #include "sdk/tracker/PlayedCurve.h"
 #include "sdk/tracker/ReplanSchedule.h"
@@ -80,6 +81,12 @@ struct TrackerStats {
   bool predictorFallback = false;  // the last plan's predictor fell back to constant velocity
   bool planInFlight = false;
   int goalViewpoint = -1;
+  // The player's orbit input (OrbitInput.h) at the last update: its state (an
+  // OrbitInput::State), whether the camera stopped short of the request at a surface,
+  // and the angle between the shown and the played directions from the sphere's centre.
+  int lookState = 0;
+  bool lookBlocked = false;
+  double lookOffsetDeg = 0;
 };
 
 // What a host draws to see the tracker's decisions (ct_tracker_get_debug): values and
@@ -133,6 +140,10 @@ class Tracker {
   // The host's prediction B(t): positions at step_s, starting now.
   Status setHostPrediction(const Vec3* positions, size_t count, double stepS);
   Status setPredictor(PredictorKind kind);
+  // The player's look request (ct_tracker_set_look_input), applied from the next update:
+  // rates are held until the next call, deltas add up until an update spends them.
+  // InvalidArgument for a value that is not finite or beyond kMaxLookInput.
+  Status setLookInput(const LookInput& input);
   PredictorKind predictorKind() const { return predictorKind_; }
 
   const TrackerStats& stats() const { return stats_; }
@@ -159,6 +170,9 @@ class Tracker {
   void launchPlanIfDue(const SceneSnapshotPtr& snapshot);
   void showPose(double dt, const TargetState& target, const SceneSnapshot& snapshot,
                 CameraPose& pose);
+  // The player's orbit offset on the played position (a step of showPose).
+  Vec3 steerByPlayer(const Vec3& played, const Vec3& centre, double dt,
+                     const SceneSnapshot& snapshot);
 
   // reset() against one snapshot.
   Status resetAgainst(const TargetState& target, const Vec3* cameraPosition,
@@ -226,6 +240,7 @@ class Tracker {
   ViewGuard viewGuard_;  // where the shown camera leaves the played curve for a clear view
   Aim aim_;
   Framing framing_;
+  OrbitInput orbit_;  // the player's look request, shown before any plan follows it
   // The last plan accepted, for debug drawing; a plan waiting for its start is in it too.
   std::shared_ptr<const PlanResult> lastAccepted_;
 

@@ -11,6 +11,11 @@ target_link_libraries(cinetrack_c_tracker_host PRIVATE cinetrack)
 cinetrack_c_host_defaults(cinetrack_c_tracker_host)
 add_test(NAME client.c_tracker_host COMMAND cinetrack_c_tracker_host)
 
+add_executable(cinetrack_c_orbit_host c_orbit_host.c)
+target_link_libraries(cinetrack_c_orbit_host PRIVATE cinetrack m)
+cinetrack_c_host_defaults(cinetrack_c_orbit_host)
+add_test(NAME client.c_orbit_host COMMAND cinetrack_c_orbit_host)
+
 add_executable(cinetrack_c_debug_draw_host c_debug_draw_host.c)
 target_link_libraries(cinetrack_c_debug_draw_host PRIVATE cinetrack)
 cinetrack_c_host_defaults(cinetrack_c_debug_draw_host)
@@ -45,7 +50,7 @@ add_test(NAME client.exported_symbols
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:cinetrack>
                  ${PROJECT_SOURCE_DIR}/capi/include/cinetrack/cinetrack.h)
 
-set_tests_properties(client.c_scene_host client.c_tracker_host client.c_debug_draw_host client.c_vulkan_backend_host
+set_tests_properties(client.c_scene_host client.c_tracker_host client.c_orbit_host client.c_debug_draw_host client.c_vulkan_backend_host
                      client.version_agrees client.exported_symbols PROPERTIES LABELS client)
 include(${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)

@@ -63,6 +63,21 @@ namespace Cinetrack
         ConstantVelocity = 2,
     }
 
+    /// <summary>ct_look_mode: how a LookInput's values are read.</summary>
+    public enum LookMode : int
+    {
+        Rate = 0,   // a stick: rad/s, held until the next call
+        Delta = 1,  // a mouse: rad, added up until an update spends them
+    }
+
+    /// <summary>ct_look_state (TrackerStats.LookState).</summary>
+    public enum LookState : uint
+    {
+        Off = 0,
+        Steering = 1,
+        Recentering = 2,
+    }
+
     [Flags]
     public enum InstanceFlags : uint
     {
@@ -161,6 +176,21 @@ namespace Cinetrack
         }
     }
 
+    /// <summary>ct_look_input: the player's look request. Positive yaw turns the view right,
+    /// positive pitch raises the camera, positive zoom (a natural log) moves it out.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct LookInput
+    {
+        public uint StructSize;
+        public int Mode;  // a LookMode
+        public double Yaw;
+        public double Pitch;
+        public double Zoom;
+
+        public static readonly uint Size = (uint)Marshal.SizeOf(typeof(LookInput));
+        public static LookInput Create() { var s = new LookInput(); s.StructSize = Size; return s; }
+    }
+
     /// <summary>ct_target_state. The wrappers set StructSize; for Native calls use Create().</summary>
     [StructLayout(LayoutKind.Sequential)]
     public struct TargetState
@@ -222,6 +252,9 @@ namespace Cinetrack
         public ulong LongFrameCuts;
         public ulong LostCameraCuts;
         public ulong AsyncWaits;
+        public uint LookState;  // a LookState
+        public uint LookBlocked;
+        public double LookOffsetDeg;
 
         public static readonly uint Size = (uint)Marshal.SizeOf(typeof(TrackerStats));
         public static TrackerStats Create() { var s = new TrackerStats(); s.StructSize = Size; return s; }
@@ -449,6 +482,9 @@ namespace Cinetrack
 
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
         public static extern Status ct_tracker_set_predictor(TrackerHandle tracker, PredictorKind predictor);
+
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
+        public static extern Status ct_tracker_set_look_input(TrackerHandle tracker, ref LookInput input);
 
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl)]
         public static extern Status ct_tracker_get_stats(TrackerHandle tracker, ref TrackerStats outStats);
@@ -957,6 +993,19 @@ namespace Cinetrack
         public void SetPredictor(PredictorKind predictor)
         {
             Native.Check(Native.ct_tracker_set_predictor(Handle, predictor), "ct_tracker_set_predictor");
+        }
+
+        /// <summary>The player's look request (ct_tracker_set_look_input), applied from the next
+        /// update: a stick's rates (rad/s, held until the next call) or a mouse's deltas (rad,
+        /// added up until an update spends them).</summary>
+        public void SetLookInput(LookMode mode, double yaw, double pitch, double zoom = 0)
+        {
+            var input = LookInput.Create();
+            input.Mode = (int)mode;
+            input.Yaw = yaw;
+            input.Pitch = pitch;
+            input.Zoom = zoom;
+            Native.Check(Native.ct_tracker_set_look_input(Handle, ref input), "ct_tracker_set_look_input");
         }
 
         /// <summary>Destroys the tracker (waiting for its plan in flight, if any).</summary>

@@ -62,6 +62,7 @@ MIN_AXIS_SCALE = 1e-6
 MAX_WORKER_THREADS = 1024
 MAX_VIEWPOINTS = 64
 MAX_PREDICTION_POINTS = 1 << 20
+MAX_LOOK_INPUT = 100.0
 
 IDENTITY = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0)
 
@@ -100,6 +101,17 @@ class PredictorKind(enum.IntEnum):
     BULLET = 0
     HOST = 1
     CONSTANT_VELOCITY = 2
+
+
+class LookMode(enum.IntEnum):
+    RATE = 0
+    DELTA = 1
+
+
+class LookState(enum.IntEnum):
+    OFF = 0
+    STEERING = 1
+    RECENTERING = 2
 
 
 # ---- Errors -------------------------------------------------------------------------------
@@ -245,6 +257,20 @@ class TrackerStats(_SizedStructure):
         ("long_frame_cuts", ctypes.c_uint64),
         ("lost_camera_cuts", ctypes.c_uint64),
         ("async_waits", ctypes.c_uint64),
+        ("look_state", ctypes.c_uint32),
+        ("look_blocked", ctypes.c_uint32),
+        ("look_offset_deg", ctypes.c_double),
+    ]
+
+
+class LookInput(_SizedStructure):
+    """ct_look_input: the player's look request (rad/s or rad; zoom as a natural log)."""
+    _fields_ = [
+        ("struct_size", ctypes.c_uint32),
+        ("mode", ctypes.c_int32),
+        ("yaw", ctypes.c_double),
+        ("pitch", ctypes.c_double),
+        ("zoom", ctypes.c_double),
     ]
 
 
@@ -337,6 +363,7 @@ STRUCTS = {
     "ct_target_state": TargetState,
     "ct_camera_pose": CameraPose,
     "ct_tracker_stats": TrackerStats,
+    "ct_look_input": LookInput,
     "ct_plan_info": PlanInfo,
     "ct_debug_draw": DebugDraw,
     "ct_context_desc": ContextDesc,
@@ -377,6 +404,7 @@ PROTOTYPES = [
     ("ct_tracker_set_prediction", _STATUS, [TrackerHandle, _P(ctypes.c_double), ctypes.c_uint32,
                                             ctypes.c_double]),
     ("ct_tracker_set_predictor", _STATUS, [TrackerHandle, ctypes.c_int32]),
+    ("ct_tracker_set_look_input", _STATUS, [TrackerHandle, ctypes.POINTER(LookInput)]),
     ("ct_tracker_get_stats", _STATUS, [TrackerHandle, _P(TrackerStats)]),
     ("ct_tracker_get_plan", _STATUS, [TrackerHandle, _P(PlanInfo), _P(ctypes.c_double), ctypes.c_uint32]),
     ("ct_tracker_get_debug", _STATUS, [TrackerHandle, _P(DebugDraw)]),
@@ -879,3 +907,12 @@ class Tracker(_Handle):
     def set_predictor(self, predictor):
         """predictor: a PredictorKind or its name ("bullet", "host", "constant_velocity")."""
         _lib.ct_tracker_set_predictor(self.handle, _enum_value(PredictorKind, predictor, "predictor"))
+
+    def set_look_input(self, yaw=0.0, pitch=0.0, zoom=0.0, mode=LookMode.RATE):
+        """The player's look request (ct_tracker_set_look_input), applied from the next
+        update. mode RATE (a stick: rad/s, held until the next call) or DELTA (a mouse: rad,
+        added up until an update spends them); a LookMode or its name ("rate", "delta").
+        Positive yaw turns the view right, positive pitch raises the camera, positive zoom
+        (a natural log of the distance's factor) moves it out."""
+        look = LookInput(mode=_enum_value(LookMode, mode, "mode"), yaw=yaw, pitch=pitch, zoom=zoom)
+        _lib.ct_tracker_set_look_input(self.handle, ctypes.byref(look))

@@ -120,6 +120,33 @@ typedef enum ct_predictor_kind {
   CT_PREDICTOR_FORCE_32BIT = 0x7FFFFFFF
 } ct_predictor_kind;
 
+/* How ct_look_input's values are read. */
+typedef enum ct_look_mode {
+  CT_LOOK_RATE = 0,  /* a stick: yaw and pitch in rad/s, zoom per second; held until the next call */
+  CT_LOOK_DELTA = 1, /* a mouse: yaw and pitch in rad, zoom as is; added up until an update spends them */
+  CT_LOOK_FORCE_32BIT = 0x7FFFFFFF
+} ct_look_mode;
+
+/* What the player's look input is doing (ct_tracker_stats.look_state). */
+typedef enum ct_look_state {
+  CT_LOOK_STATE_OFF = 0,         /* the camera shown is the planner's */
+  CT_LOOK_STATE_STEERING = 1,    /* input, or less than orbit.recenter_idle_s since the last */
+  CT_LOOK_STATE_RECENTERING = 2, /* fading back onto the planner's camera (orbit.recenter_time_s) */
+  CT_LOOK_STATE_FORCE_32BIT = 0x7FFFFFFF
+} ct_look_state;
+
+/* The player's look request: the camera orbits the target sphere's centre. */
+typedef struct ct_look_input {
+  uint32_t struct_size; /* sizeof(ct_look_input) */
+  int32_t mode;         /* ct_look_mode */
+  double yaw;           /* positive turns the view right (the camera moves to its left round the target) */
+  double pitch;         /* positive raises the camera (the view looks further down) */
+  double zoom;          /* natural log of the factor on the camera's distance; positive moves out */
+} ct_look_input;
+
+/* |yaw|, |pitch| and |zoom| of a ct_look_input are at most CT_MAX_LOOK_INPUT. */
+#define CT_MAX_LOOK_INPUT 100.0
+
 /* Documented maxima of the tracker calls. */
 #define CT_MAX_VIEWPOINTS 64u
 #define CT_MAX_PREDICTION_POINTS (1u << 20)
@@ -187,6 +214,13 @@ typedef struct ct_tracker_stats {
   /* updates that waited for the async plan in flight because the tracker's clock had
    * reached that plan's start time, running more than twice as fast as the wall clock. */
   uint64_t async_waits;
+  /* The player's look input (ct_tracker_set_look_input) at the last update: a
+   * ct_look_state, and 1 when the camera stopped short of the request at a surface; */
+  uint32_t look_state;
+  uint32_t look_blocked;
+  /* the angle between the shown camera's and the played track's directions from the
+   * target sphere's centre, degrees (0 while look_state is CT_LOOK_STATE_OFF). */
+  double look_offset_deg;
 } ct_tracker_stats;
 
 /* The played plan, for debug drawing. */
@@ -502,6 +536,28 @@ CT_API ct_status ct_tracker_set_prediction(ct_tracker tracker, const double* pos
 /* Switches the predictor for the following plans. With CT_PREDICTOR_HOST and no path given
  * yet, plans fall back to constant velocity (ct_tracker_stats.predictor_fallback says so). */
 CT_API ct_status ct_tracker_set_predictor(ct_tracker tracker, ct_predictor_kind predictor);
+
+/* Gives the player's look request, applied from the next ct_tracker_update: the camera
+ * shown turns in that update, about the target sphere's centre, and the plans take the
+ * direction asked for as their first goal viewpoint (ahead of those of
+ * ct_tracker_set_viewpoints, so ct_tracker_stats.goal_viewpoint counts it as 0) and follow
+ * it, still avoiding occlusion and collision. A direction blocked by geometry (the
+ * camera's radius, evaluation.camera_radius_m, touching a surface, or a surface between
+ * the target and the camera or on the camera's way) stops the camera at the nearest
+ * clear direction towards the planner's. The pitch keeps within orbit.pitch_min_deg and
+ * orbit.pitch_max_deg of elevation, the distance within costs.distance_range_m. After
+ * orbit.recenter_idle_s without input the camera recenters onto the planner's choice
+ * over orbit.recenter_time_s, and the goals return to the configured viewpoints.
+ *   CT_LOOK_RATE    a stick: the rates are held until the next call; call each frame, or
+ *                   once with zeros when the stick is released.
+ *   CT_LOOK_DELTA   a mouse: the deltas add up until the next update spends them.
+ * A reset or a cut drops the request. Without any call the tracker's poses are exactly
+ * those of a tracker without this input.
+ * Errors: INVALID_ARGUMENT (NULL tracker or input, struct_size smaller than the first
+ * ct_look_input, a mode that is no ct_look_mode, a value not finite or beyond
+ * CT_MAX_LOOK_INPUT, each naming the field); the tracker is then unchanged. The same
+ * thread rules as every tracker call: not concurrently with ct_tracker_update. */
+CT_API ct_status ct_tracker_set_look_input(ct_tracker tracker, const ct_look_input* input);
 
 /* Fills out_stats (struct_size set by the caller). */
 CT_API ct_status ct_tracker_get_stats(ct_tracker tracker, ct_tracker_stats* out_stats);

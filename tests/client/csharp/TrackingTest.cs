@@ -37,6 +37,7 @@ namespace Cinetrack.Tests
             run.Add("tracking.bad_input", () => BadInput(run));
             run.Add("tracking.viewpoints_prediction_reset", () => ViewpointsPredictionReset(run));
             run.Add("tracking.debug_draw", () => DebugDrawing(run));
+            run.Add("tracking.look_input", () => LookInputTurnsTheCamera(run));
             run.Add("scene.edits_and_rays", () => SceneEdits(run));
             run.Add("lifetimes_and_log", () => Lifetimes(run));
             return run.Run();
@@ -90,7 +91,7 @@ namespace Cinetrack.Tests
             { "ct_target_state", typeof(TargetState) }, { "ct_camera_pose", typeof(CameraPose) },
             { "ct_tracker_stats", typeof(TrackerStats) }, { "ct_plan_info", typeof(PlanInfo) },
             { "ct_debug_draw", typeof(DebugDraw) }, { "ct_context_desc", typeof(ContextDesc) },
-            { "ct_job_system", typeof(JobSystem) } };
+            { "ct_job_system", typeof(JobSystem) }, { "ct_look_input", typeof(LookInput) } };
 
         static string Pascal(string snake)
         {
@@ -237,6 +238,36 @@ namespace Cinetrack.Tests
                     run.Check(info.HasPlan == 1, "has a plan");
                     run.Check(polyline.Length == info.PointCount && polyline.All(p => p.IsFinite), "polyline of " + polyline.Length);
                     run.Check(mean >= 0.9, "mean visibility " + mean + " < 0.9: the camera did not keep the target in view");
+                }
+            }
+        }
+
+        // A stick at 2 rad/s turns the view right by 2/60 rad in the first frame: the
+        // camera's azimuth about the standing target's sphere centre falls by that much.
+        static void LookInputTurnsTheCamera(TestRun run)
+        {
+            using (var context = new Context(BackendKind.Embree))
+            using (var scene = context.CreateScene())
+            {
+                Scenario.Build(scene);
+                using (var tracker = scene.CreateTracker(Scenario.Config))
+                {
+                    var still = TargetState.Create();
+                    CameraPose pose = default(CameraPose);
+                    for (int frame = 0; frame < 60; ++frame) pose = tracker.Update(Scenario.Dt, still);
+                    run.Throws(() => tracker.SetLookInput(LookMode.Rate, double.NaN, 0), Status.InvalidArgument,
+                               "look_input.yaw", "NaN yaw");
+                    run.Throws(() => tracker.SetLookInput((LookMode)5, 0, 0), Status.InvalidArgument,
+                               "look_input.mode", "unknown mode");
+                    double before = Math.Atan2(pose.Position.X, pose.Position.Z);
+                    tracker.SetLookInput(LookMode.Rate, 2.0, 0);
+                    pose = tracker.Update(Scenario.Dt, still);
+                    double turned = before - Math.Atan2(pose.Position.X, pose.Position.Z);
+                    run.Near(turned, 2.0 * Scenario.Dt, 0.5 * 2.0 * Scenario.Dt, "first frame's turn");
+                    TrackerStats stats = tracker.GetStats();
+                    run.Check(stats.LookState == (uint)LookState.Steering, "look state " + stats.LookState);
+                    run.Check(stats.LookOffsetDeg > 0, "look offset " + stats.LookOffsetDeg);
+                    tracker.SetLookInput(LookMode.Rate, 0, 0);
                 }
             }
         }

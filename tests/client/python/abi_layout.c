@@ -57,6 +57,16 @@ int main(void) {
   FIELD(ct_tracker_stats, long_frame_cuts);
   FIELD(ct_tracker_stats, lost_camera_cuts);
   FIELD(ct_tracker_stats, async_waits);
+  FIELD(ct_tracker_stats, look_state);
+  FIELD(ct_tracker_stats, look_blocked);
+  FIELD(ct_tracker_stats, look_offset_deg);
+
+  STRUCT(ct_look_input);
+  FIELD(ct_look_input, struct_size);
+  FIELD(ct_look_input, mode);
+  FIELD(ct_look_input, yaw);
+  FIELD(ct_look_input, pitch);
+  FIELD(ct_look_input, zoom);
 
   STRUCT(ct_plan_info);
   FIELD(ct_plan_info, struct_size);

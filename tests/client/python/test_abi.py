@@ -122,7 +122,9 @@ class HeaderSyncTest(unittest.TestCase):
         enums = header_enums()
         mirrors = {"ct_status": (cinetrack.Status, "CT_"), "ct_backend_kind": (cinetrack.BackendKind, "CT_BACKEND_"),
                    "ct_log_level": (cinetrack.LogLevel, "CT_LOG_"), "ct_ray_class": (cinetrack.RayClass, "CT_RAY_"),
-                   "ct_predictor_kind": (cinetrack.PredictorKind, "CT_PREDICTOR_")}
+                   "ct_predictor_kind": (cinetrack.PredictorKind, "CT_PREDICTOR_"),
+                   "ct_look_mode": (cinetrack.LookMode, "CT_LOOK_"),
+                   "ct_look_state": (cinetrack.LookState, "CT_LOOK_STATE_")}
         self.assertEqual(sorted(enums), sorted(mirrors))
         for name, values in enums.items():
             enum_type, prefix = mirrors[name]

@@ -263,6 +263,41 @@ class TrackingTest(unittest.TestCase):
             tracker.update(scenario.DT, walking_target(62 * scenario.DT), out=pose)
             self.assertEqual(tuple(pose.orientation), held)
 
+    def test_look_input_turns_the_camera_in_the_same_frame(self):
+        """A stick at 2 rad/s turns the view right by 2/60 rad in the first frame (the
+        camera's azimuth about the target falls by that much); bad input names its field
+        and leaves the tracker as it was."""
+        config = {"threads": {"async": False}, "tracks": {"count": 300, "steps": 40},
+                  "prediction": {"predictor": "constant_velocity"}}
+        still = cinetrack.TargetState()
+
+        def azimuth(pose):
+            return math.atan2(pose.position[0], pose.position[2])
+
+        with cinetrack.Tracker(self.scene, config) as tracker:
+            pose = cinetrack.CameraPose()
+            for _ in range(60):
+                tracker.update(scenario.DT, still, out=pose)
+            for field, kwargs in (("yaw", {"yaw": float("nan")}), ("zoom", {"zoom": float("inf")})):
+                with self.assertRaises(CinetrackError) as caught:
+                    tracker.set_look_input(**kwargs)
+                self.assertEqual(caught.exception.status, Status.ERROR_INVALID_ARGUMENT)
+                self.assertIn("look_input." + field, caught.exception.message)
+            with self.assertRaises(ValueError):
+                tracker.set_look_input(yaw=1.0, mode="joystick")
+            before = azimuth(pose)
+            tracker.set_look_input(yaw=2.0, mode="rate")
+            tracker.update(scenario.DT, still, out=pose)
+            turned = before - azimuth(pose)
+            self.assertAlmostEqual(turned, 2.0 * scenario.DT, delta=0.5 * 2.0 * scenario.DT)
+            stats = tracker.stats()
+            self.assertEqual(stats.look_state, cinetrack.LookState.STEERING)
+            self.assertGreater(stats.look_offset_deg, 0.0)
+            tracker.set_look_input(mode=cinetrack.LookMode.RATE)
+            tracker.set_look_input(pitch=0.1, mode="delta")
+            tracker.update(scenario.DT, still, out=pose)
+            self.assertEqual(tracker.stats().look_state, cinetrack.LookState.STEERING)
+
     def test_plan_before_any_update(self):
         info, points = self.tracker.plan()
         self.assertFalse(info.has_plan)
