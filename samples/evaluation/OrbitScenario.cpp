@@ -37,7 +37,7 @@ struct Box {
 
 struct Case {
   const char* name;
-  bool wall;       // a wall along the target's left, 1.5 m from its path
+  bool wall;       // walls along both sides of the target's path, 1.5 m from it
   bool mouse;      // one delta of the whole turn, else the stick at kStickRate
   double turnDeg;  // the turn to the right the player asks for
 };
@@ -66,7 +66,10 @@ const uint32_t kCubeTriangles[12 * 3] = {0, 3, 2, 0, 2, 1, 4, 5, 6, 4, 6, 7, 0, 
 
 std::vector<Box> boxesOf(const Case& c) {
   std::vector<Box> boxes = {{Vec(-60, -1, -60), Vec(60, 0, 60)}};  // floor
-  if (c.wall) boxes.push_back({Vec(-2.0, 0, -40), Vec(-1.5, 4, 10)});
+  if (c.wall) {                                                    // a corridor 3 m wide
+    boxes.push_back({Vec(-2.0, 0, -40), Vec(-1.5, 4, 10)});
+    boxes.push_back({Vec(1.5, 0, -40), Vec(2.0, 4, 10)});
+  }
   return boxes;
 }
 
@@ -79,14 +82,19 @@ bool insideBox(const Vec& p, const Box& b) {
   return (p.array() > b.min.array()).all() && (p.array() < b.max.array()).all();
 }
 
+// Frames with input: one mouse delta, or the stick held until the turn is asked for.
+int inputFrames(const Case& c) {
+  return c.mouse ? 1 : static_cast<int>(std::lround(c.turnDeg / kDegrees / kStickRate / kDt));
+}
 double inputSeconds(const Case& c) {
-  return c.mouse ? kDt : c.turnDeg / kDegrees / kStickRate;
+  return inputFrames(c) * kDt;
 }
 
-double requestedAt(const Case& c, double sinceStart) {
-  if (sinceStart < 0) return 0;
+// The turn asked for by the end of input frame k (0 the first).
+double requestedAt(const Case& c, int k) {
+  if (k < 0) return 0;
   if (c.mouse) return c.turnDeg;
-  return std::min(c.turnDeg, (sinceStart + kDt) * kStickRate * kDegrees);
+  return std::min(c.turnDeg, (k + 1) * kDt * kStickRate * kDegrees);
 }
 
 struct World {
@@ -128,6 +136,7 @@ bool buildWorld(const std::vector<Box>& boxes, World& w) {
 
 const char* const kConfig =
     R"({"threads": {"async": false}, "prediction": {"predictor": "constant_velocity"},
+        "tracks": {"count": 600},
         "orbit": {"recenter_idle_s": 1.0, "recenter_time_s": 1.0}})";
 
 ct_target_state targetAt(double t) {
@@ -139,17 +148,18 @@ ct_target_state targetAt(double t) {
   return s;
 }
 
-void feedInput(ct_tracker tracker, const Case& c, double sinceStart) {
+// Before input frame k's update (k < 0 before the input begins).
+void feedInput(ct_tracker tracker, const Case& c, int k) {
   ct_look_input in;
   std::memset(&in, 0, sizeof in);
   in.struct_size = sizeof in;
   in.mode = c.mouse ? CT_LOOK_DELTA : CT_LOOK_RATE;
-  const double inputEnd = inputSeconds(c) - 0.5 * kDt;
+  const bool held = k >= 0 && k < inputFrames(c);
   if (c.mouse) {
-    if (sinceStart < 0 || sinceStart > inputEnd) return;
+    if (!held) return;
     in.yaw = c.turnDeg / kDegrees;
   } else {
-    in.yaw = sinceStart >= 0 && sinceStart < inputEnd ? kStickRate : 0.0;
+    in.yaw = held ? kStickRate : 0.0;
   }
   ct_tracker_set_look_input(tracker, &in);
 }
@@ -169,25 +179,27 @@ bool play(const Case& c, bool withInput, std::vector<Frame>& frames) {
   ct_tracker_stats stats;
   std::memset(&stats, 0, sizeof stats);
   stats.struct_size = sizeof stats;
-  const int total = static_cast<int>(std::lround((kSettleS + inputSeconds(c) + kAfterS) / kDt));
+  const int settle = static_cast<int>(std::lround(kSettleS / kDt));
+  const int total = settle + inputFrames(c) + static_cast<int>(std::lround(kAfterS / kDt));
   double azimuthBefore = 0;
   bool ok = true;
   for (int f = 1; f <= total && ok; ++f) {
-    const double t = f * kDt, sinceStart = t - kSettleS - kDt;
-    if (withInput) feedInput(tracker, c, sinceStart);
+    const double t = f * kDt;
+    const int k = f - settle - 1;  // the input frame
+    if (withInput) feedInput(tracker, c, k);
     const ct_target_state target = targetAt(t);
     ok = check(ct_tracker_update(tracker, kDt, &target, &pose), "update") &&
          check(ct_tracker_get_stats(tracker, &stats), "stats");
     const Vec camera(pose.position[0], pose.position[1], pose.position[2]);
     const Vec centre(target.position[0], 1.2, target.position[2]);
     const double azimuth = std::atan2(camera.x() - centre.x(), camera.z() - centre.z());
-    if (sinceStart < 0) {
+    if (k < 0) {
       azimuthBefore = azimuth;
       continue;
     }
     Frame fr;
-    fr.t = sinceStart + kDt;
-    fr.requestedDeg = withInput ? requestedAt(c, sinceStart) : 0.0;
+    fr.t = (k + 1) * kDt;
+    fr.requestedDeg = withInput ? requestedAt(c, k) : 0.0;
     fr.turnedDeg = std::remainder(azimuthBefore - azimuth, 2 * M_PI) * kDegrees;
     auto seen = probe.measure(camera, centre);
     fr.visibility = seen ? seen.value() : 0.0;
@@ -222,7 +234,7 @@ Window windowOf(const Case& c, const std::vector<Frame>& frames) {
   return w;
 }
 
-// The shown turn at sinceStart seconds after the input began (the frame nearest it).
+// The shown turn at the first frame ending at least this many seconds into the input.
 double turnedAt(const std::vector<Frame>& frames, double seconds) {
   for (const Frame& f : frames)
     if (f.t >= seconds - 1e-9) return f.turnedDeg;
@@ -238,7 +250,8 @@ nlohmann::ordered_json summarise(const Case& c, const std::vector<Frame>& in,
   nlohmann::ordered_json j;
   j["case"] = c.name;
   j["first_frame_share"] = firstRequested > 0 ? in.front().turnedDeg / firstRequested : 0.0;
-  j["error_at_0_5_s_deg"] = std::abs(requestedAt(c, 0.5 - kDt) - turnedAt(in, 0.5));
+  const int halfSecond = static_cast<int>(std::lround(0.5 / kDt)) - 1;
+  j["error_at_0_5_s_deg"] = std::abs(requestedAt(c, halfSecond) - turnedAt(in, 0.5));
   j["turn_reached_deg"] = reached;
   j["window_s"] = inputSeconds(c) + kWindowAfterS;
   j["visibility_input"] = wi.visibility;
@@ -279,9 +292,15 @@ int runOrbitScenario(const std::string& outDir) {
   std::ofstream yaw(dir / "yaw.csv");
   yaw << "case,t,requested_deg,shown_deg,shown_without_input_deg\n";
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  // The runs without input, one per scene, as long as its longest case (the 180-degree
+  // stick turn): each case's window is read from it.
+  std::vector<Frame> without[2];
+  for (const Case& c : kCases)
+    if (!c.mouse && c.turnDeg == 180 && !play(c, false, without[c.wall])) return 1;
   for (const Case& c : kCases) {
-    std::vector<Frame> in, none;
-    if (!play(c, true, in) || !play(c, false, none)) return 1;
+    std::vector<Frame> in;
+    const std::vector<Frame>& none = without[c.wall];
+    if (!play(c, true, in)) return 1;
     for (size_t i = 0; i < in.size() && i < none.size(); ++i)
       yaw << c.name << ',' << in[i].t << ',' << in[i].requestedDeg << ',' << in[i].turnedDeg << ','
           << none[i].turnedDeg << '\n';

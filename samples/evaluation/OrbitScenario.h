@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 #pragma once
 // The orbit scenario (cinetrack_evaluate --orbit): scripted stick and mouse input through
-// ct_tracker_set_look_input, in the open and beside a wall, each run against the same run
+// ct_tracker_set_look_input, in the open and between two walls, each run against the same run
 // without input. It measures how the shown camera answers the player (the first frame's
 // share of the requested yaw rate, the error after a 90-degree request), and what the
 // input costs the view (the probe's visibility, frames inside geometry or closer than the

@@ -68,7 +68,7 @@ system x seed, writes DIR/matrix.json and prints a table.
                   follow, seeds 1,2,3)
   --seeds, --systems, --scenes   comma-separated subsets for --matrix
   --orbit         the player input scenario alone (scripted stick and mouse turns of 90
-                  and 180 degrees, in the open and beside a wall, each against a run
+                  and 180 degrees, in the open and between two walls, each against a run
                   without input): DIR/orbit/results.md, summary.json and yaw.csv
 cinetrack runs with threads.async false (true with --realtime) and tracks.seed S unless
 the config sets them.

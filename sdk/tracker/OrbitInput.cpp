@@ -13,8 +13,9 @@ namespace cinetrack {
 namespace {
 
 constexpr double kDegreesPerRadian = 180.0 / M_PI;
-// Orbits tried on the arc from the track's to the one wanted when that one is blocked:
-// at 1/kArcSteps, 2/kArcSteps, ... of the way (about 11 degrees apart on a 90-degree arc).
+// Orbits tried on the arc from the track's to the one wanted when that one is blocked and
+// so is the orbit shown: at 1/kArcSteps, 2/kArcSteps, ... of the way (about 11 degrees
+// apart on a 90-degree arc).
 constexpr int kArcSteps = 8;
 // A goal viewpoint's elevation stays inside the open range Viewpoint takes.
 constexpr double kMaxGoalElevationDeg = 89.0;
@@ -185,17 +186,23 @@ Vec3 OrbitInput::nearestClear(const RaySnapshot& rays, const Vec3& played, const
     shown_ = wanted;
     return spots_[0];
   }
-  // Blocked: the arc back towards the track, nearest to the orbit wanted first.
-  spots_.clear();
+  // Blocked. First a half, a quarter, ... of this frame's step, then no step at all, so
+  // that a stick held against a wall keeps the camera still at it rather than stepping it
+  // back and forth; then the arc back towards the track, nearest to the orbit wanted first.
+  candidates_.clear();
+  for (const double f : {0.5, 0.25, 0.125, 0.0625, 0.0})
+    candidates_.push_back(between(shown_, wanted, f));
   for (int k = kArcSteps - 1; k >= 1; --k)
-    spots_.push_back(positionOf(between(track, wanted, double(k) / kArcSteps), centre));
+    candidates_.push_back(between(track, wanted, double(k) / kArcSteps));
+  spots_.clear();
+  for (const Orbit& o : candidates_) spots_.push_back(positionOf(o, centre));
   classify(rays, centre, spots_);
-  for (int i = 0; i < kArcSteps - 1; ++i)
+  for (size_t i = 0; i < candidates_.size(); ++i)
     if (clear_[i]) {
-      shown_ = between(track, wanted, double(kArcSteps - 1 - i) / kArcSteps);
+      shown_ = candidates_[i];
       return spots_[i];
     }
-  // Nothing on the arc is clear: the track, which the plans keep out of geometry.
+  // Nothing near is clear: the track, which the plans keep out of geometry.
   shown_ = track;
   return played;
 }

@@ -12,8 +12,9 @@
 // The shown camera never enters geometry for the player: each frame the orbit wanted is
 // checked with rays (not inside a closed mesh, sdk/ray/InsideProbe.h; the camera's radius
 // clear of every surface, sdk/ray/CameraClearance.h; a clear arm from the centre; a clear
-// path from where it was shown last). When it is blocked, the camera stops at the nearest
-// clear orbit on the arc from the track's orbit to the one wanted, or on the track itself.
+// path from where it was shown last). When it is blocked, the camera takes what it can of
+// this frame's step, else holds where it was shown, else stops at the nearest clear orbit
+// on the arc from the track's orbit to the one wanted, else shows the track itself.
 //
 // Angles: azimuth about world +Y, 0 with the camera on the centre's +Z side and growing
 // towards +X; elevation above the centre's horizontal plane. A positive yaw input turns
@@ -114,7 +115,7 @@ class OrbitInput {
   // The orbit the player asks for this frame, before the ray checks; nothing once the
   // recentering has ended.
   std::optional<Orbit> wanted(const Orbit& track, const Step& step, double dt);
-  // The nearest clear orbit to wanted on the arc from track; the track itself (returns
+  // The nearest clear orbit to wanted (see the file comment); the track itself (returns
   // played) when none is.
   Vec3 nearestClear(const RaySnapshot& rays, const Vec3& played, const Vec3& centre,
                     const Orbit& track, const Orbit& wanted);
@@ -134,6 +135,7 @@ class OrbitInput {
   double offsetDeg_ = 0;
   bool blocked_ = false;
   // Scratch, kept to spare the per-frame allocations.
+  std::vector<Orbit> candidates_;
   std::vector<Vec3> spots_;
   std::vector<RayQuery> queries_;
   std::vector<RayClass> classes_;

@@ -149,8 +149,8 @@ TEST_F(OrbitInputTest, ABlockedTurnStopsAtTheNearestClearDirection) {
   // and a camera of radius 0.2 keeps clear of it up to x = -1.8, -26.7 degrees.
   world.addBox(Vec3(-2.5, 0, -1), Vec3(-2, 3, 10));
   const double clearLimit = std::asin(-1.8 / 4.0);
-  // A quarter turn at once: the arc's points at 7/8 .. 1/8 of it are tried, the first
-  // clear is 2/8, -22.5 degrees (x = -1.53).
+  // A quarter turn at once: half of it (-45 degrees) is blocked, a quarter of it,
+  // -22.5 degrees (x = -1.53), is clear.
   orbit.setInput(mouse(M_PI / 2));
   Vec3 shown = orbit.apply(rays(), kPlayed, kCentre, kDt);
   EXPECT_NEAR((shown - onOrbit(-M_PI / 8, 0, 4)).norm(), 0, 1e-12);
