@@ -722,6 +722,35 @@ TEST(EvaluateCommand, HelpAndBadArguments) {
   std::filesystem::remove_all(dir);
 }
 
+// The orbit scenario (samples/evaluation/OrbitScenario.h) against the figures the player
+// input must meet: in the open the first frame shows at least half the requested yaw and
+// a 90-degree request is within 5 degrees after 0.5 s; between walls the camera stops
+// short of them; with or without input no frame puts the camera inside a box or within
+// the camera radius of one.
+TEST(EvaluateCommand, OrbitScenarioMeetsTheResponseFigures) {
+  const std::filesystem::path dir = freshDirectory("orbit");
+  ASSERT_EQ(runCli("--orbit --out \"" + dir.string() + "\"", dir / "log"), 0);
+  const Json rows = readJson(dir / "orbit" / "summary.json");
+  ASSERT_TRUE(rows.is_array());
+  ASSERT_EQ(rows.size(), 6u);
+  for (const Json& r : rows) {
+    const std::string name = r["case"].get<std::string>();
+    SCOPED_TRACE(name);
+    if (name.rfind("open_", 0) == 0) {
+      EXPECT_GE(r["first_frame_share"].get<double>(), 0.5);
+      EXPECT_LE(r["error_at_0_5_s_deg"].get<double>(), 5.0);
+      EXPECT_EQ(r["blocked_frames"].get<int>(), 0);
+    } else {
+      EXPECT_GT(r["blocked_frames"].get<int>(), 0);
+      EXPECT_LT(r["turn_reached_deg"].get<double>(), 60.0);
+    }
+    EXPECT_EQ(r["inside_frames_input"].get<int>(), 0);
+    EXPECT_EQ(r["closer_than_radius_frames_input"].get<int>(), 0);
+    EXPECT_GE(r["visibility_input"].get<double>(), r["visibility_no_input"].get<double>() - 0.01);
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // The dynamic scene with and without the target's body: the same camera, another scene
 // motion, and only the bodiless one has boxes standing inside the target sphere (the
 // scene's own seed buries it from 10.4 s on).
