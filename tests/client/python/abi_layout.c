@@ -64,6 +64,16 @@ int main(void) {
   FIELD(ct_tracker_stats, view_guard_jumps);
   FIELD(ct_tracker_stats, view_guard_state);
   FIELD(ct_tracker_stats, reserved_guard);
+  FIELD(ct_tracker_stats, look_state);
+  FIELD(ct_tracker_stats, look_blocked);
+  FIELD(ct_tracker_stats, look_offset_deg);
+
+  STRUCT(ct_look_input);
+  FIELD(ct_look_input, struct_size);
+  FIELD(ct_look_input, mode);
+  FIELD(ct_look_input, yaw);
+  FIELD(ct_look_input, pitch);
+  FIELD(ct_look_input, zoom);
 
   STRUCT(ct_plan_info);
   FIELD(ct_plan_info, struct_size);
