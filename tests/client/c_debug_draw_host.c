@@ -14,14 +14,6 @@
 #define STEPS 40
 #define MAX_POINTS (CT_DEBUG_BEST_TRACKS * (STEPS + 1))
 
-static ct_status addBox(ct_scene scene, uint32_t mesh, double x0, double y0, double z0, double x1,
-                        double y1, double z1) {
-  double t[16];
-  uint32_t id;
-  ct_test_box_transform(t, x0, y0, z0, x1, y1, z1);
-  return ct_scene_add_instance(scene, mesh, t, 0, &id);
-}
-
 static double distance(const double* a, const double* b) {
   const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
   return sqrt(dx * dx + dy * dy + dz * dz);
@@ -178,7 +170,7 @@ static int runGuard(ct_scene scene, uint32_t box) {
   {
     const double mx = 0.5 * (pose.position[0] + centre[0]);
     const double mz = 0.5 * (pose.position[2] + centre[2]);
-    CHECK(addBox(scene, box, mx - 0.2, 0, mz - 0.2, mx + 0.2, 2.2, mz + 0.2));
+    CHECK(ct_test_add_box(scene, box, mx - 0.2, 0, mz - 0.2, mx + 0.2, 2.2, mz + 0.2));
   }
   CHECK(ct_scene_commit(scene));
   memcpy(last, pose.position, sizeof last);
@@ -219,8 +211,8 @@ int main(void) {
   CHECK(ct_context_create(&desc, &context));
   CHECK(ct_scene_create(context, &scene));
   CHECK(ct_scene_add_mesh(scene, kUnitCube, 8, kUnitCubeTriangles, 12, &box));
-  CHECK(addBox(scene, box, -40, -1, -40, 40, 0, 40)); /* floor */
-  CHECK(addBox(scene, box, 1.5, 0, -30, 1.7, 3, 6));  /* a wall on the target's right */
+  CHECK(ct_test_add_box(scene, box, -40, -1, -40, 40, 0, 40)); /* floor */
+  CHECK(ct_test_add_box(scene, box, 1.5, 0, -30, 1.7, 3, 6));  /* a wall on the target's right */
   CHECK(ct_scene_commit(scene));
   failed = run(scene) || runGuard(scene, box);
   ct_scene_destroy(scene);

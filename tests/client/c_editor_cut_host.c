@@ -9,24 +9,16 @@
 
 #include "c_test_support.h"
 
-static ct_status addBox(ct_scene scene, uint32_t mesh, double x0, double y0, double z0, double x1,
-                        double y1, double z1) {
-  double t[16];
-  uint32_t id;
-  ct_test_box_transform(t, x0, y0, z0, x1, y1, z1);
-  return ct_scene_add_instance(scene, mesh, t, 0, &id);
-}
-
 /* The room x in [-5, 5], z in [-12, -4], 2.4 m high, closed on every side by 2 m of
  * wall: the target's path crosses the front wall (z = -4 to -2), a door kept closed. */
 static ct_status buildRoom(ct_scene scene, uint32_t box) {
   ct_status s = CT_OK;
-  if (s == CT_OK) s = addBox(scene, box, -40, -1, -40, 40, 0, 40);
-  if (s == CT_OK) s = addBox(scene, box, -7, 0, -4, 7, 4.4, -2);
-  if (s == CT_OK) s = addBox(scene, box, -7, 0, -14, 7, 4.4, -12);
-  if (s == CT_OK) s = addBox(scene, box, -7, 0, -12, -5, 4.4, -4);
-  if (s == CT_OK) s = addBox(scene, box, 5, 0, -12, 7, 4.4, -4);
-  if (s == CT_OK) s = addBox(scene, box, -5, 2.4, -12, 5, 4.4, -4);
+  if (s == CT_OK) s = ct_test_add_box(scene, box, -40, -1, -40, 40, 0, 40);
+  if (s == CT_OK) s = ct_test_add_box(scene, box, -7, 0, -4, 7, 4.4, -2);
+  if (s == CT_OK) s = ct_test_add_box(scene, box, -7, 0, -14, 7, 4.4, -12);
+  if (s == CT_OK) s = ct_test_add_box(scene, box, -7, 0, -12, -5, 4.4, -4);
+  if (s == CT_OK) s = ct_test_add_box(scene, box, 5, 0, -12, 7, 4.4, -4);
+  if (s == CT_OK) s = ct_test_add_box(scene, box, -5, 2.4, -12, 5, 4.4, -4);
   if (s == CT_OK) s = ct_scene_commit(scene);
   return s;
 }

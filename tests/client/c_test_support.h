@@ -62,4 +62,13 @@ static inline void ct_test_box_transform(double t[16], double x0, double y0, dou
   t[15] = 1;
 }
 
+/* A static instance of mesh stretched over [x0,x1]x[y0,y1]x[z0,z1] (the unit cube's box). */
+static inline ct_status ct_test_add_box(ct_scene scene, uint32_t mesh, double x0, double y0,
+                                        double z0, double x1, double y1, double z1) {
+  double t[16];
+  uint32_t id;
+  ct_test_box_transform(t, x0, y0, z0, x1, y1, z1);
+  return ct_scene_add_instance(scene, mesh, t, 0, &id);
+}
+
 #endif

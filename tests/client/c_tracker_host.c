@@ -8,14 +8,6 @@
 
 #include "c_test_support.h"
 
-static ct_status addBox(ct_scene scene, uint32_t mesh, double x0, double y0, double z0, double x1,
-                        double y1, double z1) {
-  double t[16];
-  uint32_t id;
-  ct_test_box_transform(t, x0, y0, z0, x1, y1, z1);
-  return ct_scene_add_instance(scene, mesh, t, 0, &id);
-}
-
 /* Fraction of 64 rays from the camera that reach the target sphere (radius 0.4 m). */
 static double probe(ct_scene scene, const double camera[3], const double centre[3]) {
   float origins[64 * 3], targets[64 * 3];
@@ -60,9 +52,9 @@ int main(void) {
   CHECK(ct_context_create(&desc, &context));
   CHECK(ct_scene_create(context, &scene));
   CHECK(ct_scene_add_mesh(scene, kUnitCube, 8, kUnitCubeTriangles, 12, &box));
-  CHECK(addBox(scene, box, -40, -1, -40, 40, 0, 40));    /* floor */
-  CHECK(addBox(scene, box, 1.5, 0, -30, 1.7, 3, 6));     /* a wall on the target's right */
-  CHECK(addBox(scene, box, -3.5, 0, -9, -2.5, 3, -8));   /* a pillar on its left */
+  CHECK(ct_test_add_box(scene, box, -40, -1, -40, 40, 0, 40));    /* floor */
+  CHECK(ct_test_add_box(scene, box, 1.5, 0, -30, 1.7, 3, 6));     /* a wall on the target's right */
+  CHECK(ct_test_add_box(scene, box, -3.5, 0, -9, -2.5, 3, -8));   /* a pillar on its left */
   CHECK(ct_scene_commit(scene));
 
   CHECK(ct_tracker_create(scene, "{\"threads\": {\"async\": false}, \"tracks\": {\"count\": 800}, \"prediction\": {\"predictor\": \"constant_velocity\"}}",
