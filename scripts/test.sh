@@ -98,8 +98,12 @@ if [ $sanitizers = 1 ]; then
   # build only. The camera-radius check and the point-camera replay play whole scenes in
   # sync mode, as SyncRecordings does here already, through the same code: under ASan each
   # takes minutes, so they run in the release tier alone, which keeps CI near 45 minutes.
+  # The two async reliability cases check how many plans an async tracker completes while
+  # the host runs ahead of the wall clock, a rate of the release build's plan time: an
+  # instrumented plan runs several times slower and falls under it with nothing wrong, so
+  # they too run in the release tier alone (the C host's other cases run here).
   ctest --test-dir build/asan "${ctest_args[@]}" \
-    -E '^(client\.(python|csharp|install|package|unity)\.|CameraRadius\.|SyncRecordingsPointCamera\.)' \
+    -E '^(client\.(python|csharp|install|package|unity)\.|CameraRadius\.|SyncRecordingsPointCamera\.|client\.reliability\.async_(faster_than_real_time|as_fast_as_the_host_runs)$)' \
     -LE engine
 fi
 
