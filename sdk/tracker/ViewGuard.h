@@ -88,9 +88,8 @@ class ViewGuard {
     Holding = 3,    // at the spot, until the view from the track is clear
   };
   State state() const;
-  // The shown camera minus the track's point, and that offset's velocity.
+  // The shown camera minus the track's point.
   const Vec3& offset() const { return offset_; }
-  const Vec3& velocity() const { return velocity_; }
   // Whether the shown camera is off the track: an offset is held or on its way.
   bool active() const { return state() != State::Idle; }
   // Frames in which the guard had to look for a new spot (the view from where it showed
