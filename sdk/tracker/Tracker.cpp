@@ -12,6 +12,7 @@
 #include "sdk/prediction/BulletPredictor.h"
 #include "sdk/prediction/PathHeading.h"
 #include "sdk/threads/TbbWorkerPool.h"
+#include "sdk/tracker/StageSettings.h"
 #include "sdk/viewpoints/TargetFrame.h"
 
 namespace cinetrack {
@@ -51,59 +52,6 @@ Vec3 currentHeading(const TargetState& t, const Vec3& previous) {
 // than lagging: in normal tracking it stays within about 1.1 times (the soak's farthest,
 // docs/RELIABILITY.md), so plans there keep their continuity.
 constexpr double kLostCameraDistanceRatio = 1.5;
-
-// The stages' settings, each read from the keys that describe it (ConfigKeys.cpp).
-ReplanSettings replanSettingsOf(const PlannerConfig& c) {
-  const ScheduleConfig& s = c.schedule;
-  return ReplanSettings{s.minIntervalS, s.intervalS, s.progress, s.deviationM};
-}
-SightProbeSettings sightProbeSettingsOf(const PlannerConfig& c) {
-  return SightProbeSettings{c.target.radiusM, static_cast<float>(c.evaluation.rayEpsilonM),
-                            c.schedule.occludedRays,
-                            static_cast<float>(c.evaluation.cameraRadiusM)};
-}
-ViewGuardSettings viewGuardSettingsOf(const PlannerConfig& c) {
-  ViewGuardSettings s;
-  s.releaseS = c.viewGuard.releaseS;
-  s.engageS = c.viewGuard.engageS;
-  s.maxSpeedMS = c.viewGuard.maxSpeedMS;
-  s.maxAccelMS2 = c.viewGuard.maxAccelMS2;
-  s.minDistanceM = c.viewGuard.minDistanceM;
-  s.targetRadius = c.target.radiusM;
-  s.rayEpsilon = static_cast<float>(c.evaluation.rayEpsilonM);
-  s.cameraRadius = static_cast<float>(c.evaluation.cameraRadiusM);
-  return s;
-}
-EditorCutSettings editorCutSettingsOf(const PlannerConfig& c) {
-  const double near = c.costs.distanceMinM;
-  return EditorCutSettings{c.cuts.enabled,
-                           c.cuts.minIntervalS,
-                           c.cuts.unseenS,
-                           c.cuts.minAngleDeg,
-                           c.target.radiusM,
-                           static_cast<float>(c.evaluation.rayEpsilonM),
-                           static_cast<float>(c.evaluation.cameraRadiusM),
-                           near,
-                           0.5 * (near + c.costs.distanceMaxM)};
-}
-
-FramingSettings framingSettingsOf(const PlannerConfig& c) {
-  const FramingConfig& f = c.framing;
-  return FramingSettings{f.screenX,      f.screenY,       f.verticalFovDeg,
-                         f.aspect,       f.deadZoneWidth, f.deadZoneHeight};
-}
-
-OrbitSettings orbitSettingsOf(const PlannerConfig& c) {
-  constexpr double kRadiansPerDegree = M_PI / 180.0;
-  return OrbitSettings{c.orbit.pitchMinDeg * kRadiansPerDegree,
-                       c.orbit.pitchMaxDeg * kRadiansPerDegree,
-                       c.orbit.recenterIdleS,
-                       c.orbit.recenterTimeS,
-                       c.costs.distanceMinM,
-                       c.costs.distanceMaxM,
-                       static_cast<float>(c.evaluation.rayEpsilonM),
-                       static_cast<float>(c.evaluation.cameraRadiusM)};
-}
 
 // Where no viewpoint qualifies at a reset or a cut (a corridor narrower, or a wall nearer,
 // than the viewpoints' distances), each viewpoint is tried again closer to the target
