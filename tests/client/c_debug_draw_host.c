@@ -199,18 +199,12 @@ static int runGuard(ct_scene scene, uint32_t box) {
 }
 
 int main(void) {
-  ct_context_desc desc;
   ct_context context;
   ct_scene scene;
   uint32_t box;
   int failed;
 
-  memset(&desc, 0, sizeof desc);
-  desc.struct_size = sizeof desc;
-  desc.backend = CT_BACKEND_EMBREE;
-  CHECK(ct_context_create(&desc, &context));
-  CHECK(ct_scene_create(context, &scene));
-  CHECK(ct_scene_add_mesh(scene, kUnitCube, 8, kUnitCubeTriangles, 12, &box));
+  CHECK(ct_test_open_world(&context, &scene, &box));
   CHECK(ct_test_add_box(scene, box, -40, -1, -40, 40, 0, 40)); /* floor */
   CHECK(ct_test_add_box(scene, box, 1.5, 0, -30, 1.7, 3, 6));  /* a wall on the target's right */
   CHECK(ct_scene_commit(scene));

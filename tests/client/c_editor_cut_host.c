@@ -34,7 +34,6 @@ static void targetAt(int frame, ct_target_state* t) {
 }
 
 int main(void) {
-  ct_context_desc desc;
   ct_context context;
   ct_scene scene;
   ct_tracker tracker;
@@ -45,12 +44,7 @@ int main(void) {
   int frame, cutFrame = -1, cuts = 0;
   const double dt = 1.0 / 60.0;
 
-  memset(&desc, 0, sizeof desc);
-  desc.struct_size = sizeof desc;
-  desc.backend = CT_BACKEND_EMBREE;
-  CHECK(ct_context_create(&desc, &context));
-  CHECK(ct_scene_create(context, &scene));
-  CHECK(ct_scene_add_mesh(scene, kUnitCube, 8, kUnitCubeTriangles, 12, &box));
+  CHECK(ct_test_open_world(&context, &scene, &box));
   CHECK(buildRoom(scene, box));
   /* Collisions cost five times the default, so that no plan takes the camera through the
    * walls after the target. */

@@ -56,7 +56,6 @@ static int badInputIsRefused(ct_tracker tracker) {
 }
 
 int main(void) {
-  ct_context_desc desc;
   ct_context context;
   ct_scene scene;
   ct_tracker tracker;
@@ -72,12 +71,7 @@ int main(void) {
   double before, start;
   int frame;
 
-  memset(&desc, 0, sizeof desc);
-  desc.struct_size = sizeof desc;
-  desc.backend = CT_BACKEND_EMBREE;
-  CHECK(ct_context_create(&desc, &context));
-  CHECK(ct_scene_create(context, &scene));
-  CHECK(ct_scene_add_mesh(scene, kUnitCube, 8, kUnitCubeTriangles, 12, &box));
+  CHECK(ct_test_open_world(&context, &scene, &box));
   ct_test_box_transform(t, -40, -1, -40, 40, 0, 40); /* floor */
   CHECK(ct_scene_add_instance(scene, box, t, 0, &id));
   CHECK(ct_scene_commit(scene));

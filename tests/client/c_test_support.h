@@ -1,8 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* What the C hosts of the ABI share: a status check that ends the host, a check that
- * counts and goes on, and the unit cube
- * every one of them builds its scene from. Plain C99, header only: each host is one
- * translation unit. */
+ * counts and goes on, the unit cube every one of them builds its scene from, and the
+ * world they open. Plain C99, header only: each host is one translation unit. */
 #ifndef CINETRACK_TESTS_C_TEST_SUPPORT_H
 #define CINETRACK_TESTS_C_TEST_SUPPORT_H
 
@@ -69,6 +68,25 @@ static inline ct_status ct_test_add_box(ct_scene scene, uint32_t mesh, double x0
   uint32_t id;
   ct_test_box_transform(t, x0, y0, z0, x1, y1, z1);
   return ct_scene_add_instance(scene, mesh, t, 0, &id);
+}
+
+/* What every scene host opens first: an Embree context of the default thread budget, an
+ * empty scene on it, and the unit cube as the scene's mesh *cube. The first failing
+ * call's status is returned, its message left for ct_last_error_message (CHECK prints it);
+ * what it opened before is left to the process's end, as the hosts end on a failure. */
+static inline ct_status ct_test_open_world(ct_context* context, ct_scene* scene, uint32_t* cube) {
+  ct_context_desc desc;
+  ct_status status;
+  *context = NULL;
+  *scene = NULL;
+  memset(&desc, 0, sizeof desc);
+  desc.struct_size = sizeof desc;
+  desc.backend = CT_BACKEND_EMBREE;
+  status = ct_context_create(&desc, context);
+  if (status != CT_OK) return status;
+  status = ct_scene_create(*context, scene);
+  if (status != CT_OK) return status;
+  return ct_scene_add_mesh(*scene, kUnitCube, 8, kUnitCubeTriangles, 12, cube);
 }
 
 #endif
