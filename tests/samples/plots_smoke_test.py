@@ -252,6 +252,12 @@ def main():
         run(os.path.join(PLOTS, "make_results.py"), results, figures, out)
         check(rt_block in open(out).read(), "make_results.py dropped the real-time block")
 
+        # The synthetic cinetrack run's jerk peaks on every switch (frame i % 15 == 0, where
+        # plan_count = i // 15 changes): each frame at the p95 sits at phase 0.
+        jerks = run(os.path.join(PLOTS, "jerk_by_replan.py"),
+                    os.path.join(matrix, "toy_maze", "cinetrack", "seed1"), "--window", "1")
+        check("jerk p95 50.0" in jerks and "frames >= p95 by phase: 0:11 1:0" in jerks and
+              "within 1 frames of a switch: 1.00" in jerks, "jerk_by_replan.py output:\n" + jerks)
         table = run(os.path.join(PLOTS, "print_table.py"), results)
         check("columns_gate  cinetrack" in table and "0.917" in table, "print_table.py output:\n" + table)
     finally:
