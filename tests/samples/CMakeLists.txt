@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # The shipped scenes, the scene loader, the dynamic-scene simulation and the target driver
-# (samples/common), and the tracker run through each scene from start to end: label
-# `scene`. Like the samples, the test reaches cinetrack through its C ABI only.
+# (samples/common): label `scene`. Like the samples, the test reaches cinetrack through
+# its C ABI only.
 if(NOT TARGET cinetrack_samples_common)
   return()  # samples not built (CINETRACK_BUILD_SAMPLES=OFF)
 endif()
@@ -14,24 +14,20 @@ cinetrack_target_defaults(cinetrack_samples_tests)
 gtest_discover_tests(cinetrack_samples_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS scene TIMEOUT 300)
 
-# Every shipped scene's poses, frame by frame, against the hashes recorded in
-# recordings/: a refactoring of the tracker keeps them bit-identical. Label `scene`.
-add_executable(cinetrack_recordings_tests recordings_test.cpp)
-target_link_libraries(cinetrack_recordings_tests PRIVATE cinetrack_samples_common cinetrack GTest::gtest_main)
-target_compile_definitions(cinetrack_recordings_tests PRIVATE
-  CINETRACK_RECORDINGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/recordings")
-cinetrack_target_defaults(cinetrack_recordings_tests)
-gtest_discover_tests(cinetrack_recordings_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                     PROPERTIES LABELS scene TIMEOUT 300)
-
-# The camera's radius on every shipped scene: the shown camera against each static
-# triangle, by brute force. Label `scene`.
-add_executable(cinetrack_camera_radius_tests camera_radius_test.cpp)
+# Each shipped scene played once in sync mode from start to end, checked three ways on
+# that run: its poses frame by frame against the hashes recorded in recordings/ (a
+# refactoring of the tracker keeps them bit-identical), the shown camera never closer
+# than its radius to a static triangle (by brute force), and a sane run (finite, never
+# inside static geometry, plans all along, the driver arrived). The point-camera runs
+# replay their hashes alone. Label `scene`.
+add_executable(cinetrack_sync_runs_tests sync_runs_test.cpp)
 # The SDK (static) for its closest-point routine only; the runs go through the C ABI.
-target_link_libraries(cinetrack_camera_radius_tests PRIVATE cinetrack_samples_common cinetrack cinetrack_sdk
-                                                            GTest::gtest_main)
-cinetrack_target_defaults(cinetrack_camera_radius_tests)
-gtest_discover_tests(cinetrack_camera_radius_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+target_link_libraries(cinetrack_sync_runs_tests PRIVATE cinetrack_samples_common cinetrack cinetrack_sdk
+                                                        GTest::gtest_main)
+target_compile_definitions(cinetrack_sync_runs_tests PRIVATE
+  CINETRACK_RECORDINGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/recordings")
+cinetrack_target_defaults(cinetrack_sync_runs_tests)
+gtest_discover_tests(cinetrack_sync_runs_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS scene TIMEOUT 300)
 
 # The samples' renderer (samples/render), label `scene` too.

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The paper's four evaluation scenes and the hard scenes as shipped data, the loader's
 // validation, mesh files through assimp, path movers, the dynamic scene's determinism,
-// the target driver, the target's path clear of geometry, and the tracker run through
-// every paper scene from start to end. Everything reaches cinetrack through its C ABI,
-// as a sample.
+// the target driver and the target's path clear of geometry (the tracker through each
+// paper scene: sync_runs_test.cpp). Everything reaches cinetrack through its C ABI, as a
+// sample.
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -1130,148 +1129,6 @@ TEST(ScenePaths, TargetNeverPassesThroughGeometry) {
                       << ") is " << (classes[i] == CT_RAY_COLLIDED ? "collided" : "occluded");
     EXPECT_EQ(blocked, 0) << "of " << classes.size() << " rays";
   }
-}
-
-// ---- The tracker through each scene (the issue's "done when") ---------------------------
-
-// The fraction of 64 rays from the camera reaching the target sphere (0 when the camera
-// is within 0.7 m of its centre), as the evaluation measures it.
-double probeVisibility(ct_scene scene, const Vec3& camera, const Vec3& centre) {
-  if ((camera - centre).norm() < 0.7) return 0.0;
-  std::vector<std::pair<Vec3, Vec3>> rays;
-  for (int i = 0; i < 64; ++i) {
-    const double y = 1.0 - (2.0 * i + 1.0) / 64.0;
-    const double radius = std::sqrt(1.0 - y * y);
-    const double phi = 2.399963229728653 * i;
-    rays.emplace_back(camera,
-                      centre + 0.4 * Vec3(radius * std::cos(phi), y, radius * std::sin(phi)));
-  }
-  const std::vector<uint8_t> classes = classify(scene, rays);
-  return static_cast<double>(std::count(classes.begin(), classes.end(), uint8_t{CT_RAY_VISIBLE})) /
-         64.0;
-}
-
-struct TrackerDeleter {
-  void operator()(ct_tracker_t* tracker) const { ct_tracker_destroy(tracker); }
-};
-
-// The smoke test runs the issue's "done when" configuration: every default (2400 tracks,
-// the Bullet predictor) with plans inside the update call so the run is deterministic, at
-// the evaluation's 60 Hz. On 2 cores the four runs take about 1.5 minutes.
-// CINETRACK_SMOKE_CONFIG and CINETRACK_SMOKE_HZ override both for experiments, e.g.
-// '{"threads": {"async": false}, "tracks": {"count": 600}}' and 30 for a quick look. (With either
-// cut the camera has been seen to clip the toy maze's walls beside its doorways: see
-// samples/scenes/README.md.)
-std::string smokeConfig() {
-  const char* config = std::getenv("CINETRACK_SMOKE_CONFIG");
-  return config ? config : R"({"threads": {"async": false}})";
-}
-// The dynamic scene's physics steps at 120 Hz whatever the frame rate, so its motion is
-// the same at any rate that divides it.
-double smokeFrameSeconds() {
-  const char* hz = std::getenv("CINETRACK_SMOKE_HZ");
-  return 1.0 / (hz ? std::atof(hz) : 60.0);
-}
-
-void runTrackerThroughScene(const std::string& name) {
-  const std::string config = smokeConfig();
-  const double kSmokeFrameSeconds = smokeFrameSeconds();
-  ASSERT_GT(kSmokeFrameSeconds, 0);
-  CtWorld world;
-  LoadedScene scene = loadOrFail(name, world);
-  ASSERT_FALSE(scene.geometry.instances.empty());
-  const bool staticScene = !scene.description.isDynamic();
-  Result<std::unique_ptr<DynamicSimulation>> simulation = DynamicSimulation::create(scene);
-  ASSERT_TRUE(simulation) << simulation.error();
-  DynamicSimulation& sim = *simulation.value();
-  Result<TargetDriver> driverResult =
-      TargetDriver::create(scene.description.target, kSmokeFrameSeconds);
-  ASSERT_TRUE(driverResult) << driverResult.error();
-  TargetDriver& driver = driverResult.value();
-
-  ct_tracker tracker = nullptr;
-  ASSERT_EQ(ct_tracker_create(world.scene(), config.c_str(), &tracker), CT_OK)
-      << ct_last_error_message();
-  const std::unique_ptr<ct_tracker_t, TrackerDeleter> owner(tracker);
-  const double* start =
-      scene.description.cameraPosition ? scene.description.cameraPosition->data() : nullptr;
-  ASSERT_EQ(ct_tracker_reset(tracker, &driver.state(), start), CT_OK) << ct_last_error_message();
-
-  const auto began = std::chrono::steady_clock::now();
-  const int frames =
-      static_cast<int>(std::ceil(scene.description.durationS / kSmokeFrameSeconds - 1e-9));
-  int nonFinite = 0, insideStatic = 0, insideMoving = 0;
-  double visibilitySum = 0;
-  for (int f = 0; f < frames; ++f) {
-    const ct_target_state& target = driver.step();
-    ASSERT_TRUE(sim.advance(kSmokeFrameSeconds));
-    const Status published = sim.publish(scene.geometry, world.scene());
-    ASSERT_TRUE(published) << published.message();
-    ct_camera_pose pose;
-    std::memset(&pose, 0, sizeof pose);
-    pose.struct_size = sizeof pose;
-    ASSERT_EQ(ct_tracker_update(tracker, kSmokeFrameSeconds, &target, &pose), CT_OK)
-        << "t = " << driver.time() << ": " << ct_last_error_message();
-    const double* numbers[] = {pose.position, pose.orientation, pose.look_at};
-    const int counts[] = {3, 4, 3};
-    bool finite = std::isfinite(pose.visibility);
-    for (int k = 0; k < 3; ++k)
-      for (int i = 0; i < counts[k]; ++i) finite = finite && std::isfinite(numbers[k][i]);
-    if (!finite && ++nonFinite <= 3)
-      ADD_FAILURE() << "t = " << driver.time() << ": the camera pose is not finite";
-    if (!finite) continue;
-    const Vec3 camera = toVec3(pose.position);
-    if (const int inside =
-            findInstanceContaining(scene.geometry, camera, InstanceFilter::StaticOnly);
-        inside >= 0) {
-      if (++insideStatic <= 5)
-        ADD_FAILURE() << "t = " << driver.time() << ": the camera at (" << camera.transpose()
-                      << ") is inside "
-                      << scene.geometry.instances[static_cast<size_t>(inside)].name;
-    } else if (findInstanceContaining(scene.geometry, camera) >= 0) {
-      ++insideMoving;  // a box fell on the camera, or the wall swept over it: reported, not a
-                       // failure
-    }
-    visibilitySum +=
-        probeVisibility(world.scene(), camera, toVec3(target.position) + Vec3(0, 1.2, 0));
-  }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-  ct_tracker_stats stats;
-  std::memset(&stats, 0, sizeof stats);
-  stats.struct_size = sizeof stats;
-  ASSERT_EQ(ct_tracker_get_stats(tracker, &stats), CT_OK);
-  EXPECT_EQ(stats.predictor, CT_PREDICTOR_BULLET);
-  EXPECT_EQ(stats.failed_plans, 0u);
-  EXPECT_GT(stats.plans, static_cast<uint64_t>(scene.description.durationS * 3));
-  EXPECT_TRUE(driver.arrived());
-  EXPECT_EQ(nonFinite, 0);
-  EXPECT_EQ(insideStatic, 0);
-  if (staticScene) {
-    EXPECT_EQ(insideMoving, 0);
-  }
-  const double meanVisibility = visibilitySum / frames;
-  ::testing::Test::RecordProperty("mean_visibility", std::to_string(meanVisibility));
-  std::printf(
-      "%s (%s): %d frames at %.0f Hz, %llu plans (last %.1f ms), mean visibility %.3f, camera "
-      "inside "
-      "moving objects in %d frames; %.1f s\n",
-      name.c_str(), config.c_str(), frames, 1.0 / kSmokeFrameSeconds,
-      static_cast<unsigned long long>(stats.plans), stats.last_plan_ms, meanVisibility,
-      insideMoving, seconds);
-}
-
-TEST(TrackerThroughScene, ToyMaze) {
-  runTrackerThroughScene("toy_maze");
-}
-TEST(TrackerThroughScene, ColumnsGate) {
-  runTrackerThroughScene("columns_gate");
-}
-TEST(TrackerThroughScene, Spheres) {
-  runTrackerThroughScene("spheres");
-}
-TEST(TrackerThroughScene, Dynamic) {
-  runTrackerThroughScene("dynamic");
 }
 
 }  // namespace
