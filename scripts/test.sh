@@ -95,15 +95,15 @@ if [ $sanitizers = 1 ]; then
   # hosts load the library into runtimes that do not mix with ASan, and the install and
   # package tests build uninstrumented hosts against it; the engine tests (label engine)
   # load the glue into Godot, which is not built with ASan: those run against the release
-  # build only. The camera-radius check and the point-camera replay play whole scenes in
-  # sync mode, as SyncRecordings does here already, through the same code: under ASan each
-  # takes minutes, so they run in the release tier alone, which keeps CI near 45 minutes.
+  # build only. SyncRuns plays each shipped scene once in sync mode here; the point-camera
+  # replay plays them again through the same code with another config: under ASan each run
+  # takes minutes, so that replay runs in the release tier alone.
   # The two async reliability cases check how many plans an async tracker completes while
   # the host runs ahead of the wall clock, a rate of the release build's plan time: an
   # instrumented plan runs several times slower and falls under it with nothing wrong, so
   # they too run in the release tier alone (the C host's other cases run here).
   ctest --test-dir build/asan "${ctest_args[@]}" \
-    -E '^(client\.(python|csharp|install|package|unity)\.|CameraRadius\.|SyncRecordingsPointCamera\.|client\.reliability\.async_(faster_than_real_time|as_fast_as_the_host_runs)$)' \
+    -E '^(client\.(python|csharp|install|package|unity)\.|SyncRecordingsPointCamera\.|client\.reliability\.async_(faster_than_real_time|as_fast_as_the_host_runs)$)' \
     -LE engine
 fi
 
