@@ -31,7 +31,17 @@ struct FrameInput {
 
 struct CameraPose {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  // The point the system aims at (the CSV's look_* columns).
   Eigen::Vector3d lookAt = Eigen::Vector3d::Zero();
+  // The unit direction the camera faces, where it may differ from the way to lookAt: a
+  // framing shows the aimed point off the screen's centre (cinetrack's orientation,
+  // docs/CONFIG.md "Framing"). Empty: the camera faces lookAt.
+  std::optional<Eigen::Vector3d> viewDirection;
+
+  // A point straight ahead of the camera, for a renderer that looks from position at it.
+  Eigen::Vector3d facedPoint() const {
+    return viewDirection ? Eigen::Vector3d(position + *viewDirection) : lookAt;
+  }
 };
 
 // What a planner reports about itself each frame (cinetrack's ct_tracker_stats); the

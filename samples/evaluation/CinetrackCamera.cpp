@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "samples/evaluation/CinetrackCamera.h"
 
+#include <Eigen/Geometry>
 #include <cstring>
 #include <vector>
 
@@ -73,6 +74,10 @@ Result<CameraPose> CinetrackCamera::update(const FrameInput& frame) {
   CameraPose result;
   result.position = Eigen::Vector3d(pose.position[0], pose.position[1], pose.position[2]);
   result.lookAt = Eigen::Vector3d(pose.look_at[0], pose.look_at[1], pose.look_at[2]);
+  // The quaternion (x, y, z, w) turns the camera's local -Z, its viewing direction.
+  const Eigen::Quaterniond orientation(pose.orientation[3], pose.orientation[0],
+                                       pose.orientation[1], pose.orientation[2]);
+  result.viewDirection = Eigen::Vector3d(orientation.normalized() * Eigen::Vector3d(0, 0, -1));
   return result;
 }
 

@@ -308,7 +308,7 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
       if (scene.description.isDynamic()) renderer->updateTransforms(scene.geometry);
       RenderCamera camera;
       camera.position = record.camera;
-      camera.lookAt = record.lookAt;
+      camera.lookAt = pose->facedPoint();
       Image image = renderer->render(camera, record.targetCentre, framing.targetRadius,
                                      request.renderWidth, request.renderHeight);
       if (request.renderDebug)

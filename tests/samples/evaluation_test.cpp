@@ -6,6 +6,7 @@
 // its C ABI, as the runner does.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -656,6 +657,54 @@ TEST(EvaluationRun, CinetrackConfigTakesTheRunnerSettingsUnlessTheParametersSetT
   EXPECT_EQ(config[Json::json_pointer(kCinetrackAsyncKey)], false);
   EXPECT_EQ(config[Json::json_pointer(kCinetrackSeedKey)], 9);
   EXPECT_EQ(config.dump(), R"({"threads":{"async":false},"tracks":{"seed":9}})");
+}
+
+// Where point appears, in normalised device coordinates, from a camera at eye looking at
+// faced with zero roll and the renderer's 60 degree vertical field of view
+// (samples/render: right = forward x +Y, up = right x forward).
+Eigen::Vector2d renderedScreenPosition(const Vector3d& eye, const Vector3d& faced,
+                                       const Vector3d& point, double aspect) {
+  const Vector3d forward = (faced - eye).normalized();
+  const Vector3d right = forward.cross(Vector3d::UnitY()).normalized();
+  const Vector3d up = right.cross(forward);
+  const Vector3d toPoint = point - eye;
+  const double tanHalfFov = std::tan(30.0 * 3.14159265358979323846 / 180.0);
+  const double depth = toPoint.dot(forward);
+  return Eigen::Vector2d(toPoint.dot(right) / (depth * tanHalfFov * aspect),
+                         toPoint.dot(up) / (depth * tanHalfFov));
+}
+
+// cinetrack's framing turns the camera off the point it aims at; the pose's view direction
+// is what the rendered frames look along, so the aimed point lands where the framing asks.
+TEST(CinetrackCamera, ViewDirectionShowsTheAimedPointWhereTheFramingAsks) {
+  CtWorld world;
+  addWall(world, -6.0);
+  const Vector3d centre(0, 1.2, 0), heading(0, 0, -1);
+  const double aspect = 16.0 / 9.0;  // framing.aspect's default
+  for (const Eigen::Vector2d& wanted :
+       {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.3, 0), Eigen::Vector2d(-0.333, 0.333)}) {
+    Json parameters = Json{{"tracks", {{"count", 50}}}};
+    parameters["framing"] = Json{{"screen_x", wanted.x()}, {"screen_y", wanted.y()}};
+    Result<std::unique_ptr<CameraSystem>> made = makeCameraSystem(
+        "cinetrack", parameters, world.scene(), Framing(), CinetrackRunSettings{1, false});
+    ASSERT_TRUE(made) << made.error();
+    CameraSystem& camera = *made.value();
+    ASSERT_TRUE(camera.reset(frameAt(centre, heading, 0), std::nullopt));
+    Result<CameraPose> pose = camera.update(frameAt(centre, heading, 1.0 / 60));
+    ASSERT_TRUE(pose) << pose.error();
+    ASSERT_TRUE(pose->viewDirection.has_value());
+    EXPECT_NEAR(pose->viewDirection->norm(), 1.0, 1e-12);
+    EXPECT_LT((pose->facedPoint() - pose->position - *pose->viewDirection).norm(), 1e-12);
+    const Eigen::Vector2d seen =
+        renderedScreenPosition(pose->position, pose->facedPoint(), pose->lookAt, aspect);
+    EXPECT_NEAR(seen.x(), wanted.x(), 1e-6) << "asked " << wanted.transpose();
+    EXPECT_NEAR(seen.y(), wanted.y(), 1e-6) << "asked " << wanted.transpose();
+  }
+  // A system without a view direction faces the point it aims at.
+  CameraPose plain;
+  plain.position = Vector3d(1, 2, 3);
+  plain.lookAt = Vector3d(0, 1.2, 0);
+  EXPECT_EQ(plain.facedPoint(), plain.lookAt);
 }
 
 TEST(EvaluationRun, RendersEveryNthFrame) {
