@@ -17,7 +17,10 @@ import tempfile
 
 try:
     import numpy as np
-    import matplotlib  # noqa: F401
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401
 except ImportError as missing:
     print("SKIP: needs python3-numpy and python3-matplotlib (%s)" % missing)
     sys.exit(77)
@@ -251,6 +254,35 @@ def main():
               "load or command missing")
         run(os.path.join(PLOTS, "make_results.py"), results, figures, out)
         check(rt_block in open(out).read(), "make_results.py dropped the real-time block")
+
+        # The framing strip: a frame of each run with the run's asked screen position; a run
+        # framed for another field of view than the renderer's is refused.
+        framing_runs = []
+        for name, framing in (("centre", {}), ("thirds", {"screen_x": -0.333, "screen_y": 0.333,
+                                                         "dead_zone_width": 0.3}),
+                              ("zoomed", {"vertical_fov_deg": 40})):
+            run_dir = os.path.join(work, "framing", name)
+            os.makedirs(os.path.join(run_dir, "frames"))
+            matplotlib.pyplot.imsave(os.path.join(run_dir, "frames", "frame_00030.png"),
+                                     np.full((36, 64, 3), 0.5))
+            with open(os.path.join(run_dir, "summary.json"), "w") as f:
+                json.dump({"config": {"framing": framing}}, f)
+            framing_runs.append(run_dir)
+        strip = os.path.join(work, "framing.png")
+        make_strip = os.path.join(PLOTS, "make_framing_strip.py")
+        run(make_strip, strip, framing_runs[0], framing_runs[1], "--frame", "30", "--labels", "a,b")
+        check(os.path.getsize(strip) > 1000, "framing.png is empty")
+        refused = subprocess.run([sys.executable, make_strip, strip, framing_runs[2], "--frame", "30"],
+                                 capture_output=True, text=True)
+        check(refused.returncode == 2 and "vertical_fov_deg" in refused.stderr,
+              "a frame rendered for another field of view was not refused:\n" + refused.stderr)
+        missing = subprocess.run([sys.executable, make_strip, strip, framing_runs[0], "--frame", "31"],
+                                 capture_output=True, text=True)
+        check(missing.returncode == 2, "a missing frame was not refused")
+        sys.path.insert(0, PLOTS)
+        from make_framing_strip import to_pixels
+        check(to_pixels(0, 0, 640, 360) == (320, 180) and to_pixels(-1, 1, 640, 360) == (0, 0)
+              and to_pixels(1, -1, 640, 360) == (640, 360), "screen to pixel mapping")
 
         table = run(os.path.join(PLOTS, "print_table.py"), results)
         check("columns_gate  cinetrack" in table and "0.917" in table, "print_table.py output:\n" + table)
