@@ -27,8 +27,10 @@ target_link_libraries(cinetrack_sync_runs_tests PRIVATE cinetrack_samples_common
 target_compile_definitions(cinetrack_sync_runs_tests PRIVATE
   CINETRACK_RECORDINGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/recordings")
 cinetrack_target_defaults(cinetrack_sync_runs_tests)
+# A whole scene of 2400-track plans: 1 to 4 minutes in release on 2 shared cores, several
+# times that in the ASan tier.
 gtest_discover_tests(cinetrack_sync_runs_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                     PROPERTIES LABELS scene TIMEOUT 300)
+                     PROPERTIES LABELS scene TIMEOUT 900)
 
 # The samples' renderer (samples/render), label `scene` too.
 if(TARGET cinetrack_samples_render)
