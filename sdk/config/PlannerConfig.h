@@ -86,6 +86,10 @@ struct CostWeights {
   double viewAngle = 0.04;       // the view direction's turn per step
   double distanceChange = 0.04;  // the distance's change per step
   double transition = 0.2;       // once per track: the turn from the played velocity
+  // Once per track: the size of the change from the played velocity to the candidate's
+  // own start velocity, which blend's fade removes with jerk in proportion to it
+  // (CostTerms.h, velocityChangeCost). 0 scores only the turn.
+  double velocityChange = 0;
 };
 
 // "costs": how a track is scored (all run-time).

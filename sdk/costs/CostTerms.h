@@ -3,6 +3,7 @@
 // The single-criterion costs of docs/DESIGN.md#costs, each in [0, 1], as plain functions so
 // that the CPU evaluator, the tests and any reference scorer share one definition.
 
+#include <algorithm>
 #include <cmath>
 
 #include "sdk/math/Types.h"
@@ -45,6 +46,29 @@ inline double transitionCost(const Vec3& playedVelocity, const Vec3& candidateVe
       candidateVelocity.norm() < kTransitionMinSpeed)
     return 0.0;
   return weight * angleBetween(playedVelocity, candidateVelocity) / M_PI;
+}
+
+// A change of the velocity by this much (m/s) or more costs costs.weights.velocity_change
+// whole. Blend's fade removes the change with jerk of about 5.8 x the change / T_b^2
+// (StartContinuity.h): 145 m/s^3 at 4 m/s and the default 0.4 s, where the static scenes'
+// p95 lies (docs/RESULTS.md, "Smooth where nothing happens").
+constexpr double kFullVelocityChangeMS = 4.0;
+
+// How much a candidate changes the velocity the camera plays, in [0, weight]: linear in
+// the size of the difference up to kFullVelocityChangeMS. Added once per track.
+inline double velocityChangeCost(const Vec3& playedVelocity, const Vec3& candidateVelocity,
+                                 double weight) {
+  if (!(weight > 0)) return 0.0;
+  const double change = (candidateVelocity - playedVelocity).norm();
+  return weight * std::min(change / kFullVelocityChangeMS, 1.0);
+}
+
+// The once-per-track costs of a candidate starting with candidateVelocity where the camera
+// plays playedVelocity: the turn (paper equation 9) and the velocity change, weighted.
+inline double startCost(const Vec3& playedVelocity, const Vec3& candidateVelocity,
+                        double transitionWeight, double velocityChangeWeight) {
+  return transitionCost(playedVelocity, candidateVelocity, transitionWeight) +
+         velocityChangeCost(playedVelocity, candidateVelocity, velocityChangeWeight);
 }
 
 }  // namespace cinetrack

@@ -107,8 +107,9 @@ Vec3 placeCameraPoints(const PlanContext& plan, size_t track, Vec3* positions) {
 
 double transitionOf(const PlanContext& plan, const Vec3& sampledTangent) {
   return plan.scoreTransition
-             ? transitionCost(plan.request.playedVelocity, sampledTangent / plan.horizon,
-                              plan.request.costs.weights.transition)
+             ? startCost(plan.request.playedVelocity, sampledTangent / plan.horizon,
+                         plan.request.costs.weights.transition,
+                         plan.request.costs.weights.velocityChange)
              : 0.0;
 }
 

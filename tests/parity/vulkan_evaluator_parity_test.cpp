@@ -52,6 +52,8 @@ PlannerConfig paritySizeConfig() {
   config.tracks.steps = 10;
   config.target.samples = 8;
   config.evaluation.mode = EvaluationMode::Exhaustive;
+  // Off by default; on here so that the per-track start costs compared below carry it.
+  config.costs.weights.velocityChange = 0.3;
   return config;
 }
 

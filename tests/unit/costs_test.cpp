@@ -87,6 +87,25 @@ TEST(CostTerms, TransitionIsWeightedAngleAboveMinimumSpeeds) {
   EXPECT_DOUBLE_EQ(transitionCost(Vec3(0.05, 0, 0), Vec3(0, 0, 0.05), 0.2), 0.1);
 }
 
+TEST(CostTerms, VelocityChangeIsLinearInTheChangeUpToFourMetresASecond) {
+  EXPECT_DOUBLE_EQ(velocityChangeCost(Vec3(1, 0, 0), Vec3(1, 0, 0), 0.3), 0.0);
+  // |(1, 0, 2) - (1, 0, 0)| = 2 m/s: half of the full 4 m/s.
+  EXPECT_DOUBLE_EQ(velocityChangeCost(Vec3(1, 0, 0), Vec3(1, 0, 2), 0.3), 0.15);
+  // A reversal at the same speed, 3 - (-3) = 6 m/s: past 4 m/s, the whole weight.
+  EXPECT_DOUBLE_EQ(velocityChangeCost(Vec3(3, 0, 0), Vec3(-3, 0, 0), 0.3), 0.3);
+  // Speed alone counts too, with no turn: 1 m/s slower is a quarter.
+  EXPECT_DOUBLE_EQ(velocityChangeCost(Vec3(0, 0, 2), Vec3(0, 0, 1), 0.4), 0.1);
+  EXPECT_EQ(velocityChangeCost(Vec3(3, 0, 0), Vec3(-3, 0, 0), 0.0), 0.0);
+}
+
+TEST(CostTerms, StartCostAddsTheTurnAndTheVelocityChange) {
+  // A quarter turn at 2 m/s: the turn 0.2 / 2, the change |(0, 0, 2) - (2, 0, 0)| = 2.83 m/s.
+  const double change = std::sqrt(8.0) / 4.0;
+  EXPECT_DOUBLE_EQ(startCost(Vec3(2, 0, 0), Vec3(0, 0, 2), 0.2, 0.5), 0.1 + 0.5 * change);
+  EXPECT_DOUBLE_EQ(startCost(Vec3(2, 0, 0), Vec3(0, 0, 2), 0.2, 0.0),
+                   transitionCost(Vec3(2, 0, 0), Vec3(0, 0, 2), 0.2));
+}
+
 CostParameters unitWeights() {
   CostParameters p;
   p.weights = {1, 1, 1, 1, 1, 1};

@@ -556,6 +556,36 @@ TEST(CpuTrackEvaluator, TransitionCostCanChangeTheChoice) {
   EXPECT_EQ(evaluateOk(evaluator, EmptySnapshot(), request).bestTrack, best);
 }
 
+// The velocity change alone (no turn cost): played at the runner-up's own start
+// velocity, the runner-up changes nothing and the first choice pays for the difference.
+TEST(CpuTrackEvaluator, VelocityChangeCostCanChangeTheChoice) {
+  const int steps = 10;
+  const TrackSet set = TrackSet::sample(60, 5.0, 1);
+  EvaluationRequest request =
+      makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 4), scales(1, 1, 1, 1),
+                  [](int k) { return Vec3(3, 1.2, 0.4 * k); });
+  request.costs.weights = {0, 0, 0, 0.04, 0, 0};
+  request.costs.weights.velocityChange = 1.0;
+  CpuTrackEvaluator evaluator;
+  const EvaluationResult first = evaluateOk(evaluator, EmptySnapshot(), request);
+  const size_t best = first.bestTrack;
+  size_t second = best == 0 ? 1 : 0;
+  for (size_t j = 0; j < set.size(); ++j)
+    if (j != best && first.costs[j].total < first.costs[second].total) second = j;
+  ASSERT_GT(first.costs[second].total, first.costs[best].total);
+
+  request.firstPlan = false;
+  request.playedVelocity =
+      WorldTrack(set[second], request.transform, request.horizon()).velocity(0.0);
+  const Vec3 bestStart = WorldTrack(set[best], request.transform, request.horizon()).velocity(0.0);
+  const EvaluationResult next = evaluateOk(evaluator, EmptySnapshot(), request);
+  EXPECT_NEAR(next.costs[second].transition, 0.0, 1e-12);
+  EXPECT_NEAR(next.costs[best].transition,
+              velocityChangeCost(request.playedVelocity, bestStart, 1.0), 1e-9);
+  ASSERT_GT(next.costs[best].transition, first.costs[second].total - first.costs[best].total);
+  EXPECT_EQ(next.bestTrack, second);
+}
+
 TEST(CpuTrackEvaluator, TiesGoToTheLowestIndex) {
   std::vector<CostBreakdown> costs(4);
   costs[0].total = 3;
