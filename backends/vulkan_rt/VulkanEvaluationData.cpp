@@ -262,10 +262,9 @@ Result<EvaluationResult> VulkanTrackEvaluator::DeviceState::collect(const Evalua
     c.distanceChange = w.distanceChange * raw[CT_EVAL_COST_DISTANCE_CHANGE];
     c.transition =
         scoreTransition
-            ? startCost(
-                  r.playedVelocity,
-                  WorldTrack::sampledStartTangent(key.tracks[j], r.transform) / r.horizon(),
-                  w.transition, w.velocityChange)
+            ? startCost(r.playedVelocity,
+                        WorldTrack::sampledStartTangent(key.tracks[j], r.transform) / r.horizon(),
+                        w.transition, w.velocityChange)
             : 0.0;
     c.total = c.sum();
   }

@@ -69,9 +69,8 @@ Status validateTransform(const AnimationTransform& m) {
 
 Status validateCosts(const CostParameters& c) {
   const CostWeights& w = c.weights;
-  for (double weight :
-       {w.occlusion, w.collision, w.distanceRange, w.viewAngle, w.distanceChange, w.transition,
-        w.velocityChange})
+  for (double weight : {w.occlusion, w.collision, w.distanceRange, w.viewAngle, w.distanceChange,
+                        w.transition, w.velocityChange})
     if (!finite(weight) || weight < 0)
       return fieldError("costs.weights", "must be finite and >= 0");
   if (!finite(c.distanceChangeLambda) || c.distanceChangeLambda <= 0)
