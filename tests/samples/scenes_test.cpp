@@ -43,7 +43,9 @@ std::string scenePath(const std::string& name) {
   return std::string(CINETRACK_SAMPLE_SCENES_DIR) + "/" + name + ".json";
 }
 
+using test::classify;
 using test::CtWorld;
+using test::toVec3;
 
 LoadedScene loadOrFail(const std::string& name, CtWorld& world) {
   Result<LoadedScene> loaded = loadSceneFile(scenePath(name), world.scene());
@@ -52,27 +54,6 @@ LoadedScene loadOrFail(const std::string& name, CtWorld& world) {
     return {};
   }
   return std::move(loaded).value();
-}
-
-// Classifies rays in one call; each ray is (origin, target).
-std::vector<uint8_t> classify(ct_scene scene, const std::vector<std::pair<Vec3, Vec3>>& rays) {
-  std::vector<float> origins, targets;
-  for (const auto& [o, t] : rays) {
-    origins.insert(origins.end(), {static_cast<float>(o.x()), static_cast<float>(o.y()),
-                                   static_cast<float>(o.z())});
-    targets.insert(targets.end(), {static_cast<float>(t.x()), static_cast<float>(t.y()),
-                                   static_cast<float>(t.z())});
-  }
-  std::vector<uint8_t> classes(rays.size(), 255);
-  EXPECT_EQ(ct_scene_classify_rays(scene, origins.data(), targets.data(),
-                                   static_cast<uint32_t>(rays.size()), classes.data()),
-            CT_OK)
-      << ct_last_error_message();
-  return classes;
-}
-
-Vec3 toVec3(const double* xyz) {
-  return Vec3(xyz[0], xyz[1], xyz[2]);
 }
 
 // ---- The shipped scenes ---------------------------------------------------------------

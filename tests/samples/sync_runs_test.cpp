@@ -45,8 +45,10 @@
 namespace ctsamples {
 namespace {
 
+using test::classify;
 using test::SyncFrame;
 using test::SyncRunEnd;
+using test::toVec3;
 
 constexpr const char* kRecordedConfig = R"({"threads": {"async": false}})";
 // The camera as a point (evaluation.camera_radius_m 0): no clearance ray is cast and the
@@ -54,10 +56,6 @@ constexpr const char* kRecordedConfig = R"({"threads": {"async": false}})";
 // camera radius, hashed in recordings/point_camera/.
 constexpr const char* kPointCameraConfig =
     R"({"threads": {"async": false}, "evaluation": {"camera_radius_m": 0}})";
-
-Vec3 toVec3(const double* xyz) {
-  return Vec3(xyz[0], xyz[1], xyz[2]);
-}
 
 bool isFinitePose(const ct_camera_pose& pose) {
   const double* numbers[] = {pose.position, pose.orientation, pose.look_at};
@@ -214,23 +212,6 @@ class RadiusKept {
 };
 
 // ---- SaneRun: finite, never inside static geometry, the plans and the driver -------------
-
-// Classifies rays in one call; each ray is (origin, target).
-std::vector<uint8_t> classify(ct_scene scene, const std::vector<std::pair<Vec3, Vec3>>& rays) {
-  std::vector<float> origins, targets;
-  for (const auto& [o, t] : rays) {
-    origins.insert(origins.end(), {static_cast<float>(o.x()), static_cast<float>(o.y()),
-                                   static_cast<float>(o.z())});
-    targets.insert(targets.end(), {static_cast<float>(t.x()), static_cast<float>(t.y()),
-                                   static_cast<float>(t.z())});
-  }
-  std::vector<uint8_t> classes(rays.size(), 255);
-  EXPECT_EQ(ct_scene_classify_rays(scene, origins.data(), targets.data(),
-                                   static_cast<uint32_t>(rays.size()), classes.data()),
-            CT_OK)
-      << ct_last_error_message();
-  return classes;
-}
 
 // The fraction of 64 rays from the camera reaching the target sphere (0 when the camera
 // is within 0.7 m of its centre), as the evaluation measures it.
