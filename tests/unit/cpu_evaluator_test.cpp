@@ -523,27 +523,42 @@ TEST(CpuTrackEvaluator, StraightTrackPastAFixedTargetCostsItsGeometry) {
   EXPECT_GT(viewAngle, 0.005);  // atan(1/3)/pi = 0.102 of turn, at weight * dt <= 0.05
 }
 
+// A first plan of 60 tracks in the open with the given weights, its choice and the
+// runner-up by the costs that do not depend on the played velocity.
+struct FirstChoice {
+  TrackSet set = TrackSet::sample(60, 5.0, 1);
+  EvaluationRequest request;
+  EvaluationResult first;
+  size_t best = 0, second = 0;
+
+  explicit FirstChoice(const CostWeights& weights) {
+    request = makeRequest(set, 10, Vec3::Zero(), Vec3(0, 0, 4), scales(1, 1, 1, 1),
+                          [](int k) { return Vec3(3, 1.2, 0.4 * k); });
+    request.costs.weights = weights;
+    CpuTrackEvaluator evaluator;
+    first = evaluateOk(evaluator, EmptySnapshot(), request);
+    best = first.bestTrack;
+    second = best == 0 ? 1 : 0;
+    for (size_t j = 0; j < set.size(); ++j)
+      if (j != best && first.costs[j].total < first.costs[second].total) second = j;
+  }
+  Vec3 startVelocity(size_t track) const {
+    return WorldTrack(set[track], request.transform, request.horizon()).velocity(0.0);
+  }
+};
+
 TEST(CpuTrackEvaluator, TransitionCostCanChangeTheChoice) {
-  const int steps = 10;
-  const TrackSet set = TrackSet::sample(60, 5.0, 1);
-  EvaluationRequest request =
-      makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 4), scales(1, 1, 1, 1),
-                  [](int k) { return Vec3(3, 1.2, 0.4 * k); });
-  request.costs.weights = {0, 0, 0, 0.04, 0, 1.0};
-  CpuTrackEvaluator evaluator;
-  const EvaluationResult first = evaluateOk(evaluator, EmptySnapshot(), request);
-  const size_t best = first.bestTrack;
-  // The runner-up by the other costs.
-  size_t second = best == 0 ? 1 : 0;
-  for (size_t j = 0; j < set.size(); ++j)
-    if (j != best && first.costs[j].total < first.costs[second].total) second = j;
+  FirstChoice choice(CostWeights{0, 0, 0, 0.04, 0, 1.0});
+  EvaluationRequest& request = choice.request;
+  const EvaluationResult& first = choice.first;
+  const size_t best = choice.best, second = choice.second;
   ASSERT_GT(first.costs[second].total, first.costs[best].total);
+  CpuTrackEvaluator evaluator;
 
   // Play the runner-up's start velocity: it pays no transition, the winner pays for
   // the turn between the two, which outweighs their difference.
   request.firstPlan = false;
-  request.playedVelocity =
-      WorldTrack(set[second], request.transform, request.horizon()).velocity(0.0);
+  request.playedVelocity = choice.startVelocity(second);
   const EvaluationResult next = evaluateOk(evaluator, EmptySnapshot(), request);
   EXPECT_EQ(next.costs[second].transition, 0.0);
   ASSERT_GT(next.costs[best].transition, first.costs[second].total - first.costs[best].total);
@@ -559,25 +574,16 @@ TEST(CpuTrackEvaluator, TransitionCostCanChangeTheChoice) {
 // The velocity change alone (no turn cost): played at the runner-up's own start
 // velocity, the runner-up changes nothing and the first choice pays for the difference.
 TEST(CpuTrackEvaluator, VelocityChangeCostCanChangeTheChoice) {
-  const int steps = 10;
-  const TrackSet set = TrackSet::sample(60, 5.0, 1);
-  EvaluationRequest request =
-      makeRequest(set, steps, Vec3::Zero(), Vec3(0, 0, 4), scales(1, 1, 1, 1),
-                  [](int k) { return Vec3(3, 1.2, 0.4 * k); });
-  request.costs.weights = {0, 0, 0, 0.04, 0, 0};
-  request.costs.weights.velocityChange = 1.0;
-  CpuTrackEvaluator evaluator;
-  const EvaluationResult first = evaluateOk(evaluator, EmptySnapshot(), request);
-  const size_t best = first.bestTrack;
-  size_t second = best == 0 ? 1 : 0;
-  for (size_t j = 0; j < set.size(); ++j)
-    if (j != best && first.costs[j].total < first.costs[second].total) second = j;
+  FirstChoice choice(CostWeights{0, 0, 0, 0.04, 0, 0, 1.0});
+  EvaluationRequest& request = choice.request;
+  const EvaluationResult& first = choice.first;
+  const size_t best = choice.best, second = choice.second;
   ASSERT_GT(first.costs[second].total, first.costs[best].total);
+  CpuTrackEvaluator evaluator;
 
   request.firstPlan = false;
-  request.playedVelocity =
-      WorldTrack(set[second], request.transform, request.horizon()).velocity(0.0);
-  const Vec3 bestStart = WorldTrack(set[best], request.transform, request.horizon()).velocity(0.0);
+  request.playedVelocity = choice.startVelocity(second);
+  const Vec3 bestStart = choice.startVelocity(best);
   const EvaluationResult next = evaluateOk(evaluator, EmptySnapshot(), request);
   EXPECT_NEAR(next.costs[second].transition, 0.0, 1e-12);
   EXPECT_NEAR(next.costs[best].transition,
