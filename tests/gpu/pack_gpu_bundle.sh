@@ -26,7 +26,10 @@ programs=(
 for p in "${programs[@]}"; do
   [ -x "$build/$p" ] || { echo "pack: $build/$p is missing: build it first" >&2; exit 1; }
 done
-if ! "$build/tests/cinetrack_parity_tests" --gtest_list_tests | grep -q '^VulkanParity'; then
+# Each reader below reads its input to the end: one that stops at its first match (grep
+# -q, awk's exit) can leave the writer on a closed pipe, and pipefail then ends the
+# script with 141 and no message, depending on timing.
+if ! "$build/tests/cinetrack_parity_tests" --gtest_list_tests | grep '^VulkanParity' >/dev/null; then
   echo "pack: $build has no Vulkan parity test: configure it with CINETRACK_WITH_VULKAN=ON" >&2
   exit 1
 fi
@@ -42,7 +45,7 @@ for p in "${programs[@]}"; do cp "$build/$p" "$bundle/bin/"; done
 # travels, the C++ runtime included, under its soname (scripts/gather-libs.sh, which the
 # release tarball uses too).
 "$root/scripts/gather-libs.sh" --with-cxx-runtime "$bundle/lib" "${programs[@]/#/$build/}" >/dev/null
-loader=$(ldconfig -p | awk '$1 == "libvulkan.so.1" && /x86-64/ { print $NF; exit }')
+loader=$(ldconfig -p | awk '$1 == "libvulkan.so.1" && /x86-64/ && !found { print $NF; found = 1 }')
 [ -n "$loader" ] || { echo "pack: no libvulkan.so.1 on this machine (install libvulkan1)" >&2; exit 1; }
 cp -L "$loader" "$bundle/lib/libvulkan.so.1"
 
