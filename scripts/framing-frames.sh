@@ -44,9 +44,9 @@ declare -A framings=(
   [thirds_dead_zone]='{"framing": {"screen_x": -0.333, "screen_y": 0.333, "dead_zone_width": 0.3, "dead_zone_height": 0.3}}'
 )
 
-rm -rf "${out:?}"
 mkdir -p "$out" "$figures"
 for name in centre shoulder thirds thirds_dead_zone; do
+  rm -rf "${out:?}/$name"  # this script's own run of that name, nothing else under OUT
   echo "${framings[$name]}" > "$out/$name.json"
   "$evaluate" --scene "$scene" --system cinetrack --seed 1 --duration "$duration" \
     --config-json "$out/$name.json" --render-every "$frame" --render-size 640x360 \
