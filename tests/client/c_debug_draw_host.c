@@ -97,10 +97,7 @@ static int run(ct_scene scene) {
   CHECK(ct_tracker_get_debug(tracker, &d));
   EXPECT(d.has_plan == 0 && d.track_count == 0 && d.sight_ray_count == 0 && d.goal_viewpoint == -1);
 
-  memset(&target, 0, sizeof target);
-  target.struct_size = sizeof target;
-  memset(&pose, 0, sizeof pose);
-  pose.struct_size = sizeof pose;
+  ct_test_start_frames(&target, &pose, NULL);
   for (frame = 1; frame <= 60; ++frame) {
     target.position[2] = -1.5 * frame / 60.0;
     target.velocity[2] = -1.5;
@@ -156,12 +153,7 @@ static int runGuard(ct_scene scene, uint32_t box) {
                           " \"steps\": 40}, \"prediction\": {\"predictor\": \"constant_velocity\"},"
                           " \"view_guard\": {\"engage_s\": 0.03, \"max_speed_m_s\": 6}}",
                           &tracker));
-  memset(&target, 0, sizeof target);
-  target.struct_size = sizeof target;
-  memset(&pose, 0, sizeof pose);
-  pose.struct_size = sizeof pose;
-  memset(&stats, 0, sizeof stats);
-  stats.struct_size = sizeof stats;
+  ct_test_start_frames(&target, &pose, &stats);
   for (frame = 1; frame <= 30; ++frame) CHECK(ct_tracker_update(tracker, dt, &target, &pose));
   CHECK(ct_tracker_get_stats(tracker, &stats));
   EXPECT(stats.view_guard_moves == 0 && stats.view_guard_state == 0);

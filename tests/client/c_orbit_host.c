@@ -60,8 +60,6 @@ int main(void) {
   ct_scene scene;
   ct_tracker tracker;
   uint32_t box;
-  double t[16];
-  uint32_t id;
   ct_target_state target;
   ct_camera_pose pose;
   ct_tracker_stats stats;
@@ -72,8 +70,7 @@ int main(void) {
   int frame;
 
   CHECK(ct_test_open_world(&context, &scene, &box));
-  ct_test_box_transform(t, -40, -1, -40, 40, 0, 40); /* floor */
-  CHECK(ct_scene_add_instance(scene, box, t, 0, &id));
+  CHECK(ct_test_add_box(scene, box, -40, -1, -40, 40, 0, 40)); /* floor */
   CHECK(ct_scene_commit(scene));
   CHECK(ct_tracker_create(scene,
                           "{\"threads\": {\"async\": false}, \"tracks\": {\"count\": 600}, "
@@ -81,12 +78,7 @@ int main(void) {
                           "\"orbit\": {\"recenter_idle_s\": 0.5, \"recenter_time_s\": 0.5}}",
                           &tracker));
 
-  memset(&target, 0, sizeof target);
-  target.struct_size = sizeof target;
-  memset(&pose, 0, sizeof pose);
-  pose.struct_size = sizeof pose;
-  memset(&stats, 0, sizeof stats);
-  stats.struct_size = sizeof stats;
+  ct_test_start_frames(&target, &pose, &stats);
   /* A target standing still: the planner settles on its camera in 2 s. */
   for (frame = 0; frame < 120; ++frame) CHECK(ct_tracker_update(tracker, dt, &target, &pose));
   CHECK(badInputIsRefused(tracker));

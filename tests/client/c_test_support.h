@@ -89,4 +89,18 @@ static inline ct_status ct_test_open_world(ct_context* context, ct_scene* scene,
   return ct_scene_add_mesh(*scene, kUnitCube, 8, kUnitCubeTriangles, 12, cube);
 }
 
+/* The frame loop's inputs and outputs as a host starts them: target (at the origin, at
+ * rest) and pose zeroed with their struct_size set, and stats too when given. */
+static inline void ct_test_start_frames(ct_target_state* target, ct_camera_pose* pose,
+                                        ct_tracker_stats* stats) {
+  memset(target, 0, sizeof *target);
+  target->struct_size = sizeof *target;
+  memset(pose, 0, sizeof *pose);
+  pose->struct_size = sizeof *pose;
+  if (stats) {
+    memset(stats, 0, sizeof *stats);
+    stats->struct_size = sizeof *stats;
+  }
+}
+
 #endif

@@ -54,10 +54,7 @@ int main(void) {
   CHECK(ct_tracker_create(scene, "{\"threads\": {\"async\": false}, \"tracks\": {\"count\": 800}, \"prediction\": {\"predictor\": \"constant_velocity\"}}",
                           &tracker));
 
-  memset(&target, 0, sizeof target);
-  target.struct_size = sizeof target;
-  memset(&pose, 0, sizeof pose);
-  pose.struct_size = sizeof pose;
+  ct_test_start_frames(&target, &pose, NULL);
   for (frame = 1; frame <= 600; ++frame) {
     const double t = frame * dt;
     double centre[3];
