@@ -9,6 +9,7 @@
 #include "backends/vulkan_rt/VulkanRayBackend.h"
 #include "samples/common/SceneLoader.h"
 #include "tests/support/MirroredRayBackend.h"
+#include "tests/support/TrackerHarness.h"
 
 namespace cinetrack::test {
 
@@ -72,6 +73,15 @@ Result<MirroredScene> loadMirroredScene(const std::string& file,
 #endif
 
 namespace cinetrack::test {
+
+PlannerConfig replayRunConfig() {
+  PlannerConfig config = fastTestConfig();
+  config.tracks.count = 300;
+  config.tracks.steps = 10;
+  config.target.samples = 8;
+  config.evaluation.mode = EvaluationMode::Exhaustive;
+  return config;
+}
 
 EvaluationRequest makeRequest(const PlannerConfig& config, const TrackSet& tracks,
                               const Vec3& qStart, const Vec3& qGoal, const Vec3& centre,

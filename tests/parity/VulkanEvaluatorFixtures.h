@@ -1,7 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 #pragma once
-// What the Vulkan track-evaluator parity tests share: a private Vulkan context, a shipped scene file loaded into a Scene mirrored on Embree and Vulkan,
-// and evaluation requests built the way the planner builds them.
+// What the Vulkan track-evaluator parity tests share: a private Vulkan context, a shipped
+// scene file loaded into a Scene mirrored on Embree and Vulkan, the configuration of the
+// recorded runs the GPU replays, and evaluation requests built the way the planner builds
+// them.
 
 #include <memory>
 #include <string>
@@ -40,6 +42,11 @@ struct MirroredScene {
 Result<MirroredScene> loadMirroredScene(const std::string& file,
                                         std::shared_ptr<VulkanContext> context);
 #endif
+
+// The tracker configuration of the recorded runs that the GPU replays: fastTestConfig
+// (async off, constant-velocity prediction) with 300 tracks of 10 steps, 8 target samples
+// and the exhaustive evaluation, so that every plan is scored whole on both sides.
+PlannerConfig replayRunConfig();
 
 // A request as Planner::plan makes one: M from qStart to qGoal, the sphere moving from
 // centre at velocity over the horizon.

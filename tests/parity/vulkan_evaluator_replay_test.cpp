@@ -65,11 +65,7 @@ void recordAndReplay(const char* file, size_t legs) {
   auto loaded = loadMirroredScene(file, context);
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
 
-  PlannerConfig config = fastTestConfig();  // async off, constant-velocity prediction
-  config.tracks.count = 300;
-  config.tracks.steps = 10;
-  config.target.samples = 8;
-  config.evaluation.mode = EvaluationMode::Exhaustive;
+  const PlannerConfig config = replayRunConfig();
   const std::vector<Vec3>& path = loaded.value().waypoints;
   ASSERT_GT(path.size(), legs);
   const ScriptedTarget target(std::vector<Vec3>(path.begin(), path.begin() + legs + 1), 1.5);

@@ -50,11 +50,7 @@ TEST(VulkanOrbitReplay, PlansAimingAtThePlayersRequestChooseTheCpuTrackOnTheGpu)
   auto loaded = loadMirroredScene("toy_maze.json", context);
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
 
-  PlannerConfig config = fastTestConfig();  // async off, constant-velocity prediction
-  config.tracks.count = 300;
-  config.tracks.steps = 10;
-  config.target.samples = 8;
-  config.evaluation.mode = EvaluationMode::Exhaustive;
+  PlannerConfig config = replayRunConfig();
   config.orbit.recenterIdleS = 0.5;
   const std::vector<Vec3>& path = loaded.value().waypoints;
   ASSERT_GT(path.size(), 3u);
