@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sdk/costs/CostTerms.h"
 #include "sdk/ray/CameraClearance.h"
 #include "sdk/ray/InsideProbe.h"
 #include "sdk/viewpoints/TargetFrame.h"
@@ -222,8 +223,7 @@ Vec3 OrbitInput::apply(const RaySnapshot& rays, const Vec3& played, const Vec3& 
     return played;
   }
   const Vec3 shown = nearestClear(rays, played, centre, track, *orbit);
-  const Vec3 a = shown - centre, b = played - centre;
-  offsetDeg_ = std::atan2(a.cross(b).norm(), a.dot(b)) * kDegreesPerRadian;
+  offsetDeg_ = angleBetween(shown - centre, played - centre) * kDegreesPerRadian;
   lastShown_ = shown;
   return shown;
 }
