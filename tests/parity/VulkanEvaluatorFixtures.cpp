@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "tests/parity/VulkanEvaluatorFixtures.h"
 
+#include "tests/support/TrackerHarness.h"
+
 #if CINETRACK_VULKAN_PARITY_TESTS
 
 #include <vector>
@@ -9,7 +11,6 @@
 #include "backends/vulkan_rt/VulkanRayBackend.h"
 #include "samples/common/SceneLoader.h"
 #include "tests/support/MirroredRayBackend.h"
-#include "tests/support/TrackerHarness.h"
 
 namespace cinetrack::test {
 
