@@ -57,6 +57,11 @@ class EmbreeRayBackend final : public RayBackend {
   // change it. For tests and benchmarks.
   uint64_t staticSceneBuildCount() const;
 
+  // How many triangles of the last static scene built are tie-free
+  // (sdk/ray/TieFreeTriangles.h): traced without the tie rule's filter. For tests and
+  // benchmarks.
+  size_t staticTieFreeTriangleCount() const;
+
   // Makes Embree allocations fail with RTC_ERROR_OUT_OF_MEMORY once the device holds more
   // than limitBytes (0 = no limit), so tests can exercise the out-of-memory path.
   void setMemoryLimitForTesting(size_t limitBytes);

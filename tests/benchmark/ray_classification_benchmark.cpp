@@ -178,6 +178,8 @@ void classifyPlan(benchmark::State& state, EmbreeTraceMode mode, int threads,
   state.counters["threads"] = world->embree->threadCount();
   state.counters["occluded"] = double(counts[1]) / double(rays.size());
   state.counters["collided"] = double(counts[2]) / double(rays.size());
+  // The static triangles traced without the tie rule's filter (sdk/ray/TieFreeTriangles.h).
+  state.counters["tie_free"] = double(world->embree->staticTieFreeTriangleCount());
 }
 
 // Host frame: move every dynamic instance, commit. The static maze must not be rebuilt.
@@ -218,6 +220,42 @@ void moveAndCommit(benchmark::State& state, int instances, bool withVelocities) 
   state.counters["motion_slices"] = withVelocities ? kMotionSlices : 0;
 }
 
+// A host moving a static instance: the commit rebuilds the baked static scene, what a
+// level edit or a streamed-in tile costs (the Embree build, and the marking of the
+// triangles that can skip the tie rule, sdk/ray/TieFreeTriangles.h).
+void rebuildStatic(benchmark::State& state, size_t detailTriangles) {
+  auto world = makeWorld(2, detailTriangles, 0);
+  if (!world) {
+    state.SkipWithError("could not build the scene");
+    return;
+  }
+  const MeshData box = makeBox(Vec3(0.3, 0.3, 0.3));
+  const auto mesh = world->scene->addMesh(box.positions.data(), box.vertexCount(),
+                                          box.indices.data(), box.triangleCount());
+  Mat4 m = Mat4::Identity();
+  m.topRightCorner<3, 1>() = Vec3(1, 0.3, 1);
+  if (!mesh) {
+    state.SkipWithError("could not add the box mesh");
+    return;
+  }
+  const auto moved = world->scene->addInstance(mesh.value(), m, 0);
+  if (!moved || !world->scene->commit()) {
+    state.SkipWithError("could not add the static box");
+    return;
+  }
+  const uint64_t before = world->embree->staticSceneBuildCount();
+  double x = 1.0;
+  for (auto _ : state) {
+    x = x > 2.0 ? 1.0 : x + 0.1;
+    m.topRightCorner<3, 1>() = Vec3(x, 0.3, 1);
+    if (!world->scene->setTransform(moved.value(), m) || !world->scene->commit())
+      state.SkipWithError("commit failed");
+  }
+  state.counters["static_builds"] =
+      double(world->embree->staticSceneBuildCount() - before) / double(state.iterations());
+  state.counters["triangles"] = double(world->triangles + box.triangleCount());
+}
+
 void registerAll() {
   for (EmbreeTraceMode mode : {EmbreeTraceMode::Packets16, EmbreeTraceMode::SingleRays})
     for (int threads : {1, 2}) {
@@ -231,6 +269,12 @@ void registerAll() {
     const std::string name =
         "Plan4.8M/maze+" + std::to_string(detail / 1000) + "k/packets16/threads:2";
     benchmark::RegisterBenchmark(name.c_str(), classifyPlan, EmbreeTraceMode::Packets16, 2, detail)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
+  for (size_t detail : {size_t(0), size_t(100000), size_t(1000000)}) {
+    const std::string name = "StaticRebuild/maze+" + std::to_string(detail / 1000) + "k";
+    benchmark::RegisterBenchmark(name.c_str(), rebuildStatic, detail)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }

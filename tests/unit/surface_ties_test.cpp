@@ -299,6 +299,24 @@ TEST_P(SurfaceTies, ABackFaceBeyondTheWindowDoesNotCount) {
   });
 }
 
+// A ray that clips a box's edge: in through a side 0.03 mm above the bottom edge, out
+// through the bottom 0.042 mm further on, a tie between two faces of one box. Embree
+// traces the box's faces as tie-free (nothing else is near them) and must look again at a
+// hit that close to an edge; 0.3 mm above the edge the way out is beyond the window.
+TEST_P(SurfaceTies, ARayClippingABoxEdgeIsCollided) {
+  box(Vec3(0, 1, 0), Vec3(1, 2, 1));
+  auto clipping = [](double above) {
+    std::vector<RayQuery> rays;
+    for (double z : {0.2, 0.35, 0.5, 0.65, 0.8})
+      rays.push_back(ray(Vec3(-1, 2 + above, z), Vec3(0.5, 0.5 + above, z)));
+    return rays;
+  };
+  expectFans({
+      {"in 0.03 mm above the edge, out through the bottom", clipping(3e-5), RayClass::Collided},
+      {"in 0.3 mm above the edge, out through the bottom", clipping(3e-4), RayClass::Occluded},
+  });
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, SurfaceTies, ::testing::ValuesIn(tieBackends()),
                          [](const auto& info) { return info.param.name; });
 
