@@ -8,59 +8,16 @@
 #include <memory>
 #include <utility>
 
+#include "sdk/prediction/CapsuleTriangle.h"
+
 namespace cinetrack {
 namespace {
 
-// The point of triangle abc nearest p, by the Voronoi region of p (vertex, edge or face).
-Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + ab * (d1 / (d1 - d3));
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + ac * (d2 / (d2 - d6));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
-    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-  const double denominator = va + vb + vc;
-  if (!(std::abs(denominator) > 0.0)) return a;  // a degenerate triangle: its first corner
-  return a + ab * (vb / denominator) + ac * (vc / denominator);
-}
-
 // The squared distance between segments p1q1 and p2q2.
 double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
-  const Vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  double s = 0.0, t = 0.0;
-  if (a <= 0.0 && e <= 0.0) return r.squaredNorm();
-  if (a <= 0.0) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= 0.0) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2);
-      const double denominator = a * e - b * b;
-      s = denominator > 0.0 ? std::clamp((b * f - c * e) / denominator, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0.0) {
-        t = 0.0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1.0) {
-        t = 1.0;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  return (p1 + d1 * s - (p2 + d2 * t)).squaredNorm();
+  Vec3 onFirst, onSecond;
+  closestBetweenSegments(p1, q1, p2, q2, onFirst, onSecond);
+  return (onFirst - onSecond).squaredNorm();
 }
 
 // Whether segment pq crosses triangle abc (boundaries included). A segment in the
@@ -377,10 +334,12 @@ double triangleDistance(const TriangleCorners& a, const TriangleCorners& b) {
     if (segmentCrossesTriangle(a[i], a[(i + 1) % 3], b[0], b[1], b[2])) return 0.0;
     if (segmentCrossesTriangle(b[i], b[(i + 1) % 3], a[0], a[1], a[2])) return 0.0;
   }
+  // A degenerate triangle (a clipped sliver) may give no corner-to-face distance (NaN,
+  // which std::min passes over); its edges give the distance then.
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i) {
-    best = std::min(best, (a[i] - closestPointOnTriangle(a[i], b[0], b[1], b[2])).squaredNorm());
-    best = std::min(best, (b[i] - closestPointOnTriangle(b[i], a[0], a[1], a[2])).squaredNorm());
+    best = std::min(best, (a[i] - closestOnTriangle(a[i], b[0], b[1], b[2])).squaredNorm());
+    best = std::min(best, (b[i] - closestOnTriangle(b[i], a[0], a[1], a[2])).squaredNorm());
     for (int j = 0; j < 3; ++j)
       best = std::min(best, segmentDistanceSquared(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3]));
   }
