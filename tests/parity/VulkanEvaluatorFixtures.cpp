@@ -76,12 +76,7 @@ Result<MirroredScene> loadMirroredScene(const std::string& file,
 namespace cinetrack::test {
 
 PlannerConfig replayRunConfig() {
-  PlannerConfig config = fastTestConfig();
-  config.tracks.count = 300;
-  config.tracks.steps = 10;
-  config.target.samples = 8;
-  config.evaluation.mode = EvaluationMode::Exhaustive;
-  return config;
+  return exhaustiveReplayConfig(300, 10);
 }
 
 EvaluationRequest makeRequest(const PlannerConfig& config, const TrackSet& tracks,

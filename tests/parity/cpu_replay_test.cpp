@@ -16,12 +16,7 @@ namespace cinetrack::test {
 namespace {
 
 PlannerConfig smallExhaustiveConfig() {
-  PlannerConfig config = fastTestConfig();
-  config.tracks.count = 200;
-  config.tracks.steps = 20;
-  config.target.samples = 8;
-  config.evaluation.mode = EvaluationMode::Exhaustive;
-  return config;
+  return exhaustiveReplayConfig(200, 20);
 }
 
 std::vector<RecordedPlan> recordPillarRun(const PlannerConfig& config) {

@@ -25,7 +25,8 @@ BoxWorld::BoxWorld(std::unique_ptr<RayBackend> backend) {
   }
   scene_ = std::make_unique<Scene>(std::move(backend));
   const MeshData box = makeBox(Vec3(0.5, 0.5, 0.5));
-  auto id = scene_->addMesh(box.positions.data(), box.vertexCount(), box.indices.data(), box.triangleCount());
+  auto id = scene_->addMesh(box.positions.data(), box.vertexCount(), box.indices.data(),
+                            box.triangleCount());
   if (!id) throw std::runtime_error(id.status().message());
   box_ = id.value();
 }
@@ -44,7 +45,8 @@ void BoxWorld::commit() {
   if (Status s = scene_->commit(); !s) throw std::runtime_error(s.message());
 }
 
-double probeVisibility(const RaySnapshot& rays, const Vec3& camera, const Vec3& centre, double radius) {
+double probeVisibility(const RaySnapshot& rays, const Vec3& camera, const Vec3& centre,
+                       double radius) {
   if ((camera - centre).norm() < radius + 0.3) return 0.0;
   static const std::vector<Vec3> points = fibonacciSphere(64);
   RayQuery queries[64];
@@ -93,6 +95,15 @@ PlannerConfig fastTestConfig() {
   return c;
 }
 
+PlannerConfig exhaustiveReplayConfig(int tracks, int steps) {
+  PlannerConfig config = fastTestConfig();
+  config.tracks.count = tracks;
+  config.tracks.steps = steps;
+  config.target.samples = 8;
+  config.evaluation.mode = EvaluationMode::Exhaustive;
+  return config;
+}
+
 std::vector<FrameRecord> runTracker(BoxWorld& world, const PlannerConfig& config,
                                     const ScriptedTarget& target, double frameDt, bool realTime) {
   return runTracker(world.scene(), config, target, frameDt, realTime, nullptr);
@@ -115,8 +126,9 @@ std::vector<FrameRecord> runTracker(const Scene& scene, const PlannerConfig& con
     r.time = time;
     r.target = target.stateAt(time);
     if (Status s = t.update(frameDt, r.target, r.pose); !s) throw std::runtime_error(s.message());
-    r.visibility = probeVisibility(*scene.snapshot()->rays, r.pose.position,
-                                   r.target.position + config.target.offsetM, config.target.radiusM);
+    r.visibility =
+        probeVisibility(*scene.snapshot()->rays, r.pose.position,
+                        r.target.position + config.target.offsetM, config.target.radiusM);
     r.plan = t.currentPlan();
     r.stats = t.stats();
     frames.push_back(std::move(r));

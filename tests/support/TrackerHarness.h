@@ -55,7 +55,7 @@ struct FrameRecord {
   double time = 0;
   CameraPose pose;
   TargetState target;
-  double visibility = 0;  // by the probe
+  double visibility = 0;                   // by the probe
   std::shared_ptr<const PlanResult> plan;  // played at this frame
   TrackerStats stats;
 };
@@ -74,5 +74,9 @@ std::vector<FrameRecord> runTracker(const Scene& scene, const PlannerConfig& con
 
 // Defaults scaled down so whole runs stay quick in sanitizer builds.
 PlannerConfig fastTestConfig();
+
+// fastTestConfig with tracks x steps tracks, 8 target samples and the exhaustive
+// evaluation: the recorded runs the replay tests compare evaluators on.
+PlannerConfig exhaustiveReplayConfig(int tracks, int steps);
 
 }  // namespace cinetrack::test
