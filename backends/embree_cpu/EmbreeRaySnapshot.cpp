@@ -58,6 +58,19 @@ struct TieRuleContext {
   }
 };
 
+// Records a hit at distance t as the ray's nearest front face (alongNormal < 0, the
+// direction against Embree's geometric normal) or back face so far, and returns where the
+// ray can be cut: the nearest back face (a front face behind it cannot come first) or
+// the tie window behind the nearest front face (a back face behind that cannot tie),
+// whichever is nearer.
+inline float recordFace(float t, float alongNormal, float& nearestFront, float& nearestBack) {
+  float& nearest = alongNormal < 0.0f ? nearestFront : nearestBack;
+  nearest = std::min(nearest, t);
+  return std::min(nearestBack, nearestFront + kSurfaceTieEpsilon);
+}
+
+}  // namespace
+
 // The tie rule (sdk/ray/SurfaceTies.h) in one traversal. The filter records each
 // candidate's distance as the ray's nearest front or back face so far and accepts it
 // with the ray cut to where nothing further can change the class: the nearest back face
@@ -68,7 +81,7 @@ struct TieRuleContext {
 // the facing test needs no transform: it is the physical facing. The candidate's distance
 // is the ray's tfar, and a filter may set tfar for the rest of the query. It is the
 // intersection filter of every geometry but the tie-free static triangles'.
-void tieRuleFilter(const RTCFilterFunctionNArguments* args) {
+void applyTieRule(const RTCFilterFunctionNArguments* args) {
   auto* context = reinterpret_cast<TieRuleContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
@@ -79,20 +92,22 @@ void tieRuleFilter(const RTCFilterFunctionNArguments* args) {
          RTCHitN_Ng_z(args->hit, args->N, i) * RTCRayN_dir_z(args->ray, args->N, i));
     const unsigned id = RTCRayN_id(args->ray, args->N, i);
     float& tfar = RTCRayN_tfar(args->ray, args->N, i);
-    float& nearest = alongNormal < 0.0f ? context->nearestFront[id] : context->nearestBack[id];
-    nearest = std::min(nearest, tfar);
-    tfar = std::min(context->nearestBack[id], context->nearestFront[id] + kSurfaceTieEpsilon);
+    tfar = recordFace(tfar, alongNormal, context->nearestFront[id], context->nearestBack[id]);
   }
 }
 
-// Every geometry with the tie rule's own filter carries this as its user pointer.
-int gFilteredGeometryMarker = 0;
+void* filteredGeometryMarker() {
+  static int marker = 0;
+  return &marker;
+}
+
+namespace {
 
 // The context filter of a second look at a hit near a tie-free triangle's edges: the tie
 // rule for the geometries without a filter of their own.
 void applyTieRuleToUnfiltered(const RTCFilterFunctionNArguments* args) {
-  if (args->geometryUserPtr == &gFilteredGeometryMarker) return;
-  tieRuleFilter(args);
+  if (args->geometryUserPtr == filteredGeometryMarker()) return;
+  applyTieRule(args);
 }
 
 // A hit on a tie-free static triangle (sdk/ray/TieFreeTriangles.h) joins the nearest
@@ -102,11 +117,8 @@ void applyTieRuleToUnfiltered(const RTCFilterFunctionNArguments* args) {
 inline bool foldTieFreeHit(float t, const float ng[3], const float dir[3], float& nearestFront,
                            float& nearestBack, float& tfar) {
   const float alongNormal = kEmbreeNormalSign * (ng[0] * dir[0] + ng[1] * dir[1] + ng[2] * dir[2]);
-  const bool front = alongNormal < 0.0f;
-  float& nearest = front ? nearestFront : nearestBack;
-  nearest = std::min(nearest, t);
-  tfar = std::min(nearestBack, nearestFront + kSurfaceTieEpsilon);
-  return front;
+  tfar = recordFace(t, alongNormal, nearestFront, nearestBack);
+  return alongNormal < 0.0f;
 }
 
 // The class of a ray from its nearest front and back faces (infinite where none).
@@ -322,14 +334,6 @@ bool StaticScenes::nearEdge(unsigned primID, float u, float v) const {
   const float* h = &edgeHeights[3 * size_t{primID}];
   const float closest = std::min({(1.0f - u - v) * h[0], u * h[1], v * h[2]});
   return !(closest >= static_cast<float>(kTieFreeEdgeBand));
-}
-
-void applyTieRule(const RTCFilterFunctionNArguments* args) {
-  tieRuleFilter(args);
-}
-
-void* filteredGeometryMarker() {
-  return &gFilteredGeometryMarker;
 }
 
 RaySnapshotPtr makeEmbreeRaySnapshot(std::shared_ptr<EmbreeDevice> device,
