@@ -130,7 +130,7 @@ TEST(TieFreeTriangles, SliversAndBrokenTrianglesAreNeverTieFree) {
   EXPECT_EQ(flags, (std::vector<uint8_t>{0, 1, 0}));
 }
 
-TEST(TieFreeTriangles, TheEmbreeBackendTracesTheTieFreeOnesWithoutTheFilter) {
+TEST(TieFreeTriangles, TheEmbreeBackendSplitsOffTheTieFreeStaticTriangles) {
   auto backend = EmbreeRayBackend::create(1);
   ASSERT_TRUE(backend) << backend.status().message();
   EmbreeRayBackend* embree = backend.value().get();
