@@ -12,7 +12,7 @@
 
 #include "backends/embree_cpu/EmbreeDevice.h"
 #include "backends/embree_cpu/EmbreeRaySnapshot.h"
-#include "sdk/ray/TieFreeTriangles.h"
+#include "sdk/ray/StaticTriangles.h"
 #include "sdk/threads/TbbWorkerPool.h"
 
 namespace cinetrack {
@@ -104,44 +104,6 @@ void attachTriangles(RTCDevice device, RTCScene scene, unsigned geometryID, TieF
   rtcAttachGeometryByID(scene, geometry.get(), geometryID);
 }
 
-// The baked instances' vertices in world space, instance after instance in id order, in
-// double (what the tie-free marking reads; Embree gets them rounded to float).
-void fillBakedVertices(const std::map<MeshId, MeshEntry>& meshes,
-                       const std::map<InstanceId, InstanceEntry>& instances, double* v) {
-  for (const auto& [id, instance] : instances) {
-    if (!instance.isBaked()) continue;
-    const MeshData& mesh = *meshes.at(instance.mesh).data;
-    for (size_t k = 0; k < mesh.vertexCount(); ++k) {
-      const Vec3 p(mesh.positions[3 * k], mesh.positions[3 * k + 1], mesh.positions[3 * k + 2]);
-      const Vec3 world = transformPoint(instance.transform, p);
-      *v++ = world.x();
-      *v++ = world.y();
-      *v++ = world.z();
-    }
-  }
-}
-
-// The baked instances' index triples, in the order of fillBakedVertices.
-void fillBakedIndices(const std::map<MeshId, MeshEntry>& meshes,
-                      const std::map<InstanceId, InstanceEntry>& instances, uint32_t* out3) {
-  uint32_t base = 0;
-  for (const auto& [id, instance] : instances) {
-    if (!instance.isBaked()) continue;
-    const MeshData& mesh = *meshes.at(instance.mesh).data;
-    // A mirror turns counter-clockwise into clockwise; swapping two indices restores
-    // the winding, so the baked normal keeps pointing physically outward.
-    const bool mirrored = instance.transform.topLeftCorner<3, 3>().determinant() < 0.0;
-    for (size_t t = 0; t < mesh.triangleCount(); ++t) {
-      const uint32_t a = mesh.indices[3 * t], b = mesh.indices[3 * t + 1],
-                     c = mesh.indices[3 * t + 2];
-      *out3++ = base + a;
-      *out3++ = base + (mirrored ? c : b);
-      *out3++ = base + (mirrored ? b : c);
-    }
-    base += static_cast<uint32_t>(mesh.vertexCount());
-  }
-}
-
 }  // namespace
 
 // A scene of the triangle geometries that attach(scene) adds, built at high quality on the
@@ -183,61 +145,40 @@ Status EmbreeRayBackend::Impl::buildMeshScene(const MeshData& mesh, SharedScene&
 }
 
 Status EmbreeRayBackend::Impl::buildStaticScenes(StaticScenesPtr& out) {
-  size_t vertexCount = 0;
-  size_t triangleCount = 0;
-  for (const auto& [id, instance] : instances) {
-    if (!instance.isBaked()) continue;
-    const MeshData& mesh = *meshes.at(instance.mesh).data;
-    vertexCount += mesh.vertexCount();
-    triangleCount += mesh.triangleCount();
-  }
-  if (triangleCount == 0) {
+  std::vector<StaticInstance> baked;
+  for (const auto& [id, instance] : instances)
+    if (instance.isBaked())
+      baked.push_back({meshes.at(instance.mesh).data.get(), instance.transform});
+  StaticTriangles triangles;
+  if (Status s = bakeStaticTriangles(baked, &device->pool(), triangles); !s)
+    return {s.code(), "embree: " + s.message()};
+  if (triangles.empty()) {
     out.reset();
     return Status::ok();
   }
-  if (vertexCount > std::numeric_limits<uint32_t>::max())
-    return {StatusCode::OutOfMemory,
-            "embree: static scene: more than 2^32 vertices in static instances; mark some dynamic"};
-  std::vector<double> vertices(3 * vertexCount);
-  std::vector<uint32_t> indices(3 * triangleCount);
-  fillBakedVertices(meshes, instances, vertices.data());
-  fillBakedIndices(meshes, instances, indices.data());
-  const std::vector<uint8_t> tieFree = markTieFreeTriangles(
-      vertices.data(), vertexCount, indices.data(), triangleCount, &device->pool());
   auto scenes = std::make_shared<StaticScenes>();
-  std::vector<uint32_t> split[2];  // by geometry id
-  for (size_t t = 0; t < triangleCount; ++t) {
-    const uint32_t* corner = &indices[3 * t];
-    split[tieFree[t]].insert(split[tieFree[t]].end(), corner, corner + 3);
-    if (!tieFree[t]) continue;
-    Vec3 p[3];
-    for (int k = 0; k < 3; ++k)
-      p[k] =
-          Vec3(vertices[3 * corner[k]], vertices[3 * corner[k] + 1], vertices[3 * corner[k] + 2]);
-    const double twiceArea = (p[1] - p[0]).cross(p[2] - p[0]).norm();
-    for (int k = 0; k < 3; ++k)
-      scenes->edgeHeights.push_back(
-          static_cast<float>(twiceArea / (p[(k + 1) % 3] - p[(k + 2) % 3]).norm()));
-  }
   // Both geometries hold every vertex; each indexes its own triangles.
   auto fillVertices = [&](float* v) {
-    for (double x : vertices) *v++ = static_cast<float>(x);
+    for (double x : triangles.vertices) *v++ = static_cast<float>(x);
   };
   Status status = buildTriangleScene(
       "commit: static scene",
       [&](RTCScene scene) {
         for (unsigned id : {kTieProneGeometry, kTieFreeGeometry}) {
-          if (split[id].empty()) continue;
+          const std::vector<uint32_t>& split =
+              id == kTieFreeGeometry ? triangles.tieFree : triangles.tieProne;
+          if (split.empty()) continue;
           attachTriangles(device->handle(), scene, id,
                           id == kTieFreeGeometry ? TieFilter::TieFree : TieFilter::Applied,
-                          vertexCount, split[id].size() / 3, fillVertices,
-                          [&](uint32_t* i) { std::copy(split[id].begin(), split[id].end(), i); });
+                          triangles.vertexCount(), split.size() / 3, fillVertices,
+                          [&](uint32_t* i) { std::copy(split.begin(), split.end(), i); });
         }
       },
       scenes->scene);
   if (!status) return status;
   ++staticBuilds;
-  tieFreeTriangles = split[1].size() / 3;
+  tieFreeTriangles = triangles.tieFreeCount();
+  scenes->edgeHeights = std::move(triangles.tieFreeEdgeHeights);
   out = std::move(scenes);
   return Status::ok();
 }

@@ -6,8 +6,8 @@
 #include <limits>
 #include <utility>
 
+#include "sdk/ray/StaticTriangles.h"
 #include "sdk/ray/SurfaceTies.h"
-#include "sdk/ray/TieFreeTriangles.h"
 
 namespace cinetrack {
 namespace {
@@ -331,9 +331,7 @@ class EmbreeRaySnapshot final : public RaySnapshot {
 }  // namespace
 
 bool StaticScenes::nearEdge(unsigned primID, float u, float v) const {
-  const float* h = &edgeHeights[3 * size_t{primID}];
-  const float closest = std::min({(1.0f - u - v) * h[0], u * h[1], v * h[2]});
-  return !(closest >= static_cast<float>(kTieFreeEdgeBand));
+  return withinTieFreeEdgeBand(&edgeHeights[3 * size_t{primID}], u, v);
 }
 
 RaySnapshotPtr makeEmbreeRaySnapshot(std::shared_ptr<EmbreeDevice> device,
