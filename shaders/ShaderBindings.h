@@ -31,10 +31,28 @@ namespace cinetrack::shader {
 // sdk/ray/SurfaceTies.h, which the host code checks it against.
 #define CT_SURFACE_TIE_EPSILON 1e-4
 
+// The top-level structure of a snapshot (backends/vulkan_rt/VulkanStaticOccluders.h):
+// the static occluders under CT_TLAS_MASK_STATIC, their tie-free parts opaque
+// (sdk/ray/TieFreeTriangles.h) and the rest forced non-opaque, and every moving instance
+// forced non-opaque under CT_TLAS_MASK_MOVING. A tie-free part's custom index (24 bits)
+// is where its primitives' edge heights start, in triangles.
+#define CT_TLAS_MASK_STATIC 0x01u
+#define CT_TLAS_MASK_MOVING 0x02u
+// kTieFreeEdgeBand (sdk/ray/TieFreeTriangles.h), metres: behind a front face this near
+// to the edges of its tie-free triangle the window is traced again among the static ones.
+#define CT_TIE_FREE_EDGE_BAND 2e-4
+
 // Descriptor set 0 of the classification pipeline.
 #define CT_CLASSIFY_BINDING_TLAS 0     // accelerationStructureEXT
 #define CT_CLASSIFY_BINDING_RAYS 1     // readonly float[6 * rayCount]: origin xyz, target xyz
 #define CT_CLASSIFY_BINDING_CLASSES 2  // writeonly uint[rayCount]
+// readonly float[3 * tie-free triangles]: per primitive of each tie-free part, from its
+// offset on, the height of each corner over the opposite edge (sdk/ray/StaticTriangles.h).
+#define CT_CLASSIFY_BINDING_TIE_FREE_EDGES 3
+// readonly float[6 * boxes]: world boxes (lo xyz, hi xyz) that hold every moving
+// occluder's surface grown by more than the tie epsilon; a tie window behind a tie-free
+// hit outside all of them holds no moving face.
+#define CT_CLASSIFY_BINDING_MOVER_BOUNDS 4
 
 // Floats per ray in the rays buffer: the layout of cinetrack::RayQuery. A vec4 layout
 // would not fit the 128 MiB storage-buffer limit of some drivers at useful batch sizes.
@@ -77,7 +95,10 @@ namespace cinetrack::shader {
 #define CT_EVAL_BINDING_TEXTURE 7     // uint[tracks * steps]: occluded | collided << 8 | crossed
 #define CT_EVAL_BINDING_COSTS 8       // float[CT_EVAL_COSTS_PER_TRACK * tracks]
 #define CT_EVAL_BINDING_HISTOGRAMS 9  // uint[CT_EVAL_HISTOGRAM_WORDS], zeroed per plan
-#define CT_EVAL_BINDING_COUNT 10
+// The scene's, as CT_CLASSIFY_BINDING_TIE_FREE_EDGES and CT_CLASSIFY_BINDING_MOVER_BOUNDS.
+#define CT_EVAL_BINDING_TIE_FREE_EDGES 10
+#define CT_EVAL_BINDING_MOVER_BOUNDS 11
+#define CT_EVAL_BINDING_COUNT 12
 
 // A texel packs the step's occluded target rays in bits 0-7 and its collided ones in bits
 // 8-15: each count is at most the request's target samples, CT_EVAL_MAX_TARGET_SAMPLES

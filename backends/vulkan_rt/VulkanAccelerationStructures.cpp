@@ -127,8 +127,8 @@ uint32_t spreadBits(uint32_t v) {
 }
 
 // The Morton code of each triangle's centroid within the centroids' bounding box.
-std::vector<uint32_t> centroidMortonCodes(const MeshData& mesh) {
-  const size_t triangles = mesh.triangleCount();
+std::vector<uint32_t> centroidMortonCodes(const TriangleInput& input) {
+  const size_t triangles = input.triangleCount;
   std::vector<std::array<float, 3>> centroids(triangles);
   std::array<float, 3> lo{std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
                           std::numeric_limits<float>::max()};
@@ -137,7 +137,7 @@ std::vector<uint32_t> centroidMortonCodes(const MeshData& mesh) {
     for (int axis = 0; axis < 3; ++axis) {
       float sum = 0;
       for (int corner = 0; corner < 3; ++corner)
-        sum += mesh.positions[3 * mesh.indices[3 * t + corner] + axis];
+        sum += input.positions[3 * input.indices[3 * t + corner] + axis];
       centroids[t][axis] = sum / 3.0f;
       lo[axis] = std::min(lo[axis], centroids[t][axis]);
       hi[axis] = std::max(hi[axis], centroids[t][axis]);
@@ -156,30 +156,29 @@ std::vector<uint32_t> centroidMortonCodes(const MeshData& mesh) {
   return codes;
 }
 
-// The mesh's index triples reordered along a Morton curve of their centroids. lavapipe's
-// builder keeps the input order, so spatially close triangles must come close in the
-// input for a usable tree (2-8 times faster tracing); real drivers sort anyway.
-std::vector<uint32_t> mortonOrderedIndices(const MeshData& mesh) {
-  const size_t triangles = mesh.triangleCount();
-  const std::vector<uint32_t> codes = centroidMortonCodes(mesh);
-  std::vector<uint32_t> order(triangles);
+// The triangles' order along a Morton curve of their centroids. lavapipe's builder keeps
+// the input order, so spatially close triangles must come close in the input for a
+// usable tree (2-8 times faster tracing); real drivers sort anyway.
+std::vector<uint32_t> mortonOrder(const TriangleInput& input) {
+  const std::vector<uint32_t> codes = centroidMortonCodes(input);
+  std::vector<uint32_t> order(input.triangleCount);
   std::iota(order.begin(), order.end(), 0u);
   std::stable_sort(order.begin(), order.end(),
                    [&](uint32_t a, uint32_t b) { return codes[a] < codes[b]; });
-  std::vector<uint32_t> out(3 * triangles);
-  for (size_t k = 0; k < triangles; ++k)
-    for (int corner = 0; corner < 3; ++corner)
-      out[3 * k + corner] = mesh.indices[3 * order[k] + corner];
-  return out;
+  return order;
 }
 
 }  // namespace
 
-Result<SharedAccelerationStructure> buildBottomLevel(const std::shared_ptr<VulkanContext>& context,
-                                                     const MeshData& mesh) {
-  const std::vector<uint32_t> indices = mortonOrderedIndices(mesh);
+Result<BottomLevelStructure> buildBottomLevel(const std::shared_ptr<VulkanContext>& context,
+                                              const TriangleInput& input) {
+  std::vector<uint32_t> order = mortonOrder(input);
+  std::vector<uint32_t> indices(3 * input.triangleCount);
+  for (size_t k = 0; k < order.size(); ++k)
+    for (int corner = 0; corner < 3; ++corner)
+      indices[3 * k + corner] = input.indices[3 * size_t{order[k]} + corner];
   auto vertexBuffer =
-      uploadBuildInput(context, mesh.positions.data(), mesh.positions.size() * sizeof(float));
+      uploadBuildInput(context, input.positions, 3 * input.vertexCount * sizeof(float));
   if (!vertexBuffer) return vertexBuffer.status();
   auto indexBuffer = uploadBuildInput(context, indices.data(), indices.size() * sizeof(uint32_t));
   if (!indexBuffer) return indexBuffer.status();
@@ -187,8 +186,8 @@ Result<SharedAccelerationStructure> buildBottomLevel(const std::shared_ptr<Vulka
   auto geometry = vulkanStruct<VkAccelerationStructureGeometryKHR>(
       VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR);
   geometry.geometryType = VK_GEOMETRY_TYPE_TRIANGLES_KHR;
-  // Opaque; the tie rule's ray query sees every candidate by its own ray flag
-  // (gl_RayFlagsNoOpaqueEXT, shaders/surface_ties.glsl).
+  // Opaque; the instances that the tie rule's ray query must see candidate by candidate
+  // are flagged to force non-opaque (VulkanRayBackend.cpp, shaders/surface_ties.glsl).
   geometry.flags = VK_GEOMETRY_OPAQUE_BIT_KHR;
   auto& triangles = geometry.geometry.triangles;
   triangles = vulkanStruct<VkAccelerationStructureGeometryTrianglesDataKHR>(
@@ -196,7 +195,7 @@ Result<SharedAccelerationStructure> buildBottomLevel(const std::shared_ptr<Vulka
   triangles.vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
   triangles.vertexData.deviceAddress = vertexBuffer.value()->deviceAddress();
   triangles.vertexStride = 3 * sizeof(float);
-  triangles.maxVertex = static_cast<uint32_t>(mesh.vertexCount() - 1);
+  triangles.maxVertex = static_cast<uint32_t>(input.vertexCount - 1);
   triangles.indexType = VK_INDEX_TYPE_UINT32;
   triangles.indexData.deviceAddress = indexBuffer.value()->deviceAddress();
 
@@ -207,11 +206,20 @@ Result<SharedAccelerationStructure> buildBottomLevel(const std::shared_ptr<Vulka
   build.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
   build.geometryCount = 1;
   build.pGeometries = &geometry;
-  auto built = runBuild(context, build, static_cast<uint32_t>(mesh.triangleCount()), 0,
+  auto built = runBuild(context, build, static_cast<uint32_t>(input.triangleCount), 0,
                         "build bottom-level structure");
   if (!built) return built.status();
   // The inputs go now: the built structure no longer needs them.
-  return SharedAccelerationStructure(std::move(built.value().structure));
+  return BottomLevelStructure{SharedAccelerationStructure(std::move(built.value().structure)),
+                              std::move(order)};
+}
+
+Result<SharedAccelerationStructure> buildBottomLevel(const std::shared_ptr<VulkanContext>& context,
+                                                     const MeshData& mesh) {
+  auto built = buildBottomLevel(context, TriangleInput{mesh.positions.data(), mesh.vertexCount(),
+                                                       mesh.indices.data(), mesh.triangleCount()});
+  if (!built) return built.status();
+  return std::move(built.value().structure);
 }
 
 Result<TopLevelStructure> buildTopLevel(

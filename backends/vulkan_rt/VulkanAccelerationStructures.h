@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 #pragma once
-// The ray backend's acceleration structures: one bottom-level structure per mesh and the
-// top-level structure of a commit, each built by one submit (design notes in README.md,
-// "Structures").
+// The ray backend's acceleration structures: bottom-level structures (of a mesh, or of a
+// subset of its triangles) and the top-level structure of a commit, each built by one
+// submit (design notes in README.md, "Structures").
 
 #include <memory>
 #include <vector>
@@ -26,8 +26,27 @@ struct AccelerationStructure {
 };
 using SharedAccelerationStructure = std::shared_ptr<const AccelerationStructure>;
 
-// The mesh's triangles in Morton order of their centroids, opaque, built for fast
-// tracing; the build inputs and scratch are freed once it is built.
+// Triangles to build a bottom-level structure from: xyz per vertex, three indices per
+// triangle, alive for the build.
+struct TriangleInput {
+  const float* positions = nullptr;
+  size_t vertexCount = 0;
+  const uint32_t* indices = nullptr;
+  size_t triangleCount = 0;
+};
+
+// A built bottom-level structure and the input triangle each of its primitives is: a
+// ray query's primitive index k is the input's triangle primitiveOrder[k].
+struct BottomLevelStructure {
+  SharedAccelerationStructure structure;
+  std::vector<uint32_t> primitiveOrder;
+};
+
+// The triangles in Morton order of their centroids, opaque, built for fast tracing; the
+// build inputs and scratch are freed once it is built. At least one triangle.
+Result<BottomLevelStructure> buildBottomLevel(const std::shared_ptr<VulkanContext>& context,
+                                              const TriangleInput& input);
+// The same for a mesh, whose primitive order no caller needs.
 Result<SharedAccelerationStructure> buildBottomLevel(const std::shared_ptr<VulkanContext>& context,
                                                      const MeshData& mesh);
 

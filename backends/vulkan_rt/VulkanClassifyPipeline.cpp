@@ -45,12 +45,16 @@ ClassifyPipeline::~ClassifyPipeline() {
 }
 
 Status ClassifyPipeline::initialise() {
-  const std::array<VkDescriptorSetLayoutBinding, 3> bindings{{
+  const std::array<VkDescriptorSetLayoutBinding, 5> bindings{{
       {CT_CLASSIFY_BINDING_TLAS, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1,
        VK_SHADER_STAGE_RAYGEN_BIT_KHR, nullptr},
       {CT_CLASSIFY_BINDING_RAYS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
        VK_SHADER_STAGE_RAYGEN_BIT_KHR, nullptr},
       {CT_CLASSIFY_BINDING_CLASSES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+       VK_SHADER_STAGE_RAYGEN_BIT_KHR, nullptr},
+      {CT_CLASSIFY_BINDING_TIE_FREE_EDGES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+       VK_SHADER_STAGE_RAYGEN_BIT_KHR, nullptr},
+      {CT_CLASSIFY_BINDING_MOVER_BOUNDS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
        VK_SHADER_STAGE_RAYGEN_BIT_KHR, nullptr},
   }};
   auto setLayout =
@@ -80,7 +84,7 @@ Result<std::unique_ptr<ClassifyWorkspace>> ClassifyPipeline::createWorkspace() c
   workspace->context = context_;
   const std::array<VkDescriptorPoolSize, 2> sizes{
       VkDescriptorPoolSize{VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1},
-      VkDescriptorPoolSize{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2}};
+      VkDescriptorPoolSize{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4}};
   auto pool = createDescriptorPool(*context_, 1, sizes.data(), static_cast<uint32_t>(sizes.size()));
   if (!pool) return pool.status();
   workspace->pool = pool.value();
@@ -133,14 +137,19 @@ void ClassifyPipeline::release(std::unique_ptr<ClassifyWorkspace> workspace) con
 }
 
 void ClassifyPipeline::writeDescriptors(const ClassifyWorkspace& workspace,
-                                        VkAccelerationStructureKHR tlas, size_t count) const {
+                                        const TracedScene& scene, size_t count) const {
   auto tlasWrite = vulkanStruct<VkWriteDescriptorSetAccelerationStructureKHR>(
       VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET_ACCELERATION_STRUCTURE_KHR);
   tlasWrite.accelerationStructureCount = 1;
-  tlasWrite.pAccelerationStructures = &tlas;
-  const VkDescriptorBufferInfo rayInfo{workspace.rays->handle(), 0, count * sizeof(RayQuery)};
-  const VkDescriptorBufferInfo classInfo{workspace.classes->handle(), 0, count * sizeof(uint32_t)};
-  std::array<VkWriteDescriptorSet, 3> writes{};
+  tlasWrite.pAccelerationStructures = &scene.tlas;
+  // Every binding but the structure is a storage buffer.
+  const std::array<std::pair<uint32_t, VkDescriptorBufferInfo>, 4> buffers{{
+      {CT_CLASSIFY_BINDING_RAYS, {workspace.rays->handle(), 0, count * sizeof(RayQuery)}},
+      {CT_CLASSIFY_BINDING_CLASSES, {workspace.classes->handle(), 0, count * sizeof(uint32_t)}},
+      {CT_CLASSIFY_BINDING_TIE_FREE_EDGES, {scene.tieFreeEdges, 0, VK_WHOLE_SIZE}},
+      {CT_CLASSIFY_BINDING_MOVER_BOUNDS, {scene.moverBounds, 0, VK_WHOLE_SIZE}},
+  }};
+  std::array<VkWriteDescriptorSet, 1 + buffers.size()> writes{};
   for (auto& w : writes) {
     w = vulkanStruct<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
     w.dstSet = workspace.set;
@@ -149,23 +158,22 @@ void ClassifyPipeline::writeDescriptors(const ClassifyWorkspace& workspace,
   writes[0].pNext = &tlasWrite;
   writes[0].dstBinding = CT_CLASSIFY_BINDING_TLAS;
   writes[0].descriptorType = VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR;
-  writes[1].dstBinding = CT_CLASSIFY_BINDING_RAYS;
-  writes[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-  writes[1].pBufferInfo = &rayInfo;
-  writes[2].dstBinding = CT_CLASSIFY_BINDING_CLASSES;
-  writes[2].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-  writes[2].pBufferInfo = &classInfo;
+  for (size_t i = 0; i < buffers.size(); ++i) {
+    writes[i + 1].dstBinding = buffers[i].first;
+    writes[i + 1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    writes[i + 1].pBufferInfo = &buffers[i].second;
+  }
   context_->fn().vkUpdateDescriptorSets(context_->device(), static_cast<uint32_t>(writes.size()),
                                         writes.data(), 0, nullptr);
 }
 
-Status ClassifyPipeline::launch(ClassifyWorkspace& workspace, VkAccelerationStructureKHR tlas,
+Status ClassifyPipeline::launch(ClassifyWorkspace& workspace, const TracedScene& scene,
                                 const RayQuery* rays, size_t count, float epsilon,
                                 RayClass* classes) const {
   VulkanContext& ctx = *context_;
   const VulkanFunctions& fn = ctx.fn();
   std::memcpy(workspace.rays->map(), rays, count * sizeof(RayQuery));
-  writeDescriptors(workspace, tlas, count);
+  writeDescriptors(workspace, scene, count);
 
   // As square as the per-dimension limit allows: height rows of width rays, the last row
   // partly idle.
@@ -197,16 +205,15 @@ Status ClassifyPipeline::launch(ClassifyWorkspace& workspace, VkAccelerationStru
   return Status::ok();
 }
 
-Status ClassifyPipeline::classify(VkAccelerationStructureKHR tlas, const RayQuery* rays,
-                                  size_t count, float epsilon, RayClass* classes,
-                                  size_t maxRaysPerLaunch) const {
+Status ClassifyPipeline::classify(const TracedScene& scene, const RayQuery* rays, size_t count,
+                                  float epsilon, RayClass* classes, size_t maxRaysPerLaunch) const {
   const size_t perLaunch = std::min(count, maxRaysPerLaunch);
   auto workspace = acquire(perLaunch);
   if (!workspace) return workspace.status();
   Status status;
   for (size_t first = 0; first < count && status; first += perLaunch) {
     const size_t n = std::min(perLaunch, count - first);
-    status = launch(*workspace.value(), tlas, rays + first, n, epsilon, classes + first);
+    status = launch(*workspace.value(), scene, rays + first, n, epsilon, classes + first);
   }
   release(std::move(workspace).value());
   return status;

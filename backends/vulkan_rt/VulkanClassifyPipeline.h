@@ -38,9 +38,9 @@ class ClassifyPipeline {
   ClassifyPipeline(const ClassifyPipeline&) = delete;
   ClassifyPipeline& operator=(const ClassifyPipeline&) = delete;
 
-  // Classifies count rays against tlas in launches of at most maxRaysPerLaunch rays.
-  Status classify(VkAccelerationStructureKHR tlas, const RayQuery* rays, size_t count,
-                  float epsilon, RayClass* classes, size_t maxRaysPerLaunch) const;
+  // Classifies count rays against scene in launches of at most maxRaysPerLaunch rays.
+  Status classify(const TracedScene& scene, const RayQuery* rays, size_t count, float epsilon,
+                  RayClass* classes, size_t maxRaysPerLaunch) const;
   // The most rays one launch may hold on this device (at most 2 M).
   size_t deviceMaxRaysPerLaunch() const;
 
@@ -51,9 +51,9 @@ class ClassifyPipeline {
   Result<std::unique_ptr<ClassifyWorkspace>> createWorkspace() const;
   Status growWorkspace(ClassifyWorkspace& workspace, size_t rays) const;
   void release(std::unique_ptr<ClassifyWorkspace> workspace) const;
-  void writeDescriptors(const ClassifyWorkspace& workspace, VkAccelerationStructureKHR tlas,
+  void writeDescriptors(const ClassifyWorkspace& workspace, const TracedScene& scene,
                         size_t count) const;
-  Status launch(ClassifyWorkspace& workspace, VkAccelerationStructureKHR tlas, const RayQuery* rays,
+  Status launch(ClassifyWorkspace& workspace, const TracedScene& scene, const RayQuery* rays,
                 size_t count, float epsilon, RayClass* classes) const;
 
   std::shared_ptr<VulkanContext> context_;

@@ -91,7 +91,7 @@ Status VulkanTrackEvaluator::DeviceState::createCostPipeline() {
 }
 
 void VulkanTrackEvaluator::DeviceState::writeDescriptors(VkDescriptorSet set,
-                                                         VkAccelerationStructureKHR tlas) {
+                                                         const TracedScene& scene) {
   std::array<VkDescriptorBufferInfo, kBindingCount> infos{};
   const VulkanBuffer* buffers[kBindingCount] = {};
   buffers[CT_EVAL_BINDING_CANONICAL] = canonicalBuffer.get();
@@ -107,7 +107,7 @@ void VulkanTrackEvaluator::DeviceState::writeDescriptors(VkDescriptorSet set,
   auto tlasInfo = vulkanStruct<VkWriteDescriptorSetAccelerationStructureKHR>(
       VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET_ACCELERATION_STRUCTURE_KHR);
   tlasInfo.accelerationStructureCount = 1;
-  tlasInfo.pAccelerationStructures = &tlas;
+  tlasInfo.pAccelerationStructures = &scene.tlas;
   std::array<VkWriteDescriptorSet, kBindingCount> writes{};
   for (uint32_t i = 0; i < kBindingCount; ++i) {
     VkWriteDescriptorSet& w = writes[i];
@@ -119,7 +119,10 @@ void VulkanTrackEvaluator::DeviceState::writeDescriptors(VkDescriptorSet set,
       w.descriptorType = VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR;
       w.pNext = &tlasInfo;
     } else {
-      infos[i] = {buffers[i]->handle(), 0, VK_WHOLE_SIZE};
+      const VkBuffer buffer = i == CT_EVAL_BINDING_TIE_FREE_EDGES ? scene.tieFreeEdges
+                              : i == CT_EVAL_BINDING_MOVER_BOUNDS ? scene.moverBounds
+                                                                  : buffers[i]->handle();
+      infos[i] = {buffer, 0, VK_WHOLE_SIZE};
       w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
       w.pBufferInfo = &infos[i];
     }

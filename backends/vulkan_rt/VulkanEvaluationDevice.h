@@ -55,7 +55,7 @@ struct VulkanTrackEvaluator::DeviceState {
 
   // VulkanEvaluationDevice.cpp
   Status createPipelines();
-  void writeDescriptors(VkDescriptorSet set, VkAccelerationStructureKHR tlas);
+  void writeDescriptors(VkDescriptorSet set, const TracedScene& scene);
   // Each run's steps are traced with descriptorSets[run.slice].
   void record(VkCommandBuffer cmd, uint32_t trackCount, uint32_t samples,
               uint32_t raysBeyondTargets,

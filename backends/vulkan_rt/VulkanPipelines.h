@@ -22,6 +22,14 @@ namespace cinetrack {
 // maxComputeWorkGroupCount, so within the per-dimension launch limit of every device.
 constexpr uint32_t kMaxLaunchDimension = 65535;
 
+// What a ray pass traces (shaders/surface_ties.glsl): a snapshot's top-level structure
+// and the buffers of its tie-free edge heights and its mover bounds.
+struct TracedScene {
+  VkAccelerationStructureKHR tlas = VK_NULL_HANDLE;
+  VkBuffer tieFreeEdges = VK_NULL_HANDLE;
+  VkBuffer moverBounds = VK_NULL_HANDLE;
+};
+
 // The descriptor set layout of `count` bindings; the caller destroys it.
 Result<VkDescriptorSetLayout> createDescriptorSetLayout(
     VulkanContext& context, const VkDescriptorSetLayoutBinding* bindings, uint32_t count);

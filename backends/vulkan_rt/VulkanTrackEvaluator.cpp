@@ -17,12 +17,12 @@ static_assert(CT_MAX_RAY_COORDINATE == cinetrack::kMaxRayCoordinate,
 
 namespace cinetrack {
 
-// What one evaluation traces: the TLAS of the scene (set 0) and of each motion slice
-// (set s), the runs of consecutive steps that trace the same one
-// (EvaluationRequest::motionSliceOfStep), and where the inside probes end.
+// What one evaluation traces: the scene (set 0) and each motion slice (set s), the runs of
+// consecutive steps that trace the same one (EvaluationRequest::motionSliceOfStep), and where the
+// inside probes end.
 struct VulkanEvaluationScenes {
   std::shared_ptr<VulkanContext> context;
-  std::array<VkAccelerationStructureKHR, kMaxEvaluationSceneSets> tlases{};
+  std::array<TracedScene, kMaxEvaluationSceneSets> traced{};
   std::vector<EvaluationRequest::SliceRun> runs;
   float probeTopY = 0;
 };
@@ -52,13 +52,13 @@ Result<VulkanEvaluationScenes> tracedScenes(const RaySnapshot& scene,
   VulkanEvaluationScenes out;
   out.context = snapshot->context();
   if (!out.context) return invalidArgument("vulkan track evaluator: the snapshot has no context");
-  out.tlases[0] = snapshot->tlas();
+  out.traced[0] = snapshot->tracedScene();
   for (size_t i = 0; i < request.motionSlices.size(); ++i) {
     const auto* slice = dynamic_cast<const VulkanRaySnapshot*>(&request.motionSlices[i]->traced());
     if (!slice || slice->context() != out.context)
       return invalidArgument("motionSlices: slice " + std::to_string(i + 1) +
                              " is not a VulkanRaySnapshot of the scene's device");
-    out.tlases[i + 1] = slice->tlas();
+    out.traced[i + 1] = slice->tracedScene();
   }
   // One end for every probe of the plan, as the CPU evaluator takes it.
   out.probeTopY = insideProbeTopY(scene);
@@ -111,7 +111,7 @@ Result<EvaluationResult> VulkanTrackEvaluator::evaluateOnDevice(
   }
   if (Status s = d.uploadPlan(request, scenes.probeTopY); !s) return errorIn(s, "plan upload");
   for (size_t set = 0; set <= request.motionSlices.size(); ++set)
-    d.writeDescriptors(d.descriptorSets[set], scenes.tlases[set]);
+    d.writeDescriptors(d.descriptorSets[set], scenes.traced[set]);
   const uint32_t trackCount = static_cast<uint32_t>(request.tracks->size());
   const uint32_t samples = static_cast<uint32_t>(request.targetSamples());
   const uint32_t raysBeyondTargets =

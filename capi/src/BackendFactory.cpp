@@ -142,7 +142,7 @@ Result<std::unique_ptr<RayBackend>> createRayBackend(ct_backend_kind kind,
   if (kind == CT_BACKEND_VULKAN_RT) {
     auto context = vulkanContext();
     if (!context) return context.status();
-    auto backend = VulkanRayBackend::create(std::move(context).value());
+    auto backend = VulkanRayBackend::create(std::move(context).value(), pool);
     if (!backend) return backend.status();
     return std::unique_ptr<RayBackend>(std::move(backend).value());
   }

@@ -171,14 +171,24 @@ TEST(VulkanParity, RandomClosedMeshesThroughEditsAndCommits) {
   std::vector<RayClass> firstAnswers(firstRays.size());
   firstVulkan->classify(firstRays.data(), firstRays.size(), kEpsilon, firstAnswers.data());
 
-  // Moves only, static and dynamic: the top level is refitted.
+  // Moves of dynamic instances only: the top level is refitted.
   const uint64_t refits = scenes.vulkanBackend().topLevelRefitCount();
-  for (InstanceId id : scenes.instanceIds(0, 0))
+  for (InstanceId id : scenes.instanceIds(kInstanceDynamic, 0))
     if (rng.nextDouble() < 0.5) scenes.setTransform(id, randomPlacement(rng, kLo, kHi));
   scenes.commit();
   EXPECT_EQ(scenes.vulkanBackend().topLevelRefitCount(), refits + 1);
   const auto movedRays = randomRays(rng, kRaysPerPhase, kLo, kHi, scenes.occluders(), 0.35);
   expectParity(compare(scenes, movedRays, "after moves (refit)"), "after moves (refit)");
+
+  // Moves of static instances: the static occluders are baked again.
+  const uint64_t bakes = scenes.vulkanBackend().staticBuildCount();
+  for (InstanceId id : scenes.instanceIds(0, kInstanceDynamic))
+    if (rng.nextDouble() < 0.5) scenes.setTransform(id, randomPlacement(rng, kLo, kHi));
+  scenes.commit();
+  EXPECT_EQ(scenes.vulkanBackend().staticBuildCount(), bakes + 1);
+  const auto rebakedRays = randomRays(rng, kRaysPerPhase, kLo, kHi, scenes.occluders(), 0.35);
+  expectParity(compare(scenes, rebakedRays, "after static moves (bake)"),
+               "after static moves (bake)");
 
   // Removals and additions: a rebuild.
   const uint64_t builds = scenes.vulkanBackend().topLevelBuildCount();

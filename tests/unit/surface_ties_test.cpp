@@ -188,6 +188,12 @@ TEST_P(SurfaceTies, RayFromInsideAWallIntoATouchingWallIsCollided) {
          fan(grid(Vec3(10.0, 1.5, -15.55), Vec3(0, 0.6, 0.08)),
              grid(Vec3(17.0, 1.6, -15.52), Vec3(0, 0.4, 0.05))),
          RayClass::Occluded},
+        // With the second wall moving the first is tie-free among the static triangles;
+        // the way out of the moving wall lies in the window behind its face.
+        {"inside the second wall, into the first",
+         fan(grid(Vec3(14.1, 1.4, -15.56), Vec3(0.4, 0.5, 0.07)),
+             grid(Vec3(12.6, 1.5, -15.55), Vec3(0.5, 0.6, 0.08))),
+         RayClass::Collided},
     });
   }
 }
@@ -314,6 +320,34 @@ TEST_P(SurfaceTies, ARayClippingABoxEdgeIsCollided) {
   expectFans({
       {"in 0.03 mm above the edge, out through the bottom", clipping(3e-5), RayClass::Collided},
       {"in 0.3 mm above the edge, out through the bottom", clipping(3e-4), RayClass::Occluded},
+  });
+}
+
+// The same clipping rays at the bottom edge of boxes of many proportions, 10 m apart, so
+// that the faces' heights over their edges differ up to 13-fold and a structure that
+// reorders its triangles (Vulkan's, in Morton order) must keep each triangle's own heights.
+TEST_P(SurfaceTies, RaysClippingTheEdgesOfBoxesOfManySizesAreCollided) {
+  const double sizes[] = {0.3, 1.0, 4.0};
+  std::vector<RayQuery> near, far;
+  int placed = 0;
+  for (double w : sizes)
+    for (double h : sizes)
+      for (double d : sizes) {
+        const Vec3 lo(10.0 * (placed % 9), 1.0 + 10.0 * (placed / 9), 0.0);
+        ++placed;
+        box(lo, lo + Vec3(w, h, d));
+        for (double f : {0.25, 0.5, 0.75})
+          for (auto [above, out] : {std::pair{3e-5, &near}, std::pair{3e-4, &far}}) {
+            const double z = lo.z() + f * d;
+            // In through the side x = lo.x at `above` over the bottom edge, out through the
+            // bottom `above` further on in x: 45 degrees down.
+            out->push_back(ray(Vec3(lo.x() - 1.0, lo.y() + 1.0 + above, z),
+                               Vec3(lo.x() + 0.5, lo.y() - 0.5 + above, z)));
+          }
+      }
+  expectFans({
+      {"in 0.03 mm above the edge, out through the bottom", near, RayClass::Collided},
+      {"in 0.3 mm above the edge, out through the bottom", far, RayClass::Occluded},
   });
 }
 

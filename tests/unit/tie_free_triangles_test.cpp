@@ -11,10 +11,16 @@
 #include <vector>
 
 #include "backends/embree_cpu/EmbreeRayBackend.h"
+#include "sdk/ray/StaticTriangles.h"
 #include "sdk/ray/TieFreeTriangles.h"
 #include "sdk/scene/Scene.h"
 #include "tests/support/RayCaseHelpers.h"
 #include "tests/support/Shapes.h"
+
+#if CINETRACK_HAS_VULKAN
+#include "backends/vulkan_rt/VulkanRayBackend.h"
+#include "tests/support/VulkanTestContext.h"
+#endif
 
 namespace cinetrack::test {
 namespace {
@@ -130,18 +136,84 @@ TEST(TieFreeTriangles, SliversAndBrokenTrianglesAreNeverTieFree) {
   EXPECT_EQ(flags, (std::vector<uint8_t>{0, 1, 0}));
 }
 
-TEST(TieFreeTriangles, TheEmbreeBackendSplitsOffTheTieFreeStaticTriangles) {
-  auto backend = EmbreeRayBackend::create(1);
-  ASSERT_TRUE(backend) << backend.status().message();
-  EmbreeRayBackend* embree = backend.value().get();
-  Scene scene(std::move(backend).value());
+// A box standing on a slab, and a moving box on top of it: the scene both backends'
+// split tests bake. Returns the box mesh.
+MeshId addBoxOnSlab(Scene& scene) {
   const MeshId cube = addMesh(scene, makeBox(Vec3(0.5, 0.5, 0.5)));
   addInstance(scene, cube, linearAt(Vec3(4, 0.1, 4).asDiagonal(), Vec3(0, -0.05, 0)), 0);
   addInstance(scene, cube, linearAt(Mat3::Identity(), Vec3(0.5, 0.5, 0.5)), 0);
   // A moving box is outside the static set: it changes nothing here.
   addInstance(scene, cube, linearAt(Mat3::Identity(), Vec3(0.5, 1.5, 0.5)), kInstanceDynamic);
   commit(scene);
+  return cube;
+}
+
+TEST(TieFreeTriangles, TheEmbreeBackendSplitsOffTheTieFreeStaticTriangles) {
+  auto backend = EmbreeRayBackend::create(1);
+  ASSERT_TRUE(backend) << backend.status().message();
+  EmbreeRayBackend* embree = backend.value().get();
+  Scene scene(std::move(backend).value());
+  addBoxOnSlab(scene);
   EXPECT_EQ(embree->staticTieFreeTriangleCount(), 20u);
+}
+
+#if CINETRACK_HAS_VULKAN
+TEST(TieFreeTriangles, TheVulkanBackendBakesTheSameSplit) {
+  std::string reason;
+  auto context = testVulkanContext(&reason);
+  if (!context) GTEST_SKIP() << "no Vulkan ray-tracing device: " << reason;
+  auto backend = VulkanRayBackend::create(std::move(context));
+  ASSERT_TRUE(backend) << backend.status().message();
+  VulkanRayBackend* vulkan = backend.value().get();
+  Scene scene(std::move(backend).value());
+  const MeshId cube = addBoxOnSlab(scene);
+  EXPECT_EQ(vulkan->staticTieFreeTriangleCount(), 20u);
+  EXPECT_EQ(vulkan->staticBuildCount(), 1u);
+  auto instances = [&] {
+    return dynamic_cast<const VulkanRaySnapshot&>(scene.snapshot()->rays->traced()).instanceCount();
+  };
+  // Each static box in two parts (the faces where they meet, and the rest), and the
+  // moving box.
+  EXPECT_EQ(instances(), 5u);
+  // A box that touches nothing is tie-free whole: one part, its mesh's own structure.
+  addInstance(scene, cube, linearAt(Mat3::Identity(), Vec3(10, 0.5, 0)), 0);
+  commit(scene);
+  EXPECT_EQ(vulkan->staticTieFreeTriangleCount(), 32u);
+  EXPECT_EQ(vulkan->staticBuildCount(), 2u);
+  EXPECT_EQ(instances(), 6u);
+}
+#endif
+
+// One triangle with legs 3 and 4, placed twice: as it is and mirrored in x. The mirror's
+// copy has two corners swapped, so it keeps its physical winding; the heights follow the
+// corners (each corner's height over the opposite edge: twice the area, 12, over that
+// edge's length).
+TEST(StaticTriangles, BakingPlacesMirrorsWindsThemBackAndMeasuresEdgeHeights) {
+  MeshData mesh;
+  mesh.positions = {0, 0, 0, 3, 0, 0, 0, 4, 0};
+  mesh.indices = {0, 1, 2};
+  Mat4 mirror = Mat4::Identity();
+  mirror(0, 0) = -1.0;
+  mirror(2, 3) = 10.0;  // and 10 m away, so the two cannot tie
+  StaticTriangles baked;
+  ASSERT_TRUE(bakeStaticTriangles({{&mesh, Mat4::Identity()}, {&mesh, mirror}}, nullptr, baked));
+  EXPECT_EQ(baked.vertices, (std::vector<double>{0, 0, 0, 3, 0, 0, 0, 4, 0,  //
+                                                 0, 0, 10, -3, 0, 10, 0, 4, 10}));
+  EXPECT_TRUE(baked.tieProne.empty());
+  EXPECT_EQ(baked.tieFree, (std::vector<uint32_t>{0, 1, 2, 3, 5, 4}));
+  const std::vector<float> expected{2.4f, 3.0f, 4.0f, 2.4f, 4.0f, 3.0f};
+  ASSERT_EQ(baked.tieFreeEdgeHeights.size(), expected.size());
+  for (size_t k = 0; k < expected.size(); ++k)
+    EXPECT_NEAR(baked.tieFreeEdgeHeights[k], expected[k], 1e-6) << k;
+}
+
+TEST(StaticTriangles, TheEdgeBandIsTheBarycentricWeightTimesTheHeight) {
+  const float heights[3] = {2.4f, 4.0f, 3.0f};
+  EXPECT_FALSE(withinTieFreeEdgeBand(heights, 1.0f / 3, 1.0f / 3));  // 0.8, 1.33, 1 m away
+  // Weight 4e-5 of the corner 4 m high: 0.16 mm from the opposite edge, inside 0.2 mm.
+  EXPECT_TRUE(withinTieFreeEdgeBand(heights, 4e-5f, 0.5f));
+  EXPECT_FALSE(withinTieFreeEdgeBand(heights, 6e-5f, 0.5f));        // 0.24 mm
+  EXPECT_TRUE(withinTieFreeEdgeBand(heights, 0.5f, 0.5f - 5e-5f));  // 0.12 mm from edge 0
 }
 
 }  // namespace

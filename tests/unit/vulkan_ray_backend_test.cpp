@@ -9,6 +9,7 @@
 
 #if CINETRACK_HAS_VULKAN
 
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -126,6 +127,34 @@ TEST(VulkanRayBackend, MovesAndRemovalsShowAfterCommitAndOldSnapshotsStay) {
   s.commit();
   EXPECT_EQ(classifyOne(s.rays(), Vec3(10.3, 0.2, -5), Vec3(10.3, 0.2, 5)), RayClass::Visible);
   EXPECT_EQ(classifyOne(*before, Vec3(10.3, 0.2, -5), Vec3(10.3, 0.2, 5)), RayClass::Occluded);
+}
+
+// A moving box flush against a static one: a ray from inside the mover into the static
+// box leaves the mover where it enters the other, a tie (Collided). The shaders trace
+// the tie window behind the static (tie-free) face only inside the movers' bounds, one
+// by one up to 64 movers and everywhere beyond; both must find the way out.
+TEST(VulkanRayBackend, TheMoversTieWindowHoldsWithFewAndManyMovers) {
+  CINETRACK_SKIP_WITHOUT_VULKAN(context);
+  for (int movers : {1, 70}) {
+    SCOPED_TRACE(std::to_string(movers) + " movers");
+    VulkanScene s(context);
+    ASSERT_NE(s.scene, nullptr);
+    s.add(translation(Vec3(2, 0, 0)));                    // static, x in [1, 3]
+    s.add(translation(Vec3(0, 0, 0)), kInstanceDynamic);  // moving, x in [-1, 1]
+    for (int i = 1; i < movers; ++i)
+      s.add(translation(Vec3(-10.0 * i, 20, 0)), kInstanceDynamic);  // far away
+    s.commit();
+    EXPECT_EQ(s.backend->staticTieFreeTriangleCount(), 12u);
+    std::vector<RayQuery> rays;
+    for (double y : {-0.6, -0.1, 0.35, 0.7})
+      for (double z : {-0.55, 0.15, 0.6})
+        rays.push_back(ray(Vec3(0.2, y, z), Vec3(2.2, y + 0.05, z)));
+    std::vector<RayClass> classes(rays.size());
+    s.rays().classify(rays.data(), rays.size(), kEpsilon, classes.data());
+    for (size_t i = 0; i < rays.size(); ++i) EXPECT_EQ(classes[i], RayClass::Collided) << i;
+    // From outside both, the static box's face occludes.
+    EXPECT_EQ(classifyOne(s.rays(), Vec3(2.3, 0.2, -5), Vec3(2.3, 0.2, 5)), RayClass::Occluded);
+  }
 }
 
 // Batches beyond one launch are split; the answers do not depend on where.

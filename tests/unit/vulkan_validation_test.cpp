@@ -59,7 +59,9 @@ void runTheBackend(const std::shared_ptr<VulkanContext>& context) {
   std::vector<RayClass> classes(rays.size());
   scene.snapshot()->rays->classify(rays.data(), rays.size(), 1e-4f, classes.data());
 
-  for (size_t i = 0; i < instances.size(); i += 2)
+  // Moving the dynamic instances alone refits the top level; moving a static one (below)
+  // bakes the static occluders again.
+  for (size_t i = 1; i < instances.size(); i += 2)
     ASSERT_TRUE(scene
                     .setTransform(
                         instances[i],
@@ -70,7 +72,9 @@ void runTheBackend(const std::shared_ptr<VulkanContext>& context) {
   EXPECT_EQ(backend->topLevelRefitCount(), 1u);
   backend->setMaxRaysPerLaunchForTesting(1000);
   ASSERT_TRUE(scene.removeInstance(instances[1]).isOk());
+  ASSERT_TRUE(scene.setTransform(instances[0], Mat4::Identity()).isOk());
   ASSERT_TRUE(scene.commit().isOk());
+  EXPECT_EQ(backend->staticBuildCount(), 2u);
   const auto& snapshot = dynamic_cast<const VulkanRaySnapshot&>(scene.snapshot()->rays->traced());
   EXPECT_TRUE(snapshot.classifyChecked(rays.data(), rays.size(), 1e-4f, classes.data()).isOk());
 }
