@@ -2,8 +2,9 @@
 // The Vulkan backend's speed against Embree's on the same work:
 //   - classify: throughput of the ray backend's classify() on a random scene of about
 //     10 k triangles (50 instances of five closed shapes under random affine transforms,
-//     mirrors included) and batches of 1 M random rays, a third of them starting inside
-//     a shape. Counters: Mrays/s.
+//     mirrors included, every other one dynamic; all static in the *_static variants)
+//     and batches of 1 M random rays, a third of them starting inside a shape. Counters:
+//     Mrays/s.
 //   - commitMovingEverything: one commit that moves every instance (a top-level refit on
 //     Vulkan).
 //   - EvaluatorPlanTime: one plan's evaluation on the box maze, the GPU track evaluator
@@ -53,7 +54,8 @@ struct BenchmarkScene {
   size_t triangles = 0;
   std::string error;
 
-  explicit BenchmarkScene(std::unique_ptr<RayBackend> backend) {
+  // Every other instance is dynamic unless allStatic.
+  BenchmarkScene(std::unique_ptr<RayBackend> backend, bool allStatic) {
     scene = std::make_unique<Scene>(std::move(backend));
     std::vector<MeshId> meshes;
     for (const Shape& s : shapes) {
@@ -70,7 +72,8 @@ struct BenchmarkScene {
     for (int i = 0; i < kInstances; ++i) {
       const size_t k = rng.next() % shapes.size();
       const Mat4 m = randomAffine(rng, uniformInBox(rng, 0.8 * kLo, 0.8 * kHi), 0.6, 2.0, 0.3);
-      auto id = scene->addInstance(meshes[k], m, i % 2 ? uint32_t(kInstanceDynamic) : 0u);
+      const bool dynamic = !allStatic && i % 2 != 0;
+      auto id = scene->addInstance(meshes[k], m, dynamic ? uint32_t(kInstanceDynamic) : 0u);
       if (!id) continue;
       instances.push_back(id.value());
       placed.push_back({&shapes[k], m});
@@ -115,14 +118,15 @@ std::unique_ptr<RayBackend> makeBackend(bool vulkan, std::string& error) {
 
 // The benchmark scene on the chosen backend, or nothing after skipping the benchmark
 // with the reason.
-std::optional<BenchmarkScene> sceneOrSkip(benchmark::State& state, bool vulkan) {
+std::optional<BenchmarkScene> sceneOrSkip(benchmark::State& state, bool vulkan,
+                                          bool allStatic = false) {
   std::string error;
   auto backend = makeBackend(vulkan, error);
   if (!backend) {
     state.SkipWithError(error.c_str());
     return std::nullopt;
   }
-  std::optional<BenchmarkScene> bench(std::in_place, std::move(backend));
+  std::optional<BenchmarkScene> bench(std::in_place, std::move(backend), allStatic);
   if (!bench->error.empty()) {
     state.SkipWithError(bench->error.c_str());
     return std::nullopt;
@@ -130,8 +134,8 @@ std::optional<BenchmarkScene> sceneOrSkip(benchmark::State& state, bool vulkan) 
   return bench;
 }
 
-void classify(benchmark::State& state, bool vulkan) {
-  auto bench = sceneOrSkip(state, vulkan);
+void classify(benchmark::State& state, bool vulkan, bool allStatic) {
+  auto bench = sceneOrSkip(state, vulkan, allStatic);
   if (!bench) return;
   Pcg32 rng(5);
   const auto rays =
@@ -269,11 +273,21 @@ void EvaluatorPlanTime(benchmark::State& state) {
 #endif
 }
 
-BENCHMARK_CAPTURE(classify, vulkan, true)
+BENCHMARK_CAPTURE(classify, vulkan, true, false)
     ->Arg(1 << 20)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(classify, embree, false)
+BENCHMARK_CAPTURE(classify, embree, false, false)
+    ->Arg(1 << 20)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// The same scene with every instance static: no moving occluder, so no tie window to
+// trace behind Vulkan's tie-free hits away from their edges.
+BENCHMARK_CAPTURE(classify, vulkan_static, true, true)
+    ->Arg(1 << 20)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(classify, embree_static, false, true)
     ->Arg(1 << 20)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
