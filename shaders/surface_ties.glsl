@@ -45,7 +45,7 @@ bool backFaceWithin(vec3 origin, vec3 dir, float lo, float hi, uint mask) {
 
 // Whether the committed tie-free hit of query lies within CT_TIE_FREE_EDGE_BAND of its
 // triangle's edges: a corner's barycentric weight times its height over the opposite edge
-// is the hit's distance to that edge (StaticTriangles.cpp, withinTieFreeEdgeBand).
+// is the hit's distance to that edge (withinTieFreeEdgeBand, sdk/ray/StaticTriangles.h).
 bool committedNearTieFreeEdge(rayQueryEXT query) {
   const vec2 uv = rayQueryGetIntersectionBarycentricsEXT(query, true);
   const uint h = 3u * uint(rayQueryGetIntersectionInstanceCustomIndexEXT(query, true) +

@@ -1,9 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 #pragma once
 // The static instances of a ray backend baked into one world-space triangle set and split
-// by the tie-free marking (sdk/ray/TieFreeTriangles.h): what Embree's static scene and
-// Vulkan's static bottom-level structures are built from, so both backends trace the same
-// triangles under the same split.
+// by the tie-free marking (sdk/ray/TieFreeTriangles.h): Embree builds its static scene
+// from the split lists, Vulkan splits each instance by the per-triangle flags, so both
+// backends trace the same triangles under the same split.
 
 #include <algorithm>
 #include <array>
