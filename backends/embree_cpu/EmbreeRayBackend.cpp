@@ -157,6 +157,8 @@ Status EmbreeRayBackend::Impl::buildStaticScenes(StaticScenesPtr& out) {
     return Status::ok();
   }
   auto scenes = std::make_shared<StaticScenes>();
+  const std::vector<uint32_t> split[2] = {splitTriangles(triangles, false),
+                                          splitTriangles(triangles, true, &scenes->edgeHeights)};
   // Both geometries hold every vertex; each indexes its own triangles.
   auto fillVertices = [&](float* v) {
     for (double x : triangles.vertices) *v++ = static_cast<float>(x);
@@ -165,20 +167,17 @@ Status EmbreeRayBackend::Impl::buildStaticScenes(StaticScenesPtr& out) {
       "commit: static scene",
       [&](RTCScene scene) {
         for (unsigned id : {kTieProneGeometry, kTieFreeGeometry}) {
-          const std::vector<uint32_t>& split =
-              id == kTieFreeGeometry ? triangles.tieFree : triangles.tieProne;
-          if (split.empty()) continue;
+          if (split[id].empty()) continue;
           attachTriangles(device->handle(), scene, id,
                           id == kTieFreeGeometry ? TieFilter::TieFree : TieFilter::Applied,
-                          triangles.vertexCount(), split.size() / 3, fillVertices,
-                          [&](uint32_t* i) { std::copy(split.begin(), split.end(), i); });
+                          triangles.vertexCount(), split[id].size() / 3, fillVertices,
+                          [&](uint32_t* i) { std::copy(split[id].begin(), split[id].end(), i); });
         }
       },
       scenes->scene);
   if (!status) return status;
   ++staticBuilds;
-  tieFreeTriangles = triangles.tieFreeCount();
-  scenes->edgeHeights = std::move(triangles.tieFreeEdgeHeights);
+  tieFreeTriangles = split[kTieFreeGeometry].size() / 3;
   out = std::move(scenes);
   return Status::ok();
 }

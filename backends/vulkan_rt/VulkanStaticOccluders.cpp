@@ -64,7 +64,7 @@ Result<std::shared_ptr<const StaticOccluders>> buildStaticOccluders(
   std::vector<float> heights;  // 3 per tie-free part's primitive
   for (size_t i = 0; i < placements.size(); ++i) {
     const MeshStructure& mesh = *placements[i].mesh;
-    const uint8_t* flags = &baked.tieFreeFlags[baked.instanceFirstTriangle[i]];
+    const uint8_t* flags = &baked.tieFree[baked.instanceFirstTriangle[i]];
     const uint32_t firstVertex = baked.instanceFirstVertex[i];
     auto addPart = [&](const SharedAccelerationStructure& blas,
                        const std::vector<uint32_t>* order) {

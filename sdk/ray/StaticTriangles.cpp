@@ -56,28 +56,32 @@ Status bakeStaticTriangles(const std::vector<StaticInstance>& instances, WorkerP
             "static scene: more than 2^32 vertices in static instances; mark some dynamic"};
   StaticTriangles baked;
   baked.vertices.reserve(3 * vertexCount);
-  std::vector<uint32_t> indices;
-  indices.reserve(3 * triangleCount);
+  baked.indices.reserve(3 * triangleCount);
   for (const StaticInstance& instance : instances) {
     baked.instanceFirstVertex.push_back(static_cast<uint32_t>(baked.vertexCount()));
-    baked.instanceFirstTriangle.push_back(static_cast<uint32_t>(indices.size() / 3));
-    appendIndices(instance, static_cast<uint32_t>(baked.vertexCount()), indices);
+    baked.instanceFirstTriangle.push_back(static_cast<uint32_t>(baked.triangleCount()));
+    appendIndices(instance, static_cast<uint32_t>(baked.vertexCount()), baked.indices);
     appendWorldVertices(instance, baked.vertices);
   }
-  std::vector<uint8_t> tieFree =
-      markTieFreeTriangles(baked.vertices.data(), vertexCount, indices.data(), triangleCount, pool);
-  for (size_t t = 0; t < triangleCount; ++t) {
-    const uint32_t* corner = &indices[3 * t];
-    std::vector<uint32_t>& split = tieFree[t] ? baked.tieFree : baked.tieProne;
-    split.insert(split.end(), corner, corner + 3);
-    if (!tieFree[t]) continue;
-    const std::array<float, 3> h =
-        cornerHeights(baked.vertices.data(), corner[0], corner[1], corner[2]);
-    baked.tieFreeEdgeHeights.insert(baked.tieFreeEdgeHeights.end(), h.begin(), h.end());
-  }
-  baked.tieFreeFlags = std::move(tieFree);
+  baked.tieFree = markTieFreeTriangles(baked.vertices.data(), vertexCount, baked.indices.data(),
+                                       triangleCount, pool);
   out = std::move(baked);
   return Status::ok();
+}
+
+std::vector<uint32_t> splitTriangles(const StaticTriangles& baked, bool tieFree,
+                                     std::vector<float>* heights) {
+  std::vector<uint32_t> out;
+  for (size_t t = 0; t < baked.triangleCount(); ++t) {
+    if ((baked.tieFree[t] != 0) != tieFree) continue;
+    const uint32_t* corner = &baked.indices[3 * t];
+    out.insert(out.end(), corner, corner + 3);
+    if (!heights) continue;
+    const std::array<float, 3> h =
+        cornerHeights(baked.vertices.data(), corner[0], corner[1], corner[2]);
+    heights->insert(heights->end(), h.begin(), h.end());
+  }
+  return out;
 }
 
 }  // namespace cinetrack

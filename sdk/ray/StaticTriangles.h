@@ -29,24 +29,19 @@ struct StaticTriangles {
   // Every instance's vertices in world space, instance after instance in the order given,
   // in double (what the marking reads; backends round them to float).
   std::vector<double> vertices;
-  // Index triples into vertices, wound counter-clockwise seen from the physical outside
-  // (a mirrored instance's triangles have two corners swapped).
-  std::vector<uint32_t> tieProne;
-  std::vector<uint32_t> tieFree;
-  // Per tie-free triangle, the height of each corner over the opposite edge: a hit's
-  // barycentric weight of a corner times its height is the hit's distance to that edge.
-  std::vector<float> tieFreeEdgeHeights;
-  // The same split per triangle in the baked order (instance after instance, each in its
-  // mesh's order; 1: tie-free), and where each instance's vertices and triangles start:
-  // for a backend that keeps the instances apart.
-  std::vector<uint8_t> tieFreeFlags;
+  // Index triples into vertices, instance after instance, each in its mesh's order, wound
+  // counter-clockwise seen from the physical outside (a mirrored instance's triangles
+  // have two corners swapped).
+  std::vector<uint32_t> indices;
+  // The marking, one flag per triangle of indices (1: tie-free).
+  std::vector<uint8_t> tieFree;
+  // Where each instance's vertices and triangles start.
   std::vector<uint32_t> instanceFirstVertex;
   std::vector<uint32_t> instanceFirstTriangle;
 
   size_t vertexCount() const { return vertices.size() / 3; }
-  size_t tieProneCount() const { return tieProne.size() / 3; }
-  size_t tieFreeCount() const { return tieFree.size() / 3; }
-  bool empty() const { return tieProne.empty() && tieFree.empty(); }
+  size_t triangleCount() const { return indices.size() / 3; }
+  bool empty() const { return indices.empty(); }
 };
 
 // Bakes instances (in the order given) into out; the marking runs on pool's tasks when
@@ -54,6 +49,12 @@ struct StaticTriangles {
 // 32-bit indices.
 Status bakeStaticTriangles(const std::vector<StaticInstance>& instances, WorkerPool* pool,
                            StaticTriangles& out);
+
+// The index triples of the tie-free triangles (tieFree) or of the rest, in baked order.
+// With heights, appends each one's cornerHeights there: a hit's barycentric weight of a
+// corner times its height is the hit's distance to the opposite edge.
+std::vector<uint32_t> splitTriangles(const StaticTriangles& baked, bool tieFree,
+                                     std::vector<float>* heights = nullptr);
 
 // The height of each corner of the triangle (a, b, c) of positions (xyz) over the
 // opposite edge, in that corner order.

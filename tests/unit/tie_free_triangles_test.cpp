@@ -199,12 +199,12 @@ TEST(StaticTriangles, BakingPlacesMirrorsWindsThemBackAndMeasuresEdgeHeights) {
   ASSERT_TRUE(bakeStaticTriangles({{&mesh, Mat4::Identity()}, {&mesh, mirror}}, nullptr, baked));
   EXPECT_EQ(baked.vertices, (std::vector<double>{0, 0, 0, 3, 0, 0, 0, 4, 0,  //
                                                  0, 0, 10, -3, 0, 10, 0, 4, 10}));
-  EXPECT_TRUE(baked.tieProne.empty());
-  EXPECT_EQ(baked.tieFree, (std::vector<uint32_t>{0, 1, 2, 3, 5, 4}));
+  EXPECT_TRUE(splitTriangles(baked, false).empty());
+  std::vector<float> heights;
+  EXPECT_EQ(splitTriangles(baked, true, &heights), (std::vector<uint32_t>{0, 1, 2, 3, 5, 4}));
   const std::vector<float> expected{2.4f, 3.0f, 4.0f, 2.4f, 4.0f, 3.0f};
-  ASSERT_EQ(baked.tieFreeEdgeHeights.size(), expected.size());
-  for (size_t k = 0; k < expected.size(); ++k)
-    EXPECT_NEAR(baked.tieFreeEdgeHeights[k], expected[k], 1e-6) << k;
+  ASSERT_EQ(heights.size(), expected.size());
+  for (size_t k = 0; k < expected.size(); ++k) EXPECT_NEAR(heights[k], expected[k], 1e-6) << k;
 }
 
 TEST(StaticTriangles, TheEdgeBandIsTheBarycentricWeightTimesTheHeight) {
