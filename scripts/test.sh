@@ -91,13 +91,15 @@ if [ $sanitizers = 1 ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   export LSAN_OPTIONS=suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0
+  export CINETRACK_SYNC_RUN_SECONDS=${CINETRACK_SYNC_RUN_SECONDS:-15}
   # Every C and C++ test runs here, the C hosts of the ABI included. The Python and C#
   # hosts load the library into runtimes that do not mix with ASan, and the install and
   # package tests build uninstrumented hosts against it; the engine tests (label engine)
   # load the glue into Godot, which is not built with ASan: those run against the release
-  # build only. SyncRuns plays each shipped scene once in sync mode here; the point-camera
-  # replay plays them again through the same code with another config: under ASan each run
-  # takes minutes, so that replay runs in the release tier alone.
+  # build only. SyncRuns plays the first CINETRACK_SYNC_RUN_SECONDS of each shipped scene
+  # in sync mode here, its poses against the prefix of the recording; the point-camera
+  # replay plays them again through the same code with another config. Under ASan a whole
+  # run takes minutes, so the whole runs and that replay are the release tier's.
   # The two async reliability cases check how many plans an async tracker completes while
   # the host runs ahead of the wall clock, a rate of the release build's plan time: an
   # instrumented plan runs several times slower and falls under it with nothing wrong, so

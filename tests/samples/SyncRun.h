@@ -9,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -37,15 +39,32 @@ struct SyncFrame {
 // How a run ended. completed is false when it stopped early (a test failure is added).
 struct SyncRunEnd {
   bool completed = false;
-  int frames = 0;  // frames updated
-  double durationS = 0;
+  bool prefixOnly = false;  // CINETRACK_SYNC_RUN_SECONDS cut the run short of the scene's end
+  int frames = 0;           // frames updated
+  double durationS = 0;     // seconds played
   bool dynamicScene = false;
   bool driverArrived = false;
   ct_tracker_stats stats{};  // the tracker's, after the last frame
 };
 
-// Runs samples/scenes/<name>.json from start to end with the tracker config given (a JSON
-// object); onFrame(const SyncFrame&) after each update. Failures are test failures.
+// The seconds of each scene to play: the environment's CINETRACK_SYNC_RUN_SECONDS when it
+// is a positive number below the scene's duration (the sanitizer tier plays a prefix of
+// every scene, as a whole run there takes minutes), else the whole scene.
+inline double syncRunSeconds(double sceneDurationS) {
+  const char* text = std::getenv("CINETRACK_SYNC_RUN_SECONDS");
+  if (text == nullptr || *text == '\0') return sceneDurationS;
+  char* end = nullptr;
+  const double seconds = std::strtod(text, &end);
+  if (*end != '\0' || !(seconds > 0)) {
+    ADD_FAILURE() << "CINETRACK_SYNC_RUN_SECONDS is '" << text << "', not a positive number";
+    return sceneDurationS;
+  }
+  return std::min(seconds, sceneDurationS);
+}
+
+// Runs samples/scenes/<name>.json from its start with the tracker config given (a JSON
+// object), to its end or for syncRunSeconds(); onFrame(const SyncFrame&) after each
+// update. Failures are test failures.
 template <typename OnFrame>
 SyncRunEnd runSyncScene(const std::string& name, const char* config, OnFrame onFrame) {
   SyncRunEnd end;
@@ -57,7 +76,8 @@ SyncRunEnd runSyncScene(const std::string& name, const char* config, OnFrame onF
     return end;
   }
   LoadedScene scene = std::move(loaded).value();
-  end.durationS = scene.description.durationS;
+  end.durationS = syncRunSeconds(scene.description.durationS);
+  end.prefixOnly = end.durationS < scene.description.durationS;
   end.dynamicScene = scene.description.isDynamic();
   Result<std::unique_ptr<DynamicSimulation>> simulation = DynamicSimulation::create(scene);
   if (!simulation) {
@@ -81,8 +101,7 @@ SyncRunEnd runSyncScene(const std::string& name, const char* config, OnFrame onF
   const double* start =
       scene.description.cameraPosition ? scene.description.cameraPosition->data() : nullptr;
   EXPECT_EQ(ct_tracker_reset(tracker, &driver.state(), start), CT_OK) << ct_last_error_message();
-  const int frames =
-      static_cast<int>(std::ceil(scene.description.durationS / kSyncFrameSeconds - 1e-9));
+  const int frames = static_cast<int>(std::ceil(end.durationS / kSyncFrameSeconds - 1e-9));
   end.completed = true;
   for (int f = 0; f < frames; ++f) {
     const ct_target_state& target = driver.step();

@@ -17,6 +17,9 @@
 //   one in a static scene), the Bullet predictor, no failed plan, plans all along the run
 //   and the target driver at the end of its path; the mean visibility of the target is
 //   printed and recorded.
+// With CINETRACK_SYNC_RUN_SECONDS set (the sanitizer tier), each run plays that many
+// seconds of its scene and replays the prefix of its recording; the driver's arrival is
+// then not checked.
 // The config is fixed: the hashes are recorded for it. Experiments with other configs or
 // frame rates belong to the evaluation runner (cinetrack_evaluate --config-json, --set).
 // The same runs with the camera as a point (evaluation.camera_radius_m 0) replay their own
@@ -123,6 +126,9 @@ class PoseHashReplay {
   void finish() const {
     ASSERT_FALSE(hashes_.empty()) << name_ << ": no frame was hashed";
     if (std::getenv("CINETRACK_WRITE_RECORDINGS")) {
+      ASSERT_FALSE(prefixOnly_) << name_
+                                << ": a recording is written from a whole run, without "
+                                   "CINETRACK_SYNC_RUN_SECONDS";
       writeRecording(path_, name_, config_, hashes_);
       std::printf("%s: %zu hashes written to %s\n", name_.c_str(), hashes_.size(), path_.c_str());
       return;
@@ -134,15 +140,27 @@ class PoseHashReplay {
         ADD_FAILURE() << name_ << ": the pose of frame " << f << " differs from " << path_;
         return;
       }
+    if (prefixOnly_) {
+      EXPECT_LE(hashes_.size(), recorded.size())
+          << name_ << ": frames run against frames recorded in " << path_;
+      std::printf("%s: the first %zu of %zu recorded frames replayed\n", name_.c_str(),
+                  hashes_.size(), recorded.size());
+      return;
+    }
     EXPECT_EQ(hashes_.size(), recorded.size())
         << name_ << ": frames run against frames recorded in " << path_;
   }
+
+  // A run cut short by CINETRACK_SYNC_RUN_SECONDS replays a prefix of the recording and
+  // may not write one.
+  void setPrefixOnly(bool prefixOnly) { prefixOnly_ = prefixOnly; }
 
  private:
   std::string name_;
   const char* config_;
   std::string path_;
   std::vector<uint64_t> hashes_;
+  bool prefixOnly_ = false;
 };
 
 // ---- RadiusKept: the shown camera against every static triangle -------------------------
@@ -267,7 +285,9 @@ class SaneRun {
     EXPECT_EQ(end.stats.predictor, CT_PREDICTOR_BULLET) << name_;
     EXPECT_EQ(end.stats.failed_plans, 0u) << name_;
     EXPECT_GT(end.stats.plans, static_cast<uint64_t>(end.durationS * 3)) << name_;
-    EXPECT_TRUE(end.driverArrived) << name_;
+    if (!end.prefixOnly) {
+      EXPECT_TRUE(end.driverArrived) << name_;
+    }
     EXPECT_EQ(nonFinite_, 0) << name_ << ": frames with a pose not finite";
     EXPECT_EQ(insideStatic_, 0) << name_ << ": frames with the camera inside static geometry";
     if (!end.dynamicScene) {
@@ -302,6 +322,7 @@ void playScene(const std::string& name) {
     radius.onFrame(frame);
     sane.onFrame(frame);
   });
+  hashes.setPrefixOnly(end.prefixOnly);
   hashes.finish();
   radius.finish();
   sane.finish(end);
@@ -309,8 +330,9 @@ void playScene(const std::string& name) {
 
 void replayPointCamera(const std::string& name) {
   PoseHashReplay hashes(name, kPointCameraConfig);
-  test::runSyncScene(name, kPointCameraConfig,
-                     [&](const SyncFrame& frame) { hashes.onFrame(frame); });
+  const SyncRunEnd end = test::runSyncScene(name, kPointCameraConfig,
+                                            [&](const SyncFrame& frame) { hashes.onFrame(frame); });
+  hashes.setPrefixOnly(end.prefixOnly);
   hashes.finish();
 }
 
