@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #if CINETRACK_HAS_VULKAN
 
 #include <string>
@@ -155,6 +157,35 @@ TEST(VulkanRayBackend, TheMoversTieWindowHoldsWithFewAndManyMovers) {
     // From outside both, the static box's face occludes.
     EXPECT_EQ(classifyOne(s.rays(), Vec3(2.3, 0.2, -5), Vec3(2.3, 0.2, 5)), RayClass::Occluded);
   }
+}
+
+// The same tie on a rotated, unevenly scaled mover: the mover bounds are tested in its
+// object space, where a wrong transform or margin would skip the window behind the static
+// face. The static box shares the mover's frame, flush against its +x face.
+TEST(VulkanRayBackend, TheMoversTieWindowHoldsForARotatedScaledMover) {
+  CINETRACK_SKIP_WITHOUT_VULKAN(context);
+  Eigen::Affine3d frame = Eigen::Affine3d::Identity();
+  frame.translate(Vec3(3, -1, 2))
+      .rotate(Eigen::AngleAxisd(0.7, Vec3(0.3, 1, -0.4).normalized()))
+      .scale(Vec3(0.5, 2.0, 1.5));
+  const Mat4 mover = frame.matrix();
+  const Mat4 wall = mover * translation(Vec3(2, 0, 0));
+  VulkanScene s(context);
+  ASSERT_NE(s.scene, nullptr);
+  s.add(wall);
+  s.add(mover, kInstanceDynamic);
+  s.commit();
+  std::vector<RayQuery> rays;
+  for (double y : {-0.6, -0.1, 0.35, 0.7})
+    for (double z : {-0.55, 0.15, 0.6})
+      rays.push_back(ray(transformPoint(mover, Vec3(0.2, y, z)),
+                         transformPoint(mover, Vec3(2.2, y + 0.05, z))));
+  std::vector<RayClass> classes(rays.size());
+  s.rays().classify(rays.data(), rays.size(), kEpsilon, classes.data());
+  for (size_t i = 0; i < rays.size(); ++i) EXPECT_EQ(classes[i], RayClass::Collided) << i;
+  EXPECT_EQ(classifyOne(s.rays(), transformPoint(mover, Vec3(2.3, 0.2, -5)),
+                        transformPoint(mover, Vec3(2.3, 0.2, 5))),
+            RayClass::Occluded);
 }
 
 // Batches beyond one launch are split; the answers do not depend on where.
