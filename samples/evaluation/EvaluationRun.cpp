@@ -290,6 +290,10 @@ Result<nlohmann::ordered_json> runEvaluation(const RunRequest& request,
     Result<double> visibility = probe.measure(record.camera, record.targetCentre);
     if (!visibility) return visibility.status();
     record.visibility = visibility.value();
+    Result<double> atSamples = probe.measureAtPlannerSamples(record.camera, record.targetCentre);
+    if (!atSamples) return atSamples.status();
+    record.visibilityAtPlannerSamples = atSamples.value();
+    record.tooClose = probe.tooClose(record.camera, record.targetCentre);
     record.insideGeometry = findInstanceContaining(scene.geometry, record.camera) >= 0;
     record.insideStatic =
         record.insideGeometry &&

@@ -96,6 +96,8 @@ nlohmann::ordered_json RunMetrics::summary() const {
   double visibilitySum = 0;
   size_t fullyVisible = 0, fullyOccluded = 0, inside = 0, insideStatic = 0, inRange = 0;
   size_t targetInside = 0;
+  // The occluded frames (visibility < 1) by what the 20-point measure saw.
+  size_t occludedTooClose = 0, occludedMissedAtSamples = 0, occludedSeenAtSamples = 0;
   std::vector<double> episodes, updateUs, planMs, lateMs;
   size_t episodeFrames = 0;
   uint64_t lastPlans = 0;
@@ -110,6 +112,14 @@ nlohmann::ordered_json RunMetrics::summary() const {
     inRange += r.inRange;
     updateUs.push_back(r.updateUs);
     lateMs.push_back(r.lateMs);
+    if (r.visibility < 1.0) {
+      if (r.tooClose)
+        ++occludedTooClose;
+      else if (r.visibilityAtPlannerSamples >= 1.0)
+        ++occludedMissedAtSamples;
+      else
+        ++occludedSeenAtSamples;
+    }
     if (r.visibility < 1.0) {
       ++episodeFrames;
     } else if (episodeFrames > 0) {
@@ -155,6 +165,9 @@ nlohmann::ordered_json RunMetrics::summary() const {
   m["occlusion_episodes"] = episodes.size();
   m["inside_static_frames"] = insideStatic;
   m["target_inside_geometry_frames"] = targetInside;
+  m["occluded_frames_too_close"] = occludedTooClose;
+  m["occluded_frames_clear_at_20_rays"] = occludedMissedAtSamples;
+  m["occluded_frames_seen_at_20_rays"] = occludedSeenAtSamples;
   m["plans"] = planner ? nlohmann::ordered_json(lastPlans) : nullptr;
   // The planner's own counts at the end, async plans' launch-to-adoption wall times (none
   // when plans run inside the update), and in a real-time run how late frames started.
@@ -224,7 +237,7 @@ const char* RunMetrics::csvHeader() {
          "scale_px,scale_nx,scale_py,scale_ny,fail_px,fail_nx,fail_py,fail_ny,best_cost,"
          "mean5_cost,plan_ms,target_points_inside,wall_ms,late_ms,dropped_plans,failed_plans,"
          "async_waits,plan_in_flight,expected_latency_ms,editor_cuts,view_guard_state,"
-         "view_guard_moves,view_guard_jumps";
+         "view_guard_moves,view_guard_jumps,visibility_20";
 }
 
 Status RunMetrics::writeCsv(const std::string& path) const {
@@ -274,12 +287,14 @@ Status RunMetrics::writeCsv(const std::string& path) const {
                    static_cast<unsigned long long>(p.failedPlans),
                    static_cast<unsigned long long>(p.asyncWaits), p.planInFlight ? 1 : 0);
       putNumber(f, p.expectedLatencyMs);
-      std::fprintf(f, ",%llu,%u,%llu,%llu\n", static_cast<unsigned long long>(p.editorCuts),
+      std::fprintf(f, ",%llu,%u,%llu,%llu,", static_cast<unsigned long long>(p.editorCuts),
                    p.viewGuardState, static_cast<unsigned long long>(p.viewGuardMoves),
                    static_cast<unsigned long long>(p.viewGuardJumps));
     } else {
-      std::fputs(",,,,,,,,,\n", f);  // the 9 planner columns, empty
+      std::fputs(",,,,,,,,,,", f);  // the 9 planner columns, empty
     }
+    putNumber(f, r.visibilityAtPlannerSamples);
+    std::fputc('\n', f);
   }
   if (std::ferror(f)) return Status::failure("error writing " + path);
   return {};

@@ -21,6 +21,10 @@ struct FrameRecord {
   Eigen::Vector3d camera = Eigen::Vector3d::Zero();
   Eigen::Vector3d lookAt = Eigen::Vector3d::Zero();
   double visibility = 0;
+  // The probe's 20-point measure (VisibilityProbe::measureAtPlannerSamples), and whether
+  // the camera was too close to see the target (both measures then read 0).
+  double visibilityAtPlannerSamples = 0;
+  bool tooClose = false;
   bool insideGeometry = false;  // any instance
   bool insideStatic = false;    // a static instance
   int targetPointsInside = 0;   // probe points on the target sphere inside geometry

@@ -137,6 +137,59 @@ TEST(VisibilityProbe, CountsRaysThatReachTheSphere) {
   EXPECT_EQ(v.value(), 0.0);
 }
 
+// The 20-point measure: all or nothing where the 64-point one is, and a thin pole placed
+// in the widest gap between the 20 rays' targets (seen from the camera, across the
+// sphere) blocks some of the 64 rays and none of the 20: the frame the runner counts as
+// missed at the planner's samples.
+TEST(VisibilityProbe, TwentyRaysCanMissAPoleThatSixtyFourSee) {
+  const Vector3d centre(0, 0, -6), camera(0, 0, 0);
+  {
+    CtWorld world;
+    addWall(world, -3.0, 1.0);  // x in [-1, 1]
+    const SceneQueries queries(world.scene());
+    const VisibilityProbe probe(queries, 0.4);
+    Result<double> v = probe.measureAtPlannerSamples(camera, centre);
+    ASSERT_TRUE(v) << v.error();
+    EXPECT_EQ(v.value(), 0.0);
+    v = probe.measureAtPlannerSamples(Vector3d(4, 0, 0), centre);
+    ASSERT_TRUE(v);
+    EXPECT_EQ(v.value(), 1.0);
+    EXPECT_TRUE(probe.tooClose(centre + Vector3d(0.69, 0, 0), centre));
+    EXPECT_FALSE(probe.tooClose(centre + Vector3d(0.71, 0, 0), centre));
+  }
+  // Where the 20 rays cross the plane z = poleZ, just in front of the sphere (the camera
+  // looks down -z from the origin).
+  const double poleZ = centre.z() + 0.45;
+  const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  std::vector<double> xs;
+  for (int i = 0; i < VisibilityProbe::kPlannerSampleRays; ++i) {
+    const double y = 1.0 - (2.0 * i + 1.0) / VisibilityProbe::kPlannerSampleRays;
+    const double ring = std::sqrt(1.0 - y * y);
+    const Vector3d point =
+        centre + 0.4 * Vector3d(ring * std::cos(golden * i), y, ring * std::sin(golden * i));
+    xs.push_back(point.x() * poleZ / point.z());
+  }
+  std::sort(xs.begin(), xs.end());
+  size_t widest = 0;
+  for (size_t i = 1; i + 1 < xs.size(); ++i)
+    if (xs[i + 1] - xs[i] > xs[widest + 1] - xs[widest]) widest = i;
+  const double gap = xs[widest + 1] - xs[widest];
+  ASSERT_GT(gap, 0.03) << "the 20 rays leave a gap a thin pole fits in";
+  // A pole 2 m tall and 2 mm deep, a third of the gap wide, in the gap's middle.
+  CtWorld world;
+  SceneGeometry pole = oneBox("pole", Vector3d(0.5 * (xs[widest] + xs[widest + 1]), 0, poleZ),
+                              Vector3d(gap / 3.0, 2.0, 0.002));
+  const Status uploaded = uploadSceneGeometry(pole, world.scene());
+  ASSERT_TRUE(uploaded) << uploaded.message();
+  const SceneQueries queries(world.scene());
+  const VisibilityProbe probe(queries, 0.4);
+  Result<double> at20 = probe.measureAtPlannerSamples(camera, centre);
+  Result<double> at64 = probe.measure(camera, centre);
+  ASSERT_TRUE(at20 && at64);
+  EXPECT_EQ(at20.value(), 1.0);
+  EXPECT_LT(at64.value(), 1.0);
+}
+
 // A box that the target sphere overlaps hides the part inside it from every camera; the
 // probe counts that part so a run can tell such frames from a camera's own occlusions.
 TEST(VisibilityProbe, CountsSpherePointsInsideGeometry) {
@@ -206,6 +259,28 @@ TEST(RunMetrics, OcclusionEpisodesAndShares) {
   EXPECT_NEAR(m["fully_visible_share"].get<double>(), 0.4, 1e-12);
   EXPECT_NEAR(m["fully_occluded_share"].get<double>(), 0.3, 1e-12);
   EXPECT_NEAR(m["in_range_share"].get<double>(), 0.5, 1e-12);
+}
+
+// The occluded frames split by cause: too close, clear at the 20 sample rays, seen by them.
+TEST(RunMetrics, OccludedFramesByWhatTheTwentyRaysSaw) {
+  RunMetrics metrics(kEvaluationFrameSeconds);
+  struct Frame {
+    double visibility, at20;
+    bool tooClose;
+  };
+  const Frame frames[] = {{1, 1, false}, {0.95, 1, false}, {0.9, 0.95, false}, {0, 0, true},
+                          {0, 0, false}, {0.97, 1, false}, {1, 0.95, false}};
+  for (const Frame& frame : frames) {
+    FrameRecord r;
+    r.visibility = frame.visibility;
+    r.visibilityAtPlannerSamples = frame.at20;
+    r.tooClose = frame.tooClose;
+    metrics.add(r);
+  }
+  const Json m = metrics.summary();
+  EXPECT_EQ(m["occluded_frames_too_close"].get<int>(), 1);
+  EXPECT_EQ(m["occluded_frames_clear_at_20_rays"].get<int>(), 2);
+  EXPECT_EQ(m["occluded_frames_seen_at_20_rays"].get<int>(), 2);
 }
 
 // A plan in flight after frame 1 played at frame 4; the next launched in that same update
@@ -449,7 +524,10 @@ const char* const kMetricKeys[] = {"visibility_mean",
                                    "view_guard_moves",
                                    "view_guard_jumps",
                                    "view_guard_active_share",
-                                   "jerk_p95_guard_share"};
+                                   "jerk_p95_guard_share",
+                                   "occluded_frames_too_close",
+                                   "occluded_frames_clear_at_20_rays",
+                                   "occluded_frames_seen_at_20_rays"};
 
 // The planner's CSV columns (empty for a baseline), and the one only a real-time run fills.
 bool isPlannerColumn(const std::string& name) {
@@ -523,7 +601,7 @@ void checkShortRun(const std::string& system) {
   ASSERT_TRUE(std::getline(csv, line));
   EXPECT_EQ(line, RunMetrics::csvHeader());
   const std::vector<std::string> header = splitCsvLine(line);
-  ASSERT_EQ(header.size(), 43u);
+  ASSERT_EQ(header.size(), 44u);
   int rows = 0;
   double visibilitySum = 0;
   while (std::getline(csv, line)) {
@@ -547,6 +625,10 @@ void checkShortRun(const std::string& system) {
         EXPECT_GE(value, 0.0);
         EXPECT_LE(value, 1.0);
         visibilitySum += value;
+      }
+      if (name == "visibility_20") {
+        EXPECT_GE(value, 0.0);
+        EXPECT_LE(value, 1.0);
       }
       if (name == "inside_geometry" || name == "in_range") {
         EXPECT_TRUE(value == 0.0 || value == 1.0) << name;
