@@ -291,7 +291,7 @@ Status RunMetrics::writeCsv(const std::string& path) const {
                    p.viewGuardState, static_cast<unsigned long long>(p.viewGuardMoves),
                    static_cast<unsigned long long>(p.viewGuardJumps));
     } else {
-      std::fputs(",,,,,,,,,,", f);  // the 9 planner columns, empty
+      std::fputs(",,,,,,,,,,", f);  // the 9 planner columns, empty, and visibility_20's comma
     }
     putNumber(f, r.visibilityAtPlannerSamples);
     std::fputc('\n', f);

@@ -39,10 +39,10 @@ class VisibilityProbe {
   int pointsInside(const SceneGeometry& geometry, const Eigen::Vector3d& centre) const;
 
  private:
-  const SceneQueries& queries_;
   Result<double> shareReaching(const std::vector<Eigen::Vector3d>& unitPoints,
                                const Eigen::Vector3d& camera, const Eigen::Vector3d& centre) const;
 
+  const SceneQueries& queries_;
   double radius_;
   std::vector<Eigen::Vector3d> unitPoints_, plannerSamplePoints_;
   mutable std::vector<Eigen::Vector3d> origins_, targets_;
