@@ -119,8 +119,6 @@ nlohmann::ordered_json RunMetrics::summary() const {
         ++occludedMissedAtSamples;
       else
         ++occludedSeenAtSamples;
-    }
-    if (r.visibility < 1.0) {
       ++episodeFrames;
     } else if (episodeFrames > 0) {
       episodes.push_back(static_cast<double>(episodeFrames) * dt_);

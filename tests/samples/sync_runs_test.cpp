@@ -123,12 +123,14 @@ class PoseHashReplay {
 
   void onFrame(const SyncFrame& frame) { hashes_.push_back(poseHash(frame.pose)); }
 
-  void finish() const {
+  // prefixOnly: the run was cut short by CINETRACK_SYNC_RUN_SECONDS, so it replays a
+  // prefix of the recording and may not write one.
+  void finish(bool prefixOnly) const {
     ASSERT_FALSE(hashes_.empty()) << name_ << ": no frame was hashed";
     if (std::getenv("CINETRACK_WRITE_RECORDINGS")) {
-      ASSERT_FALSE(prefixOnly_) << name_
-                                << ": a recording is written from a whole run, without "
-                                   "CINETRACK_SYNC_RUN_SECONDS";
+      ASSERT_FALSE(prefixOnly) << name_
+                               << ": a recording is written from a whole run, without "
+                                  "CINETRACK_SYNC_RUN_SECONDS";
       writeRecording(path_, name_, config_, hashes_);
       std::printf("%s: %zu hashes written to %s\n", name_.c_str(), hashes_.size(), path_.c_str());
       return;
@@ -140,7 +142,7 @@ class PoseHashReplay {
         ADD_FAILURE() << name_ << ": the pose of frame " << f << " differs from " << path_;
         return;
       }
-    if (prefixOnly_) {
+    if (prefixOnly) {
       EXPECT_LE(hashes_.size(), recorded.size())
           << name_ << ": frames run against frames recorded in " << path_;
       std::printf("%s: the first %zu of %zu recorded frames replayed\n", name_.c_str(),
@@ -151,16 +153,11 @@ class PoseHashReplay {
         << name_ << ": frames run against frames recorded in " << path_;
   }
 
-  // A run cut short by CINETRACK_SYNC_RUN_SECONDS replays a prefix of the recording and
-  // may not write one.
-  void setPrefixOnly(bool prefixOnly) { prefixOnly_ = prefixOnly; }
-
  private:
   std::string name_;
   const char* config_;
   std::string path_;
   std::vector<uint64_t> hashes_;
-  bool prefixOnly_ = false;
 };
 
 // ---- RadiusKept: the shown camera against every static triangle -------------------------
@@ -322,8 +319,7 @@ void playScene(const std::string& name) {
     radius.onFrame(frame);
     sane.onFrame(frame);
   });
-  hashes.setPrefixOnly(end.prefixOnly);
-  hashes.finish();
+  hashes.finish(end.prefixOnly);
   radius.finish();
   sane.finish(end);
 }
@@ -332,8 +328,7 @@ void replayPointCamera(const std::string& name) {
   PoseHashReplay hashes(name, kPointCameraConfig);
   const SyncRunEnd end = test::runSyncScene(name, kPointCameraConfig,
                                             [&](const SyncFrame& frame) { hashes.onFrame(frame); });
-  hashes.setPrefixOnly(end.prefixOnly);
-  hashes.finish();
+  hashes.finish(end.prefixOnly);
 }
 
 TEST(SyncRuns, ToyMaze) {

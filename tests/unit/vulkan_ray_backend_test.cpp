@@ -159,9 +159,9 @@ TEST(VulkanRayBackend, TheMoversTieWindowHoldsWithFewAndManyMovers) {
   }
 }
 
-// The same tie on a rotated, unevenly scaled mover: the mover bounds are tested in its
-// object space, where a wrong transform or margin would skip the window behind the static
-// face. The static box shares the mover's frame, flush against its +x face.
+// The same tie on a rotated, unevenly scaled mover away from the origin: its bounds must
+// hold it where its transform puts it, or the window behind the static face is skipped.
+// The static box shares the mover's frame, flush against its +x face.
 TEST(VulkanRayBackend, TheMoversTieWindowHoldsForARotatedScaledMover) {
   CINETRACK_SKIP_WITHOUT_VULKAN(context);
   Eigen::Affine3d frame = Eigen::Affine3d::Identity();
