@@ -124,14 +124,17 @@ namespace cinetrack::shader {
 // Per track in the costs buffer: the unweighted time integrals of occlusion, collision,
 // distance range, view angle and distance change, then 1 when some camera point came
 // within CT_EVAL_DISTANCE_RANGE_MARGIN of a distance-range bound (the host then
-// recomputes that track's distance-range integral in double, as the CPU does).
-#define CT_EVAL_COSTS_PER_TRACK 6
+// recomputes that track's distance-range integral in double, as the CPU does), then 1
+// when some camera point came within the same margin of the near-target distance (the
+// host then recomputes that track's occlusion integral from its texels in double).
+#define CT_EVAL_COSTS_PER_TRACK 7
 #define CT_EVAL_COST_OCCLUSION 0
 #define CT_EVAL_COST_COLLISION 1
 #define CT_EVAL_COST_DISTANCE_RANGE 2
 #define CT_EVAL_COST_VIEW_ANGLE 3
 #define CT_EVAL_COST_DISTANCE_CHANGE 4
 #define CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS 5
+#define CT_EVAL_COST_NEAR_TARGET_AMBIGUOUS 6
 #define CT_EVAL_DISTANCE_RANGE_MARGIN 1e-4
 // The histogram buffer: fail[4 * R], success[4 * R] at fixed offsets for the largest R,
 // then the plan's occluded and collided target-ray counts and its crossed steps.
@@ -170,7 +173,9 @@ struct TrackPlanParameters {
   CT_SHADER_FLOAT playedCurvatureX, playedCurvatureY, playedCurvatureZ, probeTopY;
   CT_SHADER_UINT trackCount, steps, samples, flags;  // flags: CT_EVAL_FLAG_*
   // The camera's radius, metres: 0 casts no clearance ray and leaves the sweeps' ends.
-  CT_SHADER_FLOAT cameraRadius, reservedA, reservedB, reservedC;
+  // Nearer the sphere's centre than nearTarget metres a camera point sees none of the
+  // target (cinetrack::TrackCostAccumulator::occlusionCount).
+  CT_SHADER_FLOAT cameraRadius, nearTarget, reservedB, reservedC;
 };
 
 // One ray-generation invocation per ray of one run of steps, stepFirst .. stepFirst +

@@ -10,7 +10,11 @@
 // its inside probe read Collided) counts as N collided rays in the collision cost, as TrackCostAccumulator::collisionCount
 // does; the histograms and ray counts stay those of the target rays. Histograms and ray
 // counts are summed per workgroup in shared memory, then added to the plan's totals with
-// atomics.
+// atomics. Nearer the sphere's centre than plan.nearTarget a step's every ray that is not
+// collided counts as occluded in the occlusion cost (TrackCostAccumulator::occlusionCount);
+// a track with a camera point within CT_EVAL_DISTANCE_RANGE_MARGIN of that distance is
+// flagged, and the host recomputes its occlusion integral in double. The histograms and ray
+// counts stay those of the rays.
 
 #include "ShaderBindings.h"
 #include "evaluate_tracks.glsl"
@@ -72,7 +76,7 @@ void scoreTrack(uint track) {
   float previousDistance = length(previousView);
   vec2 occlusion = vec2(0.0), collision = vec2(0.0), distanceRange = vec2(0.0),
        viewAngle = vec2(0.0), distanceChange = vec2(0.0);
-  bool ambiguous = false;
+  bool ambiguous = false, nearAmbiguous = false;
   uint trackOccluded = 0u, trackCollided = 0u, trackCrossed = 0u;
   for (uint k = 1u; k <= steps; ++k) {
     const uint texelIndex = track * steps + (k - 1u);
@@ -86,7 +90,9 @@ void scoreTrack(uint track) {
     const vec3 view = vec3(step.centreX, step.centreY, step.centreZ) -
                       cameraOffset(track, k, correction);
     const float distance = length(view);
-    addCompensated(occlusion, float(occluded) * plan.inverseSamples * weightDt);
+    const uint occlusionCount = distance < plan.nearTarget ? plan.samples - collided : occluded;
+    nearAmbiguous = nearAmbiguous || nearBound(distance, plan.nearTarget);
+    addCompensated(occlusion, float(occlusionCount) * plan.inverseSamples * weightDt);
     addCompensated(collision,
                    float(crossed ? plan.samples : collided) * plan.inverseSamples * weightDt);
     const bool outOfRange = distance < plan.distanceMin || distance > plan.distanceMax;
@@ -116,6 +122,7 @@ void scoreTrack(uint track) {
   costs[base + CT_EVAL_COST_VIEW_ANGLE] = viewAngle.x;
   costs[base + CT_EVAL_COST_DISTANCE_CHANGE] = distanceChange.x;
   costs[base + CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS] = ambiguous ? 1.0 : 0.0;
+  costs[base + CT_EVAL_COST_NEAR_TARGET_AMBIGUOUS] = nearAmbiguous ? 1.0 : 0.0;
   if (trackOccluded != 0u) atomicAdd(localWords[CT_EVAL_OCCLUDED_COUNT_OFFSET], trackOccluded);
   if (trackCollided != 0u) atomicAdd(localWords[CT_EVAL_COLLIDED_COUNT_OFFSET], trackCollided);
   if (trackCrossed != 0u) atomicAdd(localWords[CT_EVAL_CROSSED_COUNT_OFFSET], trackCrossed);

@@ -6,6 +6,7 @@
 #include "backends/vulkan_rt/VulkanEvaluationDevice.h"
 #include "sdk/adaptive/HalfAxisHistograms.h"
 #include "sdk/costs/CostTerms.h"
+#include "sdk/costs/TrackCostAccumulator.h"
 #include "sdk/evaluator/EvaluationRequest.h"
 #include "sdk/evaluator/WorldTrack.h"
 
@@ -17,7 +18,7 @@ using shader::TrackPlanParameters;
 
 static_assert(CT_EVAL_MAX_HISTOGRAM_BINS == 4 * kMaxHistogramResolution,
               "the shader's histogram buffer holds four half-axes at the largest resolution");
-static_assert(CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS + 1 == CT_EVAL_COSTS_PER_TRACK,
+static_assert(CT_EVAL_COST_NEAR_TARGET_AMBIGUOUS + 1 == CT_EVAL_COSTS_PER_TRACK,
               "every cost slot of a track is named");
 static_assert(CT_EVAL_MAX_TARGET_SAMPLES == kMaxTargetSamples &&
                   CT_EVAL_MAX_TARGET_SAMPLES <= CT_EVAL_TEXEL_COUNT_MASK,
@@ -91,6 +92,7 @@ TrackPlanParameters planParameters(const EvaluationRequest& r, float probeTopY) 
             r.horizon() * r.horizon() * r.playedAcceleration);
   plan.probeTopY = probeTopY;
   plan.cameraRadius = r.cameraRadius;
+  plan.nearTarget = static_cast<float>(r.costs.nearTarget);
   const int samples = r.targetSamples();
   plan.inverseSamples = static_cast<float>(1.0 / samples);
   plan.trackCount = static_cast<uint32_t>(r.tracks->size());
@@ -189,12 +191,14 @@ Status VulkanTrackEvaluator::DeviceState::uploadStepsAndTargets() {
   return targetBuffer->upload(targets.data(), targetBytes);
 }
 
+Status VulkanTrackEvaluator::DeviceState::downloadTexels(const EvaluationRequest& r) {
+  texels.resize(r.tracks->size() * r.steps);
+  return textureBuffer->download(texels.data(), texels.size() * sizeof(uint32_t));
+}
+
 Status VulkanTrackEvaluator::DeviceState::readVisibilityTexture(const EvaluationRequest& r,
                                                                 EvaluationResult& result) {
   const size_t trackCount = r.tracks->size();
-  texels.resize(trackCount * r.steps);
-  if (Status s = textureBuffer->download(texels.data(), texels.size() * sizeof(uint32_t)); !s)
-    return s;
   VisibilityTexture& t = result.visibilityTexture;
   t.tracks = static_cast<int>(trackCount);
   t.steps = r.steps;
@@ -225,6 +229,28 @@ double VulkanTrackEvaluator::DeviceState::exactDistanceRange(const EvaluationReq
   return distanceRange;
 }
 
+// The occlusion integral of one track in the CPU evaluator's double arithmetic, from its
+// texels (downloadTexels), for a track with a camera point within the margin of the
+// near-target distance.
+double VulkanTrackEvaluator::DeviceState::exactOcclusion(const EvaluationRequest& r,
+                                                         size_t track) const {
+  const WorldTrack world = WorldTrack::fromRequest(r, track);
+  const int samples = r.targetSamples();
+  const double inverseSamples = 1.0 / samples;
+  const uint32_t* texel = &texels[track * r.steps];
+  double occlusion = 0;
+  for (int k = 1; k <= r.steps; ++k, ++texel) {
+    const Vec3 position = world.position(static_cast<double>(k) / r.steps);
+    const int occluded = static_cast<int>(*texel & CT_EVAL_TEXEL_COUNT_MASK);
+    const int collided =
+        static_cast<int>((*texel >> CT_EVAL_TEXEL_COLLIDED_SHIFT) & CT_EVAL_TEXEL_COUNT_MASK);
+    const bool near = (r.sphereCentres[k] - position).norm() < r.costs.nearTarget;
+    occlusion += TrackCostAccumulator::occlusionCount(occluded, collided, near, samples) *
+                 inverseSamples * weightDt[k];
+  }
+  return occlusion;
+}
+
 Result<EvaluationResult> VulkanTrackEvaluator::DeviceState::collect(const EvaluationRequest& r) {
   const size_t trackCount = r.tracks->size();
   const int R = r.histogramResolution;
@@ -243,6 +269,11 @@ Result<EvaluationResult> VulkanTrackEvaluator::DeviceState::collect(const Evalua
   result.collidedRays = words[CT_EVAL_COLLIDED_COUNT_OFFSET];
   result.crossedSteps = words[CT_EVAL_CROSSED_COUNT_OFFSET];
   result.rayCount = static_cast<uint64_t>(trackCount) * r.steps * r.raysPerStep();
+  bool nearAmbiguous = false;
+  for (size_t j = 0; j < trackCount && !nearAmbiguous; ++j)
+    nearAmbiguous = costs[j * CT_EVAL_COSTS_PER_TRACK + CT_EVAL_COST_NEAR_TARGET_AMBIGUOUS] != 0.0f;
+  if (r.wantVisibilityTexture || nearAmbiguous)
+    if (Status s = downloadTexels(r); !s) return s;
   if (r.wantVisibilityTexture)
     if (Status s = readVisibilityTexture(r, result); !s) return s;
 
@@ -254,8 +285,11 @@ Result<EvaluationResult> VulkanTrackEvaluator::DeviceState::collect(const Evalua
     const double distanceRange = raw[CT_EVAL_COST_DISTANCE_RANGE_AMBIGUOUS] != 0.0f
                                      ? exactDistanceRange(r, j)
                                      : raw[CT_EVAL_COST_DISTANCE_RANGE];
+    const double occlusion = raw[CT_EVAL_COST_NEAR_TARGET_AMBIGUOUS] != 0.0f
+                                 ? exactOcclusion(r, j)
+                                 : raw[CT_EVAL_COST_OCCLUSION];
     CostBreakdown& c = result.costs[j];
-    c.occlusion = w.occlusion * raw[CT_EVAL_COST_OCCLUSION];
+    c.occlusion = w.occlusion * occlusion;
     c.collision = w.collision * raw[CT_EVAL_COST_COLLISION];
     c.distanceRange = w.distanceRange * distanceRange;
     c.viewAngle = w.viewAngle * raw[CT_EVAL_COST_VIEW_ANGLE];

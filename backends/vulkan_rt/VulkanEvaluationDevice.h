@@ -80,8 +80,11 @@ struct VulkanTrackEvaluator::DeviceState {
   Status ensureBuffer(std::unique_ptr<VulkanBuffer>& buffer, VkDeviceSize bytes,
                       VkBufferUsageFlags usage, bool hostVisible);
   Status uploadStepsAndTargets();
+  Status downloadTexels(const EvaluationRequest& r);  // into texels
+  // From texels, already downloaded.
   Status readVisibilityTexture(const EvaluationRequest& r, EvaluationResult& result);
   double exactDistanceRange(const EvaluationRequest& r, size_t track) const;
+  double exactOcclusion(const EvaluationRequest& r, size_t track) const;  // from texels
 };
 
 }  // namespace cinetrack

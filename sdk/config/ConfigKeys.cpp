@@ -114,6 +114,10 @@ void addCostKeys(std::vector<ConfigKey>& keys) {
           typed("costs.distance_range_m", ConfigType::Range, "m", kRuntime,
                 "[min, max] distance the camera keeps from the sphere's centre",
                 CT_FIELD(costs.distanceMinM), 0, C, kD, C),
+          number("costs.near_target_margin_m", 0, C, kD, C, "m", kRuntime,
+                 "a camera closer than target.radius_m plus this to the sphere's centre sees "
+                 "none of the target",
+                 CT_FIELD(costs.nearTargetMarginM)),
           number("costs.distance_change_lambda_m2", 0, O, kNoLimit, N, "m^2", kRuntime,
                  "saturation of the distance-change cost", CT_FIELD(costs.distanceChangeLambdaM2)),
           number("costs.decay_sigma_ratio", 0, O, kNoLimit, N, "-", kRuntime,

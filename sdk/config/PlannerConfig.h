@@ -97,6 +97,11 @@ struct CostConfig {
   CostWeights weights;                   // each >= 0
   double distanceMinM = 2.0;             // metres from the sphere's centre, >= 0, below max
   double distanceMaxM = 8.0;             // metres, <= 1000
+  // Metres beyond target.radius_m: a camera point closer than radius plus this to the
+  // sphere's centre sees none of the target (its rays that are not collided count as
+  // occluded; TrackCostAccumulator::occlusionCount), [0, 1000]. From so close the sphere's
+  // samples are all visible while the character's body fills the view.
+  double nearTargetMarginM = 0.6;
   double distanceChangeLambdaM2 = 4e-3;  // square metres, the distance-change saturation, > 0
   double decaySigmaRatio = 0.25;         // the time weight's width over the horizon, > 0
   double decayFloor = 0.25;              // the time weight's floor, [0, 1]

@@ -38,11 +38,25 @@ class TrackCostAccumulator {
     return crossed ? targetSamples : collided;
   }
 
+  // The occlusion criterion's count at a step: the occluded rays, or every ray that is
+  // not collided when the camera point is nearer the sphere's centre than
+  // CostParameters::nearTarget. From there the rays reach the sphere's samples while the
+  // character's body fills the view, which no ray can tell; the criterion prices it as
+  // the target unseen. Only the cost reads this: the histograms, the visibility texture
+  // and the ray counts keep what the rays saw. Shared with the pruned evaluation and the
+  // GPU's cost shader, which must sum exactly the same terms.
+  static int occlusionCount(int occluded, int collided, bool nearTarget, int targetSamples) {
+    return nearTarget ? targetSamples - collided : occluded;
+  }
+  // Whether a camera point at this distance from the sphere's centre is near the target.
+  bool isNearTarget(double distance) const { return distance < parameters_.nearTarget; }
+
   // One step k >= 1: D(t_k), the number of occluded and collided rays out of the
   // target samples, whether the step is crossed (see collisionCount), and weight(t_k) * dt.
   void addStep(const Vec3& viewVector, int occluded, int collided, bool crossed, double weightDt) {
     const double distance = viewVector.norm();
-    occlusion_ += occluded * inverseSamples_ * weightDt;
+    occlusion_ += occlusionCount(occluded, collided, isNearTarget(distance), targetSamples_) *
+                  inverseSamples_ * weightDt;
     collision_ += collisionCount(collided, crossed, targetSamples_) * inverseSamples_ * weightDt;
     distanceRange_ +=
         distanceRangeCost(distance, parameters_.distanceMin, parameters_.distanceMax) * weightDt;

@@ -78,12 +78,14 @@ struct CpuScratch {
   }
 };
 
-// One step of one track in a pruned plan, once traced.
+// One step of one track in a pruned plan: whether its camera point is near the target
+// (TrackCostAccumulator::occlusionCount), known before any ray, and its counts once traced.
 struct KnownStep {
   uint8_t occluded = 0;
   uint8_t collided = 0;
   uint8_t crossed = 0;
   uint8_t known = 0;
+  uint8_t nearTarget = 0;
 };
 
 // What a pruned plan keeps per track, track-major: camera points (k = 0..steps), the

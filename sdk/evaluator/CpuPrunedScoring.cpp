@@ -17,11 +17,12 @@ namespace {
 // its other costs (distance range, view angle, distance change, transition), which need
 // no ray. A crossed step (its sweep ray hit, or its inside probe read Collided) raises
 // the step's collision count, a ray cost traced with the step's target rays, so it is
-// non-negative too. So the other costs alone bound the total from below, and so does
-// the sum over any set of traced steps taken in step order: rounded addition is
-// monotonic in each operand, so putting the missing non-negative terms back into the
-// running sum never lowers it, and the final total is computed by exactly the
-// expression the exhaustive path uses
+// non-negative too; so does a step near the target its occlusion count (known before
+// its rays, counted once they are traced). So the other costs alone bound the total
+// from below, and so does the sum over any set of traced steps taken in step order:
+// rounded addition is monotonic in each operand, so putting the missing non-negative
+// terms back into the running sum never lowers it, and the final total is computed by
+// exactly the expression the exhaustive path uses
 // (TrackCostAccumulator's order of operations, split into its ray and non-ray
 // accumulators, which never mix before finish()). A track whose bound exceeds the
 // fifth-cheapest exact total found so far cannot be among the five cheapest, and tracing
@@ -68,8 +69,10 @@ RaySums knownRaySums(const PlanContext& plan, const KnownStep* known, bool& comp
       complete = false;
       continue;
     }
-    const int occluded = step.occluded, collided = step.collided;
-    sums.occlusion += occluded * inverseSamples * plan.weightDt[k];
+    const int collided = step.collided;
+    sums.occlusion += TrackCostAccumulator::occlusionCount(step.occluded, collided,
+                                                           step.nearTarget != 0, plan.samples) *
+                      inverseSamples * plan.weightDt[k];
     sums.collision +=
         TrackCostAccumulator::collisionCount(collided, step.crossed != 0, plan.samples) *
         inverseSamples * plan.weightDt[k];
@@ -135,8 +138,10 @@ void placeAndSampleTrack(const PlanContext& plan, size_t track, PrunedBuffers& b
   TrackCostAccumulator costs(r.costs, plan.samples);
   costs.start(r.sphereCentres[0] - positions[0]);
   for (int k = 1; k <= steps; ++k) {
-    costs.addStep(r.sphereCentres[k] - positions[k], 0, 0, false, plan.weightDt[k]);
+    const Vec3 view = r.sphereCentres[k] - positions[k];
+    costs.addStep(view, 0, 0, false, plan.weightDt[k]);
     known[k - 1] = KnownStep{};
+    known[k - 1].nearTarget = costs.isNearTarget(view.norm()) ? 1 : 0;
   }
   buffers.nonRay[track] = costs.finish(transitionOf(plan, sampledTangent));
 

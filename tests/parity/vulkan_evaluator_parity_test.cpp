@@ -140,6 +140,16 @@ RayQuery probeOf(const EvaluationRequest& r, size_t track, int k, float probeTop
   return insideProbe(world.position(static_cast<double>(k) / r.steps), probeTopY);
 }
 
+// Whether camera point k of a track is near the target as the CPU evaluator reads it
+// (TrackCostAccumulator::occlusionCount).
+double distanceToCentre(const EvaluationRequest& r, size_t track, int k) {
+  const WorldTrack world = WorldTrack::fromRequest(r, track);
+  return (r.sphereCentres[k] - world.position(static_cast<double>(k) / r.steps)).norm();
+}
+bool isNearTarget(const EvaluationRequest& r, size_t track, int k) {
+  return distanceToCentre(r, track, k) < r.costs.nearTarget;
+}
+
 // How many of the rays the brute-force reference calls degenerate (docs/DESIGN.md#parity: a hit
 // near an edge, a front/back tie, an end point near a surface).
 int degenerateRays(const BruteForceRaySnapshot& reference, const std::vector<RayQuery>& rays,
@@ -221,7 +231,10 @@ void compareEvaluations(const EvaluationRequest& r, const EvaluationResult& cpu,
       }
       if (dOccluded == 0 && dCollided == 0) continue;
       differing += dOccluded + dCollided;
-      allowance += (dOccluded * w.occlusion + dCollided * w.collision) *
+      // Near the target every ray that is not collided counts as occluded, so there a
+      // differing collided ray moves the occlusion count too.
+      const int dOcclusionCount = isNearTarget(r, j, k) ? dCollided : dOccluded;
+      allowance += (dOcclusionCount * w.occlusion + dCollided * w.collision) *
                    weight(r.startTime + k * r.dt) * r.dt / samples;
       const int degenerate = degenerateRays(reference, raysOf(r, j, k), r.rayEpsilon);
       if (std::max(dOccluded, dCollided) > degenerate) {
@@ -358,6 +371,66 @@ TEST_F(VulkanEvaluatorParity, ColumnsGateMatchesTheCpuEvaluator) {
 TEST_F(VulkanEvaluatorParity, SpheresMatchTheCpuEvaluator) {
   // Low among the spheres on the ground, so enough of them stand in the way.
   runScene("spheres.json", 6, 0.8);
+}
+
+// Camera points near the target (CostParameters::nearTarget) count every ray that is not
+// collided as occluded, on both evaluators. The toy maze's requests with the near distance
+// at 3 m, about where the camera starts, so that many steps of many tracks are near. Then
+// each request again with the near distance exactly at one camera point's distance in
+// double: the GPU's float distance there may fall on either side, so the track is flagged
+// and its occlusion recomputed in double, and its cost must match the CPU's all the same.
+TEST_F(VulkanEvaluatorParity, StepsNearTheTargetMatchTheCpuEvaluator) {
+  auto loaded = loadMirroredScene("toy_maze.json", context_);
+  ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
+  const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
+  const PlannerConfig config = paritySizeConfig();
+  const TrackSet tracks =
+      TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
+  std::vector<EvaluationRequest> requests =
+      requestsAlong(loaded.value().waypoints, config, tracks, 6);
+  ASSERT_EQ(requests.size(), 6u);
+
+  CpuTrackEvaluator cpu;
+  VulkanTrackEvaluator gpu;
+  ParityTally tally;
+  size_t nearSteps = 0, steps = 0;
+  for (size_t i = 0; i < requests.size(); ++i) {
+    EvaluationRequest r = requests[i];
+    r.costs.nearTarget = 3.0;
+    for (size_t j = 0; j < tracks.size(); ++j)
+      for (int k = 1; k <= r.steps; ++k, ++steps) nearSteps += isNearTarget(r, j, k);
+    auto compare = [&](const EvaluationRequest& request) {
+      auto expected = cpu.evaluate(mirrored.primary(), request);
+      EXPECT_TRUE(expected.isOk()) << expected.status().message();
+      auto actual = gpu.evaluate(mirrored.secondary(), request);
+      EXPECT_TRUE(actual.isOk()) << actual.status().message();
+      if (!expected.isOk() || !actual.isOk()) return EvaluationResult{};
+      compareEvaluations(request, expected.value(), actual.value(), *loaded.value().reference,
+                         tally, probeTopOf(mirrored.primary(), request));
+      return std::move(expected).value();
+    };
+    const EvaluationResult near = compare(r);
+    // Six camera points whose rays are not all blocked, so that reading one on the wrong
+    // side of the limit would move its track's occlusion cost.
+    const VisibilityTexture& texture = near.visibilityTexture;
+    int limits = 0;
+    for (size_t j = 7 * i; j < tracks.size() && limits < 6; j += 11) {
+      const int k = 1 + static_cast<int>(j % r.steps);
+      const size_t t = texture.index(j, k);
+      if (texture.occluded[t] + texture.collided[t] >= r.targetSamples()) continue;
+      EvaluationRequest atTheLimit = r;
+      atTheLimit.costs.nearTarget = distanceToCentre(r, j, k);
+      compare(atTheLimit);
+      ++limits;
+    }
+    EXPECT_EQ(limits, 6);
+  }
+  std::printf("near the target: %zu of %zu steps; %zu of %zu identical choices\n", nearSteps, steps,
+              tally.identicalChoices, tally.plans);
+  EXPECT_GT(nearSteps, steps / 10) << "the requests must bring many steps near the target";
+  EXPECT_LT(nearSteps, steps * 9 / 10) << "and leave many away from it";
+  EXPECT_EQ(tally.unexplainedTexels, 0u);
 }
 
 // The track set goes to the GPU once: a new transform or target reuses it; a different

@@ -188,6 +188,30 @@ TEST(CostParameters, ComeFromTheConfig) {
   EXPECT_DOUBLE_EQ(p.distanceChangeLambda, 4e-3);
   EXPECT_DOUBLE_EQ(p.distanceMin, 2.0);
   EXPECT_DOUBLE_EQ(p.distanceMax, 8.0);
+  // target.radius_m 0.4 + costs.near_target_margin_m 0.6.
+  EXPECT_DOUBLE_EQ(p.nearTarget, 1.0);
+  config.target.radiusM = 0.5;
+  config.costs.nearTargetMarginM = 0.25;
+  EXPECT_DOUBLE_EQ(CostParameters::fromConfig(config).nearTarget, 0.75);
+}
+
+TEST(TrackCostAccumulator, AStepNearTheTargetCountsEveryRayNotCollidedAsOccluded) {
+  // nearTarget 1 m: at 0.9 m the 20 - 5 rays that are not collided count as occluded
+  // whatever the rays saw; at exactly 1 m and beyond, the occluded rays as traced.
+  CostParameters p = unitWeights();
+  p.weights = {0.8, 1.0, 0, 0, 0, 0};
+  p.nearTarget = 1.0;
+  TrackCostAccumulator acc(p, 20);
+  acc.start(Vec3(0.5, 0, 0));
+  acc.addStep(Vec3(0.9, 0, 0), 2, 5, 0.1);         // near: 15 of 20
+  acc.addStep(Vec3(0, 0, 1.0), 2, 5, 0.1);         // at the limit: not near, 2 of 20
+  acc.addStep(Vec3(0, 0.3, 0), 0, 0, true, 0.05);  // near and crossed: 20 of 20, and collided
+  const CostBreakdown c = acc.finish(0);
+  EXPECT_NEAR(c.occlusion, 0.8 * (0.75 * 0.1 + 0.1 * 0.1 + 1.0 * 0.05), 1e-15);
+  EXPECT_NEAR(c.collision, 1.0 * (0.25 * 0.1 + 0.25 * 0.1 + 1.0 * 0.05), 1e-15);
+  EXPECT_EQ(TrackCostAccumulator::occlusionCount(2, 5, true, 20), 15);
+  EXPECT_EQ(TrackCostAccumulator::occlusionCount(2, 5, false, 20), 2);
+  EXPECT_EQ(TrackCostAccumulator::occlusionCount(0, 20, true, 20), 0);
 }
 
 }  // namespace

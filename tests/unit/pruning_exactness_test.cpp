@@ -161,6 +161,41 @@ TEST_F(PrunedEvaluation, WithoutSweptCollisionTheAnswerStillMatches) {
   }
 }
 
+// Steps near the target (CostParameters::nearTarget, here 2.5 m so that many tracks have
+// some) raise the occlusion cost before their rays are traced: the pruned bound must hold
+// and the answer match the exhaustive one. Against the same plans with the rule off
+// (nearTarget 0): no track's occlusion falls, some rise, and the histograms and ray counts,
+// which keep what the rays saw, are equal.
+TEST_F(PrunedEvaluation, StepsNearTheTargetCountTheSameInBothEvaluations) {
+  const TrackSet set = TrackSet::sample(400, 5.0, 8);
+  CpuTrackEvaluator evaluator;
+  Pcg32 rng(23);
+  size_t raised = 0;
+  for (int plan = 0; plan < 4; ++plan) {
+    const Vec3 walkStart(2 + 36 * rng.nextDouble(), 0, 2 + 36 * rng.nextDouble());
+    auto request = [&](EvaluationMode mode, double nearTarget) {
+      EvaluationRequest r = mazeRequest(set, walkStart, 1.0, plan == 0, mode, 4);
+      r.costs.nearTarget = nearTarget;
+      return r;
+    };
+    const auto e = evaluateOk(evaluator, rays(), request(EvaluationMode::Exhaustive, 2.5));
+    const auto p = evaluateOk(evaluator, rays(), request(EvaluationMode::Pruned, 2.5));
+    const auto off = evaluateOk(evaluator, rays(), request(EvaluationMode::Exhaustive, 0));
+    SCOPED_TRACE("plan " + std::to_string(plan));
+    expectSameAnswer(e, p);
+    ASSERT_EQ(off.costs.size(), e.costs.size());
+    for (size_t j = 0; j < e.costs.size(); ++j) {
+      EXPECT_GE(e.costs[j].occlusion, off.costs[j].occlusion) << j;
+      EXPECT_EQ(e.costs[j].collision, off.costs[j].collision) << j;
+      raised += e.costs[j].occlusion > off.costs[j].occlusion;
+    }
+    EXPECT_EQ(e.histograms.fail, off.histograms.fail);
+    EXPECT_EQ(e.histograms.success, off.histograms.success);
+    EXPECT_EQ(e.occludedRays, off.occludedRays);
+  }
+  EXPECT_GT(raised, 100u) << "the plans must bring many tracks near the target";
+}
+
 // The subsample's histograms are exactly the exhaustive counts of those tracks: with
 // stride 1 every track is traced in full, nothing is pruned and everything matches.
 TEST_F(PrunedEvaluation, StrideOneIsTheExhaustiveEvaluation) {
