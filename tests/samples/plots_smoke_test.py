@@ -198,7 +198,8 @@ def main():
             write_run(base, scene, "spring_arm", 1, spring, 50, 0.2)
             write_run(base, scene, "local_sampler", 1, 1.0, 50, 0.0)
             write_run(base, scene, "follow", 1, 1.0, 50, 0.0, inside=40)
-        write_run(os.path.join(hard, "cinetrack", "static"), "interiors", "cinetrack", 1, 1.0, 50, 0.0)
+        write_run(os.path.join(hard, "cinetrack", "static"), "interiors", "cinetrack", 1, 1.0, 50, 0.0,
+                  inside=3)
         hard_figures = os.path.join(work, "hard_figures")
         make_hard = os.path.join(PLOTS, "make_hard_results.py")
         checked = subprocess.run([sys.executable, make_hard, hard, hard_figures, out, "--check"],
@@ -213,7 +214,18 @@ def main():
               "inside >= 30 frames" in block, "follow row:\n" + block)
         check("Baselines failing: 2 of 4 (the scene is hard enough)." in block, "interiors verdict")
         check("Baselines failing: 1 of 4 (NOT hard enough" in block, "forest verdict")
-        check("## Hard scenes: cinetrack as it is (untuned starting point)" in block, "cinetrack part")
+        check("## Hard scenes: cinetrack\n" in block, "cinetrack part")
+        # interiors' criteria: cinetrack's visibility ties the local sampler's (met), its
+        # jerk ties the others' 50 (missed: it must be below), 3 inside frames (missed), its
+        # episodes of 0 s against the spring arm's 0.2 s (met); forest has no cinetrack run.
+        for row in ("| visibility at least the best other's (local_sampler) | 1.0000 | 1.0000 | met |",
+                    "| no frame inside geometry (per run, mean / worst run) | 3.0 / 3 | 0 | **missed** |",
+                    "| p95 jerk below the deoccluder's and the local sampler's, m/s^3 | 50 | 50 | "
+                    "**missed** |",
+                    "| mean partial-occlusion episode no longer than the spring arm's, s | 0.00 | 0.20 "
+                    "| met |"):
+            check(row in block, "criteria row missing: %s\n%s" % (row, block))
+        check(block.count("| criterion | cinetrack | held to | |") == 1, "criteria for a scene cinetrack did not run")
         check(os.path.isfile(os.path.join(hard_figures, "map_interiors.png")), "no hard map")
         run(os.path.join(PLOTS, "make_results.py"), results, figures, out)
         check(block in open(out).read(), "make_results.py dropped the hard block")

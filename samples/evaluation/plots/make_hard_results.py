@@ -5,8 +5,9 @@
     make_hard_results.py RESULTS FIGURES OUT.md [--check]
 
 RESULTS holds the runs of scripts/evaluate.sh's hard-scene step: `baselines/` (the four
-baselines over the seeds) and, once run, `cinetrack/` (cinetrack as it is, untuned on these
-scenes). The text between the markers `<!-- hard-scenes:begin -->` and
+baselines over the seeds) and, once run, `cinetrack/` (cinetrack at its defaults). With both,
+each scene also gets the criteria table of the hard-scenes issue: cinetrack against the best
+of the others, each criterion met or missed. The text between the markers `<!-- hard-scenes:begin -->` and
 `<!-- hard-scenes:end -->` in OUT.md is replaced (put before its Discussion, or at its end,
 when the file has none), so the
 step runs alone without touching the rest; make_results.py keeps the block when it rewrites
@@ -57,8 +58,43 @@ def failures(m):
 
 def means(runs):
     keys = ["visibility_mean", "fully_occluded_share", "occlusion_episodes", "inside_geometry_frames",
-            "in_range_share", "jerk_p95", "partial_occlusion_total_s"]
-    return {k: float(np.mean([r.metrics.get(k) or 0.0 for r in runs])) for k in keys}
+            "in_range_share", "jerk_p95", "partial_occlusion_total_s", "partial_occlusion_mean_s",
+            "duration_s"]
+    out = {k: float(np.mean([r.metrics.get(k) or 0.0 for r in runs])) for k in keys}
+    out["duration_s"] = float(np.mean([r.summary.get("duration_s") or 0.0 for r in runs]))
+    out["inside_frames_max"] = float(max(r.metrics.get("inside_geometry_frames") or 0 for r in runs))
+    return out
+
+
+# The hard-scenes issue's criteria for cinetrack on each scene, against the baselines
+# (follow, the floor with no knowledge of the geometry, is not one of the systems to beat):
+# (what, cinetrack's figure, the figure it is held to, met).
+RIVALS = ["deoccluder", "spring_arm", "local_sampler"]
+
+
+def criteria(scene, ours, theirs):
+    best_visibility = max(theirs[s]["visibility_mean"] for s in theirs)
+    best_name = max(theirs, key=lambda s: theirs[s]["visibility_mean"])
+    jerk_bound = min(theirs[s]["jerk_p95"] for s in ("deoccluder", "local_sampler") if s in theirs)
+    rows = [
+        ("visibility at least the best other's (%s)" % best_name,
+         "%.4f" % ours["visibility_mean"], "%.4f" % best_visibility,
+         ours["visibility_mean"] >= best_visibility),
+        ("no frame inside geometry (per run, mean / worst run)",
+         "%.1f / %.0f" % (ours["inside_geometry_frames"], ours["inside_frames_max"]), "0",
+         ours["inside_frames_max"] == 0),
+        ("p95 jerk below the deoccluder's and the local sampler's, m/s^3",
+         "%.0f" % ours["jerk_p95"], "%.0f" % jerk_bound, ours["jerk_p95"] < jerk_bound),
+    ]
+    if "spring_arm" in theirs:
+        rows.append(("mean partial-occlusion episode no longer than the spring arm's, s",
+                     "%.2f" % ours["partial_occlusion_mean_s"],
+                     "%.2f" % theirs["spring_arm"]["partial_occlusion_mean_s"],
+                     ours["partial_occlusion_mean_s"] <= theirs["spring_arm"]["partial_occlusion_mean_s"]))
+    if scene == "chase":
+        rows.append(("in range at 12 m/s: at least 0.95 of frames", "%.3f" % ours["in_range_share"],
+                     "0.95", ours["in_range_share"] >= 0.95))
+    return rows
 
 
 class Report:
@@ -80,8 +116,8 @@ class Report:
     def select(self, label, scene, system):
         return ed.select(self.runs, label=label, scene=scene, system=system)
 
-    def table(self, label, systems, judge):
-        for scene in HARD_SCENES:
+    def table(self, label, systems, judge, scenes=HARD_SCENES):
+        for scene in scenes:
             rows = [(s, self.select(label, scene, s)) for s in systems]
             rows = [(s, r) for s, r in rows if r]
             if not rows:
@@ -124,6 +160,23 @@ class Report:
                         self.w("![%s](results/%s)" % (alt % scene, name % scene))
                         self.w()
 
+    def criteria_table(self, scene):
+        """cinetrack on a scene against each criterion, and its unseen time, reported."""
+        ours = self.select("cinetrack", scene, "cinetrack")
+        theirs = {s: means(self.select("baselines", scene, s)) for s in RIVALS
+                  if self.select("baselines", scene, s)}
+        if ours and theirs:
+            m = means(ours)
+            self.w("| criterion | cinetrack | held to | |")
+            self.w("|---|---|---|---|")
+            for what, value, bound, met in criteria(scene, m, theirs):
+                self.w("| %s | %s | %s | %s |" % (what, value, bound, "met" if met else "**missed**"))
+            duration = m["duration_s"] or 1.0
+            self.w("| unseen: frames fully occluded, and time partly occluded, share of the run "
+                   "(reported) | %.4f, %.4f | - | - |" % (
+                       m["fully_occluded_share"], m["partial_occlusion_total_s"] / duration))
+            self.w()
+
     def maps(self):
         """The top-down maps, with every system that ran, drawn by make_plots.py's code."""
         try:
@@ -163,13 +216,18 @@ class Report:
         self.w()
         self.table("baselines", BASELINES, judge=True)
         if any(r.label == "cinetrack" for r in self.runs):
-            self.w("## Hard scenes: cinetrack as it is (untuned starting point)")
+            self.w("## Hard scenes: cinetrack")
             self.w()
-            self.w("cinetrack with every default of docs/CONFIG.md, run after the scenes and the "
-                   "baselines' figures above were committed and before any tuning on these "
-                   "scenes: where the work on them starts, not a result of it.")
+            self.w("cinetrack with every default of docs/CONFIG.md, by the same runner and "
+                   "probes. Then each scene's criteria from the hard-scenes issue, cinetrack "
+                   "against the three baselines above (means over the same seeds' runs; `follow` "
+                   "is the floor, not a camera to beat); a miss is marked, never left out. "
+                   "The Discussion keeps the figures cinetrack had on these scenes before any "
+                   "work on them.")
             self.w()
-            self.table("cinetrack", ["cinetrack"], judge=False)
+            for scene in HARD_SCENES:
+                self.table("cinetrack", ["cinetrack"], judge=False, scenes=[scene])
+                self.criteria_table(scene)
         self.w(END)
         return True
 
