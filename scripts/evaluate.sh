@@ -4,7 +4,8 @@
 # and the sweeps the paper's figures need, draws the plots, renders a few frames and writes
 # docs/RESULTS.md with its figures under docs/results/.
 #
-#   scripts/evaluate.sh                  everything (about 42 minutes on 2 idle cores)
+#   scripts/evaluate.sh                  everything (well over an hour on 2 cores; the
+#                                        matrix alone takes about 8 minutes)
 #   scripts/evaluate.sh --quick          a smoke run: 15 s per run, one seed, no sweeps
 #                                        beyond one of each (minutes; never for RESULTS.md)
 #   scripts/evaluate.sh --no-docs        leave docs/ alone; results only under --out
@@ -13,7 +14,7 @@
 #   scripts/evaluate.sh --build-dir DIR  build tree (default build/release, as test.sh)
 #   scripts/evaluate.sh --godot          only the in-Godot step below (about 2 minutes)
 #   scripts/evaluate.sh --hard-only      only the hard scenes' step (below) and its
-#                                        sections of docs/RESULTS.md (about 20 minutes)
+#                                        sections of docs/RESULTS.md (about 25 minutes)
 #   scripts/evaluate.sh --hard-baselines-only
 #                                        only the hard scenes' baselines (minutes): what is
 #                                        committed before anyone tunes cinetrack on them
@@ -67,8 +68,9 @@
 #                         local_sampler and follow: seed 1 on the static ones (the
 #                         baselines do not depend on it), seeds 1..10 on the crowd (its
 #                         seed draws the movers' starts)
-#   hard/cinetrack        cinetrack on the hard scenes as it is (untuned): seeds 1,2,3 on
-#                         the static ones (its track draws), 1..10 on the crowd
+#   hard/cinetrack        cinetrack on the hard scenes at its defaults: seeds 1,2,3 on
+#                         the static ones (its track draws), 1..10 on the crowd; with
+#                         the baselines, each scene's criteria table
 #   hard/frames           the spring arm on each hard scene, every 120th frame at 480x270,
 #                         for the frame strips
 #   realtime/deterministic  cinetrack on the 4 scenes, seed 1, in simulated time (plans
