@@ -140,8 +140,8 @@ RayQuery probeOf(const EvaluationRequest& r, size_t track, int k, float probeTop
   return insideProbe(world.position(static_cast<double>(k) / r.steps), probeTopY);
 }
 
-// Whether camera point k of a track is near the target as the CPU evaluator reads it
-// (TrackCostAccumulator::occlusionCount).
+// Camera point k of a track's distance from the sphere's centre, and whether it is near
+// the target, as the CPU evaluator reads them (TrackCostAccumulator::occlusionCount).
 double distanceToCentre(const EvaluationRequest& r, size_t track, int k) {
   const WorldTrack world = WorldTrack::fromRequest(r, track);
   return (r.sphereCentres[k] - world.position(static_cast<double>(k) / r.steps)).norm();

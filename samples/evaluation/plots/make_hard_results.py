@@ -7,11 +7,11 @@
 RESULTS holds the runs of scripts/evaluate.sh's hard-scene step: `baselines/` (the four
 baselines over the seeds) and, once run, `cinetrack/` (cinetrack at its defaults). With both,
 each scene also gets the criteria table of the hard-scenes issue: cinetrack against the best
-of the others, each criterion met or missed. The text between the markers `<!-- hard-scenes:begin -->` and
-`<!-- hard-scenes:end -->` in OUT.md is replaced (put before its Discussion, or at its end,
-when the file has none), so the
-step runs alone without touching the rest; make_results.py keeps the block when it rewrites
-the file. FIGURES gets map_<scene>.png for each scene, drawn with make_plots.py's map.
+of the others, each criterion met or missed. The text between the markers
+`<!-- hard-scenes:begin -->` and `<!-- hard-scenes:end -->` in OUT.md is replaced (put before
+its Discussion, or at its end, when the file has none), so the step runs alone without
+touching the rest; make_results.py keeps the block when it rewrites the file. FIGURES gets
+map_<scene>.png for each scene, drawn with make_plots.py's map.
 
 A baseline fails a scene (the issue's test of a hard scene) when, as means over its runs, its
 visibility is 0.9 or less, or 1 % or more of its frames are fully occluded, or it is inside
@@ -58,8 +58,7 @@ def failures(m):
 
 def means(runs):
     keys = ["visibility_mean", "fully_occluded_share", "occlusion_episodes", "inside_geometry_frames",
-            "in_range_share", "jerk_p95", "partial_occlusion_total_s", "partial_occlusion_mean_s",
-            "duration_s"]
+            "in_range_share", "jerk_p95", "partial_occlusion_total_s", "partial_occlusion_mean_s"]
     out = {k: float(np.mean([r.metrics.get(k) or 0.0 for r in runs])) for k in keys}
     out["duration_s"] = float(np.mean([r.summary.get("duration_s") or 0.0 for r in runs]))
     out["inside_frames_max"] = float(max(r.metrics.get("inside_geometry_frames") or 0 for r in runs))
@@ -73,8 +72,8 @@ RIVALS = ["deoccluder", "spring_arm", "local_sampler"]
 
 
 def criteria(scene, ours, theirs):
-    best_visibility = max(theirs[s]["visibility_mean"] for s in theirs)
     best_name = max(theirs, key=lambda s: theirs[s]["visibility_mean"])
+    best_visibility = theirs[best_name]["visibility_mean"]
     jerk_bound = min(theirs[s]["jerk_p95"] for s in ("deoccluder", "local_sampler") if s in theirs)
     rows = [
         ("visibility at least the best other's (%s)" % best_name,
