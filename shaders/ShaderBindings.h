@@ -174,8 +174,9 @@ struct TrackPlanParameters {
   CT_SHADER_UINT trackCount, steps, samples, flags;  // flags: CT_EVAL_FLAG_*
   // The camera's radius, metres: 0 casts no clearance ray and leaves the sweeps' ends.
   // Nearer the sphere's centre than nearTarget metres a camera point sees none of the
-  // target (cinetrack::TrackCostAccumulator::occlusionCount).
-  CT_SHADER_FLOAT cameraRadius, nearTarget, reservedB, reservedC;
+  // target (cinetrack::TrackCostAccumulator::occlusionCount). distanceRangeRamp: metres
+  // beyond a bound of the distance range to its full cost (cinetrack::distanceRangeCost).
+  CT_SHADER_FLOAT cameraRadius, nearTarget, distanceRangeRamp, reservedC;
 };
 
 // One ray-generation invocation per ray of one run of steps, stepFirst .. stepFirst +

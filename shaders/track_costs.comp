@@ -95,8 +95,14 @@ void scoreTrack(uint track) {
     addCompensated(occlusion, float(occlusionCount) * plan.inverseSamples * weightDt);
     addCompensated(collision,
                    float(crossed ? plan.samples : collided) * plan.inverseSamples * weightDt);
-    const bool outOfRange = distance < plan.distanceMin || distance > plan.distanceMax;
-    if (outOfRange) addCompensated(distanceRange, weightDt);
+    const float excess = distance < plan.distanceMin   ? plan.distanceMin - distance
+                         : distance > plan.distanceMax ? distance - plan.distanceMax
+                                                       : 0.0;
+    if (excess > 0.0)
+      addCompensated(distanceRange,
+                     (plan.distanceRangeRamp > 0.0 ? min(excess / plan.distanceRangeRamp, 1.0)
+                                                   : 1.0) *
+                         weightDt);
     ambiguous = ambiguous || nearBound(distance, plan.distanceMin) ||
                 nearBound(distance, plan.distanceMax);
     addCompensated(viewAngle, angleBetween(previousView, view) / kPi * weightDt);

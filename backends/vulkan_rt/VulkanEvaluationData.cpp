@@ -93,6 +93,7 @@ TrackPlanParameters planParameters(const EvaluationRequest& r, float probeTopY) 
   plan.probeTopY = probeTopY;
   plan.cameraRadius = r.cameraRadius;
   plan.nearTarget = static_cast<float>(r.costs.nearTarget);
+  plan.distanceRangeRamp = static_cast<float>(r.costs.distanceRangeRamp);
   const int samples = r.targetSamples();
   plan.inverseSamples = static_cast<float>(1.0 / samples);
   plan.trackCount = static_cast<uint32_t>(r.tracks->size());
@@ -223,7 +224,7 @@ double VulkanTrackEvaluator::DeviceState::exactDistanceRange(const EvaluationReq
   for (int k = 1; k <= r.steps; ++k) {
     const Vec3 position = world.position(static_cast<double>(k) / r.steps);
     distanceRange += distanceRangeCost((r.sphereCentres[k] - position).norm(), r.costs.distanceMin,
-                                       r.costs.distanceMax) *
+                                       r.costs.distanceMax, r.costs.distanceRangeRamp) *
                      weightDt[k];
   }
   return distanceRange;

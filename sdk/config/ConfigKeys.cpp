@@ -114,6 +114,10 @@ void addCostKeys(std::vector<ConfigKey>& keys) {
           typed("costs.distance_range_m", ConfigType::Range, "m", kRuntime,
                 "[min, max] distance the camera keeps from the sphere's centre",
                 CT_FIELD(costs.distanceMinM), 0, C, kD, C),
+          number("costs.distance_range_ramp_m", 0, C, kD, C, "m", kRuntime,
+                 "how far outside costs.distance_range_m a step's range cost reaches its full "
+                 "weight (0: at once)",
+                 CT_FIELD(costs.distanceRangeRampM)),
           number("costs.near_target_margin_m", 0, C, kD, C, "m", kRuntime,
                  "a camera closer than target.radius_m plus this to the sphere's centre sees "
                  "none of the target",

@@ -97,6 +97,9 @@ struct CostConfig {
   CostWeights weights;                   // each >= 0
   double distanceMinM = 2.0;             // metres from the sphere's centre, >= 0, below max
   double distanceMaxM = 8.0;             // metres, <= 1000
+  // Metres beyond either bound of the range at which a step's range cost reaches its full
+  // 1, rising linearly from 0 at the bound; [0, 1000], 0 the paper's step.
+  double distanceRangeRampM = 0.0;
   // Metres beyond target.radius_m: a camera point closer than radius plus this to the
   // sphere's centre sees none of the target (its rays that are not collided count as
   // occluded; TrackCostAccumulator::occlusionCount), [0, 1000]. From so close the sphere's

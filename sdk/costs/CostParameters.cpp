@@ -11,6 +11,7 @@ CostParameters CostParameters::fromConfig(const PlannerConfig& config) {
   p.decayFloor = config.costs.decayFloor;
   p.distanceMin = config.costs.distanceMinM;
   p.distanceMax = config.costs.distanceMaxM;
+  p.distanceRangeRamp = config.costs.distanceRangeRampM;
   p.nearTarget = config.target.radiusM + config.costs.nearTargetMarginM;
   return p;
 }

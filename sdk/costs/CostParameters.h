@@ -14,6 +14,7 @@ struct CostParameters {
   double decayFloor = 0.25;            // the time weight's limit far from t_i
   double distanceMin = 2.0;            // m
   double distanceMax = 8.0;            // m
+  double distanceRangeRamp = 0.0;      // m beyond a bound to the range cost's full 1 (0: a step)
   // m from the sphere's centre: a camera point closer sees none of the target
   // (target.radius_m + costs.near_target_margin_m).
   double nearTarget = 1.0;

@@ -33,9 +33,18 @@ inline double distanceChangeCost(double distanceBefore, double distanceAfter, do
   return 1.0 - std::exp(-(change * change) / lambda);
 }
 
-// Paper equation 6: 1 outside the preferred distance range, 0 inside (bounds included).
-inline double distanceRangeCost(double distance, double distanceMin, double distanceMax) {
-  return (distance < distanceMin || distance > distanceMax) ? 1.0 : 0.0;
+// Paper equation 6 with a ramp: 0 inside the preferred distance range (bounds included);
+// outside, the distance beyond the nearer bound over rampM, at most 1. rampM 0 is the
+// paper's step (1 anywhere outside). The ramp lets a camera a little inside the minimum
+// in a doorway cost little while one far out costs the whole weight
+// (docs/DESIGN.md#costs).
+inline double distanceRangeCost(double distance, double distanceMin, double distanceMax,
+                                double rampM) {
+  const double excess = distance < distanceMin   ? distanceMin - distance
+                        : distance > distanceMax ? distance - distanceMax
+                                                 : 0.0;
+  if (!(excess > 0)) return 0.0;
+  return rampM > 0 ? std::min(excess / rampM, 1.0) : 1.0;
 }
 
 // Paper equation 9 times its weight: the turn between the velocity the camera is playing

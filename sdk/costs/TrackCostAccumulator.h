@@ -58,8 +58,9 @@ class TrackCostAccumulator {
     occlusion_ += occlusionCount(occluded, collided, isNearTarget(distance), targetSamples_) *
                   inverseSamples_ * weightDt;
     collision_ += collisionCount(collided, crossed, targetSamples_) * inverseSamples_ * weightDt;
-    distanceRange_ +=
-        distanceRangeCost(distance, parameters_.distanceMin, parameters_.distanceMax) * weightDt;
+    distanceRange_ += distanceRangeCost(distance, parameters_.distanceMin, parameters_.distanceMax,
+                                        parameters_.distanceRangeRamp) *
+                      weightDt;
     viewAngle_ += viewAngleCost(previousView_, viewVector) * weightDt;
     distanceChange_ +=
         distanceChangeCost(previousDistance_, distance, parameters_.distanceChangeLambda) *

@@ -81,6 +81,8 @@ Status validateCosts(const CostParameters& c) {
     return fieldError("costs.decayFloor", "must be in [0, 1]");
   if (!finite(c.distanceMin) || !finite(c.distanceMax) || c.distanceMin > c.distanceMax)
     return fieldError("costs.distanceMin/distanceMax", "must be finite with min <= max");
+  if (!finite(c.distanceRangeRamp) || c.distanceRangeRamp < 0)
+    return fieldError("costs.distanceRangeRamp", "must be finite and >= 0");
   return Status::ok();
 }
 

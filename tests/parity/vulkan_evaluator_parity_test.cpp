@@ -433,6 +433,57 @@ TEST_F(VulkanEvaluatorParity, StepsNearTheTargetMatchTheCpuEvaluator) {
   EXPECT_EQ(tally.unexplainedTexels, 0u);
 }
 
+// costs.distance_range_ramp_m: the shader's ramp in float against the CPU's in double. A
+// narrow range [3.5, 5] m and a 1.5 m ramp put many steps on the ramp, on both sides.
+TEST_F(VulkanEvaluatorParity, StepsOnTheDistanceRampMatchTheCpuEvaluator) {
+  auto loaded = loadMirroredScene("toy_maze.json", context_);
+  ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
+  const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
+  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
+  const PlannerConfig config = paritySizeConfig();
+  const TrackSet tracks =
+      TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
+  std::vector<EvaluationRequest> requests =
+      requestsAlong(loaded.value().waypoints, config, tracks, 6);
+  ASSERT_EQ(requests.size(), 6u);
+
+  CpuTrackEvaluator cpu;
+  VulkanTrackEvaluator gpu;
+  ParityTally tally;
+  size_t closeSteps = 0, farSteps = 0, steps = 0, rampedTracks = 0;
+  for (EvaluationRequest r : requests) {
+    r.costs.distanceMin = 3.5;
+    r.costs.distanceMax = 5.0;
+    r.costs.distanceRangeRamp = 1.5;
+    for (size_t j = 0; j < tracks.size(); ++j)
+      for (int k = 1; k <= r.steps; ++k, ++steps) {
+        const double d = distanceToCentre(r, j, k);
+        closeSteps += d < r.costs.distanceMin && d > r.costs.distanceMin - 1.5;
+        farSteps += d > r.costs.distanceMax && d < r.costs.distanceMax + 1.5;
+      }
+    auto expected = cpu.evaluate(mirrored.primary(), r);
+    ASSERT_TRUE(expected.isOk()) << expected.status().message();
+    auto actual = gpu.evaluate(mirrored.secondary(), r);
+    ASSERT_TRUE(actual.isOk()) << actual.status().message();
+    compareEvaluations(r, expected.value(), actual.value(), *loaded.value().reference, tally,
+                       probeTopOf(mirrored.primary(), r));
+    // The ramp must have lowered some tracks' range cost below the step's.
+    EvaluationRequest stepped = r;
+    stepped.costs.distanceRangeRamp = 0;
+    auto step = cpu.evaluate(mirrored.primary(), stepped);
+    ASSERT_TRUE(step.isOk()) << step.status().message();
+    for (size_t j = 0; j < tracks.size(); ++j)
+      rampedTracks +=
+          expected.value().costs[j].distanceRange < step.value().costs[j].distanceRange - 1e-9;
+  }
+  std::printf("on the ramp: %zu close and %zu far of %zu steps; %zu of %zu identical choices\n",
+              closeSteps, farSteps, steps, tally.identicalChoices, tally.plans);
+  EXPECT_GT(closeSteps, steps / 20) << "the requests must put many steps on the near ramp";
+  EXPECT_GT(farSteps, steps / 20) << "and on the far one";
+  EXPECT_GT(rampedTracks, tracks.size()) << "the ramp must change the range cost";
+  EXPECT_EQ(tally.unexplainedTexels, 0u);
+}
+
 // The track set goes to the GPU once: a new transform or target reuses it; a different
 // set (or step count) uploads again, and the results follow the new set.
 TEST_F(VulkanEvaluatorParity, UploadsTheTrackSetOnlyWhenItChanges) {

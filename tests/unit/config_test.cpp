@@ -45,6 +45,7 @@ void expectSameConfig(const PlannerConfig& a, const PlannerConfig& b) {
   EXPECT_EQ(a.costs.decayFloor, b.costs.decayFloor);
   EXPECT_EQ(a.costs.distanceMinM, b.costs.distanceMinM);
   EXPECT_EQ(a.costs.distanceMaxM, b.costs.distanceMaxM);
+  EXPECT_EQ(a.costs.distanceRangeRampM, b.costs.distanceRangeRampM);
   EXPECT_EQ(a.tracks.minExtentM, b.tracks.minExtentM);
   EXPECT_EQ(a.goal.maxOccluded, b.goal.maxOccluded);
   ASSERT_EQ(a.goal.viewpoints.size(), b.goal.viewpoints.size());
@@ -451,6 +452,7 @@ TEST(PlannerConfig, RoundTripsExactly) {
   c.costs.decayFloor = 1.0;
   c.costs.distanceMinM = 0.4;
   c.costs.distanceMaxM = 1.0;
+  c.costs.distanceRangeRampM = 0.0;
   c.goal.viewpoints = {{2.5, -89.999, 720}, {6, 60, -30}};
   c.adaptiveScale = {false, 64, 0.05, 3.5, 1.0};
   c.evaluation.continuity = Continuity::C1;

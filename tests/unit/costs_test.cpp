@@ -69,12 +69,26 @@ TEST(CostTerms, DistanceChangeDecaysExponentially) {
   EXPECT_NEAR(distanceChangeCost(0.0, 10.0, 4e-3), 1.0, 1e-12);      // saturates
 }
 
-TEST(CostTerms, DistanceRangeIsOneOutsideInclusiveBounds) {
-  EXPECT_EQ(distanceRangeCost(1.99, 2.0, 8.0), 1.0);
-  EXPECT_EQ(distanceRangeCost(2.0, 2.0, 8.0), 0.0);
-  EXPECT_EQ(distanceRangeCost(5.0, 2.0, 8.0), 0.0);
-  EXPECT_EQ(distanceRangeCost(8.0, 2.0, 8.0), 0.0);
-  EXPECT_EQ(distanceRangeCost(8.01, 2.0, 8.0), 1.0);
+TEST(CostTerms, DistanceRangeWithoutARampIsOneOutsideInclusiveBounds) {
+  EXPECT_EQ(distanceRangeCost(1.99, 2.0, 8.0, 0.0), 1.0);
+  EXPECT_EQ(distanceRangeCost(2.0, 2.0, 8.0, 0.0), 0.0);
+  EXPECT_EQ(distanceRangeCost(5.0, 2.0, 8.0, 0.0), 0.0);
+  EXPECT_EQ(distanceRangeCost(8.0, 2.0, 8.0, 0.0), 0.0);
+  EXPECT_EQ(distanceRangeCost(8.01, 2.0, 8.0, 0.0), 1.0);
+}
+
+TEST(CostTerms, DistanceRangeRampsFromEachBoundToItsFullCost) {
+  // Ramp 1 m: the distance beyond the nearer bound, in metres, up to 1.
+  EXPECT_EQ(distanceRangeCost(2.0, 2.0, 8.0, 1.0), 0.0);
+  EXPECT_EQ(distanceRangeCost(8.0, 2.0, 8.0, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(distanceRangeCost(1.75, 2.0, 8.0, 1.0), 0.25);
+  EXPECT_DOUBLE_EQ(distanceRangeCost(8.5, 2.0, 8.0, 1.0), 0.5);
+  EXPECT_EQ(distanceRangeCost(9.0, 2.0, 8.0, 1.0), 1.0);
+  EXPECT_EQ(distanceRangeCost(16.0, 2.0, 8.0, 1.0), 1.0);  // never more than the step's 1
+  EXPECT_EQ(distanceRangeCost(0.0, 2.0, 8.0, 1.0), 1.0);
+  // Ramp 0.5 m: twice as steep.
+  EXPECT_DOUBLE_EQ(distanceRangeCost(8.25, 2.0, 8.0, 0.5), 0.5);
+  EXPECT_NEAR(distanceRangeCost(1.9, 2.0, 8.0, 0.5), 0.2, 1e-15);
 }
 
 TEST(CostTerms, TransitionIsWeightedAngleAboveMinimumSpeeds) {
@@ -112,6 +126,7 @@ CostParameters unitWeights() {
   p.distanceChangeLambda = 4e-3;
   p.distanceMin = 2.0;
   p.distanceMax = 8.0;
+  p.distanceRangeRamp = 0;  // the paper's step: the sums below count whole steps
   return p;
 }
 
@@ -188,6 +203,9 @@ TEST(CostParameters, ComeFromTheConfig) {
   EXPECT_DOUBLE_EQ(p.distanceChangeLambda, 4e-3);
   EXPECT_DOUBLE_EQ(p.distanceMin, 2.0);
   EXPECT_DOUBLE_EQ(p.distanceMax, 8.0);
+  EXPECT_DOUBLE_EQ(p.distanceRangeRamp, 0.0);
+  config.costs.distanceRangeRampM = 0.25;
+  EXPECT_DOUBLE_EQ(CostParameters::fromConfig(config).distanceRangeRamp, 0.25);
   // target.radius_m 0.4 + costs.near_target_margin_m 0.6.
   EXPECT_DOUBLE_EQ(p.nearTarget, 1.0);
   config.target.radiusM = 0.5;

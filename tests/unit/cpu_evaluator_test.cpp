@@ -499,6 +499,7 @@ TEST(CpuTrackEvaluator, StraightTrackPastAFixedTargetCostsItsGeometry) {
                                           scales(1, 1, 1, 1), [](int) { return Vec3(3, 0, 0); });
   request.costs.weights = {1, 1, 1, 1, 1, 1};
   request.costs.distanceMin = 3.05;  // steps with z_k < sqrt(3.05^2 - 9) = 0.5500 are out
+  request.costs.distanceRangeRamp = 0.02;  // by up to 0.05 m: from 0 at the bound to 1 at 3.03 m
   CpuTrackEvaluator evaluator;
   const EvaluationResult result = evaluateOk(evaluator, EmptySnapshot(), request);
   double viewAngle = 0, distanceChange = 0, distanceRange = 0;
@@ -509,12 +510,14 @@ TEST(CpuTrackEvaluator, StraightTrackPastAFixedTargetCostsItsGeometry) {
     viewAngle += (std::atan(z1 / 3) - std::atan(z0 / 3)) / M_PI * w;
     const double change = std::sqrt(9 + z1 * z1) - std::sqrt(9 + z0 * z0);
     distanceChange += (1 - std::exp(-change * change / 4e-3)) * w;
-    distanceRange += (std::sqrt(9 + z1 * z1) < 3.05 ? 1.0 : 0.0) * w;
+    distanceRange += std::clamp((3.05 - std::sqrt(9 + z1 * z1)) / 0.02, 0.0, 1.0) * w;
   }
   for (const CostBreakdown& c : result.costs) {
     EXPECT_NEAR(c.viewAngle, viewAngle, 1e-8);
     EXPECT_NEAR(c.distanceChange, distanceChange, 1e-8);
-    EXPECT_NEAR(c.distanceRange, distanceRange, 1e-12);
+    // The tracks' 1e-9 tangents move each point by up to 1e-9 m, which the 0.02 m ramp
+    // makes 5e-8 of cost per step.
+    EXPECT_NEAR(c.distanceRange, distanceRange, 1e-8);
     EXPECT_EQ(c.occlusion, 0.0);
     EXPECT_EQ(c.transition, 0.0);  // first plan
     EXPECT_NEAR(c.total, viewAngle + distanceChange + distanceRange, 1e-8);
