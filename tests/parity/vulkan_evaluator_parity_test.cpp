@@ -290,6 +290,33 @@ void compareEvaluations(const EvaluationRequest& r, const EvaluationResult& cpu,
   tally.differingSweeps += differingSweeps;
 }
 
+// The toy maze mirrored for both evaluators, and six parity-size requests along its path.
+// The requests point at the track set, which therefore stays where it is when this moves.
+struct MazeRequests {
+  MirroredScene loaded;
+  SceneSnapshotPtr snapshot;
+  std::unique_ptr<const TrackSet> tracks;
+  std::vector<EvaluationRequest> requests;
+  const MirroredRaySnapshot& mirrored() const {
+    return dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
+  }
+};
+Result<MazeRequests> mazeRequests(std::shared_ptr<VulkanContext> context) {
+  auto loaded = loadMirroredScene("toy_maze.json", std::move(context));
+  if (!loaded.isOk()) return loaded.status();
+  const PlannerConfig config = paritySizeConfig();
+  MazeRequests maze{std::move(loaded).value(),
+                    nullptr,
+                    std::make_unique<const TrackSet>(TrackSet::sample(
+                        config.tracks.count, config.tracks.tangentRadius, config.tracks.seed)),
+                    {}};
+  maze.snapshot = maze.loaded.scene->snapshot();
+  maze.requests = requestsAlong(maze.loaded.waypoints, config, *maze.tracks, 6);
+  if (maze.requests.size() != 6u)
+    return Status(StatusCode::Internal, "the maze's path gave too few requests");
+  return maze;
+}
+
 class VulkanEvaluatorParity : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -380,16 +407,12 @@ TEST_F(VulkanEvaluatorParity, SpheresMatchTheCpuEvaluator) {
 // double: the GPU's float distance there may fall on either side, so the track is flagged
 // and its occlusion recomputed in double, and its cost must match the CPU's all the same.
 TEST_F(VulkanEvaluatorParity, StepsNearTheTargetMatchTheCpuEvaluator) {
-  auto loaded = loadMirroredScene("toy_maze.json", context_);
-  ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
-  const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
-  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
-  const PlannerConfig config = paritySizeConfig();
-  const TrackSet tracks =
-      TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
-  std::vector<EvaluationRequest> requests =
-      requestsAlong(loaded.value().waypoints, config, tracks, 6);
-  ASSERT_EQ(requests.size(), 6u);
+  auto maze = mazeRequests(context_);
+  ASSERT_TRUE(maze.isOk()) << maze.status().message();
+  const MirroredRaySnapshot& mirrored = maze.value().mirrored();
+  const BruteForceRaySnapshot& reference = *maze.value().loaded.reference;
+  const TrackSet& tracks = *maze.value().tracks;
+  const std::vector<EvaluationRequest>& requests = maze.value().requests;
 
   CpuTrackEvaluator cpu;
   VulkanTrackEvaluator gpu;
@@ -406,8 +429,8 @@ TEST_F(VulkanEvaluatorParity, StepsNearTheTargetMatchTheCpuEvaluator) {
       auto actual = gpu.evaluate(mirrored.secondary(), request);
       EXPECT_TRUE(actual.isOk()) << actual.status().message();
       if (!expected.isOk() || !actual.isOk()) return EvaluationResult{};
-      compareEvaluations(request, expected.value(), actual.value(), *loaded.value().reference,
-                         tally, probeTopOf(mirrored.primary(), request));
+      compareEvaluations(request, expected.value(), actual.value(), reference, tally,
+                         probeTopOf(mirrored.primary(), request));
       return std::move(expected).value();
     };
     const EvaluationResult near = compare(r);
@@ -436,16 +459,12 @@ TEST_F(VulkanEvaluatorParity, StepsNearTheTargetMatchTheCpuEvaluator) {
 // costs.distance_range_ramp_m: the shader's ramp in float against the CPU's in double. A
 // narrow range [3.5, 5] m and a 1.5 m ramp put many steps on the ramp, on both sides.
 TEST_F(VulkanEvaluatorParity, StepsOnTheDistanceRampMatchTheCpuEvaluator) {
-  auto loaded = loadMirroredScene("toy_maze.json", context_);
-  ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
-  const SceneSnapshotPtr snapshot = loaded.value().scene->snapshot();
-  const auto& mirrored = dynamic_cast<const MirroredRaySnapshot&>(snapshot->rays->traced());
-  const PlannerConfig config = paritySizeConfig();
-  const TrackSet tracks =
-      TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
-  std::vector<EvaluationRequest> requests =
-      requestsAlong(loaded.value().waypoints, config, tracks, 6);
-  ASSERT_EQ(requests.size(), 6u);
+  auto maze = mazeRequests(context_);
+  ASSERT_TRUE(maze.isOk()) << maze.status().message();
+  const MirroredRaySnapshot& mirrored = maze.value().mirrored();
+  const BruteForceRaySnapshot& reference = *maze.value().loaded.reference;
+  const TrackSet& tracks = *maze.value().tracks;
+  const std::vector<EvaluationRequest>& requests = maze.value().requests;
 
   CpuTrackEvaluator cpu;
   VulkanTrackEvaluator gpu;
@@ -465,7 +484,7 @@ TEST_F(VulkanEvaluatorParity, StepsOnTheDistanceRampMatchTheCpuEvaluator) {
     ASSERT_TRUE(expected.isOk()) << expected.status().message();
     auto actual = gpu.evaluate(mirrored.secondary(), r);
     ASSERT_TRUE(actual.isOk()) << actual.status().message();
-    compareEvaluations(r, expected.value(), actual.value(), *loaded.value().reference, tally,
+    compareEvaluations(r, expected.value(), actual.value(), reference, tally,
                        probeTopOf(mirrored.primary(), r));
     // The ramp must have lowered some tracks' range cost below the step's.
     EvaluationRequest stepped = r;
