@@ -103,8 +103,10 @@ void scoreTrack(uint track) {
                      (plan.distanceRangeRamp > 0.0 ? min(excess / plan.distanceRangeRamp, 1.0)
                                                    : 1.0) *
                          weightDt);
-    ambiguous = ambiguous || nearBound(distance, plan.distanceMin) ||
-                nearBound(distance, plan.distanceMax);
+    // Only the step jumps at a bound; the ramp is continuous there, so float suffices.
+    ambiguous = ambiguous || (plan.distanceRangeRamp <= 0.0 &&
+                              (nearBound(distance, plan.distanceMin) ||
+                               nearBound(distance, plan.distanceMax)));
     addCompensated(viewAngle, angleBetween(previousView, view) / kPi * weightDt);
     const float change = previousDistance - distance;
     addCompensated(distanceChange,

@@ -477,8 +477,9 @@ TEST_F(VulkanEvaluatorParity, StepsOnTheDistanceRampMatchTheCpuEvaluator) {
     for (size_t j = 0; j < tracks.size(); ++j)
       for (int k = 1; k <= r.steps; ++k, ++steps) {
         const double d = distanceToCentre(r, j, k);
-        closeSteps += d < r.costs.distanceMin && d > r.costs.distanceMin - 1.5;
-        farSteps += d > r.costs.distanceMax && d < r.costs.distanceMax + 1.5;
+        const double ramp = r.costs.distanceRangeRamp;
+        closeSteps += d < r.costs.distanceMin && d > r.costs.distanceMin - ramp;
+        farSteps += d > r.costs.distanceMax && d < r.costs.distanceMax + ramp;
       }
     auto expected = cpu.evaluate(mirrored.primary(), r);
     ASSERT_TRUE(expected.isOk()) << expected.status().message();
