@@ -79,12 +79,16 @@ struct CpuScratch {
 };
 
 // One step of one track in a pruned plan: whether its camera point is near the target
-// (TrackCostAccumulator::occlusionCount), known before any ray, and its counts once traced.
+// (TrackCostAccumulator::occlusionCount), known before any ray, its target rays' counts
+// once they are traced (known), and whether it is crossed once its sweep, probe and
+// clearance rays are traced (crossingKnown). Until then the step counts as not crossed,
+// which only lowers its collision count: the bound stays a bound.
 struct KnownStep {
   uint8_t occluded = 0;
   uint8_t collided = 0;
   uint8_t crossed = 0;
   uint8_t known = 0;
+  uint8_t crossingKnown = 0;
   uint8_t nearTarget = 0;
 };
 
@@ -181,6 +185,11 @@ struct StepClasses {
 StepClasses countStep(const PlanContext& plan, const RayClass* targetClasses,
                       const RayClass* sweepClass, RayClass probeClass,
                       const RayClass* clearanceClasses);
+// countStep's two halves: the target rays' counts (crossed false), and whether the sweep,
+// probe and clearance rays mark the step crossed.
+StepClasses countTargetRays(const PlanContext& plan, const RayClass* targetClasses);
+bool isCrossed(const PlanContext& plan, const RayClass* sweepClass, RayClass probeClass,
+               const RayClass* clearanceClasses);
 void addToHistograms(const PlanContext& plan, const StepBins& bins, const StepClasses& c,
                      Tally& tally);
 

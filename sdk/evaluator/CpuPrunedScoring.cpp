@@ -3,6 +3,7 @@
 // the five cheapest exact totals.
 #include <algorithm>
 #include <cstring>
+#include <utility>
 
 #include "sdk/costs/TrackCostAccumulator.h"
 #include "sdk/evaluator/CpuEvaluation.h"
@@ -36,10 +37,16 @@ namespace {
 // tracks are not, so this subsample follows the exhaustive histograms far more closely
 // than every stride-th track traced in full, for the same number of rays (stride 4, the
 // four scenes' replayed plans at 300 x 50: the next scales within 5 % in 102 of 120
-// against 60 of 120; docs/BENCHMARKS.md). Those steps also start every track's bound.
+// against 60 of 120; docs/BENCHMARKS.md). Those steps also start every track's bound,
+// with their target rays alone. A step's crossing rays (its sweep, probe and clearance
+// rays: 16 of 36 at the default camera radius) can only raise its collision count from
+// the collided target rays to N (TrackCostAccumulator::collisionCount), so a step whose
+// crossing rays are not yet traced counts as not crossed, a lower bound. They are traced
+// in phase two, chunk by chunk with the steps not yet traced, by the tracks that get
+// that far; a track is exact only when every ray of every step is known.
 
-// Steps looked at between two looks at the bound: 8 steps x 21 rays, enough to keep
-// packets full, few enough to stop soon after the bound is hit.
+// Steps looked at between two looks at the bound: up to 8 steps x 36 rays, enough to
+// keep packets full, few enough to stop soon after the bound is hit.
 constexpr int kStepsPerChunk = 8;
 
 // The ray half of TrackCostAccumulator, summed the same way.
@@ -65,6 +72,7 @@ RaySums knownRaySums(const PlanContext& plan, const KnownStep* known, bool& comp
   complete = true;
   for (int k = 1; k <= plan.steps; ++k) {
     const KnownStep& step = known[k - 1];
+    if (!step.crossingKnown) complete = false;
     if (!step.known) {
       complete = false;
       continue;
@@ -80,47 +88,110 @@ RaySums knownRaySums(const PlanContext& plan, const KnownStep* known, bool& comp
   return sums;
 }
 
-// Traces steps[0..n) of one track (ascending) in one classify call: each step's target
-// rays are written in place, where their targets already are, and packed into one batch
-// laid out as CpuScratch's.
-void traceSteps(const PlanContext& plan, const Vec3* positions, const int* steps, int n,
+// What one traceSteps call traces of one track: the target rays of targetSteps and the
+// sweep, probe and clearance rays (the crossing rays) of crossingSteps, each list ascending.
+struct StepLists {
+  const int* targetSteps = nullptr;
+  int targetCount = 0;
+  const int* crossingSteps = nullptr;
+  int crossingCount = 0;
+};
+
+// Where each part of a packed batch starts (traceSteps).
+struct PackedSteps {
+  RayQuery* targets;
+  RayQuery* sweeps;
+  RayQuery* probes;
+  RayQuery* clearances;
+};
+
+// The index range [begin, end) of an ascending step list that falls in [first, last].
+std::pair<int, int> stepsWithin(const int* steps, int n, int first, int last) {
+  const int* begin = std::lower_bound(steps, steps + n, first);
+  const int* end = std::upper_bound(begin, steps + n, last);
+  return {static_cast<int>(begin - steps), static_cast<int>(end - steps)};
+}
+
+// Classifies a packed batch of count rays into classes, laid out as the rays are: in one
+// call when every step traces one snapshot, else each motion-slice run's steps against
+// its slice. A run's steps are contiguous in every part of the batch, the lists being
+// ascending, so each ray meets the snapshot the exhaustive evaluation traces it against.
+void classifyPacked(const PlanContext& plan, const StepLists& lists, const PackedSteps& batch,
+                    size_t count, RayClass* classes) {
+  const float epsilon = plan.request.rayEpsilon;
+  if (plan.sliceRuns.size() == 1) {
+    plan.sceneOf(plan.sliceRuns.front())
+        .classifyOnCallingThread(batch.targets, count, epsilon, classes);
+    return;
+  }
+  const auto samples = static_cast<size_t>(plan.samples);
+  const auto clearance = static_cast<size_t>(plan.clearanceRays);
+  const auto classify = [&](const RaySnapshot& slice, RayQuery* rays, size_t n) {
+    if (n > 0) slice.classifyOnCallingThread(rays, n, epsilon, classes + (rays - batch.targets));
+  };
+  for (const EvaluationRequest::SliceRun& run : plan.sliceRuns) {
+    const RaySnapshot& slice = plan.sceneOf(run);
+    const auto [t0, t1] = stepsWithin(lists.targetSteps, lists.targetCount, run.first, run.last);
+    classify(slice, batch.targets + t0 * samples, (t1 - t0) * samples);
+    const auto [c0, c1] =
+        stepsWithin(lists.crossingSteps, lists.crossingCount, run.first, run.last);
+    if (plan.swept) classify(slice, batch.sweeps + c0, c1 - c0);
+    classify(slice, batch.probes + c0, c1 - c0);
+    classify(slice, batch.clearances + c0 * clearance, (c1 - c0) * clearance);
+  }
+}
+
+// Traces the lists' rays (classifyPacked), packed as CpuScratch's batches are: the
+// target rays step by step (written in place, where their targets already are), then
+// the sweeps, the probes and the clearance rays of the crossing steps.
+void traceSteps(const PlanContext& plan, const Vec3* positions, const StepLists& lists,
                 CpuScratch& scratch, Tally& tally, KnownStep* known,
                 const StepBins* binsForHistograms) {
   const int samples = plan.samples;
+  const int nTargets = lists.targetCount, nCrossings = lists.crossingCount;
   RayQuery* packed = scratch.gathered.data();
-  RayQuery* sweeps = packed + static_cast<size_t>(n) * samples;
-  RayQuery* probes = sweeps + (plan.swept ? n : 0);
-  RayQuery* clearances = probes + n;
-  for (int i = 0; i < n; ++i) {
-    RayQuery* slot = scratch.rays.data() + static_cast<size_t>(steps[i] - 1) * samples;
-    writeTargetOrigins(plan, positions, steps[i], slot);
+  RayQuery* sweeps = packed + static_cast<size_t>(nTargets) * samples;
+  RayQuery* probes = sweeps + (plan.swept ? nCrossings : 0);
+  RayQuery* clearances = probes + nCrossings;
+  for (int i = 0; i < nTargets; ++i) {
+    const int k = lists.targetSteps[i];
+    RayQuery* slot = scratch.rays.data() + static_cast<size_t>(k - 1) * samples;
+    writeTargetOrigins(plan, positions, k, slot);
     std::memcpy(packed + static_cast<size_t>(i) * samples, slot, samples * sizeof(RayQuery));
-    if (plan.swept) writeSweep(plan, positions, steps[i], sweeps[i]);
-    writeProbe(plan, positions, steps[i], probes[i]);
-    writeClearance(plan, positions, steps[i],
-                   clearances + static_cast<size_t>(i) * plan.clearanceRays);
   }
-  const size_t count = static_cast<size_t>(n) * plan.raysPerStep;
-  plan.scene.classifyOnCallingThread(packed, count, plan.request.rayEpsilon,
-                                     scratch.classes.data());
+  for (int i = 0; i < nCrossings; ++i) {
+    const int k = lists.crossingSteps[i];
+    if (plan.swept) writeSweep(plan, positions, k, sweeps[i]);
+    writeProbe(plan, positions, k, probes[i]);
+    writeClearance(plan, positions, k, clearances + static_cast<size_t>(i) * plan.clearanceRays);
+  }
+  const size_t count = static_cast<size_t>(nTargets) * samples +
+                       static_cast<size_t>(nCrossings) * (plan.raysPerStep - samples);
+  const PackedSteps batch{packed, sweeps, probes, clearances};
+  classifyPacked(plan, lists, batch, count, scratch.classes.data());
   tally.rays += count;
   const RayClass* classes = scratch.classes.data();
-  const RayClass* sweepClasses = classes + static_cast<size_t>(n) * samples;
-  const RayClass* probeClasses = scratch.classes.data() + (probes - packed);
-  const RayClass* clearanceClasses = scratch.classes.data() + (clearances - packed);
-  for (int i = 0; i < n; ++i, classes += samples) {
-    const StepClasses c =
-        countStep(plan, classes, plan.swept ? &sweepClasses[i] : nullptr, probeClasses[i],
-                  clearanceClasses + static_cast<size_t>(i) * plan.clearanceRays);
+  for (int i = 0; i < nTargets; ++i) {
+    const int k = lists.targetSteps[i];
+    const StepClasses c = countTargetRays(plan, classes + static_cast<size_t>(i) * samples);
     tally.occluded += c.occluded;
     tally.collided += c.collided;
-    tally.crossed += c.crossed;
-    KnownStep& step = known[steps[i] - 1];
+    KnownStep& step = known[k - 1];
     step.occluded = static_cast<uint8_t>(c.occluded);
     step.collided = static_cast<uint8_t>(c.collided);
-    step.crossed = c.crossed ? 1 : 0;
     step.known = 1;
-    if (binsForHistograms) addToHistograms(plan, binsForHistograms[steps[i] - 1], c, tally);
+    if (binsForHistograms) addToHistograms(plan, binsForHistograms[k - 1], c, tally);
+  }
+  const RayClass* sweepClasses = classes + (sweeps - packed);
+  const RayClass* probeClasses = classes + (probes - packed);
+  const RayClass* clearanceClasses = classes + (clearances - packed);
+  for (int i = 0; i < nCrossings; ++i) {
+    const bool crossed = isCrossed(plan, plan.swept ? &sweepClasses[i] : nullptr, probeClasses[i],
+                                   clearanceClasses + static_cast<size_t>(i) * plan.clearanceRays);
+    tally.crossed += crossed ? 1 : 0;
+    KnownStep& step = known[lists.crossingSteps[i] - 1];
+    step.crossed = crossed ? 1 : 0;
+    step.crossingKnown = 1;
   }
 }
 
@@ -148,9 +219,13 @@ void placeAndSampleTrack(const PlanContext& plan, size_t track, PrunedBuffers& b
   int* sampled = scratch.stepList.data();
   int n = 0;
   for (int k = stride; k <= steps; k += stride) sampled[n++] = k;
-  if (n > 0)
-    traceSteps(plan, positions, sampled, n, scratch, tally, known,
+  if (n > 0) {
+    StepLists lists;
+    lists.targetSteps = sampled;
+    lists.targetCount = n;
+    traceSteps(plan, positions, lists, scratch, tally, known,
                &plan.prepared.bins[track * static_cast<size_t>(steps)]);
+  }
   bool complete = false;
   plan.result.costs[track] =
       withRaySums(buffers.nonRay[track], knownRaySums(plan, known, complete), r.costs.weights);
@@ -171,14 +246,16 @@ void traceRestOfTrack(const PlanContext& plan, size_t track, PrunedBuffers& buff
   knownRaySums(plan, known, traced);
   if (!traced && plan.result.costs[track].total > fiveCheapest.bound()) return;
 
-  int chunk[kStepsPerChunk];
+  int targetSteps[kStepsPerChunk], crossingSteps[kStepsPerChunk];
   for (int first = 1; first <= steps; first += kStepsPerChunk) {
     const int last = std::min(steps, first + kStepsPerChunk - 1);
-    int n = 0;
-    for (int k = first; k <= last; ++k)
-      if (!known[k - 1].known) chunk[n++] = k;
-    if (n == 0) continue;
-    traceSteps(plan, positions, chunk, n, scratch, tally, known, nullptr);
+    StepLists lists{targetSteps, 0, crossingSteps, 0};
+    for (int k = first; k <= last; ++k) {
+      if (!known[k - 1].known) targetSteps[lists.targetCount++] = k;
+      if (!known[k - 1].crossingKnown) crossingSteps[lists.crossingCount++] = k;
+    }
+    if (lists.targetCount == 0 && lists.crossingCount == 0) continue;
+    traceSteps(plan, positions, lists, scratch, tally, known, nullptr);
     if (last < steps) {
       bool complete = false;
       const CostBreakdown partial = withRaySums(nonRay, knownRaySums(plan, known, complete), w);

@@ -242,10 +242,8 @@ Result<EvaluationResult> CpuTrackEvaluator::evaluate(const RaySnapshot& scene,
         planContextFor(nextPlanSerial_.fetch_add(1) + 1, request, *prepared, scene, result);
     std::vector<Tally> tallies =
         talliesFor(tasksFor(*pool_, request.tracks->size()), request.histogramResolution);
-    // The pruned order of tracing packs rays of many steps into one call; with slices
-    // the exhaustive answer, always a valid one, is given instead.
-    const bool pruned = request.mode == EvaluationMode::Pruned && !request.wantVisibilityTexture &&
-                        request.motionSlices.empty();
+    // A visibility texture needs every ray: the exhaustive answer, always a valid one.
+    const bool pruned = request.mode == EvaluationMode::Pruned && !request.wantVisibilityTexture;
     if (pruned)
       evaluatePruned(plan, tallies);
     else

@@ -62,14 +62,25 @@ void writeClearance(const PlanContext& plan, const Vec3* positions, int k, RayQu
   for (int i = 0; i < plan.clearanceRays; ++i) rays[i] = clearanceRay(camera, i, plan.cameraRadius);
 }
 
+StepClasses countTargetRays(const PlanContext& plan, const RayClass* targetClasses) {
+  StepClasses c;
+  countClasses(targetClasses, plan.samples, c.occluded, c.collided);
+  return c;
+}
+
+bool isCrossed(const PlanContext& plan, const RayClass* sweepClass, RayClass probeClass,
+               const RayClass* clearanceClasses) {
+  bool crossed = (sweepClass && *sweepClass != RayClass::Visible) || probeSaysInside(probeClass);
+  for (int i = 0; i < plan.clearanceRays; ++i)
+    crossed = crossed || clearanceSaysTouching(clearanceClasses[i]);
+  return crossed;
+}
+
 StepClasses countStep(const PlanContext& plan, const RayClass* targetClasses,
                       const RayClass* sweepClass, RayClass probeClass,
                       const RayClass* clearanceClasses) {
-  StepClasses c;
-  countClasses(targetClasses, plan.samples, c.occluded, c.collided);
-  c.crossed = (sweepClass && *sweepClass != RayClass::Visible) || probeSaysInside(probeClass);
-  for (int i = 0; i < plan.clearanceRays; ++i)
-    c.crossed = c.crossed || clearanceSaysTouching(clearanceClasses[i]);
+  StepClasses c = countTargetRays(plan, targetClasses);
+  c.crossed = isCrossed(plan, sweepClass, probeClass, clearanceClasses);
   return c;
 }
 

@@ -1128,8 +1128,8 @@ TEST(CpuTrackEvaluatorSweptCollision, NeedsEmbree) {
 
 // Motion slices: each step's target and sweep rays are classified against the slice
 // nearest its time (0.05 s steps, 0.125 s slices: step k traces round(0.4 k), the scene
-// itself for k = 1, the last of the six slices from step 14 on), and a pruned request
-// with slices gets the exhaustive answer.
+// itself for k = 1, the last of the six slices from step 14 on), in the exhaustive and
+// the pruned evaluation alike.
 TEST(CpuTrackEvaluator, EachStepTracesTheMotionSliceOfItsTime) {
   const int steps = 30;
   const TrackSet set = TrackSet::sample(60, 5.0, 4);
@@ -1169,14 +1169,29 @@ TEST(CpuTrackEvaluator, EachStepTracesTheMotionSliceOfItsTime) {
   }
   EXPECT_EQ(stepsPerSlice, (std::vector<int>{1, 2, 3, 2, 3, 2, 17}));
 
+  // Pruned at stride 1, every target ray is traced in phase one, each against its step's
+  // slice: the exhaustive histograms. Tracks traced to the end cost what they cost
+  // exhaustively, bit for bit, and the choice is the same.
   request.wantVisibilityTexture = false;
   const EvaluationResult exhaustive = evaluateOk(evaluator, scene, request);
   request.mode = EvaluationMode::Pruned;
+  request.histogramStride = 1;
   const EvaluationResult pruned = evaluateOk(evaluator, scene, request);
   EXPECT_EQ(pruned.bestTrack, exhaustive.bestTrack);
-  EXPECT_EQ(pruned.rayCount, exhaustive.rayCount) << "a pruned request with slices is exhaustive";
-  for (size_t j = 0; j < set.size(); ++j)
-    EXPECT_EQ(pruned.costs[j].total, exhaustive.costs[j].total);
+  EXPECT_EQ(pruned.histograms.fail, exhaustive.histograms.fail);
+  EXPECT_EQ(pruned.histograms.success, exhaustive.histograms.success);
+  EXPECT_EQ(pruned.occludedRays, exhaustive.occludedRays);
+  EXPECT_LT(pruned.rayCount, exhaustive.rayCount) << "some tracks' crossing rays are saved";
+  size_t exact = 0;
+  for (size_t j = 0; j < set.size(); ++j) {
+    if (!pruned.costIsExact(j)) {
+      EXPECT_LE(pruned.costs[j].total, exhaustive.costs[j].total) << "a bound, track " << j;
+      continue;
+    }
+    ++exact;
+    EXPECT_EQ(pruned.costs[j].total, exhaustive.costs[j].total) << j;
+  }
+  EXPECT_GE(exact, 5u);
 
   // The same request without slices traces the scene at every step: other textures.
   request.motionSlices.clear();

@@ -198,24 +198,33 @@ TEST_F(PrunedEvaluation, StepsNearTheTargetCountTheSameInBothEvaluations) {
 
 // The subsample's histograms are exactly the exhaustive counts of those tracks: with
 // stride 1 every track is traced in full, nothing is pruned and everything matches.
-TEST_F(PrunedEvaluation, StrideOneIsTheExhaustiveEvaluation) {
+// Stride 1 traces every target ray of every track in phase one, so the histograms and the
+// target rays' counts are the exhaustive ones. Only the crossing rays (sweep, probe,
+// clearance) of tracks that cannot win are left untraced, and the answer is the same.
+TEST_F(PrunedEvaluation, StrideOneCountsEveryTargetRayAndSavesOnlyCrossingRays) {
   const TrackSet set = TrackSet::sample(200, 5.0, 5);
   CpuTrackEvaluator evaluator;
   const Vec3 walkStart(14, 0, 18);
-  const auto e = evaluateOk(evaluator, rays(),
-                            mazeRequest(set, walkStart, 2, false, EvaluationMode::Exhaustive, 1));
+  const EvaluationRequest exhaustive =
+      mazeRequest(set, walkStart, 2, false, EvaluationMode::Exhaustive, 1);
+  const auto e = evaluateOk(evaluator, rays(), exhaustive);
   const auto p = evaluateOk(evaluator, rays(),
                             mazeRequest(set, walkStart, 2, false, EvaluationMode::Pruned, 1));
   expectSameAnswer(e, p);
-  EXPECT_EQ(std::count(p.exactCost.begin(), p.exactCost.end(), 1), 200);
-  EXPECT_EQ(p.rayCount, e.rayCount);
   EXPECT_EQ(p.occludedRays, e.occludedRays);
   EXPECT_EQ(p.collidedRays, e.collidedRays);
-  // The maze's walls cut some tracks between samples: the sweep rays count, identically.
-  EXPECT_GT(e.crossedSteps, 0u);
-  EXPECT_EQ(p.crossedSteps, e.crossedSteps);
   EXPECT_EQ(p.histograms.fail, e.histograms.fail);
   EXPECT_EQ(p.histograms.success, e.histograms.success);
+  // Every target ray, and the crossing rays of the exact tracks' steps at least.
+  const uint64_t samples = static_cast<uint64_t>(exhaustive.targetSamples());
+  const uint64_t crossingRays = static_cast<uint64_t>(exhaustive.raysPerStep()) - samples;
+  const auto exact = static_cast<uint64_t>(std::count(p.exactCost.begin(), p.exactCost.end(), 1));
+  EXPECT_GE(p.rayCount, 200u * kSteps * samples + exact * kSteps * crossingRays);
+  EXPECT_LT(p.rayCount, e.rayCount);
+  // The maze's walls cut some tracks between samples; the pruned plan finds the crossings
+  // of the steps it traced, never more.
+  EXPECT_GT(e.crossedSteps, 0u);
+  EXPECT_LE(p.crossedSteps, e.crossedSteps);
 }
 
 // The documented subsample: the pruned histograms are exactly the exhaustive counts of
