@@ -93,7 +93,7 @@ void ViewGuard::classifySpots(const RaySnapshot& rays, const Vec3& planned, cons
 }
 
 bool ViewGuard::findSpot(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre,
-                         const Vec3& from, Vec3& spot) {
+                         const Vec3& from, Vec3& spot, bool& haveSafeSpot, Vec3& safeSpot) {
   const Vec3 toCentre = centre - planned;
   const double length = toCentre.norm();
   spots_.assign(1, Spot{});
@@ -114,16 +114,22 @@ bool ViewGuard::findSpot(const RaySnapshot& rays, const Vec3& planned, const Vec
   classifySpots(rays, planned, centre, spots_, verdicts_);
 
   // The nearest clear spot to where the camera would have been shown: the smallest move.
-  double bestMove = INFINITY;
+  double bestMove = INFINITY, bestSafeMove = INFINITY;
   for (size_t s = 0; s < spots_.size(); ++s) {
-    if (!verdicts_[s].clear()) continue;
+    const SpotVerdict& v = verdicts_[s];
+    if (!v.safe || !v.path) continue;
     if ((planned + spots_[s].offset - centre).norm() < settings_.minDistanceM) continue;
     const double move = (spots_[s].offset - from).norm();
-    if (move < bestMove) {
+    if (v.sees && move < bestMove) {
       bestMove = move;
       spot = spots_[s].offset;
     }
+    if (move < bestSafeMove) {
+      bestSafeMove = move;
+      safeSpot = spots_[s].offset;
+    }
   }
+  haveSafeSpot = std::isfinite(bestSafeMove);
   return std::isfinite(bestMove);
 }
 
@@ -221,12 +227,26 @@ Vec3 ViewGuard::apply(const RaySnapshot& rays, const Vec3& planned, const Vec3& 
     return moveTowards(planned, offset, velocity, step, verdicts_[1]);
 
   ++moves_;
-  Vec3 spot;
-  if (!findSpot(rays, planned, centre, offset, spot)) {
+  Vec3 spot, safeSpot;
+  bool haveSafeSpot = false;
+  if (!findSpot(rays, planned, centre, offset, spot, haveSafeSpot, safeSpot)) {
     // No spot sees the target: stay on the way where it is safe, the plans will find one.
+    // Where the way is not safe either (the track runs through a surface), never a camera
+    // inside geometry: it waits where it was last shown if that is still safe, else takes
+    // the nearest safe spot.
     engaged_ = false;
-    return step.safe && step.path ? show(planned, offset, velocity)
-                                  : show(planned, Vec3::Zero(), Vec3::Zero());
+    if (step.safe && step.path) return show(planned, offset, velocity);
+    if (shownValid_) {
+      const Vec3 wait = lastShown_ - planned;
+      spots_.assign({Spot{wait}});
+      classifySpots(rays, planned, centre, spots_, verdicts_);
+      if (verdicts_[0].safe) return show(planned, wait, Vec3::Zero());
+    }
+    if (haveSafeSpot) {
+      goal_ = safeSpot;
+      return jumpTo(planned, safeSpot);
+    }
+    return show(planned, Vec3::Zero(), Vec3::Zero());
   }
   goal_ = spot;
   engaged_ = true;

@@ -116,8 +116,10 @@ class ViewGuard {
   void classifySpots(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre,
                      const std::vector<Spot>& spots, std::vector<SpotVerdict>& verdicts);
   // Looks for the clear spot nearest to `from` (an offset); false where none is.
+  // safeSpot, where no spot is clear: the nearest one that is safe and reached by a clear
+  // path, though it does not see the target (false if there is none).
   bool findSpot(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre, const Vec3& from,
-                Vec3& spot);
+                Vec3& spot, bool& haveSafeSpot, Vec3& safeSpot);
   // Whether the held spot is kept this frame (false: the way back starts, or a new spot
   // is needed).
   bool keepHolding(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <vector>
 
+#include "sdk/ray/CameraClearance.h"
 #include "sdk/tracker/ViewGuard.h"
 #include "tests/support/TrackerHarness.h"
 
@@ -107,6 +108,30 @@ TEST(ViewGuard, NeverTakesASpotInsideTheMeshTheTargetStandsIn) {
   const Vec3 shown = guard.apply(*world.scene().snapshot()->rays, kPlanned, kCentre, kDt, true);
   EXPECT_EQ(shown, kPlanned);
   EXPECT_EQ(guard.moves(), 1u);
+}
+
+TEST(ViewGuard, ATrackThroughAWallIsShownOutOfItWhereNoSpotSeesTheTarget) {
+  BoxWorld world;
+  // The target's closed box as above, so that no spot sees the sphere, and a wall 0.3 m
+  // thick (z 7.8..8.1) around the track's point. Every spot up or to the side stays in the
+  // wall; the first spot along the line of sight, z = 8 - 7/16, lies 0.2375 m in front of
+  // it, clear of a 0.2 m camera: the camera is shown there rather than inside the wall.
+  world.addBox(Vec3(-1, 0, -1), Vec3(1, 3, 3), true);
+  world.addBox(Vec3(-10, -8, 7.8), Vec3(10, 12, 8.1), true);
+  world.commit();
+  ViewGuardSettings s = settings();
+  s.cameraRadius = 0.2f;
+  ViewGuard guard(s);
+  const RaySnapshot& rays = *world.scene().snapshot()->rays;
+  ASSERT_TRUE(cameraTouchesSurface(rays, kPlanned, s.cameraRadius, s.rayEpsilon));
+  const Vec3 shown = guard.apply(rays, kPlanned, kCentre, kDt, true);
+  EXPECT_NEAR((shown - Vec3(0, 1.2, 8 - 7.0 / 16.0)).norm(), 0, 1e-12);
+  EXPECT_FALSE(cameraTouchesSurface(rays, shown, s.cameraRadius, s.rayEpsilon));
+  EXPECT_EQ(visibilityFrom(world, shown), 0.0);
+  EXPECT_EQ(guard.jumps(), 1u);
+  // Next frame the track is still in the wall: the camera stays out of it.
+  const Vec3 next = guard.apply(rays, kPlanned, kCentre, kDt, false);
+  EXPECT_FALSE(cameraTouchesSurface(rays, next, s.cameraRadius, s.rayEpsilon));
 }
 
 TEST(ViewGuard, ComesBackOnceTheViewIsClear) {
