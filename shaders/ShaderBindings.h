@@ -176,7 +176,10 @@ struct TrackPlanParameters {
   // Nearer the sphere's centre than nearTarget metres a camera point sees none of the
   // target (cinetrack::TrackCostAccumulator::occlusionCount). distanceRangeRamp: metres
   // beyond a bound of the distance range to its full cost (cinetrack::distanceRangeCost).
-  CT_SHADER_FLOAT cameraRadius, nearTarget, distanceRangeRamp, reservedC;
+  // The histograms count the target rays of the steps k with k % histogramStride == 0
+  // (cinetrack::EvaluationRequest::answeredHistogramStride), 1 or more.
+  CT_SHADER_FLOAT cameraRadius, nearTarget, distanceRangeRamp;
+  CT_SHADER_UINT histogramStride;
 };
 
 // One ray-generation invocation per ray of one run of steps, stepFirst .. stepFirst +

@@ -14,7 +14,9 @@
 // collided counts as occluded in the occlusion cost (TrackCostAccumulator::occlusionCount);
 // a track with a camera point within CT_EVAL_DISTANCE_RANGE_MARGIN of that distance is
 // flagged, and the host recomputes its occlusion integral in double. The histograms and ray
-// counts stay those of the rays.
+// counts stay those of the rays. The histograms count the steps k with
+// k % plan.histogramStride == 0: a pruned request's subsample, which the CPU's pruned
+// evaluation counts too, so both backends answer it with the same scales.
 
 #include "ShaderBindings.h"
 #include "evaluate_tracks.glsl"
@@ -114,10 +116,12 @@ void scoreTrack(uint track) {
     previousView = view;
     previousDistance = distance;
 
-    const uint fails = occluded + collided;
-    const ivec2 bin = bins[texelIndex];
-    countRays(bin.x, fails, plan.samples - fails);
-    countRays(bin.y, fails, plan.samples - fails);
+    if (k % plan.histogramStride == 0u) {
+      const uint fails = occluded + collided;
+      const ivec2 bin = bins[texelIndex];
+      countRays(bin.x, fails, plan.samples - fails);
+      countRays(bin.y, fails, plan.samples - fails);
+    }
     trackOccluded += occluded;
     trackCollided += collided;
     if (crossed) ++trackCrossed;

@@ -47,7 +47,7 @@ namespace {
 
 // Steps looked at between two looks at the bound: up to 8 steps x 36 rays, enough to
 // keep packets full, few enough to stop soon after the bound is hit.
-constexpr int kStepsPerChunk = 8;
+constexpr int kStepsPerChunk = 4;
 
 // The ray half of TrackCostAccumulator, summed the same way.
 struct RaySums {
@@ -246,20 +246,22 @@ void traceRestOfTrack(const PlanContext& plan, size_t track, PrunedBuffers& buff
   knownRaySums(plan, known, traced);
   if (!traced && plan.result.costs[track].total > fiveCheapest.bound()) return;
 
-  int targetSteps[kStepsPerChunk], crossingSteps[kStepsPerChunk];
-  for (int first = 1; first <= steps; first += kStepsPerChunk) {
-    const int last = std::min(steps, first + kStepsPerChunk - 1);
-    StepLists lists{targetSteps, 0, crossingSteps, 0};
-    for (int k = first; k <= last; ++k) {
-      if (!known[k - 1].known) targetSteps[lists.targetCount++] = k;
-      if (!known[k - 1].crossingKnown) crossingSteps[lists.crossingCount++] = k;
-    }
-    if (lists.targetCount == 0 && lists.crossingCount == 0) continue;
-    traceSteps(plan, positions, lists, scratch, tally, known, nullptr);
-    if (last < steps) {
+  // The target rays first, then the crossing rays: most tracks that cannot win are
+  // told by their occlusion, and never cast their crossing rays.
+  int chunk[kStepsPerChunk];
+  for (const bool crossingPass : {false, true}) {
+    for (int first = 1; first <= steps; first += kStepsPerChunk) {
+      const int last = std::min(steps, first + kStepsPerChunk - 1);
+      StepLists lists;
+      int& n = crossingPass ? lists.crossingCount : lists.targetCount;
+      (crossingPass ? lists.crossingSteps : lists.targetSteps) = chunk;
+      for (int k = first; k <= last; ++k)
+        if (!(crossingPass ? known[k - 1].crossingKnown : known[k - 1].known)) chunk[n++] = k;
+      if (n == 0) continue;
+      traceSteps(plan, positions, lists, scratch, tally, known, nullptr);
       bool complete = false;
       const CostBreakdown partial = withRaySums(nonRay, knownRaySums(plan, known, complete), w);
-      if (partial.total > fiveCheapest.bound()) {
+      if (!complete && partial.total > fiveCheapest.bound()) {
         plan.result.costs[track] = partial;
         return;
       }

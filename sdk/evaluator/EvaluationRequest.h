@@ -69,15 +69,21 @@ struct EvaluationRequest {
   // parity tests); the plan itself needs only costs and histograms.
   bool wantVisibilityTexture = false;
 
-  // Exhaustive (the default) traces every ray.
+  // Exhaustive (the request's default) traces every ray.
   // Pruned allows an evaluator that knows how to stop tracing a track once it cannot be
-  // among the five cheapest: costs[j] is then exact only where EvaluationResult says so,
-  // and the histograms count every histogramStride-th step (k % stride == 0) of every
-  // track, all of which are traced. An evaluator without pruning ignores both and answers
-  // exhaustively, which is always a valid answer. A request for the visibility texture is answered
-  // exhaustively.
+  // among the five cheapest: costs[j] is then exact only where EvaluationResult says so.
+  // Every evaluator's histograms then count the target rays of every histogramStride-th
+  // step (k % stride == 0) of every track, so that a pruned request gets the same
+  // histograms, and so the same next scales, from every backend. An evaluator without
+  // pruning traces every ray and still counts only that subsample. A request for the
+  // visibility texture is answered exhaustively, with every step counted.
   EvaluationMode mode = EvaluationMode::Exhaustive;
   int histogramStride = 4;  // 1..1024
+  // The stride the answer's histograms count: histogramStride for a pruned request
+  // without a texture, else 1.
+  int answeredHistogramStride() const {
+    return mode == EvaluationMode::Pruned && !wantVisibilityTexture ? histogramStride : 1;
+  }
 
   // Swept collision (config evaluation.swept_collision). Per track and step k, one
   // more ray from the camera point at k - 1 to the one at k, cast like the target rays

@@ -547,7 +547,8 @@ TEST_F(VulkanEvaluatorParity, UploadsTheTrackSetOnlyWhenItChanges) {
 }
 
 // Only a request that asks for it gets the texture; a pruned request is answered
-// exhaustively, which the contract allows, with every cost exact.
+// exhaustively, which the contract allows, with every cost exact, and histograms that
+// count the CPU's pruned subsample: the target rays of every histogramStride-th step.
 TEST_F(VulkanEvaluatorParity, TextureOnRequestAndPrunedRequestsAnsweredExhaustively) {
   auto loaded = loadMirroredScene("toy_maze.json", context_);
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
@@ -567,10 +568,40 @@ TEST_F(VulkanEvaluatorParity, TextureOnRequestAndPrunedRequestsAnsweredExhaustiv
   EXPECT_EQ(without.value().visibilityTexture.tracks, 0);
   EXPECT_TRUE(without.value().visibilityTexture.occluded.empty());
   EXPECT_TRUE(without.value().exactCost.empty());
-  EXPECT_EQ(without.value().histogramStride, 1u);
+  EXPECT_EQ(without.value().histogramStride, static_cast<uint32_t>(r.histogramStride));
   EXPECT_EQ(without.value().bestTrack, withTexture.value().bestTrack);
-  EXPECT_EQ(without.value().histograms.fail, withTexture.value().histograms.fail);
   EXPECT_EQ(without.value().rayCount, withTexture.value().rayCount);
+  EXPECT_EQ(without.value().occludedRays, withTexture.value().occludedRays);
+
+  // The CPU's pruned answer counts the same steps: its histograms differ from the GPU's
+  // by what the rays the two backends disagree on move (two bins each), while the
+  // subsample holds about 1 / stride of every step's counts.
+  CpuTrackEvaluator cpu;
+  auto cpuPruned = cpu.evaluate(mirrored.primary(), r);
+  r.wantVisibilityTexture = true;
+  auto cpuTexture = cpu.evaluate(mirrored.primary(), r);
+  ASSERT_TRUE(cpuPruned.isOk()) << cpuPruned.status().message();
+  ASSERT_TRUE(cpuTexture.isOk()) << cpuTexture.status().message();
+  EXPECT_EQ(cpuPruned.value().histogramStride, static_cast<uint32_t>(r.histogramStride));
+  const VisibilityTexture& a = withTexture.value().visibilityTexture;
+  const VisibilityTexture& b = cpuTexture.value().visibilityTexture;
+  uint64_t differing = 0;
+  for (size_t t = 0; t < a.occluded.size(); ++t)
+    differing += std::abs(int(a.occluded[t]) - int(b.occluded[t])) +
+                 std::abs(int(a.collided[t]) - int(b.collided[t]));
+  const HalfAxisHistograms& gpuSubsample = without.value().histograms;
+  const HalfAxisHistograms& cpuSubsample = cpuPruned.value().histograms;
+  uint64_t difference = 0, subsampleCount = 0, fullCount = 0;
+  for (size_t i = 0; i < gpuSubsample.fail.size(); ++i) {
+    difference += std::abs(int64_t(gpuSubsample.fail[i]) - int64_t(cpuSubsample.fail[i])) +
+                  std::abs(int64_t(gpuSubsample.success[i]) - int64_t(cpuSubsample.success[i]));
+    subsampleCount += gpuSubsample.fail[i] + gpuSubsample.success[i];
+    fullCount += withTexture.value().histograms.fail[i] + withTexture.value().histograms.success[i];
+  }
+  EXPECT_LE(difference, 4 * differing);
+  ASSERT_GE(r.histogramStride, 2);
+  EXPECT_GT(subsampleCount, 0u);
+  EXPECT_LT(subsampleCount, fullCount / 2) << "the GPU counts every step, not the subsample";
 }
 
 // evaluation.swept_collision off: neither evaluator casts a sweep ray, only the inside probes mark
