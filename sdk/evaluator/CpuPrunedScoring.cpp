@@ -45,8 +45,10 @@ namespace {
 // in phase two, chunk by chunk with the steps not yet traced, by the tracks that get
 // that far; a track is exact only when every ray of every step is known.
 
-// Steps looked at between two looks at the bound: up to 8 steps x 36 rays, enough to
-// keep packets full, few enough to stop soon after the bound is hit.
+// Steps looked at between two looks at the bound: 4 steps' target rays (80) or crossing
+// rays (64 at the default radius), enough to fill packets, few enough to stop soon after
+// the bound is passed (8 steps cast 6 % more rays in the benchmark maze's plan, 2 steps
+// 3 % fewer for twice the looks).
 constexpr int kStepsPerChunk = 4;
 
 // The ray half of TrackCostAccumulator, summed the same way.
