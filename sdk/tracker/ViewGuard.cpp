@@ -231,22 +231,9 @@ Vec3 ViewGuard::apply(const RaySnapshot& rays, const Vec3& planned, const Vec3& 
   bool haveSafeSpot = false;
   if (!findSpot(rays, planned, centre, offset, spot, haveSafeSpot, safeSpot)) {
     // No spot sees the target: stay on the way where it is safe, the plans will find one.
-    // Where the way is not safe either (the track runs through a surface), never a camera
-    // inside geometry: it waits where it was last shown if that is still safe, else takes
-    // the nearest safe spot.
     engaged_ = false;
     if (step.safe && step.path) return show(planned, offset, velocity);
-    if (shownValid_) {
-      const Vec3 wait = lastShown_ - planned;
-      spots_.assign({Spot{wait}});
-      classifySpots(rays, planned, centre, spots_, verdicts_);
-      if (verdicts_[0].safe) return show(planned, wait, Vec3::Zero());
-    }
-    if (haveSafeSpot) {
-      goal_ = safeSpot;
-      return jumpTo(planned, safeSpot);
-    }
-    return show(planned, Vec3::Zero(), Vec3::Zero());
+    return showOutOfGeometry(rays, planned, centre, haveSafeSpot ? &safeSpot : nullptr);
   }
   goal_ = spot;
   engaged_ = true;
@@ -256,6 +243,21 @@ Vec3 ViewGuard::apply(const RaySnapshot& rays, const Vec3& planned, const Vec3& 
   spots_.assign({Spot{offset, true, from}, Spot{goal_, true, from}});
   classifySpots(rays, planned, centre, spots_, verdicts_);
   return moveTowards(planned, offset, velocity, verdicts_[0], verdicts_[1]);
+}
+
+Vec3 ViewGuard::showOutOfGeometry(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre,
+                                  const Vec3* safeSpot) {
+  if (shownValid_) {
+    const Vec3 wait = lastShown_ - planned;
+    spots_.assign({Spot{wait}});
+    classifySpots(rays, planned, centre, spots_, verdicts_);
+    if (verdicts_[0].safe) return show(planned, wait, Vec3::Zero());
+  }
+  if (safeSpot) {
+    goal_ = *safeSpot;
+    return jumpTo(planned, *safeSpot);
+  }
+  return show(planned, Vec3::Zero(), Vec3::Zero());
 }
 
 Vec3 ViewGuard::moveTowards(const Vec3& planned, const Vec3& offset, const Vec3& velocity,
