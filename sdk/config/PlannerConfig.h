@@ -182,7 +182,7 @@ struct PredictionConfig {
 // "evaluation": how a plan traces its tracks' rays and joins them to the played curve
 // (all creation-only).
 struct EvaluationConfig {
-  EvaluationMode mode = EvaluationMode::Exhaustive;
+  EvaluationMode mode = EvaluationMode::Pruned;
   // Pruned: the adaptive-scale histograms count every k-th step of every track, 1..1024.
   int prunedHistogramStride = 4;
   double rayEpsilonM = 1e-4;  // metres each ray stops short of its end point, >= 0

@@ -746,7 +746,9 @@ static void init_pose(ct_camera_pose* p) {
   p->struct_size = sizeof *p;
 }
 
-/* Steps both twins by frames frames and compares everything deterministic. */
+/* Steps both twins by frames frames and compares everything deterministic: not
+ * last_plan_rays, which under pruned plans depends on which worker tightened the bound
+ * first (the choice does not). */
 static void expect_twins_equal(int frames, int line) {
   int f;
   for (f = 0; f < frames; ++f) {
@@ -795,7 +797,7 @@ static void expect_twins_equal(int frames, int line) {
     EXPECT_OK(ct_tracker_get_plan(g_b, &qb, lb, 64));
     ++g_checks;
     if (sa.plans != sb.plans || sa.failed_plans != sb.failed_plans || sa.dropped_plans != sb.dropped_plans ||
-        sa.last_plan_rays != sb.last_plan_rays || !same_doubles(&sa.time, &sb.time, 1) ||
+        !same_doubles(&sa.time, &sb.time, 1) ||
         !same_doubles(&sa.best_cost, &sb.best_cost, 1) || !same_doubles(sa.scales, sb.scales, 4) ||
         sa.goal_viewpoint != sb.goal_viewpoint || sa.predictor != sb.predictor || qa.has_plan != qb.has_plan ||
         qa.track_index != qb.track_index || !same_doubles(&qa.start_time, &qb.start_time, 1) ||

@@ -47,10 +47,14 @@ int main(void) {
   CHECK(ct_test_open_world(&context, &scene, &box));
   CHECK(buildRoom(scene, box));
   /* Collisions cost five times the default, so that no plan takes the camera through the
-   * walls after the target. */
+   * walls after the target. Exhaustive plans: under the pruned default's subsampled scales
+   * the camera waits in front of the wall, and the lost-camera cut (frame 334) comes before
+   * the editor cut's conditions hold, which is a valid answer but not the one this host
+   * reads. */
   CHECK(ct_tracker_create(
       scene,
-      "{\"threads\": {\"async\": false}, \"tracks\": {\"count\": 600, \"steps\": 50},"
+      "{\"threads\": {\"async\": false}, \"evaluation\": {\"mode\": \"exhaustive\"},"
+      " \"tracks\": {\"count\": 600, \"steps\": 50},"
       " \"prediction\": {\"predictor\": \"constant_velocity\"},"
       " \"costs\": {\"weights\": {\"collision\": 5}},"
       " \"cuts\": {\"enabled\": true, \"unseen_s\": 1.0}}",

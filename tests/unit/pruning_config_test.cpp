@@ -17,9 +17,9 @@
 namespace cinetrack {
 namespace {
 
-TEST(EvaluationConfig, DefaultsAreExhaustiveStrideFourNormalPriority) {
+TEST(EvaluationConfig, DefaultsArePrunedStrideFourNormalPriority) {
   const PlannerConfig c;
-  EXPECT_EQ(c.evaluation.mode, EvaluationMode::Exhaustive);
+  EXPECT_EQ(c.evaluation.mode, EvaluationMode::Pruned);
   EXPECT_EQ(c.evaluation.prunedHistogramStride, 4);
   EXPECT_EQ(c.threads.planPriority, PlanThreadPriority::Normal);
 }
