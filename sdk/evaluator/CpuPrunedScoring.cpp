@@ -41,9 +41,10 @@ namespace {
 // with their target rays alone. A step's crossing rays (its sweep, probe and clearance
 // rays: 16 of 36 at the default camera radius) can only raise its collision count from
 // the collided target rays to N (TrackCostAccumulator::collisionCount), so a step whose
-// crossing rays are not yet traced counts as not crossed, a lower bound. They are traced
-// in phase two, chunk by chunk with the steps not yet traced, by the tracks that get
-// that far; a track is exact only when every ray of every step is known.
+// crossing rays are not yet traced counts as not crossed, a lower bound. In phase two a
+// track traces the target rays of its other steps, then every step's crossing rays, a
+// chunk at a time, for as long as its bound allows; it is exact only when every ray of
+// every step is known.
 
 // Steps looked at between two looks at the bound: 4 steps' target rays (80) or crossing
 // rays (64 at the default radius), enough to fill packets, few enough to stop soon after
@@ -233,9 +234,9 @@ void placeAndSampleTrack(const PlanContext& plan, size_t track, PrunedBuffers& b
       withRaySums(buffers.nonRay[track], knownRaySums(plan, known, complete), r.costs.weights);
 }
 
-// Phase two: traces the steps not yet traced, chunk by chunk in step order, and stops
-// once the track's bound exceeds the fifth-cheapest exact total. Marks the track exact
-// when every step is known.
+// Phase two: traces the target rays not yet traced, then the crossing rays, chunk by
+// chunk in step order, and stops once the track's bound exceeds the fifth-cheapest exact
+// total. Marks the track exact when every ray of every step is known.
 void traceRestOfTrack(const PlanContext& plan, size_t track, PrunedBuffers& buffers,
                       CpuScratch& scratch, Tally& tally, FiveCheapest& fiveCheapest,
                       std::vector<uint8_t>& exact) {
@@ -244,9 +245,8 @@ void traceRestOfTrack(const PlanContext& plan, size_t track, PrunedBuffers& buff
   const Vec3* positions = &buffers.positions[track * (static_cast<size_t>(steps) + 1)];
   KnownStep* known = &buffers.steps[track * static_cast<size_t>(steps)];
   const CostBreakdown& nonRay = buffers.nonRay[track];
-  bool traced = false;  // every step already known (histogram stride 1): the cost is exact
-  knownRaySums(plan, known, traced);
-  if (!traced && plan.result.costs[track].total > fiveCheapest.bound()) return;
+  // Phase one never traces a crossing ray, so no track is exact yet.
+  if (plan.result.costs[track].total > fiveCheapest.bound()) return;
 
   // The target rays first, then the crossing rays: most tracks that cannot win are
   // told by their occlusion, and never cast their crossing rays.
