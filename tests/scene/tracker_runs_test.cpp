@@ -132,6 +132,11 @@ std::vector<FrameRecord> zigZagUnder(Continuity continuity) {
   PlannerConfig config = fastTestConfig();
   config.evaluation.continuity = continuity;
   config.playback.switchSmoothingS = 0.0;
+  // The guard off: the pose is the played curve, whose joins these tests measure. Where a
+  // pillar crosses the view the guard's way in is a pop of its own (measured in
+  // docs/RESULTS.md, "The view guard: a held spot and a damped way back"), which would
+  // hide them.
+  config.viewGuard.releaseS = 0.0;
   return runTracker(world, config, kZigZag);
 }
 
