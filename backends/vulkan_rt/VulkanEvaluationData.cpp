@@ -94,7 +94,7 @@ TrackPlanParameters planParameters(const EvaluationRequest& r, float probeTopY) 
   plan.cameraRadius = r.cameraRadius;
   plan.nearTarget = static_cast<float>(r.costs.nearTarget);
   plan.distanceRangeRamp = static_cast<float>(r.costs.distanceRangeRamp);
-  plan.histogramStride = static_cast<uint32_t>(std::max(1, r.answeredHistogramStride()));
+  plan.histogramStride = static_cast<uint32_t>(r.answeredHistogramStride());
   const int samples = r.targetSamples();
   plan.inverseSamples = static_cast<float>(1.0 / samples);
   plan.trackCount = static_cast<uint32_t>(r.tracks->size());
@@ -271,7 +271,7 @@ Result<EvaluationResult> VulkanTrackEvaluator::DeviceState::collect(const Evalua
   result.collidedRays = words[CT_EVAL_COLLIDED_COUNT_OFFSET];
   result.crossedSteps = words[CT_EVAL_CROSSED_COUNT_OFFSET];
   result.rayCount = static_cast<uint64_t>(trackCount) * r.steps * r.raysPerStep();
-  result.histogramStride = static_cast<uint32_t>(std::max(1, r.answeredHistogramStride()));
+  result.histogramStride = static_cast<uint32_t>(r.answeredHistogramStride());
   bool nearAmbiguous = false;
   for (size_t j = 0; j < trackCount && !nearAmbiguous; ++j)
     nearAmbiguous = costs[j * CT_EVAL_COSTS_PER_TRACK + CT_EVAL_COST_NEAR_TARGET_AMBIGUOUS] != 0.0f;

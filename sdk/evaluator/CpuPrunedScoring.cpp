@@ -36,20 +36,20 @@ namespace {
 // of every track, traced first. Steps along one track are strongly correlated and
 // tracks are not, so this subsample follows the exhaustive histograms far more closely
 // than every stride-th track traced in full, for the same number of rays (stride 4, the
-// four scenes' replayed plans at 300 x 50: the next scales within 5 % in 102 of 120
-// against 60 of 120; docs/BENCHMARKS.md). Those steps also start every track's bound,
-// with their target rays alone. A step's crossing rays (its sweep, probe and clearance
-// rays: 16 of 36 at the default camera radius) can only raise its collision count from
-// the collided target rays to N (TrackCostAccumulator::collisionCount), so a step whose
-// crossing rays are not yet traced counts as not crossed, a lower bound. In phase two a
-// track traces the target rays of its other steps, then every step's crossing rays, a
-// chunk at a time, for as long as its bound allows; it is exact only when every ray of
-// every step is known.
+// four scenes' replayed plans at 300 x 50, FourScenes/PruningReplay.*: the next scales
+// within 5 % in 107 of 120, against 60 of 120 for every 4th track; docs/BENCHMARKS.md).
+// Those steps also start every track's bound, with their target rays alone. A step's
+// crossing rays (its sweep, probe and clearance rays: 16 of 36 at the default camera
+// radius) can only raise its collision count from the collided target rays to N
+// (TrackCostAccumulator::collisionCount), so a step whose crossing rays are not yet
+// traced counts as not crossed, a lower bound. In phase two a track traces the target
+// rays of its other steps, then every step's crossing rays, a chunk at a time, for as
+// long as its bound allows; it is exact only when every ray of every step is known.
 
 // Steps looked at between two looks at the bound: 4 steps' target rays (80) or crossing
 // rays (64 at the default radius), enough to fill packets, few enough to stop soon after
-// the bound is passed (8 steps cast 6 % more rays in the benchmark maze's plan, 2 steps
-// 3 % fewer for twice the looks).
+// the bound is passed. DefaultPlanVsFloor's plan (stride 4, one thread) casts 1.287 M
+// rays with 8 steps, 1.270 M with 4 and 1.265 M with 2, which looks twice as often.
 constexpr int kStepsPerChunk = 4;
 
 // The ray half of TrackCostAccumulator, summed the same way.
@@ -249,7 +249,8 @@ void traceRestOfTrack(const PlanContext& plan, size_t track, PrunedBuffers& buff
   if (plan.result.costs[track].total > fiveCheapest.bound()) return;
 
   // The target rays first, then the crossing rays: most tracks that cannot win are
-  // told by their occlusion, and never cast their crossing rays.
+  // told by their occlusion, and never cast their crossing rays. The last chunk traced
+  // completes the track, and its sum is the exact total.
   int chunk[kStepsPerChunk];
   for (const bool crossingPass : {false, true}) {
     for (int first = 1; first <= steps; first += kStepsPerChunk) {
@@ -262,18 +263,16 @@ void traceRestOfTrack(const PlanContext& plan, size_t track, PrunedBuffers& buff
       if (n == 0) continue;
       traceSteps(plan, positions, lists, scratch, tally, known, nullptr);
       bool complete = false;
-      const CostBreakdown partial = withRaySums(nonRay, knownRaySums(plan, known, complete), w);
-      if (!complete && partial.total > fiveCheapest.bound()) {
-        plan.result.costs[track] = partial;
+      const CostBreakdown sum = withRaySums(nonRay, knownRaySums(plan, known, complete), w);
+      plan.result.costs[track] = sum;
+      if (complete) {
+        exact[track] = 1;
+        fiveCheapest.offer(sum.total);
         return;
       }
+      if (sum.total > fiveCheapest.bound()) return;
     }
   }
-  bool complete = false;
-  const CostBreakdown total = withRaySums(nonRay, knownRaySums(plan, known, complete), w);
-  plan.result.costs[track] = total;
-  exact[track] = 1;
-  fiveCheapest.offer(total.total);
 }
 
 // The argmin over exact costs only, ties to the lowest index: the exhaustive rule on the

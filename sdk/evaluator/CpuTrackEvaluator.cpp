@@ -190,7 +190,7 @@ void CpuTrackEvaluator::evaluateExhaustive(const PlanContext& plan, std::vector<
 void CpuTrackEvaluator::evaluatePruned(const PlanContext& plan, std::vector<Tally>& tallies) {
   const size_t trackCount = plan.request.tracks->size();
   const int steps = plan.steps;
-  const int stride = std::max(1, plan.request.answeredHistogramStride());
+  const int stride = plan.request.answeredHistogramStride();
   // Phase one: every track's camera points, non-ray costs and histogram steps.
   PrunedBuffers buffers = workspace_->takeBuffers();
   const size_t perTrack = static_cast<size_t>(steps) + 1;

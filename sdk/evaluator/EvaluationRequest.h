@@ -79,10 +79,11 @@ struct EvaluationRequest {
   // visibility texture is answered exhaustively, with every step counted.
   EvaluationMode mode = EvaluationMode::Exhaustive;
   int histogramStride = 4;  // 1..1024
-  // The stride the answer's histograms count: histogramStride for a pruned request
-  // without a texture, else 1.
+  // The stride the answer's histograms count: histogramStride (at least 1) for a pruned
+  // request without a texture, else 1.
   int answeredHistogramStride() const {
-    return mode == EvaluationMode::Pruned && !wantVisibilityTexture ? histogramStride : 1;
+    return mode == EvaluationMode::Pruned && !wantVisibilityTexture ? std::max(1, histogramStride)
+                                                                    : 1;
   }
 
   // Swept collision (config evaluation.swept_collision). Per track and step k, one

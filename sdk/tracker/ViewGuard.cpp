@@ -93,7 +93,7 @@ void ViewGuard::classifySpots(const RaySnapshot& rays, const Vec3& planned, cons
 }
 
 bool ViewGuard::findSpot(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre,
-                         const Vec3& from, Vec3& spot, bool& haveSafeSpot, Vec3& safeSpot) {
+                         const Vec3& from, Vec3& spot, std::optional<Vec3>& safeSpot) {
   const Vec3 toCentre = centre - planned;
   const double length = toCentre.norm();
   spots_.assign(1, Spot{});
@@ -115,6 +115,7 @@ bool ViewGuard::findSpot(const RaySnapshot& rays, const Vec3& planned, const Vec
 
   // The nearest clear spot to where the camera would have been shown: the smallest move.
   double bestMove = INFINITY, bestSafeMove = INFINITY;
+  safeSpot.reset();
   for (size_t s = 0; s < spots_.size(); ++s) {
     const SpotVerdict& v = verdicts_[s];
     if (!v.safe || !v.path) continue;
@@ -129,7 +130,6 @@ bool ViewGuard::findSpot(const RaySnapshot& rays, const Vec3& planned, const Vec
       safeSpot = spots_[s].offset;
     }
   }
-  haveSafeSpot = std::isfinite(bestSafeMove);
   return std::isfinite(bestMove);
 }
 
@@ -227,13 +227,13 @@ Vec3 ViewGuard::apply(const RaySnapshot& rays, const Vec3& planned, const Vec3& 
     return moveTowards(planned, offset, velocity, step, verdicts_[1]);
 
   ++moves_;
-  Vec3 spot, safeSpot;
-  bool haveSafeSpot = false;
-  if (!findSpot(rays, planned, centre, offset, spot, haveSafeSpot, safeSpot)) {
+  Vec3 spot;
+  std::optional<Vec3> safeSpot;
+  if (!findSpot(rays, planned, centre, offset, spot, safeSpot)) {
     // No spot sees the target: stay on the way where it is safe, the plans will find one.
     engaged_ = false;
     if (step.safe && step.path) return show(planned, offset, velocity);
-    return showOutOfGeometry(rays, planned, centre, haveSafeSpot ? &safeSpot : nullptr);
+    return showOutOfGeometry(rays, planned, centre, safeSpot);
   }
   goal_ = spot;
   engaged_ = true;
@@ -246,7 +246,7 @@ Vec3 ViewGuard::apply(const RaySnapshot& rays, const Vec3& planned, const Vec3& 
 }
 
 Vec3 ViewGuard::showOutOfGeometry(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre,
-                                  const Vec3* safeSpot) {
+                                  const std::optional<Vec3>& safeSpot) {
   if (shownValid_) {
     const Vec3 wait = lastShown_ - planned;
     spots_.assign({Spot{wait}});

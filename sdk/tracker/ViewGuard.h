@@ -22,6 +22,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "sdk/math/Types.h"
@@ -117,15 +118,15 @@ class ViewGuard {
                      const std::vector<Spot>& spots, std::vector<SpotVerdict>& verdicts);
   // Looks for the clear spot nearest to `from` (an offset); false where none is.
   // safeSpot, where no spot is clear: the nearest one that is safe and reached by a clear
-  // path, though it does not see the target (false if there is none).
+  // path, though it does not see the target (empty if there is none).
   bool findSpot(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre, const Vec3& from,
-                Vec3& spot, bool& haveSafeSpot, Vec3& safeSpot);
+                Vec3& spot, std::optional<Vec3>& safeSpot);
   // Where no spot sees the target and the way is not safe either (the track runs through
   // a surface): never a camera inside geometry. The camera waits where it was last shown
   // if that is still safe, else takes safeSpot (findSpot's), else, with no safe place
   // found, is shown on the track.
   Vec3 showOutOfGeometry(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre,
-                         const Vec3* safeSpot);
+                         const std::optional<Vec3>& safeSpot);
   // Whether the held spot is kept this frame (false: the way back starts, or a new spot
   // is needed).
   bool keepHolding(const RaySnapshot& rays, const Vec3& planned, const Vec3& centre);

@@ -196,8 +196,6 @@ TEST_F(PrunedEvaluation, StepsNearTheTargetCountTheSameInBothEvaluations) {
   EXPECT_GT(raised, 100u) << "the plans must bring many tracks near the target";
 }
 
-// The subsample's histograms are exactly the exhaustive counts of those tracks: with
-// stride 1 every track is traced in full, nothing is pruned and everything matches.
 // Stride 1 traces every target ray of every track in phase one, so the histograms and the
 // target rays' counts are the exhaustive ones. Only the crossing rays (sweep, probe,
 // clearance) of tracks that cannot win are left untraced, and the answer is the same.
