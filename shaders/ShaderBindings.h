@@ -110,6 +110,9 @@ namespace cinetrack::shader {
 // or when its inside probe (camera point k straight up, sdk/ray/InsideProbe.h) read
 // Collided: the camera is inside a closed mesh.
 #define CT_EVAL_TEXEL_CROSSED (1u << 16)
+// Bits 17-24: with a histogram stride above 1, how many of the step's histogram rays
+// (cinetrack::EvaluationRequest::isHistogramRay) are occluded or collided.
+#define CT_EVAL_TEXEL_HISTOGRAM_FAILS_SHIFT 17u
 // How far above the camera point an inside probe ends at least, metres: the value of
 // cinetrack::kInsideProbeClearanceM (checked by the evaluator's host code).
 #define CT_EVAL_PROBE_CLEARANCE 1.0
@@ -176,8 +179,8 @@ struct TrackPlanParameters {
   // Nearer the sphere's centre than nearTarget metres a camera point sees none of the
   // target (cinetrack::TrackCostAccumulator::occlusionCount). distanceRangeRamp: metres
   // beyond a bound of the distance range to its full cost (cinetrack::distanceRangeCost).
-  // The histograms count the target rays of the steps k with k % histogramStride == 0
-  // (cinetrack::EvaluationRequest::answeredHistogramStride), 1 or more.
+  // The histograms count target ray s of step k where (k + s) % histogramStride == 0
+  // (cinetrack::EvaluationRequest::isHistogramRay and answeredHistogramStride), 1 or more.
   CT_SHADER_FLOAT cameraRadius, nearTarget, distanceRangeRamp;
   CT_SHADER_UINT histogramStride;
 };

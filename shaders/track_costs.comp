@@ -14,8 +14,9 @@
 // collided counts as occluded in the occlusion cost (TrackCostAccumulator::occlusionCount);
 // a track with a camera point within CT_EVAL_DISTANCE_RANGE_MARGIN of that distance is
 // flagged, and the host recomputes its occlusion integral in double. The histograms and ray
-// counts stay those of the rays. The histograms count the steps k with
-// k % plan.histogramStride == 0: a pruned request's subsample, which the CPU's pruned
+// counts stay those of the rays. The histograms count target ray s of step k where
+// (k + s) % plan.histogramStride == 0 (its fails counted apart in the texel by the
+// ray-generation shader): a pruned request's subsample, which the CPU's pruned
 // evaluation counts too, so both backends answer it with the same scales.
 
 #include "ShaderBindings.h"
@@ -116,11 +117,17 @@ void scoreTrack(uint track) {
     previousView = view;
     previousDistance = distance;
 
-    if (k % plan.histogramStride == 0u) {
-      const uint fails = occluded + collided;
+    {
+      const uint stride = plan.histogramStride;
+      const uint fails = stride == 1u ? occluded + collided
+                                      : (texel >> CT_EVAL_TEXEL_HISTOGRAM_FAILS_SHIFT) &
+                                            CT_EVAL_TEXEL_COUNT_MASK;
+      // The step's histogram rays: samples first, first + stride, ... below N.
+      const uint first = (stride - k % stride) % stride;
+      const uint rays = first < plan.samples ? (plan.samples - 1u - first) / stride + 1u : 0u;
       const ivec2 bin = bins[texelIndex];
-      countRays(bin.x, fails, plan.samples - fails);
-      countRays(bin.y, fails, plan.samples - fails);
+      countRays(bin.x, fails, rays - fails);
+      countRays(bin.y, fails, rays - fails);
     }
     trackOccluded += occluded;
     trackCollided += collided;

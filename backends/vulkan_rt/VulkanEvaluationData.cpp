@@ -25,6 +25,11 @@ static_assert(CT_EVAL_MAX_TARGET_SAMPLES == kMaxTargetSamples &&
               "a texel's occluded and collided counts hold every target ray of a step");
 static_assert((CT_EVAL_TEXEL_COUNT_MASK << CT_EVAL_TEXEL_COLLIDED_SHIFT) < CT_EVAL_TEXEL_CROSSED,
               "the crossed bit lies above both counts of a texel");
+static_assert(CT_EVAL_TEXEL_CROSSED < (1u << CT_EVAL_TEXEL_HISTOGRAM_FAILS_SHIFT) &&
+                  (CT_EVAL_TEXEL_COUNT_MASK << CT_EVAL_TEXEL_HISTOGRAM_FAILS_SHIFT) >>
+                          CT_EVAL_TEXEL_HISTOGRAM_FAILS_SHIFT ==
+                      CT_EVAL_TEXEL_COUNT_MASK,
+              "a texel's histogram fails lie above its crossed bit, whole");
 
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 

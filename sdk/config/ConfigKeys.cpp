@@ -210,8 +210,8 @@ void addEvaluationKeys(std::vector<ConfigKey>& keys) {
       {
           choice("evaluation.mode", kEvaluationChoices, kCreation,
                  "trace every ray, or stop a track that cannot win", CT_FIELD(evaluation.mode)),
-          integer("evaluation.pruned_histogram_stride", 1, kMaxHistogramStride, "steps", kCreation,
-                  "pruned: the histograms count every k-th step",
+          integer("evaluation.pruned_histogram_stride", 1, kMaxHistogramStride, "rays", kCreation,
+                  "pruned: the histograms count every k-th target ray of each step",
                   CT_FIELD(evaluation.prunedHistogramStride)),
           number("evaluation.ray_epsilon_m", 0, C, kNoLimit, N, "m", kCreation,
                  "how far short of its end point each ray stops", CT_FIELD(evaluation.rayEpsilonM)),

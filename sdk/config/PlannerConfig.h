@@ -183,8 +183,9 @@ struct PredictionConfig {
 // (all creation-only).
 struct EvaluationConfig {
   EvaluationMode mode = EvaluationMode::Pruned;
-  // Pruned: the adaptive-scale histograms count every k-th step of every track, 1..1024.
-  int prunedHistogramStride = 4;
+  // Pruned: the adaptive-scale histograms count every k-th target ray of each step of
+  // every track (EvaluationRequest::isHistogramRay), 1..1024.
+  int prunedHistogramStride = 20;
   double rayEpsilonM = 1e-4;  // metres each ray stops short of its end point, >= 0
   // One more ray per track and step, from the camera point before to the one after: a
   // step whose segment passes through a surface counts as fully collided, so a track

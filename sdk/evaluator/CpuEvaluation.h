@@ -58,6 +58,7 @@ struct CpuScratch {
   std::vector<RayQuery> rays;      // steps * raysPerStep
   std::vector<RayQuery> gathered;  // pruned plans: the steps traced together, packed
   std::vector<int> stepList;       // pruned plans: which steps those are
+  std::vector<int> stepRayStart;   // pruned plans: where each one's target rays start
   std::vector<RayClass> classes;
   uint64_t targetsOfPlan = 0;  // the plan whose targets `rays` holds, 0 = none
 
@@ -68,6 +69,7 @@ struct CpuScratch {
     if (rays.size() < rayCount) rays.resize(rayCount);
     if (gathered.size() < rayCount) gathered.resize(rayCount);
     if (stepList.size() < static_cast<size_t>(steps)) stepList.resize(steps);
+    if (stepRayStart.size() < static_cast<size_t>(steps) + 1) stepRayStart.resize(steps + 1);
     if (classes.size() < rayCount) classes.resize(rayCount);
     if (targetsOfPlan == plan) return;
     const float* target = targets.data();
@@ -79,15 +81,16 @@ struct CpuScratch {
 };
 
 // One step of one track in a pruned plan: whether its camera point is near the target
-// (TrackCostAccumulator::occlusionCount), known before any ray, its target rays' counts
-// once they are traced (known), and whether it is crossed once its sweep, probe and
-// clearance rays are traced (crossingKnown). Until then the step counts as not crossed,
-// which only lowers its collision count: the bound stays a bound.
+// (TrackCostAccumulator::occlusionCount), known before any ray, the counts of its target
+// rays traced so far (knownRays of them: none, its histogram rays, or all N), and whether
+// it is crossed once its sweep, probe and clearance rays are traced (crossingKnown).
+// Until then the step counts as not crossed, which only lowers its collision count: the
+// bound stays a bound.
 struct KnownStep {
   uint8_t occluded = 0;
   uint8_t collided = 0;
   uint8_t crossed = 0;
-  uint8_t known = 0;
+  uint8_t knownRays = 0;
   uint8_t crossingKnown = 0;
   uint8_t nearTarget = 0;
 };
@@ -185,13 +188,14 @@ struct StepClasses {
 StepClasses countStep(const PlanContext& plan, const RayClass* targetClasses,
                       const RayClass* sweepClass, RayClass probeClass,
                       const RayClass* clearanceClasses);
-// countStep's two halves: the target rays' counts (crossed false), and whether the sweep,
-// probe and clearance rays mark the step crossed.
-StepClasses countTargetRays(const PlanContext& plan, const RayClass* targetClasses);
+// countStep's two halves: the counts of a step's target rays (count of them, its N or
+// the part traced; crossed false), and whether the sweep, probe and clearance rays mark
+// the step crossed.
+StepClasses countTargetRays(const RayClass* targetClasses, int count);
 bool isCrossed(const PlanContext& plan, const RayClass* sweepClass, RayClass probeClass,
                const RayClass* clearanceClasses);
-void addToHistograms(const PlanContext& plan, const StepBins& bins, const StepClasses& c,
-                     Tally& tally);
+// Counts rays target rays of a step, with c's fails among them, in the step's bins.
+void addToHistograms(const StepBins& bins, const StepClasses& c, int rays, Tally& tally);
 
 // The five smallest exact totals seen so far, shared by the workers. bound() is the
 // fifth (infinity until five are known): a track whose lower bound exceeds it can be
@@ -223,9 +227,9 @@ class FiveCheapest {
 };
 
 // Phase one of a pruned plan (CpuPrunedScoring.cpp): camera points, non-ray costs and
-// the histogram steps of one track. Phase two: the rest of its steps, until its bound
+// the histogram rays of one track. Phase two: the rest of its rays, until its bound
 // passes the fifth-cheapest exact total.
-void placeAndSampleTrack(const PlanContext& plan, size_t track, PrunedBuffers& buffers, int stride,
+void placeAndSampleTrack(const PlanContext& plan, size_t track, PrunedBuffers& buffers,
                          CpuScratch& scratch, Tally& tally);
 void traceRestOfTrack(const PlanContext& plan, size_t track, PrunedBuffers& buffers,
                       CpuScratch& scratch, Tally& tally, FiveCheapest& fiveCheapest,

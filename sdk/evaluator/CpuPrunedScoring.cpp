@@ -32,19 +32,23 @@ namespace {
 // exhaustive ones, whatever the order in which workers finish; only how many rays were
 // saved depends on it.
 //
-// The adaptive-scale histograms count every histogramStride-th step (k % stride == 0)
-// of every track, traced first. Steps along one track are strongly correlated and
-// tracks are not, so this subsample follows the exhaustive histograms far more closely
-// than every stride-th track traced in full, for the same number of rays (stride 4, the
-// four scenes' replayed plans at 300 x 50, FourScenes/PruningReplay.*: the next scales
-// within 5 % in 107 of 120, against 60 of 120 for every 4th track; docs/BENCHMARKS.md).
-// Those steps also start every track's bound, with their target rays alone. A step's
-// crossing rays (its sweep, probe and clearance rays: 16 of 36 at the default camera
-// radius) can only raise its collision count from the collided target rays to N
-// (TrackCostAccumulator::collisionCount), so a step whose crossing rays are not yet
-// traced counts as not crossed, a lower bound. In phase two a track traces the target
-// rays of its other steps, then every step's crossing rays, a chunk at a time, for as
-// long as its bound allows; it is exact only when every ray of every step is known.
+// The adaptive-scale histograms count every histogramStride-th target ray of every step
+// of every track (EvaluationRequest::isHistogramRay), traced first. The rays of one step
+// leave one camera point and mostly agree, and the bins are by camera point, so this
+// subsample follows the exhaustive histograms far more closely than whole steps or whole
+// tracks taken every stride-th, for the same number of rays (the four scenes' replayed
+// plans at 300 x 50, FourScenes/PruningReplay.*: at stride 8 the next scales within 5 %
+// in 112 of 120, against 93 for every 8th step and 107 for every 4th;
+// docs/BENCHMARKS.md). Those rays also start every track's bound: a step's counts among
+// the n of its rays traced so far are a lower bound of its full counts, and so of its
+// ray costs (TrackCostAccumulator::occlusionCount with n samples: near the target, the n
+// traced rays less their collided ones). A step's crossing rays (its sweep, probe and
+// clearance rays: 16 of 36 at the default camera radius) can only raise its collision
+// count from the collided target rays to N (TrackCostAccumulator::collisionCount), so a
+// step whose crossing rays are not yet traced counts as not crossed, a lower bound too.
+// In phase two a track traces the rest of its target rays, then every step's crossing
+// rays, a chunk at a time, for as long as its bound allows; it is exact only when every
+// ray of every step is known.
 
 // Steps looked at between two looks at the bound: 4 steps' target rays (80) or crossing
 // rays (64 at the default radius), enough to fill packets, few enough to stop soon after
@@ -75,14 +79,12 @@ RaySums knownRaySums(const PlanContext& plan, const KnownStep* known, bool& comp
   complete = true;
   for (int k = 1; k <= plan.steps; ++k) {
     const KnownStep& step = known[k - 1];
-    if (!step.crossingKnown) complete = false;
-    if (!step.known) {
-      complete = false;
-      continue;
-    }
+    if (!step.crossingKnown || step.knownRays < plan.samples) complete = false;
     const int collided = step.collided;
+    // With every ray known, TrackCostAccumulator::addStep's own terms; before, lower
+    // ones (a step with none known adds zero, which leaves the sum as it is).
     sums.occlusion += TrackCostAccumulator::occlusionCount(step.occluded, collided,
-                                                           step.nearTarget != 0, plan.samples) *
+                                                           step.nearTarget != 0, step.knownRays) *
                       inverseSamples * plan.weightDt[k];
     sums.collision +=
         TrackCostAccumulator::collisionCount(collided, step.crossed != 0, plan.samples) *
@@ -91,18 +93,25 @@ RaySums knownRaySums(const PlanContext& plan, const KnownStep* known, bool& comp
   return sums;
 }
 
-// What one traceSteps call traces of one track: the target rays of targetSteps and the
+// Which target rays of a step a traceSteps call traces: its histogram rays
+// (EvaluationRequest::isHistogramRay), or the others once those are known.
+enum class TargetRays { Histogram, Remaining };
+
+// What one traceSteps call traces of one track: those target rays of targetSteps and the
 // sweep, probe and clearance rays (the crossing rays) of crossingSteps, each list ascending.
 struct StepLists {
   const int* targetSteps = nullptr;
   int targetCount = 0;
+  TargetRays targetRays = TargetRays::Histogram;
   const int* crossingSteps = nullptr;
   int crossingCount = 0;
 };
 
-// Where each part of a packed batch starts (traceSteps).
+// Where each part of a packed batch starts (traceSteps); the target rays of the i-th
+// target step are targets[targetStart[i]] up to targets[targetStart[i + 1]].
 struct PackedSteps {
   RayQuery* targets;
+  const int* targetStart;
   RayQuery* sweeps;
   RayQuery* probes;
   RayQuery* clearances;
@@ -127,7 +136,6 @@ void classifyPacked(const PlanContext& plan, const StepLists& lists, const Packe
         .classifyOnCallingThread(batch.targets, count, epsilon, classes);
     return;
   }
-  const auto samples = static_cast<size_t>(plan.samples);
   const auto clearance = static_cast<size_t>(plan.clearanceRays);
   const auto classify = [&](const RaySnapshot& slice, RayQuery* rays, size_t n) {
     if (n > 0) slice.classifyOnCallingThread(rays, n, epsilon, classes + (rays - batch.targets));
@@ -135,7 +143,8 @@ void classifyPacked(const PlanContext& plan, const StepLists& lists, const Packe
   for (const EvaluationRequest::SliceRun& run : plan.sliceRuns) {
     const RaySnapshot& slice = plan.sceneOf(run);
     const auto [t0, t1] = stepsWithin(lists.targetSteps, lists.targetCount, run.first, run.last);
-    classify(slice, batch.targets + t0 * samples, (t1 - t0) * samples);
+    classify(slice, batch.targets + batch.targetStart[t0],
+             static_cast<size_t>(batch.targetStart[t1] - batch.targetStart[t0]));
     const auto [c0, c1] =
         stepsWithin(lists.crossingSteps, lists.crossingCount, run.first, run.last);
     if (plan.swept) classify(slice, batch.sweeps + c0, c1 - c0);
@@ -144,46 +153,83 @@ void classifyPacked(const PlanContext& plan, const StepLists& lists, const Packe
   }
 }
 
+// Packs the lists' target rays of step k, from its slot (whose targets are in place,
+// CpuScratch::prepareFor), with the step's camera point as their origin; returns how many.
+int packTargetRays(const PlanContext& plan, const Vec3* positions, int k, TargetRays which,
+                   const RayQuery* slot, RayQuery* packed) {
+  float camera[3];
+  roundToFloat(positions[k], camera);
+  int n = 0;
+  const auto pack = [&](int s) {
+    packed[n] = slot[s];
+    std::memcpy(packed[n].origin, camera, sizeof camera);
+    ++n;
+  };
+  const int stride = plan.request.answeredHistogramStride();
+  const int first = EvaluationRequest::firstHistogramRay(k, stride);
+  if (which == TargetRays::Histogram) {
+    for (int s = first; s < plan.samples; s += stride) pack(s);
+    return n;
+  }
+  for (int s = 0, next = first; s < plan.samples; ++s) {
+    if (s == next)
+      next += stride;
+    else
+      pack(s);
+  }
+  return n;
+}
+
 // Traces the lists' rays (classifyPacked), packed as CpuScratch's batches are: the
-// target rays step by step (written in place, where their targets already are), then
-// the sweeps, the probes and the clearance rays of the crossing steps.
+// target rays step by step, then the sweeps, the probes and the clearance rays of the
+// crossing steps. Adds the target rays' counts to the steps' known ones, and with
+// binsForHistograms counts them in the histograms.
 void traceSteps(const PlanContext& plan, const Vec3* positions, const StepLists& lists,
                 CpuScratch& scratch, Tally& tally, KnownStep* known,
                 const StepBins* binsForHistograms) {
-  const int samples = plan.samples;
   const int nTargets = lists.targetCount, nCrossings = lists.crossingCount;
   RayQuery* packed = scratch.gathered.data();
-  RayQuery* sweeps = packed + static_cast<size_t>(nTargets) * samples;
-  RayQuery* probes = sweeps + (plan.swept ? nCrossings : 0);
-  RayQuery* clearances = probes + nCrossings;
+  int* targetStart = scratch.stepRayStart.data();
+  int nTargetRays = 0;
   for (int i = 0; i < nTargets; ++i) {
     const int k = lists.targetSteps[i];
-    RayQuery* slot = scratch.rays.data() + static_cast<size_t>(k - 1) * samples;
-    writeTargetOrigins(plan, positions, k, slot);
-    std::memcpy(packed + static_cast<size_t>(i) * samples, slot, samples * sizeof(RayQuery));
+    const RayQuery* slot = scratch.rays.data() + static_cast<size_t>(k - 1) * plan.samples;
+    targetStart[i] = nTargetRays;
+    nTargetRays += packTargetRays(plan, positions, k, lists.targetRays, slot, packed + nTargetRays);
   }
+  targetStart[nTargets] = nTargetRays;
+  RayQuery* sweeps = packed + nTargetRays;
+  RayQuery* probes = sweeps + (plan.swept ? nCrossings : 0);
+  RayQuery* clearances = probes + nCrossings;
   for (int i = 0; i < nCrossings; ++i) {
     const int k = lists.crossingSteps[i];
     if (plan.swept) writeSweep(plan, positions, k, sweeps[i]);
     writeProbe(plan, positions, k, probes[i]);
     writeClearance(plan, positions, k, clearances + static_cast<size_t>(i) * plan.clearanceRays);
   }
-  const size_t count = static_cast<size_t>(nTargets) * samples +
-                       static_cast<size_t>(nCrossings) * (plan.raysPerStep - samples);
-  const PackedSteps batch{packed, sweeps, probes, clearances};
+  const size_t count = static_cast<size_t>(nTargetRays) +
+                       static_cast<size_t>(nCrossings) * (plan.raysPerStep - plan.samples);
+  const PackedSteps batch{packed, targetStart, sweeps, probes, clearances};
   classifyPacked(plan, lists, batch, count, scratch.classes.data());
   tally.rays += count;
   const RayClass* classes = scratch.classes.data();
   for (int i = 0; i < nTargets; ++i) {
     const int k = lists.targetSteps[i];
-    const StepClasses c = countTargetRays(plan, classes + static_cast<size_t>(i) * samples);
+    const int n = targetStart[i + 1] - targetStart[i];
+    // A few rays a step in phase one: a plain loop, inlined, beats countTargetRays' call.
+    StepClasses c;
+    for (const RayClass* ray = classes + targetStart[i]; ray != classes + targetStart[i + 1];
+         ++ray) {
+      c.occluded += *ray == RayClass::Occluded;
+      c.collided += *ray == RayClass::Collided;
+    }
     tally.occluded += c.occluded;
     tally.collided += c.collided;
     KnownStep& step = known[k - 1];
-    step.occluded = static_cast<uint8_t>(c.occluded);
-    step.collided = static_cast<uint8_t>(c.collided);
-    step.known = 1;
-    if (binsForHistograms) addToHistograms(plan, binsForHistograms[k - 1], c, tally);
+    step.occluded = static_cast<uint8_t>(step.occluded + c.occluded);
+    step.collided = static_cast<uint8_t>(step.collided + c.collided);
+    step.knownRays = static_cast<uint8_t>(step.knownRays + n);
+    if (binsForHistograms) addToHistograms(binsForHistograms[k - 1], c, n, tally);
   }
   const RayClass* sweepClasses = classes + (sweeps - packed);
   const RayClass* probeClasses = classes + (probes - packed);
@@ -201,8 +247,8 @@ void traceSteps(const PlanContext& plan, const Vec3* positions, const StepLists&
 }  // namespace
 
 // Phase one of a pruned plan: a track's camera points, kept for its tracing, and its
-// non-ray costs; then its histogram steps, traced, which make its first bound.
-void placeAndSampleTrack(const PlanContext& plan, size_t track, PrunedBuffers& buffers, int stride,
+// non-ray costs; then its histogram rays, traced, which make its first bound.
+void placeAndSampleTrack(const PlanContext& plan, size_t track, PrunedBuffers& buffers,
                          CpuScratch& scratch, Tally& tally) {
   const EvaluationRequest& r = plan.request;
   const int steps = plan.steps;
@@ -219,24 +265,23 @@ void placeAndSampleTrack(const PlanContext& plan, size_t track, PrunedBuffers& b
   }
   buffers.nonRay[track] = costs.finish(transitionOf(plan, sampledTangent));
 
-  int* sampled = scratch.stepList.data();
-  int n = 0;
-  for (int k = stride; k <= steps; k += stride) sampled[n++] = k;
-  if (n > 0) {
-    StepLists lists;
-    lists.targetSteps = sampled;
-    lists.targetCount = n;
-    traceSteps(plan, positions, lists, scratch, tally, known,
-               &plan.prepared.bins[track * static_cast<size_t>(steps)]);
-  }
+  int* everyStep = scratch.stepList.data();
+  for (int k = 1; k <= steps; ++k) everyStep[k - 1] = k;
+  StepLists lists;
+  lists.targetSteps = everyStep;
+  lists.targetCount = steps;
+  lists.targetRays = TargetRays::Histogram;
+  traceSteps(plan, positions, lists, scratch, tally, known,
+             &plan.prepared.bins[track * static_cast<size_t>(steps)]);
   bool complete = false;
   plan.result.costs[track] =
       withRaySums(buffers.nonRay[track], knownRaySums(plan, known, complete), r.costs.weights);
 }
 
-// Phase two: traces the target rays not yet traced, then the crossing rays, chunk by
-// chunk in step order, and stops once the track's bound exceeds the fifth-cheapest exact
-// total. Marks the track exact when every ray of every step is known.
+// Phase two: traces the target rays not yet traced (every step's histogram rays are, by
+// phase one), then the crossing rays, chunk by chunk in step order, and stops once the
+// track's bound exceeds the fifth-cheapest exact total. Marks the track exact when every
+// ray of every step is known.
 void traceRestOfTrack(const PlanContext& plan, size_t track, PrunedBuffers& buffers,
                       CpuScratch& scratch, Tally& tally, FiveCheapest& fiveCheapest,
                       std::vector<uint8_t>& exact) {
@@ -256,10 +301,13 @@ void traceRestOfTrack(const PlanContext& plan, size_t track, PrunedBuffers& buff
     for (int first = 1; first <= steps; first += kStepsPerChunk) {
       const int last = std::min(steps, first + kStepsPerChunk - 1);
       StepLists lists;
+      lists.targetRays = TargetRays::Remaining;
       int& n = crossingPass ? lists.crossingCount : lists.targetCount;
       (crossingPass ? lists.crossingSteps : lists.targetSteps) = chunk;
-      for (int k = first; k <= last; ++k)
-        if (!(crossingPass ? known[k - 1].crossingKnown : known[k - 1].known)) chunk[n++] = k;
+      for (int k = first; k <= last; ++k) {
+        const KnownStep& step = known[k - 1];
+        if (crossingPass ? !step.crossingKnown : step.knownRays < plan.samples) chunk[n++] = k;
+      }
       if (n == 0) continue;
       traceSteps(plan, positions, lists, scratch, tally, known, nullptr);
       bool complete = false;

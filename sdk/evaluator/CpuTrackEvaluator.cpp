@@ -191,7 +191,7 @@ void CpuTrackEvaluator::evaluatePruned(const PlanContext& plan, std::vector<Tall
   const size_t trackCount = plan.request.tracks->size();
   const int steps = plan.steps;
   const int stride = plan.request.answeredHistogramStride();
-  // Phase one: every track's camera points, non-ray costs and histogram steps.
+  // Phase one: every track's camera points, non-ray costs and histogram rays.
   PrunedBuffers buffers = workspace_->takeBuffers();
   const size_t perTrack = static_cast<size_t>(steps) + 1;
   if (buffers.positions.size() < trackCount * perTrack)
@@ -199,7 +199,7 @@ void CpuTrackEvaluator::evaluatePruned(const PlanContext& plan, std::vector<Tall
   if (buffers.steps.size() < trackCount * steps) buffers.steps.resize(trackCount * steps);
   if (buffers.nonRay.size() < trackCount) buffers.nonRay.resize(trackCount);
   forEachTrack(plan, tallies, [&](size_t j, CpuScratch& scratch, Tally& tally) {
-    detail::placeAndSampleTrack(plan, j, buffers, stride, scratch, tally);
+    detail::placeAndSampleTrack(plan, j, buffers, scratch, tally);
   });
   // Phase two, the most promising first, so the bound tightens early. Tasks take the next
   // few tracks of that order from a shared cursor rather than shares of it, which would

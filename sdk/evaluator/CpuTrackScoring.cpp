@@ -62,9 +62,9 @@ void writeClearance(const PlanContext& plan, const Vec3* positions, int k, RayQu
   for (int i = 0; i < plan.clearanceRays; ++i) rays[i] = clearanceRay(camera, i, plan.cameraRadius);
 }
 
-StepClasses countTargetRays(const PlanContext& plan, const RayClass* targetClasses) {
+StepClasses countTargetRays(const RayClass* targetClasses, int count) {
   StepClasses c;
-  countClasses(targetClasses, plan.samples, c.occluded, c.collided);
+  countClasses(targetClasses, count, c.occluded, c.collided);
   return c;
 }
 
@@ -79,17 +79,16 @@ bool isCrossed(const PlanContext& plan, const RayClass* sweepClass, RayClass pro
 StepClasses countStep(const PlanContext& plan, const RayClass* targetClasses,
                       const RayClass* sweepClass, RayClass probeClass,
                       const RayClass* clearanceClasses) {
-  StepClasses c = countTargetRays(plan, targetClasses);
+  StepClasses c = countTargetRays(targetClasses, plan.samples);
   c.crossed = isCrossed(plan, sweepClass, probeClass, clearanceClasses);
   return c;
 }
 
 // Target rays only (docs/DESIGN.md#adaptive-scale, the paper's rule): a crossing is not a ray to
 // the target, and says nothing about how far out along a half-axis the target stays visible.
-void addToHistograms(const PlanContext& plan, const StepBins& bins, const StepClasses& c,
-                     Tally& tally) {
+void addToHistograms(const StepBins& bins, const StepClasses& c, int rays, Tally& tally) {
   const auto fails = static_cast<uint64_t>(c.occluded + c.collided);
-  const uint64_t successes = static_cast<uint64_t>(plan.samples) - fails;
+  const uint64_t successes = static_cast<uint64_t>(rays) - fails;
   if (bins.x >= 0) {
     tally.fail[bins.x] += fails;
     tally.success[bins.x] += successes;
@@ -212,7 +211,7 @@ void scoreTrack(const PlanContext& plan, size_t track, CpuScratch& scratch, Tall
       texture.collided[texel] = static_cast<uint8_t>(c.collided);
       texture.crossed[texel] = c.crossed ? 1 : 0;
     }
-    addToHistograms(plan, bins[k - 1], c, tally);
+    addToHistograms(bins[k - 1], c, plan.samples, tally);
     tally.occluded += c.occluded;
     tally.collided += c.collided;
     tally.crossed += c.crossed;

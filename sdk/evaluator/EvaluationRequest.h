@@ -72,19 +72,30 @@ struct EvaluationRequest {
   // Exhaustive (the request's default) traces every ray.
   // Pruned allows an evaluator that knows how to stop tracing a track once it cannot be
   // among the five cheapest: costs[j] is then exact only where EvaluationResult says so.
-  // Every evaluator's histograms then count the target rays of every histogramStride-th
-  // step (k % stride == 0) of every track, so that a pruned request gets the same
-  // histograms, and so the same next scales, from every backend. An evaluator without
-  // pruning traces every ray and still counts only that subsample. A request for the
-  // visibility texture is answered exhaustively, with every step counted.
+  // Every evaluator's histograms then count every histogramStride-th target ray of every
+  // track (isHistogramRay), so that a pruned request gets the same histograms, and so the
+  // same next scales, from every backend. An evaluator without pruning traces every ray
+  // and still counts only that subsample. A request for the visibility texture is
+  // answered exhaustively, with every ray counted.
   EvaluationMode mode = EvaluationMode::Exhaustive;
-  int histogramStride = 4;  // 1..1024
+  int histogramStride = 20;  // 1..1024, PlannerConfig's default
   // The stride the answer's histograms count: histogramStride (at least 1) for a pruned
   // request without a texture, else 1.
   int answeredHistogramStride() const {
     return mode == EvaluationMode::Pruned && !wantVisibilityTexture ? std::max(1, histogramStride)
                                                                     : 1;
   }
+  // Whether target ray `sample` (0..N-1) of step k (1..steps) is in the histogram
+  // subsample at this stride: (k + sample) % stride == 0. The rays taken turn with the
+  // step, so every step of every track gives about N / stride of its rays. The rays of
+  // one step start at one camera point and mostly agree, while the bins are by camera
+  // point; so this subsample follows the full histograms more closely than whole steps
+  // taken every stride-th (docs/BENCHMARKS.md, "The adaptive scales from the subsample").
+  static bool isHistogramRay(int step, int sample, int stride) {
+    return (step + sample) % stride == 0;
+  }
+  // The first of them, 0..stride-1: the others follow every stride-th sample.
+  static int firstHistogramRay(int step, int stride) { return (stride - step % stride) % stride; }
 
   // Swept collision (config evaluation.swept_collision). Per track and step k, one
   // more ray from the camera point at k - 1 to the one at k, cast like the target rays

@@ -49,7 +49,8 @@ struct EvaluationResult {
   // Empty: every cost is exact. rayCount, occludedRays, collidedRays and crossedSteps
   // count the rays actually cast.
   std::vector<uint8_t> exactCost;
-  // The histograms count the rays of steps k with k % histogramStride == 0, every track.
+  // The histograms count target ray s of step k where (k + s) % histogramStride == 0
+  // (EvaluationRequest::isHistogramRay), every track.
   uint32_t histogramStride = 1;
 
   bool costIsExact(size_t track) const { return exactCost.empty() || exactCost[track] != 0; }

@@ -4,8 +4,8 @@
 // off), then every plan is replayed through the pruned one on the same request and
 // snapshot. The chosen track and the mean of the five cheapest totals must be identical
 // in 100 % of the plans. Prints the rays saved per scene and how often the adaptive
-// scales from the subsampled histograms (every 4th step of every track) stay within 5 %
-// of the exhaustive ones.
+// scales from the subsampled histograms (every k-th target ray of each step,
+// EvaluationRequest::isHistogramRay) stay within 5 % of the exhaustive ones.
 //
 // Short runs at a reduced size (300 tracks x 50 steps x 20 samples) keep the test to
 // seconds; the full-size reduction is measured by plan_benchmark (docs/BENCHMARKS.md).
@@ -38,7 +38,6 @@ namespace {
 
 constexpr double kFrameSeconds = 1.0 / 30.0;
 constexpr double kRunSeconds = 8.0;
-constexpr int kHistogramStride = 4;  // the config's default
 constexpr double kScaleTolerance = 0.05;
 
 PlannerConfig replayConfig() {
@@ -126,7 +125,9 @@ TEST_P(PruningReplay, ChoosesTheExhaustiveTrackInEveryRecordedPlan) {
   ASSERT_GE(plans.size(), 20u) << "the run must make enough plans to judge";
   // Other strides, for the record (docs/BENCHMARKS.md): the rays saved against how often
   // the subsampled histograms move a scale.
-  for (int stride : {2, 8, 16}) {
+  const int defaultStride = PlannerConfig{}.evaluation.prunedHistogramStride;
+  for (int stride : {2, 4, 8, 16, 20, 32}) {
+    if (stride == defaultStride) continue;
     const SceneReplay s = replayPruned(plans, config.adaptiveScale, stride);
     std::printf(
         "  stride %d: rays %.2fx fewer, scales within 5 %% in %zu of %zu plans, identical choice "
@@ -134,14 +135,14 @@ TEST_P(PruningReplay, ChoosesTheExhaustiveTrackInEveryRecordedPlan) {
         stride, static_cast<double>(s.exhaustiveRays) / static_cast<double>(s.prunedRays),
         s.scalesWithinTolerance, s.plans, s.identicalChoices);
   }
-  const SceneReplay r = replayPruned(plans, config.adaptiveScale, kHistogramStride);
+  const SceneReplay r = replayPruned(plans, config.adaptiveScale, defaultStride);
   const double reduction =
       static_cast<double>(r.exhaustiveRays) / static_cast<double>(r.prunedRays);
   std::printf(
-      "%s: %zu plans, identical choice in %zu, identical five-best mean in %zu; "
-      "rays %.2fx fewer; scales within 5 %% in %zu plans (worst deviation %.3f)\n",
-      GetParam(), r.plans, r.identicalChoices, r.identicalMeans, reduction, r.scalesWithinTolerance,
-      r.worstScaleDeviation);
+      "%s, stride %d (the default): %zu plans, identical choice in %zu, identical five-best "
+      "mean in %zu; rays %.2fx fewer; scales within 5 %% in %zu plans (worst deviation %.3f)\n",
+      GetParam(), defaultStride, r.plans, r.identicalChoices, r.identicalMeans, reduction,
+      r.scalesWithinTolerance, r.worstScaleDeviation);
   RecordProperty("ray_reduction", std::to_string(reduction));
   RecordProperty("worst_scale_deviation", std::to_string(r.worstScaleDeviation));
   EXPECT_EQ(r.plans, plans.size());
@@ -150,8 +151,8 @@ TEST_P(PruningReplay, ChoosesTheExhaustiveTrackInEveryRecordedPlan) {
   EXPECT_GT(reduction, 2.5);
   // Not asserted: the scale rule is a sign test on two median bins, so a subsample flips
   // its decision whenever the exhaustive medians sit on a boundary, and no stride above
-  // 1 keeps every plan within 5 % (docs/BENCHMARKS.md gives the shares). That is why the
-  // default evaluation is exhaustive.
+  // 1 keeps every plan within 5 % (docs/BENCHMARKS.md gives the shares). Whole runs are
+  // judged over ten seeds instead (docs/RESULTS.md, "Pruned plans by default").
 }
 
 INSTANTIATE_TEST_SUITE_P(FourScenes, PruningReplay,

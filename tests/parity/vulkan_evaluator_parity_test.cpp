@@ -548,7 +548,7 @@ TEST_F(VulkanEvaluatorParity, UploadsTheTrackSetOnlyWhenItChanges) {
 
 // Only a request that asks for it gets the texture; a pruned request is answered
 // exhaustively, which the contract allows, with every cost exact, and histograms that
-// count the CPU's pruned subsample: the target rays of every histogramStride-th step.
+// count the CPU's pruned subsample: every histogramStride-th target ray of each step.
 TEST_F(VulkanEvaluatorParity, TextureOnRequestAndPrunedRequestsAnsweredExhaustively) {
   auto loaded = loadMirroredScene("toy_maze.json", context_);
   ASSERT_TRUE(loaded.isOk()) << loaded.status().message();
@@ -557,6 +557,9 @@ TEST_F(VulkanEvaluatorParity, TextureOnRequestAndPrunedRequestsAnsweredExhaustiv
   const PlannerConfig config = paritySizeConfig();
   const TrackSet tracks = TrackSet::sample(config.tracks.count, config.tracks.tangentRadius, config.tracks.seed);
   EvaluationRequest r = requestsAlong(loaded.value().waypoints, config, tracks, 1).front();
+  // Under the 8 samples and prime to them, so that every step gives rays and the ray
+  // taken turns through all of them over the 10 steps.
+  r.histogramStride = 3;
 
   VulkanTrackEvaluator gpu;
   auto withTexture = gpu.evaluate(mirrored.secondary(), r);
@@ -573,9 +576,10 @@ TEST_F(VulkanEvaluatorParity, TextureOnRequestAndPrunedRequestsAnsweredExhaustiv
   EXPECT_EQ(without.value().rayCount, withTexture.value().rayCount);
   EXPECT_EQ(without.value().occludedRays, withTexture.value().occludedRays);
 
-  // The CPU's pruned answer counts the same steps: its histograms differ from the GPU's
-  // by what the rays the two backends disagree on move (two bins each), while the
-  // subsample holds about 1 / stride of every step's counts.
+  // The CPU's pruned answer counts the same rays: each bin holds exactly as many of them
+  // on both backends (which rays fall in a bin depends on the camera points alone), the
+  // fails among them differ by what the rays the two backends disagree on move (two bins
+  // each), and the subsample holds about 1 / stride of every step's counts.
   CpuTrackEvaluator cpu;
   auto cpuPruned = cpu.evaluate(mirrored.primary(), r);
   r.wantVisibilityTexture = true;
@@ -593,6 +597,9 @@ TEST_F(VulkanEvaluatorParity, TextureOnRequestAndPrunedRequestsAnsweredExhaustiv
   const HalfAxisHistograms& cpuSubsample = cpuPruned.value().histograms;
   uint64_t difference = 0, subsampleCount = 0, fullCount = 0;
   for (size_t i = 0; i < gpuSubsample.fail.size(); ++i) {
+    EXPECT_EQ(gpuSubsample.fail[i] + gpuSubsample.success[i],
+              cpuSubsample.fail[i] + cpuSubsample.success[i])
+        << "bin " << i;
     difference += std::abs(int64_t(gpuSubsample.fail[i]) - int64_t(cpuSubsample.fail[i])) +
                   std::abs(int64_t(gpuSubsample.success[i]) - int64_t(cpuSubsample.success[i]));
     subsampleCount += gpuSubsample.fail[i] + gpuSubsample.success[i];

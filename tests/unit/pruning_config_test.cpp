@@ -17,10 +17,12 @@
 namespace cinetrack {
 namespace {
 
-TEST(EvaluationConfig, DefaultsArePrunedStrideFourNormalPriority) {
+TEST(EvaluationConfig, DefaultsArePrunedOneHistogramRayPerStepNormalPriority) {
   const PlannerConfig c;
   EXPECT_EQ(c.evaluation.mode, EvaluationMode::Pruned);
-  EXPECT_EQ(c.evaluation.prunedHistogramStride, 4);
+  // The stride equal to the samples: one histogram ray from every step.
+  EXPECT_EQ(c.evaluation.prunedHistogramStride, c.target.samples);
+  EXPECT_EQ(c.evaluation.prunedHistogramStride, 20);
   EXPECT_EQ(c.threads.planPriority, PlanThreadPriority::Normal);
 }
 

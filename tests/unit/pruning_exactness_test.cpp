@@ -21,6 +21,7 @@
 #include "sdk/scene/Scene.h"
 #include "sdk/threads/TbbWorkerPool.h"
 #include "sdk/tracks/Pcg32.h"
+#include "tests/benchmark/ExhaustiveRays.h"
 #include "tests/support/RandomScenes.h"
 
 #if CINETRACK_HAS_EMBREE
@@ -227,40 +228,46 @@ TEST_F(PrunedEvaluation, StrideOneCountsEveryTargetRayAndSavesOnlyCrossingRays) 
 
 // The documented subsample: the pruned histograms are exactly the exhaustive counts of
 // the steps k with k % stride == 0 of every track, read off the visibility texture.
-TEST_F(PrunedEvaluation, HistogramsCountEveryStrideThStepOfEveryTrack) {
+// The reference classifies every ray of the request itself, one call on the exhaustive
+// evaluation's rays, and counts the histogram rays (k + s) % stride == 0 of each step.
+TEST_F(PrunedEvaluation, HistogramsCountEveryStrideThTargetRayOfEveryStep) {
   const TrackSet set = TrackSet::sample(300, 5.0, 6);
   CpuTrackEvaluator evaluator;
   const Vec3 walkStart(10, 0, 14);
-  const int stride = 4;
-  EvaluationRequest withTexture =
-      mazeRequest(set, walkStart, 1.5, false, EvaluationMode::Exhaustive, stride);
-  withTexture.wantVisibilityTexture = true;
-  const auto e = evaluateOk(evaluator, rays(), withTexture);
-  const auto p = evaluateOk(
-      evaluator, rays(), mazeRequest(set, walkStart, 1.5, false, EvaluationMode::Pruned, stride));
-  const int samples = withTexture.targetSamples();
-  HalfAxisHistograms expected = HalfAxisHistograms::zeros(withTexture.histogramResolution);
-  uint64_t fails = 0;
-  for (size_t j = 0; j < set.size(); ++j)
-    for (int k = stride; k <= kSteps; k += stride) {
-      const Vec3 canonical = set[j].position(static_cast<double>(k) / kSteps);
-      const size_t texel = e.visibilityTexture.index(j, k);
-      const uint32_t fail =
-          e.visibilityTexture.occluded[texel] + e.visibilityTexture.collided[texel];
-      fails += fail;
-      for (int bin : {HalfAxisHistograms::xBinIndex(canonical, withTexture.halfAxisExtents,
-                                                    withTexture.histogramResolution),
-                      HalfAxisHistograms::yBinIndex(canonical, withTexture.halfAxisExtents,
-                                                    withTexture.histogramResolution)}) {
-        if (bin < 0) continue;
-        expected.fail[bin] += fail;
-        expected.success[bin] += samples - fail;
-      }
-    }
-  ASSERT_GT(fails, 0u) << "the maze must block some of the sampled steps' rays";
-  EXPECT_EQ(p.histograms.fail, expected.fail);
-  EXPECT_EQ(p.histograms.success, expected.success);
-  EXPECT_EQ(p.histogramStride, static_cast<uint32_t>(stride));
+  for (const int stride : {3, 8, 25}) {
+    const EvaluationRequest request =
+        mazeRequest(set, walkStart, 1.5, false, EvaluationMode::Pruned, stride);
+    const auto p = evaluateOk(evaluator, rays(), request);
+    std::vector<RayQuery> all = bench::exhaustiveRays(request, rays());
+    std::vector<RayClass> classes(all.size());
+    rays().classify(all.data(), all.size(), request.rayEpsilon, classes.data());
+    const int samples = request.targetSamples();
+    const size_t perTrack = static_cast<size_t>(kSteps) * request.raysPerStep();
+    HalfAxisHistograms expected = HalfAxisHistograms::zeros(request.histogramResolution);
+    uint64_t fails = 0, counted = 0;
+    for (size_t j = 0; j < set.size(); ++j)
+      for (int k = 1; k <= kSteps; ++k)
+        for (int s = 0; s < samples; ++s) {
+          if ((k + s) % stride != 0) continue;
+          const RayClass c = classes[j * perTrack + static_cast<size_t>(k - 1) * samples + s];
+          const bool fail = c != RayClass::Visible;
+          fails += fail;
+          ++counted;
+          const Vec3 canonical = set[j].position(static_cast<double>(k) / kSteps);
+          for (int bin : {HalfAxisHistograms::xBinIndex(canonical, request.halfAxisExtents,
+                                                        request.histogramResolution),
+                          HalfAxisHistograms::yBinIndex(canonical, request.halfAxisExtents,
+                                                        request.histogramResolution)}) {
+            if (bin < 0) continue;
+            (fail ? expected.fail : expected.success)[bin] += 1;
+          }
+        }
+    ASSERT_GT(fails, 0u) << "the maze must block some of the histogram rays";
+    EXPECT_LT(fails, counted) << "and leave some of them clear";
+    EXPECT_EQ(p.histograms.fail, expected.fail) << "stride " << stride;
+    EXPECT_EQ(p.histograms.success, expected.success) << "stride " << stride;
+    EXPECT_EQ(p.histogramStride, static_cast<uint32_t>(stride));
+  }
 }
 
 // The answer does not depend on how many workers raced for the bound.
@@ -304,6 +311,26 @@ TEST(PrunedEvaluation, NeedsEmbree) {
   GTEST_SKIP() << "needs the Embree backend (CINETRACK_WITH_EMBREE)";
 }
 #endif
+
+// The rule's own values, by hand: 20 samples, stride 8. Step 1 takes samples 7 and 15,
+// step 8 takes 0, 8 and 16, step 5 takes 3, 11 and 19.
+TEST(HistogramRays, TurnWithTheStep) {
+  EXPECT_EQ(EvaluationRequest::firstHistogramRay(1, 8), 7);
+  EXPECT_EQ(EvaluationRequest::firstHistogramRay(8, 8), 0);
+  EXPECT_EQ(EvaluationRequest::firstHistogramRay(5, 8), 3);
+  EXPECT_EQ(EvaluationRequest::firstHistogramRay(13, 8), 3);
+  EXPECT_EQ(EvaluationRequest::firstHistogramRay(4, 1), 0);
+  for (int s : {7, 15}) EXPECT_TRUE(EvaluationRequest::isHistogramRay(1, s, 8)) << s;
+  for (int s : {0, 6, 8, 14, 16, 19}) EXPECT_FALSE(EvaluationRequest::isHistogramRay(1, s, 8)) << s;
+  for (int s : {0, 8, 16}) EXPECT_TRUE(EvaluationRequest::isHistogramRay(8, s, 8)) << s;
+  for (int s : {3, 11, 19}) EXPECT_TRUE(EvaluationRequest::isHistogramRay(5, s, 8)) << s;
+  // 100 steps of 20 samples at stride 8: each turn of 8 steps takes 4 x 3 + 4 x 2 = 20
+  // rays, 12 turns make 240, and steps 97 to 100 (first rays 7, 6, 5, 4) take 2 each.
+  int taken = 0;
+  for (int k = 1; k <= 100; ++k)
+    for (int s = 0; s < 20; ++s) taken += EvaluationRequest::isHistogramRay(k, s, 8);
+  EXPECT_EQ(taken, 248);
+}
 
 // Every ray left of x = 0 is visible, every other occluded; with only the ray weights
 // non-zero, every track that stays left of the wall costs exactly 0, and those tie. The
