@@ -71,7 +71,7 @@ inline void sweptEndWithRadius(const float from[3], float to[3], float radius) {
 }
 
 // Whether a sphere of the radius around camera touches a surface of rays: the clearance
-// rays cast on the calling thread's classify. False for radius 0.
+// rays cast on the calling thread (a per-frame query of the host's). False for radius 0.
 inline bool cameraTouchesSurface(const RaySnapshot& rays, const Vec3& camera, float radius,
                                  float rayEpsilon) {
   if (!(radius > 0)) return false;
@@ -80,7 +80,7 @@ inline bool cameraTouchesSurface(const RaySnapshot& rays, const Vec3& camera, fl
   RayQuery queries[kClearanceRays];
   RayClass classes[kClearanceRays];
   for (int i = 0; i < kClearanceRays; ++i) queries[i] = clearanceRay(point, i, radius);
-  rays.classify(queries, kClearanceRays, rayEpsilon, classes);
+  rays.classifyOnCallingThread(queries, kClearanceRays, rayEpsilon, classes);
   for (RayClass c : classes)
     if (clearanceSaysTouching(c)) return true;
   return false;

@@ -41,8 +41,10 @@ class RaySnapshot : public std::enable_shared_from_this<RaySnapshot> {
   // worker busy with calls of their own (the CPU evaluator casts one call per track): a
   // backend that splits each such call over its pool pays a hand-off per call, and its
   // pool's slots are held by the caller's own workers, so they wait for each other
-  // (docs/BENCHMARKS.md compares the two). A backend whose calls run
-  // elsewhere anyway (a GPU) need not override it.
+  // (docs/BENCHMARKS.md compares the two). And for the tracker's queries on the host's
+  // thread (an update's sight probe, view guard, cuts, resets): the pool's threads may be
+  // busy with plans for tens of milliseconds, and a frame must not wait for them. A
+  // backend whose calls run elsewhere anyway (a GPU) need not override it.
   virtual void classifyOnCallingThread(const RayQuery* rays, size_t count, float epsilon,
                                        RayClass* classes) const {
     classify(rays, count, epsilon, classes);

@@ -60,7 +60,8 @@ void EditorCut::observe(const RaySnapshot& rays, const Vec3& camera, const Vec3&
   for (int r = 0; r < kSphereRays; ++r)
     queries_[r] = RayQuery::between(camera, centre + settings_.targetRadius * spherePoints_[r]);
   queries_[kSphereRays] = RayQuery::between(camera, centre);
-  rays.classify(queries_.data(), queries_.size(), settings_.rayEpsilon, classes_.data());
+  rays.classifyOnCallingThread(queries_.data(), queries_.size(), settings_.rayEpsilon,
+                               classes_.data());
   const bool seen =
       std::find(classes_.begin(), classes_.end(), RayClass::Visible) != classes_.end();
   unseenForS_ = seen ? 0.0 : unseenForS_ + dt;
@@ -95,7 +96,8 @@ bool EditorCut::planShowsWayOut(const RaySnapshot& rays, const PlanResult* plan,
   }
   if (!seen) return false;
   classes_.resize(queries_.size());
-  rays.classify(queries_.data(), queries_.size(), settings_.rayEpsilon, classes_.data());
+  rays.classifyOnCallingThread(queries_.data(), queries_.size(), settings_.rayEpsilon,
+                               classes_.data());
   return std::all_of(classes_.begin(), classes_.end(),
                      [](RayClass c) { return c == RayClass::Visible; });
 }
@@ -133,7 +135,8 @@ int EditorCut::firstClearCandidate(const RaySnapshot& rays, const Vec3& centre) 
     for (int i = 0; i < clearanceRays; ++i)
       q[kSphereRays + 1 + i] = clearanceRay(point, i, settings_.cameraRadius);
   }
-  rays.classify(queries_.data(), queries_.size(), settings_.rayEpsilon, classes_.data());
+  rays.classifyOnCallingThread(queries_.data(), queries_.size(), settings_.rayEpsilon,
+                               classes_.data());
   for (size_t c = 0; c < candidates_.size(); ++c) {
     const RayClass* k = &classes_[c * perCandidate];
     const bool seesAll =

@@ -167,7 +167,8 @@ void OrbitInput::classify(const RaySnapshot& rays, const Vec3& centre,
     for (int i = 0; i < clearanceRays; ++i)
       q[3 + i] = clearanceRay(point, i, settings_.cameraRadius);
   }
-  rays.classify(queries_.data(), queries_.size(), settings_.rayEpsilon, classes_.data());
+  rays.classifyOnCallingThread(queries_.data(), queries_.size(), settings_.rayEpsilon,
+                               classes_.data());
   clear_.assign(spots.size(), 1);
   for (size_t s = 0; s < spots.size(); ++s) {
     const RayClass* c = &classes_[s * perSpot];

@@ -47,7 +47,7 @@ bool blendStaysClear(const PlanResult& plan, const SwitchBlend& blend, const Ray
     queries[count++] = RayQuery::between(planned, planned + offset);
   }
   if (count == 0) return true;
-  rays.classify(queries.data(), count, epsilon, classes.data());
+  rays.classifyOnCallingThread(queries.data(), count, epsilon, classes.data());
   for (int i = 0; i < count; ++i)
     if (classes[i] != RayClass::Visible) return false;
   return true;

@@ -40,8 +40,8 @@ SightVerdict SightProbe::look(const RaySnapshot& rays, const Vec3& camera, const
   roundToFloat(camera, point);
   for (int i = 0; i < clearanceRays; ++i)
     queries[kClearanceFirst + i] = clearanceRay(point, i, settings_.cameraRadius);
-  rays.classify(queries.data(), static_cast<size_t>(kClearanceFirst + clearanceRays),
-                settings_.rayEpsilon, classes.data());
+  rays.classifyOnCallingThread(queries.data(), static_cast<size_t>(kClearanceFirst + clearanceRays),
+                               settings_.rayEpsilon, classes.data());
   const bool touching =
       std::any_of(classes.begin() + kClearanceFirst,
                   classes.begin() + kClearanceFirst + clearanceRays, clearanceSaysTouching);

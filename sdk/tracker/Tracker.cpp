@@ -160,6 +160,8 @@ Tracker::Tracker(const Scene& scene, const PlannerConfig& config, std::unique_pt
   // A first guess of the plan latency, replaced by the measured one after the first plan.
   expectedLatencyS_ = 0.05;
   stats_.scales = adaptive_.scales();
+  // Resets and cuts run on the host's thread, which must not wait for the plans' pool.
+  resetGoalSelector_.setTraceOnCallingThread(true);
 }
 
 Tracker::~Tracker() = default;

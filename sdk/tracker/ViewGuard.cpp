@@ -77,7 +77,8 @@ void ViewGuard::classifySpots(const RaySnapshot& rays, const Vec3& planned, cons
     for (int i = 0; i < clearanceRays; ++i)
       q[kClearance + i] = clearanceRay(point, i, settings_.cameraRadius);
   }
-  rays.classify(queries_.data(), queries_.size(), settings_.rayEpsilon, classes_.data());
+  rays.classifyOnCallingThread(queries_.data(), queries_.size(), settings_.rayEpsilon,
+                               classes_.data());
   verdicts.assign(spots.size(), SpotVerdict{});
   for (size_t s = 0; s < spots.size(); ++s) {
     const RayClass* c = &classes_[s * kPerSpot];

@@ -15,6 +15,23 @@ void setPoint(float* out, const Vec3& p) {
   roundToFloat(p, out);
 }
 
+// The sight rays, viewpoint-major, then one inside probe per viewpoint. The targets are
+// the same for every viewpoint; only the origins change.
+void writeSightRays(const std::vector<Viewpoint>& viewpoints, const std::vector<Vec3>& offsets,
+                    const TargetFrame& frame, float probeTopY, RayQuery* rays) {
+  const size_t samples = offsets.size();
+  const size_t sightRays = viewpoints.size() * samples;
+  for (size_t v = 0; v < viewpoints.size(); ++v) {
+    const Vec3 camera = frame.cameraPosition(viewpoints[v]);
+    for (size_t s = 0; s < samples; ++s) {
+      RayQuery& ray = rays[v * samples + s];
+      setPoint(ray.origin, camera);
+      setPoint(ray.target, frame.centre() + offsets[s]);
+    }
+    rays[sightRays + v] = insideProbe(camera, probeTopY);
+  }
+}
+
 }  // namespace
 
 GoalSelector::GoalSelector(std::vector<Vec3> sampleOffsets, float rayEpsilon,
@@ -52,23 +69,14 @@ Status GoalSelector::select(const std::vector<Viewpoint>& viewpoints, const RayS
   if (viewpoints.empty()) return invalidArgument("viewpoints: empty (at least one is needed)");
   const size_t samples = sampleOffsets_.size();
   const size_t sightRays = viewpoints.size() * samples;
-  // The sight rays, viewpoint-major, then one inside probe per viewpoint.
   const size_t rayCount = sightRays + viewpoints.size();
   rayScratch_.resize(rayCount);
   classScratch_.resize(rayCount);
-
-  // The targets are the same for every viewpoint; only the origins change.
-  const float probeTopY = insideProbeTopY(rays);
-  for (size_t v = 0; v < viewpoints.size(); ++v) {
-    const Vec3 camera = frame.cameraPosition(viewpoints[v]);
-    for (size_t s = 0; s < samples; ++s) {
-      RayQuery& ray = rayScratch_[v * samples + s];
-      setPoint(ray.origin, camera);
-      setPoint(ray.target, frame.centre() + sampleOffsets_[s]);
-    }
-    rayScratch_[sightRays + v] = insideProbe(camera, probeTopY);
-  }
-  rays.classify(rayScratch_.data(), rayCount, rayEpsilon_, classScratch_.data());
+  writeSightRays(viewpoints, sampleOffsets_, frame, insideProbeTopY(rays), rayScratch_.data());
+  if (onCallingThread_)
+    rays.classifyOnCallingThread(rayScratch_.data(), rayCount, rayEpsilon_, classScratch_.data());
+  else
+    rays.classify(rayScratch_.data(), rayCount, rayEpsilon_, classScratch_.data());
 
   // Counts rather than fractions decide, so that 2 of 20 against a limit of 0.1 is not
   // at the mercy of rounding.

@@ -56,6 +56,12 @@ class GoalSelector {
   Status select(const std::vector<Viewpoint>& viewpoints, const RaySnapshot& rays,
                 const TargetFrame& frame, GoalSelection& out);
 
+  // Whether select() traces on the calling thread alone (RaySnapshot::
+  // classifyOnCallingThread) rather than letting the backend share a large batch over its
+  // pool. A selector on the host's thread (the tracker's resets and cuts) traces there: the
+  // pool's threads may be busy with plans for tens of milliseconds.
+  void setTraceOnCallingThread(bool onCallingThread) { onCallingThread_ = onCallingThread; }
+
   const std::vector<Vec3>& sampleOffsets() const { return sampleOffsets_; }
   float rayEpsilon() const { return rayEpsilon_; }
   double maxOccludedFraction() const { return maxOccludedFraction_; }
@@ -66,6 +72,7 @@ class GoalSelector {
   std::vector<Vec3> sampleOffsets_;
   float rayEpsilon_ = 1e-4f;
   double maxOccludedFraction_ = 0.1;
+  bool onCallingThread_ = false;
   std::vector<RayQuery> rayScratch_;
   std::vector<RayClass> classScratch_;
 };

@@ -58,7 +58,8 @@ double probeVisibility(const RaySnapshot& rays, const Vec3& camera, const Vec3& 
       queries[i].target[a] = static_cast<float>(target[a]);
     }
   }
-  rays.classify(queries, 64, 1e-4f, classes);
+  // On the calling thread, as the tracker's own queries of an update are.
+  rays.classifyOnCallingThread(queries, 64, 1e-4f, classes);
   int visible = 0;
   for (RayClass c : classes) visible += c == RayClass::Visible;
   return visible / 64.0;
