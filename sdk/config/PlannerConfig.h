@@ -244,7 +244,9 @@ struct OrbitConfig {
 // "threads": where plans run (all creation-only).
 struct ThreadConfig {
   bool async = true;  // plans on the tracker's worker thread; false: inside the update
-  PlanThreadPriority planPriority = PlanThreadPriority::Normal;
+  // Low by default: a plan thread woken at the host's priority takes the host thread's
+  // core for a scheduler slice (milliseconds) in the update that launches the plan.
+  PlanThreadPriority planPriority = PlanThreadPriority::Low;
 };
 
 // "cuts" (sdk/tracker/EditorCut.h): the editor's cut to a viewpoint that sees the target

@@ -557,7 +557,9 @@ struct Camera {
 // host's frame (every camera's update) p50/p99/max, one update's p99, the latency from a
 // plan's launch to its result being taken (its queue included), re-plans per camera and
 // second (4 asked for), the CPU the process spent per plan and in cores, and the memory
-// each camera adds (resident, once created and after the run).
+// each camera adds (resident, once created and after the run). Updates are also split by
+// what they did: launched a plan, took one, or neither (the sight probe and view guard
+// alone). Args: cameras, seconds, plan priority (1 low, the default; 0 normal).
 void ManyTrackers(benchmark::State& state) {
   const int count = static_cast<int>(state.range(0));
   const double seconds = static_cast<double>(state.range(1));
@@ -565,6 +567,8 @@ void ManyTrackers(benchmark::State& state) {
   const MazeScene maze = makeMazeScene(2);
   const double withScene = residentMiB();
   PlannerConfig config;
+  config.threads.planPriority =
+      state.range(2) != 0 ? PlanThreadPriority::Low : PlanThreadPriority::Normal;
   std::vector<Camera> cameras(count);
   for (int i = 0; i < count; ++i) {
     Camera& c = cameras[i];
@@ -579,6 +583,7 @@ void ManyTrackers(benchmark::State& state) {
   const double withCameras = residentMiB();
 
   std::vector<double> frameUs, updateUs, latencyMs;
+  std::vector<double> launchingUs, acceptingUs, otherUs;  // updates by what they did
   int maxLaunchesInAFrame = 0, maxLaunchesLater = 0;  // later: after the first second
   double cpuSeconds = 0, wallSeconds = 0;
   for (auto _ : state) {
@@ -600,13 +605,16 @@ void ManyTrackers(benchmark::State& state) {
             std::chrono::duration<double, std::micro>(updateEnd - updateStart).count());
         const TrackerStats& stats = c.walk.tracker->stats();
         const uint64_t finished = stats.plans + stats.droppedPlans;
-        if (finished != c.finished && c.inFlight)
+        const bool accepted = finished != c.finished;
+        const bool launched = stats.planInFlight && (!c.inFlight || accepted);
+        if (accepted && c.inFlight)
           latencyMs.push_back(
               std::chrono::duration<double, std::milli>(updateEnd - c.launched).count());
-        if (stats.planInFlight && (!c.inFlight || finished != c.finished)) {
+        if (launched) {
           c.launched = updateEnd;
           ++launches;
         }
+        (launched ? launchingUs : accepted ? acceptingUs : otherUs).push_back(updateUs.back());
         c.finished = finished;
         c.inFlight = stats.planInFlight;
         benchmark::DoNotOptimize(pose);
@@ -629,6 +637,10 @@ void ManyTrackers(benchmark::State& state) {
   state.counters["frame_p99_us"] = percentile(frameUs, 0.99);
   state.counters["frame_max_us"] = percentile(frameUs, 1.0);
   state.counters["update_p99_us"] = percentile(updateUs, 0.99);
+  state.counters["launching_p99_us"] = percentile(launchingUs, 0.99);
+  state.counters["accepting_p99_us"] = percentile(acceptingUs, 0.99);
+  state.counters["other_p99_us"] = percentile(otherUs, 0.99);
+  state.counters["other_max_us"] = percentile(otherUs, 1.0);
   state.counters["latency_p50_ms"] = percentile(latencyMs, 0.50);
   state.counters["latency_p99_ms"] = percentile(latencyMs, 0.99);
   state.counters["replans_per_camera_s"] =
@@ -644,10 +656,13 @@ void ManyTrackers(benchmark::State& state) {
   state.counters["MiB_per_camera_after_run"] = (residentMiB() - withScene) / count;
 }
 BENCHMARK(ManyTrackers)
-    ->Args({1, 10})
-    ->Args({4, 10})
-    ->Args({16, 10})
-    ->ArgNames({"cameras", "seconds"})
+    ->Args({1, 10, 1})
+    ->Args({4, 10, 1})
+    ->Args({16, 10, 1})
+    ->Args({1, 10, 0})
+    ->Args({4, 10, 0})
+    ->Args({16, 10, 0})
+    ->ArgNames({"cameras", "seconds", "low_priority"})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

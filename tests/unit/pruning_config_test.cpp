@@ -17,32 +17,32 @@
 namespace cinetrack {
 namespace {
 
-TEST(EvaluationConfig, DefaultsArePrunedOneHistogramRayPerStepNormalPriority) {
+TEST(EvaluationConfig, DefaultsArePrunedOneHistogramRayPerStepLowPriority) {
   const PlannerConfig c;
   EXPECT_EQ(c.evaluation.mode, EvaluationMode::Pruned);
   // The stride equal to the samples: one histogram ray from every step.
   EXPECT_EQ(c.evaluation.prunedHistogramStride, c.target.samples);
   EXPECT_EQ(c.evaluation.prunedHistogramStride, 20);
-  EXPECT_EQ(c.threads.planPriority, PlanThreadPriority::Normal);
+  EXPECT_EQ(c.threads.planPriority, PlanThreadPriority::Low);
 }
 
 TEST(EvaluationConfig, ParsesAndRoundTripsTheKeys) {
   auto c = parsePlannerConfig(
-      R"({"evaluation": {"mode": "pruned", "pruned_histogram_stride": 16}, "threads": {"plan_priority": "low"}})");
+      R"({"evaluation": {"mode": "pruned", "pruned_histogram_stride": 16}, "threads": {"plan_priority": "normal"}})");
   ASSERT_TRUE(c.isOk()) << c.status().message();
   EXPECT_EQ(c.value().evaluation.mode, EvaluationMode::Pruned);
   EXPECT_EQ(c.value().evaluation.prunedHistogramStride, 16);
-  EXPECT_EQ(c.value().threads.planPriority, PlanThreadPriority::Low);
+  EXPECT_EQ(c.value().threads.planPriority, PlanThreadPriority::Normal);
 
   const std::string text = plannerConfigToJson(c.value());
   EXPECT_NE(text.find("\"mode\": \"pruned\""), std::string::npos) << text;
   EXPECT_NE(text.find("\"pruned_histogram_stride\": 16"), std::string::npos) << text;
-  EXPECT_NE(text.find("\"plan_priority\": \"low\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"plan_priority\": \"normal\""), std::string::npos) << text;
   auto again = parsePlannerConfig(text.c_str());
   ASSERT_TRUE(again.isOk()) << again.status().message();
   EXPECT_EQ(again.value().evaluation.mode, EvaluationMode::Pruned);
   EXPECT_EQ(again.value().evaluation.prunedHistogramStride, 16);
-  EXPECT_EQ(again.value().threads.planPriority, PlanThreadPriority::Low);
+  EXPECT_EQ(again.value().threads.planPriority, PlanThreadPriority::Normal);
 }
 
 void expectErrorNaming(const char* json, const std::string& key) {
